@@ -1,0 +1,315 @@
+"""Veloce (LIRMM) 4-DOF Delta-like robot: the book's kinematics and simplified dynamics (spec 01).
+
+Conventions (SI units throughout):
+- Fixed frame O-xyz at the centre of the base plane, z up; the plate works below it (z < 0).
+- X = [x, y, z, s]: plate position (m) in O-xyz and plate rotation s (rad).
+- q = [q_1..q_4] (rad): rear-arm angles, q_i = 0 horizontal and radially outward, positive up.
+- Chains i = 1..4 sit at azimuth a_i = (i-1) pi/2 (spec 01 §3).
+
+Articulated-plate model (our documented choice; the seed gives none, spec 01 §3): Heli4-type plate.
+The upper part (chains 1 and 3) is at p = (x, y, z); the lower part (chains 2 and 4) is the same
+part translated vertically by h = s * lead / (2 pi), the screw that turns h into the rotation s:
+    C_i(X) = [r_p cos a_i + x, r_p sin a_i + y, z + h delta_i],  delta_i = 1 for i = 2, 4 else 0.
+For s = 0 this is the book's eq. 3.  The lower part translates, it does not rotate.
+
+Parameters come as a plain dict `p` (see DEFAULT).  Everything here is plain numpy.
+"""
+import numpy as np
+
+N_CHAINS = 4
+ALPHA = np.arange(N_CHAINS) * np.pi / 2  # actuator azimuths a_i (rad)
+LOWER = np.array([0.0, 1.0, 0.0, 1.0])  # delta_i: 1 for the chains on the lower plate part
+
+DEFAULT = {
+    "L": 0.2,  # rear-arm length (m), Table 1
+    "l": 0.53,  # forearm length (m), Table 1
+    "r_b": 0.135,  # base radius (m), Table 1
+    "r_p": 0.048,  # plate radius (m), Table 1
+    "lead": 0.05,  # plate screw lead (m/rev), placeholder: h = s * lead / (2 pi)
+    "m_a": 0.541,  # one rear-arm (kg), Table 2
+    "m_f": 0.08,  # one forearm (kg), Table 2
+    "m_p": 0.999,  # whole plate (kg), Table 2 = m_plate_upper + m_plate_lower
+    "g": 9.81,  # gravity (m/s^2), acting along -z
+    "w": 0.06,  # plate width (m), placeholder, not used by this kinematic/dynamic model
+    "m_plate_upper": 0.6,  # upper plate part (kg), placeholder split of m_p
+    "m_plate_lower": 0.399,  # lower plate part (kg), placeholder split of m_p
+    # Placeholder for a plate model whose part rotates; unused here: our lower part only translates.
+    "plate_inertia_zz": 1e-3,
+}
+
+SERIAL_TOL = 1e-9  # |w_i^T s_i| below this: type-I (serial) singularity
+PARALLEL_TOL = 1e-9  # sigma_min / sigma_max of the scaled J_x below this: type-II singularity
+CLOSURE_TOL = 1e-6  # relative mismatch of |B_i C_i| and l accepted between q and X
+
+
+class UnreachablePoseError(ValueError):
+    """A plate pose that one chain cannot reach (names the chain, 1-based)."""
+
+
+class SingularityError(ValueError):
+    """A configuration at (or too close to) a serial or parallel singularity (names the chain)."""
+
+
+def _params(p):
+    return DEFAULT if p is None else p
+
+
+def _vec(a, n, name):
+    """`a` as a finite float vector of length n, else ValueError naming it."""
+    a = np.asarray(a, dtype=float)
+    if a.shape != (n,):
+        raise ValueError(f"{name}: expected a vector of length {n}, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: non-finite value(s) at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
+    return a
+
+
+def screw_ratio(p=None):
+    """c = dh/ds = lead / (2 pi) (m/rad): vertical offset of the lower plate part per radian of s."""
+    return _params(p)["lead"] / (2 * np.pi)
+
+
+def actuator_axes():
+    """(u, v), each (4,3): radial unit vectors u_i and actuator-axis unit vectors v_i (eqs. 4-5), O-xyz."""
+    c, s = np.cos(ALPHA), np.sin(ALPHA)
+    zero = np.zeros(N_CHAINS)
+    return np.column_stack([c, s, zero]), np.column_stack([-s, c, zero])
+
+
+def base_points(p=None):
+    """A_i (4,3) in O-xyz (m): actuated-joint centres, eq. 1."""
+    u, _ = actuator_axes()
+    return _params(p)["r_b"] * u
+
+
+def platform_points(X, p=None):
+    """C_i (4,3) in O-xyz (m): plate-side ball-joint centres of the articulated plate (eq. 3 at s = 0)."""
+    p = _params(p)
+    X = _vec(X, 4, "X")
+    u, _ = actuator_axes()
+    C = p["r_p"] * u + X[:3]
+    C[:, 2] += screw_ratio(p) * X[3] * LOWER
+    return C
+
+
+def platform_points_jacobian(X, p=None):
+    """dC_i/dX (4,3,4): [I3 | delta_i c e_z] per chain; constant in this plate model (X unused)."""
+    _vec(X, 4, "X")
+    dC = np.zeros((N_CHAINS, 3, 4))
+    dC[:, :, :3] = np.eye(3)
+    dC[:, 2, 3] = screw_ratio(p) * LOWER
+    return dC
+
+
+def _chain_coordinates(X, p):
+    """x_C, y_C, z_C (each (4,)) of C_i in the actuator frames A_i-u_i v_i z (m)."""
+    d = platform_points(X, p) - base_points(p)
+    u, v = actuator_axes()
+    return np.sum(d * u, axis=1), np.sum(d * v, axis=1), d[:, 2]
+
+
+def inverse_kinematics(X, p=None):
+    """q (4,) in rad for the plate pose X: circle-sphere intersection, eqs. 6-12.
+
+    Uses the corrected S_i = L^2 - l^2 + x_C^2 + y_C^2 + z_C^2 (spec 01 §4) and the larger x_B root
+    (elbow outward).  The line-circle form used here never divides by z_C: with rho^2 = x_C^2 + z_C^2
+    and D = 4 rho^2 L^2 - S^2 (eq. 11's discriminant is z_C^2 D),
+        x_B = (S x_C + |z_C| sqrt(D)) / (2 rho^2),  z_B = (S z_C - sign(z_C) x_C sqrt(D)) / (2 rho^2).
+    Raises UnreachablePoseError if D < 0, or if z_C = 0 (the two roots tie, the rule is undefined).
+    """
+    p = _params(p)
+    L, l = p["L"], p["l"]
+    xc, yc, zc = _chain_coordinates(X, p)
+    S = L**2 - l**2 + xc**2 + yc**2 + zc**2
+    rho2 = xc**2 + zc**2
+    D = 4 * rho2 * L**2 - S**2
+    q = np.empty(N_CHAINS)
+    for i in range(N_CHAINS):
+        if D[i] < 0:
+            raise UnreachablePoseError(
+                f"chain {i + 1} cannot reach X={np.asarray(X).tolist()}: discriminant "
+                f"4(x_C^2+z_C^2)L^2 - S^2 = {D[i]:.6g} m^4 < 0")
+        if abs(zc[i]) <= 1e-12 * L:
+            raise UnreachablePoseError(
+                f"chain {i + 1}: C_i lies in the actuator plane (z_C = {zc[i]:.3g} m); both elbow "
+                "solutions have the same x_B, so the larger-root (elbow-outward) rule is undefined")
+        root, sgn = np.sqrt(D[i]), np.sign(zc[i])
+        xb = (S[i] * xc[i] + sgn * zc[i] * root) / (2 * rho2[i])
+        zb = (S[i] * zc[i] - sgn * xc[i] * root) / (2 * rho2[i])
+        q[i] = np.arctan2(zb, xb)
+    return q
+
+
+def elbows(q, p=None):
+    """B_i (4,3) in O-xyz (m): elbow centres, eq. 2."""
+    p = _params(p)
+    q = _vec(q, 4, "q")
+    return base_points(p) + p["L"] * _arm_directions(q)
+
+
+def _arm_directions(q):
+    """t_i (4,3): unit vectors A_i -> B_i (eq. 19)."""
+    c = np.cos(q)
+    return np.column_stack([np.cos(ALPHA) * c, np.sin(ALPHA) * c, np.sin(q)])
+
+
+def _chain_vectors(q, X, p):
+    """t, s, w (each (4,3)) and w_i^T s_i (4,); checks that q and X close the loops."""
+    q = _vec(q, 4, "q")
+    t = _arm_directions(q)
+    BC = platform_points(X, p) - (base_points(p) + p["L"] * t)
+    length = np.linalg.norm(BC, axis=1)
+    bad = np.flatnonzero(np.abs(length - p["l"]) > CLOSURE_TOL * p["l"])
+    if bad.size:
+        i = bad[0]
+        raise ValueError(f"chain {i + 1}: q and X are inconsistent, |B_i C_i| = {length[i]:.9g} m "
+                         f"but l = {p['l']} m (pass q = inverse_kinematics(X))")
+    s = BC / p["l"]
+    # With B_i = A_i + L t_i, dt_i/dq_i = [-cos a sin q, -sin a sin q, cos q] = t_i x v_i, so the
+    # book's w_i (eq. 18) is exactly the elbow velocity direction: dB_i/dt = L qd_i w_i.
+    _, v = actuator_axes()
+    w = np.cross(t, v)
+    return t, s, w, np.sum(w * s, axis=1)
+
+
+def _check_serial(ws):
+    i = int(np.argmin(np.abs(ws)))
+    if abs(ws[i]) < SERIAL_TOL:
+        raise SingularityError(f"serial (type-I) singularity at chain {i + 1}: w_i^T s_i = {ws[i]:.3g}")
+
+
+def _check_parallel(Jx, p):
+    """Type-II test on J_x with its s column scaled by 1/c, so that all columns are dimensionless."""
+    scale = np.array([1.0, 1.0, 1.0, 1.0 / screw_ratio(p)])
+    U, sv, _ = np.linalg.svd(Jx * scale)
+    if sv[-1] < PARALLEL_TOL * sv[0]:
+        i = int(np.argmax(np.abs(U[:, -1])))  # chain most involved in the lost constraint
+        raise SingularityError(f"parallel (type-II) singularity: J_x is rank deficient "
+                               f"(sigma_min/sigma_max = {sv[-1] / sv[0]:.3g}), chain {i + 1} most involved")
+
+
+def _jx_jq(q, X, p):
+    """J_x (4,4) and the diagonal of J_q (4,) of J_x Xd = J_q qd (eq. 15), plus t, s, w."""
+    t, s, w, ws = _chain_vectors(q, X, p)
+    _check_serial(ws)
+    Jx = np.einsum("ik,ikj->ij", s, platform_points_jacobian(X, p))
+    # Rear-arm length L, not the printed forearm l: d/dt |B_i C_i|^2 = 0 gives s^T Cd = L (w^T s) qd.
+    return Jx, p["L"] * ws, t, s, w
+
+
+def jacobian(q, X, p=None):
+    """J (4,4) with Xd = J qd, J = J_x^{-1} J_q (eqs. 13-21; row i of J_x is s_i^T dC_i/dX).
+
+    Raises SingularityError at a serial (w_i^T s_i = 0) or parallel (J_x singular) singularity.
+    """
+    p = _params(p)
+    Jx, jq, *_ = _jx_jq(q, X, p)
+    _check_parallel(Jx, p)
+    return np.linalg.solve(Jx, np.diag(jq))
+
+
+def jacobian_inverse(q, X, p=None):
+    """J^{-1} (4,4) with qd = J^{-1} Xd: row i is s_i^T dC_i/dX / (L w_i^T s_i). Defined at type-II."""
+    p = _params(p)
+    Jx, jq, *_ = _jx_jq(q, X, p)
+    return Jx / jq[:, None]
+
+
+def jacobian_dot(q, qd, X, Xd, p=None):
+    """dJ/dt (4,4), exact, from differentiating J_x J = J_q: Jd = J_x^{-1} (Jd_q - Jd_x J).
+
+    qd (rad/s) and Xd (m/s, rad/s) must be consistent (Xd = J qd).  Uses sd_i = (Cd_i - L qd_i w_i)/l,
+    wd_i = d(t_i x v_i)/dt = -qd_i t_i, and dC_i/dX constant (so Jd_x row i = sd_i^T dC_i/dX).
+    """
+    p = _params(p)
+    qd, Xd = _vec(qd, 4, "qd"), _vec(Xd, 4, "Xd")
+    Jx, jq, t, s, w = _jx_jq(q, X, p)
+    _check_parallel(Jx, p)
+    J = np.linalg.solve(Jx, np.diag(jq))
+    dC = platform_points_jacobian(X, p)
+    Cd = np.einsum("ikj,j->ik", dC, Xd)
+    sd = (Cd - p["L"] * qd[:, None] * w) / p["l"]
+    wd = -qd[:, None] * t
+    Jxd = np.einsum("ik,ikj->ij", sd, dC)
+    jqd = p["L"] * (np.sum(wd * s, axis=1) + np.sum(w * sd, axis=1))
+    return np.linalg.solve(Jx, np.diag(jqd) - Jxd @ J)
+
+
+def _masses(p):
+    """(m_A, m_B) (kg): upper part + 2 half forearms (chains 1, 3), lower part + 2 half forearms (2, 4)."""
+    m_up, m_low = p["m_plate_upper"], p["m_plate_lower"]
+    if abs(m_up + m_low - p["m_p"]) > 1e-9 * max(p["m_p"], 1.0):
+        raise ValueError(f"m_plate_upper + m_plate_lower = {m_up + m_low} kg must equal m_p = {p['m_p']} kg")
+    return m_up + p["m_f"], m_low + p["m_f"]
+
+
+def platform_mass_matrix(p=None):
+    """M_p (4,4) in X coordinates (kg, kg m, kg m^2), constant.
+
+    T_p = 1/2 m_A |pd|^2 + 1/2 m_B |pd + c sd e_z|^2 (both parts translate, c = lead/2pi) gives
+    M_p = [[(m_A + m_B) I3, m_B c e_z], [m_B c e_z^T, m_B c^2]].
+    """
+    p = _params(p)
+    m_A, m_B = _masses(p)
+    c = screw_ratio(p)
+    Mp = np.zeros((4, 4))
+    Mp[:3, :3] = (m_A + m_B) * np.eye(3)
+    Mp[2, 3] = Mp[3, 2] = m_B * c
+    Mp[3, 3] = m_B * c**2
+    return Mp
+
+
+def arm_inertia(p=None, I_a=None):
+    """I_a (4,4) (kg m^2): uniform rear-arm about its axis (m_a L^2/3) + half forearm at the elbow.
+
+    `I_a` overrides it: a scalar, a (4,) diagonal or a (4,4) matrix.
+    """
+    p = _params(p)
+    if I_a is None:
+        I_a = p["m_a"] * p["L"] ** 2 / 3 + p["m_f"] / 2 * p["L"] ** 2
+    I_a = np.asarray(I_a, dtype=float)
+    if I_a.ndim == 0 or I_a.shape == (4,):
+        return np.eye(4) * I_a
+    if I_a.shape != (4, 4):
+        raise ValueError(f"I_a: expected a scalar, (4,) or (4,4), got shape {I_a.shape}")
+    return I_a
+
+
+def arm_mass_moment(p=None, r_Ga=None):
+    """m r_Ga (kg m) of one lumped arm: m_a L/2 + m_f/2 L, or (m_a + m_f/2) r_Ga if r_Ga (m) is given."""
+    p = _params(p)
+    if r_Ga is None:
+        return p["m_a"] * p["L"] / 2 + p["m_f"] / 2 * p["L"]
+    return (p["m_a"] + p["m_f"] / 2) * r_Ga
+
+
+def potential_energy(q, X, p=None, r_Ga=None):
+    """U (J) with z up: g (m_A z + m_B (z + h) + sum_i m r_Ga sin q_i); the A_i lie at z = 0."""
+    p = _params(p)
+    q, X = _vec(q, 4, "q"), _vec(X, 4, "X")
+    m_A, m_B = _masses(p)
+    h = screw_ratio(p) * X[3]
+    return p["g"] * (m_A * X[2] + m_B * (X[2] + h) + arm_mass_moment(p, r_Ga) * np.sum(np.sin(q)))
+
+
+def simplified_model(q, qd, p=None, r_Ga=None, I_a=None, *, X):
+    """(M (4,4), C (4,4), G (4,)) of the book's eq. 28/29: M qdd + C qd + G = Gamma (N m).
+
+    Assumption 2 (spec 01 §6.1): forearm inertia neglected, half of each forearm mass at its elbow
+    (lumped arm: I_a, m r_Ga) and half at its plate point (m_f/2 on the upper part for chains 1, 3,
+    on the lower part for chains 2, 4; see platform_mass_matrix).  X is the plate pose matching q
+    (the caller solves the forward kinematics).  Derivation, with Xd = J qd and M_p constant:
+      T = 1/2 qd^T I_a qd + 1/2 Xd^T M_p Xd  ->  M = I_a + J^T M_p J,  C = J^T M_p Jd
+      (then Md - 2C = Jd^T M_p J - J^T M_p Jd is skew-symmetric),
+      G = dU/dq = J^T dU/dX + m r_Ga g cos q,  with dU/dX = M_p [0, 0, g, 0] (z up).
+    The last term is the book's Gamma_Ga with the sign that z up requires (spec 01 §6.4).
+    """
+    p = _params(p)
+    q, qd = _vec(q, 4, "q"), _vec(qd, 4, "qd")
+    J = jacobian(q, X, p)
+    Jd = jacobian_dot(q, qd, X, J @ qd, p)
+    Mp = platform_mass_matrix(p)
+    M = arm_inertia(p, I_a) + J.T @ Mp @ J
+    C = J.T @ Mp @ Jd
+    G = J.T @ (Mp @ np.array([0.0, 0.0, p["g"], 0.0])) + arm_mass_moment(p, r_Ga) * p["g"] * np.cos(q)
+    return M, C, G

@@ -1,0 +1,115 @@
+"""Loop-closure residual, its Jacobian, and the damped-Newton closure solver.
+
+Residual convention (Pinocchio's new constraint family): for each closure, the position of anchor 2
+minus anchor 1, expressed in anchor 1's frame [m] (a weld adds the orientation error [rad]).
+`J_c = d r / d v` (nc x nv), so `J_c v = 0` on the constraint manifold.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import ClosureError
+from .robot import Robot, RobotData
+
+
+def residual(robot: Robot, rd: RobotData, q) -> np.ndarray:
+    """Stacked closure residual r(q) (nc,)."""
+    pin.forwardKinematics(robot.model, rd.data, q)
+    return _stack(robot, rd)
+
+
+def _stack(robot, rd):
+    if robot.nc == 0:
+        return np.zeros(0)
+    out = []
+    for cm, cd in zip(robot.constraint_models, rd.constraint_datas):
+        cm.calc(robot.model, rd.data, cd)
+        out.append(cd.extract().constraint_position_error)
+    return np.concatenate(out)
+
+
+def residual_and_jacobian(robot: Robot, rd: RobotData, q):
+    """(r (nc,), J_c (nc, nv)) at q. Leaves joint placements and Jacobians computed in rd.data."""
+    pin.computeJointJacobians(robot.model, rd.data, q)
+    r = _stack(robot, rd)  # calc() must precede the Jacobian (pinocchio-4.1-notes, pitfall 3)
+    if robot.nc == 0:
+        return r, np.zeros((0, robot.nv))
+    return r, pin.getConstraintsJacobian(robot.model, rd.data, robot.constraint_models, rd.constraint_datas)
+
+
+def drift(robot: Robot, rd: RobotData, q, v) -> np.ndarray:
+    """The closure acceleration drift J_c_dot v (nc,): J_c a + J_c_dot v = 0 on the manifold."""
+    pin.forwardKinematics(robot.model, rd.data, q, v, np.zeros(robot.nv))
+    if robot.nc == 0:
+        return np.zeros(0)
+    out = []
+    for cm, cd in zip(robot.constraint_models, rd.constraint_datas):
+        cm.calc(robot.model, rd.data, cd)
+        out.append(cd.extract().constraint_acceleration_error)
+    return np.concatenate(out)
+
+
+def worst_closure(robot: Robot, r) -> tuple[str, float]:
+    """Name and residual norm of the closure with the largest residual."""
+    norms = [np.linalg.norm(r[c.rows]) for c in robot.closures]
+    k = int(np.argmax(norms))
+    return robot.closures[k].spec.name, float(norms[k])
+
+
+def solve_least_squares(robot: Robot, rd: RobotData, q0, fun, free_v, tol=1e-12, max_iter=60,
+                        what="closure"):
+    """Levenberg-Marquardt on a stacked residual `fun(q) -> (r, J)` over the velocity indices `free_v`.
+
+    Damped least squares handles redundant (rank-deficient) rows. Steps are applied with
+    `pin.integrate`, so floating joints stay on SE(3). Returns (q, ||r||, iterations).
+    """
+    q = np.array(q0, dtype=float)
+    r, J = fun(q)
+    nr = np.linalg.norm(r)
+    lam = 1e-8
+    for it in range(max_iter):
+        if nr <= tol:
+            return q, nr, it
+        Jf = J[:, free_v]
+        # Solve in the smaller of the two spaces
+        if Jf.shape[0] <= Jf.shape[1]:
+            A = Jf @ Jf.T
+            A[np.diag_indices_from(A)] += lam * (1.0 + np.diag(A))
+            step_f = -Jf.T @ np.linalg.solve(A, r)
+        else:
+            A = Jf.T @ Jf
+            A[np.diag_indices_from(A)] += lam * (1.0 + np.diag(A))
+            step_f = -np.linalg.solve(A, Jf.T @ r)
+        dv = np.zeros(robot.nv)
+        dv[free_v] = step_f
+        qn = pin.integrate(robot.model, q, dv)
+        rn, Jn = fun(qn)
+        nrn = np.linalg.norm(rn)
+        if np.isfinite(nrn) and nrn < nr:
+            q, r, J, nr = qn, rn, Jn, nrn
+            lam = max(lam * 0.1, 1e-14)
+        else:
+            lam *= 10.0
+            if lam > 1e8:
+                break
+    return q, nr, max_iter
+
+
+def solve_closure(robot: Robot, rd: RobotData, q0, fixed_v=None, tol=1e-12, max_iter=60):
+    """Complete a configuration: keep the velocity coordinates `fixed_v` (default: the actuated
+    joints) at their values in q0 and solve the passive joints so that every loop closes.
+
+    Raises ClosureError naming the loop with the largest residual when it does not converge.
+    """
+    fixed_v = robot.idx_va if fixed_v is None else np.asarray(fixed_v, dtype=int)
+    free_v = np.setdiff1d(np.arange(robot.nv), fixed_v)
+    q, nr, it = solve_least_squares(robot, rd, q0, lambda x: residual_and_jacobian(robot, rd, x), free_v,
+                                    tol=tol, max_iter=max_iter)
+    if not nr <= max(tol, 1e-10):
+        r = residual(robot, rd, q)
+        name, worst = worst_closure(robot, r) if robot.nc else ("-", nr)
+        raise ClosureError(f"{robot.name}: loop closure did not converge after {it} iterations: "
+                           f"||r|| = {nr:.3g}; worst loop {name!r} residual {worst:.3g} m")
+    rd.q_warm = q.copy()
+    return q

@@ -1,0 +1,210 @@
+"""Closed-chain dynamics: inverse dynamics with constraint forces, the actuated-space model
+M(q) qdd_a + c(q, qd) + g(q) = tau_a (spec 01 eq 29 form), its task-space form, and constrained
+forward dynamics.
+
+Tree equations (closures cut): M a + b(q, v) = S^T tau_a + J_c^T lam, with J_c the closure Jacobian of
+`closure.py` (new-family sign). `lam` for a closure is the force [N] (and moment [N m] for a weld)
+applied by the closure on link2's anchor, expressed in link1's anchor frame (minus that on link1).
+Units: tau_a in N m (revolute) or N (prismatic).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from . import closure, kinematics
+from .errors import InputError, SimulationDiverged
+from .robot import Robot, RobotData
+from .validate import vector
+
+
+@dataclass
+class InverseDynamicsResult:
+    tau_a: np.ndarray  # actuator efforts, actuated order
+    lam: np.ndarray  # stacked closure forces (nc,), see module docstring
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+    def closure_forces(self, robot: Robot) -> dict:
+        """{closure name: force (3,) or wrench (6,) [N, N m]} in link1's anchor frame."""
+        return {c.spec.name: self.lam[c.rows] for c in robot.closures}
+
+
+def inverse_dynamics(robot: Robot, rd: RobotData, q, v, a) -> InverseDynamicsResult:
+    """Actuator efforts and closure forces for a closure-consistent state (q, v, a).
+
+    tau_a = G^T rnea(q, v, a) (null-space projection: J_c G = 0 removes lam); lam from
+    J_c^T lam = rnea - S^T tau_a (least squares; minimum norm when closures are redundant).
+    """
+    q = vector(q, robot.nq, "q")
+    v = vector(v, robot.nv, "v")
+    a = vector(a, robot.nv, "a")
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    G = kinematics.velocity_map(robot, rd, q, Jc)
+    tau_tree = pin.rnea(robot.model, rd.data, q, v, a)
+    tau_a = G.T @ tau_tree
+    lam = np.linalg.lstsq(Jc.T, tau_tree - robot.S.T @ tau_a, rcond=None)[0] if robot.nc else np.zeros(0)
+    return InverseDynamicsResult(tau_a, lam, q, v, a)
+
+
+def inverse_dynamics_actuated(robot: Robot, rd: RobotData, qa, va, aa, q_guess=None) -> InverseDynamicsResult:
+    """Inverse dynamics for an actuated-joint motion (positions, velocities, accelerations)."""
+    q = kinematics.complete_configuration(robot, rd, qa, q_guess)
+    G = kinematics.velocity_map(robot, rd, q)
+    v = G @ vector(va, robot.n_act, "va")
+    a = kinematics.complete_acceleration(robot, rd, q, v, aa, G)
+    return inverse_dynamics(robot, rd, q, v, a)
+
+
+def inverse_dynamics_task(robot: Robot, rd: RobotData, x, xd, xdd, q_guess=None) -> InverseDynamicsResult:
+    """Inverse dynamics for a task-space motion (pose, velocity, acceleration in task coordinates)."""
+    _, q = kinematics.inverse_kinematics(robot, rd, x, q_guess)
+    v = kinematics.task_to_joint_velocity(robot, rd, q, xd)
+    a = kinematics.task_to_joint_acceleration(robot, rd, q, v, xdd)
+    return inverse_dynamics(robot, rd, q, v, a)
+
+
+@dataclass
+class ActuatedModel:
+    """tau_a = M qdd_a + c + g, with c = C(q, qd) qd_a (Coriolis/centrifugal) and g the gravity term."""
+
+    M: np.ndarray  # (n_act, n_act)
+    c: np.ndarray  # (n_act,)
+    g: np.ndarray  # (n_act,)
+    G: np.ndarray  # (nv, n_act) velocity map used
+    a0: np.ndarray  # (nv,) closure acceleration offset for qdd_a = 0
+
+
+def actuated_model(robot: Robot, rd: RobotData, q, v) -> ActuatedModel:
+    """Actuated-space dynamics at a closure-consistent state (q, v).
+
+    M_a = G^T M G, g_a = G^T g(q), c_a = G^T (M a0 + b(q, v) - g(q)), where a0 is the joint
+    acceleration that keeps the loops closed when qdd_a = 0.
+    """
+    m, d = robot.model, rd.data
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    G = kinematics.velocity_map(robot, rd, q, Jc)
+    a0 = kinematics.acceleration_offset(robot, rd, q, v, G)
+    M = pin.crba(m, d, q)
+    grav = pin.computeGeneralizedGravity(m, d, q)
+    b = pin.nonLinearEffects(m, d, q, v)
+    return ActuatedModel(G.T @ M @ G, G.T @ (M @ a0 + b - grav), G.T @ grav, G, a0)
+
+
+@dataclass
+class TaskModel:
+    """tau_a = J^T (Lambda xdd + mu + p), with J the actuated Jacobian (xdot = J qdot_a)."""
+
+    Lambda: np.ndarray  # task inertia (n_task, n_task)
+    mu: np.ndarray  # velocity-dependent task force (n_task,)
+    p: np.ndarray  # gravity task force (n_task,)
+    J: np.ndarray  # (n_task, n_act)
+
+
+def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
+    """Task-space form of the actuated model (for n_task == n_act, non-singular J)."""
+    if robot.n_task != robot.n_act:
+        raise InputError(f"{robot.name}: task-space model needs as many task coordinates "
+                         f"({robot.n_task}) as actuators ({robot.n_act})")
+    am = actuated_model(robot, rd, q, v)
+    Jx = kinematics.task_jacobian(robot, rd, q)
+    J = Jx @ am.G
+    K = np.linalg.inv(J)  # qdot_a = K xdot
+    delta = Jx @ am.a0 + kinematics.task_drift(robot, rd, q, v)  # xdd = J qdd_a + delta
+    return TaskModel(K.T @ am.M @ K, K.T @ (am.c - am.M @ K @ delta), K.T @ am.g, J)
+
+
+# --- forward dynamics --------------------------------------------------------------------------------
+@dataclass
+class ForwardDynamicsSettings:
+    """Constrained forward dynamics settings.
+
+    Drift correction: Baumgarte stabilisation inside the KKT solve, J_c a = -J_c_dot v - Kd J_c v - Kp r,
+    which turns closure drift into a damped second-order error (cheap: no extra solve per step).
+    mu > 0 is the proximal regularisation that makes redundant closures (parallelograms, planar loops
+    closed in 3-D) solvable; it does not bias the solution (pinocchio-4.1-notes §1c).
+    """
+
+    baumgarte_kp: float = 0.0
+    baumgarte_kd: float = 0.0
+    mu: float = 1e-8
+    accuracy: float = 1e-12
+    max_iter: int = 20
+
+
+def setup_forward_dynamics(robot: Robot, rd: RobotData, settings: ForwardDynamicsSettings | None = None):
+    """Prepare rd for `forward_dynamics` (done once; call again to change the settings)."""
+    s = settings or ForwardDynamicsSettings()
+    bp = pin.BaumgarteCorrectorParameters(s.baumgarte_kp, s.baumgarte_kd)
+    for rcm in robot.rigid_constraint_models:
+        rcm.setBaumgarteCorrectorParameters(bp)
+    rd.rigid_constraint_datas = pin.StdVec_RigidConstraintData()
+    for rcm in robot.rigid_constraint_models:
+        rd.rigid_constraint_datas.append(rcm.createData())
+    pin.initConstraintDynamics(robot.model, rd.data, robot.rigid_constraint_models, rd.rigid_constraint_datas)
+    rd.prox = pin.ProximalSettings(s.accuracy, s.mu, s.max_iter)
+    rd.fd_settings = s
+    rd._constraint_dynamics_ready = True
+
+
+def forward_dynamics(robot: Robot, rd: RobotData, q, v, tau) -> np.ndarray:
+    """Joint accelerations a (nv,) of the closed chain under joint efforts tau (nv,) (use S^T tau_a
+    for actuator efforts). Closure forces are left in rd.rigid_constraint_datas[i].contact_force
+    (legacy sign: equal to -lam)."""
+    if not rd._constraint_dynamics_ready:
+        setup_forward_dynamics(robot, rd)
+    return pin.constraintDynamics(robot.model, rd.data, q, v, tau, robot.rigid_constraint_models,
+                                  rd.rigid_constraint_datas, rd.prox)
+
+
+def actuator_torque_vector(robot: Robot, tau_a) -> np.ndarray:
+    """S^T tau_a (nv,)."""
+    return robot.S.T @ vector(tau_a, robot.n_act, "actuator efforts tau_a")
+
+
+def simulate_passive(robot: Robot, rd: RobotData, q0, v0, duration, dt, tau_a=None, method="rk4",
+                     callback=None):
+    """Integrate the closed chain from (q0, v0) with constant actuator efforts (default zero).
+
+    method: 'rk4' (4th order; for energy checks) or 'euler' (semi-implicit). Returns (t, Q, V).
+    Raises SimulationDiverged on a non-finite state.
+    """
+    m = robot.model
+    tau = np.zeros(m.nv) if tau_a is None else actuator_torque_vector(robot, tau_a)
+    n = int(round(duration / dt))
+    Q, V = np.empty((n + 1, m.nq)), np.empty((n + 1, m.nv))
+    q, v = np.array(q0, float), np.array(v0, float)
+    Q[0], V[0] = q, v
+    f = lambda q_, v_: forward_dynamics(robot, rd, q_, v_, tau)
+    for k in range(n):
+        if method == "euler":
+            v = v + dt * f(q, v)
+            q = pin.integrate(m, q, v * dt)
+        elif method == "rk4":
+            k1v = f(q, v); k1q = v
+            q2 = pin.integrate(m, q, 0.5 * dt * k1q); v2 = v + 0.5 * dt * k1v
+            k2v = f(q2, v2); k2q = v2
+            q3 = pin.integrate(m, q, 0.5 * dt * k2q); v3 = v + 0.5 * dt * k2v
+            k3v = f(q3, v3); k3q = v3
+            q4 = pin.integrate(m, q, dt * k3q); v4 = v + dt * k3v
+            k4v = f(q4, v4); k4q = v4
+            q = pin.integrate(m, q, dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q))
+            v = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        else:
+            raise InputError(f"unknown integration method {method!r}; use 'rk4' or 'euler'")
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            raise SimulationDiverged(f"{robot.name}: non-finite state at t = {(k + 1) * dt:.6g} s; "
+                                     f"last finite q = {Q[k].tolist()}")
+        Q[k + 1], V[k + 1] = q, v
+        if callback is not None:
+            callback(k + 1, q, v)
+    return np.arange(n + 1) * dt, Q, V
+
+
+def mechanical_energy(robot: Robot, rd: RobotData, q, v) -> float:
+    """Kinetic + potential energy [J] (potential with gravity -z)."""
+    return float(pin.computeKineticEnergy(robot.model, rd.data, q, v)
+                 + pin.computePotentialEnergy(robot.model, rd.data, q))

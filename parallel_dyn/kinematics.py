@@ -1,0 +1,284 @@
+"""Closed-loop kinematics: task coordinates, forward/inverse kinematics, velocity and acceleration maps,
+singularity measures.
+
+Frames and units: task positions are the task frame's origin in the world frame [m]; orientations are
+roll-pitch-yaw with R = Rz(yaw) Ry(pitch) Rx(roll) [rad]; joint coordinates are scaled joint positions.
+"""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pinocchio as pin
+
+from . import closure
+from .errors import ClosureError, InputError, SingularityError, UnreachablePoseError
+from .robot import Robot, RobotData
+from .validate import vector
+
+_POS = {"x": 0, "y": 1, "z": 2}
+_ROT = {"roll": 0, "pitch": 1, "yaw": 2}
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class SingularityWarning(UserWarning):
+    """Issued when a configuration is close to (but not at) a singularity."""
+
+
+# --- task coordinates --------------------------------------------------------------------------------
+def task_pose(robot: Robot, rd: RobotData, q) -> np.ndarray:
+    """Task coordinates x(q) (n_task,). Updates frame placements in rd.data."""
+    pin.forwardKinematics(robot.model, rd.data, q)
+    return _task_from_placement(robot, rd, q)
+
+
+def _task_from_placement(robot, rd, q):
+    M = pin.updateFramePlacement(robot.model, rd.data, robot.task_frame_id)
+    coords = robot.task.coordinates
+    out = np.empty(robot.n_task)
+    rpy = pin.rpy.matrixToRpy(M.rotation) if any(c in _ROT for c in coords) else None
+    for k, c in enumerate(coords):
+        out[k] = M.translation[_POS[c]] if c in _POS else rpy[_ROT[c]]
+    for k, (iq, _, scale) in enumerate(robot._task_joint):
+        out[len(coords) + k] = scale * q[iq]
+    return out
+
+
+def task_jacobian(robot: Robot, rd: RobotData, q, kinematics_done=False) -> np.ndarray:
+    """J_x = dx/dv (n_task, nv): xdot = J_x v. Angular rows map v to d(rpy)/dt."""
+    m, d = robot.model, rd.data
+    if not kinematics_done:
+        pin.computeJointJacobians(m, d, q)
+    pin.updateFramePlacement(m, d, robot.task_frame_id)
+    Jf = pin.getFrameJacobian(m, d, robot.task_frame_id, LWA)
+    coords = robot.task.coordinates
+    J = np.zeros((robot.n_task, m.nv))
+    if any(c in _ROT for c in coords):
+        rpy = pin.rpy.matrixToRpy(d.oMf[robot.task_frame_id].rotation)
+        Einv = _rpy_rate_inverse(rpy)
+        Jrpy = Einv @ Jf[3:]
+    for k, c in enumerate(coords):
+        J[k] = Jf[_POS[c]] if c in _POS else Jrpy[_ROT[c]]
+    for k, (_, iv, scale) in enumerate(robot._task_joint):
+        J[len(coords) + k, iv] = scale
+    return J
+
+
+def _rpy_rate_inverse(rpy):
+    """E^-1 with omega_world = E d(rpy)/dt; raises near pitch = +-90 deg (representation singularity)."""
+    E = pin.rpy.computeRpyJacobian(rpy, pin.ReferenceFrame.WORLD)
+    if abs(np.cos(rpy[1])) < 1e-6:
+        raise SingularityError(f"roll-pitch-yaw representation singular at pitch = {np.degrees(rpy[1]):.4f} deg")
+    return np.linalg.inv(E)
+
+
+def task_drift(robot: Robot, rd: RobotData, q, v) -> np.ndarray:
+    """J_x_dot v (n_task,): xddot = J_x a + J_x_dot v."""
+    m, d = robot.model, rd.data
+    pin.forwardKinematics(m, d, q, v, np.zeros(m.nv))
+    pin.updateFramePlacement(m, d, robot.task_frame_id)
+    acc = pin.getFrameClassicalAcceleration(m, d, robot.task_frame_id, LWA)
+    coords = robot.task.coordinates
+    out = np.zeros(robot.n_task)
+    if any(c in _ROT for c in coords):
+        rpy = pin.rpy.matrixToRpy(d.oMf[robot.task_frame_id].rotation)
+        omega = pin.getFrameVelocity(m, d, robot.task_frame_id, LWA).angular
+        Einv = _rpy_rate_inverse(rpy)
+        rpy_dot = Einv @ omega
+        Edot = pin.rpy.computeRpyJacobianTimeDerivative(rpy, rpy_dot, pin.ReferenceFrame.WORLD)
+        rot = Einv @ (acc.angular - Edot @ rpy_dot)
+    for k, c in enumerate(coords):
+        out[k] = acc.linear[_POS[c]] if c in _POS else rot[_ROT[c]]
+    return out  # joint coordinates have no drift
+
+
+def task_error(robot: Robot, x, x_ref) -> np.ndarray:
+    """x - x_ref with angles wrapped to (-pi, pi]."""
+    e = np.asarray(x, float) - np.asarray(x_ref, float)
+    for k, c in enumerate(robot.task.coordinates):
+        if c in _ROT:
+            e[k] = (e[k] + np.pi) % (2 * np.pi) - np.pi
+    return e
+
+
+# --- forward / inverse kinematics --------------------------------------------------------------------
+def complete_configuration(robot: Robot, rd: RobotData, qa, q_guess=None) -> np.ndarray:
+    """Full configuration q (nq,) with actuated positions qa, loops closed. Warm-starts from the last
+    solution (or q_guess)."""
+    qa = vector(qa, robot.n_act, "actuated positions qa")
+    q0 = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
+    q0[robot.idx_qa] = qa
+    return closure.solve_closure(robot, rd, q0)
+
+
+def forward_kinematics(robot: Robot, rd: RobotData, qa, q_guess=None):
+    """Actuated positions -> (task pose x, full configuration q)."""
+    q = complete_configuration(robot, rd, qa, q_guess)
+    return task_pose(robot, rd, q), q
+
+
+def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, max_iter=80):
+    """Task pose x -> (actuated positions qa, full configuration q), for any described robot.
+
+    Solves the closure equations and x(q) = x together (damped Newton over all joints).
+    Raises UnreachablePoseError naming the loop that cannot close (the leg that cannot reach).
+    """
+    x = vector(x, robot.n_task, f"task pose {list(robot.task_names)}")
+    q0 = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
+    q0 = _seed_task_frame(robot, q0, x)
+
+    def fun(q):
+        r, Jc = closure.residual_and_jacobian(robot, rd, q)
+        et = task_error(robot, _task_from_placement(robot, rd, q), x)
+        Jt = task_jacobian(robot, rd, q, kinematics_done=True)
+        return np.concatenate([r, et]), np.vstack([Jc, Jt])
+
+    q, nr, it = closure.solve_least_squares(robot, rd, q0, fun, np.arange(robot.nv), tol=tol, max_iter=max_iter)
+    if not nr <= max(tol, 1e-10):
+        r = closure.residual(robot, rd, q)
+        et = task_error(robot, task_pose(robot, rd, q), x)
+        where = "task coordinates" if not robot.nc else "loop %r (residual %.3g m)" % closure.worst_closure(robot, r)
+        raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable: best "
+                                   f"||r|| = {nr:.3g} after {it} iterations; worst: {where}; "
+                                   f"task error {np.linalg.norm(et):.3g}")
+    rd.q_warm = q.copy()
+    return q[robot.idx_qa].copy(), q
+
+
+def _seed_task_frame(robot, q, x):
+    """If the task frame sits on a floating joint, put that joint at the target pose (a better guess)."""
+    m = robot.model
+    jid = m.frames[robot.task_frame_id].parentJoint
+    j = m.joints[jid]
+    if j.nq != 7 or m.parents[jid] != 0 or not np.allclose(m.frames[robot.task_frame_id].placement.np, np.eye(4)):
+        return q
+    q = q.copy()
+    for k, c in enumerate(robot.task.coordinates):
+        if c in _POS:
+            q[j.idx_q + _POS[c]] = x[k]
+    if any(c in _ROT for c in robot.task.coordinates):
+        rpy = pin.rpy.matrixToRpy(pin.Quaternion(q[j.idx_q + 3:j.idx_q + 7]).normalized().matrix())
+        for k, c in enumerate(robot.task.coordinates):
+            if c in _ROT:
+                rpy[_ROT[c]] = x[k]
+        q[j.idx_q + 3:j.idx_q + 7] = pin.Quaternion(pin.rpy.rpyToMatrix(rpy)).coeffs()
+    return q
+
+
+# --- velocity and acceleration maps ------------------------------------------------------------------
+def passive_map(robot: Robot, Jc) -> np.ndarray:
+    """K_p = -pinv(J_cp) J_ca (n_passive, n_act): v_p = K_p v_a. Raises SingularityError when the
+    passive Jacobian loses column rank (the loops do not lock the passive joints: type-II singularity)."""
+    Jp, Ja = Jc[:, robot.idx_vp], Jc[:, robot.idx_va]
+    if Jp.shape[1] == 0:
+        return np.zeros((0, robot.n_act))
+    U, s, Vt = np.linalg.svd(Jp, full_matrices=False)
+    if s[-1] <= 1e-9 * max(s[0], 1.0):
+        raise SingularityError(f"{robot.name}: passive-joint Jacobian rank-deficient (sigma_min/sigma_max = "
+                               f"{s[-1] / s[0]:.2e}): parallel (type-II) singularity")
+    return -(Vt.T / s) @ (U.T @ Ja)
+
+
+def velocity_map(robot: Robot, rd: RobotData, q, Jc=None) -> np.ndarray:
+    """G (nv, n_act) with v = G v_a for every velocity that keeps the loops closed (J_c G = 0)."""
+    if Jc is None:
+        _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    G = np.zeros((robot.nv, robot.n_act))
+    G[robot.idx_va] = np.eye(robot.n_act)
+    G[robot.idx_vp] = passive_map(robot, Jc)
+    return G
+
+
+def complete_velocity(robot: Robot, rd: RobotData, q, va) -> np.ndarray:
+    """Full joint velocity v (nv,) from actuated velocities va."""
+    return velocity_map(robot, rd, q) @ vector(va, robot.n_act, "actuated velocities va")
+
+
+def complete_acceleration(robot: Robot, rd: RobotData, q, v, aa, G=None) -> np.ndarray:
+    """Full joint acceleration a (nv,) from actuated accelerations aa: J_c a = -J_c_dot v."""
+    if G is None:
+        G = velocity_map(robot, rd, q)
+    return G @ vector(aa, robot.n_act, "actuated accelerations aa") + acceleration_offset(robot, rd, q, v, G)
+
+
+def acceleration_offset(robot, rd, q, v, G=None):
+    """a0 (nv,): the closure-consistent acceleration for zero actuated acceleration."""
+    gamma = closure.drift(robot, rd, q, v)
+    pin.computeJointJacobians(robot.model, rd.data, q)
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    a0 = np.zeros(robot.nv)
+    if robot.nc:
+        Jp = Jc[:, robot.idx_vp]
+        a0[robot.idx_vp] = -np.linalg.lstsq(Jp, gamma, rcond=None)[0]
+    return a0
+
+
+def actuated_jacobian(robot: Robot, rd: RobotData, q) -> np.ndarray:
+    """J (n_task, n_act) with xdot = J qdot_a (Veloce eq 13; inverse of Gough-Stewart J_qa)."""
+    G = velocity_map(robot, rd, q)
+    return task_jacobian(robot, rd, q) @ G
+
+
+def task_to_joint_velocity(robot: Robot, rd: RobotData, q, xd) -> np.ndarray:
+    """Full joint velocity v from a task velocity xd: [J_c; J_x] v = [0; xd]."""
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    Jx = task_jacobian(robot, rd, q, kinematics_done=True)
+    A = np.vstack([Jc, Jx])
+    b = np.concatenate([np.zeros(robot.nc), vector(xd, robot.n_task, "task velocity xd")])
+    return _consistent_solve(robot, A, b, q, "task velocity")
+
+
+def task_to_joint_acceleration(robot: Robot, rd: RobotData, q, v, xdd) -> np.ndarray:
+    """Full joint acceleration a from a task acceleration: [J_c; J_x] a = [-J_c_dot v; xdd - J_x_dot v]."""
+    xdd = vector(xdd, robot.n_task, "task acceleration xdd")
+    gamma_c = closure.drift(robot, rd, q, v)
+    gamma_x = task_drift(robot, rd, q, v)
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    Jx = task_jacobian(robot, rd, q, kinematics_done=True)
+    A = np.vstack([Jc, Jx])
+    b = np.concatenate([-gamma_c, xdd - gamma_x])
+    return _consistent_solve(robot, A, b, q, "task acceleration")
+
+
+def _consistent_solve(robot, A, b, q, what):
+    sol, *_ = np.linalg.lstsq(A, b, rcond=1e-12)
+    res = np.linalg.norm(A @ sol - b)
+    if res > 1e-8 * max(1.0, np.linalg.norm(b)):
+        raise SingularityError(f"{robot.name}: {what} not realisable at this configuration "
+                               f"(residual {res:.3g}): singular configuration")
+    return sol
+
+
+# --- singularities -----------------------------------------------------------------------------------
+def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
+    """Conditioning of the passive closure Jacobian (type II, parallel) and of the actuated task
+    Jacobian (type I, serial). Returns {'cond_passive', 'cond_actuated', 'sigma_min_passive',
+    'sigma_min_actuated'}; cond = inf at a singularity."""
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    Jx = task_jacobian(robot, rd, q, kinematics_done=True)
+    Jp = Jc[:, robot.idx_vp]
+    sp = np.linalg.svd(Jp, compute_uv=False) if Jp.size else np.array([1.0])
+    sp = sp[:Jp.shape[1]] if Jp.size else sp
+    out = {"sigma_min_passive": float(sp[-1]),
+           "cond_passive": float(sp[0] / sp[-1]) if sp[-1] > 0 else np.inf}
+    try:
+        G = velocity_map(robot, rd, q, Jc)
+        sa = np.linalg.svd(Jx @ G, compute_uv=False)
+        # J_x G maps qdot_a to xdot; its inverse (the IK Jacobian) blows up at a type-I singularity
+        out["sigma_min_actuated"] = float(sa[-1])
+        out["cond_actuated"] = float(sa[0] / sa[-1]) if sa[-1] > 0 else np.inf
+    except SingularityError:
+        out["sigma_min_actuated"], out["cond_actuated"] = 0.0, np.inf
+    return out
+
+
+def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=1e3, fail_cond=1e8) -> dict:
+    """Warn (SingularityWarning) above `warn_cond`, raise SingularityError above `fail_cond`."""
+    s = singularity_measures(robot, rd, q)
+    for kind, key in (("parallel (type-II)", "cond_passive"), ("serial (type-I)", "cond_actuated")):
+        if s[key] > fail_cond:
+            raise SingularityError(f"{robot.name}: {kind} singularity: condition number {s[key]:.3g}")
+        if s[key] > warn_cond:
+            warnings.warn(f"{robot.name}: near a {kind} singularity: condition number {s[key]:.3g}",
+                          SingularityWarning, stacklevel=2)
+    return s

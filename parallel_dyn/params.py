@@ -1,0 +1,31 @@
+"""Robot parameter files: models/<name>/params.yaml, each entry {value, unit, source[, placeholder]}."""
+from __future__ import annotations
+
+import numpy as np
+import yaml
+
+from .errors import DescriptionError, UnknownNameError
+from .robot import MODELS_DIR, normalize_name
+
+KNOWN_UNITS = {"m", "kg", "kg*m^2", "rad", "deg", "s", "m/s^2", "N", "N*m", "1", "m/rev", "N*s/m", "N*m*s/rad"}
+
+
+def load_params(name: str, with_meta: bool = False) -> dict:
+    """{key: value} (floats or numpy arrays, SI) of a robot's parameter file.
+
+    with_meta=True returns the full entries {key: {value, unit, source, placeholder}}.
+    """
+    path = MODELS_DIR / normalize_name(name) / "params.yaml"
+    if not path.is_file():
+        raise UnknownNameError(f"no parameter file for robot {name!r} ({path})")
+    raw = yaml.safe_load(path.read_text()) or {}
+    out = {}
+    for key, entry in raw.items():
+        if not isinstance(entry, dict) or "value" not in entry or "unit" not in entry:
+            raise DescriptionError(f"{path}: entry {key!r} must be a mapping with 'value' and 'unit'")
+        if entry["unit"] not in KNOWN_UNITS:
+            raise DescriptionError(f"{path}: entry {key!r}: unknown unit {entry['unit']!r} "
+                                   f"(known: {sorted(KNOWN_UNITS)})")
+        v = entry["value"]
+        out[key] = entry if with_meta else (np.asarray(v, float) if isinstance(v, list) else float(v))
+    return out
