@@ -282,3 +282,12 @@ def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=1e3, fail_cond=1
             warnings.warn(f"{robot.name}: near a {kind} singularity: condition number {s[key]:.3g}",
                           SingularityWarning, stacklevel=2)
     return s
+
+
+def mobility(robot: Robot, rd: RobotData, q, tol=1e-9) -> int:
+    """Degrees of freedom of the closed chain at q: nv - rank(J_c)."""
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    if robot.nc == 0:
+        return robot.nv
+    s = np.linalg.svd(Jc, compute_uv=False)
+    return robot.nv - int(np.sum(s > tol * max(s[0], 1.0)))

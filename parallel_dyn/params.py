@@ -7,7 +7,8 @@ import yaml
 from .errors import DescriptionError, UnknownNameError
 from .robot import MODELS_DIR, normalize_name
 
-KNOWN_UNITS = {"m", "kg", "kg*m^2", "rad", "deg", "s", "m/s^2", "N", "N*m", "1", "m/rev", "N*s/m", "N*m*s/rad"}
+KNOWN_UNITS = {"1", "m", "kg", "kg*m^2", "rad", "deg", "s", "m/s", "rad/s", "m/s^2", "N", "N*m", "m/rev",
+               "N*s/m", "N*m*s/rad"}
 
 
 def load_params(name: str, with_meta: bool = False) -> dict:

@@ -16,6 +16,8 @@ Parameters come as a plain dict `p` (see DEFAULT).  Everything here is plain num
 """
 import numpy as np
 
+from ..errors import SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
+
 N_CHAINS = 4
 ALPHA = np.arange(N_CHAINS) * np.pi / 2  # actuator azimuths a_i (rad)
 LOWER = np.array([0.0, 1.0, 0.0, 1.0])  # delta_i: 1 for the chains on the lower plate part
@@ -40,14 +42,6 @@ DEFAULT = {
 SERIAL_TOL = 1e-9  # |w_i^T s_i| below this: type-I (serial) singularity
 PARALLEL_TOL = 1e-9  # sigma_min / sigma_max of the scaled J_x below this: type-II singularity
 CLOSURE_TOL = 1e-6  # relative mismatch of |B_i C_i| and l accepted between q and X
-
-
-class UnreachablePoseError(ValueError):
-    """A plate pose that one chain cannot reach (names the chain, 1-based)."""
-
-
-class SingularityError(ValueError):
-    """A configuration at (or too close to) a serial or parallel singularity (names the chain)."""
 
 
 def _params(p):
@@ -123,12 +117,13 @@ def inverse_kinematics(X, p=None):
     S = L**2 - l**2 + xc**2 + yc**2 + zc**2
     rho2 = xc**2 + zc**2
     D = 4 * rho2 * L**2 - S**2
+    bad = np.flatnonzero(D < 0)
+    if bad.size:
+        which = ", ".join(f"chain {i + 1} (discriminant 4(x_C^2+z_C^2)L^2 - S^2 = {D[i]:.6g} m^4 < 0)"
+                          for i in bad)
+        raise UnreachablePoseError(f"X={np.asarray(X).tolist()} is out of reach of {which}")
     q = np.empty(N_CHAINS)
     for i in range(N_CHAINS):
-        if D[i] < 0:
-            raise UnreachablePoseError(
-                f"chain {i + 1} cannot reach X={np.asarray(X).tolist()}: discriminant "
-                f"4(x_C^2+z_C^2)L^2 - S^2 = {D[i]:.6g} m^4 < 0")
         if abs(zc[i]) <= 1e-12 * L:
             raise UnreachablePoseError(
                 f"chain {i + 1}: C_i lies in the actuator plane (z_C = {zc[i]:.3g} m); both elbow "

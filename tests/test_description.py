@@ -1,0 +1,100 @@
+"""Description format: parsing, bad input, staleness of the committed URDFs, loading in other tools."""
+import re
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import yourdfpy
+
+import parallel_dyn as pd
+from parallel_dyn import build, description
+from parallel_dyn.robot import URDF_DIR
+
+FOURBAR = (URDF_DIR / "fourbar.urdf").read_text()
+
+
+def test_every_model_has_a_committed_up_to_date_urdf():
+    for name in build.model_names():
+        for out_name, args in build.targets(name):
+            path = URDF_DIR / f"{out_name}.urdf"
+            assert path.is_file(), f"{path} missing: run `parallel-dyn build-urdf --all`"
+            assert path.read_text() == build.build(name, args), \
+                f"{path} is stale: run `parallel-dyn build-urdf {name}` and commit"
+
+
+def test_generated_urdf_has_no_machine_paths():
+    for path in URDF_DIR.glob("*.urdf"):
+        text = path.read_text()
+        assert "/work/" not in text and "/home/" not in text and "/tmp/" not in text, path
+
+
+@pytest.mark.parametrize("name", pd.robots())
+def test_urdf_loads_unchanged_in_pinocchio_and_yourdfpy(name):
+    path = URDF_DIR / f"{name}.urdf"
+    model = pin.buildModelFromUrdf(str(path))
+    robot = pd.load(name)
+    assert model.nq == robot.nq and model.nv == robot.nv
+    u = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
+    assert u.validate()
+    assert {j.name for j in u.robot.joints} >= set(robot.actuated_joints)
+
+
+@pytest.mark.parametrize("name", pd.robots())
+def test_loaded_robot_has_what_the_description_says(name):
+    r = pd.load(name)
+    assert r.n_act == len(r.idx_va) == len(r.idx_qa) > 0
+    assert len(r.closures) > 0 and r.nc == sum(c.rows.stop - c.rows.start for c in r.closures)
+    assert r.visual_model.ngeoms > 0
+    assert r.model.frames[r.task_frame_id].name == r.task.link
+    assert set(r.idx_va).isdisjoint(r.idx_vp) and len(r.idx_va) + len(r.idx_vp) == r.nv
+
+
+def test_names_with_hyphens_and_unknown_names():
+    assert pd.load("gough-stewart").name == pd.load("gough_stewart").name
+    with pytest.raises(pd.UnknownNameError, match="unknown robot 'nope'.*available"):
+        pd.load("nope")
+
+
+def _mutate(pattern, repl, text=FOURBAR):
+    new = re.sub(pattern, repl, text, count=1, flags=re.S)
+    assert new != text, pattern
+    return new
+
+
+@pytest.mark.parametrize("pattern,repl,msg", [
+    (r"<robot", "<robt", "not well-formed"),
+    (r'(<loop_closure[^>]*type=")spherical', r"\1ball", "type 'ball' is not one of"),
+    (r'(<loop_closure.*?<link1 link=")[a-z_]+', r"\1nolink", "link1>: unknown link 'nolink'"),
+    (r"<link2[^>]*/>", "", "missing <link2>"),
+    (r'(<link1[^>]*xyz=")[^"]*', r"\g<1>1 2", "expected 3 finite numbers"),
+    (r'(<transmission.*?<joint name=")[a-z_]+', r"\1ghost", "unknown joint 'ghost'"),
+    (r"<task[^>]*>.*?</task>|<task[^>]*/>", "", "exactly one <task>"),
+    (r'(<task[^>]*link=")[a-z_]+', r"\1nolink", "unknown link"),
+    (r'(<joint_coordinate[^>]*scale=")[^"]*', r"\1nan", "finite"),
+])
+def test_malformed_description_names_file_and_element(tmp_path, pattern, repl, msg):
+    path = tmp_path / "bad.urdf"
+    path.write_text(_mutate(pattern, repl))
+    with pytest.raises(pd.DescriptionError) as e:
+        pd.load_urdf(path)
+    assert msg in str(e.value) and str(path) in str(e.value)
+
+
+def test_closure_on_a_single_body_is_rejected(tmp_path):
+    bad = _mutate(r'(<link2 link=")[a-z_]+', r"\1coupler")
+    (tmp_path / "b.urdf").write_text(bad)
+    with pytest.raises(pd.DescriptionError, match="same rigid body"):
+        pd.load_urdf(tmp_path / "b.urdf")
+
+
+def test_missing_file():
+    with pytest.raises(pd.DescriptionError, match="no such file"):
+        pd.load_urdf("/nonexistent/robot.urdf")
+
+
+def test_params_have_units_and_sources():
+    for name in build.model_names():
+        for key, e in pd.load_params(name, with_meta=True).items():
+            assert e.get("source"), f"{name}.{key} has no source"
+    p = pd.load_params("veloce")
+    assert p["L"] == pytest.approx(0.2) and p["l"] == pytest.approx(0.53)

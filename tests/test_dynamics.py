@@ -1,0 +1,130 @@
+"""Closed-chain dynamics against independent formulations and published numbers."""
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import parallel_dyn as pd
+from parallel_dyn import closure, dynamics as D, kinematics as K, trajectories
+from parallel_dyn.analytic import veloce as veloce_book
+
+from conftest import WORKSPACE, random_poses
+from reference import tsai_lagrangian as tsai
+
+# spec 02 6.2 [derived] per-leg force ranges on trajectory 1 [N] (legs 1..6)
+TSAI_T1_RANGES = [(4.01, 13.77), (7.23, 7.47), (1.53, 14.64), (0.32, 15.38), (5.17, 8.03), (5.93, 10.50)]
+
+
+@pytest.mark.parametrize("traj", ["tsai-constant-orientation", "tsai-constant-position"])
+def test_gough_stewart_forces_equal_the_book_lagrangian_model(robots, traj):
+    """Pinocchio closed-chain inverse dynamics = plain-numpy spec 02 eqs 43-65, within 1e-6 relative."""
+    r = robots["gough_stewart"]
+    rd = r.create_data()
+    tr = trajectories.get("gough_stewart", traj)
+    ours, ref = [], []
+    for t in tr.times(101):
+        x, xd, xdd = tr(t)
+        ours.append(D.inverse_dynamics_task(r, rd, x, xd, xdd).tau_a)
+        ref.append(tsai.actuator_forces(x, xd, xdd))
+    ours, ref = np.array(ours), np.array(ref)
+    np.testing.assert_allclose(ours, ref, rtol=1e-6, atol=1e-6 * np.abs(ref).max())
+    np.testing.assert_allclose(ours[0], 7.23, atol=0.01)  # all legs about 7.23 N at t = 0
+    if traj == "tsai-constant-orientation":
+        for k, (lo, hi) in enumerate(TSAI_T1_RANGES):
+            assert ours[:, k].min() == pytest.approx(lo, abs=0.05) and ours[:, k].max() == pytest.approx(hi, abs=0.05)
+    else:
+        assert ours.min() == pytest.approx(4.32, abs=0.05) and ours.max() == pytest.approx(9.50, abs=0.05)
+
+
+@pytest.mark.parametrize("name", sorted(set(WORKSPACE) - {"veloce_simplified"}))
+def test_inverse_dynamics_agrees_with_constrained_forward_dynamics(robots, name):
+    """Second formulation: Pinocchio's KKT forward dynamics with the computed efforts gives back the
+    motion, and its constraint forces are the multipliers (legacy sign: contact_force = -lam)."""
+    r = robots[name]
+    rd = r.create_data()
+    rng = np.random.default_rng(10)
+    for x in random_poses(name, 5, seed=11):
+        qa, q = K.inverse_kinematics(r, rd, x)
+        v = K.velocity_map(r, rd, q) @ rng.uniform(-0.5, 0.5, r.n_act)
+        a = K.complete_acceleration(r, rd, q, v, rng.uniform(-2, 2, r.n_act))
+        res = D.inverse_dynamics(r, rd, q, v, a)
+        a_fd = D.forward_dynamics(r, rd, q, v, D.actuator_torque_vector(r, res.tau_a))
+        np.testing.assert_allclose(a_fd, a, atol=1e-8 * max(1, np.abs(a).max()))
+        # the equations of motion hold with the returned multipliers
+        _, Jc = closure.residual_and_jacobian(r, rd, q)
+        lhs = pin.rnea(r.model, rd.data, q, v, a)
+        np.testing.assert_allclose(lhs, r.S.T @ res.tau_a + Jc.T @ res.lam, atol=1e-9 * max(1, np.abs(lhs).max()))
+        if np.linalg.matrix_rank(Jc) == r.nc:  # multipliers unique: compare with Pinocchio's
+            f = np.concatenate([cd.contact_force.vector[:3] if cm.type == pin.ContactType.CONTACT_3D
+                                else cd.contact_force.vector for cm, cd in
+                                zip(r.rigid_constraint_models, rd.rigid_constraint_datas)])
+            np.testing.assert_allclose(-f, res.lam, atol=1e-7 * max(1, np.abs(res.lam).max()))
+
+
+@pytest.mark.parametrize("name", sorted(WORKSPACE))
+def test_actuated_and_task_models_reproduce_inverse_dynamics(robots, name):
+    r = robots[name]
+    rd = r.create_data()
+    rng = np.random.default_rng(12)
+    for x in random_poses(name, 3, seed=13):
+        qa, q = K.inverse_kinematics(r, rd, x)
+        va, aa = rng.uniform(-0.5, 0.5, r.n_act), rng.uniform(-2, 2, r.n_act)
+        res = D.inverse_dynamics_actuated(r, rd, qa, va, aa, q_guess=q)
+        am = D.actuated_model(r, rd, res.q, res.v)
+        np.testing.assert_allclose(am.M @ aa + am.c + am.g, res.tau_a, atol=1e-9 * max(1, np.abs(res.tau_a).max()))
+        np.testing.assert_allclose(am.M, am.M.T, atol=1e-12)
+        assert np.linalg.eigvalsh(am.M).min() > 0
+        tm = D.task_model(r, rd, res.q, res.v)
+        xdd = K.task_jacobian(r, rd, res.q) @ res.a + K.task_drift(r, rd, res.q, res.v)
+        np.testing.assert_allclose(tm.J.T @ (tm.Lambda @ xdd + tm.mu + tm.p), res.tau_a,
+                                   atol=1e-8 * max(1, np.abs(res.tau_a).max()))
+
+
+def test_veloce_simplified_model_equals_book_eq28(robots):
+    """Pinocchio on the Assumption-2 model (massless bars, lumped half-forearm masses) = eq 28 in numpy."""
+    r = robots["veloce_simplified"]
+    rd = r.create_data()
+    p = veloce_book.DEFAULT
+    rng = np.random.default_rng(14)
+    for x in random_poses("veloce", 10, seed=15):
+        qa, q = K.inverse_kinematics(r, rd, x)
+        qd = rng.uniform(-2, 2, 4)
+        v = K.velocity_map(r, rd, q) @ qd
+        am = D.actuated_model(r, rd, q, v)
+        M, C, G = veloce_book.simplified_model(qa, qd, p, X=x)
+        np.testing.assert_allclose(am.M, M, rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(am.c, C @ qd, rtol=1e-8, atol=1e-10)
+        np.testing.assert_allclose(am.g, G, rtol=1e-9, atol=1e-12)
+
+
+def test_veloce_full_model_differs_from_simplified(robots):
+    """The plant (full forearm inertia) and the nominal model are different models, as on the robot."""
+    rd_f, rd_s = robots["veloce"].create_data(), robots["veloce_simplified"].create_data()
+    x = [0.05, -0.02, -0.5, 0.2]
+    _, qf = K.inverse_kinematics(robots["veloce"], rd_f, x)
+    _, qs = K.inverse_kinematics(robots["veloce_simplified"], rd_s, x)
+    Mf = D.actuated_model(robots["veloce"], rd_f, qf, np.zeros(robots["veloce"].nv)).M
+    Ms = D.actuated_model(robots["veloce_simplified"], rd_s, qs, np.zeros(robots["veloce_simplified"].nv)).M
+    assert 1e-4 < np.abs(Mf - Ms).max() / np.abs(Ms).max() < 0.5
+
+
+@pytest.mark.parametrize("name", sorted(set(WORKSPACE) - {"veloce_simplified"}))
+def test_passive_simulation_conserves_energy_and_closure(robots, name):
+    """No control, no friction, gravity only: RK4 at 1 ms for 1 s.
+
+    Bounds: RK4's energy error scales as dt^4; with the fastest closed-loop motion here (a few rad/s)
+    the expected relative drift is ~1e-8, and Baumgarte (Kp, Kd) = (100, 20) keeps the closure error
+    at the integrator's local error level. We assert 1e-5 of the kinetic-energy scale and 1e-7 m.
+    """
+    r = robots[name]
+    rd = r.create_data()
+    D.setup_forward_dynamics(r, rd, D.ForwardDynamicsSettings(baumgarte_kp=100.0, baumgarte_kd=20.0))
+    x = random_poses(name, 1, seed=16)[0]
+    _, q0 = K.inverse_kinematics(r, rd, x)
+    v0 = K.velocity_map(r, rd, q0) @ np.full(r.n_act, 0.3)
+    t, Q, V = D.simulate_passive(r, rd, q0, v0, duration=1.0, dt=1e-3)
+    E = np.array([D.mechanical_energy(r, rd, q, v) for q, v in zip(Q, V)])
+    Ek = np.array([pin.computeKineticEnergy(r.model, rd.data, q, v) for q, v in zip(Q, V)])
+    drift = max(np.linalg.norm(closure.residual(r, rd, q)) for q in Q)
+    assert Ek.max() > 1e-3  # the mechanism really moved
+    assert np.abs(E - E[0]).max() <= 1e-5 * Ek.max()
+    assert drift <= 1e-7

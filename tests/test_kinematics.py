@@ -1,0 +1,173 @@
+"""Closed-loop kinematics against finite differences, analytic solutions and round trips."""
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import parallel_dyn as pd
+from parallel_dyn import closure, kinematics as K
+from parallel_dyn.analytic import gough_stewart as gs_book, veloce as veloce_book
+
+from conftest import WORKSPACE, random_poses
+
+EXPECTED_DOF = {"gough_stewart": 6, "veloce": 4, "veloce_simplified": 4, "delta": 3, "fourbar": 1}
+
+
+@pytest.mark.parametrize("name", sorted(WORKSPACE))
+def test_mobility(robots, name):
+    r = robots[name]
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home)
+    assert K.mobility(r, rd, q) == EXPECTED_DOF[name] == r.n_act
+
+
+@pytest.mark.parametrize("name", sorted(WORKSPACE))
+def test_fk_ik_round_trip_1000_poses(robots, name):
+    """IK from the home guess, then FK from the home guess: closure <= 1e-10 and x recovered to 1e-9."""
+    r = robots[name]
+    rd = r.create_data()
+    worst_r = worst_x = 0.0
+    for x in random_poses(name, 1000, seed=1):
+        qa, q = K.inverse_kinematics(r, rd, x, q_guess=r.q_home)
+        worst_r = max(worst_r, np.linalg.norm(closure.residual(r, rd, q)))
+        x2, q2 = K.forward_kinematics(r, rd, qa, q_guess=q)
+        worst_r = max(worst_r, np.linalg.norm(closure.residual(r, rd, q2)))
+        worst_x = max(worst_x, np.abs(K.task_error(r, x2, x)).max())
+    assert worst_r <= 1e-10
+    assert worst_x <= 1e-9
+
+
+@pytest.mark.parametrize("name", sorted(WORKSPACE))
+def test_jacobians_match_finite_differences(robots, name):
+    r = robots[name]
+    rd = r.create_data()
+    eps = 1e-6
+    for x in random_poses(name, 5, seed=2):
+        qa, q = K.inverse_kinematics(r, rd, x)
+        # actuated Jacobian xdot = J qdot_a against central differences of FK
+        J = K.actuated_jacobian(r, rd, q)
+        Jfd = np.empty_like(J)
+        for k in range(r.n_act):
+            d = np.zeros(r.n_act); d[k] = eps
+            xp, _ = K.forward_kinematics(r, rd, qa + d, q_guess=q)
+            xm, _ = K.forward_kinematics(r, rd, qa - d, q_guess=q)
+            Jfd[:, k] = K.task_error(r, xp, xm) / (2 * eps)
+        np.testing.assert_allclose(J, Jfd, atol=1e-6 * max(1, np.abs(J).max()))
+        # the velocity map keeps the loops closed and reproduces the full joint motion
+        G = K.velocity_map(r, rd, q)
+        _, Jc = closure.residual_and_jacobian(r, rd, q)
+        assert np.abs(Jc @ G).max() < 1e-10
+        _, qp = K.forward_kinematics(r, rd, qa + eps * np.ones(r.n_act), q_guess=q)
+        _, qm = K.forward_kinematics(r, rd, qa - eps * np.ones(r.n_act), q_guess=q)
+        np.testing.assert_allclose(pin.difference(r.model, qm, qp) / (2 * eps), G.sum(axis=1), atol=1e-6)
+
+
+@pytest.mark.parametrize("name", sorted(WORKSPACE))
+def test_drift_terms_match_finite_differences(robots, name):
+    """Acceleration from the drift terms equals d/dt of the closure-consistent velocity along a motion."""
+    r = robots[name]
+    rd = r.create_data()
+    rng = np.random.default_rng(3)
+    x0 = random_poses(name, 1, seed=4)[0]
+    qa0, q0 = K.inverse_kinematics(r, rd, x0)
+    va, aa = rng.uniform(-0.5, 0.5, r.n_act), rng.uniform(-1, 1, r.n_act)
+
+    def state(t):  # actuated motion qa(t) = qa0 + va t + aa t^2 / 2
+        q = K.complete_configuration(r, rd, qa0 + va * t + 0.5 * aa * t * t, q_guess=q0)
+        return q, K.velocity_map(r, rd, q) @ (va + aa * t)
+
+    h = 1e-5
+    (qp, vp), (qm, vm), (q, v) = state(h), state(-h), state(0.0)
+    a = K.complete_acceleration(r, rd, q, v, aa)
+    np.testing.assert_allclose(a, (vp - vm) / (2 * h), atol=1e-5 * max(1, np.abs(a).max()))
+    # task acceleration: xdd = J_x a + J_x_dot v against differences of the task velocity
+    xdp = K.task_jacobian(r, rd, qp) @ vp
+    xdm = K.task_jacobian(r, rd, qm) @ vm
+    xdd = K.task_jacobian(r, rd, q) @ a + K.task_drift(r, rd, q, v)
+    np.testing.assert_allclose(xdd, (xdp - xdm) / (2 * h), atol=1e-5 * max(1, np.abs(xdd).max()))
+    # and the inverse maps recover v and a from task quantities
+    np.testing.assert_allclose(K.task_to_joint_velocity(r, rd, q, K.task_jacobian(r, rd, q) @ v), v, atol=1e-9)
+    np.testing.assert_allclose(K.task_to_joint_acceleration(r, rd, q, v, xdd), a, atol=1e-8)
+
+
+def test_veloce_analytic_ik_equals_numerical_ik(robots):
+    r = robots["veloce"]
+    rd = r.create_data()
+    p = veloce_book.DEFAULT
+    worst = 0.0
+    for x in random_poses("veloce", 200, seed=5):
+        qa, _ = K.inverse_kinematics(r, rd, x)
+        worst = max(worst, np.abs(qa - veloce_book.inverse_kinematics(x, p)).max())
+    assert worst <= 1e-9
+    for x, q_deg in [((0, 0, -0.5, 0), [-14.581] * 4), ((0, 0, -0.4, 0), [14.335] * 4),
+                     ((0.1, -0.05, -0.55, 0), [-15.627, -37.477, -44.014, -23.174])]:
+        qa, _ = K.inverse_kinematics(r, rd, x)
+        np.testing.assert_allclose(np.degrees(qa), q_deg, atol=1e-3)
+
+
+def test_veloce_analytic_jacobian_equals_model_jacobian(robots):
+    r = robots["veloce"]
+    rd = r.create_data()
+    for x in random_poses("veloce", 20, seed=6):
+        qa, q = K.inverse_kinematics(r, rd, x)
+        np.testing.assert_allclose(K.actuated_jacobian(r, rd, q), veloce_book.jacobian(qa, x, veloce_book.DEFAULT),
+                                   rtol=1e-9, atol=1e-10)
+
+
+def test_gough_stewart_analytic_ik_and_jacobian(robots):
+    r = robots["gough_stewart"]
+    rd = r.create_data()
+    p = gs_book.TABLE1
+    for x in random_poses("gough_stewart", 50, seed=7):
+        qa, q = K.inverse_kinematics(r, rd, x)
+        l, theta, phi = gs_book.inverse_kinematics(x, p)
+        np.testing.assert_allclose(qa, l, atol=1e-10)
+        for i in range(6):
+            th = q[r.joint_q_index(f"leg{i + 1}_theta")]
+            ph = q[r.joint_q_index(f"leg{i + 1}_phi")]
+            assert abs(np.angle(np.exp(1j * (th - theta[i])))) < 1e-9 and abs(ph - phi[i]) < 1e-9
+        # J_qa maps xdot to ldot: its inverse is the actuated Jacobian
+        Jqa = gs_book.leg_jacobians(x, p)[0]
+        np.testing.assert_allclose(K.actuated_jacobian(r, rd, q) @ Jqa, np.eye(6), atol=1e-9)
+
+
+def test_unreachable_pose_names_the_loop(robots):
+    r = robots["gough_stewart"]
+    rd = r.create_data()
+    with pytest.raises(pd.UnreachablePoseError, match="leg"):
+        K.inverse_kinematics(r, rd, [-1.5, 0, 5.0, 0, 0, 0])  # 4 m above the base: legs limited to 3.5 m
+    rv = robots["veloce"]
+    with pytest.raises(pd.UnreachablePoseError, match="bar"):
+        K.inverse_kinematics(rv, rv.create_data(), [0, 0, -0.9, 0])
+    with pytest.raises(pd.UnreachablePoseError, match="chain"):
+        veloce_book.inverse_kinematics([0, 0, -0.9, 0], veloce_book.DEFAULT)
+
+
+def test_bad_inputs_are_rejected(robots):
+    r = robots["veloce"]
+    rd = r.create_data()
+    with pytest.raises(pd.InputError, match="length 4"):
+        K.inverse_kinematics(r, rd, [0, 0, -0.5])
+    with pytest.raises(pd.InputError, match="non-finite"):
+        K.inverse_kinematics(r, rd, [0, 0, np.nan, 0])
+    with pytest.raises(pd.InputError, match="non-finite"):
+        K.forward_kinematics(r, rd, [0, np.inf, 0, 0])
+
+
+def test_singularity_is_detected(robots):
+    """Veloce with chain 3's rear arm aligned with its forearm: a serial (type-I) singularity."""
+    r = robots["veloce"]
+    rd = r.create_data()
+    p = veloce_book.DEFAULT
+    z = -0.5  # |C3 - A3| = L + l at y = 0, s = 0
+    x_sing = np.sqrt((p["L"] + p["l"]) ** 2 - z * z) - (p["r_b"] - p["r_p"])
+    with pytest.raises((pd.SingularityError, pd.UnreachablePoseError)):
+        qa, q = K.inverse_kinematics(r, rd, [x_sing, 0, z, 0])
+        K.check_singularity(r, rd, q)
+    with pytest.raises(pd.UnreachablePoseError, match="chain 3"):
+        veloce_book.inverse_kinematics([x_sing + 1e-3, 0, z, 0], p)
+    qa, q = K.inverse_kinematics(r, rd, [x_sing - 1e-6, 0, z, 0])
+    with pytest.warns(K.SingularityWarning, match="serial"):
+        s = K.check_singularity(r, rd, q)
+    assert s["cond_actuated"] > 1e3
+    qa, q = K.inverse_kinematics(r, rd, [0, 0, -0.5, 0])
+    assert K.singularity_measures(r, rd, q)["cond_actuated"] < 50
