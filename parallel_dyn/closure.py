@@ -68,9 +68,14 @@ def solve_least_squares(robot: Robot, rd: RobotData, q0, fun, free_v, tol=1e-12,
     r, J = fun(q)
     nr = np.linalg.norm(r)
     lam = 1e-8
+    polish = 0
     for it in range(max_iter):
         if nr <= tol:
-            return q, nr, it
+            # A few extra Newton steps take the residual to round-off level: derivatives by finite
+            # differences of solved configurations then stay accurate.
+            if polish == 3 or nr < 1e-15:
+                return q, nr, it
+            polish += 1
         Jf = J[:, free_v]
         # Solve in the smaller of the two spaces
         if Jf.shape[0] <= Jf.shape[1]:
@@ -89,6 +94,8 @@ def solve_least_squares(robot: Robot, rd: RobotData, q0, fun, free_v, tol=1e-12,
         if np.isfinite(nrn) and nrn < nr:
             q, r, J, nr = qn, rn, Jn, nrn
             lam = max(lam * 0.1, 1e-14)
+        elif nr <= tol:
+            return q, nr, it  # polishing stopped improving
         else:
             lam *= 10.0
             if lam > 1e8:

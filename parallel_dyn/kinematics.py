@@ -127,22 +127,98 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
     q0 = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
     q0 = _seed_task_frame(robot, q0, x)
 
-    def fun(q):
-        r, Jc = closure.residual_and_jacobian(robot, rd, q)
-        et = task_error(robot, _task_from_placement(robot, rd, q), x)
-        Jt = task_jacobian(robot, rd, q, kinematics_done=True)
-        return np.concatenate([r, et]), np.vstack([Jc, Jt])
+    def solve(q_start, target):
+        def fun(q_):
+            r, Jc = closure.residual_and_jacobian(robot, rd, q_)
+            et = task_error(robot, _task_from_placement(robot, rd, q_), target)
+            Jt = task_jacobian(robot, rd, q_, kinematics_done=True)
+            return np.concatenate([r, et]), np.vstack([Jc, Jt])
+        q_, nr_, it_ = closure.solve_least_squares(robot, rd, q_start, fun, np.arange(robot.nv), tol=tol,
+                                                   max_iter=max_iter)
+        return q_, nr_ <= max(tol, 1e-10), fun, nr_
 
-    q, nr, it = closure.solve_least_squares(robot, rd, q0, fun, np.arange(robot.nv), tol=tol, max_iter=max_iter)
-    if not nr <= max(tol, 1e-10):
-        r = closure.residual(robot, rd, q)
-        et = task_error(robot, task_pose(robot, rd, q), x)
-        where = "task coordinates" if not robot.nc else "loop %r (residual %.3g m)" % closure.worst_closure(robot, r)
-        raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable: best "
-                                   f"||r|| = {nr:.3g} after {it} iterations; worst: {where}; "
-                                   f"task error {np.linalg.norm(et):.3g}")
+    q, ok, fun, nr = solve(q0, x)
+    if not ok:
+        # Far from the guess: continuation along the straight task-space path from the guess's pose.
+        q_prev, target, s = q0, x, 1.0
+        try:
+            q_prev = closure.solve_closure(robot, rd, q0)
+            x0 = task_pose(robot, rd, q_prev)
+            for s in np.linspace(0.0, 1.0, 11)[1:]:
+                target = x0 - s * task_error(robot, x0, x)
+                q, ok, fun, nr = solve(q_prev, target)
+                if not ok:
+                    break
+                q_prev = q
+        except ClosureError:
+            pass
+        if not ok:
+            _, _, fun_x, _ = solve(q_prev, x) if s < 1.0 else (None, None, fun, None)
+            raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable "
+                                       f"(||r|| = {nr:.3g}): "
+                                       f"{_diagnose_unreachable(robot, rd, q_prev, fun_x, tol, max_iter)}")
+    check_joint_limits(robot, q, f"pose {np.round(x, 6).tolist()}", UnreachablePoseError)
     rd.q_warm = q.copy()
     return q[robot.idx_qa].copy(), q
+
+
+def check_joint_limits(robot: Robot, q, what, error=UnreachablePoseError):
+    """Raise `error` naming the joints of 1-DOF type whose position lies outside the URDF limits."""
+    m = robot.model
+    lo, hi = m.lowerPositionLimit, m.upperPositionLimit
+    bad = []
+    for j in range(1, m.njoints):
+        jm = m.joints[j]
+        if jm.nq != 1:
+            continue
+        i = jm.idx_q
+        if q[i] < lo[i] - 1e-12 or q[i] > hi[i] + 1e-12:
+            bad.append(f"{m.names[j]} = {q[i]:.6g} outside [{lo[i]:.6g}, {hi[i]:.6g}]")
+    if bad:
+        raise error(f"{robot.name}: {what} needs joint(s) beyond their limits: {'; '.join(bad)}")
+
+
+def closure_branches(robot: Robot) -> dict:
+    """{joint name: [closure indices]}: closures grouped by the tree branch (leg) of their link1,
+    named after the branch's first joint from the base."""
+    m, groups = robot.model, {}
+    for k, c in enumerate(robot.closures):
+        j = robot.model.frames[robot._frame_id(c.spec.link1.link)].parentJoint
+        while m.parents[j] != 0:
+            j = m.parents[j]
+        groups.setdefault(m.names[j], []).append(k)
+    return groups
+
+
+def _diagnose_unreachable(robot, rd, q, fun, tol, max_iter):
+    """Name the leg whose loops cannot close: the branch whose removal makes the pose solvable."""
+    groups = closure_branches(robot)
+    if len(groups) < 2:
+        return "the loops cannot close at this pose"
+    n_rows = robot.nc + robot.n_task
+
+    def solvable(rows):
+        def sub(q_):
+            r, J = fun(q_)
+            return r[rows], J[rows]
+        return closure.solve_least_squares(robot, rd, q, sub, np.arange(robot.nv), tol=tol, max_iter=max_iter)[1] <= 1e-9
+
+    def rows_of(ks):
+        return np.concatenate([np.arange(robot.closures[k].rows.start, robot.closures[k].rows.stop) for k in ks])
+
+    def leg(joint, ks):
+        return f"the leg of joint {joint!r} (loops {', '.join(robot.closures[k].spec.name for k in ks)})"
+
+    task_rows = np.arange(robot.nc, n_rows)
+    # legs that cannot reach the pose even on their own
+    alone = [leg(j, ks) for j, ks in groups.items() if not solvable(np.concatenate([rows_of(ks), task_rows]))]
+    if alone:
+        return " and ".join(alone) + " cannot reach"
+    # otherwise the leg whose removal makes the pose reachable
+    culprits = [leg(j, ks) for j, ks in groups.items() if solvable(np.setdiff1d(np.arange(n_rows), rows_of(ks)))]
+    if culprits:
+        return " or ".join(culprits) + " cannot reach"
+    return "no single leg is to blame: the legs cannot close together at this pose"
 
 
 def _seed_task_frame(robot, q, x):
@@ -272,7 +348,7 @@ def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
     return out
 
 
-def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=1e3, fail_cond=1e8) -> dict:
+def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=1e4, fail_cond=1e8) -> dict:
     """Warn (SingularityWarning) above `warn_cond`, raise SingularityError above `fail_cond`."""
     s = singularity_measures(robot, rd, q)
     for kind, key in (("parallel (type-II)", "cond_passive"), ("serial (type-I)", "cond_actuated")):

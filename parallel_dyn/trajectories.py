@@ -64,7 +64,7 @@ _REGISTRY = {
                    "a circle of radius 8 cm with a 4 cm vertical oscillation"),
     ],
     "fourbar": [
-        Trajectory("sine", 2.0, _sine([1.5839], [0.2], [np.pi]), "rocker angle 1.584 + 0.2 sin(pi t) rad"),
+        Trajectory("sine", 2.0, _sine([1.95], [0.3], [np.pi]), "rocker angle 1.95 + 0.3 sin(pi t) rad"),
     ],
 }
 _REGISTRY["veloce_simplified"] = _REGISTRY["veloce"]

@@ -40,7 +40,7 @@ def test_fk_ik_round_trip_1000_poses(robots, name):
 def test_jacobians_match_finite_differences(robots, name):
     r = robots[name]
     rd = r.create_data()
-    eps = 1e-6
+    eps = 1e-5
     for x in random_poses(name, 5, seed=2):
         qa, q = K.inverse_kinematics(r, rd, x)
         # actuated Jacobian xdot = J qdot_a against central differences of FK
@@ -136,7 +136,7 @@ def test_unreachable_pose_names_the_loop(robots):
     with pytest.raises(pd.UnreachablePoseError, match="leg"):
         K.inverse_kinematics(r, rd, [-1.5, 0, 5.0, 0, 0, 0])  # 4 m above the base: legs limited to 3.5 m
     rv = robots["veloce"]
-    with pytest.raises(pd.UnreachablePoseError, match="bar"):
+    with pytest.raises(pd.UnreachablePoseError, match="joint .q1. .loops bar1a_S, bar1b_S. and.*q4.*cannot reach"):
         K.inverse_kinematics(rv, rv.create_data(), [0, 0, -0.9, 0])
     with pytest.raises(pd.UnreachablePoseError, match="chain"):
         veloce_book.inverse_kinematics([0, 0, -0.9, 0], veloce_book.DEFAULT)
@@ -154,20 +154,34 @@ def test_bad_inputs_are_rejected(robots):
 
 
 def test_singularity_is_detected(robots):
-    """Veloce with chain 3's rear arm aligned with its forearm: a serial (type-I) singularity."""
+    """Veloce at its workspace boundary along +x, where chains 2 and 4 reach the end of their circle:
+    rear arm and forearm become coplanar with the motor axis (w_i . s_i = 0, a serial type-I singularity)."""
     r = robots["veloce"]
     rd = r.create_data()
     p = veloce_book.DEFAULT
-    z = -0.5  # |C3 - A3| = L + l at y = 0, s = 0
-    x_sing = np.sqrt((p["L"] + p["l"]) ** 2 - z * z) - (p["r_b"] - p["r_p"])
-    with pytest.raises((pd.SingularityError, pd.UnreachablePoseError)):
-        qa, q = K.inverse_kinematics(r, rd, [x_sing, 0, z, 0])
-        K.check_singularity(r, rd, q)
-    with pytest.raises(pd.UnreachablePoseError, match="chain 3"):
-        veloce_book.inverse_kinematics([x_sing + 1e-3, 0, z, 0], p)
-    qa, q = K.inverse_kinematics(r, rd, [x_sing - 1e-6, 0, z, 0])
+
+    def reachable(x):
+        try:
+            veloce_book.inverse_kinematics([x, 0, -0.5, 0], p)
+            return True
+        except pd.UnreachablePoseError:
+            return False
+    lo, hi = 0.0, 0.6  # bisection on the book's closed-form reachability
+    for _ in range(60):
+        lo, hi = ((lo + hi) / 2, hi) if reachable((lo + hi) / 2) else (lo, (lo + hi) / 2)
+    with pytest.raises(pd.UnreachablePoseError, match="chain 2.*chain 4"):
+        veloce_book.inverse_kinematics([hi + 1e-3, 0, -0.5, 0], p)
+    with pytest.raises(pd.UnreachablePoseError, match="not reachable"):
+        K.inverse_kinematics(r, rd, [hi + 1e-3, 0, -0.5, 0])
+    q = r.q_home
+    for x in np.linspace(0.0, lo - 1e-7, 30):  # walk to the boundary, warm-started
+        qa, q = K.inverse_kinematics(r, rd, [x, 0, -0.5, 0], q_guess=q, max_iter=200)
     with pytest.warns(K.SingularityWarning, match="serial"):
         s = K.check_singularity(r, rd, q)
-    assert s["cond_actuated"] > 1e3
-    qa, q = K.inverse_kinematics(r, rd, [0, 0, -0.5, 0])
-    assert K.singularity_measures(r, rd, q)["cond_actuated"] < 50
+    with pytest.raises(pd.SingularityError, match="serial"):
+        K.check_singularity(r, rd, q, fail_cond=1e4)
+    _, q_home = K.inverse_kinematics(r, rd, [0, 0, -0.5, 0])
+    s_home = K.check_singularity(r, rd, q_home)  # no warning at the workspace centre
+    # (conditioning mixes m/rad and rad/rad rows, so compare with the centre, not with 1)
+    assert s["cond_actuated"] > 100 * s_home["cond_actuated"]
+    assert s["cond_passive"] < 10 * s_home["cond_passive"]  # not a parallel singularity
