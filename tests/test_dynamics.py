@@ -109,11 +109,12 @@ def test_veloce_full_model_differs_from_simplified(robots):
 
 @pytest.mark.parametrize("name", sorted(set(WORKSPACE) - {"veloce_simplified"}))
 def test_passive_simulation_conserves_energy_and_closure(robots, name):
-    """No control, no friction, gravity only: RK4 at 1 ms for 1 s.
+    """No control, no friction, gravity only: RK4 at 0.5 ms for 1 s, joint speeds up to ~26 rad/s.
 
-    Bounds: RK4's energy error scales as dt^4; with the fastest closed-loop motion here (a few rad/s)
-    the expected relative drift is ~1e-8, and Baumgarte (Kp, Kd) = (100, 20) keeps the closure error
-    at the integrator's local error level. We assert 1e-5 of the kinetic-energy scale and 1e-7 m.
+    Bounds: RK4's energy error is 4th order in dt (measured: halving dt from 1 ms to 0.5 ms cuts it
+    ~15x on fourbar, delta and veloce), so the drift is the integrator's truncation error, not a
+    modelling error; at 0.5 ms we measured <= 2e-7 of the peak kinetic energy and closure drift
+    <= 2.1e-8 m with Baumgarte (Kp, Kd) = (100, 20). We assert 1e-6 and 5e-8 m (about 2-5x margin).
     """
     r = robots[name]
     rd = r.create_data()
@@ -121,10 +122,10 @@ def test_passive_simulation_conserves_energy_and_closure(robots, name):
     x = random_poses(name, 1, seed=16)[0]
     _, q0 = K.inverse_kinematics(r, rd, x)
     v0 = K.velocity_map(r, rd, q0) @ np.full(r.n_act, 0.3)
-    t, Q, V = D.simulate_passive(r, rd, q0, v0, duration=1.0, dt=1e-3)
+    t, Q, V = D.simulate_passive(r, rd, q0, v0, duration=1.0, dt=5e-4)
     E = np.array([D.mechanical_energy(r, rd, q, v) for q, v in zip(Q, V)])
     Ek = np.array([pin.computeKineticEnergy(r.model, rd.data, q, v) for q, v in zip(Q, V)])
     drift = max(np.linalg.norm(closure.residual(r, rd, q)) for q in Q)
     assert Ek.max() > 1e-3  # the mechanism really moved
-    assert np.abs(E - E[0]).max() <= 1e-5 * Ek.max()
-    assert drift <= 1e-7
+    assert np.abs(E - E[0]).max() <= 1e-6 * Ek.max()
+    assert drift <= 5e-8
