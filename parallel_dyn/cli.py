@@ -35,7 +35,7 @@ def _cmd_build_urdf(args):
         raise SystemExit("error: give a robot NAME or --all")  # argparse-style usage error
     paths = build_all() if args.all else write_urdf(normalize_name(args.name))
     for p in paths:
-        print(p)
+        print(f"wrote {p.relative_to(p.parents[1])}")
 
 
 def _cmd_inverse_dynamics(args):

@@ -185,3 +185,16 @@ def test_singularity_is_detected(robots):
     # (conditioning mixes m/rad and rad/rad rows, so compare with the centre, not with 1)
     assert s["cond_actuated"] > 100 * s_home["cond_actuated"]
     assert s["cond_passive"] < 10 * s_home["cond_passive"]  # not a parallel singularity
+
+
+def test_veloce_jacobian_full_rank_over_the_workspace(robots):
+    """The articulated-plate choice must give a full-rank 4x4 J everywhere in the working box."""
+    r = robots["veloce"]
+    rd = r.create_data()
+    worst = np.inf
+    for x in random_poses("veloce", 300, seed=20):
+        _, q = K.inverse_kinematics(r, rd, x)
+        s = K.singularity_measures(r, rd, q)
+        worst = min(worst, s["sigma_min_actuated"])
+        assert s["cond_passive"] < 1e3  # rigid when the motors are locked
+    assert worst > 0.05  # measured 0.089 (m/rad or rad/rad): far from rank loss
