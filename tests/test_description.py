@@ -98,3 +98,19 @@ def test_params_have_units_and_sources():
             assert e.get("source"), f"{name}.{key} has no source"
     p = pd.load_params("veloce")
     assert p["L"] == pytest.approx(0.2) and p["l"] == pytest.approx(0.53)
+
+
+def test_analytic_defaults_agree_with_the_parameter_files():
+    """The book's closed forms and the URDF models read the same numbers."""
+    from parallel_dyn.analytic import gough_stewart as gs, veloce as ve
+    p = pd.load_params("veloce")
+    for k in ("L", "l", "r_b", "r_p", "m_a", "m_f", "m_p", "g", "m_plate_upper", "m_plate_lower"):
+        assert ve.DEFAULT[k] == p[k], k
+    assert ve.DEFAULT["lead"] == p["plate_lead"]
+    g = pd.load_params("gough_stewart")
+    np.testing.assert_array_equal(gs.TABLE1["a"], g["a"])
+    np.testing.assert_array_equal(gs.TABLE1["d"], g["d"])
+    for k_book, k_file in (("m_p", "m_p"), ("m_1", "m_i1"), ("m_2", "m_i2"), ("l_c1", "l_ci1"), ("l_c2", "l_ci2")):
+        assert gs.TABLE1[k_book] == g[k_file], k_book
+    for k_book, k_file in (("I_p", "I_p"), ("I_1", "I_i1"), ("I_2", "I_i2")):
+        np.testing.assert_array_equal(gs.TABLE1[k_book] * np.eye(3), g[k_file])

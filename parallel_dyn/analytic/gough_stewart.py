@@ -12,6 +12,7 @@ Everything here is plain numpy.
 import numpy as np
 
 from ..errors import SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
+from ..validate import vector as _vec
 
 N_LEGS = 6
 
@@ -36,16 +37,6 @@ SINGULAR_COS_PHI = 1e-9  # |cos phi_i| below this: the U joint azimuth is undefi
 
 def _params(p):
     return TABLE1 if p is None else p
-
-
-def _vec(a, n, name):
-    """`a` as a finite float vector of length n, else ValueError naming it."""
-    a = np.asarray(a, dtype=float)
-    if a.shape != (n,):
-        raise ValueError(f"{name}: expected a vector of length {n}, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: non-finite value(s) at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
-    return a
 
 
 def skew(v):

@@ -17,6 +17,7 @@ Parameters come as a plain dict `p` (see DEFAULT).  Everything here is plain num
 import numpy as np
 
 from ..errors import SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
+from ..validate import vector as _vec
 
 N_CHAINS = 4
 ALPHA = np.arange(N_CHAINS) * np.pi / 2  # actuator azimuths a_i (rad)
@@ -46,16 +47,6 @@ CLOSURE_TOL = 1e-6  # relative mismatch of |B_i C_i| and l accepted between q an
 
 def _params(p):
     return DEFAULT if p is None else p
-
-
-def _vec(a, n, name):
-    """`a` as a finite float vector of length n, else ValueError naming it."""
-    a = np.asarray(a, dtype=float)
-    if a.shape != (n,):
-        raise ValueError(f"{name}: expected a vector of length {n}, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: non-finite value(s) at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
-    return a
 
 
 def screw_ratio(p=None):
