@@ -43,6 +43,9 @@ class Reference:
 
     x, xd, xdd: task pose/velocity/acceleration in the base frame (same coordinates as the robot's task
     vector); None when the reference was generated in joint space.
+    tau_ff: the nominal model's inverse dynamics M0(qa) aa + c0(qa, va) + g0(qa) of this reference [N*m or N],
+    when the caller precomputed it (it depends on the reference only); feed-forward laws then use it
+    instead of calling the model in the loop.
     """
 
     qa: np.ndarray
@@ -51,6 +54,7 @@ class Reference:
     x: np.ndarray | None = None
     xd: np.ndarray | None = None
     xdd: np.ndarray | None = None
+    tau_ff: np.ndarray | None = None  # nominal inverse dynamics of this reference, if precomputed
 
 
 # --- nominal model -------------------------------------------------------------------------------------

@@ -155,6 +155,9 @@ class L1Adaptive(Controller):
         self._first = True
 
     def _feedforward(self, ref):
+        if ref.tau_ff is not None:  # precomputed from the same nominal model on the same reference
+            self.tau_ff[:] = ref.tau_ff
+            return
         M0, c0, g0 = self._model(ref.qa, ref.va)  # desired quantities only (eq. 61)
         np.dot(M0, ref.aa, out=self.tau_ff)
         self.tau_ff += c0

@@ -1,0 +1,291 @@
+"""Closed-loop simulation: a plant (full closed-chain model), sensors, a controller at its own period
+with zero-order hold, and Pinocchio's constrained forward dynamics integrated at a finer step.
+
+Plant equations: M a + b = S^T sat(tau_a) - tau_friction(v) + tau_ext(t) + J_c^T lam (closures), solved
+by `pin.constraintDynamics` with Baumgarte drift correction; semi-implicit Euler,
+v+ = v + h a, q+ = q (+) h v+ (symplectic for the unconstrained part, one dynamics call per step).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import platform
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from . import closure, kinematics
+from .controllers.base import Controller, Measurement, Reference
+from .errors import InputError, SimulationDiverged
+from .robot import Robot
+
+
+@dataclass
+class Friction:
+    """Joint friction tau_f = Fv v + Fc sign(v) (spec 02 eq 68 form), per velocity coordinate.
+
+    `viscous` [N s/m or N m s/rad] and `coulomb` [N or N m] are (nv,) arrays. sign() is smoothed as
+    tanh(v / v_smooth) so the explicit integrator does not chatter around v = 0.
+    """
+
+    viscous: np.ndarray
+    coulomb: np.ndarray
+    v_smooth: float = 1e-3
+
+    @classmethod
+    def for_robot(cls, robot: Robot, actuated=(0.0, 0.0), passive=(0.0, 0.0), passive_joints=None, v_smooth=1e-3):
+        """Friction (Fv, Fc) on the actuated joints and on the named passive 1-DOF joints (default: none)."""
+        fv, fc = np.zeros(robot.nv), np.zeros(robot.nv)
+        fv[robot.idx_va], fc[robot.idx_va] = actuated
+        for name in passive_joints or ():
+            i = robot.joint_v_index(name)
+            fv[i], fc[i] = passive
+        return cls(fv, fc, v_smooth)
+
+    def __call__(self, v):
+        return self.viscous * v + self.coulomb * np.tanh(v / self.v_smooth)
+
+
+@dataclass
+class Sensors:
+    """Actuated-joint sensors.
+
+    counts_per_rev: encoder counts per revolution (None = exact positions); prismatic joints use
+    `counts_per_m`. velocity: 'exact' or 'difference' (backward difference of the measured positions
+    through a first-order low-pass of `velocity_cutoff_hz`). noise_std: white noise on positions [rad or m].
+    """
+
+    counts_per_rev: float | None = None
+    counts_per_m: float | None = None
+    velocity: str = "exact"
+    velocity_cutoff_hz: float = 500.0
+    noise_std: float = 0.0
+
+
+@dataclass
+class Payload:
+    """A rigid payload added to the task link at `time` [s]: mass [kg], inertia about its CoM
+    (3x3, link frame) [kg m^2], CoM in the link frame [m]."""
+
+    time: float
+    mass: float
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+    com: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+@dataclass
+class SimulationOptions:
+    dt_control: float = 1e-4  # controller period [s] (zero-order hold)
+    substeps: int = 1  # integration steps per control period
+    torque_limit: float | np.ndarray | None = None  # |tau_a| <= limit [N m or N]
+    friction: Friction | None = None
+    sensors: Sensors = field(default_factory=Sensors)
+    disturbance: Callable | None = None  # t -> joint efforts (nv,) added to the plant
+    payload: Payload | None = None
+    # Closure drift correction (Kp [1/s^2], Kd [1/s]), critically damped; at dt = 1e-4 it holds the
+    # Veloce closure error near 2e-7 m with no measurable effect on tracking (compared with 1e2..1e6).
+    baumgarte: tuple = (1e4, 200.0)
+    v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
+    seed: int = 0
+    log_every: int = 1  # log one control step in `log_every`
+
+
+@dataclass
+class SimulationLog:
+    """Every logged signal, one row per logged control step, plus metadata. `save()` writes an npz
+    that numpy reads directly (`np.load(path)`; metadata as a JSON string in 'metadata')."""
+
+    t: np.ndarray
+    signals: dict
+    metadata: dict
+
+    def __getitem__(self, key):
+        return self.t if key == "t" else self.signals[key]
+
+    def save(self, path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path, t=self.t, metadata=json.dumps(self.metadata, default=_jsonable), **self.signals)
+        return path
+
+
+def load_log(path) -> SimulationLog:
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(str(z["metadata"]))
+        return SimulationLog(z["t"], {k: z[k] for k in z.files if k not in ("t", "metadata")}, meta)
+
+
+def _jsonable(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if dataclasses.is_dataclass(o):
+        return dataclasses.asdict(o)
+    if callable(o):
+        return getattr(o, "__name__", repr(o))
+    return repr(o)
+
+
+def versions() -> dict:
+    from . import __version__
+    return {"parallel_dyn": __version__, "pinocchio": pin.__version__, "numpy": np.__version__,
+            "python": platform.python_version()}
+
+
+def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptions | None = None,
+             q0=None, v0=None, progress: Callable | None = None) -> SimulationLog:
+    """Run the closed loop along a sampled reference.
+
+    ref: an object with arrays t (N,), qa, va, aa (N, n_act), optionally x (N, n_task), q (N, nq)
+    (full configurations of the reference, used as closure guesses) and tau_ff (N, n_act); one sample
+    per control period. The plant starts on the reference (closure solved with the plant's own geometry)
+    unless q0, v0 are given. Raises SimulationDiverged with the time, the quantity and the last finite state.
+    """
+    o = options or SimulationOptions()
+    t_ref = np.asarray(ref.t, float)
+    n_steps = len(t_ref)
+    if n_steps < 2 or not np.allclose(np.diff(t_ref), o.dt_control, rtol=1e-6, atol=1e-12):
+        raise InputError(f"reference must be sampled at the control period {o.dt_control} s")
+    if controller.n_act != plant.n_act:
+        raise InputError(f"controller has {controller.n_act} actuators, plant {plant.name!r} has {plant.n_act}")
+    rng = np.random.default_rng(o.seed)
+    m = pin.Model(plant.model)  # private copy: a payload change edits its inertias
+    d = m.createData()
+    cms = plant.rigid_constraint_models
+    cds = pin.StdVec_RigidConstraintData()
+    bp = pin.BaumgarteCorrectorParameters(*o.baumgarte)
+    for cm in cms:
+        cm.setBaumgarteCorrectorParameters(bp)
+        cds.append(cm.createData())
+    pin.initConstraintDynamics(m, d, cms, cds)
+    prox = pin.ProximalSettings(1e-12, 1e-8, 20)
+
+    rd = plant.create_data()
+    if q0 is None:
+        guess = ref.q[0] if getattr(ref, "q", None) is not None else None
+        q0 = kinematics.complete_configuration(plant, rd, ref.qa[0], q_guess=guess)
+    q = np.array(q0, float)
+    v = kinematics.velocity_map(plant, rd, q) @ ref.va[0] if v0 is None else np.array(v0, float)
+
+    h = o.dt_control / o.substeps
+    ia, na = plant.idx_va, plant.n_act
+    iqa = plant.idx_qa
+    limit = None if o.torque_limit is None else np.broadcast_to(np.asarray(o.torque_limit, float), (na,))
+    fid = plant.task_frame_id
+    tau_ff = getattr(ref, "tau_ff", None)
+    has_x = getattr(ref, "x", None) is not None
+
+    # sensors
+    sens = o.sensors
+    res = np.zeros(na)
+    for k, j in enumerate(plant.actuated_joints):
+        prismatic = "P" in m.joints[m.getJointId(j)].shortname()
+        cpr = sens.counts_per_m if prismatic else sens.counts_per_rev
+        res[k] = 0.0 if cpr is None else (1.0 if prismatic else 2 * np.pi) / cpr
+    quantize = bool(np.any(res > 0))
+    alpha = 1.0 - np.exp(-2 * np.pi * sens.velocity_cutoff_hz * o.dt_control)
+    if sens.velocity not in ("exact", "difference"):
+        raise InputError(f"sensors.velocity must be 'exact' or 'difference', got {sens.velocity!r}")
+
+    def measure_q(qa_true):
+        qm = qa_true + (rng.normal(0.0, sens.noise_std, na) if sens.noise_std > 0 else 0.0)
+        if quantize:
+            qm = np.where(res > 0, np.round(qm / np.where(res > 0, res, 1.0)) * res, qm)
+        return qm
+
+    n_log = (n_steps + o.log_every - 1) // o.log_every
+    L = {"qa": np.empty((n_log, na)), "va": np.empty((n_log, na)), "qa_meas": np.empty((n_log, na)),
+         "va_meas": np.empty((n_log, na)), "qa_ref": np.empty((n_log, na)), "va_ref": np.empty((n_log, na)),
+         "tau": np.empty((n_log, na)), "x": np.empty((n_log, plant.n_task)),
+         "closure_residual": np.empty(n_log)}
+    if has_x:
+        L["x_ref"] = np.asarray(ref.x)[::o.log_every].copy()
+    sig_logs = None
+    tau_full = np.zeros(m.nv)
+    friction = o.friction
+    qm_prev = measure_q(q[iqa])
+    vm = v[ia].copy()
+    payload_done = o.payload is None
+    wall0 = time.perf_counter()
+
+    for k in range(n_steps):
+        t = t_ref[k]
+        if not payload_done and t >= o.payload.time:
+            _add_payload(m, plant, o.payload)
+            payload_done = True
+        # --- sensors
+        qm = measure_q(q[iqa])
+        if sens.velocity == "exact":
+            vm = v[ia].copy()
+        else:
+            vm += alpha * ((qm - qm_prev) / o.dt_control - vm)
+        qm_prev = qm
+        # --- controller (zero-order hold over the control period)
+        r = Reference(ref.qa[k], ref.va[k], ref.aa[k], tau_ff=None if tau_ff is None else tau_ff[k])
+        tau_a = controller.compute(t, Measurement(qm, vm), r)
+        if limit is not None:
+            tau_a = np.clip(tau_a, -limit, limit)
+        tau_full[ia] = tau_a
+        # --- log (state at the start of the period)
+        if k % o.log_every == 0:
+            i = k // o.log_every
+            pin.forwardKinematics(m, d, q)
+            L["x"][i] = kinematics._task_from_placement(plant, _DataView(d), q)
+            L["qa"][i], L["va"][i] = q[iqa], v[ia]
+            L["qa_meas"][i], L["va_meas"][i] = qm, vm
+            L["qa_ref"][i], L["va_ref"][i], L["tau"][i] = ref.qa[k], ref.va[k], tau_a
+            L["closure_residual"][i] = np.linalg.norm(closure.residual(plant, rd, q)) if i % 100 == 0 else np.nan
+            sig = controller.signals()
+            if sig_logs is None:
+                sig_logs = {f"ctrl_{n}": np.empty((n_log,) + np.shape(s)) for n, s in sig.items()}
+            for n, s in sig.items():
+                sig_logs[f"ctrl_{n}"][i] = s
+        # --- plant
+        for _ in range(o.substeps):
+            tau = tau_full
+            if friction is not None:
+                tau = tau - friction(v)
+            if o.disturbance is not None:
+                tau = tau + o.disturbance(t)
+            a = pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox)
+            v = v + h * a
+            q = pin.integrate(m, q, h * v)
+            t += h
+        if not (np.isfinite(v).all() and np.isfinite(q).all()) or np.abs(v).max() > o.v_max:
+            bad = "non-finite state" if not np.isfinite(v).all() else f"|v| = {np.abs(v).max():.3g} > v_max"
+            raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
+                                     f"last logged actuated positions {L['qa'][max(0, k // o.log_every - 1)].tolist()}")
+    wall = time.perf_counter() - wall0
+    L["closure_residual"] = _fill_nan(L["closure_residual"])
+    signals = {**L, **(sig_logs or {})}
+    duration = n_steps * o.dt_control
+    meta = {"robot": plant.name, "controller": controller.name, "controller_params": controller.params,
+            "options": {k: v for k, v in dataclasses.asdict(o).items() if k not in ("disturbance",)},
+            "disturbance": _jsonable(o.disturbance) if o.disturbance else None,
+            "seed": o.seed, "versions": versions(), "wall_time_s": wall,
+            "real_time_factor": duration / wall if wall > 0 else float("inf"),
+            "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
+    return SimulationLog(t_ref[::o.log_every].copy(), signals, json.loads(json.dumps(meta, default=_jsonable)))
+
+
+class _DataView:
+    """Lets kinematics helpers read a Data that is not a RobotData's."""
+
+    def __init__(self, data):
+        self.data = data
+
+
+def _fill_nan(a):
+    idx = np.flatnonzero(~np.isnan(a))
+    return np.interp(np.arange(len(a)), idx, a[idx]) if len(idx) else a
+
+
+def _add_payload(m: pin.Model, plant: Robot, p: Payload):
+    f = plant.model.frames[plant.task_frame_id]
+    Y = pin.Inertia(p.mass, np.asarray(p.com, float), np.asarray(p.inertia, float))
+    m.inertias[f.parentJoint] = m.inertias[f.parentJoint] + f.placement.act(Y)
