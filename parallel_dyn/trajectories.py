@@ -1,15 +1,27 @@
-"""Named reference trajectories with analytic derivatives.
+"""Named reference trajectories with analytic derivatives, and their actuated-space references.
 
-A trajectory maps time t [s] to (x, xd, xdd) in the robot's task coordinates (see kinematics.py).
+A trajectory maps time t [s] to (x, xd, xdd) in the robot's task coordinates (see kinematics.py):
+positions in m, angles in rad (angles are treated as plain coordinates here: no wrapping).
+
+Building blocks (all analytic, no finite differences):
+- `quintic(x0, x1, T)`: one rest-to-rest 5th-order segment, s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5;
+- `piecewise_quintic(waypoints, segment_time, dwell)`: rest-to-rest segments chained through waypoints;
+- `sinusoid(center, amplitude, omega, phase, duration)`: x = c + A sin(omega t + phase) per coordinate;
+- `helix(center_x, duration)`: the Gough-Stewart helicoidal reference of spec 02 eq 67.
+
+`sample_actuated(robot, rd, traj, times)` turns a task trajectory into actuated references
+(qa, va, aa) by inverse kinematics and the exact velocity/acceleration maps.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+import pinocchio as pin
 
-from .errors import InputError, UnknownNameError
+from .errors import InputError, ParallelDynError, UnknownNameError
 from .robot import normalize_name
 
 
@@ -29,7 +41,33 @@ class Trajectory:
             raise InputError(f"trajectory {self.name!r}: need at least 2 samples, got {samples}")
         return np.linspace(0.0, self.duration, int(samples))
 
+    def sample(self, times):
+        """(x, xd, xdd), each (N, n), at the instants `times` (N,)."""
+        return _sample(self, times)
 
+
+def _sample(fn, times):
+    t = _times(times)
+    rows = [fn(float(tk)) for tk in t]
+    return tuple(np.array([r[k] for r in rows], dtype=float) for k in range(3))
+
+
+def _times(times, name="times"):
+    t = np.asarray(times, dtype=float)
+    if t.ndim != 1 or t.size == 0:
+        raise InputError(f"{name}: expected a non-empty 1-D array of instants, got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise InputError(f"{name}: non-finite instant(s) at index {np.flatnonzero(~np.isfinite(t)).tolist()}")
+    return t
+
+
+def _finite(a, name):
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"{name}: non-finite value(s): {np.asarray(a).tolist()}")
+    return a
+
+
+# --- sinusoids ---------------------------------------------------------------------------------------
 def _sine(center, amplitude, omega, phase=None):
     """x = center + amplitude * sin(omega t + phase), per coordinate."""
     c, A, w = (np.asarray(v, float) for v in (center, amplitude, omega))
@@ -41,6 +79,190 @@ def _sine(center, amplitude, omega, phase=None):
     return fn
 
 
+def sinusoid(center, amplitude, omega, phase=None, duration=None, name="sinusoid", doc="") -> Trajectory:
+    """x_k(t) = center_k + amplitude_k sin(omega_k t + phase_k), k = 1..n, with analytic derivatives.
+
+    `amplitude`, `omega` [rad/s] and `phase` [rad] are scalars or length-n vectors (n = len(center)).
+    `duration` [s] defaults to one period of the slowest moving coordinate, 2 pi / min |omega_k| over the
+    coordinates with nonzero amplitude and frequency.
+    """
+    c = np.atleast_1d(np.asarray(center, float))
+    if c.ndim != 1:
+        raise InputError(f"sinusoid: center must be a vector, got shape {c.shape}")
+    n = c.size
+
+    def broadcast(v, what):
+        a = np.asarray(0.0 if v is None else v, float)
+        if a.ndim == 0:
+            a = np.full(n, float(a))
+        if a.shape != (n,):
+            raise InputError(f"sinusoid: {what} must be a scalar or a vector of length {n}, got shape {a.shape}")
+        return _finite(a, f"sinusoid {what}")
+
+    _finite(c, "sinusoid center")
+    A, w, ph = broadcast(amplitude, "amplitude"), broadcast(omega, "omega"), broadcast(phase, "phase")
+    if duration is None:
+        moving = (A != 0) & (w != 0)
+        if not moving.any():
+            raise InputError("sinusoid: nothing moves (all amplitudes or frequencies zero): give a duration")
+        duration = 2 * np.pi / np.abs(w[moving]).min()
+    duration = float(duration)
+    if not (np.isfinite(duration) and duration > 0):
+        raise InputError(f"sinusoid: duration must be positive, got {duration}")
+    return Trajectory(name, duration, _sine(c, A, w, ph), doc)
+
+
+# --- quintic segments ----------------------------------------------------------------------------------
+class PiecewiseQuintic:
+    """Rest-to-rest quintic segments through waypoints; callable t -> (x, xd, xdd).
+
+    Piece k moves from waypoint k to k+1 along x = w_k + (w_{k+1} - w_k) s(tau), tau = (t - t_k) / T_k,
+    s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (s, s', s'' vanish at both ends except s(1) = 1), so x, xd
+    and xdd are continuous everywhere (xd = xdd = 0 at every waypoint). Before t = 0 and after
+    `duration` the first/last waypoint is held.
+
+    Attributes: waypoints (m+1, n), segment_times (m,), dwell (m+1,), starts (m,) [s] (start of each
+    move), duration [s].
+    """
+
+    def __init__(self, waypoints, segment_time, dwell=0.0):
+        W = np.asarray(waypoints, dtype=float)
+        if W.ndim == 1:
+            W = W[:, None]
+        if W.ndim != 2 or W.shape[0] < 2:
+            raise InputError(f"piecewise_quintic: need at least 2 waypoints as an (m+1, n) array, "
+                             f"got shape {np.shape(waypoints)}")
+        _finite(W, "piecewise_quintic waypoints")
+        m = W.shape[0] - 1
+        T = np.asarray(segment_time, dtype=float)
+        T = np.full(m, float(T)) if T.ndim == 0 else T
+        if T.shape != (m,) or not np.all(np.isfinite(T)) or np.any(T <= 0):
+            raise InputError(f"piecewise_quintic: segment_time must be a positive scalar or {m} positive values, "
+                             f"got {np.asarray(segment_time).tolist()}")
+        d = np.asarray(dwell, dtype=float)
+        d = np.full(m + 1, float(d)) if d.ndim == 0 else d
+        if d.shape != (m + 1,) or not np.all(np.isfinite(d)) or np.any(d < 0):
+            raise InputError(f"piecewise_quintic: dwell must be a non-negative scalar or {m + 1} values (one per "
+                             f"waypoint), got {np.asarray(dwell).tolist()}")
+        self.waypoints, self.segment_times, self.dwell = W, T, d
+        # waypoint k is held for dwell[k] (the first before leaving it, the last after reaching it)
+        self.starts = np.cumsum(d[:-1]) + np.concatenate([[0.0], np.cumsum(T[:-1])])
+        self.duration = math.fsum(d) + math.fsum(T)
+        self._scalar = np.asarray(waypoints).ndim == 1
+
+    def __call__(self, t):
+        t = float(t)
+        k = int(np.searchsorted(self.starts, t, side="right")) - 1  # the last move started at or before t
+        n = self.waypoints.shape[1]
+        if k < 0:
+            out = (self.waypoints[0].copy(), np.zeros(n), np.zeros(n))
+        else:
+            T = self.segment_times[k]
+            tau = min((t - self.starts[k]) / T, 1.0)  # past the move's end: holding waypoint k+1
+            s = tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
+            ds = 30 * tau ** 2 * (1 - tau) ** 2 / T
+            dds = 60 * tau * (1 - tau) * (1 - 2 * tau) / T ** 2
+            D = self.waypoints[k + 1] - self.waypoints[k]
+            out = (self.waypoints[k] + D * s, D * ds, D * dds)
+        return tuple(o[0] for o in out) if self._scalar else out
+
+    def sample(self, times):
+        """(x, xd, xdd), each (N, n), at the instants `times` (N,)."""
+        return _sample(self, times)
+
+
+def quintic(x0, x1, T) -> PiecewiseQuintic:
+    """Rest-to-rest 5th-order move from x0 to x1 in T seconds: x = x0 + (x1 - x0) s(t/T),
+    s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5; xd, xdd analytic, zero at both ends; x0 held for t < 0 and
+    x1 for t > T. Peak speed 1.875 |x1 - x0| / T (at T/2), peak acceleration 5.7735 |x1 - x0| / T^2
+    (at tau = 1/2 -+ sqrt(3)/6). Scalars give scalars."""
+    a, b = np.asarray(x0, dtype=float), np.asarray(x1, dtype=float)
+    if a.shape != b.shape or a.ndim > 1:
+        raise InputError(f"quintic: x0 and x1 must be scalars or vectors of the same length, got shapes "
+                         f"{a.shape} and {b.shape}")
+    return PiecewiseQuintic(np.stack([a, b]), T)
+
+
+def piecewise_quintic(waypoints, segment_time, dwell=0.0) -> PiecewiseQuintic:
+    """Rest-to-rest quintic moves through `waypoints` ((m+1, n) array, m moves), each lasting
+    `segment_time` [s] (scalar or m values), holding waypoint k for `dwell[k]` [s] (scalar or m+1
+    values: the first waypoint before the first move, the last after the last move).
+    Duration = sum(dwell) + sum(segment_time). x, xd and xdd are continuous. See PiecewiseQuintic."""
+    return PiecewiseQuintic(waypoints, segment_time, dwell)
+
+
+# --- Veloce pick-and-place -----------------------------------------------------------------------------
+PICK_AND_PLACE_MOVE_TIME = 0.2  # s, spec 01 §11: 5th-order segments of 0.2 s each
+PICK_AND_PLACE_DWELL = 0.2  # s held at each pick and place point (gripper time); 0.1 s at the two ends
+_PICK = (-0.10, 0.05)
+_PLACE = (0.10, -0.05)
+_Z_WORK, _Z_UP = -0.55, -0.45
+_CYCLES = 5
+
+
+def _pick_and_place_waypoints():
+    """Waypoints and per-waypoint dwells of the Veloce pick-and-place cycle, repeated _CYCLES times."""
+    wps, dwell = [(*_PICK, _Z_WORK, 0.0)], [PICK_AND_PLACE_DWELL / 2]
+    for k in range(_CYCLES):
+        s = 0.5 if k % 2 == 0 else -0.5  # the tool turns by +-0.5 rad during each transfer
+        for w, d in [((*_PICK, _Z_UP, 0.0), 0.0),  # lift
+                     ((*_PLACE, _Z_UP, s), 0.0),  # transfer and turn
+                     ((*_PLACE, _Z_WORK, s), PICK_AND_PLACE_DWELL),  # lower, place
+                     ((*_PLACE, _Z_UP, s), 0.0),  # lift
+                     ((*_PICK, _Z_UP, 0.0), 0.0),  # transfer back, turn back
+                     ((*_PICK, _Z_WORK, 0.0), PICK_AND_PLACE_DWELL)]:  # lower, pick
+            wps.append(w)
+            dwell.append(d)
+    dwell[-1] = PICK_AND_PLACE_DWELL / 2
+    return np.array(wps), np.array(dwell)
+
+
+def pick_and_place() -> Trajectory:
+    """Veloce pick-and-place (spec 01 §11): rest-to-rest 0.2 s quintic moves, 8.0 s in all.
+
+    Cycle (1.6 s, 5 cycles): pick P = (-0.10, 0.05, -0.55) m, s = 0 -> lift to z = -0.45 -> transfer to
+    (0.10, -0.05, -0.45) while turning s to +0.5 rad (odd cycles) or -0.5 rad (even cycles) -> lower to
+    place at z = -0.55 -> lift -> transfer back turning s to 0 -> lower to P. The plate rests 0.2 s at
+    each pick and place (0.1 s at t = 0 and at the end) and stops without dwelling at the lifted points.
+    Path range: x in [-0.10, 0.10], y in [-0.05, 0.05], z in [-0.55, -0.45] m, s in [-0.5, 0.5] rad,
+    reachable everywhere (checked with analytic.veloce.inverse_kinematics on dense samples).
+    Peaks: translation speed 2.10 m/s and acceleration 32.3 m/s^2 (transfers; limits 10 m/s, 200 m/s^2),
+    vertical moves 0.94 m/s, 14.4 m/s^2; tool rotation 4.69 rad/s, 72.2 rad/s^2.
+    """
+    W, d = _pick_and_place_waypoints()
+    pq = piecewise_quintic(W, PICK_AND_PLACE_MOVE_TIME, d)
+    return Trajectory("pick-and-place", pq.duration, pq, pick_and_place.__doc__.splitlines()[0])
+
+
+# --- Gough-Stewart helix ----------------------------------------------------------------------------------
+HELIX_CENTER_X = -1.5  # m, spec 02 §9: the offset lost in extraction (Fig. 9 axes, workspace centre)
+HELIX_DURATION = 3.5  # s, spec 02 §9: time axes of Figs. 12-13
+_HELIX_R, _HELIX_W, _HELIX_Z0, _HELIX_VZ = 0.4, 10.0, 1.2, 0.1592  # m, rad/s, m, m/s (eq 67)
+_HELIX_ANG, _HELIX_WANG = 10 * np.pi / 180, 12.0  # rad, rad/s (eq 67)
+
+
+def helix(center_x=HELIX_CENTER_X, duration=HELIX_DURATION) -> Trajectory:
+    """Helicoidal reference of spec 02 eq 67, horizontally centred at (center_x, 0):
+        x = center_x + 0.4 cos 10t,  y = 0.4 sin 10t,  z = 1.2 + 0.1592 t            [m]
+        roll = a sin 12t,  pitch = a cos 12t,  yaw = a sin 12t,  a = 10 pi / 180      [rad]
+    center_x = 0 is eq 67 as printed; the default -1.5 m is the workspace centre (spec 02 §9).
+    Analytic derivatives. Duration 3.5 s by default (z from 1.2 to 1.757 m)."""
+    cx, duration = float(center_x), float(duration)
+    if not np.isfinite(cx) or not (np.isfinite(duration) and duration > 0):
+        raise InputError(f"helix: center_x must be finite and duration positive, got {center_x}, {duration}")
+    R, w, a, wa = _HELIX_R, _HELIX_W, _HELIX_ANG, _HELIX_WANG
+
+    def fn(t):
+        c, s, ca, sa = np.cos(w * t), np.sin(w * t), np.cos(wa * t), np.sin(wa * t)
+        x = np.array([cx + R * c, R * s, _HELIX_Z0 + _HELIX_VZ * t, a * sa, a * ca, a * sa])
+        xd = np.array([-R * w * s, R * w * c, _HELIX_VZ, a * wa * ca, -a * wa * sa, a * wa * ca])
+        xdd = np.array([-R * w * w * c, -R * w * w * s, 0.0, -a * wa * wa * sa, -a * wa * wa * ca,
+                        -a * wa * wa * sa])
+        return x, xd, xdd
+    return Trajectory("helix", duration, fn, f"spec 02 eq 67 helix centred at x = {cx:g} m, {duration:g} s")
+
+
+# --- registry -------------------------------------------------------------------------------------------
 _TSAI_OMEGA = 3.0  # rad/s, spec 02 section 6.2
 _TSAI_HOME = [-1.5, 0.0, 1.0, 0.0, 0.0, 0.0]
 
@@ -52,11 +274,13 @@ _REGISTRY = {
         Trajectory("tsai-constant-position", 2 * np.pi / _TSAI_OMEGA,
                    _sine(_TSAI_HOME, [0, 0, 0, 0, 0, 0.35], _TSAI_OMEGA),
                    "spec 02 6.2 trajectory 2: p = [-1.5, 0, 1], yaw = 0.35 sin 3t"),
+        helix(),
     ],
     "veloce": [
         Trajectory("sine", 2.0, _sine([0, 0, -0.5, 0], [0.05, 0.05, 0.03, 0.3], [np.pi, np.pi, 2 * np.pi, np.pi],
                                       [0, np.pi / 2, 0, 0]),
                    "a circle of radius 5 cm with a 3 cm vertical oscillation and +-0.3 rad of s"),
+        pick_and_place(),
     ],
     "veloce_simplified": [],  # filled below: same trajectories as veloce
     "delta": [
@@ -82,3 +306,59 @@ def get(robot: str, name: str) -> Trajectory:
             return t
     raise UnknownNameError(f"unknown trajectory {name!r} for robot {robot!r}; available: "
                            f"{', '.join(t.name for t in trajs) or 'none'}")
+
+
+# --- actuated references --------------------------------------------------------------------------------
+@dataclass
+class ActuatedReference:
+    """References along a task trajectory at instants t (N,) [s]: task x, xd, xdd (N, n_task) in task
+    units; actuated qa, va, aa (N, n_act) in joint units (rad or m, per s, per s^2); full closed
+    configurations q (N, nq)."""
+
+    t: np.ndarray
+    x: np.ndarray
+    xd: np.ndarray
+    xdd: np.ndarray
+    qa: np.ndarray
+    va: np.ndarray
+    aa: np.ndarray
+    q: np.ndarray
+
+    def __len__(self):
+        return len(self.t)
+
+
+def sample_actuated(robot, rd, traj, times, q_guess=None) -> ActuatedReference:
+    """Actuated references of task trajectory `traj` (t -> (x, xd, xdd)) at the instants `times`.
+
+    At each instant: qa, q by `kinematics.inverse_kinematics` (closure and task equations solved to
+    round-off), then v = task_to_joint_velocity(q, xd) and a = task_to_joint_acceleration(q, v, xdd)
+    (exact Jacobians and drift terms, no finite differences); va, aa are their actuated entries.
+    Warm start: q_guess (default rd.q_warm) for the first instant, then the previous solution advanced
+    by v dt + a dt^2 / 2, so each IK is two or three residual evaluations. Silent. Measured on Veloce:
+    about 0.66 ms per sample, the 80,000 samples of pick-and-place at 10 kHz in about 53 s (cache the
+    result, e.g. np.savez(..., **vars(ref)), if you need it repeatedly).
+    Raises the kinematics errors (unreachable pose, singularity) with the failing instant prepended.
+    """
+    from . import kinematics as K
+
+    t = _times(times)
+    n = len(t)
+    X, Xd, Xdd = (np.empty((n, robot.n_task)) for _ in range(3))
+    Qa, Va, Aa = (np.empty((n, robot.n_act)) for _ in range(3))
+    Q = np.empty((n, robot.nq))
+    guess = q_guess
+    for k, tk in enumerate(t):
+        try:
+            x, xd, xdd = traj(float(tk))
+            _, q = K.inverse_kinematics(robot, rd, x, q_guess=guess)
+            v = K.task_to_joint_velocity(robot, rd, q, xd)
+            a = K.task_to_joint_acceleration(robot, rd, q, v, xdd)
+        except ParallelDynError as e:
+            raise type(e)(f"at t = {tk:.6g} s: {e}") from e
+        X[k], Xd[k], Xdd[k], Q[k] = x, xd, xdd, q
+        Qa[k], Va[k], Aa[k] = q[robot.idx_qa], v[robot.idx_va], a[robot.idx_va]
+        if k + 1 < n:
+            dt = t[k + 1] - tk
+            guess = pin.integrate(robot.model, q, v * dt + 0.5 * a * dt * dt)
+    return ActuatedReference(t, X, Xd, Xdd, Qa, Va, Aa, Q)

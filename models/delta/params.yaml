@@ -34,3 +34,6 @@ vis_base_thickness: {value: 0.01, unit: m, source: "ours (visual)", placeholder:
 vis_motor_radius: {value: 0.03, unit: m, source: "ours (visual)", placeholder: true}
 vis_motor_length: {value: 0.05, unit: m, source: "ours (visual)", placeholder: true}
 vis_platform_thickness: {value: 0.02, unit: m, source: "ours (visual)", placeholder: true}
+
+# Simulation and control (read by parallel_dyn commands, not by the xacro)
+control_period: {value: 1.0e-3, unit: s, source: "ours (small example)", placeholder: true}

@@ -22,3 +22,6 @@ passive_velocity: {value: 100.0, unit: rad/s, source: "ours (wide)", placeholder
 
 # Visual geometry only (no effect on the dynamics).
 vis_bar_radius: {value: 0.01, unit: m, source: "ours (visual)", placeholder: true}
+
+# Simulation and control (read by parallel_dyn commands, not by the xacro)
+control_period: {value: 1.0e-3, unit: s, source: "ours (small example)", placeholder: true}

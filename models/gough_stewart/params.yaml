@@ -56,3 +56,6 @@ vis_base_radius: {value: 1.6, unit: m, source: "ours (visual)", placeholder: tru
 vis_base_thickness: {value: 0.02, unit: m, source: "ours (visual)", placeholder: true}
 vis_platform_radius: {value: 0.65, unit: m, source: "ours (visual)", placeholder: true}
 vis_platform_thickness: {value: 0.03, unit: m, source: "ours (visual)", placeholder: true}
+
+# Simulation and control (read by parallel_dyn's simulate/study commands, not by the xacro)
+control_period: {value: 5.0e-3, unit: s, source: "spec 02 10 (5 ms control cycle)"}

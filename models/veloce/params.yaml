@@ -50,3 +50,8 @@ vis_motor_radius: {value: 0.03, unit: m, source: "ours (visual)", placeholder: t
 vis_motor_length: {value: 0.05, unit: m, source: "ours (visual)", placeholder: true}
 vis_plate_thickness: {value: 0.01, unit: m, source: "ours (visual)", placeholder: true}
 vis_point_mass_radius: {value: 0.008, unit: m, source: "ours (visual)", placeholder: true}
+
+# Simulation and control (read by parallel_dyn's simulate/reproduce commands, not by the xacro)
+control_period: {value: 1.0e-4, unit: s, source: "spec 01 11 (10 kHz xPC target)"}
+nominal_model: {value: veloce_simplified, unit: "1", source: "spec 01 6.1 Assumption 2 (the book's controller model)"}
+encoder_counts_per_rev: {value: 20000, unit: "1", source: "spec 01 11: 5000 pulses/rev; x4 quadrature is ours (the book's RMSJ is below one pulse)", placeholder: true}
