@@ -63,6 +63,70 @@ def _cmd_inverse_dynamics(args):
     print(f"{robot.name} {traj.name}: {len(ts)} samples, efforts in [{tau.min():.4g}, {tau.max():.4g}] -> {args.csv}")
 
 
+def _progress_bar(desc):
+    """A tqdm bar on stderr fed by simulate()'s progress(k, n) callback."""
+    from tqdm import tqdm
+    bar = {}
+
+    def cb(k, n, label=desc):
+        if label not in bar:
+            bar[label] = tqdm(total=n, desc=label, unit="step", unit_scale=True, leave=False, file=sys.stderr)
+        bar[label].n = k
+        bar[label].refresh()
+        if k >= n:
+            bar[label].close()
+    return cb
+
+
+def _parse_params(items):
+    out = {}
+    for it in items or []:
+        key, sep, val = it.partition("=")
+        if not sep:
+            raise ValueError(f"--param {it!r}: expected KEY=VALUE")
+        try:
+            out[key] = json.loads(val)
+        except json.JSONDecodeError:
+            out[key] = val
+    return out
+
+
+def _cmd_simulate(args):
+    from .studies import simulate
+    log, summary = simulate.run(args.robot, args.controller, args.trajectory, args.duration,
+                                _parse_params(args.param), progress=None if args.json else _progress_bar(args.controller))
+    if args.out:
+        log.save(args.out)
+        summary["log"] = str(args.out)
+    if args.json:
+        print(json.dumps(summary))
+        return
+    print(f"{summary['robot']} / {summary['controller']} / {args.trajectory}: {summary['duration_s']:.3g} s simulated, "
+          f"real-time factor {summary['real_time_factor']:.2f}")
+    print(f"  {'coordinate':<12}{'RMS error':>14}{'max error':>14}")
+    for name, r, m in zip(summary["actuated_joints"] + summary["task_names"],
+                          summary["rms_joint_error"] + summary["rms_task_error"],
+                          summary["max_joint_error"] + summary["max_task_error"]):
+        print(f"  {name:<12}{r:>14.4g}{m:>14.4g}")
+    if args.out:
+        print(f"log: {args.out}")
+
+
+def _cmd_reproduce(args):
+    from .robot import normalize_name
+    if normalize_name(args.experiment) != "veloce_l1":
+        raise ValueError(f"unknown experiment {args.experiment!r}; available: veloce-l1")
+    from .studies import veloce_l1
+    setup = veloce_l1.PlantSetup(duration=args.duration)
+    out = veloce_l1.run(args.out, setup, progress=None if args.json else
+                        (lambda name, k, n, bars={}: bars.setdefault(name, _progress_bar(name))(k, n)))
+    if args.json:
+        print(json.dumps({k: out[k] for k in ("l1", "extended_l1", "improvement_pct")}))
+        return
+    print(veloce_l1.table(out))
+    print(f"logs, summary.json and figures in {args.out}")
+
+
 def _cmd_benchmark(args):
     from .benchmark import run_core_benchmark
     run_core_benchmark(args.robots or None, json_out=args.json, repeat=args.repeat)
@@ -98,6 +162,23 @@ def build_parser():
     s.add_argument("--csv", required=True)
     s.add_argument("--plot")
     s.set_defaults(func=_cmd_inverse_dynamics)
+
+    s = sub.add_parser("simulate", help="closed-loop simulation of a robot with a controller along a trajectory")
+    s.add_argument("robot")
+    s.add_argument("--controller", required=True)
+    s.add_argument("--trajectory", required=True)
+    s.add_argument("--duration", type=float)
+    s.add_argument("--param", action="append", metavar="KEY=VALUE", help="controller parameter (JSON value)")
+    s.add_argument("--out", help="log file (.npz)")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_simulate)
+
+    s = sub.add_parser("reproduce", help="reproduce a published experiment: veloce-l1 (spec 01 Table 4)")
+    s.add_argument("experiment")
+    s.add_argument("--out", default="out/veloce-l1")
+    s.add_argument("--duration", type=float, help="shorter run for a quick look (default: the whole path)")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_reproduce)
 
     s = sub.add_parser("benchmark", help="median times of closure solve, inverse dynamics, forward-dynamics step")
     s.add_argument("robots", nargs="*")

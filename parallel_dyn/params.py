@@ -28,5 +28,10 @@ def load_params(name: str, with_meta: bool = False) -> dict:
             raise DescriptionError(f"{path}: entry {key!r}: unknown unit {entry['unit']!r} "
                                    f"(known: {sorted(KNOWN_UNITS)})")
         v = entry["value"]
-        out[key] = entry if with_meta else (np.asarray(v, float) if isinstance(v, list) else float(v))
+        if with_meta:
+            out[key] = entry
+        elif isinstance(v, str):  # a name (e.g. the nominal model of a plant), unit "1"
+            out[key] = v
+        else:
+            out[key] = np.asarray(v, float) if isinstance(v, list) else float(v)
     return out

@@ -144,7 +144,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     ref: an object with arrays t (N,), qa, va, aa (N, n_act), optionally x (N, n_task), q (N, nq)
     (full configurations of the reference, used as closure guesses) and tau_ff (N, n_act); one sample
     per control period. The plant starts on the reference (closure solved with the plant's own geometry)
-    unless q0, v0 are given. Raises SimulationDiverged with the time, the quantity and the last finite state.
+    unless q0, v0 are given. `progress(k, n)` is called every 1000 control steps.
+    Raises SimulationDiverged with the time, the quantity and the last finite state.
     """
     o = options or SimulationOptions()
     t_ref = np.asarray(ref.t, float)
@@ -215,6 +216,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
 
     for k in range(n_steps):
         t = t_ref[k]
+        if progress is not None and k % 1000 == 0:
+            progress(k, n_steps)
         if not payload_done and t >= o.payload.time:
             _add_payload(m, plant, o.payload)
             payload_done = True
@@ -261,6 +264,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
                                      f"last logged actuated positions {L['qa'][max(0, k // o.log_every - 1)].tolist()}")
     wall = time.perf_counter() - wall0
+    if progress is not None:
+        progress(n_steps, n_steps)
     L["closure_residual"] = _fill_nan(L["closure_residual"])
     signals = {**L, **(sig_logs or {})}
     duration = n_steps * o.dt_control

@@ -322,7 +322,8 @@ class ActuatedReference:
     qa: np.ndarray
     va: np.ndarray
     aa: np.ndarray
-    q: np.ndarray
+    q: np.ndarray | None = None  # None when computed in closed form (no full configurations)
+    tau_ff: np.ndarray | None = None  # nominal inverse dynamics along the reference, if precomputed
 
     def __len__(self):
         return len(self.t)

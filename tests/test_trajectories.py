@@ -261,3 +261,19 @@ def test_sample_actuated_names_the_failing_instant(robots):
         T.sample_actuated(r, rd, far, [[0.0, 1.0]])
     with pytest.raises(InputError):
         T.sample_actuated(r, rd, far, [0.0, np.nan])
+
+
+def test_veloce_closed_form_actuated_reference_equals_sampled():
+    import parallel_dyn as pd
+    from parallel_dyn import trajectories as T
+    from parallel_dyn.analytic import veloce as vb
+    r = pd.load("veloce")
+    tr = T.get("veloce", "pick-and-place")
+    ts = np.linspace(0.12, 1.55, 23)  # inside moves, not only dwells
+    ref = T.sample_actuated(r, r.create_data(), tr, ts)
+    assert np.abs(ref.va).max() > 1.0
+    for k, t in enumerate(ts):
+        q, qd, qdd = vb.actuated_reference(*tr(t))
+        np.testing.assert_allclose(q, ref.qa[k], atol=1e-9)
+        np.testing.assert_allclose(qd, ref.va[k], atol=1e-8)
+        np.testing.assert_allclose(qdd, ref.aa[k], atol=1e-6 * max(1, np.abs(qdd).max()))

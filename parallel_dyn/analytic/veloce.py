@@ -299,3 +299,14 @@ def simplified_model(q, qd, p=None, r_Ga=None, I_a=None, *, X):
     C = J.T @ Mp @ Jd
     G = J.T @ (Mp @ np.array([0.0, 0.0, p["g"], 0.0])) + arm_mass_moment(p, r_Ga) * p["g"] * np.cos(q)
     return M, C, G
+
+
+def actuated_reference(X, Xd, Xdd, p=None):
+    """Actuated position, velocity, acceleration (each (4,)) for a task sample, in closed form:
+    q = IK(X) (eqs 6-12), qd = J^-1 Xd, qdd = J^-1 (Xdd - Jd qd)."""
+    p = _params(p)
+    q = inverse_kinematics(X, p)
+    Jinv = jacobian_inverse(q, X, p)
+    qd = Jinv @ np.asarray(Xd, float)
+    qdd = Jinv @ (np.asarray(Xdd, float) - jacobian_dot(q, qd, X, Xd, p) @ qd)
+    return q, qd, qdd

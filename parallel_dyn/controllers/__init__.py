@@ -11,3 +11,4 @@ from . import classical, l1  # noqa: F401  (registers the controllers)
 from .base import (Controller, FunctionModel, Measurement, NominalModel, Reference, create, get,  # noqa: F401
                    names, register)
 from .filters import LowPassFilter, proj, proj_box, proj_update  # noqa: F401
+from .adaptive import FunctionRegressorModel, RegressorModel  # noqa: F401  (registers the adaptive controllers)
