@@ -93,11 +93,11 @@ def task_drift(robot: Robot, rd: RobotData, q, v) -> np.ndarray:
 
 
 def task_error(robot: Robot, x, x_ref) -> np.ndarray:
-    """x - x_ref with angles wrapped to (-pi, pi]."""
+    """x - x_ref with angles wrapped to (-pi, pi]; x, x_ref (n_task,) or (N, n_task)."""
     e = np.asarray(x, float) - np.asarray(x_ref, float)
     for k, c in enumerate(robot.task.coordinates):
         if c in _ROT:
-            e[k] = (e[k] + np.pi) % (2 * np.pi) - np.pi
+            e[..., k] = (e[..., k] + np.pi) % (2 * np.pi) - np.pi
     return e
 
 

@@ -24,6 +24,18 @@ class ClosedChainModel:
         am = dynamics.actuated_model(r, rd, q, v)
         return am.M, am.c, am.g
 
+    def task_dynamics(self, qa, va):
+        """(x, xd, Lambda, mu, p, J) at (qa, va): task pose and velocity by forward kinematics and the
+        task-space model tau_a = J^T (Lambda xdd + mu + p) of `dynamics.task_model`."""
+        r, rd = self.robot, self.rd
+        q = kinematics.complete_configuration(r, rd, qa)
+        v = kinematics.velocity_map(r, rd, q) @ np.asarray(va, float)
+        tm = dynamics.task_model(r, rd, q, v)
+        return kinematics.task_pose(r, rd, q), tm.J @ np.asarray(va, float), tm.Lambda, tm.mu, tm.p, tm.J
+
+    def task_error(self, x, x_ref):
+        return kinematics.task_error(self.robot, x, x_ref)
+
     def inverse_dynamics(self, qa, va, aa):
         M, c, g = self.dynamics(qa, va)
         return M @ aa + c + g

@@ -83,12 +83,21 @@ class Robot:
         self._task_joint = [(m.joints[self._joint_id(jc.joint)].idx_q, m.joints[self._joint_id(jc.joint)].idx_v,
                              jc.scale) for jc in task.joint_coordinates]
 
+        self._build_closures()
+        self.q_home = self._home_guess()
+
+    def _build_closures(self, perturb_anchor=None):
+        """(Re)build the Pinocchio constraint models; `perturb_anchor(SE3) -> SE3` edits every anchor
+        placement (used to perturb geometry)."""
+        m = self.model
         self.constraint_models = pin.StdVec_ConstraintModel()
         self.rigid_constraint_models = pin.StdVec_RigidConstraintModel()
         self.closures = []
         row = 0
-        for c in description.closures:
+        for c in self.description.closures:
             pairs = self._anchor_pairs(c)
+            if perturb_anchor is not None:
+                pairs = [(j1, perturb_anchor(M1), j2, perturb_anchor(M2), six) for j1, M1, j2, M2, six in pairs]
             start = row
             for j1, M1, j2, M2, six in pairs:
                 if six:
@@ -104,7 +113,6 @@ class Robot:
                 self.rigid_constraint_models.append(rcm)
             self.closures.append(Closure(c, slice(start, row), len(pairs)))
         self.nc = row
-        self.q_home = self._home_guess()
 
     # --- sizes --------------------------------------------------------------------------------
     @property
@@ -122,6 +130,10 @@ class Robot:
     @property
     def nv(self) -> int:
         return self.model.nv
+
+    def copy(self) -> "Robot":
+        """An independent robot built from the same description (its model can be edited)."""
+        return Robot(self.description, self.urdf_text, self.urdf_path)
 
     def create_data(self) -> "RobotData":
         return RobotData(self)

@@ -92,6 +92,7 @@ class SimulationOptions:
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0
     log_every: int = 1  # log one control step in `log_every`
+    log_state: bool = True  # also log the full plant state q (nq), v (nv)
 
 
 @dataclass
@@ -180,6 +181,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     fid = plant.task_frame_id
     tau_ff = getattr(ref, "tau_ff", None)
     has_x = getattr(ref, "x", None) is not None
+    has_xd = has_x and getattr(ref, "xd", None) is not None and getattr(ref, "xdd", None) is not None
 
     # sensors
     sens = o.sensors
@@ -204,6 +206,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
          "va_meas": np.empty((n_log, na)), "qa_ref": np.empty((n_log, na)), "va_ref": np.empty((n_log, na)),
          "tau": np.empty((n_log, na)), "x": np.empty((n_log, plant.n_task)),
          "closure_residual": np.empty(n_log)}
+    if o.log_state:
+        L["q"], L["v"] = np.empty((n_log, m.nq)), np.empty((n_log, m.nv))
     if has_x:
         L["x_ref"] = np.asarray(ref.x)[::o.log_every].copy()
     sig_logs = None
@@ -229,7 +233,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             vm += alpha * ((qm - qm_prev) / o.dt_control - vm)
         qm_prev = qm
         # --- controller (zero-order hold over the control period)
-        r = Reference(ref.qa[k], ref.va[k], ref.aa[k], tau_ff=None if tau_ff is None else tau_ff[k])
+        r = Reference(ref.qa[k], ref.va[k], ref.aa[k], *((ref.x[k], ref.xd[k], ref.xdd[k]) if has_xd else (None,) * 3),
+                      tau_ff=None if tau_ff is None else tau_ff[k])
         tau_a = controller.compute(t, Measurement(qm, vm), r)
         if limit is not None:
             tau_a = np.clip(tau_a, -limit, limit)
@@ -240,6 +245,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             pin.forwardKinematics(m, d, q)
             L["x"][i] = kinematics._task_from_placement(plant, _DataView(d), q)
             L["qa"][i], L["va"][i] = q[iqa], v[ia]
+            if o.log_state:
+                L["q"][i], L["v"][i] = q, v
             L["qa_meas"][i], L["va_meas"][i] = qm, vm
             L["qa_ref"][i], L["va_ref"][i], L["tau"][i] = ref.qa[k], ref.va[k], tau_a
             L["closure_residual"][i] = np.linalg.norm(closure.residual(plant, rd, q)) if i % 100 == 0 else np.nan

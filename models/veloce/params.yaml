@@ -54,4 +54,4 @@ vis_point_mass_radius: {value: 0.008, unit: m, source: "ours (visual)", placehol
 # Simulation and control (read by parallel_dyn's simulate/reproduce commands, not by the xacro)
 control_period: {value: 1.0e-4, unit: s, source: "spec 01 11 (10 kHz xPC target)"}
 nominal_model: {value: veloce_simplified, unit: "1", source: "spec 01 6.1 Assumption 2 (the book's controller model)"}
-encoder_counts_per_rev: {value: 20000, unit: "1", source: "spec 01 11: 5000 pulses/rev; x4 quadrature is ours (the book's RMSJ is below one pulse)", placeholder: true}
+encoder_counts_per_rev: {value: 80000, unit: "1", source: "spec 01 11: 5000 pulses/rev; x16 interpolation is ours (the book RMSJ 0.0486 deg is below one 0.072 deg pulse, so the encoder must be interpolated)", placeholder: true}

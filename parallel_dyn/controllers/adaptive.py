@@ -21,6 +21,13 @@ Common parameters of the regressor laws:
 
 Discretisation: forward Euler at the control period dt; the estimate used at sample k is the one
 updated at k-1 (the update of sample k acts from k+1).
+
+Observed in tests/test_adaptive_controllers.py (fourbar closed chain and a 2-DOF arm, 1 kHz control,
+nominal parameters 30 % off): all four laws cut the steady RMS tracking error 6-30x against the same law
+with adaptation off. Adaptive computed torque is the fragile one, as the literature warns: a scalar
+Gamma that moves the small inertia parameters as fast as the gravity ones makes M_hat indefinite and
+the loop diverges; scale Gamma per parameter (e.g. Gamma ~ p0^2) and bound the estimates. With the
+estimated acceleration (filter lag) it tolerates ~3x less adaptation gain than with a sensor.
 """
 from __future__ import annotations
 
@@ -33,7 +40,6 @@ from scipy import linalg
 
 from ..errors import InputError
 from .base import Controller, as_matrix, as_vector, choice, positive_scalar, register
-
 
 
 # --- regressor models ----------------------------------------------------------------------------------
@@ -229,13 +235,12 @@ class AdaptiveComputedTorqueParams:
     p_max: object = None
 
     def validate(self, n_act: int, dt: float) -> None:
-        Kp = as_vector(self.Kp, n_act, "Kp", positive=True)
+        as_vector(self.Kp, n_act, "Kp", positive=True)
         Kd = as_vector(self.Kd, n_act, "Kd", positive=True)
         Psi = as_vector(self.Psi, n_act, "Psi", positive=True)
         if np.any(Psi >= Kd):
             raise InputError(f"Psi must be < Kd on every axis (strict positive realness of "
                              f"(s + Psi)/(s^2 + Kd s + Kp)); got Psi={Psi.tolist()}, Kd={Kd.tolist()}")
-        del Kp
         choice(self.accel, ("auto", "measured", "estimated"), "accel")
         fc = positive_scalar(self.accel_cutoff, "accel_cutoff [Hz]")
         if fc >= 0.5 / dt:
@@ -478,7 +483,7 @@ class MRACAdaptivePDParams:
     Lyapunov weighting (Seraji 1989, the scheme of Nguyen et al.): P from A_m' P + P A_m =
     -diag(q_e, q_ed), weighted error r_i = P12 e_i + P22 ed_i = B' P x (B = [0, 1]'), and
 
-        d_i'  = delta r_i,   Kp_i' = alpha r_i e_i - sigma (Kp_i - Kp0_i),   Kd_i' = beta r_i ed_i - sigma (Kd_i - Kd0_i)
+        d_i' = delta r_i,  Kp_i' = alpha r_i e_i - sigma (Kp_i - Kp0_i),  Kd_i' = beta r_i ed_i - sigma (Kd_i - Kd0_i)
 
     (gradient of V = x'Px + adaptation errors^2 / gains under Seraji's slowly-varying-plant assumption;
     no global proof for the coupled nonlinear plant). d_i is an adaptive bias (gravity, friction).
@@ -525,7 +530,10 @@ class MRACAdaptivePDParams:
         if not np.isfinite(sig) or sig < 0:
             raise InputError(f"sigma: must be a finite number >= 0, got {self.sigma!r}")
         for name, k0 in (("Kp_max", self.Kp0), ("Kd_max", self.Kd0)):
-            b = np.asarray(getattr(self, name), dtype=float)
+            try:
+                b = np.asarray(getattr(self, name), dtype=float)
+            except (TypeError, ValueError):
+                b = np.full(0, np.nan)
             b = np.full(n, float(b)) if b.ndim == 0 else b
             if b.shape != (n,) or np.any(np.isnan(b)) or np.any(b <= 0):
                 raise InputError(f"{name}: expected a scalar or a length-{n} vector of values > 0 (inf allowed)")

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .base import Controller, Reference, as_matrix, as_vector, register
 
 
@@ -104,6 +105,32 @@ class ComputedTorque(Controller):
         self._tau += c
         self._tau += g
         return self._tau
+
+
+@register
+class ComputedTorqueTask(ComputedTorque):
+    """Task-space computed torque: tau = J^T (Lambda_x (xdd_d + Kd (xd_d - xd) + Kp (x_d - x)) + mu + p),
+    with x, xd the nominal model's forward kinematics of the measured (qa, va) and (Lambda_x, mu, p, J)
+    its task-space dynamics (`dynamics.task_model`). Kp [1/s^2], Kd [1/s] act on the task error
+    (angles wrapped). Needs the reference in task space (ref.x, ref.xd, ref.xdd) and a model with
+    `task_dynamics(qa, va) -> (x, xd, Lambda, mu, p, J)` and `task_error(x, x_ref)`."""
+
+    name = "computed_torque_task"
+
+    def _setup(self):
+        if not hasattr(self.model, "task_dynamics"):
+            raise InputError(f"controller {self.name!r} needs a model with task_dynamics(qa, va)")
+        super()._setup()
+
+    def _compute(self, t, qa, va, ref):
+        if ref.x is None:
+            raise InputError(f"controller {self.name!r} needs a task-space reference (x, xd, xdd)")
+        x, xd, Lam, mu, p, J = self.model.task_dynamics(qa, va)
+        n = len(x)
+        Kp = self.Kp if self.Kp.shape[0] == n else np.eye(n) * self.Kp[0, 0]
+        Kd = self.Kd if self.Kd.shape[0] == n else np.eye(n) * self.Kd[0, 0]
+        a = ref.xdd + Kd @ (ref.xd - xd) + Kp @ (-self.model.task_error(x, ref.x))
+        return J.T @ (Lam @ a + mu + p)
 
 
 @dataclass

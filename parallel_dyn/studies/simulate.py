@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import controllers as ctl, metrics, simulation as S, trajectories
+from .. import controllers as ctl, kinematics, metrics, simulation as S, trajectories
 from ..errors import InputError
 from ..nominal import ClosedChainModel, feedforward
 from ..params import load_params
@@ -40,7 +40,7 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
 
 def summary(plant, log) -> dict:
     e_q = log["qa_ref"] - log["qa"]
-    e_x = log["x_ref"] - log["x"]
+    e_x = kinematics.task_error(plant, log["x_ref"], log["x"])
     return {"robot": plant.name, "controller": log.metadata["controller"], "duration_s": float(log.t[-1] + log.t[1]),
             "rms_joint_error": metrics.rms(e_q).tolist(), "max_joint_error": metrics.max_abs(e_q).tolist(),
             "rms_task_error": metrics.rms(e_x).tolist(), "iae_task": metrics.iae(log.t, e_x).per_component.tolist(),

@@ -32,7 +32,7 @@ class PlantSetup:
     motor_friction: tuple = (0.05, 0.15)  # (viscous N m s/rad, Coulomb N m) on q1..q4
     elbow_friction: tuple = (0.002, 0.005)  # on the elbow U joints of the 8 bars
     encoder_counts_per_rev: float | None = None  # default: the robot's parameter file
-    velocity_cutoff_hz: float = 1000.0
+    velocity_cutoff_hz: float = 500.0
     seed: int = 0
     duration: float | None = None  # default: the whole pick-and-place path
 
