@@ -85,6 +85,7 @@ class SimulationOptions:
     friction: Friction | None = None
     sensors: Sensors = field(default_factory=Sensors)
     disturbance: Callable | None = None  # t -> joint efforts (nv,) added to the plant
+    extra_sensors: Callable | None = None  # (q, v) -> dict given to the controller as Measurement.extra
     payload: Payload | None = None
     # Closure drift correction (Kp [1/s^2], Kd [1/s]), critically damped; at dt = 1e-4 it holds the
     # Veloce closure error near 2e-7 m with no measurable effect on tracking (compared with 1e2..1e6).
@@ -235,7 +236,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         # --- controller (zero-order hold over the control period)
         r = Reference(ref.qa[k], ref.va[k], ref.aa[k], *((ref.x[k], ref.xd[k], ref.xdd[k]) if has_xd else (None,) * 3),
                       tau_ff=None if tau_ff is None else tau_ff[k])
-        tau_a = controller.compute(t, Measurement(qm, vm), r)
+        extra = o.extra_sensors(q, v) if o.extra_sensors is not None else {}
+        tau_a = controller.compute(t, Measurement(qm, vm, extra), r)
         if limit is not None:
             tau_a = np.clip(tau_a, -limit, limit)
         tau_full[ia] = tau_a
@@ -277,7 +279,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     signals = {**L, **(sig_logs or {})}
     duration = n_steps * o.dt_control
     meta = {"robot": plant.name, "controller": controller.name, "controller_params": controller.params,
-            "options": {k: v for k, v in dataclasses.asdict(o).items() if k not in ("disturbance",)},
+            "options": {k: v for k, v in dataclasses.asdict(o).items() if k not in ("disturbance", "extra_sensors")},
             "disturbance": _jsonable(o.disturbance) if o.disturbance else None,
             "seed": o.seed, "versions": versions(), "wall_time_s": wall,
             "real_time_factor": duration / wall if wall > 0 else float("inf"),

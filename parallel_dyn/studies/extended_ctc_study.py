@@ -1,0 +1,125 @@
+"""The Monte Carlo study of spec 02 section 10 (Figs 10-11): Extended CTC with sensor configurations
+1-4 under plant-parameter uncertainty at 0-100 % of the maximum perturbation, on Dask.
+
+`parallel-dyn study extended-ctc [--runs 350] [--levels 0,25,50,75,100] [--configs 1,2,3,4]
+[--workers N | --scheduler ADDRESS] [--out DIR] [--json]`
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from .runner import Task, connect, run_tasks, write_json
+
+CONFIGS = ("1", "2", "3", "4")
+FIELDS = ["key", "config", "level", "run", "seed", "duration", "status", "reason", "iae_pos", "iae_pos_norm",
+          "iae_ori", "iae_ori_norm", "wall_s"]
+
+
+def _run(config, level, run, seed, duration):
+    from .extended_ctc import run_one  # imported on the worker
+    return run_one(config, level / 100.0, run, seed, duration=duration)
+
+
+def parse_list(text, what):
+    items = [s.strip() for s in str(text).split(",") if s.strip()]
+    if not items:
+        raise InputError(f"--{what}: empty list")
+    return items
+
+
+def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[Task]:
+    """One task per (configuration, level, run); all configurations of a (level, run) share the plant
+    draw (common random numbers), so configurations are compared on the same plants."""
+    if int(runs) < 1:
+        raise InputError(f"--runs must be >= 1, got {runs}")
+    lv = []
+    for x in levels:
+        try:
+            v = float(x)
+        except ValueError:
+            raise InputError(f"--levels: {x!r} is not a number") from None
+        if not 0.0 <= v <= 100.0:
+            raise InputError(f"--levels: {v:g} is outside [0, 100] (percent of the maximum perturbation)")
+        lv.append(v)
+    for c in configs:
+        if str(c) not in CONFIGS:
+            raise InputError(f"--configs: unknown sensor configuration {c!r}; available: {', '.join(CONFIGS)}")
+    if not duration > 0:
+        raise InputError(f"duration must be > 0, got {duration}")
+    return [Task(f"c{c}-l{v:g}-r{r}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
+                                       "duration": float(duration)})
+            for v in lv for r in range(int(runs)) for c in configs]
+
+
+def summarize(rows: dict, levels, configs) -> dict:
+    """Means (and std, counts, failures) of IAE per configuration and level."""
+    levels = [float(x) for x in levels]
+    out = {"levels": levels, "configs": {}}
+    for c in configs:
+        d = {k: [] for k in ("iae_pos", "iae_ori", "iae_pos_std", "iae_ori_std", "n_ok", "n_failed")}
+        for v in levels:
+            sel = [r for r in rows.values() if str(r["config"]) == str(c) and float(r["level"]) == v]
+            ok = [r for r in sel if r["status"] == "ok"]
+            for k in ("iae_pos", "iae_ori"):
+                vals = np.array([float(r[k]) for r in ok]) if ok else np.array([np.nan])
+                d[k].append(float(np.mean(vals)))
+                d[k + "_std"].append(float(np.std(vals)))
+            d["n_ok"].append(len(ok))
+            d["n_failed"].append(len(sel) - len(ok))
+        out["configs"][str(c)] = d
+    return out
+
+
+def run_study(runs=350, levels=(0, 25, 50, 75, 100), configs=CONFIGS, workers=None, scheduler=None,
+              out="out/extended-ctc", seed=0, duration=3.5, progress=True) -> dict:
+    tasks = make_tasks(runs, levels, configs, seed, duration)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    client = connect(workers, scheduler)
+    try:
+        rows = run_tasks(_run, tasks, out / "runs.csv", FIELDS, client, progress=progress)
+    finally:
+        cluster = getattr(client, "cluster", None)
+        client.close()
+        if cluster is not None and scheduler is None:
+            cluster.close()
+    keys = {t.key for t in tasks}
+    summary = summarize({k: r for k, r in rows.items() if k in keys}, levels, configs)
+    summary["runs"], summary["seed"], summary["duration_s"] = int(runs), int(seed), float(duration)
+    write_json(out / "summary.json", summary)
+    plot(summary, out / "fig10_11_iae.png")
+    return summary
+
+
+def table(summary) -> str:
+    lines = [f"{'config':>6}{'level %':>9}{'IAE pos (mean +- std)':>26}{'IAE ori (mean +- std)':>26}{'ok':>6}{'failed':>7}"]
+    for c, d in summary["configs"].items():
+        for i, v in enumerate(summary["levels"]):
+            lines.append(f"{c:>6}{v:>9g}{d['iae_pos'][i]:>16.5g} +- {d['iae_pos_std'][i]:<6.2g}"
+                         f"{d['iae_ori'][i]:>16.5g} +- {d['iae_ori_std'][i]:<6.2g}{d['n_ok'][i]:>6}{d['n_failed'][i]:>7}")
+    return "\n".join(lines)
+
+
+def plot(summary, path):
+    from ..plots import _plt
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), dpi=100)
+    lv = summary["levels"]
+    for c, d in summary["configs"].items():
+        for ax, k in zip(axes, ("iae_pos", "iae_ori")):
+            m, s = np.array(d[k]), np.array(d[k + "_std"])
+            ax.errorbar(lv, m, yerr=s, marker="o", capsize=3, label=f"config {c}")
+    axes[0].set_title("Mean positioning IAE (cf. Fig. 10)")
+    axes[1].set_title("Mean orientation IAE (cf. Fig. 11)")
+    axes[0].set_ylabel("IAE position [m s] (sum of x, y, z)")
+    axes[1].set_ylabel("IAE orientation [rad s] (sum of roll, pitch, yaw)")
+    for ax in axes:
+        ax.set_xlabel("Percentage of max. parameter error [%]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

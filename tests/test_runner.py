@@ -1,0 +1,113 @@
+"""The Dask study runner: persistence, resume after a kill, determinism across worker counts, errors."""
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from parallel_dyn.errors import InputError
+from parallel_dyn.studies import extended_ctc_study as study
+from parallel_dyn.studies.runner import StudyError, Task, connect, run_tasks
+
+FIELDS = ["key", "i", "seed", "status", "reason", "value", "wall_s"]
+
+
+def toy_run(i, seed, sleep=0.0):
+    """Deterministic in (seed, i) only; run 3 fails, as a diverged simulation would."""
+    time.sleep(sleep)
+    if i == 3:
+        raise RuntimeError("diverged on purpose")
+    return {"value": float(np.random.default_rng([seed, i]).normal())}
+
+
+def toy_tasks(n, seed=1, sleep=0.0):
+    return [Task(f"r{i}", {"i": i, "seed": seed, "sleep": sleep}) for i in range(n)]
+
+
+@pytest.fixture(scope="module")
+def client2():
+    c = connect(workers=2)
+    yield c
+    c.close()
+    c.cluster.close()
+
+
+def _rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_results_do_not_depend_on_worker_count(tmp_path, client2):
+    c1 = connect(workers=1)
+    try:
+        a = run_tasks(toy_run, toy_tasks(8), tmp_path / "a.csv", FIELDS + ["sleep"], c1, progress=False)
+    finally:
+        c1.close()
+        c1.cluster.close()
+    b = run_tasks(toy_run, toy_tasks(8), tmp_path / "b.csv", FIELDS + ["sleep"], client2, progress=False)
+    assert {k: r.get("value") for k, r in a.items()} == {k: r.get("value") for k, r in b.items()}
+    assert a["r3"]["status"] == "failed" and "diverged on purpose" in a["r3"]["reason"]  # recorded, not dropped
+    assert len(_rows(tmp_path / "a.csv")) == 8
+
+
+def test_resume_after_interruption_runs_exactly_the_missing_runs(tmp_path, client2):
+    path = tmp_path / "runs.csv"
+    run_tasks(toy_run, toy_tasks(4), path, FIELDS + ["sleep"], client2, progress=False)
+    before = path.read_text()
+    with open(path, "a") as f:  # a run killed while its line was being written
+        f.write("r9,9,1,ok,,0.12")
+    done = run_tasks(toy_run, toy_tasks(10), path, FIELDS + ["sleep"], client2, progress=False)
+    rows = _rows(path)
+    keys = [r["key"] for r in rows]
+    assert sorted(keys) == sorted(f"r{i}" for i in range(10)) and len(keys) == len(set(keys))
+    assert path.read_text().startswith(before)  # what was written is kept as it was
+    assert set(done) == set(keys)
+
+
+def test_sigkill_loses_nothing_and_duplicates_nothing(tmp_path):
+    path = tmp_path / "runs.csv"
+    code = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r});"
+            "from test_runner import toy_run, toy_tasks, FIELDS;"
+            "from parallel_dyn.studies.runner import connect, run_tasks;"
+            f"run_tasks(toy_run, toy_tasks(40, sleep=0.2), {str(path)!r}, FIELDS + ['sleep'], connect(workers=2), progress=False)")
+    p = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
+    t0 = time.time()
+    while time.time() - t0 < 120 and (not path.exists() or len(_rows(path)) < 5):
+        time.sleep(0.1)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    n_before = len(_rows(path))
+    assert 5 <= n_before < 40
+    c = connect(workers=2)
+    try:
+        run_tasks(toy_run, toy_tasks(40, sleep=0.2), path, FIELDS + ["sleep"], c, progress=False)
+    finally:
+        c.close()
+        c.cluster.close()
+    keys = [r["key"] for r in _rows(path)]
+    assert len(keys) == 40 == len(set(keys))
+
+
+def test_bad_arguments():
+    with pytest.raises(InputError, match="unknown sensor configuration '7'"):
+        study.make_tasks(2, [0, 50], ["1", "7"], 0, 1.0)
+    with pytest.raises(InputError, match="outside"):
+        study.make_tasks(2, [0, 150], ["1"], 0, 1.0)
+    with pytest.raises(InputError, match="--runs must be >= 1"):
+        study.make_tasks(0, [0], ["1"], 0, 1.0)
+    with pytest.raises(StudyError, match="cannot reach the Dask scheduler"):
+        connect(scheduler="tcp://127.0.0.1:1", timeout=2)
+
+
+def test_tasks_share_plants_across_configurations():
+    t = study.make_tasks(3, [0, 25], ["1", "4"], 5, 1.0)
+    assert len(t) == 12 and len({x.key for x in t}) == 12
+    by = {}
+    for x in t:
+        by.setdefault((x.args["level"], x.args["run"]), set()).add(x.args["config"])
+    assert all(v == {"1", "4"} for v in by.values())
