@@ -60,3 +60,25 @@ def run_core_benchmark(names=None, json_out=False, repeat=200):
               f"{x['closure_solve_us']:>15.1f}{x['inverse_dynamics_us']:>13.1f}{x['fd_step_us']:>10.1f}"
               f"{x['constraintDynamics_us']:>15.1f}{x['rnea_us']:>8.1f}")
     return rows
+
+
+def veloce_extended_l1_rtf(duration: float = 1.0) -> dict:
+    """Real-time factor (simulated s per wall s) of the 10 kHz Veloce closed loop with extended L1,
+    in the veloce-l1 reproduction setup (full plant, friction, payload, encoders); reference sampling
+    and feed-forward precomputation excluded (they are done once per trajectory)."""
+    from . import controllers as ctl, simulation as S, trajectories
+    from .nominal import veloce_book_feedforward
+    from .studies import veloce_l1
+    robot = load("veloce")
+    dt = 1e-4
+    times = np.arange(int(round(duration / dt))) * dt
+    ref = trajectories.sample_actuated(robot, robot.create_data(), trajectories.get("veloce", "pick-and-place"), times)
+    ref.tau_ff = veloce_book_feedforward(ref)
+    opts = veloce_l1.plant_options(robot, veloce_l1.PlantSetup(), dt)
+    out = {}
+    for log_state in (True, False):
+        opts.log_state = log_state
+        log = S.simulate(robot, ctl.create("extended_l1", None, 4, dt, veloce_l1._NoModel()), ref, opts)
+        out["rtf_log_state" if log_state else "rtf"] = log.metadata["real_time_factor"]
+    out["step_us"] = 1e6 * dt / out["rtf"]
+    return out

@@ -128,8 +128,19 @@ def _cmd_reproduce(args):
 
 
 def _cmd_benchmark(args):
-    from .benchmark import run_core_benchmark
-    run_core_benchmark(args.robots or None, json_out=args.json, repeat=args.repeat)
+    from .benchmark import core_timings, run_core_benchmark, veloce_extended_l1_rtf
+    from .robot import robots
+    if args.json and args.simulation:  # one JSON document
+        rows = [core_timings(n, args.repeat) for n in (args.robots or robots())]
+    else:
+        rows = run_core_benchmark(args.robots or None, json_out=args.json, repeat=args.repeat)
+    if args.simulation:
+        sim = veloce_extended_l1_rtf()
+        if args.json:
+            print(json.dumps({"core": rows, "veloce_extended_l1": sim}))
+        else:
+            print(f"Veloce 10 kHz extended L1 (veloce-l1 setup): real-time factor {sim['rtf']:.2f} "
+                  f"({sim['step_us']:.0f} us per control step; {sim['rtf_log_state']:.2f} when logging the full state)")
 
 
 def _cmd_demo(args):
@@ -183,6 +194,7 @@ def build_parser():
     s = sub.add_parser("benchmark", help="median times of closure solve, inverse dynamics, forward-dynamics step")
     s.add_argument("robots", nargs="*")
     s.add_argument("--repeat", type=int, default=200)
+    s.add_argument("--simulation", action="store_true", help="also the real-time factor of the Veloce 10 kHz loop")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_benchmark)
 
