@@ -127,6 +127,24 @@ def _cmd_reproduce(args):
     print(f"logs, summary.json and figures in {args.out}")
 
 
+def _cmd_study(args):
+    from .robot import normalize_name
+    if normalize_name(args.study) != "extended_ctc":
+        raise ValueError(f"unknown study {args.study!r}; available: extended-ctc")
+    from .studies import extended_ctc_study as st
+    if args.workers is not None and args.scheduler:
+        raise ValueError("give --workers or --scheduler, not both")
+    summary = st.run_study(args.runs, st.parse_list(args.levels, "levels"), st.parse_list(args.configs, "configs"),
+                           args.workers, args.scheduler, args.out, args.seed, args.duration, progress=not args.json)
+    if args.json:
+        print(json.dumps({"levels": summary["levels"],
+                          "configs": {c: {"iae_pos": d["iae_pos"], "iae_ori": d["iae_ori"]}
+                                      for c, d in summary["configs"].items()}}))
+        return
+    print(st.table(summary))
+    print(f"runs, summary.json and fig10_11_iae.png in {args.out}")
+
+
 def _cmd_benchmark(args):
     from .benchmark import core_timings, run_core_benchmark, veloce_extended_l1_rtf
     from .robot import robots
@@ -190,6 +208,19 @@ def build_parser():
     s.add_argument("--duration", type=float, help="shorter run for a quick look (default: the whole path)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_reproduce)
+
+    s = sub.add_parser("study", help="Monte Carlo studies on Dask: extended-ctc (spec 02 Figs 10-11)")
+    s.add_argument("study")
+    s.add_argument("--runs", type=int, default=350)
+    s.add_argument("--levels", default="0,25,50,75,100", help="percent of the maximum parameter error")
+    s.add_argument("--configs", default="1,2,3,4", help="sensor configurations of spec 02 Table 2")
+    s.add_argument("--workers", type=int, help="LocalCluster processes (default: number of cores)")
+    s.add_argument("--scheduler", help="address of an existing Dask scheduler, e.g. tcp://host:8786")
+    s.add_argument("--out", default="out/extended-ctc")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--duration", type=float, default=3.5, help="simulated seconds per run")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_study)
 
     s = sub.add_parser("benchmark", help="median times of closure solve, inverse dynamics, forward-dynamics step")
     s.add_argument("robots", nargs="*")
