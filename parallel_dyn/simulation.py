@@ -196,10 +196,14 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     if sens.velocity not in ("exact", "difference"):
         raise InputError(f"sensors.velocity must be 'exact' or 'difference', got {sens.velocity!r}")
 
+    exact = res <= 0
+    res_safe = np.where(exact, 1.0, res)
+
     def measure_q(qa_true):
-        qm = qa_true + (rng.normal(0.0, sens.noise_std, na) if sens.noise_std > 0 else 0.0)
+        qm = qa_true + rng.normal(0.0, sens.noise_std, na) if sens.noise_std > 0 else qa_true.copy()
         if quantize:
-            qm = np.where(res > 0, np.round(qm / np.where(res > 0, res, 1.0)) * res, qm)
+            qk = np.round(qm / res_safe) * res_safe
+            qm = np.where(exact, qm, qk) if exact.any() else qk
         return qm
 
     n_log = (n_steps + o.log_every - 1) // o.log_every
@@ -236,16 +240,17 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         # --- controller (zero-order hold over the control period)
         r = Reference(ref.qa[k], ref.va[k], ref.aa[k], *((ref.x[k], ref.xd[k], ref.xdd[k]) if has_xd else (None,) * 3),
                       tau_ff=None if tau_ff is None else tau_ff[k])
-        extra = o.extra_sensors(q, v) if o.extra_sensors is not None else {}
-        tau_a = controller.compute(t, Measurement(qm, vm, extra), r)
+        if o.extra_sensors is not None:
+            tau_a = controller.compute(t, Measurement(qm, vm, o.extra_sensors(q, v)), r)
+        else:  # inputs are finite arrays of the right size (checked below every step)
+            tau_a = controller.compute_trusted(t, qm, vm, r)
         if limit is not None:
             tau_a = np.clip(tau_a, -limit, limit)
         tau_full[ia] = tau_a
         # --- log (state at the start of the period)
-        if k % o.log_every == 0:
+        logging = k % o.log_every == 0
+        if logging:
             i = k // o.log_every
-            pin.forwardKinematics(m, d, q)
-            L["x"][i] = kinematics._task_from_placement(plant, _DataView(d), q)
             L["qa"][i], L["va"][i] = q[iqa], v[ia]
             if o.log_state:
                 L["q"][i], L["v"][i] = q, v
@@ -258,13 +263,15 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             for n, s in sig.items():
                 sig_logs[f"ctrl_{n}"][i] = s
         # --- plant
-        for _ in range(o.substeps):
+        for sub in range(o.substeps):
             tau = tau_full
             if friction is not None:
                 tau = tau - friction(v)
             if o.disturbance is not None:
                 tau = tau + o.disturbance(t)
             a = pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox)
+            if logging and sub == 0:  # constraintDynamics left the placements of q in d
+                L["x"][i] = kinematics._task_from_placement(plant, _DataView(d), q)
             v = v + h * a
             q = pin.integrate(m, q, h * v)
             t += h

@@ -232,6 +232,11 @@ class Controller(ABC):
             raise InputError(f"controller {self.name!r}: non-finite time t={t!r}")
         return self._compute(t, qa, va, ref).copy()
 
+    def compute_trusted(self, t: float, qa: np.ndarray, va: np.ndarray, ref: Reference) -> np.ndarray:
+        """`compute` without input checks, returning an internal buffer (overwritten by the next call):
+        for a caller such as the simulator that already guarantees finite (n_act,) float arrays."""
+        return self._compute(t, qa, va, ref)
+
     def signals(self) -> dict[str, np.ndarray]:
         """Internal signals worth logging (copies), by name. Empty for static laws."""
         return {}

@@ -1,0 +1,140 @@
+"""Extended computed-torque control (spec 02 §7, eq 66) in control coordinates q_c = [q_a; q_s].
+
+    tau = D (qdd_c,d + Kv ed + Kp e) + C qd_c + G,   e = q_c,d - q_c (angles wrapped), ed = qd_c,d - qd_c
+
+with D (6 x n_c), C qd_c, G of eq 65 from the nominal model (`control_coordinates.ControlCoordinateModel`)
+at the measured q_c, the platform pose from the redundant DKP (eq 24) and q_p from IK (eq 19). The
+references q_c,d, qd_c,d, qdd_c,d come from the task reference (ref.x, ref.xd, ref.xdd) through IK and the
+book maps (eqs 17, 19, 35, 41). Configuration "1" (q_c = q_a) is the classical CTC.
+
+Measurements: meas.qa, meas.va (actuated lengths) and, for configurations with sensed passive joints,
+meas.extra["qs"], meas.extra["vs"] (n_s,) in the order of `ControlCoordinates.sensed_book_idx`
+(`control_coordinates.sensed(q, v, cc)` extracts them from a Pinocchio state).
+
+Gains (spec 02 §10): tuned for 5 % overshoot and 0.05 s peak time of the decoupled error dynamics
+ë + Kv ė + Kp e = 0, see `ctc_gains`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import control_coordinates as ccm
+from ..errors import InputError
+from .base import Controller, Measurement, Reference, as_matrix, register
+
+
+@dataclass(frozen=True)
+class CTCGains:
+    zeta: float  # damping ratio
+    wn: float  # natural frequency [rad/s]
+    Kp: float  # wn^2 [1/s^2]
+    Kv: float  # 2 zeta wn [1/s]
+
+
+def ctc_gains(overshoot: float = 0.05, peak_time: float = 0.05) -> CTCGains:
+    """Gains of ë + Kv ė + Kp e = 0 for a step overshoot M_p (fraction) and peak time t_p [s]:
+        zeta = -ln M_p / sqrt(pi^2 + ln^2 M_p),  wn = pi / (t_p sqrt(1 - zeta^2)),
+        Kp = wn^2,  Kv = 2 zeta wn.
+    5 %, 0.05 s: zeta = 0.6901, wn = 86.82 rad/s, Kp = 7537.6 s^-2, Kv = 119.83 s^-1."""
+    try:
+        mp, tp = float(overshoot), float(peak_time)
+    except (TypeError, ValueError):
+        raise InputError(f"ctc_gains: overshoot and peak_time must be numbers, got {overshoot!r}, {peak_time!r}") from None
+    if not 0.0 < mp < 1.0:
+        raise InputError(f"ctc_gains: overshoot must be a fraction in (0, 1), got {overshoot!r}")
+    if not (math.isfinite(tp) and tp > 0):
+        raise InputError(f"ctc_gains: peak_time must be > 0 s, got {peak_time!r}")
+    ln = math.log(mp)
+    zeta = -ln / math.sqrt(math.pi ** 2 + ln ** 2)
+    wn = math.pi / (tp * math.sqrt(1.0 - zeta ** 2))
+    return CTCGains(zeta, wn, wn * wn, 2.0 * zeta * wn)
+
+
+_BOOK = ctc_gains(0.05, 0.05)
+
+
+@dataclass
+class ExtendedCTCParams:
+    """config: sensor configuration "1".."4" (spec 02 Table 2).
+    Kp [1/s^2], Kv [1/s]: gains on the n_c control-coordinate errors (scalar, length-n_c vector or
+    (n_c, n_c) symmetric PSD matrix); default: 5 % overshoot, 0.05 s peak time (`ctc_gains`)."""
+
+    config: str = "1"
+    Kp: object = _BOOK.Kp
+    Kv: object = _BOOK.Kv
+
+    def validate(self, n_act: int, dt: float) -> None:
+        cc = ccm.configuration(self.config)  # UnknownNameError for a bad name
+        if n_act != 6:
+            raise InputError(f"the Gough-Stewart has 6 actuators, got n_act = {n_act}")
+        as_matrix(self.Kp, cc.n_c, "Kp")
+        as_matrix(self.Kv, cc.n_c, "Kv")
+
+
+@register
+class ExtendedCTC(Controller):
+    """Extended CTC (eq 66). The model must be a `control_coordinates.ControlCoordinateModel` (the nominal
+    robot). Needs the task reference (ref.x, ref.xd, ref.xdd). Signals: x_hat (platform pose from the
+    redundant DKP), dkp_residual (|F_c| [m]), e_qc (control-coordinate error)."""
+
+    name = "extended_ctc"
+    Params = ExtendedCTCParams
+    needs_model = True
+
+    def _setup(self):
+        if not hasattr(self.model, "evaluate") or not hasattr(self.model, "reference"):
+            raise InputError(f"controller {self.name!r} needs a control_coordinates.ControlCoordinateModel, "
+                             f"got {type(self.model).__name__}")
+        self.cc = ccm.configuration(self.params.config)
+        n = self.cc.n_c
+        self.Kp = as_matrix(self.params.Kp, n, "Kp")
+        self.Kv = as_matrix(self.params.Kv, n, "Kv")
+        self._qc = np.zeros(n)
+        self._vc = np.zeros(n)
+        self._e = np.zeros(n)
+
+    def reset(self):
+        self._x_hat = None
+        self._res = 0.0
+        self._e[:] = 0.0
+
+    def compute(self, t: float, meas: Measurement, ref: Reference) -> np.ndarray:
+        self._extra = meas.extra
+        return super().compute(t, meas, ref)
+
+    def _sensed(self, key):
+        ns = self.cc.n_s
+        try:
+            a = np.asarray(self._extra[key], dtype=float)
+        except (KeyError, TypeError):
+            raise InputError(f"controller {self.name!r} (config {self.cc.name}) needs meas.extra[{key!r}]: the "
+                             f"{ns} sensed passive joints {list(self.cc.names[6:])}") from None
+        if a.shape != (ns,) or not np.isfinite(a).all():
+            raise InputError(f"controller {self.name!r}: meas.extra[{key!r}] must be {ns} finite values "
+                             f"({list(self.cc.names[6:])}), got {a.tolist()}")
+        return a
+
+    def _compute(self, t, qa, va, ref: Reference):
+        if ref.x is None or ref.xd is None or ref.xdd is None:
+            raise InputError(f"controller {self.name!r} needs a task-space reference (ref.x, ref.xd, ref.xdd)")
+        cc, qc, vc = self.cc, self._qc, self._vc
+        qc[:6], vc[:6] = qa, va
+        if cc.n_s:
+            qc[6:], vc[6:] = self._sensed("qs"), self._sensed("vs")
+        qcd, vcd, acd = self.model.reference(cc, ref.x, ref.xd, ref.xdd)
+        # the DKP starts from the last estimate (first call: the reference pose)
+        m = self.model.evaluate(cc, qc, vc, x0=np.asarray(ref.x, float) if self._x_hat is None else self._x_hat)
+        self._x_hat, self._res = m.x, float(np.sqrt(m.residual @ m.residual))
+        self._e[:] = cc.wrap(qcd - qc)
+        a = acd + self.Kv @ (vcd - vc) + self.Kp @ self._e
+        np.dot(m.D, a, out=self._tau)
+        self._tau += m.c
+        self._tau += m.g
+        return self._tau
+
+    def signals(self):
+        x = np.full(6, np.nan) if self._x_hat is None else self._x_hat.copy()
+        return {"x_hat": x, "dkp_residual": np.array(self._res), "e_qc": self._e.copy()}

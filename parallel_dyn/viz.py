@@ -1,0 +1,350 @@
+"""Meshcat viewer: a robot from its URDF visual geometry in a closed-loop configuration, simulation logs
+as meshcat animations, desired and actual platform paths, live updates, self-contained HTML pages.
+
+    from parallel_dyn import load, viz
+    v = viz.Viewer(load("veloce"))          # starts a meshcat server on loopback (port 7000 or next free)
+    v.url()                                 # open it in a browser
+    v.animate(log, speed=0.25)              # a SimulationLog (or (N, nq) configurations and times t)
+    v.draw_task_paths(log)                  # desired (x_ref) and actual (x) platform paths
+    v.save_html("veloce.html")              # one file, three.js inlined, works offline
+    v.close()
+
+meshcat is imported only when a Viewer is made. Framing: meshcat 0.3.2's orbit controls always turn
+about the scene origin, so `frame_camera` translates the whole scene (robot, paths, grid and axes
+together) to put the centre of the robot's bounding box at the origin, then places the camera at a
+distance that fits the bounding sphere in the field of view. World coordinates of the drawn objects
+are unchanged relative to each other.
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .errors import InputError
+from .robot import Robot
+
+ROOT = "parallel_dyn"  # meshcat node holding everything we draw (shifted by frame_camera)
+ROBOT_NODE = ROOT + "/robot"
+PATHS_NODE = ROOT + "/paths"
+FPS = 30
+_FOV_DEG = 75.0  # meshcat's default perspective camera (vertical field of view)
+PATH_COLORS = {"desired": 0x22AA22, "actual": 0xDD2222}
+
+
+def closed_configuration(robot: Robot, rd=None) -> np.ndarray:
+    """The robot's home configuration with every loop closed (closure solved from robot.q_home)."""
+    from . import closure
+    return closure.solve_closure(robot, rd or robot.create_data(), robot.q_home)
+
+
+class Viewer:
+    """A robot in meshcat (pinocchio.visualize.MeshcatVisualizer on the robot's visual model).
+
+    robot: a parallel_dyn Robot. open: also open the page in the default browser. zmq_url: connect to a
+    running `meshcat-server` instead of starting one (the server we start is stopped by `close()`).
+    The robot is shown in its closed home configuration and the camera framed on it.
+    """
+
+    def __init__(self, robot: Robot, open: bool = False, zmq_url: str | None = None):
+        import meshcat  # lazy: only viewers need it
+        from pinocchio.visualize import MeshcatVisualizer
+
+        self.robot = robot
+        with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL; url() returns it
+            self.vis = meshcat.Visualizer(zmq_url=zmq_url)
+        self._drain_server_pipes()
+        self.viz = MeshcatVisualizer(robot.model, None, robot.visual_model)
+        self.viz.initViewer(viewer=self.vis)
+        self.viz.loadViewerModel(rootNodeName=ROBOT_NODE)
+        self.q_home = closed_configuration(robot)
+        self.q = self.q_home.copy()
+        self._last_update = -np.inf
+        self._rd = None
+        self.display(self.q_home)
+        self.frame_camera()
+        if open:
+            self.vis.open()
+
+    # --- basics --------------------------------------------------------------------------------------
+    def url(self) -> str:
+        """The page of the live viewer (http://127.0.0.1:PORT/static/)."""
+        return self.vis.url()
+
+    def display(self, q) -> None:
+        """Place every body at configuration q (nq,)."""
+        q = np.asarray(q, float)
+        if q.shape != (self.robot.nq,) or not np.all(np.isfinite(q)):
+            raise InputError(f"{self.robot.name}: display needs a finite configuration of size {self.robot.nq}, "
+                             f"got shape {q.shape}")
+        self.viz.display(q)
+        self.q = q.copy()
+
+    def close(self) -> None:
+        """Stop the meshcat server this viewer started (no-op when connected to an external one)."""
+        proc = getattr(self.vis.window, "server_proc", None)
+        if proc is not None and proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __repr__(self):
+        return f"Viewer({self.robot.name!r} at {self.url()})"
+
+    def _drain_server_pipes(self):
+        """The server subprocess writes to pipes nobody reads (one line per browser connection); drain
+        them so a long-running server never blocks on a full pipe."""
+        proc = getattr(self.vis.window, "server_proc", None)
+        if proc is None:
+            return
+        for pipe in (proc.stdout, proc.stderr):
+            if pipe is not None:
+                threading.Thread(target=_drain, args=(pipe,), daemon=True).start()
+
+    # --- camera ------------------------------------------------------------------------------------------
+    def bounding_box(self, q=None) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) corners [m] of the world-aligned box holding every visual geometry at q
+        (default: the closed home configuration)."""
+        m, gm = self.robot.model, self.robot.visual_model
+        d, gd = m.createData(), gm.createData()
+        pin.forwardKinematics(m, d, self.q_home if q is None else np.asarray(q, float))
+        pin.updateGeometryPlacements(m, d, gm, gd)
+        pts = []
+        for k, g in enumerate(gm.geometryObjects):
+            M = gd.oMg[k]
+            try:
+                g.geometry.computeLocalAABB()
+                bb = g.geometry.aabb_local
+                lo, hi = np.array(bb.min_), np.array(bb.max_)
+                corners = np.array(np.meshgrid(*zip(lo, hi))).T.reshape(-1, 3) * np.asarray(g.meshScale)
+                pts.extend(M.act(c) for c in corners)
+            except Exception:  # a geometry without a local box: use its origin
+                pts.append(M.translation)
+        pts = np.array(pts) if pts else np.zeros((1, 3))
+        return pts.min(axis=0), pts.max(axis=0)
+
+    def frame_camera(self, q=None, direction=(1.0, 0.7, 0.45), margin=1.0) -> None:
+        """Frame the robot: scene centre at the bounding box's centre (q default: closed home
+        configuration), camera looking from `direction` (world frame, z up) at a distance where the
+        bounding sphere fills the view (`margin` > 1 leaves more room)."""
+        import meshcat.transformations as tf
+
+        lo, hi = self.bounding_box(q)
+        centre, radius = (lo + hi) / 2, max(np.linalg.norm(hi - lo) / 2, 1e-3)
+        self.scene_offset = -centre
+        T = tf.translation_matrix(self.scene_offset)
+        for node in (ROOT, "/Grid", "/Axes"):
+            self.vis[node].set_transform(T)
+        dirn = np.asarray(direction, float)
+        dirn = dirn / np.linalg.norm(dirn)
+        p = dirn * margin * radius / np.sin(np.radians(_FOV_DEG / 2))
+        # the camera lives in meshcat's y-up frame under /Cameras/default/rotated: (x, z, -y)
+        self.vis["/Cameras/default/rotated/<object>"].set_property("position", [p[0], p[2], -p[1]])
+
+    # --- paths ---------------------------------------------------------------------------------------------
+    def draw_path(self, points, name="desired", color=None, linewidth=2.0) -> None:
+        """Draw a polyline through points (N, 3) [m, world frame] as node `paths/<name>`; extra columns
+        (e.g. orientation task coordinates) are ignored. Colour 0xRRGGBB (default green for 'desired',
+        red for 'actual', blue otherwise)."""
+        import meshcat.geometry as g
+
+        P = np.asarray(points, float)
+        if P.ndim != 2 or P.shape[1] < 3 or len(P) < 2:
+            raise InputError(f"draw_path: need an (N >= 2, 3) array of positions, got shape {P.shape}")
+        P = P[:, :3][np.all(np.isfinite(P[:, :3]), axis=1)]
+        if len(P) < 2:
+            raise InputError("draw_path: fewer than 2 finite points")
+        color = PATH_COLORS.get(name, 0x2255DD) if color is None else int(color)
+        self.vis[f"{PATHS_NODE}/{name}"].set_object(
+            g.Line(g.PointsGeometry(np.ascontiguousarray(P.T, dtype=np.float32)),
+                   g.LineBasicMaterial(color=color, linewidth=linewidth)))
+
+    def task_positions(self, X) -> np.ndarray | None:
+        """The (N, 3) platform positions in task coordinates X (N, n_task), or None when the task has no
+        x, y, z coordinates."""
+        coords = list(self.robot.task.coordinates)
+        if not all(c in coords for c in "xyz"):
+            return None
+        return np.asarray(X, float)[:, [coords.index(c) for c in "xyz"]]
+
+    def frame_positions(self, Q) -> np.ndarray:
+        """Task-frame origins (N, 3) [m] at the configurations Q (N, nq)."""
+        m, d, fid = self.robot.model, self.robot.model.createData(), self.robot.task_frame_id
+        out = np.empty((len(Q), 3))
+        for k, q in enumerate(np.asarray(Q, float)):
+            pin.forwardKinematics(m, d, q)
+            out[k] = pin.updateFramePlacement(m, d, fid).translation
+        return out
+
+    def draw_task_paths(self, log, every=None) -> list[str]:
+        """Draw the desired (log 'x_ref') and actual (log 'x', else the task frame along log 'q') paths of
+        the platform; returns the names drawn. `every`: keep one sample in `every` (default: ~2000 points)."""
+        n = len(log.t)
+        every = every or max(1, n // 2000)
+        drawn = []
+        for name, key in (("desired", "x_ref"), ("actual", "x")):
+            P = self.task_positions(log.signals[key][::every]) if key in log.signals else None
+            if P is None and name == "actual" and "q" in log.signals:
+                P = self.frame_positions(log.signals["q"][::every])
+            if P is not None:
+                self.draw_path(P, name)
+                drawn.append(name)
+        return drawn
+
+    # --- animation -------------------------------------------------------------------------------------------
+    def animate(self, log_or_Q, t=None, speed=1.0, fps=FPS, play=True, loop=True) -> int:
+        """Load a meshcat animation of a motion; returns the number of frames.
+
+        log_or_Q: a SimulationLog (uses its 'q' full configurations, or completes its 'qa' by closure
+        solves when the log has no full state) or an (N, nq) array of configurations at times t (N,) [s].
+        speed: playback speed (1 = real time, 0.25 = four times slower). The log is subsampled to `fps`
+        frames per second of playback (nearest logged sample). Playback controls are in the page's
+        'Animations' menu (play, pause, time scrubber, time scale).
+        """
+        import meshcat.animation as ma
+
+        Q, t = self._motion(log_or_Q, t)
+        if not (np.isfinite(speed) and speed > 0):
+            raise InputError(f"animate: speed must be positive, got {speed}")
+        n_frames = int(np.floor((t[-1] - t[0]) / speed * fps + 1e-9)) + 1
+        t_frames = t[0] + np.arange(n_frames) * speed / fps
+        idx = np.clip(np.searchsorted(t, t_frames), 0, len(t) - 1)
+        idx = np.where((idx > 0) & (np.abs(t[idx - 1] - t_frames) < np.abs(t[idx] - t_frames)), idx - 1, idx)
+        anim = ma.Animation(default_framerate=fps)
+        try:
+            for k, i in enumerate(idx):
+                with anim.at_frame(self.vis, k) as frame:
+                    self.viz.viewer = frame  # record display() into the frame
+                    self.viz.display(Q[i])
+        finally:
+            self.viz.viewer = self.vis
+        self.vis.set_animation(anim, play=play, repetitions=10 ** 6 if loop else 1)
+        return n_frames
+
+    def _motion(self, log_or_Q, t):
+        if hasattr(log_or_Q, "signals"):
+            log = log_or_Q
+            t = np.asarray(log.t, float)
+            if "q" in log.signals:
+                Q = np.asarray(log.signals["q"], float)
+            elif "qa" in log.signals:
+                Q = self._complete(np.asarray(log.signals["qa"], float))
+            else:
+                raise InputError("animate: the log has neither full configurations 'q' nor actuated 'qa'")
+        else:
+            Q = np.asarray(log_or_Q, float)
+            if t is None:
+                raise InputError("animate: give the times t (N,) [s] of the configurations")
+            t = np.asarray(t, float)
+        if Q.ndim != 2 or Q.shape[1] != self.robot.nq:
+            raise InputError(f"animate: configurations must be (N, {self.robot.nq}) for {self.robot.name}, "
+                             f"got shape {Q.shape}")
+        if t.shape != (len(Q),) or len(t) < 1 or np.any(np.diff(t) < 0) or not np.all(np.isfinite(t)):
+            raise InputError(f"animate: t must be {len(Q)} non-decreasing finite times, got shape {t.shape}")
+        return Q, t
+
+    def _complete(self, QA):
+        from . import kinematics
+        rd = self.robot.create_data()
+        Q, guess = np.empty((len(QA), self.robot.nq)), self.q_home
+        for k, qa in enumerate(QA):
+            guess = Q[k] = kinematics.complete_configuration(self.robot, rd, qa, q_guess=guess)
+        return Q
+
+    # --- live ----------------------------------------------------------------------------------------------
+    def update(self, q, min_interval=1.0 / FPS) -> bool:
+        """Display q unless the last update was less than `min_interval` [s, wall clock] ago; returns
+        whether it was displayed. Cheap enough to call every simulation step."""
+        now = time.perf_counter()
+        if now - self._last_update < min_interval:
+            return False
+        self._last_update = now
+        self.display(q)
+        return True
+
+    def simulation_hook(self, every=100, chain=None):
+        """A `SimulationOptions.extra_sensors` callable that shows the plant every `every` control steps
+        (rate-limited to ~30 Hz) and returns `chain(q, v)` (or {}):
+
+            opts = SimulationOptions(extra_sensors=viewer.simulation_hook(every=200))
+        """
+        count = [0]
+
+        def hook(q, v):
+            if count[0] % every == 0:
+                self.update(q)
+            count[0] += 1
+            return chain(q, v) if chain is not None else {}
+        return hook
+
+    # --- export --------------------------------------------------------------------------------------------
+    def static_html(self) -> str:
+        """A self-contained HTML page of the current scene (and animation, if any), ~1 MB."""
+        return self.vis.static_html()
+
+    def save_html(self, path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(self.static_html(), encoding="utf-8")
+        return path
+
+
+def _drain(pipe):
+    for _ in iter(pipe.readline, b""):
+        pass
+
+
+def _load_robot(name_or_path):
+    from .robot import load, load_urdf
+    p = Path(str(name_or_path))
+    return load_urdf(p) if p.suffix == ".urdf" and p.is_file() else load(str(name_or_path))
+
+
+def view_command(robot_name, log=None, html=None, speed=1.0, out=None) -> int:
+    """`parallel-dyn view ROBOT [--log FILE] [--html FILE]`.
+
+    ROBOT: a shipped robot name or a .urdf file. --log: a simulation log (.npz) of that robot, animated
+    with its desired and actual paths. Without --html: start the meshcat server, print the URL and serve
+    until Ctrl-C (clean exit); with --html: write the self-contained page and exit. Returns 0.
+    """
+    from .simulation import load_log
+    out = out or sys.stdout
+    robot = _load_robot(robot_name)
+    L = None
+    if log is not None:
+        L = load_log(log)
+        logged = L.metadata.get("robot")
+        if logged is not None and logged != robot.name:
+            raise InputError(f"{log}: the log is of robot {logged!r}, not {robot.name!r}")
+    viewer = Viewer(robot)
+    try:
+        if L is not None:
+            viewer.draw_task_paths(L)
+            n = viewer.animate(L, speed=speed)
+            print(f"{robot.name}: {n} animation frames from {log} ({L.t[-1] - L.t[0]:.3g} s at speed {speed:g})",
+                  file=out)
+        if html is not None:
+            p = viewer.save_html(html)
+            print(f"wrote {p}", file=out)
+            return 0
+        print(f"meshcat viewer of {robot.name}: {viewer.url()}", file=out)
+        print("serving; press Ctrl-C to stop", file=out, flush=True)
+        try:
+            while True:
+                time.sleep(0.5)
+        except KeyboardInterrupt:
+            print("stopped", file=out)
+        return 0
+    finally:
+        viewer.close()
