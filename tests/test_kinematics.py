@@ -198,3 +198,37 @@ def test_veloce_jacobian_full_rank_over_the_workspace(robots):
         worst = min(worst, s["sigma_min_actuated"])
         assert s["cond_passive"] < 1e3  # rigid when the motors are locked
     assert worst > 0.05  # measured 0.089 (m/rad or rad/rad): far from rank loss
+
+
+def _fourbar_with_closure(tmp_path, ctype, rpy="0 0 0", link2="rocker", xyz2="0.8 0 0"):
+    import re
+    from parallel_dyn.robot import URDF_DIR
+    text = (URDF_DIR / "fourbar.urdf").read_text()
+    text = re.sub(r"<loop_closure.*?</loop_closure>",
+                  f'<loop_closure name="loop" type="{ctype}"><link1 link="coupler" xyz="1 0 0" rpy="{rpy}"/>'
+                  f'<link2 link="{link2}" xyz="{xyz2}" rpy="{rpy}"/></loop_closure>', text, flags=re.S)
+    path = tmp_path / f"fourbar_{ctype}.urdf"
+    path.write_text(text)
+    return pd.load_urdf(path)
+
+
+def test_revolute_closure_gives_the_same_mechanism(robots, tmp_path):
+    """A revolute closure about the joint axis (y, i.e. the anchor frames' z rotated onto y) is the
+    real four-bar's pin joint: same mobility and same forward kinematics as the point closure."""
+    r_rev = _fourbar_with_closure(tmp_path, "revolute", rpy="-1.5707963267948966 0 0")
+    assert r_rev.nc == 6 and r_rev.closures[0].n_models == 2
+    r_pt = robots["fourbar"]
+    rd_rev, rd_pt = r_rev.create_data(), r_pt.create_data()
+    for qa in np.linspace(0.0, 1.0, 6):
+        x_rev, q_rev = K.forward_kinematics(r_rev, rd_rev, [qa])
+        x_pt, _ = K.forward_kinematics(r_pt, rd_pt, [qa])
+        np.testing.assert_allclose(x_rev, x_pt, atol=1e-10)
+        assert K.mobility(r_rev, rd_rev, q_rev) == 1
+
+
+def test_weld_closure_locks_the_loop(tmp_path):
+    r = _fourbar_with_closure(tmp_path, "weld", xyz2="0.2 0 0")  # assemblable: coupler along the rocker
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home, fixed_v=[])  # the crank must move to weld the frames
+    assert r.nc == 6 and K.mobility(r, rd, q) == 0
+    assert np.linalg.norm(closure.residual(r, rd, q)) < 1e-10
