@@ -75,9 +75,11 @@ def test_sigkill_loses_nothing_and_duplicates_nothing(tmp_path):
             "from test_runner import toy_run, toy_tasks, FIELDS;"
             "from parallel_dyn.studies.runner import connect, run_tasks;"
             f"run_tasks(toy_run, toy_tasks(40, sleep=0.2), {str(path)!r}, FIELDS + ['sleep'], connect(workers=2), progress=False)")
-    p = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
+    p = subprocess.Popen([sys.executable, "-c", code], start_new_session=True, stderr=subprocess.PIPE)
     t0 = time.time()
     while time.time() - t0 < 120 and (not path.exists() or len(_rows(path)) < 5):
+        if p.poll() is not None:
+            pytest.fail(f"the study process ended before it was killed: {p.stderr.read().decode()[-2000:]}")
         time.sleep(0.1)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
