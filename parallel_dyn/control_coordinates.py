@@ -230,6 +230,13 @@ def _Edot(psi, psid):
                      [-cb * bd, 0.0, 0.0]])
 
 
+def _cols(cols):
+    """(6,3) array from three (6,) columns."""
+    out = np.empty((len(cols[0]), 3))
+    out[:, 0], out[:, 1], out[:, 2] = cols
+    return out
+
+
 def _skew_batch(v):
     """(k,3,3) skew matrices of the rows of v (k,3)."""
     S = np.zeros(v.shape[:-1] + (3, 3))
@@ -269,9 +276,9 @@ def _legs_position(x, p):
         i = int(np.argmin(np.abs(cp)))
         raise SingularityError(f"leg {i + 1}: cos(phi) = {cp[i]:.3g}, the leg is vertical (det J_q_i = 0)")
     z = np.zeros(N_LEGS)
-    u = np.column_stack([ct * cp, st * cp, sp])
-    ut = np.column_stack([-st * cp, ct * cp, z])
-    up = np.column_stack([-ct * sp, -st * sp, cp])
+    u = _cols([ct * cp, st * cp, sp])
+    ut = _cols([-st * cp, ct * cp, z])
+    up = _cols([-ct * sp, -st * sp, cp])
     Ainv = np.stack([u, ut / (l * cp * cp)[:, None], up / l[:, None]], axis=1)  # (6,3,3) rows
     Jx = np.zeros((N_LEGS, 3, 6))
     Jx[:, :, :3] = np.eye(3)
@@ -291,15 +298,15 @@ def _legs_result(s, xd):
     xd = np.asarray(xd, dtype=float)
     qd = Ji @ xd  # (6,3)
     ld, td, pd_ = qd[:, 0], qd[:, 1], qd[:, 2]
-    utt = np.column_stack([-ct * cp, -st * cp, z])
-    utp = np.column_stack([st * sp, -ct * sp, z])
+    utt = _cols([-ct * cp, -st * cp, z])
+    utp = _cols([st * sp, -ct * sp, z])
     ud = ut * td[:, None] + up * pd_[:, None]
     udt = utt * td[:, None] + utp * pd_[:, None]
     udp = utp * td[:, None] - u * pd_[:, None]
     Ad = np.stack([ud, ld[:, None] * ut + l[:, None] * udt, ld[:, None] * up + l[:, None] * udp], axis=2)
     Ed = _Edot(x[3:], xd[3:])
     omega = E @ xd[3:]
-    Rdd = np.cross(omega, Rd)
+    Rdd = _cross(np.broadcast_to(omega, Rd.shape), Rd)
     Jxd = np.zeros((N_LEGS, 3, 6))
     Jxd[:, :, 3:] = -_skew_batch(Rdd) @ E - _skew_batch(Rd) @ Ed
     Jid = s["Ainv"] @ (Jxd - Ad @ Ji)
@@ -312,39 +319,65 @@ class DKPResult(NamedTuple):
     residual: np.ndarray  # (n_c,) F_c(q_c, x) at the solution [m]
 
 
+def _cross(a, b):
+    """Row-wise cross product of (k,3) arrays (np.cross is slow for small arrays)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+class _DKPData:
+    """The measurement-dependent constants of F_c (trig of the measured angles), computed once per solve."""
+
+    def __init__(self, cc, qc, p):
+        qb = np.zeros(18)
+        qb[cc.book_idx] = qc
+        self.idx, self.p, self.lm = cc.book_idx, p, qb[:6]
+        self.st, self.ct = np.sin(qb[6:12]), np.cos(qb[6:12])
+        self.sp, self.cp = np.sin(qb[12:]), np.cos(qb[12:])
+        self.W = np.zeros((18, 3))  # rows w_k with F_k = w_k . l_i(x) (theta rows: constant)
+        self.W[6:12, 0], self.W[6:12, 1] = self.st, -self.ct
+        self.W[12:, 2] = -self.cp
+
+    def __call__(self, x, jacobian=True):
+        R, E = _rot(x[3:]), _E(x[3:])
+        Rd = self.p["d"] @ R.T
+        L = x[:3] + Rd - self.p["a"]
+        n = np.sqrt(np.einsum("ij,ij->i", L, L))
+        rho = np.hypot(L[:, 0], L[:, 1])
+        F = np.concatenate([n - self.lm, L[:, 0] * self.st - L[:, 1] * self.ct,
+                            rho * self.sp - L[:, 2] * self.cp])[self.idx]
+        if not jacobian:
+            return F
+        # d(w . l_i)/dx = [w, (R d_i x w)^T E] for a row vector w (derivative of w itself: see below)
+        W = self.W
+        W[:6] = L / n[:, None]  # d||l||/dl
+        W[12:, 0], W[12:, 1] = L[:, 0] * self.sp / rho, L[:, 1] * self.sp / rho  # d rho/dl * sin phi
+        Wk = W[self.idx]
+        J = np.empty((len(self.idx), 6))
+        J[:, :3] = Wk
+        J[:, 3:] = _cross(np.concatenate([Rd, Rd, Rd])[self.idx], Wk) @ E
+        return F, J
+
+
 def dkp_residual(cc: ControlCoordinates, qc, x, p=None, jacobian=True):
     """F_c(q_c, x) (n_c,) [m] and dF_c/dx (n_c, 6), rows in q_c order (eq 24), with the residual forms
         ||l_i(x)|| - l_i,   l_ix sin theta_i - l_iy cos theta_i,   rho_i sin phi_i - l_iz cos phi_i
     (rho_i = sqrt(l_ix^2 + l_iy^2)): eqs 21-22 multiplied by cos, free of the tan singularities."""
-    p = TABLE1 if p is None else p
-    R, E = _rot(x[3:]), _E(x[3:])
-    Rd = p["d"] @ R.T
-    L = x[:3] + Rd - p["a"]
-    qb = np.zeros(18)
-    qb[cc.book_idx] = qc
-    lm, tm, pm = qb[:6], qb[6:12], qb[12:]
-    st, ct, sp, cp = np.sin(tm), np.cos(tm), np.sin(pm), np.cos(pm)
-    n = np.sqrt(np.einsum("ij,ij->i", L, L))
-    rho = np.hypot(L[:, 0], L[:, 1])
-    F = np.concatenate([n - lm, L[:, 0] * st - L[:, 1] * ct, rho * sp - L[:, 2] * cp])[cc.book_idx]
-    if not jacobian:
-        return F
-    # d(w_i . l_i)/dx = [w_i, (R d_i x w_i)^T E] for a fixed row vector w_i
-    W = np.concatenate([L / n[:, None], np.column_stack([st, -ct, np.zeros(6)]),
-                        np.column_stack([L[:, 0] * sp / rho, L[:, 1] * sp / rho, -cp])])[cc.book_idx]
-    Rdk = np.tile(Rd, (3, 1))[cc.book_idx]
-    J = np.hstack([W, np.cross(Rdk, W) @ E])
-    return F, J
+    return _DKPData(cc, np.asarray(qc, float), TABLE1 if p is None else p)(np.asarray(x, float), jacobian)
 
 
-def redundant_dkp(cc: ControlCoordinates, qc, x0=None, p=None, tol=1e-12, max_iter=30,
+def redundant_dkp(cc: ControlCoordinates, qc, x0=None, p=None, tol=1e-11, max_iter=30,
                   _iterations=None) -> DKPResult:
-    """Pose x minimising ||F_c(q_c, x)|| (eq 24; exact solution when q_c is consistent), by Gauss-Newton
-    with backtracking, from x0 (default: the home pose). Overdetermined when n_c > 6.
-    Raises ClosureError if the iteration does not converge (step below `tol` in max_iter iterations)."""
+    """Pose x minimising ||F_c(q_c, x)|| (eq 24; the exact solution when q_c is consistent), by Gauss-Newton
+    with backtracking on the cost, from x0 (default: the home pose). Overdetermined when n_c > 6.
+    Converged when the Gauss-Newton step is below `tol` (m, rad). Raises ClosureError otherwise."""
     qc = vector(qc, cc.n_c, f"control coordinates q_c (config {cc.name})")
     x = HOME.copy() if x0 is None else np.array(vector(x0, 6, "x0"), dtype=float)
-    F, J = dkp_residual(cc, qc, x, p)
+    fun = _DKPData(cc, qc, TABLE1 if p is None else p)
+    F, J = fun(x)
     cost = F @ F
     for it in range(1, max_iter + 1):
         try:
@@ -352,19 +385,20 @@ def redundant_dkp(cc: ControlCoordinates, qc, x0=None, p=None, tol=1e-12, max_it
         except np.linalg.LinAlgError:
             raise SingularityError(f"redundant DKP (config {cc.name}): singular Jacobian at x = "
                                    f"{np.round(x, 6).tolist()}") from None
+        if np.abs(dx).max() <= tol:  # converged: take the last (tiny) step without a line search
+            x = x + dx
+            if _iterations is not None:
+                _iterations.append(it)
+            return DKPResult(x, fun(x, jacobian=False))
         step = 1.0
         while True:
             xn = x + step * dx
-            Fn, Jn = dkp_residual(cc, qc, xn, p)
+            Fn, Jn = fun(xn)
             cn = Fn @ Fn
             if cn <= cost or step < 1e-3:
                 break
             step *= 0.5
         x, F, J, cost = xn, Fn, Jn, cn
-        if step * np.abs(dx).max() <= tol or cost == 0.0:
-            if _iterations is not None:
-                _iterations.append(it)
-            return DKPResult(x, F)
     raise ClosureError(f"redundant DKP (config {cc.name}) did not converge in {max_iter} iterations: "
                        f"|F_c| = {np.sqrt(cost):.3g} m, last step {np.abs(dx).max():.3g}")
 
@@ -544,7 +578,7 @@ class ControlCoordinateModel:
         a0[self.iv] = mp.T_q_dot @ qdc
         vlin, wb = R.T @ xd[:3], R.T @ (E @ xd[3:])
         Ed = _Edot(x[3:], xd[3:])
-        a0[self.iv_f:self.iv_f + 3] = R.T @ xdd0[:3] - np.cross(wb, vlin)
+        a0[self.iv_f:self.iv_f + 3] = R.T @ xdd0[:3] - pin.skew(wb) @ vlin
         a0[self.iv_f + 3:self.iv_f + 6] = R.T @ (E @ xdd0[3:] + Ed @ xd[3:])
         M = pin.crba(m, d, q)
         M = np.triu(M) + np.triu(M, 1).T

@@ -37,8 +37,11 @@ def setup():
     return r, ref, pd.load("veloce_simplified")
 
 
+GOUGH_STEWART_ONLY = {"extended_ctc"}  # needs the sensed U joints of spec 02 (tests/test_extended_ctc.py)
+
+
 def test_every_controller_has_a_veloce_case():
-    assert set(CASES) == set(ctl.names())
+    assert set(CASES) == set(ctl.names()) - GOUGH_STEWART_ONLY
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

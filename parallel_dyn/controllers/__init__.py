@@ -12,3 +12,4 @@ from .base import (Controller, FunctionModel, Measurement, NominalModel, Referen
                    names, register)
 from .filters import LowPassFilter, proj, proj_box, proj_update  # noqa: F401
 from .adaptive import FunctionRegressorModel, RegressorModel  # noqa: F401  (registers the adaptive controllers)
+from . import extended_ctc  # noqa: F401,E402  (registers extended_ctc, spec 02 eq 66)

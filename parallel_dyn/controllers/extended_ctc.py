@@ -42,7 +42,8 @@ def ctc_gains(overshoot: float = 0.05, peak_time: float = 0.05) -> CTCGains:
     try:
         mp, tp = float(overshoot), float(peak_time)
     except (TypeError, ValueError):
-        raise InputError(f"ctc_gains: overshoot and peak_time must be numbers, got {overshoot!r}, {peak_time!r}") from None
+        raise InputError(f"ctc_gains: overshoot and peak_time must be numbers, got {overshoot!r}, "
+                         f"{peak_time!r}") from None
     if not 0.0 < mp < 1.0:
         raise InputError(f"ctc_gains: overshoot must be a fraction in (0, 1), got {overshoot!r}")
     if not (math.isfinite(tp) and tp > 0):
@@ -95,9 +96,10 @@ class ExtendedCTC(Controller):
         self._qc = np.zeros(n)
         self._vc = np.zeros(n)
         self._e = np.zeros(n)
+        self._extra = {}
 
     def reset(self):
-        self._x_hat = None
+        self._x_hat = self._xd_hat = None
         self._res = 0.0
         self._e[:] = 0.0
 
@@ -125,9 +127,10 @@ class ExtendedCTC(Controller):
         if cc.n_s:
             qc[6:], vc[6:] = self._sensed("qs"), self._sensed("vs")
         qcd, vcd, acd = self.model.reference(cc, ref.x, ref.xd, ref.xdd)
-        # the DKP starts from the last estimate (first call: the reference pose)
-        m = self.model.evaluate(cc, qc, vc, x0=np.asarray(ref.x, float) if self._x_hat is None else self._x_hat)
-        self._x_hat, self._res = m.x, float(np.sqrt(m.residual @ m.residual))
+        # the DKP starts from the last estimate advanced by its velocity (first call: the reference pose)
+        x0 = np.asarray(ref.x, float) if self._x_hat is None else self._x_hat + self.dt * self._xd_hat
+        m = self.model.evaluate(cc, qc, vc, x0=x0)
+        self._x_hat, self._xd_hat, self._res = m.x, m.xd, float(np.sqrt(m.residual @ m.residual))
         self._e[:] = cc.wrap(qcd - qc)
         a = acd + self.Kv @ (vcd - vc) + self.Kp @ self._e
         np.dot(m.D, a, out=self._tau)

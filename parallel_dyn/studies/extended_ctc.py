@@ -1,0 +1,157 @@
+"""One run of the spec 02 §10 simulation protocol: Extended CTC on the Gough-Stewart with a perturbed plant.
+
+    run_one("4", level=0.5, run=17, seed=0) -> {"status": "ok", "iae_pos": ..., "iae_ori": ..., ...}
+
+Protocol (spec 02 §10):
+- Plant: `perturbation.perturbed(load("gough_stewart"), level, plant_seed(seed, level, run))` (uniform
+  draws up to level x (0.1 mm, 0.01 kg, 10 % inertia)), plus the payload m_c = 1 kg, I_c = 0.06 I3 at the
+  TCP from t = 0, plus the friction of eq 68 (plant only): viscous 0.83 N s/m, Coulomb 0.42 N on the six
+  legs; 0.09 N m s/rad, 0.05 N m on the 12 U-joint angles (tanh-smoothed sign, v_smooth = 1e-3).
+- Controller: `extended_ctc` with the sensor configuration, 5 ms control period (zero-order hold), gains
+  from 5 % overshoot / 0.05 s peak time, nominal model = the unperturbed robot without payload and
+  without friction. Exact (noise-free) sensors.
+- Reference: the helix of eq 67, centred at x = -1.5 m (the workspace centre; spec 02 §9: Fig. 9's axes
+  and Table 1 point to the offset lost in extraction; the literal x = 0 centre is `center_x=0`) over
+  3.5 s (the time axes of Figs 12-13; the chapter gives no duration). The plant starts on the reference
+  (its own closure solved for the reference leg lengths, with the reference leg velocities).
+- Integration: the simulator's semi-implicit Euler, `SUBSTEPS` = 40 steps per 5 ms period (h = 0.125 ms),
+  closure drift corrected by Baumgarte (Kp, Kd) = `BAUMGARTE` = (1e6 s^-2, 2000 s^-1) (critically damped,
+  h * 1000 rad/s = 0.125). Measured on 3.5 s runs (configs 1 and 4, levels 0 and 1): the scheme is first
+  order; halving h (80 substeps) changes the position IAE by 0.75 % and the orientation IAE by 0.2 %, and
+  the largest closure gap is 9e-6 m (1.8e-5 m at 20 substeps). The simulator's default Baumgarte
+  (1e4, 200) leaves a 5e-5 m gap at 40 substeps: half the 0.1 mm parameter perturbation, and it makes
+  the sensed joints of the plant inconsistent by that much even at level 0, hence the stiffer setting
+  (its IAE limit for h -> 0 is the same). Level 0, config 4: DKP residual 9e-6 m; level 1: 4.3e-4 m.
+- Metric: IAE of the real platform pose against the reference, position (x, y, z) [m s] and orientation
+  (roll, pitch, yaw) [rad s], both aggregations: `iae_pos`/`iae_ori` = sum of the per-component IAEs,
+  `iae_pos_norm`/`iae_ori_norm` = integral of the Euclidean norm of the error vector.
+"""
+from __future__ import annotations
+
+import functools
+import time
+
+import numpy as np
+import pinocchio as pin
+
+from .. import control_coordinates as ccm, controllers as ctl, kinematics, metrics, simulation as S, trajectories
+from ..errors import InputError, ParallelDynError
+from ..perturbation import perturbed
+from ..robot import load
+
+DT_CONTROL = 5e-3  # s, spec 02 §10
+SUBSTEPS = 40  # integration steps per control period (h = 0.125 ms), see the module docstring
+BAUMGARTE = (1e6, 2000.0)  # closure-drift correction (Kp [1/s^2], Kd [1/s]), see the module docstring
+PAYLOAD_MASS = 1.0  # kg
+PAYLOAD_INERTIA = 0.06  # kg m^2 (times I3)
+FRICTION_ACTUATED = (0.83, 0.42)  # (viscous N s/m, Coulomb N), eq 68
+FRICTION_PASSIVE = (0.09, 0.05)  # (viscous N m s/rad, Coulomb N m), eq 68
+U_JOINTS = tuple(f"leg{i}_{s}" for i in range(1, 7) for s in ("theta", "phi"))
+
+
+def plant_seed(seed: int, level: float, run: int) -> int:
+    """The plant's RNG seed, derived deterministically from (seed, level, run) and nothing else, so every
+    configuration of a (level, run) sees the same plant and results do not depend on scheduling.
+    The level enters in units of 0.01 % (basis points)."""
+    ss = np.random.SeedSequence([int(seed), int(round(float(level) * 1e4)), int(run)])
+    return int(ss.generate_state(1, dtype=np.uint64)[0])
+
+
+@functools.lru_cache(maxsize=4)
+def helix_reference(center_x: float = trajectories.HELIX_CENTER_X, duration: float = 3.5,
+                    dt: float = DT_CONTROL) -> trajectories.ActuatedReference:
+    """The eq-67 helix sampled at the control period with the nominal (Table 1) geometry: x, xd, xdd;
+    leg lengths qa = IK (eq 17), va = J_qa xd, aa = J_qa xdd + J_qa_dot xd (book maps); full Pinocchio
+    configurations q (closure guesses). Cached: treat as read-only."""
+    traj = trajectories.helix(center_x, duration)
+    n = int(round(duration / dt))
+    t = np.arange(n) * dt
+    X, Xd, Xdd = traj.sample(t)
+    robot = _nominal_robot()
+    iq, _, iqf, _ = ccm._pin_layout(None)
+    Qa, Va, Aa = (np.empty((n, 6)) for _ in range(3))
+    Q = np.zeros((n, robot.nq))
+    for k in range(n):
+        lm = ccm.leg_maps(X[k], Xd[k])
+        Qa[k], Va[k] = lm.q[:6], lm.J_q[:6] @ Xd[k]
+        Aa[k] = lm.J_q[:6] @ Xdd[k] + lm.J_q_dot[:6] @ Xd[k]
+        Q[k, iq] = lm.q
+        Q[k, iqf:iqf + 3] = X[k, :3]
+        Q[k, iqf + 3:iqf + 7] = pin.Quaternion(lm.R).coeffs()
+    return trajectories.ActuatedReference(t, X, Xd, Xdd, Qa, Va, Aa, Q)
+
+
+@functools.lru_cache(maxsize=1)
+def _nominal_robot():
+    return load("gough_stewart")
+
+
+def _check_args(config, level, run, duration):
+    cc = ccm.configuration(config)  # UnknownNameError naming the available configurations
+    try:
+        level = float(level)
+    except (TypeError, ValueError):
+        raise InputError(f"level must be a number in [0, 1], got {level!r}") from None
+    if not 0.0 <= level <= 1.0:
+        raise InputError(f"level must be in [0, 1] (fraction of the maximum perturbation), got {level}")
+    if isinstance(run, bool) or not isinstance(run, (int, np.integer)) or run < 0:
+        raise InputError(f"run must be an integer >= 0, got {run!r}")
+    if not (np.isfinite(duration) and duration >= 2 * DT_CONTROL):
+        raise InputError(f"duration must be at least {2 * DT_CONTROL} s, got {duration}")
+    return cc, level
+
+
+def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CENTER_X, substeps=SUBSTEPS,
+          controller_params=None):
+    """(plant, controller, reference, options) of one run, without running it."""
+    cc, level = _check_args(config, level, run, duration)
+    plant = perturbed(load("gough_stewart"), level, seed=plant_seed(seed, level, run))
+    model = ccm.ControlCoordinateModel(_nominal_robot())
+    params = {**(controller_params or {}), "config": cc.name}
+    controller = ctl.create("extended_ctc", params, n_act=6, dt=DT_CONTROL, model=model)
+    ref = helix_reference(float(center_x), float(duration))
+    friction = S.Friction.for_robot(plant, actuated=FRICTION_ACTUATED, passive=FRICTION_PASSIVE,
+                                    passive_joints=U_JOINTS)
+    options = S.SimulationOptions(
+        dt_control=DT_CONTROL, substeps=int(substeps), friction=friction,
+        payload=S.Payload(0.0, PAYLOAD_MASS, PAYLOAD_INERTIA * np.eye(3)),
+        extra_sensors=(lambda q, v: ccm.sensed(q, v, cc)) if cc.n_s else None,
+        baumgarte=BAUMGARTE, log_state=False)
+    return plant, controller, ref, options
+
+
+def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.5,
+            center_x: float = trajectories.HELIX_CENTER_X, substeps: int = SUBSTEPS, controller_params=None,
+            return_log: bool = False) -> dict:
+    """One simulation of the spec 02 §10 protocol (see the module docstring).
+
+    config: "1".."4" (Table 2); level: fraction 0..1 of the maximum parameter errors; run: repetition
+    index; seed: study seed. Returns {"status": "ok", "iae_pos", "iae_pos_norm" [m s], "iae_ori",
+    "iae_ori_norm" [rad s], "iae_qa" [m s] (sum over legs), "max_pos_err" [m], "max_ori_err" [rad],
+    "plant_seed", "sim_wall_s", ...} or, when the simulation diverges or a solver fails,
+    {"status": "failed", "reason": ...}. Bad arguments (unknown config, level outside [0, 1], ...) raise
+    UnknownNameError / InputError. controller_params: extra `extended_ctc` parameters (Kp, Kv; default the
+    5 % / 0.05 s gains). return_log=True adds the SimulationLog under "log"."""
+    cc, level = _check_args(config, level, run, duration)
+    base = {"config": cc.name, "level": level, "run": int(run), "seed": int(seed),
+            "plant_seed": plant_seed(seed, level, run), "duration": float(duration), "center_x": float(center_x)}
+    t0 = time.perf_counter()
+    try:
+        plant, controller, ref, options = build(cc.name, level, run, seed, duration, center_x, substeps,
+                                                controller_params)
+        log = S.simulate(plant, controller, ref, options)
+        e = kinematics.task_error(plant, log["x"], log["x_ref"])
+        if not np.isfinite(e).all():
+            raise ParallelDynError("non-finite task error")
+        ip, io = metrics.iae(log.t, e[:, :3]), metrics.iae(log.t, e[:, 3:])
+        out = {**base, "status": "ok", "reason": "",
+               "iae_pos": ip.sum, "iae_pos_norm": ip.norm, "iae_ori": io.sum, "iae_ori_norm": io.norm,
+               "iae_qa": metrics.iae(log.t, log["qa_ref"] - log["qa"]).sum,
+               "max_pos_err": float(np.abs(e[:, :3]).max()), "max_ori_err": float(np.abs(e[:, 3:]).max()),
+               "sim_wall_s": time.perf_counter() - t0}
+        if return_log:
+            out["log"] = log
+        return out
+    except (ParallelDynError, np.linalg.LinAlgError, FloatingPointError, OverflowError) as exc:
+        return {**base, "status": "failed", "reason": f"{type(exc).__name__}: {exc}",
+                "sim_wall_s": time.perf_counter() - t0}
