@@ -113,3 +113,18 @@ def test_tasks_share_plants_across_configurations():
     for x in t:
         by.setdefault((x.args["level"], x.args["run"]), set()).add(x.args["config"])
     assert all(v == {"1", "4"} for v in by.values())
+
+
+def test_small_extended_ctc_study_on_a_local_cluster(tmp_path):
+    s = study.run_study(runs=2, levels=[0, 100], configs=["1", "4"], workers=2, out=tmp_path, duration=0.3,
+                        progress=False)
+    assert s["levels"] == [0.0, 100.0] and set(s["configs"]) == {"1", "4"}
+    for d in s["configs"].values():
+        assert d["n_ok"] == [2, 2] and d["n_failed"] == [0, 0]
+        assert all(0 < v < 0.01 for v in d["iae_pos"] + d["iae_ori"])
+    rows = _rows(tmp_path / "runs.csv")
+    assert len(rows) == 8
+    s2 = study.run_study(runs=2, levels=[0, 100], configs=["1", "4"], workers=1, out=tmp_path, duration=0.3,
+                         progress=False)  # resumes: nothing left to run, same numbers
+    assert _rows(tmp_path / "runs.csv") == rows and s2["configs"] == s["configs"]
+    assert (tmp_path / "fig10_11_iae.png").stat().st_size > 10_000

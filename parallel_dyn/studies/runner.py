@@ -93,7 +93,7 @@ def _call(fn, task: Task) -> dict:
     out.setdefault("status", "ok")
     out.setdefault("reason", "")
     out["wall_s"] = time.perf_counter() - t0
-    return {"key": task.key, **task.args, **out}
+    return {**out, **task.args, "key": task.key}  # the task's own arguments win over echoed ones
 
 
 def connect(workers: int | None = None, scheduler: str | None = None, timeout: float = 10.0):
