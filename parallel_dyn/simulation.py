@@ -90,6 +90,10 @@ class SimulationOptions:
     # Closure drift correction (Kp [1/s^2], Kd [1/s]), critically damped; at dt = 1e-4 it holds the
     # Veloce closure error near 2e-7 m with no measurable effect on tracking (compared with 1e2..1e6).
     baumgarte: tuple = (1e4, 200.0)
+    # Project (q, v) back onto the closure manifold after every control period (minimal-norm
+    # Gauss-Newton on q, then v -= J^+ J v): removes the integrator's closure drift that Baumgarte only
+    # damps. Costs ~0.1 ms per projection: for slow control rates (Gough-Stewart 5 ms), not 10 kHz.
+    project: bool = False
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0
     log_every: int = 1  # log one control step in `log_every`
@@ -275,6 +279,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             v = v + h * a
             q = pin.integrate(m, q, h * v)
             t += h
+        if o.project and plant.nc:
+            q, v = project_state(plant, rd, q, v)
         if not (np.isfinite(v).all() and np.isfinite(q).all()) or np.abs(v).max() > o.v_max:
             bad = "non-finite state" if not np.isfinite(v).all() else f"|v| = {np.abs(v).max():.3g} > v_max"
             raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
@@ -292,6 +298,16 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             "real_time_factor": duration / wall if wall > 0 else float("inf"),
             "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
     return SimulationLog(t_ref[::o.log_every].copy(), signals, json.loads(json.dumps(meta, default=_jsonable)))
+
+
+def project_state(robot: Robot, rd, q, v, iterations: int = 2):
+    """(q, v) moved to the nearest closure-consistent state (minimal-norm corrections)."""
+    for _ in range(iterations):
+        r, J = closure.residual_and_jacobian(robot, rd, q)
+        q = pin.integrate(robot.model, q, -np.linalg.lstsq(J, r, rcond=1e-10)[0])
+    _, J = closure.residual_and_jacobian(robot, rd, q)
+    v = v - np.linalg.lstsq(J, J @ v, rcond=1e-10)[0]
+    return q, v
 
 
 class _DataView:

@@ -128,3 +128,13 @@ def test_log_round_trip(tmp_path):
     assert "pinocchio" in back.metadata["versions"]
     z = np.load(tmp_path / "run.npz")  # plain numpy reads it
     assert z["tau"].shape == (len(ref.t), 1)
+
+
+def test_projection_keeps_the_loops_closed():
+    r = pd.load("delta")
+    ref = hold_reference(r, [0.0, 0.0, -0.6], 0.2, dt=1e-3)
+    zero = ctl.create("pd", {"Kp": 0.0, "Kd": 0.0}, 3, 1e-3)
+    free = S.simulate(r, zero, ref, S.SimulationOptions(dt_control=1e-3, substeps=2, baumgarte=(0.0, 0.0)))
+    proj = S.simulate(r, zero, ref, S.SimulationOptions(dt_control=1e-3, substeps=2, baumgarte=(0.0, 0.0), project=True))
+    assert free["closure_residual"].max() > 1e-6  # the falling Delta drifts off its loops without correction
+    assert proj["closure_residual"].max() < 1e-12

@@ -21,7 +21,9 @@ Protocol (spec 02 §10):
   the largest closure gap is 9e-6 m (1.8e-5 m at 20 substeps). The simulator's default Baumgarte
   (1e4, 200) leaves a 5e-5 m gap at 40 substeps: half the 0.1 mm parameter perturbation, and it makes
   the sensed joints of the plant inconsistent by that much even at level 0, hence the stiffer setting
-  (its IAE limit for h -> 0 is the same). Level 0, config 4: DKP residual 9e-6 m; level 1: 4.3e-4 m.
+  (its IAE limit for h -> 0 is the same), plus a projection of (q, v) onto the closure manifold after
+  every control period (`SimulationOptions.project`): closure gap 1e-15 m, IAE unchanged to 4 digits
+  (1 s run, config 4, level 1: 0.004198 vs 0.004197 m s), 20 % more wall time.
 - Metric: IAE of the real platform pose against the reference, position (x, y, z) [m s] and orientation
   (roll, pitch, yaw) [rad s], both aggregations: `iae_pos`/`iae_ori` = sum of the per-component IAEs,
   `iae_pos_norm`/`iae_ori_norm` = integral of the Euclidean norm of the error vector.
@@ -116,7 +118,7 @@ def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CE
         dt_control=DT_CONTROL, substeps=int(substeps), friction=friction,
         payload=S.Payload(0.0, PAYLOAD_MASS, PAYLOAD_INERTIA * np.eye(3)),
         extra_sensors=(lambda q, v: ccm.sensed(q, v, cc)) if cc.n_s else None,
-        baumgarte=BAUMGARTE, log_state=False)
+        baumgarte=BAUMGARTE, project=True, log_state=False)
     return plant, controller, ref, options
 
 
