@@ -19,13 +19,14 @@ def residual(robot: Robot, rd: RobotData, q) -> np.ndarray:
     return _stack(robot, rd)
 
 
-def _stack(robot, rd):
+def _stack(robot, rd, quantity="constraint_position_error"):
+    """calc() every constraint on the current kinematics and stack one of its error terms."""
     if robot.nc == 0:
         return np.zeros(0)
     out = []
     for cm, cd in zip(robot.constraint_models, rd.constraint_datas):
         cm.calc(robot.model, rd.data, cd)
-        out.append(cd.extract().constraint_position_error)
+        out.append(getattr(cd.extract(), quantity))
     return np.concatenate(out)
 
 
@@ -41,13 +42,7 @@ def residual_and_jacobian(robot: Robot, rd: RobotData, q):
 def drift(robot: Robot, rd: RobotData, q, v) -> np.ndarray:
     """The closure acceleration drift J_c_dot v (nc,): J_c a + J_c_dot v = 0 on the manifold."""
     pin.forwardKinematics(robot.model, rd.data, q, v, np.zeros(robot.nv))
-    if robot.nc == 0:
-        return np.zeros(0)
-    out = []
-    for cm, cd in zip(robot.constraint_models, rd.constraint_datas):
-        cm.calc(robot.model, rd.data, cd)
-        out.append(cd.extract().constraint_acceleration_error)
-    return np.concatenate(out)
+    return _stack(robot, rd, "constraint_acceleration_error")
 
 
 def worst_closure(robot: Robot, r) -> tuple[str, float]:
