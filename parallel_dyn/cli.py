@@ -145,6 +145,11 @@ def _cmd_study(args):
     print(f"runs, summary.json and fig10_11_iae.png in {args.out}")
 
 
+def _cmd_export_mjcf(args):
+    from .mjcf import export_mjcf
+    print(f"wrote {export_mjcf(args.robot, args.file)}")
+
+
 def _cmd_benchmark(args):
     from .benchmark import core_timings, run_core_benchmark, veloce_extended_l1_rtf
     from .robot import robots
@@ -221,6 +226,12 @@ def build_parser():
     s.add_argument("--duration", type=float, default=3.5, help="simulated seconds per run")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_study)
+
+    s = sub.add_parser("export-mjcf", help="write a MuJoCo model (MJCF) of a robot: bodies, inertias, joints, "
+                                           "closures as equality constraints, motors")
+    s.add_argument("robot")
+    s.add_argument("file")
+    s.set_defaults(func=_cmd_export_mjcf)
 
     s = sub.add_parser("benchmark", help="median times of closure solve, inverse dynamics, forward-dynamics step")
     s.add_argument("robots", nargs="*")
