@@ -112,10 +112,20 @@ def _cmd_simulate(args):
         print(f"log: {args.out}")
 
 
+def _cmd_view(args):
+    from .viz import view_command
+    view_command(args.robot, log=args.log, html=args.html, speed=args.speed)
+
+
 def _cmd_reproduce(args):
     from .robot import normalize_name
+    if normalize_name(args.experiment) == "all":
+        from .report import reproduce_command
+        reproduce_command(args.out or "out/report", full=args.full)
+        return
     if normalize_name(args.experiment) != "veloce_l1":
-        raise ValueError(f"unknown experiment {args.experiment!r}; available: veloce-l1")
+        raise ValueError(f"unknown experiment {args.experiment!r}; available: all, veloce-l1")
+    args.out = args.out or "out/veloce-l1"
     from .studies import veloce_l1
     setup = veloce_l1.PlantSetup(duration=args.duration)
     out = veloce_l1.run(args.out, setup, progress=None if args.json else
@@ -207,9 +217,10 @@ def build_parser():
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_simulate)
 
-    s = sub.add_parser("reproduce", help="reproduce a published experiment: veloce-l1 (spec 01 Table 4)")
-    s.add_argument("experiment")
-    s.add_argument("--out", default="out/veloce-l1")
+    s = sub.add_parser("reproduce", help="reproduce the book's results: all (HTML report) | veloce-l1 (spec 01 Table 4)")
+    s.add_argument("experiment", help="all | veloce-l1")
+    s.add_argument("--out", help="output folder (default: out/report for all, out/veloce-l1)")
+    s.add_argument("--full", action="store_true", help="all: book-sized studies (the whole Veloce path)")
     s.add_argument("--duration", type=float, help="shorter run for a quick look (default: the whole path)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_reproduce)
@@ -226,6 +237,13 @@ def build_parser():
     s.add_argument("--duration", type=float, default=3.5, help="simulated seconds per run")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_study)
+
+    s = sub.add_parser("view", help="show a robot (and a simulation log) in meshcat; --html writes a static page")
+    s.add_argument("robot", help="robot name or .urdf file")
+    s.add_argument("--log", help="simulation log (.npz) of that robot to animate, with its desired and actual paths")
+    s.add_argument("--html", help="write a self-contained HTML page and exit (default: serve until Ctrl-C)")
+    s.add_argument("--speed", type=float, default=1.0, help="animation playback speed (0.25 = 4 times slower)")
+    s.set_defaults(func=_cmd_view)
 
     s = sub.add_parser("export-mjcf", help="write a MuJoCo model (MJCF) of a robot: bodies, inertias, joints, "
                                            "closures as equality constraints, motors")

@@ -11,9 +11,9 @@ as meshcat animations, desired and actual platform paths, live updates, self-con
 
 meshcat is imported only when a Viewer is made. Framing: meshcat 0.3.2's orbit controls always turn
 about the scene origin, so `frame_camera` translates the whole scene (robot, paths, grid and axes
-together) to put the centre of the robot's bounding box at the origin, then places the camera at a
-distance that fits the bounding sphere in the field of view. World coordinates of the drawn objects
-are unchanged relative to each other.
+together) to put the centre of the robot's bounding box at the origin, then places the camera at the
+distance where the whole box is in view. Positions of the drawn objects relative to each other (and to
+the grid and axes of the world frame) are unchanged.
 """
 from __future__ import annotations
 
@@ -22,6 +22,7 @@ import io
 import sys
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -53,8 +54,10 @@ class Viewer:
     """
 
     def __init__(self, robot: Robot, open: bool = False, zmq_url: str | None = None):
-        import meshcat  # lazy: only viewers need it
-        from pinocchio.visualize import MeshcatVisualizer
+        with warnings.catch_warnings():  # lazy: only viewers need meshcat; its server module warns
+            warnings.simplefilter("ignore", DeprecationWarning)  # about pyzmq's old ioloop on import
+            import meshcat
+            from pinocchio.visualize import MeshcatVisualizer
 
         self.robot = robot
         with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL; url() returns it
@@ -66,7 +69,6 @@ class Viewer:
         self.q_home = closed_configuration(robot)
         self.q = self.q_home.copy()
         self._last_update = -np.inf
-        self._rd = None
         self.display(self.q_home)
         self.frame_camera()
         if open:
@@ -102,6 +104,11 @@ class Viewer:
     def __repr__(self):
         return f"Viewer({self.robot.name!r} at {self.url()})"
 
+    def _repr_html_(self):
+        """In Jupyter, the live viewer in the cell (an iframe on the local server)."""
+        return (f'<div style="height: 400px; width: 100%; resize: both; overflow: hidden">'
+                f'<iframe src="{self.url()}" style="width: 100%; height: 100%; border: none"></iframe></div>')
+
     def _drain_server_pipes(self):
         """The server subprocess writes to pipes nobody reads (one line per browser connection); drain
         them so a long-running server never blocks on a full pipe."""
@@ -134,21 +141,29 @@ class Viewer:
         pts = np.array(pts) if pts else np.zeros((1, 3))
         return pts.min(axis=0), pts.max(axis=0)
 
-    def frame_camera(self, q=None, direction=(1.0, 0.7, 0.45), margin=1.0) -> None:
-        """Frame the robot: scene centre at the bounding box's centre (q default: closed home
-        configuration), camera looking from `direction` (world frame, z up) at a distance where the
-        bounding sphere fills the view (`margin` > 1 leaves more room)."""
+    def frame_camera(self, q=None, direction=(1.0, 0.7, 0.55), margin=1.0, aspect=4 / 3) -> None:
+        """Frame the robot: scene centre at its bounding box's centre (q default: the closed home
+        configuration), camera looking from `direction` (world frame, z up) at the distance where every
+        corner of the box is inside the view of a `aspect` (width / height) window, times `margin`."""
         import meshcat.transformations as tf
 
         lo, hi = self.bounding_box(q)
-        centre, radius = (lo + hi) / 2, max(np.linalg.norm(hi - lo) / 2, 1e-3)
+        centre = (lo + hi) / 2
         self.scene_offset = -centre
         T = tf.translation_matrix(self.scene_offset)
         for node in (ROOT, "/Grid", "/Axes"):
             self.vis[node].set_transform(T)
-        dirn = np.asarray(direction, float)
-        dirn = dirn / np.linalg.norm(dirn)
-        p = dirn * margin * radius / np.sin(np.radians(_FOV_DEG / 2))
+        u = np.asarray(direction, float)
+        u = u / np.linalg.norm(u)  # from the target towards the camera
+        right = np.cross(-u, [0.0, 0.0, 1.0])
+        right = right / np.linalg.norm(right) if np.linalg.norm(right) > 1e-9 else np.array([1.0, 0.0, 0.0])
+        up = np.cross(right, -u)
+        tv = np.tan(np.radians(_FOV_DEG / 2))
+        corners = np.array(np.meshgrid(*zip(lo - centre, hi - centre))).T.reshape(-1, 3)
+        # a corner c is in view from p = d u when |c.right| <= (d - c.u) aspect tv and |c.up| <= (d - c.u) tv
+        d = max(np.max(corners @ u + np.abs(corners @ right) / (aspect * tv)),
+                np.max(corners @ u + np.abs(corners @ up) / tv))
+        p = u * margin * max(d, 1e-2)
         # the camera lives in meshcat's y-up frame under /Cameras/default/rotated: (x, z, -y)
         self.vis["/Cameras/default/rotated/<object>"].set_property("position", [p[0], p[2], -p[1]])
 
@@ -171,12 +186,18 @@ class Viewer:
                    g.LineBasicMaterial(color=color, linewidth=linewidth)))
 
     def task_positions(self, X) -> np.ndarray | None:
-        """The (N, 3) platform positions in task coordinates X (N, n_task), or None when the task has no
-        x, y, z coordinates."""
+        """The (N, 3) platform positions [m] in task coordinates X (N, n_task); position coordinates the
+        task lacks (a planar x z task) are the task frame's at the home configuration. None when the task
+        has fewer than two of x, y, z."""
         coords = list(self.robot.task.coordinates)
-        if not all(c in coords for c in "xyz"):
+        have = [c for c in "xyz" if c in coords]
+        if len(have) < 2:
             return None
-        return np.asarray(X, float)[:, [coords.index(c) for c in "xyz"]]
+        X = np.asarray(X, float)
+        P = np.tile(self.frame_positions(self.q_home[None])[0], (len(X), 1))
+        for c in have:
+            P[:, "xyz".index(c)] = X[:, coords.index(c)]
+        return P
 
     def frame_positions(self, Q) -> np.ndarray:
         """Task-frame origins (N, 3) [m] at the configurations Q (N, nq)."""

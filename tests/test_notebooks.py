@@ -1,5 +1,7 @@
-"""Every notebook's code cells run top to bottom (executed without Jupyter, Agg backend)."""
+"""Every notebook's code cells run top to bottom (executed without Jupyter, Agg backend), in a temporary
+working directory (files the notebooks write with `tempfile` land there too)."""
 import json
+import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -9,9 +11,24 @@ NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.i
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
-def test_notebook_runs(path):
+def test_notebook_runs(path, tmp_path, monkeypatch):
     matplotlib.use("Agg")
-    ns = {}
-    for cell in json.loads(path.read_text())["cells"]:
-        if cell["cell_type"] == "code":
-            exec(compile("".join(cell["source"]), f"{path.name}", "exec"), ns)
+    import matplotlib.pyplot as plt
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    ns = {"__name__": "__main__"}
+    try:
+        for cell in json.loads(path.read_text())["cells"]:
+            if cell["cell_type"] == "code":
+                assert not cell.get("outputs"), f"{path.name}: commit notebooks without outputs"
+                exec(compile("".join(cell["source"]), f"{path.name}", "exec"), ns)
+    finally:
+        plt.close("all")
+        for v in ns.values():  # a viewer left open stops its meshcat server
+            if type(v).__name__ == "Viewer" and hasattr(v, "close"):
+                v.close()
+
+
+def test_notebooks_exist():
+    names = [p.name[:2] for p in NOTEBOOKS]
+    assert names[:4] == ["01", "02", "03", "04"]

@@ -1,0 +1,166 @@
+"""Meshcat viewer, `view` command and the HTML report (the Gough-Stewart section; Veloce very short)."""
+import base64
+import json
+import re
+
+import numpy as np
+import pytest
+import umsgpack
+
+import parallel_dyn as pd
+from parallel_dyn import kinematics as K, report, viz
+from parallel_dyn.errors import InputError, UnknownNameError
+from parallel_dyn.simulation import SimulationLog
+
+
+def scene_commands(html):
+    """The meshcat commands embedded in a static page (base64 msgpack blobs), decoded."""
+    blobs = re.findall(r'data:application/octet-binary;base64,([A-Za-z0-9+/=]+)', html)
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
+
+
+@pytest.fixture(scope="module")
+def viewers():
+    vs = {n: viz.Viewer(pd.load(n)) for n in pd.robots()}
+    yield vs
+    for v in vs.values():
+        v.close()
+
+
+def fake_log(robot, n=40, dt=0.01):
+    """A short log: the home configuration with the first actuator moved by a small ramp."""
+    rd = robot.create_data()
+    q = viz.closed_configuration(robot, rd)
+    qa0 = q[robot.idx_qa].copy()
+    Q, X = [], []
+    for k in range(n):
+        qa = qa0.copy()
+        qa[0] += 0.02 * k / n
+        q = K.complete_configuration(robot, rd, qa, q_guess=q)
+        Q.append(q)
+        X.append(K.task_pose(robot, rd, q))
+    X = np.array(X)
+    return SimulationLog(np.arange(n) * dt, {"q": np.array(Q), "qa": np.array(Q)[:, robot.idx_qa], "x": X,
+                                             "x_ref": X + 1e-3}, {"robot": robot.name})
+
+
+@pytest.mark.parametrize("name", pd.robots())
+def test_viewer_static_page_holds_every_geometry(viewers, name):
+    v = viewers[name]
+    html = v.static_html()
+    assert html.lstrip().startswith("<!DOCTYPE html>") and html.rstrip().endswith("</html>")
+    assert "MeshCat.Viewer" in html
+    paths = {c.get("path") for c in scene_commands(html)}
+    for g in v.robot.visual_model.geometryObjects:
+        assert f"/meshcat/{viz.ROBOT_NODE}/visuals/{g.name}" in paths, g.name
+    # the camera was placed, the scene shifted to the robot's bounding-box centre
+    cam = [c for c in scene_commands(html) if c.get("path") == "/Cameras/default/rotated/<object>"
+           and c.get("type") == "set_property"]
+    assert cam and np.linalg.norm(cam[-1]["value"]) > 0
+    lo, hi = v.bounding_box()
+    assert np.all(hi > lo) and np.allclose(v.scene_offset, -(lo + hi) / 2)
+
+
+def test_home_configuration_is_closed(viewers):
+    from parallel_dyn import closure
+    for name, v in viewers.items():
+        assert np.linalg.norm(closure.residual(v.robot, v.robot.create_data(), v.q_home)) < 1e-9, name
+
+
+def test_animate_log_and_array_at_30_fps(viewers):
+    v = viewers["fourbar"]
+    log = fake_log(v.robot)  # 0.39 s
+    assert v.animate(log) == int(0.39 * 30) + 1
+    assert v.animate(log, speed=0.25) == int(0.39 / 0.25 * 30) + 1
+    anim = [c for c in scene_commands(v.static_html()) if c.get("type") == "set_animation"]
+    assert len(anim) == 1
+    tracks = {a["path"] for a in anim[0]["animations"]}
+    assert {f"/meshcat/{viz.ROBOT_NODE}/visuals/{g.name}" for g in v.robot.visual_model.geometryObjects} <= tracks
+    keys = anim[0]["animations"][0]["clip"]["tracks"][0]["keys"]
+    assert len(keys) == int(0.39 / 0.25 * 30) + 1
+    # an array of configurations, and a log without full state (closure solved from qa)
+    assert v.animate(log.signals["q"], log.t) == 12
+    no_q = SimulationLog(log.t, {"qa": log.signals["qa"]}, {})
+    assert v.animate(no_q) == 12
+    with pytest.raises(InputError):
+        v.animate(log.signals["q"])  # no times
+    with pytest.raises(InputError):
+        v.animate(log.signals["q"][:, :2], log.t)
+
+
+def test_draw_paths(viewers):
+    v = viewers["veloce"]
+    log = fake_log(v.robot, n=10)
+    assert v.draw_task_paths(log) == ["desired", "actual"]
+    v.draw_path(np.array([[0, 0, -0.5], [0.1, 0, -0.5], [0.1, 0.1, -0.5]]), "extra", color=0x0000FF)
+    objs = {c["path"]: c for c in scene_commands(v.static_html()) if c.get("type") == "set_object"}
+    for name in ("desired", "actual", "extra"):
+        o = objs[f"/meshcat/{viz.PATHS_NODE}/{name}"]["object"]
+        assert o["object"]["type"] == "Line"
+    with pytest.raises(InputError):
+        v.draw_path(np.zeros((5, 2)))
+    # a task without x, y, z (four-bar rocker angle): the actual path comes from the task frame along q
+    fb = viewers["fourbar"]
+    assert fb.draw_task_paths(fake_log(fb.robot, n=5)) == ["actual"]
+
+
+def test_live_update_is_rate_limited(viewers):
+    v = viewers["delta"]
+    q = v.q_home
+    v._last_update = -np.inf
+    assert v.update(q) is True
+    assert v.update(q) is False  # within 1/30 s
+    assert v.update(q, min_interval=0.0) is True
+    hook = v.simulation_hook(every=2, chain=lambda q, v: {"a": 1})
+    assert hook(q, None) == {"a": 1}
+    with pytest.raises(InputError):
+        v.display(np.full(v.robot.nq, np.nan))
+
+
+def test_view_command_html_and_serve(tmp_path, monkeypatch, capsys):
+    log = fake_log(pd.load("fourbar"))
+    log.save(tmp_path / "fb.npz")
+    assert viz.view_command("fourbar", log=tmp_path / "fb.npz", html=tmp_path / "fb.html") == 0
+    html = (tmp_path / "fb.html").read_text()
+    assert any(c.get("type") == "set_animation" for c in scene_commands(html))
+    assert "wrote" in capsys.readouterr().out
+    with pytest.raises(InputError, match="not 'delta'"):
+        viz.view_command("delta", log=tmp_path / "fb.npz", html=tmp_path / "x.html")
+    with pytest.raises(UnknownNameError):
+        viz.view_command("nope", html=tmp_path / "x.html")
+
+    def interrupt(_):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(viz.time, "sleep", interrupt)
+    assert viz.view_command("fourbar") == 0  # serves until Ctrl-C, then exits cleanly
+    out = capsys.readouterr().out
+    assert "http://127.0.0.1:" in out and "stopped" in out
+
+
+def test_report_gough_stewart_section(tmp_path):
+    index = report.reproduce_all(tmp_path, experiments=["gough-stewart-id"], progress=False)
+    html = index.read_text()
+    assert html.count("<table>") == 2 and "spec range [N]" in html and "cf. Fig. 6" in html
+    imgs = re.findall(r'<img src="([^"]+)"', html)
+    frames = re.findall(r'<iframe src="([^"]+)"', html)
+    assert len(imgs) == 2 and len(frames) == 1
+    for src in imgs + frames:
+        assert not src.startswith("/") and (tmp_path / src).stat().st_size > 1000, src
+    rep = json.loads((tmp_path / "report.json").read_text())["experiments"]["gough_stewart_id"]
+    assert rep["tsai-constant-orientation"]["pass"] and rep["tsai-constant-position"]["pass"]
+    assert rep["tsai-constant-orientation"]["max_abs_diff_N"] < 0.05
+
+
+def test_report_veloce_section_short(tmp_path):
+    index = report.reproduce_all(tmp_path, experiments=["veloce_l1"], durations={"veloce_l1": 0.05}, progress=False)
+    html = index.read_text()
+    assert "Table 4" in html and "0.1012" in html
+    assert len(re.findall(r'<img src="veloce_l1/fig1[2-6]_', html)) == 5
+    frames = re.findall(r'<iframe src="([^"]+)"', html)
+    assert frames == ["veloce_l1/animation_realtime.html", "veloce_l1/animation_slow.html"]
+    assert any(c.get("type") == "set_animation" for c in scene_commands((tmp_path / frames[1]).read_text()))
+
+
+def test_report_unknown_experiment(tmp_path):
+    with pytest.raises(UnknownNameError, match="available: gough_stewart_id, veloce_l1"):
+        report.reproduce_all(tmp_path, experiments=["nope"], progress=False)
