@@ -52,11 +52,12 @@ def plot_all(logs: dict, out_dir) -> list[Path]:
             ax.plot(log.t[m], e[:, k] * scale[k], label=LABELS[name], lw=0.8)
     finish(fig, axes, "fig12_cartesian_errors.png")
 
-    for sig, title, fname, unit in (("ctrl_theta_hat", "theta_hat (cf. Fig. 13)", "fig13_theta_hat.png", ""),
-                                    ("ctrl_sigma_hat", "sigma_hat (cf. Fig. 14)", "fig14_sigma_hat.png", ""),
-                                    ("tau", "Motor torques Gamma (cf. Fig. 15)", "fig15_torques.png", " [N m]"),
-                                    ("ctrl_gamma_ad", "Adaptive term Gamma_ad (cf. Fig. 16)", "fig16_gamma_ad.png", " [N m]")):
-        fig, axes = _grid(plt, title, [f"{i + 1}{unit}" for i in range(4)])
+    for sig, title, fname, sym, unit in (
+            ("ctrl_theta_hat", "Adaptive estimate theta_hat (cf. Fig. 13)", "fig13_theta_hat.png", "θ̂", ""),
+            ("ctrl_sigma_hat", "Adaptive estimate sigma_hat (cf. Fig. 14)", "fig14_sigma_hat.png", "σ̂", ""),
+            ("tau", "Motor torques Gamma (cf. Fig. 15)", "fig15_torques.png", "Γ", " [N m]"),
+            ("ctrl_gamma_ad", "Adaptive term Gamma_ad (cf. Fig. 16)", "fig16_gamma_ad.png", "Γ_ad,", " [N m]")):
+        fig, axes = _grid(plt, title, [f"{sym}{i + 1}{unit}" for i in range(4)])
         for name, log in logs.items():
             m = _window(log)
             for k, ax in enumerate(axes):
