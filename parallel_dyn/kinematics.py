@@ -248,11 +248,13 @@ def passive_map(robot: Robot, Jc) -> np.ndarray:
     Jp, Ja = Jc[:, robot.idx_vp], Jc[:, robot.idx_va]
     if Jp.shape[1] == 0:
         return np.zeros((0, robot.n_act))
-    U, s, Vt = np.linalg.svd(Jp, full_matrices=False)
-    if s[-1] <= 1e-9 * max(s[0], 1.0):
-        raise SingularityError(f"{robot.name}: passive-joint Jacobian rank-deficient (sigma_min/sigma_max = "
-                               f"{s[-1] / s[0]:.2e}): parallel (type-II) singularity")
-    return -(Vt.T / s) @ (U.T @ Ja)
+    # QR (half the cost of an SVD): least squares over redundant rows, |R_ii| flags rank loss
+    Qm, R = np.linalg.qr(Jp)
+    d = np.abs(np.diag(R))
+    if d.min() <= 1e-9 * max(d.max(), 1.0):
+        raise SingularityError(f"{robot.name}: passive-joint Jacobian rank-deficient (min/max |R_ii| = "
+                               f"{d.min() / d.max():.2e}): parallel (type-II) singularity")
+    return -np.linalg.solve(R, Qm.T @ Ja)
 
 
 def velocity_map(robot: Robot, rd: RobotData, q, Jc=None) -> np.ndarray:
