@@ -279,12 +279,12 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             v = v + h * a
             q = pin.integrate(m, q, h * v)
             t += h
-        if o.project and plant.nc:
-            q, v = project_state(plant, rd, q, v)
         if not (np.isfinite(v).all() and np.isfinite(q).all()) or np.abs(v).max() > o.v_max:
             bad = "non-finite state" if not np.isfinite(v).all() else f"|v| = {np.abs(v).max():.3g} > v_max"
             raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
                                      f"last logged actuated positions {L['qa'][max(0, k // o.log_every - 1)].tolist()}")
+        if o.project and plant.nc:
+            q, v = project_state(plant, rd, q, v)
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)

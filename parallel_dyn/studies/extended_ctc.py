@@ -8,8 +8,14 @@ Protocol (spec 02 §10):
   TCP from t = 0, plus the friction of eq 68 (plant only): viscous 0.83 N s/m, Coulomb 0.42 N on the six
   legs; 0.09 N m s/rad, 0.05 N m on the 12 U-joint angles (tanh-smoothed sign, v_smooth = 1e-3).
 - Controller: `extended_ctc` with the sensor configuration, 5 ms control period (zero-order hold), gains
-  from 5 % overshoot / 0.05 s peak time, nominal model = the unperturbed robot without payload and
-  without friction. Exact (noise-free) sensors.
+  from 5 % overshoot / 0.05 s peak time, nominal model = the unperturbed robot WITH the payload (the
+  identified model of the loaded robot) and without friction. Exact (noise-free) sensors.
+  Reading: spec 02 §10 says the friction is "plant only (not in the controller)" and says no such thing
+  of the payload, so the payload is part of the identified model. Measured (4 runs, 3.5 s): with the
+  payload known, position IAE rises from 0.95e-3 (level 0) to 1.44e-3 m s (config 1) vs 1.13e-3 (config
+  4) at level 100 %, configs 2-3 between, and config 1 has the smallest actuated-joint IAE: the book's
+  trends. With an unknown 1 kg payload the payload error swamps the 0.1 mm / 0.01 kg perturbations and
+  IAE is flat in the level (0.0149 m s, < 0.5 % spread); `payload_in_model=False` gives that reading.
 - Reference: the helix of eq 67, centred at x = -1.5 m (the workspace centre; spec 02 §9: Fig. 9's axes
   and Table 1 point to the offset lost in extraction; the literal x = 0 centre is `center_x=0`) over
   3.5 s (the time axes of Figs 12-13; the chapter gives no duration). The plant starts on the reference
@@ -83,9 +89,18 @@ def helix_reference(center_x: float = trajectories.HELIX_CENTER_X, duration: flo
     return trajectories.ActuatedReference(t, X, Xd, Xdd, Qa, Va, Aa, Q)
 
 
-@functools.lru_cache(maxsize=1)
-def _nominal_robot():
-    return load("gough_stewart")
+@functools.lru_cache(maxsize=2)
+def _nominal_robot(with_payload: bool = False):
+    """The Table 1 robot; with the payload added to the platform (treat as read-only: cached)."""
+    robot = load("gough_stewart")
+    if with_payload:
+        robot = robot.copy()
+        S._add_payload(robot.model, robot, _payload())
+    return robot
+
+
+def _payload():
+    return S.Payload(0.0, PAYLOAD_MASS, PAYLOAD_INERTIA * np.eye(3))
 
 
 def _check_args(config, level, run, duration):
@@ -104,11 +119,11 @@ def _check_args(config, level, run, duration):
 
 
 def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CENTER_X, substeps=SUBSTEPS,
-          controller_params=None):
+          controller_params=None, payload_in_model=True):
     """(plant, controller, reference, options) of one run, without running it."""
     cc, level = _check_args(config, level, run, duration)
     plant = perturbed(load("gough_stewart"), level, seed=plant_seed(seed, level, run))
-    model = ccm.ControlCoordinateModel(_nominal_robot())
+    model = ccm.ControlCoordinateModel(_nominal_robot(bool(payload_in_model)))
     params = {**(controller_params or {}), "config": cc.name}
     controller = ctl.create("extended_ctc", params, n_act=6, dt=DT_CONTROL, model=model)
     ref = helix_reference(float(center_x), float(duration))
@@ -116,7 +131,7 @@ def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CE
                                     passive_joints=U_JOINTS)
     options = S.SimulationOptions(
         dt_control=DT_CONTROL, substeps=int(substeps), friction=friction,
-        payload=S.Payload(0.0, PAYLOAD_MASS, PAYLOAD_INERTIA * np.eye(3)),
+        payload=_payload(),
         extra_sensors=(lambda q, v: ccm.sensed(q, v, cc)) if cc.n_s else None,
         baumgarte=BAUMGARTE, project=True, log_state=False)
     return plant, controller, ref, options
@@ -124,7 +139,7 @@ def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CE
 
 def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.5,
             center_x: float = trajectories.HELIX_CENTER_X, substeps: int = SUBSTEPS, controller_params=None,
-            return_log: bool = False) -> dict:
+            return_log: bool = False, payload_in_model: bool = True) -> dict:
     """One simulation of the spec 02 §10 protocol (see the module docstring).
 
     config: "1".."4" (Table 2); level: fraction 0..1 of the maximum parameter errors; run: repetition
@@ -140,7 +155,7 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
     t0 = time.perf_counter()
     try:
         plant, controller, ref, options = build(cc.name, level, run, seed, duration, center_x, substeps,
-                                                controller_params)
+                                                controller_params, payload_in_model)
         log = S.simulate(plant, controller, ref, options)
         e = kinematics.task_error(plant, log["x"], log["x_ref"])
         if not np.isfinite(e).all():
