@@ -120,8 +120,9 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         jn = js[0].get("name")
         if jn not in joints:
             raise DescriptionError(f"{where}: unknown joint {jn!r}")
-        if joints[jn] not in ("revolute", "continuous", "prismatic"):
-            raise DescriptionError(f"{where}: joint {jn!r} is {joints[jn]!r}; an actuated joint must be 1-DOF")
+        if joints[jn] not in ("revolute", "prismatic"):
+            raise DescriptionError(f"{where}: joint {jn!r} is {joints[jn]!r}; an actuated joint must be a revolute "
+                                   f"(with limits) or prismatic joint")
         if jn in actuated:
             raise DescriptionError(f"{where}: joint {jn!r} is actuated twice")
         actuated.append(jn)
@@ -140,7 +141,9 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         l1, l2 = _anchor(el, "link1", where, links), _anchor(el, "link2", where, links)
         if l1.link == "world":
             raise DescriptionError(f"{where}: link1 must be a robot link; put 'world' in link2")
-        axis_length = float(el.get("axis_length", 0.1))
+        axis_length = _floats(el.get("axis_length", "0.1"), 1, f"{where} axis_length")[0]
+        if not axis_length > 0:
+            raise DescriptionError(f"{where}: axis_length must be > 0, got {axis_length}")
         closures.append(ClosureSpec(cname, ctype, l1, l2, axis_length))
 
     tasks = root.findall("task")
@@ -157,6 +160,9 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
     jcs = []
     for jc in t.findall("joint_coordinate"):
         jn = jc.get("joint")
+        if joints.get(jn) == "continuous":
+            raise DescriptionError(f"{source}: <task>/<joint_coordinate joint={jn!r}>: a continuous joint has no "
+                                   f"scalar position; use a revolute joint with limits")
         if jn not in joints:
             raise DescriptionError(f"{source}: <task>/<joint_coordinate name={jc.get('name')!r}>: unknown joint {jn!r}")
         scale = _floats(jc.get("scale", "1"), 1, f"{source}: <joint_coordinate name={jc.get('name')!r}> scale")[0]
@@ -172,6 +178,8 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         jn = hj.get("name")
         if jn not in joints:
             raise DescriptionError(f"{source}: <home>/<joint name={jn!r}>: unknown joint")
+        if joints[jn] == "continuous":
+            raise DescriptionError(f"{source}: <home>/<joint name={jn!r}>: continuous joints are not supported here")
         n = 7 if joints[jn] == "floating" else 1
         home_joints.append((jn, _floats(hj.get("value"), n, f"{source}: <home>/<joint name={jn!r}> value")))
     return Description(name, source, tuple(actuated), tuple(closures), task, HomeSpec(tuple(home_joints)),

@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import closure, kinematics
-from .errors import InputError, SimulationDiverged
+from .errors import InputError, SimulationDiverged, SingularityError
 from .robot import Robot, RobotData
 from .validate import vector
 
@@ -112,6 +112,10 @@ def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
     am = actuated_model(robot, rd, q, v)
     Jx = kinematics.task_jacobian(robot, rd, q)
     J = Jx @ am.G
+    sv = np.linalg.svd(J, compute_uv=False)
+    if sv[-1] <= 1e-10 * max(sv[0], 1.0):
+        raise SingularityError(f"{robot.name}: actuated Jacobian singular (condition {sv[0] / max(sv[-1], 1e-300):.3g}): "
+                               f"no task-space model at a serial singularity")
     K = np.linalg.inv(J)  # qdot_a = K xdot
     delta = Jx @ am.a0 + kinematics.task_drift(robot, rd, q, v)  # xdd = J qdd_a + delta
     return TaskModel(K.T @ am.M @ K, K.T @ (am.c - am.M @ K @ delta), K.T @ am.g, J)
@@ -139,12 +143,12 @@ def setup_forward_dynamics(robot: Robot, rd: RobotData, settings: ForwardDynamic
     """Prepare rd for `forward_dynamics` (done once; call again to change the settings)."""
     s = settings or ForwardDynamicsSettings()
     bp = pin.BaumgarteCorrectorParameters(s.baumgarte_kp, s.baumgarte_kd)
-    for rcm in robot.rigid_constraint_models:
+    for rcm in rd.rigid_constraint_models:  # rd's own copies: other datas keep their settings
         rcm.setBaumgarteCorrectorParameters(bp)
     rd.rigid_constraint_datas = pin.StdVec_RigidConstraintData()
-    for rcm in robot.rigid_constraint_models:
+    for rcm in rd.rigid_constraint_models:
         rd.rigid_constraint_datas.append(rcm.createData())
-    pin.initConstraintDynamics(robot.model, rd.data, robot.rigid_constraint_models, rd.rigid_constraint_datas)
+    pin.initConstraintDynamics(robot.model, rd.data, rd.rigid_constraint_models, rd.rigid_constraint_datas)
     rd.prox = pin.ProximalSettings(s.accuracy, s.mu, s.max_iter)
     rd.fd_settings = s
     rd._constraint_dynamics_ready = True
@@ -156,7 +160,7 @@ def forward_dynamics(robot: Robot, rd: RobotData, q, v, tau) -> np.ndarray:
     (legacy sign: equal to -lam)."""
     if not rd._constraint_dynamics_ready:
         setup_forward_dynamics(robot, rd)
-    return pin.constraintDynamics(robot.model, rd.data, q, v, tau, robot.rigid_constraint_models,
+    return pin.constraintDynamics(robot.model, rd.data, q, v, tau, rd.rigid_constraint_models,
                                   rd.rigid_constraint_datas, rd.prox)
 
 
@@ -173,6 +177,11 @@ def simulate_passive(robot: Robot, rd: RobotData, q0, v0, duration, dt, tau_a=No
     Raises SimulationDiverged on a non-finite state.
     """
     m = robot.model
+    if method not in ("rk4", "euler"):
+        raise InputError(f"unknown integration method {method!r}; use 'rk4' or 'euler'")
+    if not (dt > 0 and duration >= dt):
+        raise InputError(f"need dt > 0 and duration >= dt, got dt = {dt}, duration = {duration}")
+    q0, v0 = vector(q0, m.nq, "q0"), vector(v0, m.nv, "v0")
     tau = np.zeros(m.nv) if tau_a is None else actuator_torque_vector(robot, tau_a)
     n = int(round(duration / dt))
     Q, V = np.empty((n + 1, m.nq)), np.empty((n + 1, m.nv))
@@ -183,7 +192,7 @@ def simulate_passive(robot: Robot, rd: RobotData, q0, v0, duration, dt, tau_a=No
         if method == "euler":
             v = v + dt * f(q, v)
             q = pin.integrate(m, q, v * dt)
-        elif method == "rk4":
+        else:  # rk4
             k1v = f(q, v); k1q = v
             q2 = pin.integrate(m, q, 0.5 * dt * k1q); v2 = v + 0.5 * dt * k1v
             k2v = f(q2, v2); k2q = v2
@@ -193,8 +202,6 @@ def simulate_passive(robot: Robot, rd: RobotData, q0, v0, duration, dt, tau_a=No
             k4v = f(q4, v4); k4q = v4
             q = pin.integrate(m, q, dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q))
             v = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        else:
-            raise InputError(f"unknown integration method {method!r}; use 'rk4' or 'euler'")
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
             raise SimulationDiverged(f"{robot.name}: non-finite state at t = {(k + 1) * dt:.6g} s; "
                                      f"last finite q = {Q[k].tolist()}")

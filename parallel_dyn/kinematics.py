@@ -93,7 +93,7 @@ def task_drift(robot: Robot, rd: RobotData, q, v) -> np.ndarray:
 
 
 def task_error(robot: Robot, x, x_ref) -> np.ndarray:
-    """x - x_ref with angles wrapped to (-pi, pi]; x, x_ref (n_task,) or (N, n_task)."""
+    """x - x_ref with angles wrapped to [-pi, pi); x, x_ref (n_task,) or (N, n_task)."""
     e = np.asarray(x, float) - np.asarray(x_ref, float)
     for k, c in enumerate(robot.task.coordinates):
         if c in _ROT:
@@ -248,12 +248,15 @@ def passive_map(robot: Robot, Jc) -> np.ndarray:
     Jp, Ja = Jc[:, robot.idx_vp], Jc[:, robot.idx_va]
     if Jp.shape[1] == 0:
         return np.zeros((0, robot.n_act))
+    if Jp.shape[0] < Jp.shape[1]:
+        raise SingularityError(f"{robot.name}: {Jp.shape[0]} closure rows cannot lock {Jp.shape[1]} passive joints: "
+                               f"the passive joints move with the actuators locked")
     # QR (half the cost of an SVD): least squares over redundant rows, |R_ii| flags rank loss
     Qm, R = np.linalg.qr(Jp)
     d = np.abs(np.diag(R))
     if d.min() <= 1e-9 * max(d.max(), 1.0):
         raise SingularityError(f"{robot.name}: passive-joint Jacobian rank-deficient (min/max |R_ii| = "
-                               f"{d.min() / d.max():.2e}): parallel (type-II) singularity")
+                               f"{d.min() / max(d.max(), 1e-300):.2e}): parallel (type-II) singularity")
     return -np.linalg.solve(R, Qm.T @ Ja)
 
 
@@ -293,8 +296,8 @@ def acceleration_offset(robot, rd, q, v, G=None):
 
 def actuated_jacobian(robot: Robot, rd: RobotData, q) -> np.ndarray:
     """J (n_task, n_act) with xdot = J qdot_a (Veloce eq 13; inverse of Gough-Stewart J_qa)."""
-    G = velocity_map(robot, rd, q)
-    return task_jacobian(robot, rd, q) @ G
+    G = velocity_map(robot, rd, q)  # leaves the joint Jacobians of q in rd.data
+    return task_jacobian(robot, rd, q, kinematics_done=True) @ G
 
 
 def task_to_joint_velocity(robot: Robot, rd: RobotData, q, xd) -> np.ndarray:

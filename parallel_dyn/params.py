@@ -16,10 +16,13 @@ def load_params(name: str, with_meta: bool = False) -> dict:
 
     with_meta=True returns the full entries {key: {value, unit, source, placeholder}}.
     """
-    path = MODELS_DIR / normalize_name(name) / "params.yaml"
-    if not path.is_file():
-        raise UnknownNameError(f"no parameter file for robot {name!r} ({path})")
-    raw = yaml.safe_load(path.read_text()) or {}
+    path = _params_path(normalize_name(name))
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as e:
+        raise DescriptionError(f"{path}: not valid YAML: {e}") from None
+    if not isinstance(raw, dict):
+        raise DescriptionError(f"{path}: expected a mapping of parameter names to entries")
     out = {}
     for key, entry in raw.items():
         if not isinstance(entry, dict) or "value" not in entry or "unit" not in entry:
@@ -33,5 +36,21 @@ def load_params(name: str, with_meta: bool = False) -> dict:
         elif isinstance(v, str):  # a name (e.g. the nominal model of a plant), unit "1"
             out[key] = v
         else:
-            out[key] = np.asarray(v, float) if isinstance(v, list) else float(v)
+            try:
+                if isinstance(v, bool):
+                    raise TypeError
+                out[key] = np.asarray(v, float) if isinstance(v, list) else float(v)
+            except (TypeError, ValueError):
+                raise DescriptionError(f"{path}: entry {key!r}: value {v!r} is not a number or a list of numbers") from None
     return out
+
+
+def _params_path(name: str):
+    """models/<name>/params.yaml, or the base model's file for a variant listed in a variants.yaml."""
+    path = MODELS_DIR / name / "params.yaml"
+    if path.is_file():
+        return path
+    for variants in MODELS_DIR.glob("*/variants.yaml"):
+        if name in (yaml.safe_load(variants.read_text()) or {}):
+            return variants.parent / "params.yaml"
+    raise UnknownNameError(f"no parameter file for robot {name!r} ({path})")

@@ -6,7 +6,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .errors import InputError
+from . import closure
+from .errors import ClosureError, InputError
 from .robot import Robot
 
 
@@ -42,4 +43,10 @@ def perturbed(robot: Robot, level: float, seed: int, bounds: Perturbation = Pert
     def anchor(M):
         return pin.SE3(M.rotation, M.translation + level * bounds.distance * u(3))
     r._build_closures(anchor)
+    try:  # over-constrained loops (parallelograms) may no longer assemble with independent offsets
+        closure.solve_closure(r, r.create_data(), r.q_home, fixed_v=[])
+    except ClosureError as e:
+        raise ClosureError(f"{robot.name}: the perturbed plant (level {level}, seed {seed}) cannot be assembled: "
+                           f"{e}. Geometric perturbations suit non-redundant closures only; use "
+                           f"Perturbation(distance=0) for this robot") from None
     return r

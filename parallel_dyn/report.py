@@ -202,7 +202,7 @@ def _veloce_l1(ctx: Context) -> Section:
     parts = [
         ctx.para("Both controllers (Table 3 parameters) track the pick-and-place path on the full Veloce model "
                  "(plant: forearm bars with inertia, two-part plate), with a 0.25 kg payload unknown to them, joint "
-                 "friction, 5000-count encoders and filtered-difference velocities; the extended controller's "
+                 "friction, 80 000-count encoders (5000 lines x 16) and filtered-difference velocities; the extended controller's "
                  "feed-forward uses the book's simplified model (Assumption 2, eq. 28). Simulated: "
                  f"{simulated} at 10 kHz "
                  "(--full runs the whole path). The book's path waypoints are not given: ours are stated in "

@@ -132,8 +132,11 @@ class Robot:
         return self.model.nv
 
     def copy(self) -> "Robot":
-        """An independent robot built from the same description (its model can be edited)."""
-        return Robot(self.description, self.urdf_text, self.urdf_path)
+        """An independent robot built from the same description (its model can be edited). Edits made
+        to this robot's model (a payload, a perturbation) are not carried over."""
+        r = Robot(self.description, self.urdf_text, self.urdf_path)
+        r.name = self.name
+        return r
 
     def create_data(self) -> "RobotData":
         return RobotData(self)
@@ -202,11 +205,20 @@ class RobotData:
         self.constraint_datas = pin.StdVec_ConstraintData()
         for cm in robot.constraint_models:
             self.constraint_datas.append(cm.createData())
+        self.rigid_constraint_models = copy_rigid_constraint_models(robot)  # own Baumgarte settings
         self.rigid_constraint_datas = pin.StdVec_RigidConstraintData()
-        for rcm in robot.rigid_constraint_models:
+        for rcm in self.rigid_constraint_models:
             self.rigid_constraint_datas.append(rcm.createData())
         self._constraint_dynamics_ready = False
         self.q_warm = robot.q_home.copy()  # warm start of closure solves along trajectories
+
+
+def copy_rigid_constraint_models(robot: Robot) -> pin.StdVec_RigidConstraintModel:
+    """Independent copies of the robot's legacy constraint models (their Baumgarte gains are per copy)."""
+    out = pin.StdVec_RigidConstraintModel()
+    for rcm in robot.rigid_constraint_models:
+        out.append(pin.RigidConstraintModel(rcm))
+    return out
 
 
 # --- loading ---------------------------------------------------------------------------------------
@@ -225,9 +237,12 @@ def load_urdf(path) -> Robot:
 
 
 def load(name: str) -> Robot:
-    """Load a shipped robot by name (see `robots()`); hyphens and underscores are interchangeable."""
+    """Load a shipped robot by name (see `robots()`); hyphens and underscores are interchangeable.
+    The robot's name is the file's (a variant such as veloce_simplified keeps its own name)."""
     key = normalize_name(name)
     path = URDF_DIR / f"{key}.urdf"
     if not path.is_file():
         raise UnknownNameError(f"unknown robot {name!r}; available: {', '.join(robots())}")
-    return load_urdf(path)
+    robot = load_urdf(path)
+    robot.name = key
+    return robot

@@ -19,9 +19,10 @@ import numpy as np
 import pinocchio as pin
 
 from . import closure, kinematics
-from .controllers.base import Controller, Measurement, Reference
+from .controllers.base import Controller, Reference
 from .errors import InputError, SimulationDiverged
-from .robot import Robot
+from .robot import Robot, copy_rigid_constraint_models
+from .validate import vector
 
 
 @dataclass
@@ -154,16 +155,23 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     Raises SimulationDiverged with the time, the quantity and the last finite state.
     """
     o = options or SimulationOptions()
+    _check_options(o)
     t_ref = np.asarray(ref.t, float)
     n_steps = len(t_ref)
-    if n_steps < 2 or not np.allclose(np.diff(t_ref), o.dt_control, rtol=1e-6, atol=1e-12):
+    if n_steps < 2:
+        raise InputError(f"reference has {n_steps} sample(s); a simulation needs at least 2 control periods")
+    if not np.allclose(np.diff(t_ref), o.dt_control, rtol=1e-6, atol=1e-12):
         raise InputError(f"reference must be sampled at the control period {o.dt_control} s")
     if controller.n_act != plant.n_act:
         raise InputError(f"controller has {controller.n_act} actuators, plant {plant.name!r} has {plant.n_act}")
+    if not np.isclose(controller.dt, o.dt_control, rtol=1e-9):
+        raise InputError(f"controller {controller.name!r} was built for dt = {controller.dt} s but runs every "
+                         f"{o.dt_control} s (its filters and adaptation laws depend on dt)")
+    _check_reference(ref, n_steps, plant)
     rng = np.random.default_rng(o.seed)
     m = pin.Model(plant.model)  # private copy: a payload change edits its inertias
     d = m.createData()
-    cms = plant.rigid_constraint_models
+    cms = copy_rigid_constraint_models(plant)
     cds = pin.StdVec_RigidConstraintData()
     bp = pin.BaumgarteCorrectorParameters(*o.baumgarte)
     for cm in cms:
@@ -176,8 +184,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     if q0 is None:
         guess = ref.q[0] if getattr(ref, "q", None) is not None else None
         q0 = kinematics.complete_configuration(plant, rd, ref.qa[0], q_guess=guess)
-    q = np.array(q0, float)
-    v = kinematics.velocity_map(plant, rd, q) @ ref.va[0] if v0 is None else np.array(v0, float)
+    q = vector(q0, m.nq, "q0")
+    v = kinematics.velocity_map(plant, rd, q) @ ref.va[0] if v0 is None else vector(v0, m.nv, "v0")
 
     h = o.dt_control / o.substeps
     ia, na = plant.idx_va, plant.n_act
@@ -222,9 +230,11 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     sig_logs = None
     tau_full = np.zeros(m.nv)
     friction = o.friction
-    qm_prev = measure_q(q[iqa])
     vm = v[ia].copy()
+    qm_prev = measure_q(q[iqa] - vm * o.dt_control)  # so the first difference sees the initial velocity
     payload_done = o.payload is None
+    view = _DataView(d)
+    controller.reset()  # a controller object can be reused: every run starts from its initial state
     wall0 = time.perf_counter()
 
     for k in range(n_steps):
@@ -244,10 +254,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         # --- controller (zero-order hold over the control period)
         r = Reference(ref.qa[k], ref.va[k], ref.aa[k], *((ref.x[k], ref.xd[k], ref.xdd[k]) if has_xd else (None,) * 3),
                       tau_ff=None if tau_ff is None else tau_ff[k])
-        if o.extra_sensors is not None:
-            tau_a = controller.compute(t, Measurement(qm, vm, o.extra_sensors(q, v)), r)
-        else:  # inputs are finite arrays of the right size (checked below every step)
-            tau_a = controller.compute_trusted(t, qm, vm, r)
+        # inputs are finite arrays of the right size (reference checked once, state every step)
+        tau_a = controller.compute_trusted(t, qm, vm, r, None if o.extra_sensors is None else o.extra_sensors(q, v))
         if limit is not None:
             tau_a = np.clip(tau_a, -limit, limit)
         tau_full[ia] = tau_a
@@ -275,14 +283,14 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
                 tau = tau + o.disturbance(t)
             a = pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox)
             if logging and sub == 0:  # constraintDynamics left the placements of q in d
-                L["x"][i] = kinematics._task_from_placement(plant, _DataView(d), q)
+                L["x"][i] = kinematics._task_from_placement(plant, view, q)
             v = v + h * a
             q = pin.integrate(m, q, h * v)
             t += h
         if not (np.isfinite(v).all() and np.isfinite(q).all()) or np.abs(v).max() > o.v_max:
             bad = "non-finite state" if not np.isfinite(v).all() else f"|v| = {np.abs(v).max():.3g} > v_max"
             raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
-                                     f"last logged actuated positions {L['qa'][max(0, k // o.log_every - 1)].tolist()}")
+                                     f"last logged actuated positions {L['qa'][k // o.log_every].tolist()}")
         if o.project and plant.nc:
             q, v = project_state(plant, rd, q, v)
     wall = time.perf_counter() - wall0
@@ -298,6 +306,39 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             "real_time_factor": duration / wall if wall > 0 else float("inf"),
             "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
     return SimulationLog(t_ref[::o.log_every].copy(), signals, json.loads(json.dumps(meta, default=_jsonable)))
+
+
+def _check_options(o: SimulationOptions):
+    def bad(what):
+        raise InputError(f"SimulationOptions.{what}")
+    if not o.dt_control > 0:
+        bad(f"dt_control must be > 0, got {o.dt_control}")
+    if int(o.substeps) < 1 or int(o.log_every) < 1:
+        bad(f"substeps and log_every must be >= 1, got {o.substeps}, {o.log_every}")
+    if o.torque_limit is not None and not np.all(np.asarray(o.torque_limit, float) > 0):
+        bad(f"torque_limit must be > 0, got {o.torque_limit}")
+    s = o.sensors
+    if not s.velocity_cutoff_hz > 0 or s.noise_std < 0:
+        bad(f"sensors: velocity_cutoff_hz must be > 0 and noise_std >= 0, got {s.velocity_cutoff_hz}, {s.noise_std}")
+    for name in ("counts_per_rev", "counts_per_m"):
+        c = getattr(s, name)
+        if c is not None and not c > 0:
+            bad(f"sensors.{name} must be > 0 (or None for exact sensing), got {c}")
+    if o.friction is not None and not o.friction.v_smooth > 0:
+        bad(f"friction.v_smooth must be > 0, got {o.friction.v_smooth}")
+
+
+def _check_reference(ref, n, plant):
+    for name in ("qa", "va", "aa", "tau_ff"):
+        a = getattr(ref, name, None)
+        if a is None and name == "tau_ff":
+            continue
+        a = np.asarray(a, float)
+        if a.shape != (n, plant.n_act):
+            raise InputError(f"reference {name}: expected shape ({n}, {plant.n_act}), got {a.shape}")
+        if not np.isfinite(a).all():
+            k = int(np.flatnonzero(~np.isfinite(a).all(axis=1))[0])
+            raise InputError(f"reference {name}: non-finite value at sample {k} (t = {ref.t[k]:.6g} s)")
 
 
 def project_state(robot: Robot, rd, q, v, iterations: int = 2):

@@ -282,7 +282,6 @@ _REGISTRY = {
                    "a circle of radius 5 cm with a 3 cm vertical oscillation and +-0.3 rad of s"),
         pick_and_place(),
     ],
-    "veloce_simplified": [],  # filled below: same trajectories as veloce
     "delta": [
         Trajectory("sine", 2.0, _sine([0, 0, -0.6], [0.08, 0.08, 0.04], [np.pi, np.pi, 2 * np.pi], [0, np.pi / 2, 0]),
                    "a circle of radius 8 cm with a 4 cm vertical oscillation"),

@@ -16,7 +16,7 @@ Parameters come as a plain dict `p` (see DEFAULT).  Everything here is plain num
 """
 import numpy as np
 
-from ..errors import SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
+from ..errors import InputError, SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
 from ..validate import vector as _vec
 
 N_CHAINS = 4
@@ -148,7 +148,7 @@ def _chain_vectors(q, X, p):
     bad = np.flatnonzero(np.abs(length - p["l"]) > CLOSURE_TOL * p["l"])
     if bad.size:
         i = bad[0]
-        raise ValueError(f"chain {i + 1}: q and X are inconsistent, |B_i C_i| = {length[i]:.9g} m "
+        raise InputError(f"chain {i + 1}: q and X are inconsistent, |B_i C_i| = {length[i]:.9g} m "
                          f"but l = {p['l']} m (pass q = inverse_kinematics(X))")
     s = BC / p["l"]
     # With B_i = A_i + L t_i, dt_i/dq_i = [-cos a sin q, -sin a sin q, cos q] = t_i x v_i, so the
@@ -225,7 +225,7 @@ def _masses(p):
     """(m_A, m_B) (kg): upper part + 2 half forearms (chains 1, 3), lower part + 2 half forearms (2, 4)."""
     m_up, m_low = p["m_plate_upper"], p["m_plate_lower"]
     if abs(m_up + m_low - p["m_p"]) > 1e-9 * max(p["m_p"], 1.0):
-        raise ValueError(f"m_plate_upper + m_plate_lower = {m_up + m_low} kg must equal m_p = {p['m_p']} kg")
+        raise InputError(f"m_plate_upper + m_plate_lower = {m_up + m_low} kg must equal m_p = {p['m_p']} kg")
     return m_up + p["m_f"], m_low + p["m_f"]
 
 
@@ -257,7 +257,7 @@ def arm_inertia(p=None, I_a=None):
     if I_a.ndim == 0 or I_a.shape == (4,):
         return np.eye(4) * I_a
     if I_a.shape != (4, 4):
-        raise ValueError(f"I_a: expected a scalar, (4,) or (4,4), got shape {I_a.shape}")
+        raise InputError(f"I_a: expected a scalar, (4,) or (4,4), got shape {I_a.shape}")
     return I_a
 
 

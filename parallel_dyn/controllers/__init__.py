@@ -5,7 +5,9 @@
     tau = c.compute(t, ctl.Measurement(qa, va), ctl.Reference(qa_d, va_d, aa_d))
     c.signals()["gamma_ad"]
 
-Names: pd, pd_gravity, computed_torque, sliding_mode (classical.py); l1, extended_l1 (l1.py).
+Names (`names()`): pd, pd_gravity, computed_torque, computed_torque_task, sliding_mode (classical.py);
+l1, extended_l1 (l1.py); adaptive_computed_torque, desired_compensation_adaptive, slotine_li,
+mrac_adaptive_pd (adaptive.py); extended_ctc (extended_ctc.py, Gough-Stewart control coordinates).
 """
 from . import classical, l1  # noqa: F401  (registers the controllers)
 from .base import (Controller, FunctionModel, Measurement, NominalModel, Reference, create, get,  # noqa: F401

@@ -267,7 +267,6 @@ class AdaptiveComputedTorque(_RegressorAdaptive):
         self.aa_used = np.zeros(n)
         self.M_hat = np.zeros((n, n))
         self._va_prev = np.zeros(n)
-        self._extra = {}
 
     def reset(self):
         self._reset_adaptation()
@@ -277,9 +276,6 @@ class AdaptiveComputedTorque(_RegressorAdaptive):
         self._first = True
         self.frozen = 0
 
-    def compute(self, t, meas, ref):
-        self._extra = meas.extra
-        return super().compute(t, meas, ref)
 
     def _acceleration(self, va):
         if self._first:

@@ -94,7 +94,10 @@ def as_matrix(value, n: int, what: str, *, kind: str = "psd") -> np.ndarray:
     kind: "psd" (symmetric, eigenvalues >= 0), "pd" (symmetric, > 0), "hurwitz" (eigenvalue real parts
     < 0) or "any". `what` names the parameter in error messages.
     """
-    a = np.asarray(value, dtype=float)
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{what}: expected numbers, got {value!r}") from None
     if a.ndim == 0:
         m = float(a) * np.eye(n)
     elif a.shape == (n,):
@@ -187,6 +190,7 @@ class Controller(ABC):
                 raise InputError(f"controller {self.name!r}: model must have a method dynamics(qa, va) "
                                  f"-> (M, c, g); got {type(model).__name__} (wrap functions in FunctionModel)")
         self.model = model
+        self._extra: dict = {}  # the current measurement's extra sensors, for _compute
         self._shape = (self.n_act,)
         self._tau = np.zeros(self.n_act)
         self._setup()
@@ -228,13 +232,19 @@ class Controller(ABC):
         self._check(ref.qa, "ref.qa")
         self._check(ref.va, "ref.va")
         self._check(ref.aa, "ref.aa")
+        if ref.tau_ff is not None:
+            self._check(ref.tau_ff, "ref.tau_ff")
         if not math.isfinite(t):
             raise InputError(f"controller {self.name!r}: non-finite time t={t!r}")
+        self._extra = meas.extra
         return self._compute(t, qa, va, ref).copy()
 
-    def compute_trusted(self, t: float, qa: np.ndarray, va: np.ndarray, ref: Reference) -> np.ndarray:
+    def compute_trusted(self, t: float, qa: np.ndarray, va: np.ndarray, ref: Reference,
+                        extra: dict | None = None) -> np.ndarray:
         """`compute` without input checks, returning an internal buffer (overwritten by the next call):
-        for a caller such as the simulator that already guarantees finite (n_act,) float arrays."""
+        for a caller such as the simulator that already guarantees finite (n_act,) float arrays.
+        extra: the measurement's extra sensors (Measurement.extra)."""
+        self._extra = {} if extra is None else extra
         return self._compute(t, qa, va, ref)
 
     def signals(self) -> dict[str, np.ndarray]:

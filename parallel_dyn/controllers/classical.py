@@ -126,10 +126,8 @@ class ComputedTorqueTask(ComputedTorque):
         if ref.x is None:
             raise InputError(f"controller {self.name!r} needs a task-space reference (x, xd, xdd)")
         x, xd, Lam, mu, p, J = self.model.task_dynamics(qa, va)
-        n = len(x)
-        Kp = self.Kp if self.Kp.shape[0] == n else np.eye(n) * self.Kp[0, 0]
-        Kd = self.Kd if self.Kd.shape[0] == n else np.eye(n) * self.Kd[0, 0]
-        a = ref.xdd + Kd @ (ref.xd - xd) + Kp @ (-self.model.task_error(x, ref.x))
+        # task_model requires n_task == n_act, so the (n_act, n_act) gains act on the task error
+        a = ref.xdd + self.Kd @ (ref.xd - xd) + self.Kp @ (-self.model.task_error(x, ref.x))
         return J.T @ (Lam @ a + mu + p)
 
 

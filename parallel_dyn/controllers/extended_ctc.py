@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import control_coordinates as ccm
 from ..errors import InputError
-from .base import Controller, Measurement, Reference, as_matrix, register
+from .base import Controller, Reference, as_matrix, register
 
 
 @dataclass(frozen=True)
@@ -96,16 +96,11 @@ class ExtendedCTC(Controller):
         self._qc = np.zeros(n)
         self._vc = np.zeros(n)
         self._e = np.zeros(n)
-        self._extra = {}
 
     def reset(self):
         self._x_hat = self._xd_hat = None
         self._res = 0.0
         self._e[:] = 0.0
-
-    def compute(self, t: float, meas: Measurement, ref: Reference) -> np.ndarray:
-        self._extra = meas.extra
-        return super().compute(t, meas, ref)
 
     def _sensed(self, key):
         ns = self.cc.n_s

@@ -42,9 +42,10 @@ def _read_done(path: Path, fields) -> dict:
         with open(path, "r+b") as f:
             f.truncate(cut)
         raw = raw[:cut]
-    rows = list(csv.DictReader(io.StringIO(raw.decode())))
-    if rows and set(rows[0]) != set(fields):
-        raise StudyError(f"{path}: columns {sorted(rows[0])} differ from this study's {sorted(fields)}; "
+    reader = csv.DictReader(io.StringIO(raw.decode()))
+    rows = list(reader)
+    if reader.fieldnames and set(reader.fieldnames) != set(fields):
+        raise StudyError(f"{path}: columns {sorted(reader.fieldnames)} differ from this study's {sorted(fields)}; "
                          f"use another --out")
     return {r["key"]: r for r in rows}
 
@@ -105,9 +106,9 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
             return Client(scheduler, timeout=timeout)
         except (OSError, TimeoutError) as e:
             raise StudyError(f"cannot reach the Dask scheduler at {scheduler!r} within {timeout:g} s: {e}") from None
-    n = workers or os.cpu_count() or 1
-    if n < 1:
+    if workers is not None and int(workers) < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
+    n = int(workers or os.cpu_count() or 1)
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=40)
     return Client(cluster)

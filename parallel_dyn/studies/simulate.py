@@ -41,7 +41,7 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
 def summary(plant, log) -> dict:
     e_q = log["qa_ref"] - log["qa"]
     e_x = kinematics.task_error(plant, log["x_ref"], log["x"])
-    return {"robot": plant.name, "controller": log.metadata["controller"], "duration_s": float(log.t[-1] + log.t[1]),
+    return {"robot": plant.name, "controller": log.metadata["controller"], "duration_s": float(len(log.t) * log.metadata["options"]["log_every"] * log.metadata["options"]["dt_control"]),
             "rms_joint_error": metrics.rms(e_q).tolist(), "max_joint_error": metrics.max_abs(e_q).tolist(),
             "rms_task_error": metrics.rms(e_x).tolist(), "iae_task": metrics.iae(log.t, e_x).per_component.tolist(),
             "max_task_error": metrics.max_abs(e_x).tolist(),

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import controllers as ctl, metrics, simulation as S, trajectories
+from .. import controllers as ctl, kinematics, metrics, simulation as S, trajectories
 from ..nominal import veloce_book_feedforward
 from ..params import load_params
 from ..robot import load
@@ -49,10 +49,9 @@ def plant_options(robot, setup: PlantSetup, dt):
                                payload=S.Payload(0.0, setup.payload_kg), seed=setup.seed)
 
 
-def task_errors(log):
+def task_errors(robot, log):
     """x_ref - x (N, 4): desired minus actual, as in spec 01 section 12."""
-    e = log["x_ref"] - log["x"]
-    return e
+    return kinematics.task_error(robot, log["x_ref"], log["x"])
 
 
 def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
@@ -73,7 +72,7 @@ def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
         log = S.simulate(robot, c, ref, opts, progress=cb)
         logs[name] = log
         e_q = log["qa_ref"] - log["qa"]
-        e_x = task_errors(log)
+        e_x = task_errors(robot, log)
         out[name] = {"rmsj_deg": metrics.rmsj(e_q, unit="deg"), "rmsc_mm": metrics.rmsc(e_x, s_unit="deg"),
                      "rmsc_translation_mm": metrics.rmsc_translation(e_x),
                      "max_tau_Nm": float(np.abs(log["tau"]).max()),
