@@ -49,6 +49,9 @@ from ..robot import load
 
 DT_CONTROL = 5e-3  # s, spec 02 §10
 SUBSTEPS = 40  # integration steps per control period (h = 0.125 ms), see the module docstring
+# Bump when anything that changes a run's numbers changes (plant, controller, integration): study
+# keys include it, so a resumed study never mixes runs of two protocols.
+PROTOCOL = "p1"
 BAUMGARTE = (1e6, 2000.0)  # closure-drift correction (Kp [1/s^2], Kd [1/s]), see the module docstring
 PAYLOAD_MASS = 1.0  # kg
 PAYLOAD_INERTIA = 0.06  # kg m^2 (times I3)

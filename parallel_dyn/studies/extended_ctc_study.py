@@ -49,7 +49,8 @@ def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[T
             raise InputError(f"--configs: unknown sensor configuration {c!r}; available: {', '.join(CONFIGS)}")
     if not duration > 0:
         raise InputError(f"duration must be > 0, got {duration}")
-    return [Task(f"c{c}-l{v:g}-r{r}-s{int(seed)}-d{float(duration):g}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
+    from .extended_ctc import PROTOCOL
+    return [Task(f"{PROTOCOL}-c{c}-l{v:g}-r{r}-s{int(seed)}-d{float(duration):g}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
                                        "duration": float(duration)})
             for v in lv for r in range(int(runs)) for c in configs]
 
