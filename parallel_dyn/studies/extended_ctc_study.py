@@ -31,8 +31,8 @@ def parse_list(text, what):
 
 
 def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[Task]:
-    """One task per (configuration, level, run); all configurations of a (level, run) share the plant
-    draw (common random numbers), so configurations are compared on the same plants."""
+    """One task per (configuration, level, run), run-major; all configurations of a (level, run) share
+    the plant draw (common random numbers), so configurations are compared on the same plants."""
     if int(runs) < 1:
         raise InputError(f"--runs must be >= 1, got {runs}")
     lv = []
@@ -52,7 +52,7 @@ def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[T
     from .extended_ctc import PROTOCOL
     return [Task(f"{PROTOCOL}-c{c}-l{v:g}-r{r}-s{int(seed)}-d{float(duration):g}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
                                        "duration": float(duration)})
-            for v in lv for r in range(int(runs)) for c in configs]
+            for r in range(int(runs)) for v in lv for c in configs]  # run-major: a partial study covers every level
 
 
 def summarize(rows: dict, levels, configs) -> dict:
