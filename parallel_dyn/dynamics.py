@@ -78,8 +78,8 @@ class ActuatedModel:
     a0: np.ndarray  # (nv,) closure acceleration offset for qdd_a = 0
 
 
-def actuated_model(robot: Robot, rd: RobotData, q, v) -> ActuatedModel:
-    """Actuated-space dynamics at a closure-consistent state (q, v).
+def actuated_model(robot: Robot, rd: RobotData, q, v=None, *, va=None) -> ActuatedModel:
+    """Actuated-space dynamics at a closure-consistent state: (q, v), or (q, va) with v = G va.
 
     M_a = G^T M G, g_a = G^T g(q), c_a = G^T (M a0 + b(q, v) - g(q)), where a0 is the joint
     acceleration that keeps the loops closed when qdd_a = 0.
@@ -87,7 +87,9 @@ def actuated_model(robot: Robot, rd: RobotData, q, v) -> ActuatedModel:
     m, d = robot.model, rd.data
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     G = kinematics.velocity_map(robot, rd, q, Jc)
-    a0 = kinematics.acceleration_offset(robot, rd, q, v, G)
+    if v is None:
+        v = G @ vector(va, robot.n_act, "va")
+    a0 = kinematics.acceleration_offset(robot, rd, q, v, Jc)
     M = pin.crba(m, d, q)
     grav = pin.computeGeneralizedGravity(m, d, q)
     b = pin.nonLinearEffects(m, d, q, v)

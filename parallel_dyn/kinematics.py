@@ -277,16 +277,18 @@ def complete_velocity(robot: Robot, rd: RobotData, q, va) -> np.ndarray:
 
 def complete_acceleration(robot: Robot, rd: RobotData, q, v, aa, G=None) -> np.ndarray:
     """Full joint acceleration a (nv,) from actuated accelerations aa: J_c a = -J_c_dot v."""
-    if G is None:
-        G = velocity_map(robot, rd, q)
-    return G @ vector(aa, robot.n_act, "actuated accelerations aa") + acceleration_offset(robot, rd, q, v, G)
-
-
-def acceleration_offset(robot, rd, q, v, G=None):
-    """a0 (nv,): the closure-consistent acceleration for zero actuated acceleration."""
-    gamma = closure.drift(robot, rd, q, v)
-    pin.computeJointJacobians(robot.model, rd.data, q)
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    if G is None:
+        G = velocity_map(robot, rd, q, Jc)
+    return G @ vector(aa, robot.n_act, "actuated accelerations aa") + acceleration_offset(robot, rd, q, v, Jc)
+
+
+def acceleration_offset(robot, rd, q, v, Jc=None):
+    """a0 (nv,): the closure-consistent acceleration for zero actuated acceleration
+    (J_c a0 = -J_c_dot v, a0 = 0 on the actuated joints). Jc: the closure Jacobian at q, if known."""
+    gamma = closure.drift(robot, rd, q, v)
+    if Jc is None:
+        _, Jc = closure.residual_and_jacobian(robot, rd, q)
     a0 = np.zeros(robot.nv)
     if robot.nc:
         Jp = Jc[:, robot.idx_vp]

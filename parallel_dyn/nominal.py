@@ -20,8 +20,7 @@ class ClosedChainModel:
     def dynamics(self, qa, va):
         r, rd = self.robot, self.rd
         q = kinematics.complete_configuration(r, rd, qa)
-        v = kinematics.velocity_map(r, rd, q) @ np.asarray(va, float)
-        am = dynamics.actuated_model(r, rd, q, v)
+        am = dynamics.actuated_model(r, rd, q, va=va)
         return am.M, am.c, am.g
 
     def task_dynamics(self, qa, va):

@@ -97,7 +97,7 @@ def _motion_regressor(robot, rd, q, G, va, aa):
     v = G @ va
     a = G @ aa
     if np.any(va):
-        a += kinematics.acceleration_offset(robot, rd, q, v, G)
+        a += kinematics.acceleration_offset(robot, rd, q, v)
     return G.T @ pin.computeJointTorqueRegressor(robot.model, rd.data, q, v, a)
 
 
