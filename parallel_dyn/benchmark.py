@@ -40,7 +40,16 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
         acc = dynamics.forward_dynamics(r, rd, q, v, tau_full)
         pin.integrate(r.model, q, (v + dt * acc) * dt)
 
-    return {"robot": name, "nq": r.nq, "nv": r.nv, "nc": r.nc,
+    # lcaba: the same KKT solution through the constrained articulated-body algorithm
+    cms, cds = rd.rigid_constraint_models, rd.rigid_constraint_datas
+    pin.computeJointMinimalOrdering(r.model, rd.data, cms)
+
+    def lcaba():
+        pin.lcaba(r.model, rd.data, q, v, tau_full, cms, cds, rd.prox)
+
+    return {"robot": name, "nq": r.nq, "nv": r.nv, "nc": r.nc, "aba_us": _median_us(lambda: pin.aba(r.model, rd.data, q, v, tau_full), repeat),
+            "lcaba_us": _median_us(lcaba, repeat),
+            "integrate_us": _median_us(lambda: pin.integrate(r.model, q, v * dt), repeat),
             "closure_solve_us": _median_us(solve, repeat // 4 or 1),
             "inverse_dynamics_us": _median_us(lambda: dynamics.inverse_dynamics(r, rd, q, v, a), repeat),
             "fd_step_us": _median_us(fd_step, repeat),
@@ -82,3 +91,81 @@ def veloce_extended_l1_rtf(duration: float = 1.0) -> dict:
         out["rtf_log_state" if log_state else "rtf"] = log.metadata["real_time_factor"]
     out["step_us"] = 1e6 * dt / out["rtf"]
     return out
+
+
+def full_step_timings(name: str, controller: str = "pd", steps: int = 3000) -> dict:
+    """One full simulation step (controller + constrained dynamics + integration + logging) against
+    the bare Pinocchio calls it makes (constraintDynamics + integrate), measured in this process."""
+    from types import SimpleNamespace
+
+    from . import controllers as ctl, simulation as S
+    r = load(name)
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home)
+    dt = 1e-4
+    z = np.zeros((steps, r.n_act))
+    ref = SimpleNamespace(t=np.arange(steps) * dt, qa=np.tile(q[r.idx_qa], (steps, 1)), va=z, aa=z.copy())
+    c = ctl.create(controller, None, r.n_act, dt)
+    log = S.simulate(r, c, ref, S.SimulationOptions(dt_control=dt, log_state=False), q0=q, v0=np.zeros(r.nv))
+    step_us = 1e6 * log.metadata["wall_time_s"] / steps
+    t = core_timings(name, 200)
+    bare = t["constraintDynamics_us"] + t["integrate_us"]
+    return {"robot": name, "controller": controller, "full_step_us": step_us, "bare_calls_us": bare,
+            "ratio": step_us / bare}
+
+
+def gough_stewart_id_rate(samples: int = 200) -> float:
+    """Inverse-dynamics samples per second along the Tsai trajectory 1 (IK + maps + ID per sample)."""
+    import time
+
+    from . import trajectories
+    r = load("gough_stewart")
+    rd = r.create_data()
+    tr = trajectories.get("gough_stewart", "tsai-constant-orientation")
+    ts = tr.times(samples)
+    t0 = time.perf_counter()
+    for t in ts:
+        dynamics.inverse_dynamics_task(r, rd, *tr(t))
+    return samples / (time.perf_counter() - t0)
+
+
+def run_bench(names=None, json_out=False, mujoco=True):
+    """`parallel-dyn bench`: the issue-6 table (per robot), the Veloce real-time factor and the
+    Gough-Stewart inverse-dynamics rate."""
+    from .errors import InputError
+    names = names or robots()
+    rows = []
+    for n in names:
+        row = core_timings(n)
+        try:
+            row.update(full_step_timings(n))
+        except InputError:  # a nominal-only model (singular tree mass matrix) is not simulated
+            row.update(full_step_us=None, ratio=None)
+        if mujoco:
+            try:
+                from .mjcf import mujoco_step_us
+                row["mujoco_step_us"] = mujoco_step_us(n)
+                row["ours_over_mujoco"] = row["fd_step_us"] / row["mujoco_step_us"]
+            except ImportError:
+                row["mujoco_step_us"] = row["ours_over_mujoco"] = None
+        rows.append(row)
+    extra = {"veloce_extended_l1": veloce_extended_l1_rtf() if "veloce" in names else None,
+             "gough_stewart_id_per_s": gough_stewart_id_rate() if "gough_stewart" in names else None}
+    if json_out:
+        print(json.dumps({"robots": rows, **extra}, indent=1))
+        return rows, extra
+    cols = [("nc", "nc", "d"), ("rnea_us", "rnea", ".1f"), ("aba_us", "aba", ".1f"),
+            ("constraintDynamics_us", "constrDyn", ".1f"), ("lcaba_us", "lcaba", ".1f"),
+            ("closure_solve_us", "closure", ".0f"), ("inverse_dynamics_us", "ID", ".0f"),
+            ("full_step_us", "full step", ".1f"), ("ratio", "full/bare", ".2f"),
+            ("mujoco_step_us", "mj_step", ".1f"), ("ours_over_mujoco", "FD/mj", ".2f")]
+    print(f"{'robot':<18}" + "".join(f"{h:>11}" for _, h, _ in cols) + "   (median us; full step = PD + dynamics + integration + log)")
+    for row in rows:
+        cells = "".join(f"{'-':>11}" if row.get(k) is None else f"{row[k]:>11{f}}" for k, _, f in cols)
+        print(f"{row['robot']:<18}{cells}")
+    if extra["veloce_extended_l1"]:
+        v = extra["veloce_extended_l1"]
+        print(f"Veloce 10 kHz extended L1: real-time factor {v['rtf']:.2f} ({v['step_us']:.0f} us per control step)")
+    if extra["gough_stewart_id_per_s"]:
+        print(f"Gough-Stewart inverse dynamics along Tsai trajectory 1: {extra['gough_stewart_id_per_s']:.0f} samples/s")
+    return rows, extra

@@ -160,6 +160,11 @@ def _cmd_export_mjcf(args):
     print(f"wrote {export_mjcf(args.robot, args.file)}")
 
 
+def _cmd_bench(args):
+    from .benchmark import run_bench
+    run_bench([args.robot] if args.robot else None, json_out=args.json)
+
+
 def _cmd_benchmark(args):
     from .benchmark import core_timings, run_core_benchmark, veloce_extended_l1_rtf
     from .robot import robots
@@ -250,6 +255,12 @@ def build_parser():
     s.add_argument("robot")
     s.add_argument("file")
     s.set_defaults(func=_cmd_export_mjcf)
+
+    s = sub.add_parser("bench", help="benchmark table: bare Pinocchio calls, closure solve, ID, full step and its "
+                                     "ratio to the bare calls, MuJoCo step, Veloce real-time factor, GS ID rate")
+    s.add_argument("--robot")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_bench)
 
     s = sub.add_parser("benchmark", help="median times of closure solve, inverse dynamics, forward-dynamics step")
     s.add_argument("robots", nargs="*")

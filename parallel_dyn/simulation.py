@@ -187,6 +187,9 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     q = vector(q0, m.nq, "q0")
     v = kinematics.velocity_map(plant, rd, q) @ ref.va[0] if v0 is None else vector(v0, m.nv, "v0")
 
+    if np.linalg.eigvalsh(pin.crba(m, d, q)).min() <= 1e-12:
+        raise InputError(f"{plant.name}: the tree's mass matrix is singular (massless bodies such as the "
+                         f"simplified forearms); this model can serve as a controller's nominal model, not as a plant")
     h = o.dt_control / o.substeps
     ia, na = plant.idx_va, plant.n_act
     iqa = plant.idx_qa
