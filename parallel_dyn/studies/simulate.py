@@ -33,7 +33,9 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
         if getattr(cls, "feedforward", False):  # depends on the reference only: compute it once
             ref.tau_ff = feedforward(model, ref)
     c = ctl.create(controller, params, plant.n_act, dt, model)
-    opts = options or S.SimulationOptions(dt_control=dt)
+    # integrate at <= 0.125 ms whatever the control period (the step the Veloce and Gough-Stewart
+    # studies validated: halving it changes their IAE/RMS by < 1 %)
+    opts = options or S.SimulationOptions(dt_control=dt, substeps=max(1, int(np.ceil(dt / 1.25e-4 - 1e-9))))
     log = S.simulate(plant, c, ref, opts, progress=progress)
     return log, summary(plant, log)
 
