@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import closure
-from .errors import ClosureError, InputError, SingularityError, UnreachablePoseError
+from .errors import ClosureError, SingularityError, UnreachablePoseError
 from .robot import Robot, RobotData
 from .validate import vector
 

@@ -194,7 +194,6 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     ia, na = plant.idx_va, plant.n_act
     iqa = plant.idx_qa
     limit = None if o.torque_limit is None else np.broadcast_to(np.asarray(o.torque_limit, float), (na,))
-    fid = plant.task_frame_id
     tau_ff = getattr(ref, "tau_ff", None)
     has_x = getattr(ref, "x", None) is not None
     has_xd = has_x and getattr(ref, "xd", None) is not None and getattr(ref, "xdd", None) is not None

@@ -126,7 +126,7 @@ def arm_regressor(q, v, a):
 
 
 def arm_acceleration(p, q, v, tau):
-    c2, s2 = np.cos(q[1]), np.sin(q[1])
+    c2 = np.cos(q[1])
     M = np.array([[p[0] + 2 * p[2] * c2, p[1] + p[2] * c2], [p[1] + p[2] * c2, p[1]]])
     h = arm_regressor(q, v, np.zeros(2)) @ p
     return np.linalg.solve(M, tau - h)

@@ -7,7 +7,7 @@ import pytest
 import yourdfpy
 
 import parallel_dyn as pd
-from parallel_dyn import build, description
+from parallel_dyn import build
 from parallel_dyn.robot import URDF_DIR
 
 FOURBAR = (URDF_DIR / "fourbar.urdf").read_text()

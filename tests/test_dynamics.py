@@ -3,7 +3,6 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import parallel_dyn as pd
 from parallel_dyn import closure, dynamics as D, kinematics as K, trajectories
 from parallel_dyn.analytic import veloce as veloce_book
 

@@ -6,7 +6,6 @@ import numpy as np
 from parallel_dyn.cli import main
 from parallel_dyn.nominal import ClosedChainModel, feedforward, veloce_book_feedforward
 from parallel_dyn import load, trajectories
-from parallel_dyn.studies import veloce_l1
 
 
 def test_book_feedforward_equals_pinocchio_simplified_model():

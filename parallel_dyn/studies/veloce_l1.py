@@ -10,7 +10,7 @@ The plant differs from the controllers' model as the real robot does:
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
