@@ -86,6 +86,8 @@ class SimulationOptions:
     friction: Friction | None = None
     sensors: Sensors = field(default_factory=Sensors)
     disturbance: Callable | None = None  # t -> joint efforts (nv,) added to the plant
+    task_wrench: Callable | None = None  # t -> external wrench (force [N], moment [N m]) (6,) on the task
+    # link at its frame origin, world-aligned axes (a push on the platform, a tool force)
     extra_sensors: Callable | None = None  # (q, v) -> dict given to the controller as Measurement.extra
     payload: Payload | None = None
     # Closure drift correction (Kp [1/s^2], Kd [1/s]), critically damped; at dt = 1e-4 it holds the
@@ -283,6 +285,9 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
                 tau = tau - friction(v)
             if o.disturbance is not None:
                 tau = tau + o.disturbance(t)
+            if o.task_wrench is not None:  # tau_ext = J^T F, J the task frame's world-aligned Jacobian
+                Jf = pin.computeFrameJacobian(m, d, q, plant.task_frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+                tau = tau + Jf.T @ np.asarray(o.task_wrench(t), float)
             a = pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox)
             if logging and sub == 0:  # constraintDynamics left the placements of q in d
                 L["x"][i] = kinematics._task_from_placement(plant, view, q)
@@ -302,8 +307,10 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     signals = {**L, **(sig_logs or {})}
     duration = n_steps * o.dt_control
     meta = {"robot": plant.name, "controller": controller.name, "controller_params": controller.params,
-            "options": {k: v for k, v in dataclasses.asdict(o).items() if k not in ("disturbance", "extra_sensors")},
+            "options": {k: v for k, v in dataclasses.asdict(o).items()
+                        if k not in ("disturbance", "extra_sensors", "task_wrench")},
             "disturbance": _jsonable(o.disturbance) if o.disturbance else None,
+            "task_wrench": _jsonable(o.task_wrench) if o.task_wrench else None,
             "seed": o.seed, "versions": versions(), "wall_time_s": wall,
             "real_time_factor": duration / wall if wall > 0 else float("inf"),
             "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}

@@ -138,3 +138,18 @@ def test_projection_keeps_the_loops_closed():
     proj = S.simulate(r, zero, ref, S.SimulationOptions(dt_control=1e-3, substeps=2, baumgarte=(0.0, 0.0), project=True))
     assert free["closure_residual"].max() > 1e-6  # the falling Delta drifts off its loops without correction
     assert proj["closure_residual"].max() < 1e-12
+
+
+def test_task_wrench_equals_the_weight_of_a_payload():
+    """A downward force m g on the plate sags a PD-held Veloce exactly as a point payload of mass m
+    at the plate origin does (two independent routes: J^T F versus the plant's inertia)."""
+    r = pd.load("veloce")
+    ref = hold_reference(r, [0, 0, -0.5, 0], 0.15)
+    m = 0.5
+    sag = {}
+    for kind, opts in (("force", S.SimulationOptions(dt_control=DT, task_wrench=lambda t: [0, 0, -m * 9.81, 0, 0, 0])),
+                       ("payload", S.SimulationOptions(dt_control=DT, payload=S.Payload(0.0, m)))):
+        log = S.simulate(r, ctl.create("pd", None, 4, DT), ref, opts)
+        sag[kind] = log["x"][-1] - log["x"][0]
+    assert abs(sag["payload"][2]) > 1e-4  # it sagged
+    np.testing.assert_allclose(sag["force"], sag["payload"], atol=2e-3 * abs(sag["payload"][2]))
