@@ -57,20 +57,6 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
             "rnea_us": _median_us(lambda: pin.rnea(r.model, rd.data, q, v, a), repeat)}
 
 
-def run_core_benchmark(names=None, json_out=False, repeat=200):
-    rows = [core_timings(n, repeat) for n in (names or robots())]
-    if json_out:
-        print(json.dumps(rows, indent=1))
-        return rows
-    print(f"{'robot':<20}{'nq/nv/nc':>12}{'closure solve':>15}{'inverse dyn':>13}{'FD step':>10}"
-          f"{'constraintDyn':>15}{'rnea':>8}   (median, us)")
-    for x in rows:
-        print(f"{x['robot']:<20}{str(x['nq']) + '/' + str(x['nv']) + '/' + str(x['nc']):>12}"
-              f"{x['closure_solve_us']:>15.1f}{x['inverse_dynamics_us']:>13.1f}{x['fd_step_us']:>10.1f}"
-              f"{x['constraintDynamics_us']:>15.1f}{x['rnea_us']:>8.1f}")
-    return rows
-
-
 def veloce_extended_l1_rtf(duration: float = 1.0) -> dict:
     """Real-time factor (simulated s per wall s) of the 10 kHz Veloce closed loop with extended L1,
     in the veloce-l1 reproduction setup (full plant, friction, payload, encoders); reference sampling
@@ -90,12 +76,16 @@ def veloce_extended_l1_rtf(duration: float = 1.0) -> dict:
         log = S.simulate(robot, ctl.create("extended_l1", None, 4, dt, veloce_l1._NoModel()), ref, opts)
         out["rtf_log_state" if log_state else "rtf"] = log.metadata["real_time_factor"]
     out["step_us"] = 1e6 * dt / out["rtf"]
+    t = core_timings("veloce", 200)
+    out["bare_calls_us"] = t["constraintDynamics_us"] + t["integrate_us"]  # one of each per control step
+    out["ratio"] = out["step_us"] / out["bare_calls_us"]
+    out["rtf_bound"] = 1e6 * dt / out["bare_calls_us"]  # if everything but Pinocchio cost nothing
     return out
 
 
-def full_step_timings(name: str, controller: str = "pd", steps: int = 3000) -> dict:
+def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repeat: int = 5) -> dict:
     """One full simulation step (controller + constrained dynamics + integration + logging) against
-    the bare Pinocchio calls it makes (constraintDynamics + integrate), measured in this process."""
+    the bare Pinocchio calls it makes (constraintDynamics + integrate), both medians measured here."""
     from types import SimpleNamespace
 
     from . import controllers as ctl, simulation as S
@@ -106,10 +96,14 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 3000) -> d
     z = np.zeros((steps, r.n_act))
     ref = SimpleNamespace(t=np.arange(steps) * dt, qa=np.tile(q[r.idx_qa], (steps, 1)), va=z, aa=z.copy())
     c = ctl.create(controller, None, r.n_act, dt)
-    log = S.simulate(r, c, ref, S.SimulationOptions(dt_control=dt, log_state=False), q0=q, v0=np.zeros(r.nv))
-    step_us = 1e6 * log.metadata["wall_time_s"] / steps
+    opts = S.SimulationOptions(dt_control=dt, log_state=False)
+    per_step = []
+    for _ in range(repeat):
+        log = S.simulate(r, c, ref, opts, q0=q, v0=np.zeros(r.nv))
+        per_step.append(1e6 * log.metadata["wall_time_s"] / steps)
     t = core_timings(name, 200)
     bare = t["constraintDynamics_us"] + t["integrate_us"]
+    step_us = float(np.median(per_step))
     return {"robot": name, "controller": controller, "full_step_us": step_us, "bare_calls_us": bare,
             "ratio": step_us / bare}
 
@@ -129,9 +123,35 @@ def gough_stewart_id_rate(samples: int = 200) -> float:
     return samples / (time.perf_counter() - t0)
 
 
-def run_bench(names=None, json_out=False, mujoco=True):
-    """`parallel-dyn bench`: the issue-6 table (per robot), the Veloce real-time factor and the
-    Gough-Stewart inverse-dynamics rate."""
+def study_scaling(runs: int = 4, workers=(1, 2)) -> dict:
+    """Throughput of the extended-CTC study runner (Dask LocalCluster) with each number of workers:
+    `runs` x levels (0, 100) x configurations (1, 4), 3.5 s runs, each in a fresh output directory.
+    Also checks that every worker count gives the same numbers."""
+    import tempfile
+    import time
+
+    from .studies.extended_ctc_study import run_study
+    out, first = {"runs": 4 * runs, "workers": {}}, None
+    for w in workers:
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            summary = run_study(runs=runs, levels=(0, 100), configs=("1", "4"), workers=w, out=tmp, progress=False)
+            wall = time.perf_counter() - t0
+        out["workers"][str(w)] = {"wall_s": wall, "runs_per_s": 4 * runs / wall}
+        means = {c: d["iae_pos"] + d["iae_ori"] for c, d in summary["configs"].items()}
+        first = first or means
+        out["workers"][str(w)]["same_results"] = means == first
+    base = out["workers"][str(workers[0])]["wall_s"]
+    for w in workers:
+        out["workers"][str(w)]["speedup"] = base / out["workers"][str(w)]["wall_s"]
+    return out
+
+
+def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
+    """`parallel-dyn bench`: the per-robot table (bare Pinocchio calls, closure solve, inverse
+    dynamics, full step and its ratio to the bare calls, MuJoCo), the Veloce 10 kHz extended-L1
+    real-time factor, the Gough-Stewart inverse-dynamics rate and, with scaling_runs > 0, the study
+    runner's throughput with 1 and 2 workers."""
     from .errors import InputError
     names = names or robots()
     rows = []
@@ -150,7 +170,8 @@ def run_bench(names=None, json_out=False, mujoco=True):
                 row["mujoco_step_us"] = row["ours_over_mujoco"] = None
         rows.append(row)
     extra = {"veloce_extended_l1": veloce_extended_l1_rtf() if "veloce" in names else None,
-             "gough_stewart_id_per_s": gough_stewart_id_rate() if "gough_stewart" in names else None}
+             "gough_stewart_id_per_s": gough_stewart_id_rate() if "gough_stewart" in names else None,
+             "study_scaling": study_scaling(scaling_runs) if scaling_runs > 0 else None}
     if json_out:
         print(json.dumps({"robots": rows, **extra}, indent=1))
         return rows, extra
@@ -160,12 +181,19 @@ def run_bench(names=None, json_out=False, mujoco=True):
             ("full_step_us", "full step", ".1f"), ("ratio", "full/bare", ".2f"),
             ("mujoco_step_us", "mj_step", ".1f"), ("ours_over_mujoco", "FD/mj", ".2f")]
     print(f"{'robot':<18}" + "".join(f"{h:>11}" for _, h, _ in cols) + "   (median us; full step = PD + dynamics + integration + log)")
-    for row in rows:
+    for row in sorted(rows, key=lambda r: r["nc"]):  # by number of closure rows: how cost grows with closures
         cells = "".join(f"{'-':>11}" if row.get(k) is None else f"{row[k]:>11{f}}" for k, _, f in cols)
         print(f"{row['robot']:<18}{cells}")
     if extra["veloce_extended_l1"]:
         v = extra["veloce_extended_l1"]
-        print(f"Veloce 10 kHz extended L1: real-time factor {v['rtf']:.2f} ({v['step_us']:.0f} us per control step)")
+        print(f"Veloce 10 kHz extended L1 (veloce-l1 setup): real-time factor {v['rtf']:.2f} ({v['step_us']:.0f} us per "
+              f"control step = {v['ratio']:.2f} x its bare Pinocchio calls {v['bare_calls_us']:.1f} us; bound with "
+              f"free Python: {v['rtf_bound']:.1f})")
     if extra["gough_stewart_id_per_s"]:
         print(f"Gough-Stewart inverse dynamics along Tsai trajectory 1: {extra['gough_stewart_id_per_s']:.0f} samples/s")
+    if extra["study_scaling"]:
+        sc = extra["study_scaling"]
+        for w, d in sc["workers"].items():
+            print(f"extended-CTC study, {sc['runs']} runs on {w} worker(s): {d['wall_s']:.1f} s, "
+                  f"{d['runs_per_s']:.2f} runs/s, speed-up {d['speedup']:.2f}, same results: {d['same_results']}")
     return rows, extra

@@ -162,23 +162,7 @@ def _cmd_export_mjcf(args):
 
 def _cmd_bench(args):
     from .benchmark import run_bench
-    run_bench([args.robot] if args.robot else None, json_out=args.json)
-
-
-def _cmd_benchmark(args):
-    from .benchmark import core_timings, run_core_benchmark, veloce_extended_l1_rtf
-    from .robot import robots
-    if args.json and args.simulation:  # one JSON document
-        rows = [core_timings(n, args.repeat) for n in (args.robots or robots())]
-    else:
-        rows = run_core_benchmark(args.robots or None, json_out=args.json, repeat=args.repeat)
-    if args.simulation:
-        sim = veloce_extended_l1_rtf()
-        if args.json:
-            print(json.dumps({"core": rows, "veloce_extended_l1": sim}))
-        else:
-            print(f"Veloce 10 kHz extended L1 (veloce-l1 setup): real-time factor {sim['rtf']:.2f} "
-                  f"({sim['step_us']:.0f} us per control step; {sim['rtf_log_state']:.2f} when logging the full state)")
+    run_bench(args.robot or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling)
 
 
 def _cmd_demo(args):
@@ -258,16 +242,12 @@ def build_parser():
 
     s = sub.add_parser("bench", help="benchmark table: bare Pinocchio calls, closure solve, ID, full step and its "
                                      "ratio to the bare calls, MuJoCo step, Veloce real-time factor, GS ID rate")
-    s.add_argument("--robot")
+    s.add_argument("--robot", action="append", help="only this robot (repeatable; default: all)")
+    s.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo step timing")
+    s.add_argument("--study-scaling", type=int, default=0, metavar="RUNS",
+                   help="also time the extended-CTC study runner on 1 and 2 workers (4 x RUNS runs each)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_bench)
-
-    s = sub.add_parser("benchmark", help="median times of closure solve, inverse dynamics, forward-dynamics step")
-    s.add_argument("robots", nargs="*")
-    s.add_argument("--repeat", type=int, default=200)
-    s.add_argument("--simulation", action="store_true", help="also the real-time factor of the Veloce 10 kHz loop")
-    s.add_argument("--json", action="store_true")
-    s.set_defaults(func=_cmd_benchmark)
 
     s = sub.add_parser("demo", help="quick-start job: robots table + Tsai benchmark inverse dynamics")
     s.add_argument("--out", default="out")

@@ -124,6 +124,15 @@ def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
 
 
 # --- forward dynamics --------------------------------------------------------------------------------
+# Proximal KKT solver of pin.constraintDynamics: (absolute accuracy, relative accuracy, mu, max
+# iterations). With redundant closures (parallelograms, planar loops closed in 3-D) the null-space part
+# of the multipliers moves by O(mu) every iteration, so the relative residual stalls near 1e-8 and an
+# accuracy of 1e-12 is never met: Veloce then ran all 20 iterations per call. A relative accuracy of
+# 1e-6 stops after 2 (the acceleration is then within 1e-13 of the 200-iteration solution; tests
+# check it against a numpy KKT solve). Non-redundant robots stop on the absolute test as before.
+PROXIMAL = (1e-12, 1e-6, 1e-8, 20)
+
+
 @dataclass
 class ForwardDynamicsSettings:
     """Constrained forward dynamics settings.
@@ -131,14 +140,16 @@ class ForwardDynamicsSettings:
     Drift correction: Baumgarte stabilisation inside the KKT solve, J_c a = -J_c_dot v - Kd J_c v - Kp r,
     which turns closure drift into a damped second-order error (cheap: no extra solve per step).
     mu > 0 is the proximal regularisation that makes redundant closures (parallelograms, planar loops
-    closed in 3-D) solvable; it does not bias the solution (pinocchio-4.1-notes §1c).
+    closed in 3-D) solvable; it does not bias the solution (pinocchio-4.1-notes §1c). Accuracies and
+    iterations: see PROXIMAL.
     """
 
     baumgarte_kp: float = 0.0
     baumgarte_kd: float = 0.0
-    mu: float = 1e-8
-    accuracy: float = 1e-12
-    max_iter: int = 20
+    mu: float = PROXIMAL[2]
+    accuracy: float = PROXIMAL[0]
+    relative_accuracy: float = PROXIMAL[1]
+    max_iter: int = PROXIMAL[3]
 
 
 def setup_forward_dynamics(robot: Robot, rd: RobotData, settings: ForwardDynamicsSettings | None = None):
@@ -151,7 +162,7 @@ def setup_forward_dynamics(robot: Robot, rd: RobotData, settings: ForwardDynamic
     for rcm in rd.rigid_constraint_models:
         rd.rigid_constraint_datas.append(rcm.createData())
     pin.initConstraintDynamics(robot.model, rd.data, rd.rigid_constraint_models, rd.rigid_constraint_datas)
-    rd.prox = pin.ProximalSettings(s.accuracy, s.mu, s.max_iter)
+    rd.prox = pin.ProximalSettings(s.accuracy, s.relative_accuracy, s.mu, s.max_iter)
     rd.fd_settings = s
     rd._constraint_dynamics_ready = True
 

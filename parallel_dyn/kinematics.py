@@ -33,15 +33,43 @@ def task_pose(robot: Robot, rd: RobotData, q) -> np.ndarray:
 
 
 def _task_from_placement(robot, rd, q):
-    M = pin.updateFramePlacement(robot.model, rd.data, robot.task_frame_id)
-    coords = robot.task.coordinates
-    out = np.empty(robot.n_task)
-    rpy = pin.rpy.matrixToRpy(M.rotation) if any(c in _ROT for c in coords) else None
-    for k, c in enumerate(coords):
-        out[k] = M.translation[_POS[c]] if c in _POS else rpy[_ROT[c]]
-    for k, (iq, _, scale) in enumerate(robot._task_joint):
-        out[len(coords) + k] = scale * q[iq]
-    return out
+    return task_reader(robot)(robot.model, rd.data, q)
+
+
+class TaskReader:
+    """x(q) read from joint placements already in a Data (after forwardKinematics or a dynamics
+    call): the robot's task-coordinate bookkeeping resolved once into index arrays, for loops."""
+
+    def __init__(self, robot: Robot):
+        coords = robot.task.coordinates
+        self.frame_id, self.n = robot.task_frame_id, robot.n_task
+        idx = lambda table: (np.array([k for k, c in enumerate(coords) if c in table], int),  # noqa: E731
+                             np.array([table[c] for c in coords if c in table], int))
+        self.pos_out, self.pos_src = idx(_POS)
+        self.rot_out, self.rot_src = idx(_ROT)
+        nc = len(coords)
+        self.joint_out = np.arange(nc, nc + len(robot._task_joint))
+        self.joint_q = np.array([iq for iq, _, _ in robot._task_joint], int)
+        self.joint_scale = np.array([s for _, _, s in robot._task_joint], float)
+
+    def __call__(self, model, data, q, out=None):
+        M = pin.updateFramePlacement(model, data, self.frame_id)
+        x = np.empty(self.n) if out is None else out
+        if self.pos_out.size:
+            x[self.pos_out] = M.translation[self.pos_src]
+        if self.rot_out.size:
+            x[self.rot_out] = pin.rpy.matrixToRpy(M.rotation)[self.rot_src]
+        if self.joint_out.size:
+            x[self.joint_out] = self.joint_scale * q[self.joint_q]
+        return x
+
+
+def task_reader(robot: Robot) -> TaskReader:
+    """The robot's TaskReader (built on first use)."""
+    r = robot.__dict__.get("_task_reader")
+    if r is None:
+        r = robot.__dict__["_task_reader"] = TaskReader(robot)
+    return r
 
 
 def task_jacobian(robot: Robot, rd: RobotData, q, kinematics_done=False) -> np.ndarray:

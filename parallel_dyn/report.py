@@ -232,6 +232,71 @@ def _veloce_l1(ctx: Context) -> Section:
     return Section("".join(parts), summary)
 
 
+RESULTS_DIR = Path(__file__).resolve().parents[1] / "results"  # committed study results (a source checkout)
+BOOK_TRENDS = {  # spec 02 §11, qualitative statements (the figures' digits are unreadable)
+    "rises_with_level": "IAE grows with the parameter-error percentage for every configuration",
+    "below_config1": "configurations 2-4 (redundant sensors) below configuration 1 (classical CTC)",
+    "lower_growth_than_1": "relative growth much lower with redundant data (2, 3, 4) than with 1",
+    "c2_vs_c3": "configurations 2 and 3 perform very similarly",
+}
+
+
+@experiment("extended_ctc", "Gough-Stewart: Extended CTC with redundant sensors under parameter uncertainty "
+                            "(spec 02 §10-11, Figs. 10-11)")
+def _extended_ctc(ctx: Context) -> Section:
+    from .studies import extended_ctc as E, extended_ctc_study as st
+    from .viz import Viewer
+
+    levels = (0, 25, 50, 75, 100) if ctx.full else (0, 100)
+    runs = 350 if ctx.full else 2
+    duration = ctx.duration or 3.5  # s, the helix of eq. 67
+    fresh = st.run_study(runs=runs, levels=levels, out=ctx.out_dir, duration=duration, progress=ctx.progress is not None)
+    studies = [("this report's run", fresh, ctx.out_dir / "fig10_11_iae.png")]
+    committed = RESULTS_DIR / "extended-ctc" / "runs.csv"
+    if not ctx.full and committed.exists():
+        full = st.summarize_csv(committed)
+        if full["rows"]:
+            png = ctx.out_dir / "fig10_11_iae_committed.png"
+            st.plot(full, png)
+            studies.insert(0, (f"committed full-size study ({full['rows']} of 7000 runs, results/extended-ctc)", full, png))
+    parts = [ctx.para(
+        "Extended computed-torque control (eq. 66) of the Gough-Stewart platform along the helix of eq. 67, with "
+        "the sensor configurations of Table 2 (1 = actuated joints only, classical CTC). Plant: friction of eq. 68, "
+        "a 1 kg payload, geometry, masses and inertias perturbed by up to 0.1 mm, 0.01 kg and 10 % at each level; "
+        "IAE of the task-space position error (sum of x, y, z) [m s]. Our fresh run here: "
+        f"{runs} plant draw(s) x levels {', '.join(map(str, levels))} % x configurations 1-4 "
+        "(--full: the book's 350 draws).")]
+    for label, summ, png in studies:
+        rows = [(f"config {c}", *(f"{m:.4g}" for m in d["iae_pos"]), f"{st.trends(summ)['growth'][c] * 100:.1f} %")
+                for c, d in summ["configs"].items()]
+        parts.append(ctx.table(["", *(f"{v:g} %" for v in summ["levels"]), "growth"], rows,
+                               f"Mean position IAE [m s], {label}"))
+        parts.append(ctx.figure(png, f"Mean IAE against uncertainty level, ± one standard deviation, {label} "
+                                     "(cf. Figs. 10-11)"))
+    ref_label, ref_summary, _ = studies[0]
+    tr = st.trends(ref_summary)
+
+    def verdict(key):
+        v = tr.get(key)
+        if key == "c2_vs_c3":
+            return f"max |IAE2 - IAE3| / IAE1 = {v:.3f}"
+        return ", ".join(f"{c}: {'yes' if ok else 'NO'}" for c, ok in v.items())
+    parts.append(ctx.table(["the book's claim (spec 02 §11)", f"ours ({ref_label})"],
+                           [(text, verdict(k)) for k, text in BOOK_TRENDS.items() if k in tr],
+                           "Trends: the book's statements against our numbers"))
+
+    out = E.run_one("4", 1.0, 0, 0, duration=duration, return_log=True)
+    log = out.pop("log")
+    with Viewer(log_robot(log)) as v:
+        v.draw_task_paths(log)
+        n = v.animate(log, speed=1.0)
+        parts.append(ctx.viewer_page(v, "animation_config4_level100.html",
+                                     f"Configuration 4, 100 % parameter error, plant draw 0, real time, {n} frames; "
+                                     "green: desired platform path, red: actual"))
+    summary = {"fresh": fresh, "trends": tr, "trends_of": ref_label}
+    return Section("".join(parts), summary)
+
+
 def log_robot(log):
     from .robot import load
     return load(log.metadata["robot"])

@@ -19,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import closure, kinematics
+from .dynamics import PROXIMAL
 from .controllers.base import Controller, Reference
 from .errors import InputError, SimulationDiverged
 from .robot import Robot, copy_rigid_constraint_models
@@ -97,6 +98,7 @@ class SimulationOptions:
     # Gauss-Newton on q, then v -= J^+ J v): removes the integrator's closure drift that Baumgarte only
     # damps. Costs ~0.1 ms per projection: for slow control rates (Gough-Stewart 5 ms), not 10 kHz.
     project: bool = False
+    proximal: tuple = PROXIMAL  # constraintDynamics' proximal solver: (abs., rel. accuracy, mu, max_iter)
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0
     log_every: int = 1  # log one control step in `log_every`
@@ -180,7 +182,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         cm.setBaumgarteCorrectorParameters(bp)
         cds.append(cm.createData())
     pin.initConstraintDynamics(m, d, cms, cds)
-    prox = pin.ProximalSettings(1e-12, 1e-8, 20)
+    prox = pin.ProximalSettings(*o.proximal)
 
     rd = plant.create_data()
     if q0 is None:
@@ -196,6 +198,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     ia, na = plant.idx_va, plant.n_act
     iqa = plant.idx_qa
     limit = None if o.torque_limit is None else np.broadcast_to(np.asarray(o.torque_limit, float), (na,))
+    neg_limit = None if limit is None else -limit
     tau_ff = getattr(ref, "tau_ff", None)
     has_x = getattr(ref, "x", None) is not None
     has_xd = has_x and getattr(ref, "xd", None) is not None and getattr(ref, "xdd", None) is not None
@@ -214,30 +217,42 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
 
     exact = res <= 0
     res_safe = np.where(exact, 1.0, res)
+    some_exact = bool(exact.any())
 
     def measure_q(qa_true):
-        qm = qa_true + rng.normal(0.0, sens.noise_std, na) if sens.noise_std > 0 else qa_true.copy()
+        qm = qa_true + rng.normal(0.0, sens.noise_std, na) if sens.noise_std > 0 else qa_true  # a fresh array
         if quantize:
-            qk = np.round(qm / res_safe) * res_safe
-            qm = np.where(exact, qm, qk) if exact.any() else qk
+            qk = np.rint(qm / res_safe)
+            qk *= res_safe
+            qm = np.where(exact, qm, qk) if some_exact else qk
         return qm
 
     n_log = (n_steps + o.log_every - 1) // o.log_every
     L = {"qa": np.empty((n_log, na)), "va": np.empty((n_log, na)), "qa_meas": np.empty((n_log, na)),
-         "va_meas": np.empty((n_log, na)), "qa_ref": np.empty((n_log, na)), "va_ref": np.empty((n_log, na)),
-         "tau": np.empty((n_log, na)), "x": np.empty((n_log, plant.n_task)),
-         "closure_residual": np.empty(n_log)}
+         "va_meas": np.empty((n_log, na)), "tau": np.empty((n_log, na)), "x": np.empty((n_log, plant.n_task)),
+         "closure_residual": np.full(n_log, np.nan)}
     if o.log_state:
         L["q"], L["v"] = np.empty((n_log, m.nq)), np.empty((n_log, m.nv))
-    if has_x:
-        L["x_ref"] = np.asarray(ref.x)[::o.log_every].copy()
+    # The hot loop below reads everything through locals; it allocates only what numpy returns.
+    log_qa, log_va, log_qm, log_vm, log_tau, log_x = (L[k] for k in ("qa", "va", "qa_meas", "va_meas", "tau", "x"))
+    log_q, log_v = L.get("q"), L.get("v")
+    log_every, substeps, v_max2 = o.log_every, o.substeps, o.v_max ** 2
+    ref_qa, ref_va, ref_aa = (np.asarray(a, float) for a in (ref.qa, ref.va, ref.aa))
+    ref_task = ((np.asarray(ref.x, float), np.asarray(ref.xd, float), np.asarray(ref.xdd, float))
+                if has_xd else None)
+    tau_ff = None if tau_ff is None else np.asarray(tau_ff, float)
+    difference = sens.velocity == "difference"
+    extra_sensors, disturbance, task_wrench = o.extra_sensors, o.disturbance, o.task_wrench
+    constraint_dynamics, integrate = pin.constraintDynamics, pin.integrate
+    read_task = kinematics.task_reader(plant)
+    compute = controller.compute_trusted
+    has_signals = type(controller)._signals is not Controller._signals
     sig_logs = None
     tau_full = np.zeros(m.nv)
     friction = o.friction
     vm = v[ia].copy()
     qm_prev = measure_q(q[iqa] - vm * o.dt_control)  # so the first difference sees the initial velocity
     payload_done = o.payload is None
-    view = _DataView(d)
     controller.reset()  # a controller object can be reused: every run starts from its initial state
     wall0 = time.perf_counter()
 
@@ -249,62 +264,69 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             _add_payload(m, plant, o.payload)
             payload_done = True
         # --- sensors
-        qm = measure_q(q[iqa])
-        if sens.velocity == "exact":
-            vm = v[ia].copy()
-        else:
+        qa_true, va_true = q[iqa], v[ia]
+        qm = measure_q(qa_true)
+        if difference:
             vm += alpha * ((qm - qm_prev) / o.dt_control - vm)
+        else:
+            vm = va_true
         qm_prev = qm
-        # --- controller (zero-order hold over the control period)
-        r = Reference(ref.qa[k], ref.va[k], ref.aa[k], *((ref.x[k], ref.xd[k], ref.xdd[k]) if has_xd else (None,) * 3),
-                      tau_ff=None if tau_ff is None else tau_ff[k])
-        # inputs are finite arrays of the right size (reference checked once, state every step)
-        tau_a = controller.compute_trusted(t, qm, vm, r, None if o.extra_sensors is None else o.extra_sensors(q, v))
-        if limit is not None:
-            tau_a = np.clip(tau_a, -limit, limit)
+        # --- controller (zero-order hold over the control period); inputs are finite arrays of the
+        # right size (reference checked once above, state every step below)
+        r = (Reference(ref_qa[k], ref_va[k], ref_aa[k], ref_task[0][k], ref_task[1][k], ref_task[2][k])
+             if ref_task is not None else Reference(ref_qa[k], ref_va[k], ref_aa[k]))
+        if tau_ff is not None:
+            r.tau_ff = tau_ff[k]
+        tau_a = compute(t, qm, vm, r, None if extra_sensors is None else extra_sensors(q, v))
+        if limit is not None:  # (np.clip costs several times more on short vectors)
+            tau_a = np.minimum(np.maximum(tau_a, neg_limit), limit)
         tau_full[ia] = tau_a
         # --- log (state at the start of the period)
-        logging = k % o.log_every == 0
+        logging = k % log_every == 0
         if logging:
-            i = k // o.log_every
-            L["qa"][i], L["va"][i] = q[iqa], v[ia]
-            if o.log_state:
-                L["q"][i], L["v"][i] = q, v
-            L["qa_meas"][i], L["va_meas"][i] = qm, vm
-            L["qa_ref"][i], L["va_ref"][i], L["tau"][i] = ref.qa[k], ref.va[k], tau_a
-            L["closure_residual"][i] = np.linalg.norm(closure.residual(plant, rd, q)) if i % 100 == 0 else np.nan
-            sig = controller.signals()
-            if sig_logs is None:
-                sig_logs = {f"ctrl_{n}": np.empty((n_log,) + np.shape(s)) for n, s in sig.items()}
-            for n, s in sig.items():
-                sig_logs[f"ctrl_{n}"][i] = s
+            i = k // log_every
+            log_qa[i], log_va[i], log_qm[i], log_vm[i], log_tau[i] = qa_true, va_true, qm, vm, tau_a
+            if log_q is not None:
+                log_q[i], log_v[i] = q, v
+            if i % 100 == 0:
+                L["closure_residual"][i] = np.linalg.norm(closure.residual(plant, rd, q))
+            sig = controller.signals(copy=False) if has_signals else None
+            if sig:
+                if sig_logs is None:
+                    sig_logs = {n: np.empty((n_log,) + np.shape(s)) for n, s in sig.items()}
+                for n, s in sig.items():
+                    sig_logs[n][i] = s
         # --- plant
-        for sub in range(o.substeps):
+        for sub in range(substeps):
             tau = tau_full
             if friction is not None:
                 tau = tau - friction(v)
-            if o.disturbance is not None:
-                tau = tau + o.disturbance(t)
-            if o.task_wrench is not None:  # tau_ext = J^T F, J the task frame's world-aligned Jacobian
+            if disturbance is not None:
+                tau = tau + disturbance(t)
+            if task_wrench is not None:  # tau_ext = J^T F, J the task frame's world-aligned Jacobian
                 Jf = pin.computeFrameJacobian(m, d, q, plant.task_frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-                tau = tau + Jf.T @ np.asarray(o.task_wrench(t), float)
-            a = pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox)
+                tau = tau + Jf.T @ np.asarray(task_wrench(t), float)
+            a = constraint_dynamics(m, d, q, v, tau, cms, cds, prox)
             if logging and sub == 0:  # constraintDynamics left the placements of q in d
-                L["x"][i] = kinematics._task_from_placement(plant, view, q)
+                read_task(m, d, q, log_x[i])
             v = v + h * a
-            q = pin.integrate(m, q, h * v)
+            q = integrate(m, q, h * v)
             t += h
-        if not (np.isfinite(v).all() and np.isfinite(q).all()) or np.abs(v).max() > o.v_max:
+        # |v|_inf <= |v|_2: one dot product clears the common case; NaN fails the comparison
+        if not v.dot(v) <= v_max2 and not (np.isfinite(v).all() and np.abs(v).max() <= o.v_max):
             bad = "non-finite state" if not np.isfinite(v).all() else f"|v| = {np.abs(v).max():.3g} > v_max"
             raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
-                                     f"last logged actuated positions {L['qa'][k // o.log_every].tolist()}")
+                                     f"last logged actuated positions {log_qa[k // log_every].tolist()}")
         if o.project and plant.nc:
             q, v = project_state(plant, rd, q, v)
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)
     L["closure_residual"] = _fill_nan(L["closure_residual"])
-    signals = {**L, **(sig_logs or {})}
+    L["qa_ref"], L["va_ref"] = ref_qa[::log_every].copy(), ref_va[::log_every].copy()
+    if has_x:
+        L["x_ref"] = np.asarray(ref.x)[::log_every].copy()
+    signals = {**L, **{f"ctrl_{n}": a for n, a in (sig_logs or {}).items()}}
     duration = n_steps * o.dt_control
     meta = {"robot": plant.name, "controller": controller.name, "controller_params": controller.params,
             "options": {k: v for k, v in dataclasses.asdict(o).items()
@@ -358,13 +380,6 @@ def project_state(robot: Robot, rd, q, v, iterations: int = 2):
     _, J = closure.residual_and_jacobian(robot, rd, q)
     v = v - np.linalg.lstsq(J, J @ v, rcond=1e-10)[0]
     return q, v
-
-
-class _DataView:
-    """Lets kinematics helpers read a Data that is not a RobotData's."""
-
-    def __init__(self, data):
-        self.data = data
 
 
 def _fill_nan(a):

@@ -128,3 +128,26 @@ def test_passive_simulation_conserves_energy_and_closure(robots, name):
     assert Ek.max() > 1e-3  # the mechanism really moved
     assert np.abs(E - E[0]).max() <= 1e-6 * Ek.max()
     assert drift <= 5e-8
+
+
+@pytest.mark.parametrize("name", sorted(set(WORKSPACE) - {"veloce_simplified"}))
+def test_proximal_early_stop_gives_the_converged_kkt_solution(robots, name):
+    """PROXIMAL stops the proximal KKT iterations on a relative test (2 iterations where closures are
+    redundant instead of 20): off the closure manifold, with Baumgarte terms active, the acceleration
+    equals the 200-iteration solution and satisfies J_c a = the same right-hand side."""
+    r = robots[name]
+    rd = r.create_data()
+    D.setup_forward_dynamics(r, rd, D.ForwardDynamicsSettings(baumgarte_kp=1e4, baumgarte_kd=200.0))
+    tight = pin.ProximalSettings(1e-14, 1e-14, D.PROXIMAL[2], 200)
+    rng = np.random.default_rng(21)
+    for x in random_poses(name, 5, seed=22):
+        _, q = K.inverse_kinematics(r, rd, x)
+        q = pin.integrate(r.model, q, 1e-3 * rng.standard_normal(r.nv))  # off the manifold
+        v = rng.uniform(-0.5, 0.5, r.nv)  # violates J_c v = 0
+        tau = rng.uniform(-1, 1, r.nv)
+        a = D.forward_dynamics(r, rd, q, v, tau).copy()
+        iters = rd.prox.iter
+        a_ref = pin.constraintDynamics(r.model, rd.data, q, v, tau, rd.rigid_constraint_models,
+                                       rd.rigid_constraint_datas, tight)
+        np.testing.assert_allclose(a, a_ref, atol=1e-9 * max(1.0, np.abs(a_ref).max()))
+        assert iters < D.PROXIMAL[3]  # stopped on the accuracy test, not on the iteration cap

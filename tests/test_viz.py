@@ -161,6 +161,24 @@ def test_report_veloce_section_short(tmp_path):
     assert any(c.get("type") == "set_animation" for c in scene_commands((tmp_path / frames[1]).read_text()))
 
 
+def test_report_extended_ctc_section_short(tmp_path):
+    """A 0.05 s study (2 draws x 2 levels x 4 configurations) runs on Dask; the committed full-size
+    results, when present, are summarised next to it with the book's trend statements."""
+    index = report.reproduce_all(tmp_path, experiments=["extended_ctc"], durations={"extended_ctc": 0.05},
+                                 progress=False)
+    html = index.read_text()
+    rep = json.loads((tmp_path / "report.json").read_text())["experiments"]["extended_ctc"]
+    fresh = rep["fresh"]
+    assert fresh["levels"] == [0.0, 100.0] and sorted(fresh["configs"]) == ["1", "2", "3", "4"]
+    assert all(d["n_ok"] == [2, 2] for d in fresh["configs"].values())
+    assert "claim (spec 02 §11)" in html and "cf. Figs. 10-11" in html
+    frames = re.findall(r'<iframe src="([^"]+)"', html)
+    assert frames == ["extended_ctc/animation_config4_level100.html"]
+    committed = report.RESULTS_DIR / "extended-ctc" / "runs.csv"
+    assert html.count("<img src=") == (2 if committed.exists() else 1)
+    assert len((tmp_path / "extended_ctc" / "runs.csv").read_text().splitlines()) == 1 + 16
+
+
 def test_report_unknown_experiment(tmp_path):
-    with pytest.raises(UnknownNameError, match="available: gough_stewart_id, veloce_l1"):
+    with pytest.raises(UnknownNameError, match="available: gough_stewart_id, veloce_l1, extended_ctc"):
         report.reproduce_all(tmp_path, experiments=["nope"], progress=False)

@@ -319,9 +319,9 @@ class AdaptiveComputedTorque(_RegressorAdaptive):
                 self._adapt(W.T @ linalg.cho_solve(c, ed + self.Psi * e))
         return self._tau
 
-    def signals(self):
-        return {"p_hat": self.p_hat.copy(), "e": self.e.copy(), "aa_est": self.aa_est.copy(),
-                "aa_used": self.aa_used.copy(), "M_hat": self.M_hat.copy(), "frozen": np.array([self.frozen])}
+    def _signals(self):
+        return {"p_hat": self.p_hat, "e": self.e, "aa_est": self.aa_est,
+                "aa_used": self.aa_used, "M_hat": self.M_hat, "frozen": np.array([self.frozen])}
 
 
 # --- desired-compensation adaptive law (Sadegh & Horowitz 1990) -----------------------------------------
@@ -398,8 +398,8 @@ class DesiredCompensationAdaptive(_RegressorAdaptive):
         self._adapt(Yd.T @ s)
         return self._tau
 
-    def signals(self):
-        return {"p_hat": self.p_hat.copy(), "e": self.e.copy(), "s": self.s.copy()}
+    def _signals(self):
+        return {"p_hat": self.p_hat, "e": self.e, "s": self.s}
 
 
 # --- Slotine & Li 1987 ---------------------------------------------------------------------------------
@@ -465,8 +465,8 @@ class SlotineLi(_RegressorAdaptive):
         self._adapt(Y.T @ self.s)
         return self._tau
 
-    def signals(self):
-        return {"p_hat": self.p_hat.copy(), "e": self.e.copy(), "s": self.s.copy()}
+    def _signals(self):
+        return {"p_hat": self.p_hat, "e": self.e, "s": self.s}
 
 
 # --- MRAC with adaptive PD gains (Nguyen et al. 1993, after Seraji 1989) -------------------------------
@@ -591,6 +591,5 @@ class MRACAdaptivePD(Controller):
         np.clip(self.Kd, 0.0, self.Kd_max, out=self.Kd)
         return self._tau
 
-    def signals(self):
-        return {"Kp": self.Kp.copy(), "Kd": self.Kd.copy(), "d": self.d.copy(), "r": self.r.copy(),
-                "e": self.e.copy()}
+    def _signals(self):
+        return {"Kp": self.Kp, "Kd": self.Kd, "d": self.d, "r": self.r, "e": self.e}

@@ -165,7 +165,8 @@ class Controller(ABC):
     """Base class: `compute(t, meas, ref) -> tau (n_act,)`, `reset()`, `signals()`.
 
     Subclasses set `name`, `Params` (a dataclass with `validate(n_act, dt)`), `needs_model`, and
-    implement `_setup()` (convert parameters, allocate), `reset()` and `_compute(t, qa, va, ref)`.
+    implement `_setup()` (convert parameters, allocate), `reset()`, `_compute(t, qa, va, ref)` and,
+    optionally, `_signals()` (internal signals to log).
     """
 
     name: ClassVar[str] = ""
@@ -247,8 +248,15 @@ class Controller(ABC):
         self._extra = {} if extra is None else extra
         return self._compute(t, qa, va, ref)
 
-    def signals(self) -> dict[str, np.ndarray]:
-        """Internal signals worth logging (copies), by name. Empty for static laws."""
+    def signals(self, copy: bool = True) -> dict[str, np.ndarray]:
+        """Internal signals worth logging, by name (empty for static laws): float copies, or with
+        copy=False the live buffers, valid until the next compute (the simulator copies them into
+        its log at once)."""
+        s = self._signals()
+        return {k: np.array(v, dtype=float) for k, v in s.items()} if copy else s
+
+    def _signals(self) -> dict[str, np.ndarray]:
+        """Name -> current value (arrays; may be internal buffers)."""
         return {}
 
     def _check(self, x, what: str) -> np.ndarray:

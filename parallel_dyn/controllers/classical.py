@@ -182,5 +182,5 @@ class SlidingMode(Controller):
         self._tau += self.K * np.clip(self._s / self.phi, -1.0, 1.0)
         return self._tau
 
-    def signals(self):
-        return {"s": self._s.copy()}
+    def _signals(self):
+        return {"s": self._s}

@@ -133,6 +133,6 @@ class ExtendedCTC(Controller):
         self._tau += m.g
         return self._tau
 
-    def signals(self):
-        x = np.full(6, np.nan) if self._x_hat is None else self._x_hat.copy()
-        return {"x_hat": x, "dkp_residual": np.array(self._res), "e_qc": self._e.copy()}
+    def _signals(self):
+        x = np.full(6, np.nan) if self._x_hat is None else self._x_hat
+        return {"x_hat": x, "dkp_residual": np.array(self._res), "e_qc": self._e}

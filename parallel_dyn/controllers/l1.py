@@ -142,7 +142,7 @@ class L1Adaptive(Controller):
         z = lambda: np.zeros(n)  # noqa: E731
         self.theta_hat, self.sigma_hat, self.eta_hat = z(), z(), z()
         self.r, self.r_hat, self.r_tilde, self.gamma_ad, self.tau_ff = z(), z(), z(), z(), z()
-        self._Pr, self._y, self._dr = z(), z(), z()
+        self._Pr, self._y, self._dr, self._Kr = z(), z(), z(), z()
 
     def reset(self):
         p, n = self.params, self.n_act
@@ -192,7 +192,8 @@ class L1Adaptive(Controller):
         np.dot(self.A_m, r_hat, out=dr)
         dr += self.gamma_ad
         dr -= self.eta_hat
-        dr -= self.K @ r_tilde
+        np.dot(self.K, r_tilde, out=self._Kr)
+        dr -= self._Kr
         dr *= self.dt
         r_hat += dr
         # adaptation with projection (forward Euler + clip to the bound)
@@ -203,13 +204,13 @@ class L1Adaptive(Controller):
         proj_update(self.sigma_hat, self._Pr, self._gain_dt, self.sigma_max, eps, kind)
         return tau
 
-    def signals(self):
+    def _signals(self):
         out = {"theta_hat": self.theta_hat, "sigma_hat": self.sigma_hat, "gamma_ad": self.gamma_ad,
                "r": self.r, "r_hat": self.r_hat, "r_tilde": self.r_tilde, "eta_hat": self.eta_hat,
                "r_norm": np.array([self.r_norm])}
         if self.feedforward:
             out["tau_ff"] = self.tau_ff
-        return {k: v.copy() for k, v in out.items()}
+        return out
 
 
 @register

@@ -53,6 +53,9 @@ SUBSTEPS = 40  # integration steps per control period (h = 0.125 ms), see the mo
 # keys include it, so a resumed study never mixes runs of two protocols.
 PROTOCOL = "p1"
 BAUMGARTE = (1e6, 2000.0)  # closure-drift correction (Kp [1/s^2], Kd [1/s]), see the module docstring
+# constraintDynamics' proximal settings of protocol p1 (the simulator's default PROXIMAL stops one
+# iteration earlier on this robot, which moves the last digits of a run)
+PROXIMAL_P1 = (1e-12, 1e-12, 1e-8, 20)
 PAYLOAD_MASS = 1.0  # kg
 PAYLOAD_INERTIA = 0.06  # kg m^2 (times I3)
 FRICTION_ACTUATED = (0.83, 0.42)  # (viscous N s/m, Coulomb N), eq 68
@@ -136,7 +139,7 @@ def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CE
         dt_control=DT_CONTROL, substeps=int(substeps), friction=friction,
         payload=_payload(),
         extra_sensors=(lambda q, v: ccm.sensed(q, v, cc)) if cc.n_s else None,
-        baumgarte=BAUMGARTE, project=True, log_state=False)
+        baumgarte=BAUMGARTE, proximal=PROXIMAL_P1, project=True, log_state=False)
     return plant, controller, ref, options
 
 

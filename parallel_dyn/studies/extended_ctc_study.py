@@ -74,6 +74,38 @@ def summarize(rows: dict, levels, configs) -> dict:
     return out
 
 
+def summarize_csv(path, runs=None, levels=(0, 25, 50, 75, 100), configs=CONFIGS, seed=0, duration=3.5) -> dict:
+    """Summary of the finished runs in a study's runs.csv (all of them, or the first `runs` run
+    indices), without running anything; adds "runs_done" per configuration and level."""
+    from .extended_ctc import PROTOCOL
+    from .runner import read_rows
+    rows = read_rows(Path(path), FIELDS)
+    rows = {k: r for k, r in rows.items() if k.startswith(f"{PROTOCOL}-") and int(r["seed"]) == int(seed)
+            and float(r["duration"]) == float(duration) and (runs is None or int(r["run"]) < int(runs))}
+    out = summarize(rows, levels, configs)
+    out["seed"], out["duration_s"], out["rows"] = int(seed), float(duration), len(rows)
+    return out
+
+
+def trends(summary) -> dict:
+    """The book's qualitative claims (spec 02 §11) tested on a summary's mean position IAE:
+    rises_with_level[c]: the mean grows from each level to the next; below_config1[c]: below config 1
+    at every level > 0; growth[c]: relative growth from the lowest to the highest level;
+    lower_growth_than_1[c]; c2_vs_c3: max over levels of |mean2 - mean3| / mean1."""
+    cfg = summary["configs"]
+    m = {c: np.array(d["iae_pos"]) for c, d in cfg.items()}
+    lv = np.array(summary["levels"])
+    out = {"rises_with_level": {c: bool(np.all(np.diff(v) > 0)) for c, v in m.items()},
+           "growth": {c: float(v[-1] / v[0] - 1.0) for c, v in m.items()}}
+    if "1" in m:
+        pos = lv > 0
+        out["below_config1"] = {c: bool(np.all(v[pos] < m["1"][pos])) for c, v in m.items() if c != "1"}
+        out["lower_growth_than_1"] = {c: out["growth"][c] < out["growth"]["1"] for c in m if c != "1"}
+        if "2" in m and "3" in m:
+            out["c2_vs_c3"] = float(np.max(np.abs(m["2"] - m["3"]) / m["1"]))
+    return out
+
+
 def run_study(runs=350, levels=(0, 25, 50, 75, 100), configs=CONFIGS, workers=None, scheduler=None,
               out="out/extended-ctc", seed=0, duration=3.5, progress=True) -> dict:
     tasks = make_tasks(runs, levels, configs, seed, duration)

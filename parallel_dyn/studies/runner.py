@@ -32,6 +32,24 @@ class Task:
     args: dict  # keyword arguments of the run function
 
 
+def read_rows(path: Path, fields) -> dict:
+    """{key: row} of the complete rows of a results CSV, read only (a partial last line is ignored)."""
+    path = Path(path)
+    if not path.exists():
+        return {}
+    raw = path.read_bytes()
+    return _parse(path, raw[:raw.rfind(b"\n") + 1], fields)
+
+
+def _parse(path, raw: bytes, fields) -> dict:
+    reader = csv.DictReader(io.StringIO(raw.decode()))
+    rows = list(reader)
+    if reader.fieldnames and set(reader.fieldnames) != set(fields):
+        raise StudyError(f"{path}: columns {sorted(reader.fieldnames)} differ from this study's {sorted(fields)}; "
+                         f"use another --out")
+    return {r["key"]: r for r in rows}
+
+
 def _read_done(path: Path, fields) -> dict:
     """{key: row} of complete rows; a trailing partial line (killed mid-write) is cut off the file."""
     if not path.exists():
@@ -42,12 +60,7 @@ def _read_done(path: Path, fields) -> dict:
         with open(path, "r+b") as f:
             f.truncate(cut)
         raw = raw[:cut]
-    reader = csv.DictReader(io.StringIO(raw.decode()))
-    rows = list(reader)
-    if reader.fieldnames and set(reader.fieldnames) != set(fields):
-        raise StudyError(f"{path}: columns {sorted(reader.fieldnames)} differ from this study's {sorted(fields)}; "
-                         f"use another --out")
-    return {r["key"]: r for r in rows}
+    return _parse(path, raw, fields)
 
 
 class ResultFile:
