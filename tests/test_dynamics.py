@@ -151,3 +151,36 @@ def test_proximal_early_stop_gives_the_converged_kkt_solution(robots, name):
                                        rd.rigid_constraint_datas, tight)
         np.testing.assert_allclose(a, a_ref, atol=1e-9 * max(1.0, np.abs(a_ref).max()))
         assert iters < D.PROXIMAL[3]  # stopped on the accuracy test, not on the iteration cap
+
+
+def test_lcaba_ignores_baumgarte_on_3d_closures(robots):
+    """Why the simulator keeps constraintDynamics although lcaba is cheaper: in Pinocchio 4.1 lcaba
+    never computes the position and velocity errors of 3-D closures (it reads whatever the constraint
+    datas hold: zeros when fresh), so its Baumgarte terms do nothing. When this fails, Pinocchio
+    changed: lcaba may become usable."""
+    from parallel_dyn.robot import copy_rigid_constraint_models
+    r = robots["veloce"]
+    rd = r.create_data()
+    rng = np.random.default_rng(5)
+    q = pin.integrate(r.model, closure.solve_closure(r, rd, r.q_home), 1e-3 * rng.standard_normal(r.nv))
+    v, tau = rng.uniform(-0.5, 0.5, r.nv), np.zeros(r.nv)
+    prox = pin.ProximalSettings(1e-14, 1e-14, 1e-8, 200)
+
+    def fresh(gains):
+        d, cms, cds = r.model.createData(), copy_rigid_constraint_models(r), pin.StdVec_RigidConstraintData()
+        for cm in cms:
+            cm.setBaumgarteCorrectorParameters(pin.BaumgarteCorrectorParameters(*gains))
+            cds.append(cm.createData())
+        return d, cms, cds
+
+    def accelerations(gains):
+        d, cms, cds = fresh(gains)
+        pin.initConstraintDynamics(r.model, d, cms, cds)
+        a_cd = pin.constraintDynamics(r.model, d, q, v, tau, cms, cds, prox).copy()
+        d, cms, cds = fresh(gains)  # lcaba reads the closure errors left in the datas by earlier calls
+        pin.computeJointMinimalOrdering(r.model, d, cms)
+        return a_cd, pin.lcaba(r.model, d, q, v, tau, cms, cds, prox).copy()
+
+    (cd0, lc0), (cd1, lc1) = accelerations((0.0, 0.0)), accelerations((1e4, 200.0))
+    assert np.abs(cd1 - cd0).max() > 1.0  # the correction acts in constraintDynamics
+    np.testing.assert_array_equal(lc1, lc0)  # and not at all in lcaba
