@@ -152,10 +152,14 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     dynamics, full step and its ratio to the bare calls, MuJoCo), the Veloce 10 kHz extended-L1
     real-time factor, the Gough-Stewart inverse-dynamics rate and, with scaling_runs > 0, the study
     runner's throughput with 1 and 2 workers."""
+    import sys
+
+    from tqdm import tqdm
+
     from .errors import InputError
     names = names or robots()
     rows = []
-    for n in names:
+    for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
         row = core_timings(n)
         try:
             row.update(full_step_timings(n))
