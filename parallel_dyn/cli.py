@@ -162,6 +162,8 @@ def _cmd_export_mjcf(args):
 
 def _cmd_bench(args):
     from .benchmark import run_bench
+    if args.study_scaling < 0:
+        raise ValueError(f"--study-scaling must be >= 0 runs, got {args.study_scaling}")
     run_bench(args.robot or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling)
 
 

@@ -128,8 +128,8 @@ def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
 # iterations). With redundant closures (parallelograms, planar loops closed in 3-D) the null-space part
 # of the multipliers moves by O(mu) every iteration, so the relative residual stalls near 1e-8 and an
 # accuracy of 1e-12 is never met: Veloce then ran all 20 iterations per call. A relative accuracy of
-# 1e-6 stops after 2 (the acceleration is then within 1e-13 of the 200-iteration solution; tests
-# check it against a numpy KKT solve). Non-redundant robots stop on the absolute test as before.
+# 1e-6 stops after 2 (measured on Veloce: within 4e-14 of the 200-iteration solution; a test checks
+# every robot off the closure manifold). Non-redundant robots also stop after 2 instead of 3.
 PROXIMAL = (1e-12, 1e-6, 1e-8, 20)
 
 

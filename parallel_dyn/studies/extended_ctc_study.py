@@ -75,8 +75,9 @@ def summarize(rows: dict, levels, configs) -> dict:
 
 
 def summarize_csv(path, runs=None, levels=(0, 25, 50, 75, 100), configs=CONFIGS, seed=0, duration=3.5) -> dict:
-    """Summary of the finished runs in a study's runs.csv (all of them, or the first `runs` run
-    indices), without running anything; adds "runs_done" per configuration and level."""
+    """`summarize` of the finished runs of this protocol, seed and duration in a study's runs.csv (all
+    of them, or the first `runs` run indices), read only, without running anything; "rows" is how
+    many runs it found."""
     from .extended_ctc import PROTOCOL
     from .runner import read_rows
     rows = read_rows(Path(path), FIELDS)
