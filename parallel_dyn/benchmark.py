@@ -57,7 +57,7 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
             "rnea_us": _median_us(lambda: pin.rnea(r.model, rd.data, q, v, a), repeat)}
 
 
-def veloce_extended_l1_rtf(duration: float = 1.0) -> dict:
+def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = None) -> dict:
     """Real-time factor (simulated s per wall s) of the 10 kHz Veloce closed loop with extended L1,
     in the veloce-l1 reproduction setup (full plant, friction, payload, encoders); reference sampling
     and feed-forward precomputation excluded (they are done once per trajectory)."""
@@ -76,16 +76,22 @@ def veloce_extended_l1_rtf(duration: float = 1.0) -> dict:
         log = S.simulate(robot, ctl.create("extended_l1", None, 4, dt, veloce_l1._NoModel()), ref, opts)
         out["rtf_log_state" if log_state else "rtf"] = log.metadata["real_time_factor"]
     out["step_us"] = 1e6 * dt / out["rtf"]
-    t = core_timings("veloce", 200)
-    out["bare_calls_us"] = t["constraintDynamics_us"] + t["integrate_us"]  # one of each per control step
+    out["bare_calls_us"] = bare_calls_us or _bare_calls_us(core_timings("veloce"))  # one of each per control step
     out["ratio"] = out["step_us"] / out["bare_calls_us"]
     out["rtf_bound"] = 1e6 * dt / out["bare_calls_us"]  # if everything but Pinocchio cost nothing
     return out
 
 
-def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repeat: int = 5) -> dict:
+def _bare_calls_us(timings: dict) -> float:
+    """The Pinocchio calls of one simulation step: constraintDynamics + integrate [us]."""
+    return timings["constraintDynamics_us"] + timings["integrate_us"]
+
+
+def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repeat: int = 5,
+                      bare_calls_us: float | None = None) -> dict:
     """One full simulation step (controller + constrained dynamics + integration + logging) against
-    the bare Pinocchio calls it makes (constraintDynamics + integrate), both medians measured here."""
+    the bare Pinocchio calls it makes (constraintDynamics + integrate), both medians measured in this
+    process (bare_calls_us: already measured by `core_timings`)."""
     from types import SimpleNamespace
 
     from . import controllers as ctl, simulation as S
@@ -101,8 +107,7 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repe
     for _ in range(repeat):
         log = S.simulate(r, c, ref, opts, q0=q, v0=np.zeros(r.nv))
         per_step.append(1e6 * log.metadata["wall_time_s"] / steps)
-    t = core_timings(name, 200)
-    bare = t["constraintDynamics_us"] + t["integrate_us"]
+    bare = bare_calls_us or _bare_calls_us(core_timings(name))
     step_us = float(np.median(per_step))
     return {"robot": name, "controller": controller, "full_step_us": step_us, "bare_calls_us": bare,
             "ratio": step_us / bare}
@@ -162,7 +167,7 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
         row = core_timings(n)
         try:
-            row.update(full_step_timings(n))
+            row.update(full_step_timings(n, bare_calls_us=_bare_calls_us(row)))
         except InputError:  # a nominal-only model (singular tree mass matrix) is not simulated
             row.update(full_step_us=None, ratio=None)
         if mujoco:
@@ -173,7 +178,8 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
             except ImportError:
                 row["mujoco_step_us"] = row["ours_over_mujoco"] = None
         rows.append(row)
-    extra = {"veloce_extended_l1": veloce_extended_l1_rtf() if "veloce" in names else None,
+    veloce = next((r for r in rows if r["robot"] == "veloce"), None)
+    extra = {"veloce_extended_l1": veloce_extended_l1_rtf(bare_calls_us=_bare_calls_us(veloce)) if veloce else None,
              "gough_stewart_id_per_s": gough_stewart_id_rate() if "gough_stewart" in names else None,
              "study_scaling": study_scaling(scaling_runs) if scaling_runs > 0 else None}
     if json_out:

@@ -258,7 +258,9 @@ def _extended_ctc(ctx: Context) -> Section:
         if full["rows"]:
             png = ctx.out_dir / "fig10_11_iae_committed.png"
             st.plot(full, png)
-            studies.insert(0, (f"committed full-size study ({full['rows']} of 7000 runs, results/extended-ctc)", full, png))
+            size = 350 * len(full["levels"]) * len(full["configs"])
+            studies.insert(0, (f"committed full-size study ({full['rows']} of {size} runs, results/extended-ctc)",
+                               full, png))
     parts = [ctx.para(
         "Extended computed-torque control (eq. 66) of the Gough-Stewart platform along the helix of eq. 67, with "
         "the sensor configurations of Table 2 (1 = actuated joints only, classical CTC). Plant: friction of eq. 68, "
@@ -267,7 +269,8 @@ def _extended_ctc(ctx: Context) -> Section:
         f"{runs} plant draw(s) x levels {', '.join(map(str, levels))} % x configurations 1-4 "
         "(--full: the book's 350 draws).")]
     for label, summ, png in studies:
-        rows = [(f"config {c}", *(f"{m:.4g}" for m in d["iae_pos"]), f"{st.trends(summ)['growth'][c] * 100:.1f} %")
+        growth = st.trends(summ)["growth"]
+        rows = [(f"config {c}", *(f"{m:.4g}" for m in d["iae_pos"]), f"{growth[c] * 100:.1f} %")
                 for c, d in summ["configs"].items()]
         parts.append(ctx.table(["", *(f"{v:g} %" for v in summ["levels"]), "growth"], rows,
                                f"Mean position IAE [m s], {label}"))

@@ -134,7 +134,7 @@ def test_passive_simulation_conserves_energy_and_closure(robots, name):
 def test_proximal_early_stop_gives_the_converged_kkt_solution(robots, name):
     """PROXIMAL stops the proximal KKT iterations on a relative test (2 iterations where closures are
     redundant instead of 20): off the closure manifold, with Baumgarte terms active, the acceleration
-    equals the 200-iteration solution and satisfies J_c a = the same right-hand side."""
+    equals the 200-iteration solution."""
     r = robots[name]
     rd = r.create_data()
     D.setup_forward_dynamics(r, rd, D.ForwardDynamicsSettings(baumgarte_kp=1e4, baumgarte_kd=200.0))
