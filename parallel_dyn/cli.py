@@ -167,6 +167,12 @@ def _cmd_bench(args):
     run_bench(args.robot or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling)
 
 
+def _cmd_build_native(args):
+    from . import native
+    path = native.build(verbose=True)
+    print(f"native plant step: {path}")
+
+
 def _cmd_demo(args):
     """The quick-start job: list robots, regenerate nothing, run the Tsai benchmark inverse dynamics."""
     out = Path(args.out)
@@ -250,6 +256,10 @@ def build_parser():
                    help="also time the extended-CTC study runner on 1 and 2 workers (4 x RUNS runs each)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_bench)
+
+    s = sub.add_parser("build-native", help="compile the C++ plant step (parallel_dyn.native) now instead "
+                                            "of at the first simulation; prints the cached module's path")
+    s.set_defaults(func=_cmd_build_native)
 
     s = sub.add_parser("demo", help="quick-start job: robots table + Tsai benchmark inverse dynamics")
     s.add_argument("--out", default="out")

@@ -63,6 +63,21 @@ class TaskReader:
             x[self.joint_out] = self.joint_scale * q[self.joint_q]
         return x
 
+    def from_pose(self, pose, out):
+        """The pose part of x from the task frame's placement given as 12 numbers (translation, then
+        the rotation row-major; world frame), as the native plant step records it."""
+        if self.pos_out.size:
+            out[self.pos_out] = pose[self.pos_src]
+        if self.rot_out.size:
+            out[self.rot_out] = pin.rpy.matrixToRpy(pose[3:].reshape(3, 3))[self.rot_src]
+        return out
+
+    def from_joints(self, q, out):
+        """The joint-coordinate part of x (e.g. Veloce's s) from q."""
+        if self.joint_out.size:
+            out[self.joint_out] = self.joint_scale * q[self.joint_q]
+        return out
+
 
 def task_reader(robot: Robot) -> TaskReader:
     """The robot's TaskReader (built on first use)."""

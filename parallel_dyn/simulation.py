@@ -99,6 +99,10 @@ class SimulationOptions:
     # damps. Costs ~0.1 ms per projection: for slow control rates (Gough-Stewart 5 ms), not 10 kHz.
     project: bool = False
     proximal: tuple = PROXIMAL  # constraintDynamics' proximal solver: (abs., rel. accuracy, mu, max_iter)
+    # Plant step: "native" = the compiled control period of parallel_dyn.native (the same operations
+    # in C++, built on first use), "python" = the loop below, "auto" = native when it can be built and
+    # no Python callable acts inside the period (disturbance, task_wrench), else python.
+    engine: str = "auto"
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0
     log_every: int = 1  # log one control step in `log_every`
@@ -188,8 +192,8 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     if q0 is None:
         guess = ref.q[0] if getattr(ref, "q", None) is not None else None
         q0 = kinematics.complete_configuration(plant, rd, ref.qa[0], q_guess=guess)
-    q = vector(q0, m.nq, "q0")
-    v = kinematics.velocity_map(plant, rd, q) @ ref.va[0] if v0 is None else vector(v0, m.nv, "v0")
+    q = np.array(vector(q0, m.nq, "q0"), float)  # own arrays: the native engine updates them in place
+    v = np.array(kinematics.velocity_map(plant, rd, q) @ ref.va[0] if v0 is None else vector(v0, m.nv, "v0"), float)
 
     if np.linalg.eigvalsh(pin.crba(m, d, q)).min() <= 1e-12:
         raise InputError(f"{plant.name}: the tree's mass matrix is singular (massless bodies such as the "
@@ -253,6 +257,11 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     vm = v[ia].copy()
     qm_prev = measure_q(q[iqa] - vm * o.dt_control)  # so the first difference sees the initial velocity
     payload_done = o.payload is None
+    stepper = _native_stepper(o, plant, m, d, cms, cds, prox, q, v, h, limit, friction)
+    if stepper is not None:
+        step, tau_applied, frame_pose = stepper.step, stepper.tau_applied, stepper.frame_pose
+        read_task_pose, read_task_joints = read_task.from_pose, read_task.from_joints
+        ndarray, f64 = np.ndarray, np.dtype(float)
     controller.reset()  # a controller object can be reused: every run starts from its initial state
     wall0 = time.perf_counter()
 
@@ -277,15 +286,22 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
              if ref_task is not None else Reference(ref_qa[k], ref_va[k], ref_aa[k]))
         if tau_ff is not None:
             r.tau_ff = tau_ff[k]
-        tau_a = compute(t, qm, vm, r, None if extra_sensors is None else extra_sensors(q, v))
-        if limit is not None:  # (np.clip costs several times more on short vectors)
-            tau_a = np.minimum(np.maximum(tau_a, neg_limit), limit)
-        tau_full[ia] = tau_a
+        tau_a = compute(t, qm, vm, r, None if extra_sensors is None else extra_sensors(q.copy(), v.copy()))
+        if stepper is None:
+            if limit is not None:  # (np.clip costs several times more on short vectors)
+                tau_a = np.minimum(np.maximum(tau_a, neg_limit), limit)
+            tau_full[ia] = tau_a
+        elif type(tau_a) is not ndarray or tau_a.dtype != f64 or not tau_a.flags.c_contiguous:
+            tau_a = np.ascontiguousarray(tau_a, float)
         # --- log (state at the start of the period)
         logging = k % log_every == 0
         if logging:
             i = k // log_every
-            log_qa[i], log_va[i], log_qm[i], log_vm[i], log_tau[i] = qa_true, va_true, qm, vm, tau_a
+            log_qa[i], log_va[i], log_qm[i], log_vm[i] = qa_true, va_true, qm, vm
+            if stepper is None:
+                log_tau[i] = tau_a
+            elif read_task.joint_out.size:
+                read_task_joints(q, log_x[i])
             if log_q is not None:
                 log_q[i], log_v[i] = q, v
             if i % 100 == 0:
@@ -297,6 +313,16 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
                 for n, s in sig.items():
                     sig_logs[n][i] = s
         # --- plant
+        if stepper is not None:
+            ok = step(tau_a, logging)  # q, v updated in place
+            if logging:
+                log_tau[i] = tau_applied
+                read_task_pose(frame_pose, log_x[i])
+            if not ok:
+                _diverged(plant, controller, v, t + substeps * h, o.v_max, log_qa[k // log_every])
+            if o.project and plant.nc:
+                q[:], v[:] = project_state(plant, rd, q, v)
+            continue
         for sub in range(substeps):
             tau = tau_full
             if friction is not None:
@@ -314,9 +340,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             t += h
         # |v|_inf <= |v|_2: one dot product clears the common case; NaN fails the comparison
         if not v.dot(v) <= v_max2 and not (np.isfinite(v).all() and np.abs(v).max() <= o.v_max):
-            bad = "non-finite state" if not np.isfinite(v).all() else f"|v| = {np.abs(v).max():.3g} > v_max"
-            raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
-                                     f"last logged actuated positions {log_qa[k // log_every].tolist()}")
+            _diverged(plant, controller, v, t, o.v_max, log_qa[k // log_every])
         if o.project and plant.nc:
             q, v = project_state(plant, rd, q, v)
     wall = time.perf_counter() - wall0
@@ -334,9 +358,54 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             "disturbance": _jsonable(o.disturbance) if o.disturbance else None,
             "task_wrench": _jsonable(o.task_wrench) if o.task_wrench else None,
             "seed": o.seed, "versions": versions(), "wall_time_s": wall,
+            "engine": "python" if stepper is None else "native",
             "real_time_factor": duration / wall if wall > 0 else float("inf"),
             "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
     return SimulationLog(t_ref[::o.log_every].copy(), signals, json.loads(json.dumps(meta, default=_jsonable)))
+
+
+def _diverged(plant, controller, v, t, v_max, qa_logged):
+    bad = "non-finite state" if not np.isfinite(v).all() else f"|v| = {np.abs(v).max():.3g} > v_max = {v_max:g}"
+    raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
+                             f"last logged actuated positions {qa_logged.tolist()}")
+
+
+class _NativeStepper:
+    """The compiled plant step bound to this run's model, data, constraints and state arrays."""
+
+    def __init__(self, mod, plant, m, d, cms, cds, prox, q, v, h, substeps, v_max, limit, friction):
+        self.tau_applied, self.frame_pose = np.zeros(plant.n_act), np.zeros(12)
+        self._c = mod.PlantStepper(m, d, cms, cds, prox, q, v, self.tau_applied, self.frame_pose,
+                                   [int(i) for i in plant.idx_va], h, substeps, int(plant.task_frame_id), v_max)
+        self._c.set_torque_limit(np.zeros(0) if limit is None else np.ascontiguousarray(limit, float))
+        if friction is None:
+            self._c.set_friction(np.zeros(0), np.zeros(0), 1.0)
+        else:
+            self._c.set_friction(np.ascontiguousarray(friction.viscous, float),
+                                 np.ascontiguousarray(friction.coulomb, float), float(friction.v_smooth))
+        self.step = self._c.step
+
+
+def _native_stepper(o, plant, m, d, cms, cds, prox, q, v, h, limit, friction):
+    """The native plant step for these options, or None for the Python loop."""
+    callables = [n for n in ("disturbance", "task_wrench") if getattr(o, n) is not None]
+    if o.engine == "python" or (o.engine == "auto" and callables):
+        return None
+    if callables:
+        raise InputError(f"engine='native' runs whole control periods in C++ and cannot call the Python "
+                         f"{' and '.join(callables)} inside them; use engine='auto' or 'python'")
+    if type(friction) is not Friction and friction is not None:
+        if o.engine == "native":
+            raise InputError(f"engine='native' computes the Friction law itself; {type(friction).__name__} "
+                             f"is a different one: use engine='auto' or 'python'")
+        return None
+    from . import native
+    mod = native.load()
+    if mod is None:
+        if o.engine == "native":
+            raise InputError(f"engine='native' is unavailable: {native.unavailable_reason()}")
+        return None
+    return _NativeStepper(mod, plant, m, d, cms, cds, prox, q, v, h, o.substeps, o.v_max, limit, friction)
 
 
 def _check_options(o: SimulationOptions):
@@ -357,6 +426,8 @@ def _check_options(o: SimulationOptions):
             bad(f"sensors.{name} must be > 0 (or None for exact sensing), got {c}")
     if o.friction is not None and not o.friction.v_smooth > 0:
         bad(f"friction.v_smooth must be > 0, got {o.friction.v_smooth}")
+    if o.engine not in ("auto", "native", "python"):
+        bad(f"engine must be 'auto', 'native' or 'python', got {o.engine!r}")
 
 
 def _check_reference(ref, n, plant):

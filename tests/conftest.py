@@ -20,6 +20,14 @@ def random_poses(name, n, seed=0):
     return c + h * rng.uniform(-1, 1, (n, len(c)))
 
 
+@pytest.fixture(scope="session", autouse=True)
+def native_plant_step():
+    """Compile the C++ plant step once, before the first simulation needs it (about a minute on a
+    fresh machine; tests/test_native.py fails, with the reason, if it cannot be built)."""
+    from parallel_dyn import native
+    native.available()
+
+
 @pytest.fixture(scope="session")
 def robots():
     return {n: pd.load(n) for n in pd.robots()}

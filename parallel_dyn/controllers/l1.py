@@ -143,6 +143,38 @@ class L1Adaptive(Controller):
         self.theta_hat, self.sigma_hat, self.eta_hat = z(), z(), z()
         self.r, self.r_hat, self.r_tilde, self.gamma_ad, self.tau_ff = z(), z(), z(), z(), z()
         self._Pr, self._y, self._dr, self._Kr = z(), z(), z(), z()
+        self._rn = np.zeros(1)  # r_norm, as an array the compiled law writes
+        self._law = self._native_law()
+
+    def _native_law(self):
+        """The compiled law (parallel_dyn.native) bound to this controller's arrays, or None."""
+        from .. import native
+        mod = native.load()
+        if mod is None:
+            return None
+        p, f = self.params, self.filter
+        c = lambda a: np.ascontiguousarray(np.atleast_1d(a), dtype=float)  # noqa: E731
+        arrays = {"Lambda": c(self.Lambda), "A_m": c(self.A_m), "K": c(self.K), "P": c(self.P),
+                  "Ad": c(f.Ad), "Bd": c(f.Bd), "Cd": c(f.Cd), "x": f.x, "theta_hat": self.theta_hat,
+                  "sigma_hat": self.sigma_hat, "eta_hat": self.eta_hat, "r": self.r, "r_hat": self.r_hat,
+                  "r_tilde": self.r_tilde, "gamma_ad": self.gamma_ad, "tau_ff": self.tau_ff, "tau": self._tau,
+                  "r_norm": self._rn, "theta_max": c(self.theta_max), "sigma_max": c(self.sigma_max)}
+        return mod.L1Law(arrays, f.Dd, p.projection == "box", self._gain_dt, float(p.proj_eps), self._running,
+                         self.dt)
+
+    @property
+    def engine(self) -> str:
+        """"native" when the compiled law runs `_compute`, else "python"."""
+        return "python" if self._law is None else "native"
+
+    @property
+    def r_norm(self) -> float:
+        """||r_t||_Loo used by the last period [rad/s]."""
+        return float(self._rn[0])
+
+    @r_norm.setter
+    def r_norm(self, value):
+        self._rn[0] = value
 
     def reset(self):
         p, n = self.params, self.n_act
@@ -153,6 +185,8 @@ class L1Adaptive(Controller):
         self.filter.reset()
         self.r_norm = 0.0
         self._first = True
+        if self._law is not None:
+            self._law.reset()
 
     def _feedforward(self, ref):
         if ref.tau_ff is not None:  # precomputed from the same nominal model on the same reference
@@ -164,6 +198,20 @@ class L1Adaptive(Controller):
         self.tau_ff += g0
 
     def _compute(self, t, qa, va, ref):
+        if self._law is not None:
+            ff = None
+            if self.feedforward:
+                ff = ref.tau_ff
+                if ff is None:
+                    self._feedforward(ref)
+                    ff = self.tau_ff
+            try:
+                self._law.step(qa, va, ref.qa, ref.va, ff)
+            except ValueError:  # a non-contiguous or non-float input: the law reads nothing before
+                c = np.ascontiguousarray  # refusing, so run it again on converted copies
+                self._law.step(c(qa, float), c(va, float), c(ref.qa, float), c(ref.va, float),
+                               None if ff is None else c(ff, float))
+            return self._tau
         r, r_hat, r_tilde = self.r, self.r_hat, self.r_tilde
         # r = (va - va_d) + Lambda (qa - qa_d)
         np.dot(self.Lambda, qa - ref.qa, out=r)
@@ -207,7 +255,7 @@ class L1Adaptive(Controller):
     def _signals(self):
         out = {"theta_hat": self.theta_hat, "sigma_hat": self.sigma_hat, "gamma_ad": self.gamma_ad,
                "r": self.r, "r_hat": self.r_hat, "r_tilde": self.r_tilde, "eta_hat": self.eta_hat,
-               "r_norm": np.array([self.r_norm])}
+               "r_norm": self._rn}
         if self.feedforward:
             out["tau_ff"] = self.tau_ff
         return out

@@ -1,0 +1,13 @@
+// parallel_dyn.native's extension module: built on first use by parallel_dyn/native/__init__.py
+// against the installed pin wheel's headers and libraries.
+#include <boost/python.hpp>
+
+namespace parallel_dyn {
+void export_plant_stepper();
+void export_l1_law();
+}  // namespace parallel_dyn
+
+BOOST_PYTHON_MODULE(_native) {
+  parallel_dyn::export_plant_stepper();
+  parallel_dyn::export_l1_law();
+}

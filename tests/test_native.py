@@ -1,0 +1,171 @@
+"""The compiled plant step (parallel_dyn.native) against the simulator's Python loop, its second
+formulation: same trajectories (bitwise without friction), same errors, same options."""
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from parallel_dyn import closure, controllers as ctl, load, native, simulation as S
+from parallel_dyn.errors import InputError, SimulationDiverged
+
+DT = 1e-4
+
+
+@pytest.fixture(scope="module", autouse=True)
+def built():
+    """The project installs what the build needs (g++ is on the machine): not building is a failure."""
+    assert native.available(), native.unavailable_reason()
+
+
+def wobble_reference(robot, steps, amp=0.01):
+    rd = robot.create_data()
+    q = closure.solve_closure(robot, rd, robot.q_home)
+    k = np.arange(steps)[:, None]
+    qa = q[robot.idx_qa] + amp * np.sin(2e-2 * k + np.arange(robot.n_act))
+    va = np.gradient(qa, DT, axis=0)
+    return q, SimpleNamespace(t=np.arange(steps) * DT, qa=qa, va=va, aa=np.gradient(va, DT, axis=0))
+
+
+def run_both(robot, ref, q0, **opts):
+    logs = {}
+    for engine in ("python", "native"):
+        c = ctl.create("pd", None, robot.n_act, DT)
+        o = S.SimulationOptions(dt_control=DT, engine=engine, **opts)
+        logs[engine] = S.simulate(robot, c, ref, o, q0=q0, v0=np.zeros(robot.nv))
+        assert logs[engine].metadata["engine"] == engine
+    return logs["python"], logs["native"]
+
+
+@pytest.mark.parametrize("name", ["fourbar", "delta", "gough_stewart", "veloce"])
+def test_native_equals_python_bitwise_without_friction(name):
+    """Substeps, saturation, payload mid-run and logging: the same operations in the same order give
+    the same floating-point numbers."""
+    r = load(name)
+    q0, ref = wobble_reference(r, 120)
+    py, nat = run_both(r, ref, q0, substeps=3, torque_limit=2.0, log_every=2,
+                       payload=S.Payload(time=0.006, mass=0.3, inertia=1e-3 * np.eye(3)))
+    assert py.signals.keys() == nat.signals.keys()
+    for k in py.signals:
+        np.testing.assert_array_equal(nat[k], py[k], err_msg=k)
+    assert np.abs(py["tau"]).max() == pytest.approx(2.0)  # the limit was active
+
+
+def test_native_with_friction_and_projection_matches_to_rounding():
+    """tanh comes from libm in C++ and from numpy in Python: the trajectories agree to rounding."""
+    r = load("veloce")
+    q0, ref = wobble_reference(r, 100)
+    fr = S.Friction.for_robot(r, actuated=(0.2, 0.3))
+    py, nat = run_both(r, ref, q0, friction=fr, project=True, substeps=2)
+    for k in ("q", "v", "tau", "x", "qa_meas", "va_meas"):
+        scale = max(1.0, np.abs(py[k]).max())
+        assert np.abs(nat[k] - py[k]).max() <= 1e-12 * scale, k
+    assert np.abs(py["q"] - q0).max() > 1e-3  # it moved
+
+
+def test_caller_state_is_not_modified():
+    r = load("fourbar")
+    q0, ref = wobble_reference(r, 20)
+    keep = q0.copy()
+    S.simulate(r, ctl.create("pd", None, 1, DT), ref, S.SimulationOptions(engine="native"), q0=q0)
+    np.testing.assert_array_equal(q0, keep)
+
+
+def test_native_divergence_raises_with_time_and_quantity():
+    r = load("fourbar")
+    q0, ref = wobble_reference(r, 200, amp=0.5)
+    wild = ctl.create("pd", {"Kp": 1e9, "Kd": 0.0}, 1, DT)
+    with pytest.raises(SimulationDiverged, match=r"fourbar with pd: (\|v\| = .* > v_max = 1000|non-finite state) at t = "):
+        S.simulate(r, wild, ref, S.SimulationOptions(engine="native"), q0=q0)
+
+
+def test_engine_choice_and_its_errors():
+    r = load("fourbar")
+    q0, ref = wobble_reference(r, 10)
+    c = ctl.create("pd", None, 1, DT)
+    push = lambda t: np.zeros(r.nv)  # noqa: E731
+    log = S.simulate(r, c, ref, S.SimulationOptions(disturbance=push), q0=q0)
+    assert log.metadata["engine"] == "python"  # auto: a Python callable inside the period
+    assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "native"
+    with pytest.raises(InputError, match="engine='native' .* disturbance"):
+        S.simulate(r, c, ref, S.SimulationOptions(engine="native", disturbance=push), q0=q0)
+    with pytest.raises(InputError, match="engine must be 'auto', 'native' or 'python', got 'fast'"):
+        S.simulate(r, c, ref, S.SimulationOptions(engine="fast"), q0=q0)
+
+
+def test_unavailable_native_falls_back_or_says_why(monkeypatch):
+    r = load("fourbar")
+    q0, ref = wobble_reference(r, 10)
+    c = ctl.create("pd", None, 1, DT)
+    monkeypatch.setattr(native, "load", lambda *a, **k: None)
+    monkeypatch.setattr(native, "_failure", "no C++ compiler (test)")
+    assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "python"
+    with pytest.raises(InputError, match=r"engine='native' is unavailable: no C\+\+ compiler \(test\)"):
+        S.simulate(r, c, ref, S.SimulationOptions(engine="native"), q0=q0)
+
+
+def test_stepper_rejects_wrong_buffers():
+    """Mis-sized or mistyped arrays are refused by name, not read out of bounds."""
+    import pinocchio as pin
+    r = load("fourbar")
+    rd = r.create_data()
+    mod = native.load()
+    args = lambda q: (r.model, rd.data, rd.rigid_constraint_models, rd.rigid_constraint_datas,  # noqa: E731
+                      pin.ProximalSettings(1e-12, 1e-6, 1e-8, 20), q, np.zeros(r.nv), np.zeros(1),
+                      np.zeros(12), [0], DT, 1, int(r.task_frame_id), 1e3)
+    with pytest.raises(ValueError, match="q: expected a float64 array of length 3"):
+        mod.PlantStepper(*args(np.zeros(r.nq + 1)))
+    with pytest.raises(ValueError, match="q: expected a float64 array"):
+        mod.PlantStepper(*args(np.zeros(r.nq, dtype=np.float32)))
+    st = mod.PlantStepper(*args(closure.solve_closure(r, rd, r.q_home)))
+    with pytest.raises(ValueError, match="tau_a: expected a float64 array of length 1"):
+        st.step(np.zeros(2))
+    assert st.step(np.zeros(1))
+
+
+def test_build_is_cached():
+    assert native.build() == native.build()
+    assert native.build().exists()
+
+
+@pytest.mark.parametrize("name,params", [("extended_l1", {}), ("l1", {"projection": "box", "r_norm": "instantaneous"})])
+def test_compiled_l1_law_matches_the_python_law(name, params):
+    """The compiled L1 law against its Python definition over 0.3 s of the Veloce reproduction
+    (encoders, friction, payload): every logged signal agrees to rounding (matrix products are summed
+    in another order than BLAS, so not bitwise)."""
+    from parallel_dyn import trajectories
+    from parallel_dyn.nominal import veloce_book_feedforward
+    from parallel_dyn.studies import veloce_l1
+    robot = load("veloce")
+    t = np.arange(3000) * DT
+    ref = trajectories.sample_actuated(robot, robot.create_data(), trajectories.get("veloce", "pick-and-place"), t)
+    ref.tau_ff = veloce_book_feedforward(ref)
+    opts = veloce_l1.plant_options(robot, veloce_l1.PlantSetup(), DT)
+    logs = {}
+    for engine in ("native", "python"):
+        c = ctl.create(name, params, 4, DT, veloce_l1._NoModel())
+        assert c.engine == "native"
+        if engine == "python":
+            c._law = None  # the Python definition
+        logs[engine] = S.simulate(robot, c, ref, opts)
+    py, nat = logs["python"], logs["native"]
+    assert any(k.startswith("ctrl_") for k in py.signals)
+    for k in py.signals:
+        scale = max(1.0, np.abs(py[k]).max())
+        assert np.abs(nat[k] - py[k]).max() <= 1e-11 * scale, k
+    assert np.abs(py["ctrl_theta_hat"]).max() > 0.1  # it adapted
+
+
+def test_compiled_l1_law_takes_any_float_input_and_resets():
+    from parallel_dyn.controllers import Measurement, Reference
+    a, b = (ctl.create("l1", None, 4, DT) for _ in range(2))
+    b._law = None
+    qa = np.arange(8.0)[::2] * 1e-3  # a strided view: converted, not refused
+    ref = Reference(np.zeros(4), np.zeros(4), np.zeros(4))
+    for _ in range(2):
+        for c in (a, b):
+            c.reset()
+        for k in range(5):
+            ta = a.compute(k * DT, Measurement(qa, [0.1, 0, 0, 0]), ref)
+            tb = b.compute(k * DT, Measurement(qa, [0.1, 0, 0, 0]), ref)
+            np.testing.assert_allclose(ta, tb, rtol=1e-13, atol=1e-13)
+    assert a.r_norm == b.r_norm > 0
