@@ -263,9 +263,34 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         read_task_pose, read_task_joints = read_task.from_pose, read_task.from_joints
         ndarray, f64 = np.ndarray, np.dtype(float)
     controller.reset()  # a controller object can be reused: every run starts from its initial state
+    loop = None
+    if stepper is not None and extra_sensors is None and not o.project:
+        law = controller.native_law()
+        if law is not None and not (law.needs_feedforward and tau_ff is None):
+            noise = rng.normal(0.0, sens.noise_std, (n_steps, na)) if sens.noise_std > 0 else None
+            loop = _NativeLoop(stepper, law, plant, L, controller, t_ref, ref_qa, ref_va, ref_aa, tau_ff, noise,
+                               res, qm_prev, vm, alpha, o, difference, quantize, n_log)
+            sig_logs = loop.sig_logs
     wall0 = time.perf_counter()
 
-    for k in range(n_steps):
+    if loop is not None:  # the whole loop in C++, in segments for the progress and the payload
+        cuts = {0, n_steps}
+        if progress is not None:
+            cuts.update(range(1000, n_steps, 1000))
+        if o.payload is not None:
+            cuts.add(min(int(np.searchsorted(t_ref, o.payload.time)), n_steps))
+        cuts = sorted(cuts)
+        for k0, k1 in zip(cuts, cuts[1:]):
+            if progress is not None and k0 % 1000 == 0:
+                progress(k0, n_steps)
+            if not payload_done and t_ref[k0] >= o.payload.time:
+                _add_payload(m, plant, o.payload)
+                payload_done = True
+            bad = loop.run(k0, k1)
+            if bad >= 0:
+                _diverged(plant, controller, v, t_ref[bad] + substeps * h, o.v_max, log_qa[bad // log_every])
+        loop.closure_residuals(plant, rd)
+    for k in range(0 if loop is None else n_steps, n_steps):
         t = t_ref[k]
         if progress is not None and k % 1000 == 0:
             progress(k, n_steps)
@@ -358,7 +383,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             "disturbance": _jsonable(o.disturbance) if o.disturbance else None,
             "task_wrench": _jsonable(o.task_wrench) if o.task_wrench else None,
             "seed": o.seed, "versions": versions(), "wall_time_s": wall,
-            "engine": "python" if stepper is None else "native",
+            "engine": "python" if stepper is None else "native" if loop is None else "native-loop",
             "real_time_factor": duration / wall if wall > 0 else float("inf"),
             "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
     return SimulationLog(t_ref[::o.log_every].copy(), signals, json.loads(json.dumps(meta, default=_jsonable)))
@@ -384,6 +409,44 @@ class _NativeStepper:
             self._c.set_friction(np.ascontiguousarray(friction.viscous, float),
                                  np.ascontiguousarray(friction.coulomb, float), float(friction.v_smooth))
         self.step = self._c.step
+
+
+class _NativeLoop:
+    """The compiled closed loop (parallel_dyn.native ClosedLoop) bound to this run's arrays: the
+    same sensors, law, plant and logs as the Python loop of `simulate`."""
+
+    SNAP_EVERY = 100  # closure residual logged every SNAP_EVERY logged periods, as in the Python loop
+
+    def __init__(self, stepper, law, plant, L, controller, t_ref, ref_qa, ref_va, ref_aa, tau_ff, noise,
+                 res, qm_prev, vm, alpha, o, difference, quantize, n_log):
+        from . import native
+        c = lambda a: None if a is None else np.ascontiguousarray(a, float)  # noqa: E731
+        reader = kinematics.task_reader(plant)
+        self.sig_logs = {n: np.empty((n_log,) + np.shape(a)) for n, a in controller.signals(copy=False).items()}
+        live = controller._signals()
+        self.q_snap = np.empty(((n_log + self.SNAP_EVERY - 1) // self.SNAP_EVERY, plant.nq))
+        self.L = L
+        arrays = {"t": c(t_ref), "ref_qa": c(ref_qa), "ref_va": c(ref_va), "ref_aa": c(ref_aa), "tau_ff": c(tau_ff),
+                  "noise": noise, "qa": L["qa"], "va": L["va"], "qa_meas": L["qa_meas"], "va_meas": L["va_meas"],
+                  "tau": L["tau"], "x": L["x"], "q": L.get("q"), "v": L.get("v"), "q_snap": self.q_snap,
+                  "resolution": c(res), "qm_prev": c(qm_prev).copy(), "vm": c(vm).copy(),
+                  "signals": [(live[n], self.sig_logs[n]) for n in self.sig_logs]}
+        scalars = {"n_task": plant.n_task, "dt": float(o.dt_control), "alpha": float(alpha),
+                   "difference": bool(difference), "quantize": bool(quantize), "log_every": int(o.log_every),
+                   "snap_every": self.SNAP_EVERY, "idx_qa": [int(i) for i in plant.idx_qa],
+                   "idx_va": [int(i) for i in plant.idx_va],
+                   "task_pos": [(int(a), int(b)) for a, b in zip(reader.pos_out, reader.pos_src)],
+                   "task_rot": [(int(a), int(b)) for a, b in zip(reader.rot_out, reader.rot_src)],
+                   "task_joint": [(int(a), int(b), float(s)) for a, b, s in
+                                  zip(reader.joint_out, reader.joint_q, reader.joint_scale)]}
+        self._arrays = arrays  # the C++ loop holds buffers of these; keep them alive with it
+        self._c = native.load().ClosedLoop(stepper._c, law, arrays, scalars)
+        self.run = self._c.run
+
+    def closure_residuals(self, plant, rd):
+        res = self.L["closure_residual"]
+        for j, q in enumerate(self.q_snap):
+            res[j * self.SNAP_EVERY] = np.linalg.norm(closure.residual(plant, rd, q))
 
 
 def _native_stepper(o, plant, m, d, cms, cds, prox, q, v, h, limit, friction):

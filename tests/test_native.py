@@ -26,18 +26,22 @@ def wobble_reference(robot, steps, amp=0.01):
     return q, SimpleNamespace(t=np.arange(steps) * DT, qa=qa, va=va, aa=np.gradient(va, DT, axis=0))
 
 
-def run_both(robot, ref, q0, **opts):
+def run_both(robot, ref, q0, native="native", controller="pd", **opts):
+    """The Python loop and the compiled one: "native" = plant step in C++, the law in Python;
+    "native-loop" = the whole loop in C++."""
     logs = {}
-    for engine in ("python", "native"):
-        c = ctl.create("pd", None, robot.n_act, DT)
-        o = S.SimulationOptions(dt_control=DT, engine=engine, **opts)
+    for engine in ("python", native):
+        c = ctl.create(controller, None, robot.n_act, DT)
+        if engine == "native":
+            c.native_law = lambda: None
+        o = S.SimulationOptions(dt_control=DT, engine="python" if engine == "python" else "native", **opts)
         logs[engine] = S.simulate(robot, c, ref, o, q0=q0, v0=np.zeros(robot.nv))
         assert logs[engine].metadata["engine"] == engine
-    return logs["python"], logs["native"]
+    return logs["python"], logs[native]
 
 
 @pytest.mark.parametrize("name", ["fourbar", "delta", "gough_stewart", "veloce"])
-def test_native_equals_python_bitwise_without_friction(name):
+def test_native_plant_step_equals_python_bitwise_without_friction(name):
     """Substeps, saturation, payload mid-run and logging: the same operations in the same order give
     the same floating-point numbers."""
     r = load(name)
@@ -48,6 +52,24 @@ def test_native_equals_python_bitwise_without_friction(name):
     for k in py.signals:
         np.testing.assert_array_equal(nat[k], py[k], err_msg=k)
     assert np.abs(py["tau"]).max() == pytest.approx(2.0)  # the limit was active
+
+
+@pytest.mark.parametrize("name", ["fourbar", "gough_stewart", "veloce"])
+def test_compiled_loop_equals_python_bitwise(name):
+    """The whole loop in C++ with a PD law: encoders (quantisation, noise drawn from the same seeded
+    stream), filtered-difference velocities, saturation, substeps, a payload mid-run, every 3rd period
+    logged, task coordinates (Gough-Stewart: roll-pitch-yaw; Veloce: the screw joint). The PD law's
+    two products are the only operations that may round differently (BLAS order): here they do not."""
+    r = load(name)
+    q0, ref = wobble_reference(r, 400)
+    sensors = S.Sensors(counts_per_rev=2 ** 16, counts_per_m=1e6, velocity="difference", noise_std=1e-5)
+    py, nat = run_both(r, ref, q0, native="native-loop", substeps=2, torque_limit=3.0, log_every=3,
+                       payload=S.Payload(time=0.02, mass=0.3, inertia=1e-3 * np.eye(3)), sensors=sensors)
+    assert py.signals.keys() == nat.signals.keys()
+    for k in py.signals:
+        np.testing.assert_array_equal(nat[k], py[k], err_msg=k)
+    assert np.abs(py["qa_meas"] - py["qa"]).max() > 0  # the sensors did something
+    assert np.isfinite(py["closure_residual"]).all()
 
 
 def test_native_with_friction_and_projection_matches_to_rounding():
@@ -70,12 +92,19 @@ def test_caller_state_is_not_modified():
     np.testing.assert_array_equal(q0, keep)
 
 
-def test_native_divergence_raises_with_time_and_quantity():
+@pytest.mark.parametrize("per_period", [True, False])
+def test_native_divergence_raises_with_time_and_quantity(per_period):
     r = load("fourbar")
     q0, ref = wobble_reference(r, 200, amp=0.5)
-    wild = ctl.create("pd", {"Kp": 1e9, "Kd": 0.0}, 1, DT)
-    with pytest.raises(SimulationDiverged, match=r"fourbar with pd: (\|v\| = .* > v_max = 1000|non-finite state) at t = "):
-        S.simulate(r, wild, ref, S.SimulationOptions(engine="native"), q0=q0)
+    msgs = []
+    for engine in ("python", "native"):
+        wild = ctl.create("pd", {"Kp": 1e9, "Kd": 0.0}, 1, DT)
+        if per_period:
+            wild.native_law = lambda: None
+        with pytest.raises(SimulationDiverged, match=r"fourbar with pd: (\|v\| = .* > v_max = 1000|non-finite state) at t = ") as e:
+            S.simulate(r, wild, ref, S.SimulationOptions(engine=engine), q0=q0)
+        msgs.append(str(e.value))
+    assert msgs[0] == msgs[1]
 
 
 def test_engine_choice_and_its_errors():
@@ -85,7 +114,11 @@ def test_engine_choice_and_its_errors():
     push = lambda t: np.zeros(r.nv)  # noqa: E731
     log = S.simulate(r, c, ref, S.SimulationOptions(disturbance=push), q0=q0)
     assert log.metadata["engine"] == "python"  # auto: a Python callable inside the period
-    assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "native"
+    assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "native-loop"
+    extra = S.SimulationOptions(extra_sensors=lambda q, v: {})  # a Python callable every period
+    assert S.simulate(r, c, ref, extra, q0=q0).metadata["engine"] == "native"
+    pdg = ctl.create("pd_gravity", None, 1, DT, model=ctl.FunctionModel(lambda qa, va: (np.eye(1), np.zeros(1), np.zeros(1))))
+    assert pdg.native_law() is None  # a subclass of PD that adds a term: not the PD law
     with pytest.raises(InputError, match="engine='native' .* disturbance"):
         S.simulate(r, c, ref, S.SimulationOptions(engine="native", disturbance=push), q0=q0)
     with pytest.raises(InputError, match="engine must be 'auto', 'native' or 'python', got 'fast'"):
@@ -141,17 +174,21 @@ def test_compiled_l1_law_matches_the_python_law(name, params):
     ref.tau_ff = veloce_book_feedforward(ref)
     opts = veloce_l1.plant_options(robot, veloce_l1.PlantSetup(), DT)
     logs = {}
-    for engine in ("native", "python"):
+    for engine in ("native-loop", "native", "python"):
         c = ctl.create(name, params, 4, DT, veloce_l1._NoModel())
         assert c.engine == "native"
+        if engine == "native":
+            c.native_law = lambda: None  # the compiled law called from the Python loop
         if engine == "python":
             c._law = None  # the Python definition
         logs[engine] = S.simulate(robot, c, ref, opts)
-    py, nat = logs["python"], logs["native"]
+        assert logs[engine].metadata["engine"] == {"python": "native"}.get(engine, engine)  # (the plant step)
+    py = logs["python"]
     assert any(k.startswith("ctrl_") for k in py.signals)
     for k in py.signals:
         scale = max(1.0, np.abs(py[k]).max())
-        assert np.abs(nat[k] - py[k]).max() <= 1e-11 * scale, k
+        assert np.abs(logs["native"][k] - py[k]).max() <= 1e-11 * scale, k
+        np.testing.assert_array_equal(logs["native-loop"][k], logs["native"][k], err_msg=k)  # same law
     assert np.abs(py["ctrl_theta_hat"]).max() > 0.1  # it adapted
 
 

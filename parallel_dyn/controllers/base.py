@@ -248,6 +248,12 @@ class Controller(ABC):
         self._extra = {} if extra is None else extra
         return self._compute(t, qa, va, ref)
 
+    def native_law(self):
+        """This controller's law in C++ (a `parallel_dyn.native` Law working on this object's arrays)
+        for the simulator's compiled closed loop, or None (the default: the loop then calls `compute`
+        every period). A subclass that changes `_compute` must override this too."""
+        return None
+
     def signals(self, copy: bool = True) -> dict[str, np.ndarray]:
         """Internal signals worth logging, by name (empty for static laws): float copies, or with
         copy=False the live buffers, valid until the next compute (the simulator copies them into

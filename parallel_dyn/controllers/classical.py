@@ -52,6 +52,16 @@ class PD(Controller):
         self._tau += self.Kd @ self._ed
         return self._tau
 
+    def native_law(self):
+        if type(self) is not PD:  # a subclass computes something else
+            return None
+        if not hasattr(self, "_native"):
+            from .. import native
+            mod = native.load()
+            c = np.ascontiguousarray
+            self._native = None if mod is None else mod.PDLaw(c(self.Kp, float), c(self.Kd, float), self.n_act)
+        return self._native
+
 
 @register
 class PDGravity(PD):

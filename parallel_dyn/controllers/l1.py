@@ -160,7 +160,10 @@ class L1Adaptive(Controller):
                   "r_tilde": self.r_tilde, "gamma_ad": self.gamma_ad, "tau_ff": self.tau_ff, "tau": self._tau,
                   "r_norm": self._rn, "theta_max": c(self.theta_max), "sigma_max": c(self.sigma_max)}
         return mod.L1Law(arrays, f.Dd, p.projection == "box", self._gain_dt, float(p.proj_eps), self._running,
-                         self.dt)
+                         self.dt, self.feedforward)
+
+    def native_law(self):
+        return self._law
 
     @property
     def engine(self) -> str:

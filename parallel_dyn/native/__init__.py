@@ -36,8 +36,8 @@ import pinocchio as pin
 
 from ..errors import InputError
 
-SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "plant_stepper.cpp", "l1_law.cpp")]
-HEADERS = [Path(__file__).with_name("buffers.hpp")]
+SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp")]
+HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"
 # Pinocchio's exported compile definitions (its CMake config); the Model/Data layout depends on them.

@@ -4,10 +4,10 @@
 
 namespace parallel_dyn {
 void export_plant_stepper();
-void export_l1_law();
+void export_laws();
 }  // namespace parallel_dyn
 
 BOOST_PYTHON_MODULE(_native) {
   parallel_dyn::export_plant_stepper();
-  parallel_dyn::export_l1_law();
+  parallel_dyn::export_laws();
 }

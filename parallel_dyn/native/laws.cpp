@@ -1,11 +1,13 @@
-// One control period of the L1 adaptive law (parallel_dyn.controllers.l1, spec 01 eqs 47-61) in C++.
+// Control laws in C++ for the compiled closed loop: PD (parallel_dyn.controllers.classical.PD) and
+// the L1 adaptive law (parallel_dyn.controllers.l1, spec 01 eqs 47-61).
 //
-// The Python class remains the definition: this is the same sequence of operations on the same
+// The Python classes remain the definitions: these are the same sequences of operations on the same
 // state, which stays in the controller's numpy arrays (updated in place), so signals, reset and
-// logging work unchanged. It exists because the law is some forty numpy calls on 4-vectors per
-// period, as costly as Veloce's constrained dynamics at 10 kHz. Matrix products are summed in index
-// order, so results equal numpy's (BLAS) to rounding, not bitwise.
+// logging work unchanged. They exist because a law is a few to forty numpy calls on short vectors
+// per period, as costly as Veloce's constrained dynamics at 10 kHz. Matrix products are summed in
+// index order, so results equal numpy's (BLAS) to rounding, not bitwise.
 #include "buffers.hpp"  // first: it includes Python.h
+#include "law.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -46,13 +48,35 @@ void proj_update_box(Map theta, const Vector& y, double gain_dt, const Vector& t
   for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = std::min(std::max(theta[i], -tmax[i]), tmax[i]);
 }
 
-class L1Law {
+// tau = Kp (qa_d - qa) + Kd (va_d - va)
+class PDLaw : public Law {
+ public:
+  PDLaw(bp::object Kp, bp::object Kd, Eigen::Index n)
+      : n_(n), Kp_(read_matrix(Kp, n, n, "Kp")), Kd_(read_matrix(Kd, n, n, "Kd")), e_(n), ed_(n), tau_(n) {}
+  Eigen::Index n() const override { return n_; }
+  const double* compute(double, const double* qa, const double* va, const double* qd, const double* vd,
+                        const double*, const double*) override {
+    using CMap = Eigen::Map<const Vector>;
+    e_ = CMap(qd, n_) - CMap(qa, n_);
+    ed_ = CMap(vd, n_) - CMap(va, n_);
+    tau_ = Kp_ * e_;
+    tau_ += Kd_ * ed_;
+    return tau_.data();
+  }
+
+ private:
+  Eigen::Index n_;
+  Matrix Kp_, Kd_;
+  Vector e_, ed_, tau_;
+};
+
+class L1Law : public Law {
  public:
   // a: the controller's arrays by name. Matrices (n x n, row-major): Lambda, A_m, K, P; filter Ad
   // (o x o), Bd, Cd (o). State (written in place): x (o x n, the filter state), theta_hat, sigma_hat,
   // eta_hat, r, r_hat, r_tilde, gamma_ad, tau_ff, tau (n), r_norm (1). theta_max, sigma_max: (1,) for
   // projection "norm", (n,) for "box".
-  L1Law(bp::dict a, double Dd, bool box, double gain_dt, double eps, bool running, double dt)
+  L1Law(bp::dict a, double Dd, bool box, double gain_dt, double eps, bool running, double dt, bool feedforward)
       : n_(bp::len(a["theta_hat"])), o_(bp::len(a["Bd"])),
         Lambda_(read_matrix(a["Lambda"], n_, n_, "Lambda")), A_m_(read_matrix(a["A_m"], n_, n_, "A_m")),
         K_(read_matrix(a["K"], n_, n_, "K")), P_(read_matrix(a["P"], n_, n_, "P")),
@@ -66,8 +90,11 @@ class L1Law {
         r_norm_(a["r_norm"], 1, "r_norm", true),
         theta_max_(read_matrix(a["theta_max"], box ? n_ : 1, 1, "theta_max")),
         sigma_max_(read_matrix(a["sigma_max"], box ? n_ : 1, 1, "sigma_max")),
-        box_(box), gain_dt_(gain_dt), eps_(eps), running_(running), dt_(dt),
+        box_(box), gain_dt_(gain_dt), eps_(eps), running_(running), dt_(dt), feedforward_(feedforward),
         e_(n_), dr_(n_), Pr_(n_), y_(n_), p_(n_), xn_(o_, n_) {}
+
+  Eigen::Index n() const override { return n_; }
+  bool needs_feedforward() const override { return feedforward_; }
 
   void reset() { first_ = true; }
 
@@ -78,13 +105,20 @@ class L1Law {
     Input qa(qa_in, n_, "qa"), va(va_in, n_, "va"), qd(qd_in, n_, "ref.qa"), vd(vd_in, n_, "ref.va");
     std::optional<Input> ff;
     if (!ff_in.is_none()) ff.emplace(ff_in, n_, "tau_ff");
+    compute(0.0, (*qa).data(), (*va).data(), (*qd).data(), (*vd).data(), nullptr, ff ? (**ff).data() : nullptr);
+  }
+
+  const double* compute(double, const double* qa_p, const double* va_p, const double* qd_p, const double* vd_p,
+                        const double*, const double* ff) override {
+    using CMap = Eigen::Map<const Vector>;
+    CMap qa(qa_p, n_), va(va_p, n_), qd(qd_p, n_), vd(vd_p, n_);
     Map r = r_.map(), r_hat = r_hat_.map(), r_tilde = r_tilde_.map(), eta = eta_hat_.map();
     Map gamma = gamma_ad_.map(), tau = tau_.map(), theta = theta_hat_.map(), sigma = sigma_hat_.map();
     Eigen::Map<Matrix> x(x_.map().data(), o_, n_);
-    e_ = *qa - *qd;  // r = Lambda (qa - qa_d) + va - va_d   (48)
+    e_ = qa - qd;  // r = Lambda (qa - qa_d) + va - va_d   (48)
     r = Lambda_ * e_;
-    r += *va;
-    r -= *vd;
+    r += va;
+    r -= vd;
     if (first_) {
       r_hat = r;
       first_ = false;
@@ -103,9 +137,9 @@ class L1Law {
     x += xn_;
     tau = A_m_ * r;  // (61), (72)
     tau += gamma;
-    if (ff) {
+    if (feedforward_ && ff) {  // the standard law (72) has none, whatever the reference carries
       Map tau_ff = tau_ff_.map();
-      tau_ff = **ff;
+      tau_ff = CMap(ff, n_);
       tau += tau_ff;
     }
     dr_ = A_m_ * r_hat;  // predictor, forward Euler   (55)
@@ -123,6 +157,7 @@ class L1Law {
       proj_update_norm(theta, y_, gain_dt_, theta_max_[0], eps_, p_);
       proj_update_norm(sigma, Pr_, gain_dt_, sigma_max_[0], eps_, p_);
     }
+    return tau.data();
   }
 
  private:
@@ -136,6 +171,7 @@ class L1Law {
   double gain_dt_, eps_;
   bool running_;
   double dt_;
+  bool feedforward_;
   bool first_ = true;
   Vector e_, dr_, Pr_, y_, p_;
   Matrix xn_;
@@ -143,11 +179,17 @@ class L1Law {
 
 }  // namespace
 
-void export_l1_law() {
-  bp::class_<L1Law, boost::noncopyable>(
+void export_laws() {
+  bp::class_<Law, boost::noncopyable>("Law", "A control law the compiled closed loop can call.", bp::no_init)
+      .add_property("n", &Law::n)
+      .add_property("needs_feedforward", &Law::needs_feedforward);
+  bp::class_<PDLaw, bp::bases<Law>, boost::noncopyable>(
+      "PDLaw", "tau = Kp (qa_d - qa) + Kd (va_d - va) (see parallel_dyn.controllers.classical.PD).",
+      bp::init<bp::object, bp::object, Eigen::Index>((bp::arg("Kp"), "Kd", "n")));
+  bp::class_<L1Law, bp::bases<Law>, boost::noncopyable>(
       "L1Law", "One period of the L1 adaptive law on the controller's arrays (see parallel_dyn.controllers.l1).",
-      bp::init<bp::dict, double, bool, double, double, bool, double>(
-          (bp::arg("arrays"), "Dd", "box", "gain_dt", "eps", "running", "dt")))
+      bp::init<bp::dict, double, bool, double, double, bool, double, bool>(
+          (bp::arg("arrays"), "Dd", "box", "gain_dt", "eps", "running", "dt", "feedforward")))
       .def("reset", &L1Law::reset)
       .def("step", &L1Law::step, (bp::arg("qa"), "va", "qa_d", "va_d", "tau_ff"));
 }
