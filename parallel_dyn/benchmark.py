@@ -48,6 +48,7 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
         pin.lcaba(r.model, rd.data, q, v, tau_full, cms, cds, rd.prox)
 
     return {"robot": name, "nq": r.nq, "nv": r.nv, "nc": r.nc, "aba_us": _median_us(lambda: pin.aba(r.model, rd.data, q, v, tau_full), repeat),
+            "bare_cpp_us": _bare_cpp_us(r, rd, q, v, dt),
             "lcaba_us": _median_us(lcaba, repeat),
             "integrate_us": _median_us(lambda: pin.integrate(r.model, q, v * dt), repeat),
             "closure_solve_us": _median_us(solve, repeat // 4 or 1),
@@ -57,10 +58,26 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
             "rnea_us": _median_us(lambda: pin.rnea(r.model, rd.data, q, v, a), repeat)}
 
 
-def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = None) -> dict:
+def _bare_cpp_us(r, rd, q, v, dt, repeat=2000):
+    """constraintDynamics + integrate called from C++ (parallel_dyn.native) [us], None without it:
+    the floor of one step, free of Python's per-call cost."""
+    from . import native
+    mod = native.load()
+    if mod is None:
+        return None
+    d = r.model.createData()
+    stepper = mod.PlantStepper(r.model, d, rd.rigid_constraint_models, pin.StdVec_RigidConstraintData(
+        [cm.createData() for cm in rd.rigid_constraint_models]), rd.prox, q.copy(), v.copy(), np.zeros(r.n_act),
+        np.zeros(12), [int(i) for i in r.idx_va], dt, 1, int(r.task_frame_id), 1e3)
+    return 1e6 * min(stepper.bare_step_seconds(repeat) for _ in range(5))
+
+
+def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = None, repeat: int = 3) -> dict:
     """Real-time factor (simulated s per wall s) of the 10 kHz Veloce closed loop with extended L1,
     in the veloce-l1 reproduction setup (full plant, friction, payload, encoders); reference sampling
-    and feed-forward precomputation excluded (they are done once per trajectory)."""
+    and feed-forward precomputation excluded (they are done once per trajectory). Best of `repeat`
+    runs per configuration (the machine's load only ever slows a run down); engine 'auto' (the
+    compiled loop) and engine='python' with the Python law, i.e. the code before parallel_dyn.native."""
     from . import controllers as ctl, simulation as S, trajectories
     from .nominal import veloce_book_feedforward
     from .studies import veloce_l1
@@ -71,11 +88,23 @@ def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = 
     ref.tau_ff = veloce_book_feedforward(ref)
     opts = veloce_l1.plant_options(robot, veloce_l1.PlantSetup(), dt)
     out = {}
-    for log_state in (True, False):
-        opts.log_state = log_state
-        log = S.simulate(robot, ctl.create("extended_l1", None, 4, dt, veloce_l1._NoModel()), ref, opts)
-        out["rtf_log_state" if log_state else "rtf"] = log.metadata["real_time_factor"]
+    for engine in ("python", "auto"):
+        opts.engine = engine
+        for log_state in (True, False):
+            opts.log_state = log_state
+            c = ctl.create("extended_l1", None, 4, dt, veloce_l1._NoModel())
+            if engine == "python":
+                c._law = None  # the Python definition of the law too
+            rtf = []
+            for _ in range(repeat):
+                log = S.simulate(robot, c, ref, opts)
+                rtf.append(log.metadata["real_time_factor"])
+            key = ("rtf_log_state" if log_state else "rtf") + ("_python" if engine == "python" else "")
+            out[key] = max(rtf)
+        if engine == "auto":
+            out["engine"] = log.metadata["engine"]
     out["step_us"] = 1e6 * dt / out["rtf"]
+    out["step_us_python"] = 1e6 * dt / out["rtf_python"]
     out["bare_calls_us"] = bare_calls_us or _bare_calls_us(core_timings("veloce"))  # one of each per control step
     out["ratio"] = out["step_us"] / out["bare_calls_us"]
     out["rtf_bound"] = 1e6 * dt / out["bare_calls_us"]  # if everything but Pinocchio cost nothing
@@ -88,10 +117,10 @@ def _bare_calls_us(timings: dict) -> float:
 
 
 def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repeat: int = 5,
-                      bare_calls_us: float | None = None) -> dict:
+                      bare_calls_us: float | None = None, engine: str = "auto") -> dict:
     """One full simulation step (controller + constrained dynamics + integration + logging) against
     the bare Pinocchio calls it makes (constraintDynamics + integrate), both medians measured in this
-    process (bare_calls_us: already measured by `core_timings`)."""
+    process (bare_calls_us: already measured by `core_timings`). engine: SimulationOptions.engine."""
     from types import SimpleNamespace
 
     from . import controllers as ctl, simulation as S
@@ -102,7 +131,7 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repe
     z = np.zeros((steps, r.n_act))
     ref = SimpleNamespace(t=np.arange(steps) * dt, qa=np.tile(q[r.idx_qa], (steps, 1)), va=z, aa=z.copy())
     c = ctl.create(controller, None, r.n_act, dt)
-    opts = S.SimulationOptions(dt_control=dt, log_state=False)
+    opts = S.SimulationOptions(dt_control=dt, log_state=False, engine=engine)
     per_step = []
     for _ in range(repeat):
         log = S.simulate(r, c, ref, opts, q0=q, v0=np.zeros(r.nv))
@@ -110,7 +139,7 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repe
     bare = bare_calls_us or _bare_calls_us(core_timings(name))
     step_us = float(np.median(per_step))
     return {"robot": name, "controller": controller, "full_step_us": step_us, "bare_calls_us": bare,
-            "ratio": step_us / bare}
+            "ratio": step_us / bare, "engine": log.metadata["engine"]}
 
 
 def gough_stewart_id_rate(samples: int = 200) -> float:
@@ -167,9 +196,12 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
         row = core_timings(n)
         try:
+            py = full_step_timings(n, bare_calls_us=_bare_calls_us(row), engine="python")
             row.update(full_step_timings(n, bare_calls_us=_bare_calls_us(row)))
+            row.update(full_step_us_python=py["full_step_us"], ratio_python=py["ratio"],
+                       ratio_cpp=None if row["bare_cpp_us"] is None else row["full_step_us"] / row["bare_cpp_us"])
         except InputError:  # a nominal-only model (singular tree mass matrix) is not simulated
-            row.update(full_step_us=None, ratio=None)
+            row.update(full_step_us=None, ratio=None, full_step_us_python=None, ratio_python=None, ratio_cpp=None)
         if mujoco:
             try:
                 from .mjcf import mujoco_step_us
@@ -188,17 +220,21 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     cols = [("nc", "nc", "d"), ("rnea_us", "rnea", ".1f"), ("aba_us", "aba", ".1f"),
             ("constraintDynamics_us", "constrDyn", ".1f"), ("lcaba_us", "lcaba", ".1f"),
             ("closure_solve_us", "closure", ".0f"), ("inverse_dynamics_us", "ID", ".0f"),
-            ("full_step_us", "full step", ".1f"), ("ratio", "full/bare", ".2f"),
+            ("bare_cpp_us", "bare C++", ".1f"), ("full_step_us_python", "step (py)", ".1f"),
+            ("full_step_us", "full step", ".1f"), ("ratio", "full/bare", ".2f"), ("ratio_cpp", "/bare C++", ".2f"),
             ("mujoco_step_us", "mj_step", ".1f"), ("ours_over_mujoco", "FD/mj", ".2f")]
-    print(f"{'robot':<18}" + "".join(f"{h:>11}" for _, h, _ in cols) + "   (median us; full step = PD + dynamics + integration + log)")
+    print(f"{'robot':<18}" + "".join(f"{h:>11}" for _, h, _ in cols))
+    print("(median us; full step = PD + dynamics + integration + log, compiled loop; step (py) = the same with "
+          "engine='python'; bare = constraintDynamics + integrate called from Python, bare C++ = from C++)")
     for row in sorted(rows, key=lambda r: r["nc"]):  # by number of closure rows: how cost grows with closures
         cells = "".join(f"{'-':>11}" if row.get(k) is None else f"{row[k]:>11{f}}" for k, _, f in cols)
         print(f"{row['robot']:<18}{cells}")
     if extra["veloce_extended_l1"]:
         v = extra["veloce_extended_l1"]
-        print(f"Veloce 10 kHz extended L1 (veloce-l1 setup): real-time factor {v['rtf']:.2f} ({v['step_us']:.0f} us per "
+        print(f"Veloce 10 kHz extended L1 (veloce-l1 setup): real-time factor {v['rtf']:.2f} ({v['step_us']:.1f} us per "
               f"control step = {v['ratio']:.2f} x its bare Pinocchio calls {v['bare_calls_us']:.1f} us; bound with "
-              f"free Python: {v['rtf_bound']:.1f})")
+              f"everything else free: {v['rtf_bound']:.1f}; engine {v['engine']}); engine='python': "
+              f"{v['rtf_python']:.2f} ({v['step_us_python']:.1f} us)")
     if extra["gough_stewart_id_per_s"]:
         print(f"Gough-Stewart inverse dynamics along Tsai trajectory 1: {extra['gough_stewart_id_per_s']:.0f} samples/s")
     if extra["study_scaling"]:

@@ -45,3 +45,16 @@ def test_bad_input_gives_one_line_and_exit_2(tmp_path, monkeypatch, capsys, argv
     err = capsys.readouterr().err
     assert msg in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "f.csv").exists()
+
+
+def test_build_native_and_bench_run(capsys):
+    """`build-native` reports the cached module; `bench --json` on one robot gives the table's
+    quantities, timed on the compiled loop and the Python one (the numbers are measured, not checked)."""
+    import json
+    assert main(["build-native"]) == 0
+    assert "native plant step: " in capsys.readouterr().out
+    assert main(["bench", "--robot", "fourbar", "--no-mujoco", "--json"]) == 0
+    row = json.loads(capsys.readouterr().out)["robots"][0]
+    assert row["robot"] == "fourbar" and row["engine"] == "native-loop"
+    for k in ("constraintDynamics_us", "bare_cpp_us", "full_step_us", "full_step_us_python", "ratio", "ratio_cpp"):
+        assert row[k] > 0, k

@@ -159,3 +159,21 @@ def test_bad_arguments_raise_and_divergence_is_reported():
         study.run_one("1", 0.5, -1, 0)
     r = study.run_one("4", 0.0, 0, 0, duration=0.2, controller_params={"Kp": 1e6, "Kv": 2e3})  # unstable at 5 ms
     assert r["status"] == "failed" and "SimulationDiverged" in r["reason"]
+
+
+@pytest.mark.parametrize("key", ["p1-c1-l0-r0-s0-d3.5", "p1-c3-l50-r7-s0-d3.5"])
+def test_committed_study_runs_are_reproduced_bitwise(key):
+    """Two rows of the committed full-size study (results/extended-ctc/runs.csv), run again by
+    today's code (the compiled plant step included): the same IAEs to the last bit."""
+    import csv
+
+    from parallel_dyn import report
+    path = report.RESULTS_DIR / "extended-ctc" / "runs.csv"
+    if not path.exists():
+        pytest.skip(f"{path} is not in this checkout")
+    row = next(r for r in csv.DictReader(path.open()) if r["key"] == key)
+    out = study.run_one(row["config"], float(row["level"]) / 100, int(row["run"]), int(row["seed"]),
+                        float(row["duration"]))
+    assert out["status"] == "ok"
+    for k in ("iae_pos", "iae_pos_norm", "iae_ori", "iae_ori_norm"):
+        assert out[k] == float(row[k]), k
