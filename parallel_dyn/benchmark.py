@@ -94,7 +94,7 @@ def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = 
             opts.log_state = log_state
             c = ctl.create("extended_l1", None, 4, dt, veloce_l1._NoModel())
             if engine == "python":
-                c._law = None  # the Python definition of the law too
+                c.use_native = False  # the Python definition of the law too
             rtf = []
             for _ in range(repeat):
                 log = S.simulate(robot, c, ref, opts)

@@ -94,7 +94,8 @@ def _parse_params(items):
 def _cmd_simulate(args):
     from .studies import simulate
     log, summary = simulate.run(args.robot, args.controller, args.trajectory, args.duration,
-                                _parse_params(args.param), progress=None if args.json else _progress_bar(args.controller))
+                                _parse_params(args.param), progress=None if args.json else _progress_bar(args.controller),
+                                engine=args.engine)
     if args.out:
         log.save(args.out)
         summary["log"] = str(args.out)
@@ -102,7 +103,7 @@ def _cmd_simulate(args):
         print(json.dumps(summary))
         return
     print(f"{summary['robot']} / {summary['controller']} / {args.trajectory}: {summary['duration_s']:.3g} s simulated, "
-          f"real-time factor {summary['real_time_factor']:.2f}")
+          f"real-time factor {summary['real_time_factor']:.2f} (engine {summary['engine']})")
     print(f"  {'coordinate':<12}{'RMS error':>14}{'max error':>14}")
     for name, r, m in zip(summary["actuated_joints"] + summary["task_names"],
                           summary["rms_joint_error"] + summary["rms_task_error"],
@@ -211,6 +212,8 @@ def build_parser():
     s.add_argument("--duration", type=float)
     s.add_argument("--param", action="append", metavar="KEY=VALUE", help="controller parameter (JSON value)")
     s.add_argument("--out", help="log file (.npz)")
+    s.add_argument("--engine", choices=("auto", "native", "python"), default="auto",
+                   help="auto: compiled C++ where it applies (default); python: the Python loop")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_simulate)
 

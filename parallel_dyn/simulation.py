@@ -4,6 +4,9 @@ with zero-order hold, and Pinocchio's constrained forward dynamics integrated at
 Plant equations: M a + b = S^T sat(tau_a) - tau_friction(v) + tau_ext(t) + J_c^T lam (closures), solved
 by `pin.constraintDynamics` with Baumgarte drift correction; semi-implicit Euler,
 v+ = v + h a, q+ = q (+) h v+ (symplectic for the unconstrained part, one dynamics call per step).
+
+The loop below is the definition; `SimulationOptions.engine` runs the same operations compiled
+(parallel_dyn.native), which tests/test_native.py compares with it.
 """
 from __future__ import annotations
 
@@ -99,9 +102,12 @@ class SimulationOptions:
     # damps. Costs ~0.1 ms per projection: for slow control rates (Gough-Stewart 5 ms), not 10 kHz.
     project: bool = False
     proximal: tuple = PROXIMAL  # constraintDynamics' proximal solver: (abs., rel. accuracy, mu, max_iter)
-    # Plant step: "native" = the compiled control period of parallel_dyn.native (the same operations
-    # in C++, built on first use), "python" = the loop below, "auto" = native when it can be built and
-    # no Python callable acts inside the period (disturbance, task_wrench), else python.
+    # "python": the loop of `simulate`. "native": parallel_dyn.native's C++ (the same operations, built
+    # on first use): the plant's control period always, and the whole loop (sensors, law, logs) when
+    # the controller has a C++ law (`Controller.native_law`) and no Python callable runs every period
+    # (extra_sensors) and no projection is asked for. "auto": native when it can be built and no
+    # Python callable acts inside a period (disturbance, task_wrench), else python. The log's
+    # metadata "engine" says which ran: python, native (plant step only) or native-loop.
     engine: str = "auto"
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0

@@ -176,11 +176,11 @@ def test_compiled_l1_law_matches_the_python_law(name, params):
     logs = {}
     for engine in ("native-loop", "native", "python"):
         c = ctl.create(name, params, 4, DT, veloce_l1._NoModel())
-        assert c.engine == "native"
+        assert c.engine == "native"  # (built by the fixture above)
         if engine == "native":
             c.native_law = lambda: None  # the compiled law called from the Python loop
         if engine == "python":
-            c._law = None  # the Python definition
+            c.use_native = False  # the Python definition
         logs[engine] = S.simulate(robot, c, ref, opts)
         assert logs[engine].metadata["engine"] == {"python": "native"}.get(engine, engine)  # (the plant step)
     py = logs["python"]
@@ -195,12 +195,13 @@ def test_compiled_l1_law_matches_the_python_law(name, params):
 def test_compiled_l1_law_takes_any_float_input_and_resets():
     from parallel_dyn.controllers import Measurement, Reference
     a, b = (ctl.create("l1", None, 4, DT) for _ in range(2))
-    b._law = None
+    b.use_native = False
     qa = np.arange(8.0)[::2] * 1e-3  # a strided view: converted, not refused
     ref = Reference(np.zeros(4), np.zeros(4), np.zeros(4))
     for _ in range(2):
         for c in (a, b):
             c.reset()
+        assert (a.engine, b.engine) == ("native", "python")
         for k in range(5):
             ta = a.compute(k * DT, Measurement(qa, [0.1, 0, 0, 0]), ref)
             tb = b.compute(k * DT, Measurement(qa, [0.1, 0, 0, 0]), ref)

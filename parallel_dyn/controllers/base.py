@@ -172,6 +172,9 @@ class Controller(ABC):
     name: ClassVar[str] = ""
     Params: ClassVar[type]
     needs_model: ClassVar[bool] = False
+    # Run the law's C++ form (parallel_dyn.native) where it has one and it is built; False = its Python
+    # definition. Read at reset(), i.e. at the start of every simulation.
+    use_native: bool = True
 
     def __init__(self, params=None, n_act: int = 1, dt: float = 1e-4, model: NominalModel | None = None):
         if isinstance(n_act, bool) or not isinstance(n_act, (int, np.integer)) or n_act < 1:
@@ -249,9 +252,10 @@ class Controller(ABC):
         return self._compute(t, qa, va, ref)
 
     def native_law(self):
-        """This controller's law in C++ (a `parallel_dyn.native` Law working on this object's arrays)
-        for the simulator's compiled closed loop, or None (the default: the loop then calls `compute`
-        every period). A subclass that changes `_compute` must override this too."""
+        """This controller's law in C++ (a `parallel_dyn.native` Law working on this object's arrays,
+        with the parameters as of the last reset()) for the simulator's compiled closed loop, or None
+        (the default: the loop then calls `compute` every period). A subclass that changes `_compute`
+        must override this too."""
         return None
 
     def signals(self, copy: bool = True) -> dict[str, np.ndarray]:

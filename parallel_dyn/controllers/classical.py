@@ -53,14 +53,12 @@ class PD(Controller):
         return self._tau
 
     def native_law(self):
-        if type(self) is not PD:  # a subclass computes something else
+        if not self.use_native or type(self) is not PD:  # a subclass computes something else
             return None
-        if not hasattr(self, "_native"):
-            from .. import native
-            mod = native.load()
-            c = np.ascontiguousarray
-            self._native = None if mod is None else mod.PDLaw(c(self.Kp, float), c(self.Kd, float), self.n_act)
-        return self._native
+        from .. import native
+        mod = native.load(build_if_missing=False)  # (the simulator builds it when it needs it)
+        c = np.ascontiguousarray
+        return None if mod is None else mod.PDLaw(c(self.Kp, float), c(self.Kd, float), self.n_act)
 
 
 @register

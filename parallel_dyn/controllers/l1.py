@@ -144,12 +144,13 @@ class L1Adaptive(Controller):
         self.r, self.r_hat, self.r_tilde, self.gamma_ad, self.tau_ff = z(), z(), z(), z(), z()
         self._Pr, self._y, self._dr, self._Kr = z(), z(), z(), z()
         self._rn = np.zeros(1)  # r_norm, as an array the compiled law writes
-        self._law = self._native_law()
+        self._law = None
 
     def _native_law(self):
-        """The compiled law (parallel_dyn.native) bound to this controller's arrays, or None."""
+        """The compiled law (parallel_dyn.native) bound to this controller's arrays, or None when it
+        is not built (the simulator builds it before it resets the controller)."""
         from .. import native
-        mod = native.load()
+        mod = native.load(build_if_missing=False)
         if mod is None:
             return None
         p, f = self.params, self.filter
@@ -188,8 +189,7 @@ class L1Adaptive(Controller):
         self.filter.reset()
         self.r_norm = 0.0
         self._first = True
-        if self._law is not None:
-            self._law.reset()
+        self._law = self._native_law() if self.use_native else None  # (a new law starts un-initialised)
 
     def _feedforward(self, ref):
         if ref.tau_ff is not None:  # precomputed from the same nominal model on the same reference

@@ -20,7 +20,6 @@ and the controllers fall back to Python. `PARALLEL_DYN_NATIVE=0` in the environm
 """
 from __future__ import annotations
 
-import fcntl
 import hashlib
 import importlib.machinery
 import importlib.util
@@ -49,7 +48,7 @@ DEFINES = ["PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "PINOCCHIO_WITH_COLLISION"
 FLAGS = ["-O3", "-std=c++17", "-shared", "-fPIC", "-w"]
 
 _module = None
-_failure: str | None = None
+_failure: str | None = None  # why the module is unavailable, once that is known
 
 
 def prefix() -> Path:
@@ -62,7 +61,16 @@ def prefix() -> Path:
 
 
 def cache_dir() -> Path:
-    return Path(os.environ.get("PARALLEL_DYN_CACHE", Path.home() / ".cache" / "parallel_dyn")) / "native"
+    """Where built modules are kept: $PARALLEL_DYN_CACHE/native, else ~/.cache/parallel_dyn/native, else
+    (no writable home) the temporary directory."""
+    if "PARALLEL_DYN_CACHE" in os.environ:
+        return Path(os.environ["PARALLEL_DYN_CACHE"]) / "native"
+    home = Path.home() / ".cache" / "parallel_dyn" / "native"
+    try:
+        home.mkdir(parents=True, exist_ok=True)
+        return home
+    except OSError:
+        return Path(tempfile.gettempdir()) / f"parallel_dyn-{os.getuid()}" / "native"
 
 
 def _compiler() -> str:
@@ -102,6 +110,7 @@ def build(verbose: bool = False) -> Path:
     target = d / f"{MODULE}-{key}{suffix}"
     if target.exists():
         return target
+    import fcntl  # (POSIX; the pin wheels this builds against are Linux/macOS)
     with open(d / f".{key}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # another process may be building it
         if target.exists():
@@ -119,10 +128,11 @@ def build(verbose: bool = False) -> Path:
 
 
 def load(build_if_missing: bool = True, verbose: bool = True):
-    """The compiled module (building it first if needed), or None with the reason kept for
-    `unavailable_reason()` when it cannot be built or imported."""
+    """The compiled module, building it first if needed (or, with build_if_missing=False, only when it
+    is already in the cache); None when unavailable, with the reason in `unavailable_reason()`. A
+    failed build or import is not retried in this process."""
     global _module, _failure
-    if _module is not None or (_failure is not None and not build_if_missing):
+    if _module is not None or _failure is not None:
         return _module
     if os.environ.get("PARALLEL_DYN_NATIVE", "1") == "0":
         _failure = "disabled by PARALLEL_DYN_NATIVE=0"

@@ -11,11 +11,13 @@ from ..robot import load, normalize_name
 
 
 def run(robot_name: str, controller: str, trajectory: str, duration: float | None = None,
-        params: dict | None = None, options: S.SimulationOptions | None = None, progress=None):
+        params: dict | None = None, options: S.SimulationOptions | None = None, progress=None,
+        engine: str = "auto"):
     """Simulate `robot_name` (the plant) tracking a named trajectory with a named controller.
 
     The controller's model is the robot's `nominal_model` (params file) or the robot itself. The
-    control period comes from the params file (`control_period`). Returns (log, summary dict).
+    control period comes from the params file (`control_period`). engine: SimulationOptions.engine
+    (when `options` is not given). Returns (log, summary dict).
     """
     plant = load(robot_name)
     p = load_params(robot_name)
@@ -35,7 +37,8 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
     c = ctl.create(controller, params, plant.n_act, dt, model)
     # integrate at <= 0.125 ms whatever the control period (the step the Veloce and Gough-Stewart
     # studies validated: halving it changes their IAE/RMS by < 1 %)
-    opts = options or S.SimulationOptions(dt_control=dt, substeps=max(1, int(np.ceil(dt / 1.25e-4 - 1e-9))))
+    opts = options or S.SimulationOptions(dt_control=dt, substeps=max(1, int(np.ceil(dt / 1.25e-4 - 1e-9))),
+                                          engine=engine)
     log = S.simulate(plant, c, ref, opts, progress=progress)
     return log, summary(plant, log)
 
@@ -49,4 +52,4 @@ def summary(plant, log) -> dict:
             "max_task_error": metrics.max_abs(e_x).tolist(),
             "rms_effort": metrics.control_effort(log.t, log["tau"]).rms.tolist(),
             "task_names": list(plant.task_names), "actuated_joints": list(plant.actuated_joints),
-            "real_time_factor": log.metadata["real_time_factor"]}
+            "real_time_factor": log.metadata["real_time_factor"], "engine": log.metadata["engine"]}
