@@ -2,14 +2,16 @@
 
 The simulator's hot loop calls Pinocchio once or twice per integration step; from Python each of those
 calls, and the numpy arithmetic around them, costs a few microseconds of interpreter and binding
-overhead, as much as the four-bar's whole dynamics. Two pieces run in C++, each the same operations
-as its Python definition (which stays the reference and the fallback; tests compare the two):
+overhead, as much as the four-bar's whole dynamics. These run in C++, each the same operations as
+its Python definition (which stays the reference and the fallback; tests/test_native.py compares them):
 
-- `PlantStepper` (plant_stepper.cpp): one control period of the plant (saturation, friction,
-  `constraintDynamics`, semi-implicit Euler, every substep) in one call; `simulation.simulate` uses
-  it with `SimulationOptions.engine` "auto" or "native".
-- `L1Law` (l1_law.cpp): one period of the L1 adaptive law on the controller's own arrays; the `l1`
-  and `extended_l1` controllers use it when it is available.
+- `PlantStepper` (simulation_loop.cpp): one control period of the plant (saturation, friction,
+  `constraintDynamics`, semi-implicit Euler, every substep) in one call;
+- `ClosedLoop` (simulation_loop.cpp): the whole control loop (sensors, law, plant, logs) over a
+  segment of periods, for a law that has a C++ form;
+- `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays.
+
+`simulation.simulate` uses them with `SimulationOptions.engine` "auto" (the default) or "native".
 
 It is compiled, once per source / Pinocchio / Python version, with the machine's C++ compiler against
 the headers and libraries that the `pin`, `cmeel-boost` and `cmeel-eigen` wheels install, so it always
@@ -20,6 +22,7 @@ and the controllers fall back to Python. `PARALLEL_DYN_NATIVE=0` in the environm
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.machinery
 import importlib.util
@@ -52,7 +55,10 @@ _failure: str | None = None  # why the module is unavailable, once that is known
 
 
 def prefix() -> Path:
-    """The cmeel prefix that holds Pinocchio's headers and libraries."""
+    """The cmeel prefix that holds Pinocchio's headers and libraries (the one of the imported pinocchio)."""
+    for p in Path(pin.__file__).resolve().parents:
+        if p.name == "cmeel.prefix" and (p / "include" / "pinocchio").is_dir():
+            return p
     for p in map(Path, sys.path):
         if (p / "cmeel.prefix" / "include" / "pinocchio").is_dir():
             return p / "cmeel.prefix"
@@ -89,10 +95,20 @@ def _command(cxx: str, out: Path) -> list[str]:
             f"-Wl,-rpath,{p / 'lib'}"]
 
 
-def _key(cmd: list[str]) -> str:
+@functools.lru_cache(maxsize=None)
+def _key(cmd: tuple[str, ...]) -> str:
+    """Hash of what the module's binary depends on: sources, compiler command, Python, and the
+    versions of the wheels it is compiled and linked against (computed once per process)."""
+    from importlib import metadata
     h = hashlib.sha256(b"".join(p.read_bytes() for p in SOURCES + HEADERS))
     sources = set(map(str, SOURCES))
-    h.update(" ".join([pin.__version__, sys.version, *(c for c in cmd if c not in sources)]).encode())
+    versions = []
+    for dist in ("libpinocchio", "cmeel-boost", "cmeel-eigen", "coal"):
+        try:
+            versions.append(f"{dist}={metadata.version(dist)}")
+        except metadata.PackageNotFoundError:
+            versions.append(f"{dist}=?")
+    h.update(" ".join([pin.__version__, sys.version, *versions, *(c for c in cmd if c not in sources)]).encode())
     return h.hexdigest()[:16]
 
 
@@ -106,7 +122,7 @@ def build(verbose: bool = False) -> Path:
     d = cache_dir()
     d.mkdir(parents=True, exist_ok=True)
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
-    key = _key(_command(cxx, Path("x")))
+    key = _key(tuple(_command(cxx, Path("x"))))
     target = d / f"{MODULE}-{key}{suffix}"
     if target.exists():
         return target
@@ -152,7 +168,7 @@ def load(build_if_missing: bool = True, verbose: bool = True):
 
 def _cached_path() -> Path | None:
     try:
-        key = _key(_command(_compiler(), Path("x")))
+        key = _key(tuple(_command(_compiler(), Path("x"))))
     except InputError as e:
         global _failure
         _failure = str(e)

@@ -96,8 +96,6 @@ class L1Law : public Law {
   Eigen::Index n() const override { return n_; }
   bool needs_feedforward() const override { return feedforward_; }
 
-  void reset() { first_ = true; }
-
   // tau (written in place) for measured qa, va and the reference; tau_ff: None, or the feed-forward
   // of this period (copied into the tau_ff array and added).
   void step(bp::object qa_in, bp::object va_in, bp::object qd_in, bp::object vd_in, bp::object ff_in) {
@@ -190,7 +188,6 @@ void export_laws() {
       "L1Law", "One period of the L1 adaptive law on the controller's arrays (see parallel_dyn.controllers.l1).",
       bp::init<bp::dict, double, bool, double, double, bool, double, bool>(
           (bp::arg("arrays"), "Dd", "box", "gain_dt", "eps", "running", "dt", "feedforward")))
-      .def("reset", &L1Law::reset)
       .def("step", &L1Law::step, (bp::arg("qa"), "va", "qa_d", "va_d", "tau_ff"));
 }
 

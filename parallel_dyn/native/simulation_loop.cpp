@@ -1,24 +1,26 @@
-// The simulator's plant step in C++: zero-order-hold actuator torques, saturation, joint friction,
-// Pinocchio's constrained forward dynamics (constraintDynamics with the model's Baumgarte terms) and
-// semi-implicit Euler, for all the substeps of one control period, in one call from Python.
+// The simulator's loop in C++ (parallel_dyn.simulation.simulate, which stays its definition).
 //
-// It computes exactly what the Python loop of parallel_dyn.simulation computes, in the same order with
-// the same operations (v+ = v + h a, q+ = integrate(q, h v+), tau = tau_a - (Fv v + Fc tanh(v/vs))),
-// so both engines give the same trajectory to rounding. It works on the caller's objects: the
-// pinocchio Model, Data, constraint models/datas and ProximalSettings are the ones Python created
-// (taken through pinocchio's own boost.python converters, so a payload edited into the Model between
-// steps is seen), and q, v and the outputs are numpy arrays updated in place (buffer protocol).
+// PlantStepper: one control period of the plant: zero-order-hold actuator torques, saturation, joint
+// friction, Pinocchio's constrained forward dynamics (constraintDynamics with the model's Baumgarte
+// terms) and semi-implicit Euler, for every substep. The same operations in the same order as the
+// Python loop (v+ = v + h a, q+ = integrate(q, h v+), tau = tau_a - (Fv v + Fc tanh(v/vs))).
+// ClosedLoop: the whole loop around it (sensors, a Law from laws.cpp, logs, divergence test) for
+// segments of control periods.
 //
-// The calls below are the explicit instantiations of libpinocchio_default (VectorXd arguments), so the
-// Pinocchio code that runs is the wheel's own.
+// Both work on the caller's objects: the pinocchio Model, Data, constraint models/datas and
+// ProximalSettings are the ones Python created (taken through Pinocchio's own boost.python
+// converters, so a payload edited into the Model between segments is seen), and the state, the
+// references and the logs are numpy arrays read and written in place (buffer protocol). The
+// constraintDynamics call is the explicit instantiation of libpinocchio_default (VectorXd
+// arguments), so the Pinocchio code that runs is the wheel's own.
 
 #include "buffers.hpp"  // first: it includes Python.h
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
-#include <memory>
 #include <vector>
 
 #include <pinocchio/multibody.hpp>
