@@ -1,5 +1,5 @@
-"""The compiled plant step (parallel_dyn.native) against the simulator's Python loop, its second
-formulation: same trajectories (bitwise without friction), same errors, same options."""
+"""The compiled plant step, loop and laws (parallel_dyn.native) against their Python definitions:
+same trajectories (bitwise where the operations are the same), same errors, same options."""
 from types import SimpleNamespace
 
 import numpy as np
@@ -26,18 +26,18 @@ def wobble_reference(robot, steps, amp=0.01):
     return q, SimpleNamespace(t=np.arange(steps) * DT, qa=qa, va=va, aa=np.gradient(va, DT, axis=0))
 
 
-def run_both(robot, ref, q0, native="native", controller="pd", **opts):
-    """The Python loop and the compiled one: "native" = plant step in C++, the law in Python;
+def run_both(robot, ref, q0, compiled="native", controller="pd", **opts):
+    """The Python loop and a compiled one: compiled="native" = plant step in C++, the law in Python;
     "native-loop" = the whole loop in C++."""
     logs = {}
-    for engine in ("python", native):
+    for engine in ("python", compiled):
         c = ctl.create(controller, None, robot.n_act, DT)
         if engine == "native":
             c.native_law = lambda: None
         o = S.SimulationOptions(dt_control=DT, engine="python" if engine == "python" else "native", **opts)
         logs[engine] = S.simulate(robot, c, ref, o, q0=q0, v0=np.zeros(robot.nv))
         assert logs[engine].metadata["engine"] == engine
-    return logs["python"], logs[native]
+    return logs["python"], logs[compiled]
 
 
 @pytest.mark.parametrize("name", ["fourbar", "delta", "gough_stewart", "veloce"])
@@ -63,7 +63,7 @@ def test_compiled_loop_equals_python_bitwise(name):
     r = load(name)
     q0, ref = wobble_reference(r, 400)
     sensors = S.Sensors(counts_per_rev=2 ** 16, counts_per_m=1e6, velocity="difference", noise_std=1e-5)
-    py, nat = run_both(r, ref, q0, native="native-loop", substeps=2, torque_limit=3.0, log_every=3,
+    py, nat = run_both(r, ref, q0, compiled="native-loop", substeps=2, torque_limit=3.0, log_every=3,
                        payload=S.Payload(time=0.02, mass=0.3, inertia=1e-3 * np.eye(3)), sensors=sensors)
     assert py.signals.keys() == nat.signals.keys()
     for k in py.signals:

@@ -263,6 +263,7 @@ class ClosedLoop {
     Map q = p_.q(), v = p_.v(), qm_prev = qm_prev_.map(), vm = vm_.map(), res = res_.map();
     const double* t = t_.map().data();
     for (long k = k0; k < k1; ++k) {
+      if ((k - k0) % 1024 == 1023 && PyErr_CheckSignals() != 0) bp::throw_error_already_set();  // Ctrl-C
       // --- sensors (simulation.simulate: measure_q and the velocity estimate)
       for (Eigen::Index i = 0; i < n_; ++i) {
         qa_[i] = q[idx_qa_[i]];
