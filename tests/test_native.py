@@ -207,3 +207,30 @@ def test_compiled_l1_law_takes_any_float_input_and_resets():
             tb = b.compute(k * DT, Measurement(qa, [0.1, 0, 0, 0]), ref)
             np.testing.assert_allclose(ta, tb, rtol=1e-13, atol=1e-13)
     assert a.r_norm == b.r_norm > 0
+
+
+def test_compiled_loop_answers_ctrl_c():
+    """A long run in the compiled loop stops on SIGINT (KeyboardInterrupt) within a fraction of a
+    second, not at its end (~6 s here)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    script = (
+        "import numpy as np\n"
+        "from types import SimpleNamespace\n"
+        "from parallel_dyn import load, closure, controllers as ctl, simulation as S\n"
+        "r = load('veloce'); q = closure.solve_closure(r, r.create_data(), r.q_home)\n"
+        "n = 300000; z = np.zeros((n, 4))\n"
+        "ref = SimpleNamespace(t=np.arange(n) * 1e-4, qa=np.tile(q[r.idx_qa], (n, 1)), va=z, aa=z)\n"
+        "print('start', flush=True)\n"
+        "S.simulate(r, ctl.create('pd', None, 4, 1e-4), ref, S.SimulationOptions(log_state=False), q0=q)\n"
+        "print('finished', flush=True)\n")
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(1.5)  # setup done, inside the C++ loop
+    t0 = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=30)
+    assert "KeyboardInterrupt" in err and "finished" not in out
+    assert time.perf_counter() - t0 < 2.0
