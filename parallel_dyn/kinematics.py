@@ -55,21 +55,19 @@ class TaskReader:
     def __call__(self, model, data, q, out=None):
         M = pin.updateFramePlacement(model, data, self.frame_id)
         x = np.empty(self.n) if out is None else out
-        if self.pos_out.size:
-            x[self.pos_out] = M.translation[self.pos_src]
-        if self.rot_out.size:
-            x[self.rot_out] = pin.rpy.matrixToRpy(M.rotation)[self.rot_src]
-        if self.joint_out.size:
-            x[self.joint_out] = self.joint_scale * q[self.joint_q]
-        return x
+        self._pose_part(M.translation, M.rotation, x)
+        return self.from_joints(q, x)
 
     def from_pose(self, pose, out):
         """The pose part of x from the task frame's placement given as 12 numbers (translation, then
         the rotation row-major; world frame), as the native plant step records it."""
+        return self._pose_part(pose[:3], pose[3:].reshape(3, 3), out)
+
+    def _pose_part(self, translation, rotation, out):
         if self.pos_out.size:
-            out[self.pos_out] = pose[self.pos_src]
+            out[self.pos_out] = translation[self.pos_src]
         if self.rot_out.size:
-            out[self.rot_out] = pin.rpy.matrixToRpy(pose[3:].reshape(3, 3))[self.rot_src]
+            out[self.rot_out] = pin.rpy.matrixToRpy(rotation)[self.rot_src]
         return out
 
     def from_joints(self, q, out):

@@ -179,7 +179,6 @@ class L1Law : public Law {
 
 void export_laws() {
   bp::class_<Law, boost::noncopyable>("Law", "A control law the compiled closed loop can call.", bp::no_init)
-      .add_property("n", &Law::n)
       .add_property("needs_feedforward", &Law::needs_feedforward);
   bp::class_<PDLaw, bp::bases<Law>, boost::noncopyable>(
       "PDLaw", "tau = Kp (qa_d - qa) + Kd (va_d - va) (see parallel_dyn.controllers.classical.PD).",

@@ -138,7 +138,6 @@ class PlantStepper {
     return vk_.allFinite() && vk_.cwiseAbs().maxCoeff() <= v_max_;
   }
 
-  int substeps() const { return substeps_; }
   Eigen::Index nq() const { return m_.nq; }
   Eigen::Index nv() const { return m_.nv; }
   Eigen::Index n_act() const { return n_act_; }
@@ -356,7 +355,6 @@ void export_plant_stepper() {
       .def("set_torque_limit", &PlantStepper::set_torque_limit, bp::arg("limit"))
       .def("set_friction", &PlantStepper::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
       .def("step", &PlantStepper::step, (bp::arg("tau_a"), bp::arg("record") = false))
-      .add_property("substeps", &PlantStepper::substeps)
       .def("bare_step_seconds", &PlantStepper::bare_step_seconds, bp::arg("repeat"),
            "Mean wall time [s] of constraintDynamics + integrate called from C++ at the current state.");
   bp::class_<ClosedLoop, boost::noncopyable>(
