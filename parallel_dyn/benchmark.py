@@ -62,14 +62,14 @@ def _bare_cpp_us(r, rd, q, v, dt, repeat=2000):
     """constraintDynamics + integrate called from C++ (parallel_dyn.native) [us], None without it:
     the floor of one step, free of Python's per-call cost."""
     from . import native
+    from .simulation import _NativeStepper
     mod = native.load()
     if mod is None:
         return None
-    d = r.model.createData()
-    stepper = mod.PlantStepper(r.model, d, rd.rigid_constraint_models, pin.StdVec_RigidConstraintData(
-        [cm.createData() for cm in rd.rigid_constraint_models]), rd.prox, q.copy(), v.copy(), np.zeros(r.n_act),
-        np.zeros(12), [int(i) for i in r.idx_va], dt, 1, int(r.task_frame_id), 1e3)
-    return 1e6 * min(stepper.bare_step_seconds(repeat) for _ in range(5))
+    cds = pin.StdVec_RigidConstraintData([cm.createData() for cm in rd.rigid_constraint_models])
+    stepper = _NativeStepper(mod, r, r.model, r.model.createData(), rd.rigid_constraint_models, cds, rd.prox,
+                             q.copy(), v.copy(), dt, 1, 1e3, None, None)
+    return 1e6 * min(stepper._c.bare_step_seconds(repeat) for _ in range(5))
 
 
 def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = None, repeat: int = 3) -> dict:

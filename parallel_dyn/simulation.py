@@ -428,8 +428,8 @@ class _NativeLoop:
         from . import native
         c = lambda a: None if a is None else np.ascontiguousarray(a, float)  # noqa: E731
         reader = kinematics.task_reader(plant)
-        self.sig_logs = {n: np.empty((n_log,) + np.shape(a)) for n, a in controller.signals(copy=False).items()}
-        live = controller._signals()
+        live = controller.signals(copy=False)  # the law's own arrays, which the C++ law writes
+        self.sig_logs = {n: np.empty((n_log,) + np.shape(a)) for n, a in live.items()}
         self.q_snap = np.empty(((n_log + self.SNAP_EVERY - 1) // self.SNAP_EVERY, plant.nq))
         self.L = L
         arrays = {"t": c(t_ref), "ref_qa": c(ref_qa), "ref_va": c(ref_va), "ref_aa": c(ref_aa), "tau_ff": c(tau_ff),
