@@ -16,8 +16,8 @@ Parameters come as a plain dict `p` (see DEFAULT).  Everything here is plain num
 """
 import numpy as np
 
-from ..errors import InputError, SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
-from ..validate import vector as _vec
+from ...errors import InputError, SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
+from ...validate import vector as _vec
 
 N_CHAINS = 4
 ALPHA = np.arange(N_CHAINS) * np.pi / 2  # actuator azimuths a_i (rad)

@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import controllers as ctl, kinematics, metrics, simulation as S, trajectories
-from ..nominal import veloce_book_feedforward
-from ..params import load_params
-from ..robot import load
+from ... import controllers as ctl, kinematics, metrics, simulation as S, trajectories
+from .feedforward import book_feedforward
+from ...params import load_params
+from ...robot import load
 
 BOOK = {"l1": {"rmsj_deg": 0.1012, "rmsc_mm": 0.4634}, "extended_l1": {"rmsj_deg": 0.0486, "rmsc_mm": 0.195},
         "improvement_pct": {"rmsj": 52.0, "rmsc": 69.7}}
@@ -63,11 +63,11 @@ def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
     duration = setup.duration or traj.duration
     times = np.arange(int(round(duration / dt))) * dt
     ref = trajectories.sample_actuated(robot, robot.create_data(), traj, times)
-    ref.tau_ff = veloce_book_feedforward(ref)
+    ref.tau_ff = book_feedforward(ref)
     opts = plant_options(robot, setup, dt)
     logs, out = {}, {}
     for name in ("l1", "extended_l1"):
-        c = ctl.create(name, None, robot.n_act, dt, _NoModel() if name == "extended_l1" else None)
+        c = ctl.create(name, None, robot.n_act, dt, NoModel() if name == "extended_l1" else None)
         cb = None if progress is None else (lambda k, n, name=name: progress(name, k, n))
         log = S.simulate(robot, c, ref, opts, progress=cb)
         logs[name] = log
@@ -89,12 +89,12 @@ def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
             log.metadata["study"] = {"name": "veloce-l1", "setup": asdict(setup)}
             log.save(out_dir / f"{name}.npz")
         (out_dir / "summary.json").write_text(json.dumps(out, indent=1))
-        from .veloce_l1_plots import plot_all
+        from .l1_plots import plot_all
         out["figures"] = [str(p) for p in plot_all(logs, out_dir)]
     return out
 
 
-class _NoModel:
+class NoModel:
     """Extended L1 here takes its feed-forward from ref.tau_ff (precomputed with the book's model);
     a call to the model in the loop would be a bug."""
 

@@ -42,10 +42,12 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from .. import control_coordinates as ccm, controllers as ctl, kinematics, metrics, simulation as S, trajectories
-from ..errors import InputError, ParallelDynError
-from ..perturbation import perturbed
-from ..robot import load
+from . import control_coordinates as ccm
+from ... import controllers as ctl, kinematics, metrics, simulation as S, trajectories
+from ...errors import InputError, ParallelDynError
+from ...perturbation import perturbed
+from ...robot import load
+from .trajectories import HELIX_CENTER_X, helix
 
 DT_CONTROL = 5e-3  # s, spec 02 §10
 SUBSTEPS = 40  # integration steps per control period (h = 0.125 ms), see the module docstring
@@ -72,17 +74,17 @@ def plant_seed(seed: int, level: float, run: int) -> int:
 
 
 @functools.lru_cache(maxsize=4)
-def helix_reference(center_x: float = trajectories.HELIX_CENTER_X, duration: float = 3.5,
+def helix_reference(center_x: float = HELIX_CENTER_X, duration: float = 3.5,
                     dt: float = DT_CONTROL) -> trajectories.ActuatedReference:
     """The eq-67 helix sampled at the control period with the nominal (Table 1) geometry: x, xd, xdd;
     leg lengths qa = IK (eq 17), va = J_qa xd, aa = J_qa xdd + J_qa_dot xd (book maps); full Pinocchio
     configurations q (closure guesses). Cached: treat as read-only."""
-    traj = trajectories.helix(center_x, duration)
+    traj = helix(center_x, duration)
     n = int(round(duration / dt))
     t = np.arange(n) * dt
     X, Xd, Xdd = traj.sample(t)
     robot = _nominal_robot()
-    iq, _, iqf, _ = ccm._pin_layout(None)
+    iq, _, iqf, _ = ccm.pin_layout(None)
     Qa, Va, Aa = (np.empty((n, 6)) for _ in range(3))
     Q = np.zeros((n, robot.nq))
     for k in range(n):
@@ -101,7 +103,7 @@ def _nominal_robot(with_payload: bool = False):
     robot = load("gough_stewart")
     if with_payload:
         robot = robot.copy()
-        S._add_payload(robot.model, robot, _payload())
+        S.add_payload(robot.model, robot, _payload())
     return robot
 
 
@@ -124,7 +126,7 @@ def _check_args(config, level, run, duration):
     return cc, level
 
 
-def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CENTER_X, substeps=SUBSTEPS,
+def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, substeps=SUBSTEPS,
           controller_params=None, payload_in_model=True):
     """(plant, controller, reference, options) of one run, without running it."""
     cc, level = _check_args(config, level, run, duration)
@@ -144,7 +146,7 @@ def build(config, level, run, seed, duration=3.5, center_x=trajectories.HELIX_CE
 
 
 def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.5,
-            center_x: float = trajectories.HELIX_CENTER_X, substeps: int = SUBSTEPS, controller_params=None,
+            center_x: float = HELIX_CENTER_X, substeps: int = SUBSTEPS, controller_params=None,
             return_log: bool = False, payload_in_model: bool = True) -> dict:
     """One simulation of the spec 02 §10 protocol (see the module docstring).
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots import _plt
+from ...plots import pyplot
 
 LABELS = {"l1": "L1-AC", "extended_l1": "Extended L1-AC"}
 WINDOW = (5.0, 7.0)
@@ -30,7 +30,7 @@ def _grid(plt, title, ylabels):
 
 
 def plot_all(logs: dict, out_dir) -> list[Path]:
-    plt = _plt()
+    plt = pyplot()
     out_dir = Path(out_dir)
     paths = []
 

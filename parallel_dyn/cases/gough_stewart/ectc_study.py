@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
-from .runner import Task, connect, run_tasks, write_json
+from ...errors import InputError
+from ...studies.runner import Task, connect, run_tasks, write_json
 
 CONFIGS = ("1", "2", "3", "4")
 FIELDS = ["key", "config", "level", "run", "seed", "duration", "status", "reason", "iae_pos", "iae_pos_norm",
@@ -19,7 +19,7 @@ FIELDS = ["key", "config", "level", "run", "seed", "duration", "status", "reason
 
 
 def _run(config, level, run, seed, duration):
-    from .extended_ctc import run_one  # imported on the worker
+    from .ectc_protocol import run_one  # imported on the worker
     return run_one(config, level / 100.0, run, seed, duration=duration)
 
 
@@ -49,7 +49,7 @@ def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[T
             raise InputError(f"--configs: unknown sensor configuration {c!r}; available: {', '.join(CONFIGS)}")
     if not duration > 0:
         raise InputError(f"duration must be > 0, got {duration}")
-    from .extended_ctc import PROTOCOL
+    from .ectc_protocol import PROTOCOL
     return [Task(f"{PROTOCOL}-c{c}-l{v:g}-r{r}-s{int(seed)}-d{float(duration):g}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
                                        "duration": float(duration)})
             for r in range(int(runs)) for v in lv for c in configs]  # run-major: a partial study covers every level
@@ -78,8 +78,8 @@ def summarize_csv(path, runs=None, levels=(0, 25, 50, 75, 100), configs=CONFIGS,
     """`summarize` of the finished runs of this protocol, seed and duration in a study's runs.csv (all
     of them, or the first `runs` run indices), read only, without running anything; "rows" is how
     many runs it found."""
-    from .extended_ctc import PROTOCOL
-    from .runner import read_rows
+    from .ectc_protocol import PROTOCOL
+    from ...studies.runner import read_rows
     rows = read_rows(Path(path), FIELDS)
     rows = {k: r for k, r in rows.items() if k.startswith(f"{PROTOCOL}-") and int(r["seed"]) == int(seed)
             and float(r["duration"]) == float(duration) and (runs is None or int(r["run"]) < int(runs))}
@@ -138,8 +138,8 @@ def table(summary) -> str:
 
 
 def plot(summary, path):
-    from ..plots import _plt
-    plt = _plt()
+    from ...plots import pyplot
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), dpi=100)
     lv = summary["levels"]
     for c, d in summary["configs"].items():

@@ -11,8 +11,8 @@ Everything here is plain numpy.
 """
 import numpy as np
 
-from ..errors import SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
-from ..validate import vector as _vec
+from ...errors import SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
+from ...validate import vector as _vec
 
 N_LEGS = 6
 

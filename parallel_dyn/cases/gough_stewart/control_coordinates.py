@@ -28,9 +28,9 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from .analytic.gough_stewart import TABLE1
-from .errors import ClosureError, InputError, SingularityError, UnknownNameError
-from .validate import vector
+from .analytic import TABLE1
+from ...errors import ClosureError, InputError, SingularityError, UnknownNameError
+from ...validate import vector
 
 N_LEGS = 6
 BOOK_NAMES = tuple([f"l{i}" for i in range(1, 7)] + [f"theta{i}" for i in range(1, 7)]
@@ -54,12 +54,12 @@ def pin_joint_name(book_index: int) -> str:
 
 @functools.lru_cache(maxsize=1)
 def _default_robot():
-    from .robot import load
+    from ...robot import load
     return load("gough_stewart")
 
 
 @functools.lru_cache(maxsize=4)
-def _pin_layout(robot=None):
+def pin_layout(robot=None):
     """(q index (18,), v index (18,), platform idx_q, platform idx_v) of the book coordinates."""
     r = _default_robot() if robot is None else robot
     iq = np.array([r.joint_q_index(pin_joint_name(k)) for k in range(18)], dtype=int)
@@ -134,7 +134,7 @@ def control_coordinates(sensed, name: str = "custom", robot=None) -> ControlCoor
     extra = {_book_index(s) for s in sensed}
     idx = np.array(sorted(set(range(N_LEGS)) | extra), dtype=int)
     passive = np.setdiff1d(np.arange(18), idx)
-    iq, iv, _, _ = _pin_layout(robot)
+    iq, iv, _, _ = pin_layout(robot)
     s = idx[idx >= N_LEGS]
     return ControlCoordinates(str(name), idx, passive, s, tuple(BOOK_NAMES[k] for k in idx), iq[idx], iv[idx],
                               iq[s], iv[s], idx >= N_LEGS)
@@ -170,7 +170,7 @@ def sensed(plant_q, plant_v, cc: ControlCoordinates) -> dict:
 
 def book_state(plant_q, plant_v=None, robot=None):
     """Book-ordered joint positions (18,) (and velocities) from a Pinocchio state."""
-    iq, iv, _, _ = _pin_layout(robot)
+    iq, iv, _, _ = pin_layout(robot)
     q = np.asarray(plant_q, float)[iq]
     return q if plant_v is None else (q, np.asarray(plant_v, float)[iv])
 
@@ -504,12 +504,12 @@ class ControlCoordinateModel:
     """
 
     def __init__(self, robot=None):
-        from .robot import load
+        from ...robot import load
         self.robot = load("gough_stewart") if robot is None else robot
         self.p = geometry(self.robot)
         self.model = self.robot.model
         self.data = self.model.createData()
-        self.iq, self.iv, self.iq_f, self.iv_f = _pin_layout(None if robot is None else self.robot)
+        self.iq, self.iv, self.iq_f, self.iv_f = pin_layout(None if robot is None else self.robot)
         self.x_warm = HOME.copy()
         self.dkp_iterations = 0
         self._cc1 = configuration("1")
@@ -522,6 +522,10 @@ class ControlCoordinateModel:
         self.dkp_iterations = its[0]
         self.x_warm = res.x.copy()
         return res
+
+    def configuration(self, name) -> ControlCoordinates:
+        """The sensor configuration `name` of Table 2 (see `configuration`)."""
+        return configuration(name)
 
     def reference(self, cc, x, xd, xdd):
         return reference(cc, x, xd, xdd, self.p)

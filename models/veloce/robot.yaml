@@ -1,0 +1,28 @@
+# Registry entry of the Veloce (see parallel_dyn/registry.py); the numbers are in params.yaml.
+doc: 4-DOF Delta-like pick-and-place robot, spec 01 Tables 1-2, full masses (the plant)
+case: parallel_dyn.cases.veloce
+# a task box inside the reachable workspace (x, y, z [m], s [rad]); J is full rank over it
+workspace: {center: [0.0, 0.0, -0.5, 0.0], half_width: [0.15, 0.15, 0.08, 1.5]}
+trajectories:
+  sine:
+    sinusoid:
+      center: [0.0, 0.0, -0.5, 0.0]
+      amplitude: [0.05, 0.05, 0.03, 0.3]
+      omega: [3.141592653589793, 3.141592653589793, 6.283185307179586, 3.141592653589793]
+      phase: [0.0, 1.5707963267948966, 0.0, 0.0]
+    doc: a circle of radius 5 cm with a 3 cm vertical oscillation and +-0.3 rad of s
+  pick-and-place: {factory: "parallel_dyn.cases.veloce.trajectories:pick_and_place"}
+closed_forms:
+  inverse_kinematics: "parallel_dyn.cases.veloce.analytic:inverse_kinematics"
+experiments:
+  veloce-l1:
+    module: parallel_dyn.cases.veloce.l1_experiment
+    title: "Veloce: L1 vs extended L1 adaptive control (spec 01 Table 4, Figs. 12-16)"
+benchmarks:
+  veloce-extended-l1: "parallel_dyn.cases.veloce.bench:extended_l1_rtf"
+variants:
+  # the book's Assumption 2 (massless bars, forearm masses lumped at the bar ends): a nominal model
+  veloce_simplified:
+    xacro_args: {simplified: "true"}
+    doc: the same robot under the book's Assumption 2 (massless forearms, masses lumped) - a nominal model
+    plant: false

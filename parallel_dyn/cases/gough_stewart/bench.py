@@ -1,0 +1,60 @@
+"""The Gough-Stewart's benchmarks for `parallel-dyn bench`: inverse dynamics along Tsai trajectory 1,
+and the extended-CTC study runner's scaling with the number of workers."""
+from __future__ import annotations
+
+import tempfile
+import time
+
+from ... import dynamics, trajectories
+from ...robot import load
+
+
+def inverse_dynamics_rate(timings: dict, options) -> dict:
+    """Samples per second of `id_rate`, and its summary line."""
+    rate = id_rate()
+    return {"samples_per_s": rate,
+            "summary": f"Gough-Stewart inverse dynamics along Tsai trajectory 1: {rate:.0f} samples/s"}
+
+
+def extended_ctc_scaling(timings: dict, options) -> dict | None:
+    """`study_scaling(options.study_scaling)` when asked for (> 0 runs), with its summary lines."""
+    if not options.study_scaling:
+        return None
+    sc = study_scaling(options.study_scaling)
+    sc["summary"] = "\n".join(
+        f"extended-CTC study, {sc['runs']} runs on {w} worker(s): {d['wall_s']:.1f} s, {d['runs_per_s']:.2f} runs/s, "
+        f"speed-up {d['speedup']:.2f}, same results: {d['same_results']}" for w, d in sc["workers"].items())
+    return sc
+
+
+def id_rate(samples: int = 200) -> float:
+    """Inverse-dynamics samples per second along the Tsai trajectory 1 (IK + maps + ID per sample)."""
+    r = load("gough_stewart")
+    rd = r.create_data()
+    tr = trajectories.get("gough_stewart", "tsai-constant-orientation")
+    ts = tr.times(samples)
+    t0 = time.perf_counter()
+    for t in ts:
+        dynamics.inverse_dynamics_task(r, rd, *tr(t))
+    return samples / (time.perf_counter() - t0)
+
+
+def study_scaling(runs: int = 4, workers=(1, 2)) -> dict:
+    """Throughput of the extended-CTC study runner (Dask LocalCluster) with each number of workers:
+    `runs` x levels (0, 100) x configurations (1, 4), 3.5 s runs, each in a fresh output directory.
+    Also checks that every worker count gives the same numbers."""
+    from .ectc_study import run_study
+    out, first = {"runs": 4 * runs, "workers": {}}, None
+    for w in workers:
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            summary = run_study(runs=runs, levels=(0, 100), configs=("1", "4"), workers=w, out=tmp, progress=False)
+            wall = time.perf_counter() - t0
+        out["workers"][str(w)] = {"wall_s": wall, "runs_per_s": 4 * runs / wall}
+        means = {c: d["iae_pos"] + d["iae_ori"] for c, d in summary["configs"].items()}
+        first = first or means
+        out["workers"][str(w)]["same_results"] = means == first
+    base = out["workers"][str(workers[0])]["wall_s"]
+    for w in workers:
+        out["workers"][str(w)]["speedup"] = base / out["workers"][str(w)]["wall_s"]
+    return out

@@ -1,0 +1,371 @@
+"""The robot registry: one declarative entry per robot, read by every lookup by name.
+
+A robot is a folder `<name>/` holding its description (`<name>.urdf.xacro`, or a plain `<name>.urdf`),
+its numbers (`params.yaml`, optional) and its registry entry (`robot.yaml`, optional):
+
+    doc: one line saying what the robot is
+    case: parallel_dyn.cases.mine            # module of the robot's own code (closed forms, studies), if any
+    workspace: {center: [...], half_width: [...]}   # a task-space box inside the reachable workspace
+    trajectories:
+      circle: {sinusoid: {center: [...], amplitude: [...], omega: [...], phase: [...]}, doc: "..."}
+      path:   {factory: "package.module:function"}   # () -> trajectories.Trajectory
+    closed_forms: {inverse_kinematics: "package.module:function"}
+    experiments:                              # `parallel-dyn reproduce NAME` / `study NAME` / the report
+      my-study: {module: package.module, title: "..."}
+    benchmarks: {name: "package.module:function"}   # timings shown by `parallel-dyn bench`
+    variants:                                 # more robots from the same xacro with other arguments
+      name_b: {xacro_args: {arg: value}, doc: "...", plant: false}
+
+The control period and the controllers' nominal model are parameters (`control_period` [s] and
+`nominal_model` in params.yaml, with their sources). A variant inherits its base's workspace,
+trajectories and closed forms, not its experiments or benchmarks.
+
+Where entries come from, in order: the shipped `models/` folder, the folders listed in the environment
+variable PARALLEL_DYN_PATH (os.pathsep-separated; each a robot folder or a folder of robot folders),
+the `parallel_dyn.robots` entry points of installed packages (each a folder path, or a callable
+returning folder paths), and `register(folder)` calls. A later entry may not reuse a name.
+"""
+from __future__ import annotations
+
+import importlib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from .errors import DescriptionError, UnknownNameError
+
+_PACKAGE = Path(__file__).resolve().parent
+ENTRY_POINT_GROUP = "parallel_dyn.robots"
+ENTRY_KEYS = {"doc", "case", "workspace", "trajectories", "closed_forms", "experiments", "benchmarks", "variants"}
+VARIANT_KEYS = {"xacro_args", "doc", "plant", "workspace"}
+
+
+def data_root() -> Path:
+    """The folder holding models/, urdf/ and results/: $PARALLEL_DYN_ROOT, else the installed package
+    (the wheel ships them inside parallel_dyn/), else the source checkout's top level."""
+    if "PARALLEL_DYN_ROOT" in os.environ:
+        return Path(os.environ["PARALLEL_DYN_ROOT"])
+    return _PACKAGE if (_PACKAGE / "models").is_dir() else _PACKAGE.parent
+
+
+def models_dir() -> Path:
+    return data_root() / "models"
+
+
+def urdf_dir() -> Path:
+    """Where the generated URDFs of the shipped robots are kept (committed)."""
+    return data_root() / "urdf"
+
+
+def results_dir() -> Path:
+    """Committed study results (results/<study>/)."""
+    return data_root() / "results"
+
+
+def normalize_name(name: str) -> str:
+    """Robot, trajectory and experiment names: hyphens and underscores are interchangeable."""
+    return str(name).strip().replace("-", "_")
+
+
+def resolve(ref: str, where: str):
+    """The object named by "package.module:attribute" (attribute may be dotted)."""
+    module, sep, attr = str(ref).partition(":")
+    if not sep or not module or not attr:
+        raise DescriptionError(f"{where}: {ref!r} is not of the form 'package.module:attribute'")
+    try:
+        obj = importlib.import_module(module)
+    except ImportError as e:
+        raise DescriptionError(f"{where}: cannot import {module!r}: {e}") from None
+    for part in attr.split("."):
+        if not hasattr(obj, part):
+            raise DescriptionError(f"{where}: module {module!r} has no {attr!r}")
+        obj = getattr(obj, part)
+    return obj
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A named experiment of a robot's case: `module` defines `section(ctx) -> report.Section` (its part
+    of the report) and, for the command line, `COMMAND` ('reproduce' or 'study'), `add_arguments(parser)`
+    and `main(args)`."""
+
+    name: str  # normalised (underscores)
+    title: str
+    robot: str
+    module: str
+
+    def load(self):
+        try:
+            return importlib.import_module(self.module)
+        except ImportError as e:
+            raise DescriptionError(f"experiment {self.name!r} of robot {self.robot!r}: cannot import "
+                                   f"{self.module!r}: {e}") from None
+
+
+@dataclass
+class RobotEntry:
+    """Everything registered about one robot (see the module docstring for the robot.yaml keys)."""
+
+    name: str
+    folder: Path  # models/<base>/
+    base: str  # the model folder's name (the name itself unless this is a variant)
+    doc: str = ""
+    xacro_args: dict = field(default_factory=dict)
+    plant: bool = True  # False: a nominal model only (e.g. massless bodies), never simulated
+    case: str | None = None
+    workspace: tuple | None = None  # (center, half_width) in task coordinates [m, rad]
+    trajectory_specs: dict = field(default_factory=dict)
+    closed_form_refs: dict = field(default_factory=dict)
+    experiments: dict = field(default_factory=dict)
+    benchmark_refs: dict = field(default_factory=dict)
+    shipped: bool = False  # from the package's models/ (its URDF is generated and committed in urdf/)
+
+    # --- files ---
+    @property
+    def xacro(self) -> Path:
+        return self.folder / f"{self.base}.urdf.xacro"
+
+    @property
+    def params_file(self) -> Path | None:
+        p = self.folder / "params.yaml"
+        return p if p.is_file() else None
+
+    @property
+    def urdf(self) -> Path | None:
+        """The generated URDF to load: urdf/<name>.urdf for shipped robots, <folder>/<name>.urdf for others
+        when present (else the robot is built from its xacro at load time)."""
+        p = urdf_dir() / f"{self.name}.urdf" if self.shipped else self.folder / f"{self.name}.urdf"
+        return p if p.is_file() else None
+
+    def params(self, with_meta: bool = False) -> dict:
+        """The robot's params.yaml (see `params.load_params`); empty without one."""
+        from .params import read_params
+        return {} if self.params_file is None else read_params(self.params_file, with_meta)
+
+    @property
+    def control_period(self) -> float | None:
+        """The controller period [s] (params `control_period`), None when the robot does not say."""
+        v = self.params().get("control_period")
+        return None if v is None else float(v)
+
+    @property
+    def nominal(self) -> str:
+        """The robot whose model the controllers use (params `nominal_model`; default: itself)."""
+        return normalize_name(self.params().get("nominal_model", self.name))
+
+    # --- loading ---
+    def load(self):
+        """A new `robot.Robot` of this entry."""
+        from .robot import load_urdf, robot_from_text
+        if self.urdf is not None:
+            robot = load_urdf(self.urdf)
+        else:
+            from .build import build_entry
+            robot = robot_from_text(build_entry(self), str(self.xacro))
+        robot.name = self.name
+        return robot
+
+    # --- what the entry declares ---
+    def trajectory_names(self) -> list[str]:
+        return list(self.trajectory_specs)
+
+    def trajectory(self, name: str):
+        """The named trajectory (a `trajectories.Trajectory`); hyphens and underscores are interchangeable."""
+        for key, spec in self.trajectory_specs.items():
+            if normalize_name(key) == normalize_name(name):
+                return _build_trajectory(key, spec, f"{self.folder / 'robot.yaml'}: trajectories.{key}")
+        raise UnknownNameError(f"unknown trajectory {name!r} for robot {self.name!r}; available: "
+                               f"{', '.join(self.trajectory_specs) or 'none'}")
+
+    def closed_form(self, kind: str) -> Callable | None:
+        """The robot's registered closed-form solver `kind` (e.g. 'inverse_kinematics'), or None."""
+        ref = self.closed_form_refs.get(kind)
+        return None if ref is None else resolve(ref, f"robot {self.name!r}: closed_forms.{kind}")
+
+    def benchmarks(self) -> dict[str, Callable]:
+        return {k: resolve(r, f"robot {self.name!r}: benchmarks.{k}") for k, r in self.benchmark_refs.items()}
+
+
+def _build_trajectory(name, spec, where):
+    from . import trajectories
+    if not isinstance(spec, dict):
+        raise DescriptionError(f"{where}: expected a mapping, got {spec!r}")
+    if "factory" in spec:
+        traj = resolve(spec["factory"], where)()
+        if not isinstance(traj, trajectories.Trajectory):
+            raise DescriptionError(f"{where}: {spec['factory']!r} returned {type(traj).__name__}, not a Trajectory")
+        return traj
+    if "sinusoid" in spec:
+        args = spec["sinusoid"]
+        if not isinstance(args, dict):
+            raise DescriptionError(f"{where}: sinusoid must be a mapping of trajectories.sinusoid arguments")
+        try:
+            return trajectories.sinusoid(name=name, doc=spec.get("doc", ""), **args)
+        except TypeError as e:
+            raise DescriptionError(f"{where}: {e}") from None
+    raise DescriptionError(f"{where}: give 'sinusoid' or 'factory'")
+
+
+# --- the registry -----------------------------------------------------------------------------------------
+class _Registry:
+    def __init__(self):
+        self.entries: dict[str, RobotEntry] = {}
+        self.folders: list[Path] = []  # registered by register()
+        self._scanned = False
+
+    def scan(self):
+        if self._scanned:
+            return
+        self._scanned = True
+        for folder in _robot_folders(models_dir()):
+            self._add(folder, shipped=True)
+        for item in filter(None, os.environ.get("PARALLEL_DYN_PATH", "").split(os.pathsep)):
+            for folder in _robot_folders(Path(item)):
+                self._add(folder)
+        for folder in _entry_point_folders():
+            for f in _robot_folders(folder):
+                self._add(f)
+        for folder in self.folders:
+            self._add(folder)
+
+    def _add(self, folder: Path, shipped: bool = False) -> list[RobotEntry]:
+        added = []
+        for entry in read_entry(folder, shipped):
+            old = self.entries.get(entry.name)
+            if old is not None:
+                if old.folder.resolve() == entry.folder.resolve():
+                    continue
+                raise DescriptionError(f"{folder}: robot name {entry.name!r} is already registered from {old.folder}")
+            self.entries[entry.name] = entry
+            added.append(entry)
+        return added
+
+
+_REGISTRY = _Registry()
+
+
+def _robot_folders(path: Path) -> list[Path]:
+    """`path` itself when it is a robot folder, else its robot sub-folders (sorted)."""
+    path = Path(path)
+    if not path.is_dir():
+        raise DescriptionError(f"{path}: robot folder not found")
+    if _is_robot_folder(path):
+        return [path]
+    return sorted(d for d in path.iterdir() if d.is_dir() and _is_robot_folder(d))
+
+
+def _is_robot_folder(d: Path) -> bool:
+    return (d / f"{d.name}.urdf.xacro").is_file() or (d / f"{d.name}.urdf").is_file()
+
+
+def _entry_point_folders() -> list[Path]:
+    from importlib.metadata import entry_points
+    out = []
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        obj = ep.load()
+        value = obj() if callable(obj) else obj
+        out += [Path(value)] if isinstance(value, (str, os.PathLike)) else [Path(v) for v in value]
+    return out
+
+
+def read_entry(folder: Path, shipped: bool = False) -> list[RobotEntry]:
+    """The entries of one robot folder: the robot and its variants."""
+    folder = Path(folder)
+    name = normalize_name(folder.name)
+    path = folder / "robot.yaml"
+    from .params import read_yaml_mapping
+    raw = read_yaml_mapping(path, "registry keys") if path.is_file() else {}
+    unknown = set(raw) - ENTRY_KEYS
+    if unknown:
+        raise DescriptionError(f"{path}: unknown key(s) {sorted(unknown)} (known: {sorted(ENTRY_KEYS)})")
+    for key in ("trajectories", "closed_forms", "experiments", "benchmarks", "variants"):
+        if not isinstance(raw.get(key, {}), dict):
+            raise DescriptionError(f"{path}: {key} must be a mapping")
+    experiments = {}
+    for ename, e in raw.get("experiments", {}).items():
+        if not isinstance(e, dict) or "module" not in e:
+            raise DescriptionError(f"{path}: experiments.{ename} needs a 'module'")
+        experiments[normalize_name(ename)] = Experiment(normalize_name(ename), e.get("title", ename), name, e["module"])
+    common = dict(folder=folder, base=folder.name, case=raw.get("case"),
+                  workspace=_workspace(raw.get("workspace"), path), trajectory_specs=raw.get("trajectories", {}),
+                  closed_form_refs=raw.get("closed_forms", {}), shipped=shipped)
+    out = [RobotEntry(name=name, doc=raw.get("doc", ""), experiments=experiments,
+                      benchmark_refs=raw.get("benchmarks", {}), **common)]
+    for vname, v in raw.get("variants", {}).items():
+        v = v or {}
+        bad = set(v) - VARIANT_KEYS if isinstance(v, dict) else {"(not a mapping)"}
+        if bad:
+            raise DescriptionError(f"{path}: variants.{vname}: unknown key(s) {sorted(bad)} (known: {sorted(VARIANT_KEYS)})")
+        vcommon = dict(common, workspace=_workspace(v["workspace"], path) if "workspace" in v else common["workspace"])
+        out.append(RobotEntry(name=normalize_name(vname), doc=v.get("doc", ""), plant=bool(v.get("plant", True)),
+                              xacro_args={k: str(a) for k, a in (v.get("xacro_args") or {}).items()}, **vcommon))
+    return out
+
+
+def _workspace(w, path):
+    if w is None:
+        return None
+    try:
+        c, h = [float(x) for x in w["center"]], [float(x) for x in w["half_width"]]
+    except (TypeError, KeyError, ValueError):
+        raise DescriptionError(f"{path}: workspace must be {{center: [...], half_width: [...]}} of numbers") from None
+    if len(c) != len(h) or min(h, default=0) < 0:
+        raise DescriptionError(f"{path}: workspace center and half_width must have the same length, half_width >= 0")
+    return c, h
+
+
+# --- public API ---------------------------------------------------------------------------------------------
+def register(folder) -> list[str]:
+    """Register the robot in `folder` (a robot folder, or a folder of robot folders) for this process;
+    returns the names added (the robot and its variants). For other processes (the command line), list
+    the folder in PARALLEL_DYN_PATH or publish it as a `parallel_dyn.robots` entry point."""
+    folders = _robot_folders(Path(folder).resolve())
+    if not folders:
+        raise DescriptionError(f"{folder}: no robot folder (<name>/<name>.urdf.xacro or <name>.urdf) found")
+    _REGISTRY.scan()
+    names = []
+    for f in folders:
+        _REGISTRY.folders.append(f)
+        names += [e.name for e in _REGISTRY._add(f)]
+    return names
+
+
+def names() -> list[str]:
+    """Every registered robot name, sorted."""
+    _REGISTRY.scan()
+    return sorted(_REGISTRY.entries)
+
+
+def get(name: str) -> RobotEntry:
+    """The registry entry of robot `name` (hyphens and underscores are interchangeable)."""
+    _REGISTRY.scan()
+    key = normalize_name(name)
+    try:
+        return _REGISTRY.entries[key]
+    except KeyError:
+        raise UnknownNameError(f"unknown robot {name!r}; available: {', '.join(names())}") from None
+
+
+def entries() -> list[RobotEntry]:
+    return [get(n) for n in names()]
+
+
+def experiments() -> dict[str, Experiment]:
+    """Every registered experiment by (normalised) name, in robot order then declaration order."""
+    out = {}
+    for e in entries():
+        for name, x in e.experiments.items():
+            if name in out:
+                raise DescriptionError(f"experiment {name!r} declared by robots {out[name].robot!r} and {e.name!r}")
+            out[name] = x
+    return out
+
+
+def experiment(name: str) -> Experiment:
+    key = normalize_name(name)
+    ex = experiments()
+    if key not in ex:
+        raise UnknownNameError(f"unknown experiment {name!r}; available: "
+                               f"{', '.join(n.replace('_', '-') for n in ex) or 'none'}")
+    return ex[key]
