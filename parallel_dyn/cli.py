@@ -11,38 +11,38 @@ import numpy as np
 
 
 def _cmd_robots(args):
-    from . import closure, kinematics
-    from .robot import load, robots
+    from . import closure, kinematics, registry
     rows = []
-    for name in robots():
-        r = load(name)
+    for entry in registry.entries():
+        r = entry.load()
         rd = r.create_data()
         q = closure.solve_closure(r, rd, r.q_home)
-        rows.append({"name": name, "dof": kinematics.mobility(r, rd, q), "actuators": r.n_act,
-                     "closures": len(r.closures), "nq": r.nq, "nv": r.nv, "task": list(r.task_names)})
+        rows.append({"name": entry.name, "dof": kinematics.mobility(r, rd, q), "actuators": r.n_act,
+                     "closures": len(r.closures), "nq": r.nq, "nv": r.nv, "task": list(r.task_names),
+                     "trajectories": entry.trajectory_names(), "folder": str(entry.folder), "doc": entry.doc})
     if args.json:
         print(json.dumps(rows, indent=1))
         return
-    print(f"{'robot':<20}{'DOF':>4}{'actuators':>10}{'closures':>9}  task coordinates")
+    print(f"{'robot':<20}{'DOF':>4}{'actuators':>10}{'closures':>9}  {'task coordinates':<24}what")
     for row in rows:
-        print(f"{row['name']:<20}{row['dof']:>4}{row['actuators']:>10}{row['closures']:>9}  {' '.join(row['task'])}")
+        print(f"{row['name']:<20}{row['dof']:>4}{row['actuators']:>10}{row['closures']:>9}  "
+              f"{' '.join(row['task']):<24}{row['doc']}")
 
 
 def _cmd_build_urdf(args):
     from .build import build_all, write_urdf
-    from .robot import normalize_name
     if args.all == bool(args.name):
         raise SystemExit("error: give a robot NAME or --all")  # argparse-style usage error
-    paths = build_all() if args.all else write_urdf(normalize_name(args.name))
+    paths = build_all() if args.all else write_urdf(args.name)
     for p in paths:
         print(f"wrote {p.relative_to(p.parents[1])}")
 
 
 def _cmd_inverse_dynamics(args):
-    from . import dynamics, trajectories
-    from .robot import load
-    robot = load(args.robot)
-    traj = trajectories.get(args.robot, args.trajectory)
+    from . import dynamics, registry
+    entry = registry.get(args.robot)
+    robot = entry.load()
+    traj = entry.trajectory(args.trajectory)
     rd = robot.create_data()
     ts = traj.times(args.samples)
     tau = np.empty((len(ts), robot.n_act))
@@ -119,41 +119,53 @@ def _cmd_view(args):
 
 
 def _cmd_reproduce(args):
-    from .robot import normalize_name
-    if normalize_name(args.experiment) == "all":
+    from . import registry
+    if registry.normalize_name(args.experiment) == "all":
+        p = argparse.ArgumentParser(prog="parallel-dyn reproduce all",
+                                    description="every registered experiment, as an HTML report")
+        p.add_argument("--out", default="out/report")
+        p.add_argument("--full", action="store_true", help="book-sized studies (e.g. whole trajectories, all plant draws)")
+        sub = p.parse_args(args.rest)
         from .report import reproduce_command
-        reproduce_command(args.out or "out/report", full=args.full)
+        reproduce_command(sub.out, full=sub.full)
         return
-    if normalize_name(args.experiment) != "veloce_l1":
-        raise ValueError(f"unknown experiment {args.experiment!r}; available: all, veloce-l1")
-    args.out = args.out or "out/veloce-l1"
-    from .studies import veloce_l1
-    setup = veloce_l1.PlantSetup(duration=args.duration)
-    out = veloce_l1.run(args.out, setup, progress=None if args.json else
-                        (lambda name, k, n, bars={}: bars.setdefault(name, _progress_bar(name))(k, n)))
-    if args.json:
-        print(json.dumps({k: out[k] for k in ("l1", "extended_l1", "improvement_pct")}))
-        return
-    print(veloce_l1.table(out))
-    print(f"logs, summary.json and figures in {args.out}")
+    _run_experiment(registry.experiment(args.experiment), "reproduce", args.rest)
 
 
 def _cmd_study(args):
-    from .robot import normalize_name
-    if normalize_name(args.study) != "extended_ctc":
-        raise ValueError(f"unknown study {args.study!r}; available: extended-ctc")
-    from .studies import extended_ctc_study as st
-    if args.workers is not None and args.scheduler:
-        raise ValueError("give --workers or --scheduler, not both")
-    summary = st.run_study(args.runs, st.parse_list(args.levels, "levels"), st.parse_list(args.configs, "configs"),
-                           args.workers, args.scheduler, args.out, args.seed, args.duration, progress=not args.json)
-    if args.json:
-        print(json.dumps({"levels": summary["levels"],
-                          "configs": {c: {"iae_pos": d["iae_pos"], "iae_ori": d["iae_ori"]}
-                                      for c, d in summary["configs"].items()}}))
+    from . import registry
+    _run_experiment(registry.experiment(args.study), "study", args.rest)
+
+
+def _run_experiment(ex, command, argv):
+    """An experiment's own command line (its module's add_arguments / main), or, for an experiment
+    that has none, its report section alone (`reproduce NAME --out DIR [--full]`)."""
+    mod = ex.load()
+    prog = f"parallel-dyn {command} {ex.name.replace('_', '-')}"
+    if getattr(mod, "COMMAND", "reproduce") != command:
+        raise ValueError(f"{ex.name.replace('_', '-')} is run by `parallel-dyn {mod.COMMAND}`, not `{command}`")
+    p = argparse.ArgumentParser(prog=prog, description=ex.title)
+    if hasattr(mod, "main"):
+        mod.add_arguments(p)
+        mod.main(p.parse_args(argv), progress_bar=_progress_bar)
         return
-    print(st.table(summary))
-    print(f"runs, summary.json and fig10_11_iae.png in {args.out}")
+    p.add_argument("--out", default=f"out/{ex.name.replace('_', '-')}")
+    p.add_argument("--full", action="store_true", help="the book-sized version")
+    sub = p.parse_args(argv)
+    from .report import reproduce_all
+    print(f"report: {reproduce_all(sub.out, full=sub.full, experiments=[ex.name])}")
+
+
+def _cmd_experiments(args):
+    from . import registry
+    rows = [{"name": e.name.replace("_", "-"), "robot": e.robot,
+             "command": getattr(e.load(), "COMMAND", "reproduce"), "title": e.title}
+            for e in registry.experiments().values()]
+    if args.json:
+        print(json.dumps(rows, indent=1))
+        return
+    for r in rows:
+        print(f"{r['command']:<10}{r['name']:<20}{r['robot']:<16}{r['title']}")
 
 
 def _cmd_export_mjcf(args):
@@ -172,16 +184,6 @@ def _cmd_build_native(args):
     from . import native
     path = native.build(verbose=True)
     print(f"native plant step: {path}")
-
-
-def _cmd_demo(args):
-    """The quick-start job: list robots, regenerate nothing, run the Tsai benchmark inverse dynamics."""
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    _cmd_robots(argparse.Namespace(json=False))
-    for traj in ("tsai-constant-orientation", "tsai-constant-position"):
-        _cmd_inverse_dynamics(argparse.Namespace(robot="gough_stewart", trajectory=traj, samples=201,
-                                                 csv=str(out / f"{traj}.csv"), plot=str(out / f"{traj}.png")))
 
 
 def build_parser():
@@ -217,26 +219,22 @@ def build_parser():
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_simulate)
 
-    s = sub.add_parser("reproduce", help="reproduce the book's results: all (HTML report) | veloce-l1 (spec 01 Table 4)")
-    s.add_argument("experiment", help="all | veloce-l1")
-    s.add_argument("--out", help="output folder (default: out/report for all, out/veloce-l1)")
-    s.add_argument("--full", action="store_true", help="all: book-sized studies (the whole Veloce path)")
-    s.add_argument("--duration", type=float, help="shorter run for a quick look (default: the whole path)")
-    s.add_argument("--json", action="store_true")
+    s = sub.add_parser("reproduce", help="reproduce the book's results: all (HTML report) or one experiment",
+                       description="`reproduce all [--out DIR] [--full]`, or `reproduce EXPERIMENT [its options]` "
+                                   "(`reproduce EXPERIMENT --help`); experiments: `parallel-dyn experiments`")
+    s.add_argument("experiment", help="all | an experiment name")
+    s.add_argument("rest", nargs=argparse.REMAINDER, help="the experiment's options")
     s.set_defaults(func=_cmd_reproduce)
 
-    s = sub.add_parser("study", help="Monte Carlo studies on Dask: extended-ctc (spec 02 Figs 10-11)")
+    s = sub.add_parser("study", help="a registered Monte Carlo study (e.g. extended-ctc, on Dask)",
+                       description="`study NAME [its options]` (`study NAME --help`)")
     s.add_argument("study")
-    s.add_argument("--runs", type=int, default=350)
-    s.add_argument("--levels", default="0,25,50,75,100", help="percent of the maximum parameter error")
-    s.add_argument("--configs", default="1,2,3,4", help="sensor configurations of spec 02 Table 2")
-    s.add_argument("--workers", type=int, help="LocalCluster processes (default: number of cores)")
-    s.add_argument("--scheduler", help="address of an existing Dask scheduler, e.g. tcp://host:8786")
-    s.add_argument("--out", default="out/extended-ctc")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--duration", type=float, default=3.5, help="simulated seconds per run")
-    s.add_argument("--json", action="store_true")
+    s.add_argument("rest", nargs=argparse.REMAINDER, help="the study's options")
     s.set_defaults(func=_cmd_study)
+
+    s = sub.add_parser("experiments", help="list the registered experiments (robot, command, title)")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_experiments)
 
     s = sub.add_parser("view", help="show a robot (and a simulation log) in meshcat; --html writes a static page")
     s.add_argument("robot", help="robot name or .urdf file")
@@ -252,7 +250,7 @@ def build_parser():
     s.set_defaults(func=_cmd_export_mjcf)
 
     s = sub.add_parser("bench", help="benchmark table: bare Pinocchio calls, closure solve, ID, full step and its "
-                                     "ratio to the bare calls, MuJoCo step, Veloce real-time factor, GS ID rate")
+                                     "ratio to the bare calls, MuJoCo step, and each robot's registered benchmarks")
     s.add_argument("--robot", action="append", help="only this robot (repeatable; default: all)")
     s.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo step timing")
     s.add_argument("--study-scaling", type=int, default=0, metavar="RUNS",
@@ -264,9 +262,6 @@ def build_parser():
                                             "of at the first simulation; prints the cached module's path")
     s.set_defaults(func=_cmd_build_native)
 
-    s = sub.add_parser("demo", help="quick-start job: robots table + Tsai benchmark inverse dynamics")
-    s.add_argument("--out", default="out")
-    s.set_defaults(func=_cmd_demo)
     return p
 
 

@@ -48,9 +48,9 @@ class TaskReader:
         self.pos_out, self.pos_src = idx(_POS)
         self.rot_out, self.rot_src = idx(_ROT)
         nc = len(coords)
-        self.joint_out = np.arange(nc, nc + len(robot._task_joint))
-        self.joint_q = np.array([iq for iq, _, _ in robot._task_joint], int)
-        self.joint_scale = np.array([s for _, _, s in robot._task_joint], float)
+        self.joint_out = np.arange(nc, nc + len(robot.task_joint_indices))
+        self.joint_q = np.array([iq for iq, _, _ in robot.task_joint_indices], int)
+        self.joint_scale = np.array([s for _, _, s in robot.task_joint_indices], float)
 
     def __call__(self, model, data, q, out=None):
         M = pin.updateFramePlacement(model, data, self.frame_id)
@@ -71,7 +71,7 @@ class TaskReader:
         return out
 
     def from_joints(self, q, out):
-        """The joint-coordinate part of x (e.g. Veloce's s) from q."""
+        """The joint-coordinate part of x (e.g. a tool rotation read from a screw joint) from q."""
         if self.joint_out.size:
             out[self.joint_out] = self.joint_scale * q[self.joint_q]
         return out
@@ -100,7 +100,7 @@ def task_jacobian(robot: Robot, rd: RobotData, q, kinematics_done=False) -> np.n
         Jrpy = Einv @ Jf[3:]
     for k, c in enumerate(coords):
         J[k] = Jf[_POS[c]] if c in _POS else Jrpy[_ROT[c]]
-    for k, (_, iv, scale) in enumerate(robot._task_joint):
+    for k, (_, iv, scale) in enumerate(robot.task_joint_indices):
         J[len(coords) + k, iv] = scale
     return J
 
@@ -224,7 +224,7 @@ def closure_branches(robot: Robot) -> dict:
     named after the branch's first joint from the base."""
     m, groups = robot.model, {}
     for k, c in enumerate(robot.closures):
-        j = robot.model.frames[robot._frame_id(c.spec.link1.link)].parentJoint
+        j = robot.model.frames[robot.frame_id(c.spec.link1.link)].parentJoint
         while m.parents[j] != 0:
             j = m.parents[j]
         groups.setdefault(m.names[j], []).append(k)
@@ -338,7 +338,7 @@ def acceleration_offset(robot, rd, q, v, Jc=None):
 
 
 def actuated_jacobian(robot: Robot, rd: RobotData, q) -> np.ndarray:
-    """J (n_task, n_act) with xdot = J qdot_a (Veloce eq 13; inverse of Gough-Stewart J_qa)."""
+    """J (n_task, n_act) with xdot = J qdot_a (spec 01 eq 13; the inverse of spec 02's J_qa)."""
     G = velocity_map(robot, rd, q)  # leaves the joint Jacobians of q in rd.data
     return task_jacobian(robot, rd, q, kinematics_done=True) @ G
 

@@ -96,7 +96,7 @@ def rmsj(e_q, unit="deg", t=None) -> float:
 
 
 def rmsc(e_x, s_unit="deg", t=None, length_unit="mm") -> float:
-    """RMSC = sqrt(RMS^2(e_x) + RMS^2(e_y) + RMS^2(e_z) + RMS^2(e_s)) (spec 01 eq 74) of Veloce-like task
+    """RMSC = sqrt(RMS^2(e_x) + RMS^2(e_y) + RMS^2(e_z) + RMS^2(e_s)) (spec 01 eq 74) of (x, y, z, s) task
     errors e_x (N, 4) = [x, y, z in m, s in rad]. Translations are reported in `length_unit` ("mm", as
     Table 4, or "m") and the rotation s in `s_unit` ("deg" or "rad"), then combined: the book does not
     say which unit s enters with (spec 01 §12), so the result is "mm with s in deg" by default.

@@ -14,7 +14,7 @@ merged into their parent joint's body):
   and contacts disabled: nothing collides;
 * sites at the closure anchors and one `<equality>` per Pinocchio constraint model: `connect` (site1,
   site2) for a spherical closure, `weld` for a weld, two `connect`s `axis_length` apart on the z axis for
-  a revolute closure (the same two points as `Robot._anchor_pairs`); a site `task` at the task frame;
+  a revolute closure (the same two points as `Robot.anchor_pairs`); a site `task` at the task frame;
 * one `<motor>` (gear 1) per actuated joint, in actuated order, so `data.ctrl = tau_a`; `ctrlrange` is
   the URDF effort limit when `ctrl_limits` is set and the limit is finite;
 * gravity (0, 0, -9.81), timestep 1e-4 s, `implicitfast` integrator (MuJoCo's recommended default; with
@@ -23,7 +23,7 @@ merged into their parent joint's body):
 * a keyframe `home`: the closure-solved home configuration (`mj_resetDataKeyframe(m, d, 0)`).
 
 Massless bodies. MuJoCo refuses a moving body with mass or inertia below mjMINVAL (1e-15), which the
-universal-joint crosses (and the massless forearms of `veloce_simplified`) are in the Pinocchio model.
+universal-joint crosses (and the massless bodies of simplified nominal models) are in the Pinocchio model.
 They get `MIN_MASS` = 1e-9 kg at the body origin and the isotropic inertia `MIN_INERTIA` = 1e-12 kg m^2.
 Measured effect (tests/test_mjcf.py): the joint-space mass matrix changes by at most 4e-10 of its largest
 entry on the shipped robots (asserted < 1e-7) and equals `pin.crba` of a Pinocchio model with the same
@@ -37,10 +37,11 @@ a_ref = -b J v - k r, blended with the unconstrained one by the impedance d (reg
 k = 1/(d tc)^2 = 2.5e5 s^-2 and b = 2/(d tc) = 1000 s^-1, critically damped: a closure error decays
 in ~10 ms. (0.01, 1) would be exactly our simulator's Baumgarte (1e4, 200), but the stiffer value
 makes MuJoCo's residual softness matter less: against our RK4 solution the 0.5 s trajectories differ by
-4e-6 rad with (0.01, 1), 1.3e-7 with (0.002, 1), 2e-8 with (0.0005, 1) on Veloce (tests/test_mjcf.py).
+4e-6 rad with (0.01, 1), 1.3e-7 with (0.002, 1), 2e-8 with (0.0005, 1) on the 24-row
+parallelogram robot of the book (tests/test_mjcf.py).
 0.002 s stays >= 2 timesteps (MuJoCo's stability floor, `refsafe`) for any timestep up to 1 ms.
 Caveat: MuJoCo's constraint model leaves out the J_dot v term and regularises by (1 - d)/d diag(A), so the
-*instantaneous* qacc right after setting a closed state differs from ours (by up to ~20 % on Veloce at
+*instantaneous* qacc right after setting a closed state differs from ours (by up to ~20 % on that robot at
 rest); the stiff a_ref pulls the motion back onto the closure within a few ms, which is why trajectories
 agree to 1e-7. Compare trajectories, not single mj_forward accelerations.
 
@@ -349,7 +350,7 @@ def to_mjcf(robot: Robot, timestep: float = DEFAULT_TIMESTEP, integrator: str = 
     sites = {j: [] for j in range(m.njoints)}
     eqs = []
     for c in robot.closures:
-        pairs = robot._anchor_pairs(c.spec)
+        pairs = robot.anchor_pairs(c.spec)
         for k, (j1, M1, j2, M2, six) in enumerate(pairs):
             tag = c.spec.name if len(pairs) == 1 else f"{c.spec.name}_{'ab'[k]}"
             s1, s2 = f"{tag}_1", f"{tag}_2"

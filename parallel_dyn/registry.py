@@ -9,12 +9,16 @@ its numbers (`params.yaml`, optional) and its registry entry (`robot.yaml`, opti
     trajectories:
       circle: {sinusoid: {center: [...], amplitude: [...], omega: [...], phase: [...]}, doc: "..."}
       path:   {factory: "package.module:function"}   # () -> trajectories.Trajectory
-    closed_forms: {inverse_kinematics: "package.module:function"}
+    closed_forms: {inverse_kinematics: "package.module:function"}   # x (n_task,) -> qa (n_act,), see below
     experiments:                              # `parallel-dyn reproduce NAME` / `study NAME` / the report
       my-study: {module: package.module, title: "..."}
     benchmarks: {name: "package.module:function"}   # timings shown by `parallel-dyn bench`
     variants:                                 # more robots from the same xacro with other arguments
       name_b: {xacro_args: {arg: value}, doc: "...", plant: false}
+
+Closed forms are optional solvers that the general numerical ones must agree with (the tests check
+it): `inverse_kinematics(x) -> qa`, the task pose x (n_task,) in task units to the actuated positions
+(n_act,) in the robot's actuated order [rad or m], raising UnreachablePoseError out of reach.
 
 The control period and the controllers' nominal model are parameters (`control_period` [s] and
 `nominal_model` in params.yaml, with their sources). A variant inherits its base's workspace,
@@ -326,8 +330,8 @@ def register(folder) -> list[str]:
     _REGISTRY.scan()
     names = []
     for f in folders:
-        _REGISTRY.folders.append(f)
         names += [e.name for e in _REGISTRY._add(f)]
+        _REGISTRY.folders.append(f)
     return names
 
 

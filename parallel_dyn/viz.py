@@ -2,11 +2,11 @@
 as meshcat animations, desired and actual platform paths, live updates, self-contained HTML pages.
 
     from parallel_dyn import load, viz
-    v = viz.Viewer(load("veloce"))          # starts a meshcat server on loopback (port 7000 or next free)
+    v = viz.Viewer(load("delta"))           # starts a meshcat server on loopback (port 7000 or next free)
     v.url()                                 # open it in a browser
     v.animate(log, speed=0.25)              # a SimulationLog (or (N, nq) configurations and times t)
     v.draw_task_paths(log)                  # desired (x_ref) and actual (x) platform paths
-    v.save_html("veloce.html")              # one file, three.js inlined, works offline
+    v.save_html("delta.html")               # one file, three.js inlined, works offline
     v.close()
 
 meshcat is imported only when a Viewer is made. Framing: meshcat 0.3.2's orbit controls always turn

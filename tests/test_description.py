@@ -8,29 +8,30 @@ import yourdfpy
 
 import parallel_dyn as pd
 from parallel_dyn import build
-from parallel_dyn.robot import URDF_DIR
+from parallel_dyn import registry
+from parallel_dyn.registry import urdf_dir
 
-FOURBAR = (URDF_DIR / "fourbar.urdf").read_text()
+FOURBAR = (urdf_dir() / "fourbar.urdf").read_text()
 
 
 def test_every_model_has_a_committed_up_to_date_urdf():
+    assert build.model_names() == [e.name for e in registry.entries() if e.shipped]  # variants included
     for name in build.model_names():
-        for out_name, args in build.targets(name):
-            path = URDF_DIR / f"{out_name}.urdf"
-            assert path.is_file(), f"{path} missing: run `parallel-dyn build-urdf --all`"
-            assert path.read_text() == build.build(name, args), \
-                f"{path} is stale: run `parallel-dyn build-urdf {name}` and commit"
+        path = urdf_dir() / f"{name}.urdf"
+        assert path.is_file(), f"{path} missing: run `parallel-dyn build-urdf --all`"
+        assert path.read_text() == build.build(name), \
+            f"{path} is stale: run `parallel-dyn build-urdf {name}` and commit"
 
 
 def test_generated_urdf_has_no_machine_paths():
-    for path in URDF_DIR.glob("*.urdf"):
+    for path in urdf_dir().glob("*.urdf"):
         text = path.read_text()
         assert "/work/" not in text and "/home/" not in text and "/tmp/" not in text, path
 
 
 @pytest.mark.parametrize("name", pd.robots())
 def test_urdf_loads_unchanged_in_pinocchio_and_yourdfpy(name):
-    path = URDF_DIR / f"{name}.urdf"
+    path = urdf_dir() / f"{name}.urdf"
     model = pin.buildModelFromUrdf(str(path))
     robot = pd.load(name)
     assert model.nq == robot.nq and model.nv == robot.nv
@@ -102,7 +103,8 @@ def test_params_have_units_and_sources():
 
 def test_analytic_defaults_agree_with_the_parameter_files():
     """The book's closed forms and the URDF models read the same numbers."""
-    from parallel_dyn.analytic import gough_stewart as gs, veloce as ve
+    from parallel_dyn.cases.gough_stewart import analytic as gs
+    from parallel_dyn.cases.veloce import analytic as ve
     p = pd.load_params("veloce")
     for k in ("L", "l", "r_b", "r_p", "m_a", "m_f", "m_p", "g", "m_plate_upper", "m_plate_lower"):
         assert ve.DEFAULT[k] == p[k], k

@@ -12,7 +12,7 @@ trajectories:
     doc: "spec 02 6.2 trajectory 2: p = [-1.5, 0, 1], yaw = 0.35 sin 3t"
   helix: {factory: "parallel_dyn.cases.gough_stewart.trajectories:helix"}
 closed_forms:
-  inverse_kinematics: "parallel_dyn.cases.gough_stewart.analytic:inverse_kinematics"
+  inverse_kinematics: "parallel_dyn.cases.gough_stewart.analytic:leg_lengths"
 experiments:
   gough-stewart-id:
     module: parallel_dyn.cases.gough_stewart.id_experiment

@@ -2,14 +2,18 @@
 
     tau = D (qdd_c,d + Kv ed + Kp e) + C qd_c + G,   e = q_c,d - q_c (angles wrapped), ed = qd_c,d - qd_c
 
-with D (6 x n_c), C qd_c, G of eq 65 from the nominal model (`control_coordinates.ControlCoordinateModel`)
-at the measured q_c, the platform pose from the redundant DKP (eq 24) and q_p from IK (eq 19). The
-references q_c,d, qd_c,d, qdd_c,d come from the task reference (ref.x, ref.xd, ref.xdd) through IK and the
-book maps (eqs 17, 19, 35, 41). Configuration "1" (q_c = q_a) is the classical CTC.
+with D (n_a x n_c), C qd_c, G of eq 65 from the nominal model at the measured q_c (which also estimates
+the platform pose from the redundant sensors). The references q_c,d, qd_c,d, qdd_c,d come from the task
+reference (ref.x, ref.xd, ref.xdd) through the model's IK and maps. A configuration that senses only the
+actuated joints (q_c = q_a) is the classical CTC.
 
-Measurements: meas.qa, meas.va (actuated lengths) and, for configurations with sensed passive joints,
-meas.extra["qs"], meas.extra["vs"] (n_s,) in the order of `ControlCoordinates.sensed_book_idx`
-(`control_coordinates.sensed(q, v, cc)` extracts them from a Pinocchio state).
+The model is a control-coordinate model (`ControlCoordinateModel`): it names the sensor configurations
+(`configuration(name)` -> an object with n_c, n_s, names, wrap(e)), gives the references
+(`reference(cc, x, xd, xdd)`) and the model at a measured state (`evaluate(cc, qc, vc, x0)` -> D, c, g,
+x, xd, residual); the book robot's is in its case package (`parallel_dyn.cases`).
+
+Measurements: meas.qa, meas.va (actuated) and, for configurations with sensed passive joints,
+meas.extra["qs"], meas.extra["vs"] (n_s,) in the configuration's order.
 
 Gains (spec 02 §10): tuned for 5 % overshoot and 0.05 s peak time of the decoupled error dynamics
 ë + Kv ė + Kp e = 0, see `ctc_gains`.
@@ -21,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import control_coordinates as ccm
+from typing import Protocol, runtime_checkable
+
 from ..errors import InputError
 from .base import Controller, Reference, as_matrix, register
 
@@ -57,9 +62,20 @@ def ctc_gains(overshoot: float = 0.05, peak_time: float = 0.05) -> CTCGains:
 _BOOK = ctc_gains(0.05, 0.05)
 
 
+@runtime_checkable
+class ControlCoordinateModel(Protocol):
+    """What extended CTC needs of its nominal model (see the module docstring)."""
+
+    def configuration(self, name): ...
+
+    def reference(self, cc, x, xd, xdd): ...
+
+    def evaluate(self, cc, qc, qdc, x0=None): ...
+
+
 @dataclass
 class ExtendedCTCParams:
-    """config: sensor configuration "1".."4" (spec 02 Table 2).
+    """config: the model's sensor configuration (spec 02 Table 2: "1".."4").
     Kp [1/s^2], Kv [1/s]: gains on the n_c control-coordinate errors (scalar, length-n_c vector or
     (n_c, n_c) symmetric PSD matrix); default: 5 % overshoot, 0.05 s peak time (`ctc_gains`)."""
 
@@ -68,28 +84,29 @@ class ExtendedCTCParams:
     Kv: object = _BOOK.Kv
 
     def validate(self, n_act: int, dt: float) -> None:
-        cc = ccm.configuration(self.config)  # UnknownNameError for a bad name
-        if n_act != 6:
-            raise InputError(f"the Gough-Stewart has 6 actuators, got n_act = {n_act}")
-        as_matrix(self.Kp, cc.n_c, "Kp")
-        as_matrix(self.Kv, cc.n_c, "Kv")
+        """(The gains' sizes depend on the model's configuration: checked when the controller is built.)"""
+        if not isinstance(self.config, (str, int)):
+            raise InputError(f"config must be a configuration name, got {self.config!r}")
 
 
 @register
 class ExtendedCTC(Controller):
-    """Extended CTC (eq 66). The model must be a `control_coordinates.ControlCoordinateModel` (the nominal
-    robot). Needs the task reference (ref.x, ref.xd, ref.xdd). Signals: x_hat (platform pose from the
-    redundant DKP), dkp_residual (|F_c| [m]), e_qc (control-coordinate error)."""
+    """Extended CTC (eq 66). The model must be a `ControlCoordinateModel` (of the nominal robot). Needs
+    the task reference (ref.x, ref.xd, ref.xdd). Signals: x_hat (platform pose from the redundant
+    sensors), dkp_residual (|F_c| [m]), e_qc (control-coordinate error)."""
 
     name = "extended_ctc"
     Params = ExtendedCTCParams
     needs_model = True
 
     def _setup(self):
-        if not hasattr(self.model, "evaluate") or not hasattr(self.model, "reference"):
-            raise InputError(f"controller {self.name!r} needs a control_coordinates.ControlCoordinateModel, "
-                             f"got {type(self.model).__name__}")
-        self.cc = ccm.configuration(self.params.config)
+        if not isinstance(self.model, ControlCoordinateModel):
+            raise InputError(f"controller {self.name!r} needs a ControlCoordinateModel (configuration, reference, "
+                             f"evaluate), got {type(self.model).__name__}")
+        self.cc = self.model.configuration(self.params.config)  # UnknownNameError for a bad name
+        if self.n_act != self.cc.n_c - self.cc.n_s:
+            raise InputError(f"controller {self.name!r}: configuration {self.cc.name} has "
+                             f"{self.cc.n_c - self.cc.n_s} actuated coordinates, got n_act = {self.n_act}")
         n = self.cc.n_c
         self.Kp = as_matrix(self.params.Kp, n, "Kp")
         self.Kv = as_matrix(self.params.Kv, n, "Kv")

@@ -98,6 +98,11 @@ def inverse_kinematics(x, p=None, limits=None):
     return l, theta, phi
 
 
+def leg_lengths(x, p=None) -> np.ndarray:
+    """The actuated coordinates l (6,) [m] of the pose x (eq 17): the registered closed-form IK."""
+    return np.linalg.norm(leg_vectors(x, p), axis=1)
+
+
 def _leg_frames(l, theta, phi):
     """u, u_theta, u_phi (each (6,3)): the leg direction and its partials in theta, phi."""
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)

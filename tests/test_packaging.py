@@ -1,0 +1,54 @@
+"""The wheel carries the robots: built, installed (not editable) in a fresh venv, and run from an
+unrelated folder, it lists the robots and reproduces a short Veloce run from its packaged data."""
+import json
+import os
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _run(cmd, cwd, env=None, timeout=900):
+    r = subprocess.run([str(c) for c in cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    assert r.returncode == 0, f"{' '.join(map(str, cmd))}:\n{r.stdout[-2000:]}\n{r.stderr[-4000:]}"
+    return r.stdout
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """(venv bin folder, wheel path): the wheel built from this checkout, installed in a new venv."""
+    tmp = tmp_path_factory.mktemp("wheel")
+    _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", tmp / "dist", REPO], cwd=tmp)
+    wheel = next((tmp / "dist").glob("parallel_dyn-*.whl"))
+    _run([sys.executable, "-m", "venv", tmp / "venv"], cwd=tmp)
+    _run([tmp / "venv" / "bin" / "pip", "install", "-q", wheel], cwd=tmp)
+    return tmp / "venv" / "bin", wheel
+
+
+def test_wheel_ships_models_urdf_and_results(installed):
+    _, wheel = installed
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for f in ("parallel_dyn/models/veloce/veloce.urdf.xacro", "parallel_dyn/models/veloce/params.yaml",
+              "parallel_dyn/models/veloce/robot.yaml", "parallel_dyn/models/common.xacro",
+              "parallel_dyn/urdf/veloce_simplified.urdf", "parallel_dyn/results/extended-ctc/runs.csv",
+              "parallel_dyn/native/simulation_loop.cpp", "parallel_dyn/cases/veloce/l1_study.py"):
+        assert f in names, f
+
+
+def test_installed_wheel_runs_from_an_unrelated_folder(installed, tmp_path):
+    bin_dir, _ = installed
+    # the compiled loop is tested elsewhere; here the Python engine keeps this test free of a build
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PARALLEL_DYN")}
+    env.update(PARALLEL_DYN_NATIVE="0", PYTHONNOUSERSITE="1")
+    where = _run([bin_dir / "python", "-c", "import parallel_dyn, sys; print(parallel_dyn.__file__)"], tmp_path, env)
+    assert str(REPO) not in where and "site-packages" in where  # the installed copy, not this checkout
+    rows = json.loads(_run([bin_dir / "parallel-dyn", "robots", "--json"], tmp_path, env))
+    assert {r["name"] for r in rows} >= {"delta", "fourbar", "gough_stewart", "veloce", "veloce_simplified"}
+    out = json.loads(_run([bin_dir / "parallel-dyn", "reproduce", "veloce-l1", "--duration", "0.2", "--out", "vl1",
+                           "--json"], tmp_path, env))
+    assert out["extended_l1"]["rmsj_deg"] < out["l1"]["rmsj_deg"]
+    assert (tmp_path / "vl1" / "summary.json").is_file()

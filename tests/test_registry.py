@@ -1,0 +1,159 @@
+"""The robot registry: a robot from a folder outside the package goes through every generic command
+unchanged; every lookup by name reads the registry; the core names no case robot."""
+import io
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tokenize
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import parallel_dyn as pd
+from parallel_dyn import registry, trajectories
+from parallel_dyn.cli import main
+
+DATA = Path(__file__).parent / "data"
+PACKAGE = Path(pd.__file__).parent
+
+
+@pytest.fixture(autouse=True)
+def isolated_registry(monkeypatch):
+    """Robots registered by a test are forgotten after it."""
+    registry.names()  # scanned once
+    monkeypatch.setattr(registry._REGISTRY, "entries", dict(registry._REGISTRY.entries))
+    monkeypatch.setattr(registry._REGISTRY, "folders", list(registry._REGISTRY.folders))
+
+
+@pytest.fixture
+def fivebar_dir(tmp_path):
+    """The test five-bar copied to a temporary folder (its only copy outside tests/data)."""
+    folder = tmp_path / "robots" / "fivebar"
+    shutil.copytree(DATA / "fivebar", folder)
+    return folder
+
+
+def _cli(args, env_path, cwd):
+    """`parallel-dyn ARGS` in a new process with PARALLEL_DYN_PATH=env_path (how a user registers a
+    folder for the command line)."""
+    env = dict(os.environ, PARALLEL_DYN_PATH=str(env_path))
+    r = subprocess.run([sys.executable, "-m", "parallel_dyn.cli", *args], cwd=cwd, env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, f"parallel-dyn {' '.join(args)}: {r.stderr}"
+    return r.stdout
+
+
+def test_a_user_robot_goes_through_every_generic_command(fivebar_dir, tmp_path):
+    robots_dir = fivebar_dir.parent
+    rows = {r["name"]: r for r in json.loads(_cli(["robots", "--json"], robots_dir, tmp_path))}
+    assert rows["fivebar"]["dof"] == 2 and rows["fivebar"]["actuators"] == 2 and "veloce" in rows
+    _cli(["inverse-dynamics", "fivebar", "--trajectory", "circle", "--samples", "21", "--csv", "id.csv",
+          "--plot", "id.png"], robots_dir, tmp_path)
+    tau = np.loadtxt(tmp_path / "id.csv", delimiter=",", skiprows=1)
+    assert tau.shape == (21, 3) and np.isfinite(tau).all() and np.abs(tau[:, 1:]).max() > 0.1
+    out = json.loads(_cli(["simulate", "fivebar", "--controller", "pd_gravity", "--trajectory", "circle",
+                           "--duration", "0.3", "--param", "Kp=400", "--param", "Kd=4", "--out", "run.npz",
+                           "--json"], robots_dir, tmp_path))
+    assert out["robot"] == "fivebar" and max(out["max_task_error"]) < 2e-3  # tracks within 2 mm
+    _cli(["view", "fivebar", "--log", "run.npz", "--html", "view.html"], robots_dir, tmp_path)
+    assert (tmp_path / "view.html").stat().st_size > 100_000  # three.js inlined
+    _cli(["export-mjcf", "fivebar", "fivebar.xml"], robots_dir, tmp_path)
+    assert "<equality>" in (tmp_path / "fivebar.xml").read_text()
+
+
+def test_register_from_python(fivebar_dir):
+    assert pd.register(fivebar_dir) == ["fivebar"]
+    assert pd.register(fivebar_dir) == []  # the same folder again: nothing new
+    entry = registry.get("fivebar")
+    assert entry.control_period == 1e-3 and entry.nominal == "fivebar" and not entry.shipped
+    robot = pd.load("fivebar")  # built from its xacro: no URDF in the folder
+    assert robot.name == "fivebar" and robot.n_act == 2
+    assert trajectories.names("fivebar") == ["circle"]
+    other = fivebar_dir.parent.parent / "other" / "fivebar"
+    shutil.copytree(fivebar_dir, other)
+    with pytest.raises(pd.DescriptionError, match="already registered"):
+        pd.register(other)
+
+
+@pytest.mark.parametrize("text,msg", [
+    ("nonsense: 1\n", r"unknown key\(s\) \['nonsense'\]"),
+    ("trajectories: [1, 2]\n", "trajectories must be a mapping"),
+    ("workspace: {center: [0, 0]}\n", "workspace must be"),
+    ("trajectories: {c: {factory: nomodule}}\n", "not of the form 'package.module:attribute'"),
+    ("trajectories: {c: {factory: 'nomodule_xyz:f'}}\n", "cannot import 'nomodule_xyz'"),
+    ("trajectories: {c: {sinusoid: {center: [0.1], amplitude: 0.1, omega: 1, wrong: 2}}}\n", "wrong"),
+    ("variants: {b: {xacro_arg: {}}}\n", r"variants.b: unknown key"),
+    (": :\n", "not valid YAML"),
+])
+def test_bad_registry_entries_name_the_file_and_the_key(tmp_path, text, msg):
+    folder = tmp_path / "bot"
+    shutil.copytree(DATA / "fivebar", folder)
+    (folder / "fivebar.urdf.xacro").rename(folder / "bot.urdf.xacro")
+    (folder / "robot.yaml").write_text(text)
+    with pytest.raises(pd.DescriptionError, match=msg) as e:
+        pd.register(folder)
+        registry.get("bot").trajectory("c")
+    assert "robot.yaml" in str(e.value) or "bot" in str(e.value)
+
+
+def test_unknown_names_list_what_exists():
+    with pytest.raises(pd.UnknownNameError, match="unknown robot 'nobot'; available: .*veloce"):
+        registry.get("nobot")
+    with pytest.raises(pd.UnknownNameError, match="unknown trajectory 'x' for robot 'veloce'; available: sine"):
+        registry.get("veloce").trajectory("x")
+    with pytest.raises(pd.UnknownNameError, match="unknown experiment 'x'; available: .*veloce-l1"):
+        registry.experiment("x")
+    with pytest.raises(pd.DescriptionError, match="robot folder not found"):
+        pd.register("/nonexistent/folder")
+
+
+def _case_robot_names():
+    names = {e.name for e in registry.entries() if e.case} | {e.base for e in registry.entries() if e.case}
+    words = set()
+    for n in names:
+        words |= set(n.split("_"))
+    return words  # e.g. {'veloce', 'simplified', 'gough', 'stewart'} minus generic words below
+
+
+def test_core_modules_name_no_case_robot():
+    """Outside parallel_dyn/cases/ no module names a book robot, in code, strings, comments or
+    docstrings (a robot is data + its case package; the core finds it through the registry)."""
+    words = _case_robot_names() - {"simplified"}
+    assert {"veloce", "gough", "stewart"} <= words
+    pattern = re.compile(r"\b(" + "|".join(sorted(words)) + r"|tsai)", re.IGNORECASE)
+    offenders = []
+    for path in sorted(PACKAGE.rglob("*")):
+        if "cases" in path.relative_to(PACKAGE).parts or path.suffix not in (".py", ".cpp", ".hpp"):
+            continue
+        for k, line in enumerate(path.read_text().splitlines(), 1):
+            if pattern.search(line):
+                offenders.append(f"{path.relative_to(PACKAGE.parent)}:{k}: {line.strip()}")
+    assert not offenders, "core modules naming a case robot:\n" + "\n".join(offenders)
+
+
+def test_every_lookup_by_name_reads_the_registry():
+    """The only places that resolve a robot's name are the registry's: no module builds a path
+    from models/ or urdf/ by itself, and no other module holds a table keyed by robot names."""
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if path.name == "registry.py":
+            continue
+        toks = tokenize.generate_tokens(io.StringIO(path.read_text()).readline)
+        strings = [t.string for t in toks if t.type == tokenize.STRING]
+        for s in strings:
+            assert not re.search(r"""^[rf]?["'](models|urdf)/?["']$""", s), f"{path}: {s}"
+
+
+@pytest.mark.parametrize("name", [e.name for e in registry.entries() if e.closed_form("inverse_kinematics")])
+def test_registered_closed_form_ik_equals_the_general_solver(name):
+    from conftest import random_poses
+    from parallel_dyn import kinematics as K
+    ik = registry.get(name).closed_form("inverse_kinematics")
+    robot = pd.load(name)
+    rd = robot.create_data()
+    for x in random_poses(name, 20, seed=3):
+        qa, _ = K.inverse_kinematics(robot, rd, x)
+        np.testing.assert_allclose(ik(x), qa, rtol=0, atol=1e-9)
