@@ -34,3 +34,8 @@ class SingularityError(ParallelDynError, RuntimeError):
 
 class SimulationDiverged(ParallelDynError, RuntimeError):
     """A simulation produced a non-finite or exploding state."""
+
+
+class NativeBuildError(ParallelDynError, RuntimeError):
+    """The compiled code (parallel_dyn.native) cannot be built or loaded: no compiler, headers or
+    CMake configuration missing, a compile error (the message carries the compiler's output)."""

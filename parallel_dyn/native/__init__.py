@@ -9,16 +9,20 @@ its Python definition (which stays the reference and the fallback; tests/test_na
   `constraintDynamics`, semi-implicit Euler, every substep) in one call;
 - `ClosedLoop` (simulation_loop.cpp): the whole control loop (sensors, law, plant, logs) over a
   segment of periods, for a law that has a C++ form;
-- `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays.
+- `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
+  (laws.py binds a controller class to its law).
 
-`simulation.simulate` uses them with `SimulationOptions.engine` "auto" (the default) or "native".
+`simulation.simulate` uses them with `SimulationOptions.engine` "auto" (the default) or "native"
+(parallel_dyn/simulation/engines.py).
 
 It is compiled, once per source / Pinocchio / Python version, with the machine's C++ compiler against
-the headers and libraries that the `pin`, `cmeel-boost` and `cmeel-eigen` wheels install, so it always
-matches the Pinocchio that Python imports. The result is cached in `$PARALLEL_DYN_CACHE` (default
-`~/.cache/parallel_dyn`); `parallel-dyn build-native` builds it ahead of time. When it cannot be built
-(no compiler, say), `available()` is False with the reason in `unavailable_reason()`, and the simulator
-and the controllers fall back to Python. `PARALLEL_DYN_NATIVE=0` in the environment turns it off.
+the headers and libraries that the `pin`, `cmeel-boost` and `cmeel-eigen` wheels install, with the
+compile definitions that Pinocchio's installed CMake configuration exports (`build_configuration`), so
+it always matches the Pinocchio that Python imports. The result is cached in `$PARALLEL_DYN_CACHE`
+(default `~/.cache/parallel_dyn`); `parallel-dyn build-native` builds it ahead of time. When it cannot
+be built (no compiler, say: `NativeBuildError`), `available()` is False with the reason in
+`unavailable_reason()`, and the simulator falls back to Python. `PARALLEL_DYN_NATIVE=0` in the
+environment turns it off.
 """
 from __future__ import annotations
 
@@ -27,6 +31,7 @@ import hashlib
 import importlib.machinery
 import importlib.util
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -36,19 +41,18 @@ from pathlib import Path
 
 import pinocchio as pin
 
-from ..errors import InputError
+from ..errors import NativeBuildError
 
 SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp")]
 HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"
-# Pinocchio's exported compile definitions (its CMake config); the Model/Data layout depends on them.
-# No -march: Eigen's alignment must stay that of the wheel (16 bytes), or the Model we are handed
-# would be read with the wrong layout.
-DEFINES = ["PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "PINOCCHIO_WITH_COLLISION", "BOOST_MPL_LIMIT_LIST_SIZE=30",
-           "BOOST_MPL_LIMIT_VECTOR_SIZE=30", "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-           "BOOST_FUSION_INVOKE_MAX_ARITY=12", "NDEBUG"]
-FLAGS = ["-O3", "-std=c++17", "-shared", "-fPIC", "-w"]
+TARGET = "pinocchio::pinocchio_default"  # the CMake target of the library the module links
+# Our own flags. The compile definitions and include directories come from Pinocchio's installed CMake
+# configuration (`build_configuration`): the Model/Data layout depends on them. No -march: Eigen's
+# alignment must stay that of the wheel (16 bytes), or the Model we are handed would be read with the
+# wrong layout. Warnings are on for our sources; third-party headers come in as -isystem (silent).
+FLAGS = ["-O3", "-std=c++17", "-shared", "-fPIC", "-DNDEBUG", "-Wall", "-Wextra"]
 
 _module = None
 _failure: str | None = None  # why the module is unavailable, once that is known
@@ -62,7 +66,7 @@ def prefix() -> Path:
     for p in map(Path, sys.path):
         if (p / "cmeel.prefix" / "include" / "pinocchio").is_dir():
             return p / "cmeel.prefix"
-    raise InputError("parallel_dyn.native: no cmeel.prefix/include/pinocchio on sys.path "
+    raise NativeBuildError("parallel_dyn.native: no cmeel.prefix/include/pinocchio on sys.path "
                      "(Pinocchio must come from the `pin` wheel)")
 
 
@@ -82,15 +86,63 @@ def cache_dir() -> Path:
 def _compiler() -> str:
     cxx = os.environ.get("CXX") or shutil.which("c++") or shutil.which("g++")
     if not cxx:
-        raise InputError("parallel_dyn.native: no C++ compiler (set CXX, or install g++)")
+        raise NativeBuildError("parallel_dyn.native: no C++ compiler (set CXX, or install g++)")
     return cxx
 
 
-def _command(cxx: str, out: Path) -> list[str]:
+def _cmake_targets(p: Path) -> dict[str, dict[str, str]]:
+    """{target: {property: value}} of the imported targets that the prefix's `*Targets.cmake` files
+    declare (Pinocchio's, coal's, Eigen's ...), `${_IMPORT_PREFIX}` replaced by the prefix."""
+    props = {}
+    for f in sorted(p.glob("lib/cmake/*/*Targets.cmake")) + sorted(p.glob("share/*/cmake/*Targets.cmake")):
+        for m in re.finditer(r"^set_target_properties\((\S+) PROPERTIES\n(.*?)^\)", f.read_text(), re.M | re.S):
+            props[m[1]] = {k: v.replace("${_IMPORT_PREFIX}", str(p)).replace("\\$", "$")
+                           for k, v in re.findall(r'^\s*(\w+) "(.*)"$', m[2], re.M)}
+    return props
+
+
+def _interface(props: dict, target: str, prop: str, seen=None) -> list[str]:
+    """The usage requirement `prop` (INTERFACE_COMPILE_DEFINITIONS, INTERFACE_INCLUDE_DIRECTORIES) of
+    `target` and of the targets it links, CMake's `$<TARGET_PROPERTY:t,p>` resolved; targets declared
+    elsewhere (Boost's) are skipped. Other generator expressions are refused rather than guessed."""
+    seen = set() if seen is None else seen
+    if target in seen or target not in props:
+        return []
+    seen.add(target)
+    out = []
+    for item in filter(None, props[target].get(prop, "").split(";")):
+        m = re.fullmatch(r"\$<TARGET_PROPERTY:([^,>]+),(\w+)>", item)
+        if m:
+            out += _interface(props, m[1], m[2], seen)
+        elif "$<" in item:
+            raise NativeBuildError(f"parallel_dyn.native: cannot read {prop} of {target}: generator expression {item!r}")
+        else:
+            out.append(item)
+    for dep in props[target].get("INTERFACE_LINK_LIBRARIES", "").split(";"):
+        out += _interface(props, dep, prop, seen)
+    return out
+
+
+def build_configuration() -> dict[str, list[str]]:
+    """What Pinocchio's installed CMake configuration asks of code that uses `TARGET`:
+    {"defines": [...], "include_dirs": [...]}, read from the prefix's lib/cmake/pinocchio/pinocchioTargets.cmake
+    (and the coal / Eigen target files it refers to)."""
+    props = _cmake_targets(prefix())
+    if TARGET not in props:
+        raise NativeBuildError(f"parallel_dyn.native: {TARGET} is not declared in {prefix() / 'lib' / 'cmake'} "
+                               f"(the pin wheel's CMake configuration)")
+    dedupe = lambda xs: list(dict.fromkeys(xs))  # noqa: E731  (first occurrence wins, order kept)
+    return {"defines": dedupe(_interface(props, TARGET, "INTERFACE_COMPILE_DEFINITIONS")),
+            "include_dirs": dedupe(_interface(props, TARGET, "INTERFACE_INCLUDE_DIRECTORIES"))}
+
+
+def compile_command(cxx: str, out: Path) -> list[str]:
+    """The compiler command that builds the module into `out` with compiler `cxx`."""
     p = prefix()
     py_lib = f"boost_python{sys.version_info.major}{sys.version_info.minor}"
-    return [cxx, *FLAGS, *(f"-D{d}" for d in DEFINES),
-            f"-I{p / 'include'}", f"-I{p / 'include' / 'eigen3'}", f"-I{sysconfig.get_paths()['include']}",
+    cfg = build_configuration()
+    system = [*cfg["include_dirs"], sysconfig.get_paths()["include"]]
+    return [cxx, *FLAGS, *(f"-D{d}" for d in cfg["defines"]), *(f"-isystem{d}" for d in system),
             *map(str, SOURCES), "-o", str(out), f"-L{p / 'lib'}", "-lpinocchio_default", f"-l{py_lib}",
             f"-Wl,-rpath,{p / 'lib'}"]
 
@@ -114,15 +166,17 @@ def _key(cmd: tuple[str, ...]) -> str:
 
 def build(verbose: bool = False) -> Path:
     """Compile the extension unless the cache has it; returns its path. Safe to call from several
-    processes at once (a file lock; the file appears atomically). Takes about a minute, 3 GB of RAM."""
+    processes at once (a file lock; the file appears atomically). Takes about a minute, 3 GB of RAM.
+    Raises NativeBuildError (the compiler's output in the message). Compiler warnings, if any, are
+    kept next to the module (`.log`) and printed with verbose."""
     cxx = _compiler()
     if not (prefix() / "include" / "eigen3" / "Eigen").is_dir():
-        raise InputError("parallel_dyn.native: Eigen headers missing from the cmeel prefix "
-                         "(install the `cmeel-eigen` wheel)")
+        raise NativeBuildError("parallel_dyn.native: Eigen headers missing from the cmeel prefix "
+                               "(install the `cmeel-eigen` wheel)")
     d = cache_dir()
     d.mkdir(parents=True, exist_ok=True)
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
-    key = _key(tuple(_command(cxx, Path("x"))))
+    key = _key(tuple(compile_command(cxx, Path("x"))))
     target = d / f"{MODULE}-{key}{suffix}"
     if target.exists():
         return target
@@ -136,9 +190,13 @@ def build(verbose: bool = False) -> Path:
                   file=sys.stderr)
         with tempfile.TemporaryDirectory(dir=d) as tmp:
             out = Path(tmp) / target.name
-            r = subprocess.run(_command(cxx, out), capture_output=True, text=True)
+            r = subprocess.run(compile_command(cxx, out), capture_output=True, text=True)
             if r.returncode != 0:
-                raise InputError(f"parallel_dyn.native: compiling {SOURCE_DIR} failed:\n{r.stderr[-4000:]}")
+                raise NativeBuildError(f"parallel_dyn.native: compiling {SOURCE_DIR} failed:\n{r.stderr[-4000:]}")
+            if r.stderr.strip():  # warnings: kept beside the module, shown when asked
+                target.with_suffix(".log").write_text(r.stderr)
+                if verbose:
+                    print(r.stderr, file=sys.stderr)
             os.replace(out, target)
     return target
 
@@ -161,15 +219,15 @@ def load(build_if_missing: bool = True, verbose: bool = True):
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
         _module, _failure = mod, None
-    except (InputError, OSError, ImportError) as e:
+    except (NativeBuildError, OSError, ImportError) as e:
         _failure = str(e)
     return _module
 
 
 def _cached_path() -> Path | None:
     try:
-        key = _key(tuple(_command(_compiler(), Path("x"))))
-    except InputError as e:
+        key = _key(tuple(compile_command(_compiler(), Path("x"))))
+    except NativeBuildError as e:
         global _failure
         _failure = str(e)
         return None
@@ -183,4 +241,5 @@ def available(build_if_missing: bool = True) -> bool:
 
 
 def unavailable_reason() -> str | None:
+    """Why `load` returned None (a build error, no compiler, disabled), or None."""
     return _failure
