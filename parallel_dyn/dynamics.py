@@ -127,9 +127,9 @@ def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
 # Proximal KKT solver of pin.constraintDynamics: (absolute accuracy, relative accuracy, mu, max
 # iterations). With redundant closures (parallelograms, planar loops closed in 3-D) the null-space part
 # of the multipliers moves by O(mu) every iteration, so the relative residual stalls near 1e-8 and an
-# accuracy of 1e-12 is never met: Veloce then ran all 20 iterations per call. A relative accuracy of
-# 1e-6 stops after 2 (measured on Veloce: within 4e-14 of the 200-iteration solution; a test checks
-# every robot off the closure manifold). Non-redundant robots also stop after 2 instead of 3.
+# accuracy of 1e-12 is never met: a 24-closure-row robot then ran all 20 iterations per call. A
+# relative accuracy of 1e-6 stops after 2 (measured on that robot: within 4e-14 of the 200-iteration
+# solution; a test checks every robot off the closure manifold). Non-redundant robots also stop after 2 instead of 3.
 PROXIMAL = (1e-12, 1e-6, 1e-8, 20)
 
 
@@ -151,18 +151,33 @@ class ForwardDynamicsSettings:
     relative_accuracy: float = PROXIMAL[1]
     max_iter: int = PROXIMAL[3]
 
+    @classmethod
+    def from_tuples(cls, baumgarte, proximal) -> "ForwardDynamicsSettings":
+        """From (Kp [1/s^2], Kd [1/s]) and (accuracy, relative accuracy, mu, max_iter) in PROXIMAL's order."""
+        (kp, kd), (accuracy, relative, mu, max_iter) = baumgarte, proximal
+        return cls(kp, kd, mu, accuracy, relative, max_iter)
+
+
+def init_constraint_dynamics(model: pin.Model, data: pin.Data, constraint_models, settings: ForwardDynamicsSettings):
+    """Ready `data` for `pin.constraintDynamics` on `constraint_models` (their Baumgarte gains set in place
+    from `settings`); returns (constraint datas, ProximalSettings). The one setup of the constrained
+    dynamics, used by `setup_forward_dynamics` and the simulator's plant."""
+    s = settings
+    bp = pin.BaumgarteCorrectorParameters(s.baumgarte_kp, s.baumgarte_kd)
+    for cm in constraint_models:
+        cm.setBaumgarteCorrectorParameters(bp)
+    cds = pin.StdVec_RigidConstraintData()
+    for cm in constraint_models:
+        cds.append(cm.createData())
+    pin.initConstraintDynamics(model, data, constraint_models, cds)
+    return cds, pin.ProximalSettings(s.accuracy, s.relative_accuracy, s.mu, s.max_iter)
+
 
 def setup_forward_dynamics(robot: Robot, rd: RobotData, settings: ForwardDynamicsSettings | None = None):
     """Prepare rd for `forward_dynamics` (done once; call again to change the settings)."""
     s = settings or ForwardDynamicsSettings()
-    bp = pin.BaumgarteCorrectorParameters(s.baumgarte_kp, s.baumgarte_kd)
-    for rcm in rd.rigid_constraint_models:  # rd's own copies: other datas keep their settings
-        rcm.setBaumgarteCorrectorParameters(bp)
-    rd.rigid_constraint_datas = pin.StdVec_RigidConstraintData()
-    for rcm in rd.rigid_constraint_models:
-        rd.rigid_constraint_datas.append(rcm.createData())
-    pin.initConstraintDynamics(robot.model, rd.data, rd.rigid_constraint_models, rd.rigid_constraint_datas)
-    rd.prox = pin.ProximalSettings(s.accuracy, s.relative_accuracy, s.mu, s.max_iter)
+    # rd's own constraint models: other datas keep their settings
+    rd.rigid_constraint_datas, rd.prox = init_constraint_dynamics(robot.model, rd.data, rd.rigid_constraint_models, s)
     rd.fd_settings = s
     rd._constraint_dynamics_ready = True
 

@@ -37,7 +37,7 @@ import pinocchio as pin
 from scipy import linalg
 
 from . import kinematics
-from .controllers.adaptive import FunctionRegressorModel, RegressorModel  # noqa: F401  (re-exported)
+from .controllers.models import FunctionRegressorModel, RegressorModel  # noqa: F401  (re-exported)
 from .errors import ClosureError, InputError, SingularityError
 from .robot import Robot, RobotData
 from .validate import vector

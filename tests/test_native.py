@@ -1,14 +1,17 @@
 """The compiled plant step, loop and laws (parallel_dyn.native) against their Python definitions:
 same trajectories (bitwise where the operations are the same), same errors, same options."""
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from parallel_dyn import closure, controllers as ctl, load, native, simulation as S
-from parallel_dyn.errors import InputError, SimulationDiverged
+from parallel_dyn.errors import InputError, NativeBuildError, SimulationDiverged
+from parallel_dyn.native import laws
 
 DT = 1e-4
+PYTHON_LOOP = {"extra_sensors": lambda q, v: {}}  # a Python callable every period keeps the loop in Python
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -32,9 +35,8 @@ def run_both(robot, ref, q0, compiled="native", controller="pd", **opts):
     logs = {}
     for engine in ("python", compiled):
         c = ctl.create(controller, None, robot.n_act, DT)
-        if engine == "native":
-            c.native_law = lambda: None
-        o = S.SimulationOptions(dt_control=DT, engine="python" if engine == "python" else "native", **opts)
+        o = S.SimulationOptions(dt_control=DT, engine="python" if engine == "python" else "native",
+                                **({**opts, **PYTHON_LOOP} if engine == "native" else opts))
         logs[engine] = S.simulate(robot, c, ref, o, q0=q0, v0=np.zeros(robot.nv))
         assert logs[engine].metadata["engine"] == engine
     return logs["python"], logs[compiled]
@@ -99,10 +101,8 @@ def test_native_divergence_raises_with_time_and_quantity(per_period):
     msgs = []
     for engine in ("python", "native"):
         wild = ctl.create("pd", {"Kp": 1e9, "Kd": 0.0}, 1, DT)
-        if per_period:
-            wild.native_law = lambda: None
         with pytest.raises(SimulationDiverged, match=r"fourbar with pd: (\|v\| = .* > v_max = 1000|non-finite state) at t = ") as e:
-            S.simulate(r, wild, ref, S.SimulationOptions(engine=engine), q0=q0)
+            S.simulate(r, wild, ref, S.SimulationOptions(engine=engine, **(PYTHON_LOOP if per_period else {})), q0=q0)
         msgs.append(str(e.value))
     assert msgs[0] == msgs[1]
 
@@ -118,7 +118,8 @@ def test_engine_choice_and_its_errors():
     extra = S.SimulationOptions(extra_sensors=lambda q, v: {})  # a Python callable every period
     assert S.simulate(r, c, ref, extra, q0=q0).metadata["engine"] == "native"
     pdg = ctl.create("pd_gravity", None, 1, DT, model=ctl.FunctionModel(lambda qa, va: (np.eye(1), np.zeros(1), np.zeros(1))))
-    assert pdg.native_law() is None  # a subclass of PD that adds a term: not the PD law
+    assert laws.has_compiled_form(c) and not laws.has_compiled_form(pdg)  # a subclass of PD adds a term
+    assert S.simulate(r, pdg, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "native"
     with pytest.raises(InputError, match="engine='native' .* disturbance"):
         S.simulate(r, c, ref, S.SimulationOptions(engine="native", disturbance=push), q0=q0)
     with pytest.raises(InputError, match="engine must be 'auto', 'native' or 'python', got 'fast'"):
@@ -132,7 +133,7 @@ def test_unavailable_native_falls_back_or_says_why(monkeypatch):
     monkeypatch.setattr(native, "load", lambda *a, **k: None)
     monkeypatch.setattr(native, "_failure", "no C++ compiler (test)")
     assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "python"
-    with pytest.raises(InputError, match=r"engine='native' is unavailable: no C\+\+ compiler \(test\)"):
+    with pytest.raises(NativeBuildError, match=r"engine='native' is unavailable: no C\+\+ compiler \(test\)"):
         S.simulate(r, c, ref, S.SimulationOptions(engine="native"), q0=q0)
 
 
@@ -160,28 +161,49 @@ def test_build_is_cached():
     assert native.build().exists()
 
 
+class _UnusedModel:
+    def dynamics(self, qa, va):
+        raise AssertionError("the feed-forward is precomputed")
+
+
+UNUSED_MODEL = _UnusedModel()
+
+
+def compiled_law_in_python_loop(c):
+    """`c` whose every period runs its compiled law, called from the Python loop (a new law at each
+    reset, as the compiled loop builds one per run)."""
+    mod, reset = native.load(), c.reset
+
+    def bind():
+        reset()
+        c.compiled = laws.compiled_law(c, mod)
+
+    def compute(t, qa, va, ref, extra=None):
+        c.compiled.step(qa, va, ref.qa, ref.va, ref.tau_ff if c.feedforward else None)
+        return c.output
+    c.reset, c.compute_trusted = bind, compute
+    return c
+
+
 @pytest.mark.parametrize("name,params", [("extended_l1", {}), ("l1", {"projection": "box", "r_norm": "instantaneous"})])
 def test_compiled_l1_law_matches_the_python_law(name, params):
-    """The compiled L1 law against its Python definition over 0.3 s of the Veloce reproduction
-    (encoders, friction, payload): every logged signal agrees to rounding (matrix products are summed
-    in another order than BLAS, so not bitwise)."""
-    from parallel_dyn import trajectories
-    from parallel_dyn.nominal import veloce_book_feedforward
-    from parallel_dyn.studies import veloce_l1
+    """The compiled L1 law against its Python definition over 0.3 s on a 27-velocity, 24-closure-row
+    robot (encoders, friction, payload, saturation): every logged signal agrees to
+    rounding (matrix products are summed in another order than BLAS, so not bitwise); the compiled
+    loop and the Python loop that call the same compiled law agree bitwise."""
     robot = load("veloce")
-    t = np.arange(3000) * DT
-    ref = trajectories.sample_actuated(robot, robot.create_data(), trajectories.get("veloce", "pick-and-place"), t)
-    ref.tau_ff = veloce_book_feedforward(ref)
-    opts = veloce_l1.plant_options(robot, veloce_l1.PlantSetup(), DT)
+    q0, ref = wobble_reference(robot, 3000)
+    ref.tau_ff = np.zeros_like(ref.qa) + [0.1, -0.2, 0.3, 0.0]  # a precomputed feed-forward, as a study's
+    opts = S.SimulationOptions(dt_control=DT, torque_limit=20.0, friction=S.Friction.for_robot(robot, (0.05, 0.15)),
+                               sensors=S.Sensors(counts_per_rev=2 ** 16, velocity="difference"),
+                               payload=S.Payload(0.0, 0.25))
     logs = {}
     for engine in ("native-loop", "native", "python"):
-        c = ctl.create(name, params, 4, DT, veloce_l1._NoModel())
-        assert c.engine == "native"  # (built by the fixture above)
+        c = ctl.create(name, params, 4, DT, UNUSED_MODEL)
         if engine == "native":
-            c.native_law = lambda: None  # the compiled law called from the Python loop
-        if engine == "python":
-            c.use_native = False  # the Python definition
-        logs[engine] = S.simulate(robot, c, ref, opts)
+            compiled_law_in_python_loop(c)
+        o = S.SimulationOptions(**{**vars(opts), **(PYTHON_LOOP if engine != "native-loop" else {})})
+        logs[engine] = S.simulate(robot, c, ref, o, q0=q0)
         assert logs[engine].metadata["engine"] == {"python": "native"}.get(engine, engine)  # (the plant step)
     py = logs["python"]
     assert any(k.startswith("ctrl_") for k in py.signals)
@@ -192,20 +214,25 @@ def test_compiled_l1_law_matches_the_python_law(name, params):
     assert np.abs(py["ctrl_theta_hat"]).max() > 0.1  # it adapted
 
 
-def test_compiled_l1_law_takes_any_float_input_and_resets():
+def test_compiled_l1_law_steps_like_the_python_law_and_refuses_bad_input():
+    """Period by period on the controller's arrays, after every reset; a refused input (a strided
+    view) leaves the law as it was (its first period still initialises the predictor)."""
     from parallel_dyn.controllers import Measurement, Reference
     a, b = (ctl.create("l1", None, 4, DT) for _ in range(2))
-    b.use_native = False
-    qa = np.arange(8.0)[::2] * 1e-3  # a strided view: converted, not refused
-    ref = Reference(np.zeros(4), np.zeros(4), np.zeros(4))
+    qa = (np.arange(8.0) * 1e-3)[::2]  # a strided view
+    z = np.zeros(4)
+    ref = Reference(z, z, z)
     for _ in range(2):
         for c in (a, b):
             c.reset()
-        assert (a.engine, b.engine) == ("native", "python")
+        law = laws.compiled_law(a, native.load())
+        with pytest.raises(ValueError, match="qa: expected a contiguous float64 array"):
+            law.step(qa, np.array([0.1, 0, 0, 0]), z, z, None)
+        assert not a.r.any() and not a.r_hat.any()
         for k in range(5):
-            ta = a.compute(k * DT, Measurement(qa, [0.1, 0, 0, 0]), ref)
+            law.step(np.ascontiguousarray(qa), np.array([0.1, 0, 0, 0]), z, z, None)
             tb = b.compute(k * DT, Measurement(qa, [0.1, 0, 0, 0]), ref)
-            np.testing.assert_allclose(ta, tb, rtol=1e-13, atol=1e-13)
+            np.testing.assert_allclose(a.output, tb, rtol=1e-13, atol=1e-13)
     assert a.r_norm == b.r_norm > 0
 
 
@@ -234,3 +261,60 @@ def test_compiled_loop_answers_ctrl_c():
     out, err = p.communicate(timeout=30)
     assert "KeyboardInterrupt" in err and "finished" not in out
     assert time.perf_counter() - t0 < 2.0
+
+
+def test_build_flags_come_from_pinocchios_cmake_configuration():
+    """The compile definitions are the ones Pinocchio's installed CMake targets export (they fix the
+    Model's memory layout); warnings are on, third-party headers are -isystem."""
+    text = (native.prefix() / "lib" / "cmake" / "pinocchio" / "pinocchioTargets.cmake").read_text()
+    cfg = native.build_configuration()
+    for d in ("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "BOOST_MPL_LIMIT_LIST_SIZE=30",
+              "BOOST_FUSION_INVOKE_MAX_ARITY=12"):
+        assert d in text and d in cfg["defines"]
+    assert not any("$<" in d for d in cfg["defines"])  # generator expressions resolved
+    assert native.prefix() / "include" / "eigen3" in map(Path, cfg["include_dirs"])  # through Eigen3::Eigen
+    cmd = native.compile_command("c++", Path("out.so"))
+    assert "-w" not in cmd and {"-Wall", "-Wextra"} <= set(cmd)
+    assert not any(c.startswith("-I") for c in cmd)
+    log = native.build().with_suffix(".log")
+    assert not log.exists() or "parallel_dyn/native/" not in log.read_text(), log.read_text()  # no warnings of ours
+
+
+def test_cmake_configuration_is_followed_or_refused(tmp_path, monkeypatch):
+    cmake = tmp_path / "lib" / "cmake" / "pinocchio"
+    cmake.mkdir(parents=True)
+    (cmake / "pinocchioTargets.cmake").write_text(
+        "set_target_properties(pinocchio::pinocchio_default PROPERTIES\n"
+        '  INTERFACE_COMPILE_DEFINITIONS "A;\\$<TARGET_PROPERTY:dep::dep,INTERFACE_COMPILE_DEFINITIONS>"\n'
+        '  INTERFACE_INCLUDE_DIRECTORIES "${_IMPORT_PREFIX}/include"\n'
+        '  INTERFACE_LINK_LIBRARIES "pinocchio::pinocchio_headers;Boost::boost"\n)\n'
+        "set_target_properties(pinocchio::pinocchio_headers PROPERTIES\n"
+        '  INTERFACE_COMPILE_DEFINITIONS "B=30"\n)\n'
+        "set_target_properties(dep::dep PROPERTIES\n"
+        '  INTERFACE_COMPILE_DEFINITIONS "C;A"\n)\n')
+    monkeypatch.setattr(native, "prefix", lambda: tmp_path)
+    assert native.build_configuration() == {"defines": ["A", "C", "B=30"], "include_dirs": [f"{tmp_path}/include"]}
+    (cmake / "pinocchioTargets.cmake").write_text(
+        "set_target_properties(pinocchio::pinocchio_default PROPERTIES\n"
+        '  INTERFACE_COMPILE_DEFINITIONS "$<$<CONFIG:Debug>:SLOW>"\n)\n')
+    with pytest.raises(NativeBuildError, match="generator expression"):
+        native.build_configuration()
+    (cmake / "pinocchioTargets.cmake").write_text("")
+    with pytest.raises(NativeBuildError, match="pinocchio::pinocchio_default is not declared"):
+        native.build_configuration()
+
+
+def test_a_failed_build_raises_its_own_error_and_the_simulator_falls_back(tmp_path, monkeypatch):
+    monkeypatch.setenv("PARALLEL_DYN_CACHE", str(tmp_path))
+    monkeypatch.setenv("CXX", "false")  # a "compiler" that fails
+    with pytest.raises(NativeBuildError, match="compiling .* failed"):
+        native.build()
+    monkeypatch.setattr(native, "_module", None)
+    monkeypatch.setattr(native, "_failure", None)
+    assert native.load() is None and "failed" in native.unavailable_reason()
+    r = load("fourbar")
+    q0, ref = wobble_reference(r, 10)
+    c = ctl.create("pd", None, 1, DT)
+    assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "python"
+    with pytest.raises(NativeBuildError, match="engine='native' is unavailable: parallel_dyn.native: compiling"):
+        S.simulate(r, c, ref, S.SimulationOptions(engine="native"), q0=q0)

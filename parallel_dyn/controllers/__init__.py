@@ -1,4 +1,5 @@
-"""Joint-space controllers for the actuated coordinates of a parallel robot (pure numpy/scipy).
+"""Joint-space controllers for the actuated coordinates of a parallel robot (pure numpy/scipy; the
+compiled forms of some laws live in parallel_dyn.native.laws).
 
     from parallel_dyn import controllers as ctl
     c = ctl.create("extended_l1", {"Lambda": 650.0}, n_act=4, dt=1e-4, model=ctl.FunctionModel(fn))
@@ -6,12 +7,14 @@
     c.signals()["gamma_ad"]
 
 Names (`names()`): pd, pd_gravity, computed_torque, computed_torque_task, sliding_mode (classical.py);
-l1, extended_l1 (l1.py); adaptive_computed_torque, desired_compensation_adaptive, slotine_li,
-mrac_adaptive_pd (adaptive.py); extended_ctc (extended_ctc.py, Gough-Stewart control coordinates).
+l1, extended_l1 (l1.py); adaptive_computed_torque (adaptive_computed_torque.py),
+desired_compensation_adaptive (desired_compensation.py), slotine_li (slotine_li.py), mrac_adaptive_pd
+(mrac_adaptive_pd.py); extended_ctc (extended_ctc.py, control coordinates of spec 02).
+The models a controller is given: models.py.
 """
-from . import classical, l1  # noqa: F401  (registers the controllers)
-from .base import (Controller, FunctionModel, Measurement, NominalModel, Reference, create, get,  # noqa: F401
-                   names, register)
+from . import (adaptive_computed_torque, classical, desired_compensation, l1, mrac_adaptive_pd,  # noqa: F401
+               slotine_li)  # (importing a law registers it)
+from .base import Controller, Measurement, Reference, create, get, names, register  # noqa: F401
 from .filters import LowPassFilter, proj, proj_box, proj_update  # noqa: F401
-from .adaptive import FunctionRegressorModel, RegressorModel  # noqa: F401  (registers the adaptive controllers)
+from .models import FunctionModel, FunctionRegressorModel, NominalModel, RegressorModel  # noqa: F401
 from . import extended_ctc  # noqa: F401,E402  (registers extended_ctc, spec 02 eq 66)

@@ -1,4 +1,5 @@
-"""Controller interface: measurements, references, nominal models, the `Controller` base, a registry.
+"""Controller interface: measurements, references, the `Controller` base, a registry (the models a
+controller is given are in models.py).
 
 Conventions (all controllers):
 - Coordinates are the actuated joints `qa` [rad or m], `va` [rad/s or m/s], `aa` [rad/s^2 or m/s^2];
@@ -15,11 +16,12 @@ import dataclasses
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import Callable, ClassVar, Protocol, runtime_checkable
+from typing import ClassVar
 
 import numpy as np
 
 from ..errors import InputError, UnknownNameError
+from .models import NominalModel
 
 
 # --- data passed to a controller --------------------------------------------------------------------
@@ -55,35 +57,6 @@ class Reference:
     xd: np.ndarray | None = None
     xdd: np.ndarray | None = None
     tau_ff: np.ndarray | None = None  # nominal inverse dynamics of this reference, if precomputed
-
-
-# --- nominal model -------------------------------------------------------------------------------------
-
-@runtime_checkable
-class NominalModel(Protocol):
-    """The controller's (possibly wrong) model of the actuated dynamics tau = M(q) qdd + c + g.
-
-    dynamics(qa, va) -> (M (n,n), c (n,) = C(q, qd) qd, g (n,)), all in actuated coordinates.
-    """
-
-    def dynamics(self, qa: np.ndarray, va: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
-
-
-class FunctionModel:
-    """`NominalModel` from a function fn(qa, va) returning (M, c, g) or an object with .M, .c, .g
-    (e.g. `parallel_dyn.dynamics.ActuatedModel`)."""
-
-    def __init__(self, fn: Callable):
-        if not callable(fn):
-            raise InputError(f"FunctionModel needs a callable fn(qa, va), got {type(fn).__name__}")
-        self.fn = fn
-
-    def dynamics(self, qa, va):
-        out = self.fn(qa, va)
-        if hasattr(out, "M"):
-            return out.M, out.c, out.g
-        M, c, g = out
-        return M, c, g
 
 
 # --- parameter helpers ----------------------------------------------------------------------------------
@@ -172,9 +145,6 @@ class Controller(ABC):
     name: ClassVar[str] = ""
     Params: ClassVar[type]
     needs_model: ClassVar[bool] = False
-    # Run the law's C++ form (parallel_dyn.native) where it has one and it is built; False = its Python
-    # definition. Read at reset(), i.e. at the start of every simulation.
-    use_native: bool = True
 
     def __init__(self, params=None, n_act: int = 1, dt: float = 1e-4, model: NominalModel | None = None):
         if isinstance(n_act, bool) or not isinstance(n_act, (int, np.integer)) or n_act < 1:
@@ -251,13 +221,6 @@ class Controller(ABC):
         self._extra = {} if extra is None else extra
         return self._compute(t, qa, va, ref)
 
-    def native_law(self):
-        """This controller's law in C++ (a `parallel_dyn.native` Law working on this object's arrays,
-        with the parameters as of the last reset()) for the simulator's compiled closed loop, or None
-        (the default: the loop then calls `compute` every period). A subclass that changes `_compute`
-        must override this too."""
-        return None
-
     def signals(self, copy: bool = True) -> dict[str, np.ndarray]:
         """Internal signals worth logging, by name (empty for static laws): float copies, or with
         copy=False the live buffers, valid until the next compute (the simulator copies them into
@@ -268,6 +231,18 @@ class Controller(ABC):
     def _signals(self) -> dict[str, np.ndarray]:
         """Name -> current value (arrays; may be internal buffers)."""
         return {}
+
+    @classmethod
+    def has_signals(cls) -> bool:
+        """Whether this law reports internal signals (overrides `_signals`): a logger can skip the
+        call for a static law."""
+        return cls._signals is not Controller._signals
+
+    @property
+    def output(self) -> np.ndarray:
+        """The (n_act,) buffer [N m or N] that `compute_trusted` fills and returns (a compiled form of
+        the law writes its efforts here)."""
+        return self._tau
 
     def _check(self, x, what: str) -> np.ndarray:
         a = np.asarray(x, dtype=float)

@@ -52,14 +52,6 @@ class PD(Controller):
         self._tau += self.Kd @ self._ed
         return self._tau
 
-    def native_law(self):
-        if not self.use_native or type(self) is not PD:  # a subclass computes something else
-            return None
-        from .. import native
-        mod = native.load(build_if_missing=False)  # (the simulator builds it when it needs it)
-        c = np.ascontiguousarray
-        return None if mod is None else mod.PDLaw(c(self.Kp, float), c(self.Kd, float), self.n_act)
-
 
 @register
 class PDGravity(PD):

@@ -25,8 +25,9 @@ Limits of the Table 3 gains (our analysis, not in the chapter):
   bounds; with r_norm="running_max" this persists once the bound was exceeded.
 - A_m r is added to a torque without an inertia: the loop relies on Gamma_ad to cancel the
   (I - M^-1)(A_m r + Gamma_ad) part of eta (eq. 63). A linearised check on a decoupled plant
-  M = m I (theta_hat ||r_t|| with the norm frozen) is stable for m below ~0.27 kg m^2 (Veloce's
-  actuated inertia is 0.02-0.08 kg m^2) and unstable above ~1.4 kg m^2 even without the theta channel.
+  M = m I (theta_hat ||r_t|| with the norm frozen) is stable for m below ~0.27 kg m^2 (the actuated
+  inertia of spec 01's robot is 0.02-0.08 kg m^2) and unstable above ~1.4 kg m^2 even without the
+  theta channel.
 """
 from __future__ import annotations
 
@@ -42,7 +43,7 @@ from .filters import LowPassFilter, proj_update
 
 @dataclass
 class L1Params:
-    """Parameters of the L1 controllers; defaults are Table 3 (Veloce, spec 01 §10).
+    """Parameters of the L1 controllers; defaults are Table 3 of spec 01 §10.
 
     Lambda [1/s]: position-error weight in r (scalar, vector or symmetric PD matrix). Table 3 prints
         "10 x diag(65, 65, 65, 65)", read as a plain factor 10: Lambda = 650 I (spec 01 §10 note;
@@ -137,48 +138,22 @@ class L1Adaptive(Controller):
         box = p.projection == "box"
         self.theta_max = as_vector(p.theta_max, n, "theta_max") if box else float(p.theta_max)
         self.sigma_max = as_vector(p.sigma_max, n, "sigma_max") if box else float(p.sigma_max)
-        self._gain_dt = float(p.Sigma) * self.dt
-        self._running = p.r_norm == "running_max"
+        self.gain_dt = float(p.Sigma) * self.dt  # adaptation gain times the period
+        self.running_norm = p.r_norm == "running_max"
         z = lambda: np.zeros(n)  # noqa: E731
         self.theta_hat, self.sigma_hat, self.eta_hat = z(), z(), z()
         self.r, self.r_hat, self.r_tilde, self.gamma_ad, self.tau_ff = z(), z(), z(), z(), z()
         self._Pr, self._y, self._dr, self._Kr = z(), z(), z(), z()
-        self._rn = np.zeros(1)  # r_norm, as an array the compiled law writes
-        self._law = None
-
-    def _native_law(self):
-        """The compiled law (parallel_dyn.native) bound to this controller's arrays, or None when it
-        is not built (the simulator builds it before it resets the controller)."""
-        from .. import native
-        mod = native.load(build_if_missing=False)
-        if mod is None:
-            return None
-        p, f = self.params, self.filter
-        c = lambda a: np.ascontiguousarray(np.atleast_1d(a), dtype=float)  # noqa: E731
-        arrays = {"Lambda": c(self.Lambda), "A_m": c(self.A_m), "K": c(self.K), "P": c(self.P),
-                  "Ad": c(f.Ad), "Bd": c(f.Bd), "Cd": c(f.Cd), "x": f.x, "theta_hat": self.theta_hat,
-                  "sigma_hat": self.sigma_hat, "eta_hat": self.eta_hat, "r": self.r, "r_hat": self.r_hat,
-                  "r_tilde": self.r_tilde, "gamma_ad": self.gamma_ad, "tau_ff": self.tau_ff, "tau": self._tau,
-                  "r_norm": self._rn, "theta_max": c(self.theta_max), "sigma_max": c(self.sigma_max)}
-        return mod.L1Law(arrays, f.Dd, p.projection == "box", self._gain_dt, float(p.proj_eps), self._running,
-                         self.dt, self.feedforward)
-
-    def native_law(self):
-        return self._law
-
-    @property
-    def engine(self) -> str:
-        """"native" when the compiled law runs `_compute`, else "python"."""
-        return "python" if self._law is None else "native"
+        self.r_norm_array = np.zeros(1)  # ||r_t|| as a (1,) array: logged, and written by a compiled form
 
     @property
     def r_norm(self) -> float:
         """||r_t||_Loo used by the last period [rad/s]."""
-        return float(self._rn[0])
+        return float(self.r_norm_array[0])
 
     @r_norm.setter
     def r_norm(self, value):
-        self._rn[0] = value
+        self.r_norm_array[0] = value
 
     def reset(self):
         p, n = self.params, self.n_act
@@ -189,7 +164,6 @@ class L1Adaptive(Controller):
         self.filter.reset()
         self.r_norm = 0.0
         self._first = True
-        self._law = self._native_law() if self.use_native else None  # (a new law starts un-initialised)
 
     def _feedforward(self, ref):
         if ref.tau_ff is not None:  # precomputed from the same nominal model on the same reference
@@ -201,20 +175,6 @@ class L1Adaptive(Controller):
         self.tau_ff += g0
 
     def _compute(self, t, qa, va, ref):
-        if self._law is not None:
-            ff = None
-            if self.feedforward:
-                ff = ref.tau_ff
-                if ff is None:
-                    self._feedforward(ref)
-                    ff = self.tau_ff
-            try:
-                self._law.step(qa, va, ref.qa, ref.va, ff)
-            except ValueError:  # a non-contiguous or non-float input: the law reads nothing before
-                c = np.ascontiguousarray  # refusing, so run it again on converted copies
-                self._law.step(c(qa, float), c(va, float), c(ref.qa, float), c(ref.va, float),
-                               None if ff is None else c(ff, float))
-            return self._tau
         r, r_hat, r_tilde = self.r, self.r_hat, self.r_tilde
         # r = (va - va_d) + Lambda (qa - qa_d)
         np.dot(self.Lambda, qa - ref.qa, out=r)
@@ -224,7 +184,7 @@ class L1Adaptive(Controller):
             r_hat[:] = r
             self._first = False
         rn = float(np.abs(r).max())
-        self.r_norm = max(self.r_norm, rn) if self._running else rn
+        self.r_norm = max(self.r_norm, rn) if self.running_norm else rn
         rho = self.r_norm
         np.subtract(r_hat, r, out=r_tilde)
         # eta_hat and its filtered version; C(s) strictly proper -> Gamma_ad[k] = Cd x[k]
@@ -251,14 +211,14 @@ class L1Adaptive(Controller):
         np.dot(self.P, r_tilde, out=self._Pr)
         np.multiply(self._Pr, rho, out=self._y)
         kind, eps = self.params.projection, self.params.proj_eps
-        proj_update(self.theta_hat, self._y, self._gain_dt, self.theta_max, eps, kind)
-        proj_update(self.sigma_hat, self._Pr, self._gain_dt, self.sigma_max, eps, kind)
+        proj_update(self.theta_hat, self._y, self.gain_dt, self.theta_max, eps, kind)
+        proj_update(self.sigma_hat, self._Pr, self.gain_dt, self.sigma_max, eps, kind)
         return tau
 
     def _signals(self):
         out = {"theta_hat": self.theta_hat, "sigma_hat": self.sigma_hat, "gamma_ad": self.gamma_ad,
                "r": self.r, "r_hat": self.r_hat, "r_tilde": self.r_tilde, "eta_hat": self.eta_hat,
-               "r_norm": self._rn}
+               "r_norm": self.r_norm_array}
         if self.feedforward:
             out["tau_ff"] = self.tau_ff
         return out

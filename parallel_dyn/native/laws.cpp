@@ -4,8 +4,9 @@
 // The Python classes remain the definitions: these are the same sequences of operations on the same
 // state, which stays in the controller's numpy arrays (updated in place), so signals, reset and
 // logging work unchanged. They exist because a law is a few to forty numpy calls on short vectors
-// per period, as costly as Veloce's constrained dynamics at 10 kHz. Matrix products are summed in
-// index order, so results equal numpy's (BLAS) to rounding, not bitwise.
+// per period, as costly as a 24-closure-row robot's constrained dynamics at 10 kHz. Matrix products
+// are summed in index order, so results equal numpy's (BLAS) to rounding, not bitwise. The table that
+// binds a controller class to its law here is parallel_dyn/native/laws.py.
 #include "buffers.hpp"  // first: it includes Python.h
 #include "law.hpp"
 

@@ -1,4 +1,4 @@
-// The simulator's loop in C++ (parallel_dyn.simulation.simulate, which stays its definition).
+// The simulator's loop in C++ (parallel_dyn/simulation/loop.py, which stays its definition).
 //
 // PlantStepper: one control period of the plant: zero-order-hold actuator torques, saturation, joint
 // friction, Pinocchio's constrained forward dynamics (constraintDynamics with the model's Baumgarte
@@ -191,13 +191,13 @@ class Rows {
   std::unique_ptr<Buffer> buf_;
 };
 
-// The simulator's whole control loop (parallel_dyn.simulation.simulate) for a law that has a C++
+// The simulator's whole control loop (parallel_dyn/simulation/loop.py) for a law that has a C++
 // form: sensors, reference, law, plant, logging and the divergence test, for control periods
 // [k0, k1). The same operations in the same order as the Python loop; Python keeps what runs
 // between segments (payload changes, progress) and what cannot run here (callables, projection).
 class ClosedLoop {
  public:
-  // a: arrays by name (see parallel_dyn.simulation._NativeLoop), s: scalars.
+  // a: arrays by name (see parallel_dyn.simulation.engines.CompiledLoop), s: scalars.
   ClosedLoop(bp::object stepper, bp::object law, bp::dict a, bp::dict s)
       : stepper_obj_(stepper), law_obj_(law), p_(bp::extract<PlantStepper&>(stepper)()),
         law_(bp::extract<Law&>(law)()), n_(p_.n_act()),
@@ -263,7 +263,7 @@ class ClosedLoop {
     const double* t = t_.map().data();
     for (long k = k0; k < k1; ++k) {
       if ((k - k0) % 1024 == 1023 && PyErr_CheckSignals() != 0) bp::throw_error_already_set();  // Ctrl-C
-      // --- sensors (simulation.simulate: measure_q and the velocity estimate)
+      // --- sensors (simulation/sensors.py: Encoders.measure and .velocity)
       for (Eigen::Index i = 0; i < n_; ++i) {
         qa_[i] = q[idx_qa_[i]];
         va_[i] = v[idx_va_[i]];

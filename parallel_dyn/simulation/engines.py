@@ -1,0 +1,181 @@
+"""Which engine runs a simulation, and what each compiled engine honours.
+
+- "python": the loop of loop.py with `PythonPlantStep`, the definition;
+- "native": the same loop with the plant's control period compiled (`CompiledPlantStep`);
+- "native-loop": the whole loop compiled (`CompiledLoop`: sensors, law, plant, logs), for a controller
+  whose law has a C++ form (parallel_dyn.native.laws.COMPILED_LAWS).
+
+The tables below list every option field and what each compiled engine does with it: HONOURED (the same
+numbers as the Python loop: bitwise, or to rounding where libm's tanh or the summation order of a matrix
+product differ from numpy's) or the reason it refuses the field when it is set (not None / False).
+A field the compiled plant step refuses makes engine="native" raise InputError naming it and "auto" run
+the Python loop; a field only the whole loop refuses makes it run the compiled plant step instead.
+tests/test_engine_parity.py checks every field against these tables.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import closure, kinematics, native
+from ..dynamics import ForwardDynamicsSettings
+from ..errors import InputError, NativeBuildError
+from ..native import laws
+from .options import Friction, SimulationOptions
+from .plant import Plant
+
+HONOURED = "honoured"
+_CALLABLE_INSIDE = "a Python callable inside the control period"
+
+# SimulationOptions fields under the compiled plant step. friction: the `Friction` law itself (a
+# subclass, i.e. another law, is refused); sensors, extra_sensors, project: Python around the step.
+PLANT_STEP = {
+    "dt_control": HONOURED, "substeps": HONOURED, "torque_limit": HONOURED, "friction": HONOURED,
+    "sensors": HONOURED, "extra_sensors": HONOURED, "payload": HONOURED, "baumgarte": HONOURED,
+    "proximal": HONOURED, "project": HONOURED, "engine": HONOURED, "v_max": HONOURED, "seed": HONOURED,
+    "log_every": HONOURED, "log_state": HONOURED,
+    "disturbance": _CALLABLE_INSIDE, "task_wrench": _CALLABLE_INSIDE,
+}
+# ... under the whole compiled loop (what it refuses in addition falls back to the plant step)
+WHOLE_LOOP = {**PLANT_STEP, "extra_sensors": "a Python callable every control period",
+              "project": "the closure projection, Python between periods"}
+# The parts' fields, honoured by both compiled engines (the noise is drawn from the run's stream in
+# the same order; a payload is added between compiled segments).
+SENSORS = dict.fromkeys(("counts_per_rev", "counts_per_m", "velocity", "velocity_cutoff_hz", "noise_std"), HONOURED)
+FRICTION = dict.fromkeys(("viscous", "coulomb", "v_smooth"), HONOURED)
+PAYLOAD = dict.fromkeys(("time", "mass", "inertia", "com"), HONOURED)
+# Controllers: the whole loop runs exactly the classes of laws.COMPILED_LAWS (pd, l1, extended_l1; the
+# feed-forward law only on a reference with a precomputed tau_ff); every other law runs in Python
+# (under the compiled plant step).
+
+
+def refused(table: dict, o: SimulationOptions) -> list[tuple[str, str]]:
+    """(field, reason) for every field of `o` that is set and that `table` refuses."""
+    out = [(f, why) for f, why in table.items() if why != HONOURED and getattr(o, f) not in (None, False)]
+    if table is PLANT_STEP or table is WHOLE_LOOP:
+        if o.friction is not None and type(o.friction) is not Friction:
+            out.append(("friction", f"{type(o.friction).__name__} is another law than the Friction it computes"))
+    return out
+
+
+def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit):
+    """The compiled plant step for this run (on q, v in place), or None for the Python one: always None
+    for engine="python"; for "auto" when an option is refused or the compiled code is unavailable; for
+    "native" those raise InputError (naming the option) or NativeBuildError (with the reason)."""
+    if o.engine == "python":
+        return None
+    no = refused(PLANT_STEP, o)
+    if no:
+        if o.engine == "native":
+            raise InputError("engine='native' runs whole control periods in C++ and cannot honour the option "
+                             + "; ".join(f"{f} (SimulationOptions.{f}: {why})" for f, why in no)
+                             + ": use engine='auto' or 'python'")
+        return None
+    mod = native.load()
+    if mod is None:
+        if o.engine == "native":
+            raise NativeBuildError(f"engine='native' is unavailable: {native.unavailable_reason()}")
+        return None
+    return CompiledPlantStep(mod, plant, o, q, v, h, limit)
+
+
+def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
+    """The controller's C++ law when the whole loop can run compiled (call after controller.reset()),
+    else None."""
+    if not isinstance(step, CompiledPlantStep) or refused(WHOLE_LOOP, o):
+        return None
+    law = laws.compiled_law(controller, native.load())
+    return None if law is None or (law.needs_feedforward and not has_tau_ff) else law
+
+
+class CompiledPlantStep:
+    """The compiled plant step (parallel_dyn.native PlantStepper) on a run's plant and state arrays,
+    with `PythonPlantStep`'s interface: step(tau_a, record, t) -> ok, tau_applied, task_x, t_end."""
+
+    def __init__(self, mod, plant: Plant, o: SimulationOptions, q, v, h: float, limit):
+        robot = plant.robot
+        self.q = q
+        self.tau_applied, self.frame_pose, self.task_x = np.zeros(robot.n_act), np.zeros(12), np.zeros(robot.n_task)
+        self.handle = mod.PlantStepper(plant.model, plant.data, plant.constraint_models, plant.constraint_datas,
+                                       plant.prox, q, v, self.tau_applied, self.frame_pose,
+                                       [int(i) for i in robot.idx_va], h, o.substeps, int(robot.task_frame_id),
+                                       o.v_max)
+        self.handle.set_torque_limit(np.zeros(0) if limit is None else np.ascontiguousarray(limit, float))
+        f = o.friction
+        if f is None:
+            self.handle.set_friction(np.zeros(0), np.zeros(0), 1.0)
+        else:
+            self.handle.set_friction(np.ascontiguousarray(f.viscous, float), np.ascontiguousarray(f.coulomb, float),
+                                     float(f.v_smooth))
+        self.substeps, self.h, self.t_end = o.substeps, h, 0.0
+        reader = kinematics.task_reader(robot)
+        self._from_pose, self._from_joints, self._joints = reader.from_pose, reader.from_joints, bool(reader.joint_out.size)
+
+    def step(self, tau_a, record: bool, t: float) -> bool:
+        """As PythonPlantStep.step (the task's joint coordinates read from q before the step, the
+        pose ones from the placement the step records)."""
+        if type(tau_a) is not np.ndarray or tau_a.dtype != np.float64 or not tau_a.flags.c_contiguous:
+            tau_a = np.ascontiguousarray(tau_a, float)
+        if record and self._joints:
+            self._from_joints(self.q, self.task_x)
+        ok = self.handle.step(tau_a, record)
+        if record:
+            self._from_pose(self.frame_pose, self.task_x)
+        self.t_end = t + self.substeps * self.h
+        return ok
+
+    def bare_step_seconds(self, repeat: int) -> float:
+        """Mean wall time [s] of one constraintDynamics + integrate called from C++ at the current state
+        (the floor of a plant step, free of Python's per-call cost)."""
+        return self.handle.bare_step_seconds(repeat)
+
+
+def bare_step_seconds(robot, q, v, h: float, settings: ForwardDynamicsSettings | None = None,
+                      repeat: int = 2000) -> float | None:
+    """`CompiledPlantStep.bare_step_seconds` for `robot` at (q, v) with step h [s] (on copies of q, v;
+    constrained-dynamics `settings`, default ForwardDynamicsSettings()); None when the compiled code is
+    unavailable."""
+    mod = native.load()
+    if mod is None:
+        return None
+    plant = Plant(robot, settings or ForwardDynamicsSettings())
+    step = CompiledPlantStep(mod, plant, SimulationOptions(), np.array(q, float), np.array(v, float), h, None)
+    return step.bare_step_seconds(repeat)
+
+
+class CompiledLoop:
+    """The compiled closed loop (parallel_dyn.native ClosedLoop) bound to a run's arrays: the same
+    sensors, law, plant and logs as the loop of loop.py, over segments of periods (`run(k0, k1)` ->
+    -1 or the period at whose end the state diverged)."""
+
+    SNAP_EVERY = 100  # closure residual logged every SNAP_EVERY logged periods, as in the Python loop
+
+    def __init__(self, step: CompiledPlantStep, law, robot, L: dict, controller, t_ref, ref_qa, ref_va, ref_aa,
+                 tau_ff, noise, encoders, qm_prev, vm, o: SimulationOptions, n_log: int):
+        c = lambda a: None if a is None else np.ascontiguousarray(a, float)  # noqa: E731
+        reader = kinematics.task_reader(robot)
+        live = controller.signals(copy=False)  # the law's own arrays, which the C++ law writes
+        self.sig_logs = {n: np.empty((n_log,) + np.shape(a)) for n, a in live.items()}
+        self.q_snap = np.empty(((n_log + self.SNAP_EVERY - 1) // self.SNAP_EVERY, robot.nq))
+        self.L = L
+        arrays = {"t": c(t_ref), "ref_qa": c(ref_qa), "ref_va": c(ref_va), "ref_aa": c(ref_aa), "tau_ff": c(tau_ff),
+                  "noise": noise, "qa": L["qa"], "va": L["va"], "qa_meas": L["qa_meas"], "va_meas": L["va_meas"],
+                  "tau": L["tau"], "x": L["x"], "q": L.get("q"), "v": L.get("v"), "q_snap": self.q_snap,
+                  "resolution": c(encoders.resolution), "qm_prev": c(qm_prev).copy(), "vm": c(vm).copy(),
+                  "signals": [(live[n], self.sig_logs[n]) for n in self.sig_logs]}
+        scalars = {"n_task": robot.n_task, "dt": float(o.dt_control), "alpha": float(encoders.alpha),
+                   "difference": bool(encoders.difference), "quantize": bool(encoders.quantize),
+                   "log_every": int(o.log_every), "snap_every": self.SNAP_EVERY,
+                   "idx_qa": [int(i) for i in robot.idx_qa], "idx_va": [int(i) for i in robot.idx_va],
+                   "task_pos": [(int(a), int(b)) for a, b in zip(reader.pos_out, reader.pos_src)],
+                   "task_rot": [(int(a), int(b)) for a, b in zip(reader.rot_out, reader.rot_src)],
+                   "task_joint": [(int(a), int(b), float(s)) for a, b, s in
+                                  zip(reader.joint_out, reader.joint_q, reader.joint_scale)]}
+        self._arrays = arrays  # the C++ loop holds buffers of these; keep them alive with it
+        self.handle = native.load().ClosedLoop(step.handle, law, arrays, scalars)
+        self.run = self.handle.run
+
+    def closure_residuals(self, robot, rd):
+        """Fill the log's closure residual from the configurations the loop kept."""
+        res = self.L["closure_residual"]
+        for j, q in enumerate(self.q_snap):
+            res[j * self.SNAP_EVERY] = np.linalg.norm(closure.residual(robot, rd, q))

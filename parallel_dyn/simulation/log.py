@@ -1,0 +1,71 @@
+"""A simulation's record: `SimulationLog` (signals and metadata; saved as an npz numpy reads), `load_log`,
+and the metadata it carries."""
+from __future__ import annotations
+
+import dataclasses
+import json
+import platform
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+
+@dataclass
+class SimulationLog:
+    """Every logged signal, one row per logged control step, plus metadata. `save()` writes an npz
+    that numpy reads directly (`np.load(path)`; metadata as a JSON string in 'metadata')."""
+
+    t: np.ndarray
+    signals: dict
+    metadata: dict
+
+    def __getitem__(self, key):
+        return self.t if key == "t" else self.signals[key]
+
+    def save(self, path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path, t=self.t, metadata=json.dumps(self.metadata, default=_jsonable), **self.signals)
+        return path
+
+
+def load_log(path) -> SimulationLog:
+    """The log that `SimulationLog.save` wrote to `path`."""
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(str(z["metadata"]))
+        return SimulationLog(z["t"], {k: z[k] for k in z.files if k not in ("t", "metadata")}, meta)
+
+
+def _jsonable(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if dataclasses.is_dataclass(o):
+        return dataclasses.asdict(o)
+    if callable(o):
+        return getattr(o, "__name__", repr(o))
+    return repr(o)
+
+
+def versions() -> dict:
+    """Versions of the packages a result depends on, for a log's metadata."""
+    from .. import __version__
+    return {"parallel_dyn": __version__, "pinocchio": pin.__version__, "numpy": np.__version__,
+            "python": platform.python_version()}
+
+
+def run_metadata(plant, controller, o, wall: float, engine: str, duration: float) -> dict:
+    """A run's metadata (JSON-ready): robot, controller and parameters, options (callables by name),
+    seed, versions, wall time [s], engine, real-time factor, joint and task names."""
+    meta = {"robot": plant.name, "controller": controller.name, "controller_params": controller.params,
+            "options": {k: v for k, v in dataclasses.asdict(o).items()
+                        if k not in ("disturbance", "extra_sensors", "task_wrench")},
+            "disturbance": _jsonable(o.disturbance) if o.disturbance else None,
+            "task_wrench": _jsonable(o.task_wrench) if o.task_wrench else None,
+            "seed": o.seed, "versions": versions(), "wall_time_s": wall, "engine": engine,
+            "real_time_factor": duration / wall if wall > 0 else float("inf"),
+            "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
+    return json.loads(json.dumps(meta, default=_jsonable))

@@ -1,0 +1,127 @@
+"""What a simulation is asked to do: `SimulationOptions` and its parts (`Sensors`, `Friction`, `Payload`),
+and their validation."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..dynamics import PROXIMAL
+from ..errors import InputError
+from ..robot import Robot
+
+
+@dataclass
+class Friction:
+    """Joint friction tau_f = Fv v + Fc sign(v) (spec 02 eq 68 form), per velocity coordinate.
+
+    `viscous` [N s/m or N m s/rad] and `coulomb` [N or N m] are (nv,) arrays. sign() is smoothed as
+    tanh(v / v_smooth) so the explicit integrator does not chatter around v = 0.
+    """
+
+    viscous: np.ndarray
+    coulomb: np.ndarray
+    v_smooth: float = 1e-3
+
+    @classmethod
+    def for_robot(cls, robot: Robot, actuated=(0.0, 0.0), passive=(0.0, 0.0), passive_joints=None, v_smooth=1e-3):
+        """Friction (Fv, Fc) on the actuated joints and on the named passive 1-DOF joints (default: none)."""
+        fv, fc = np.zeros(robot.nv), np.zeros(robot.nv)
+        fv[robot.idx_va], fc[robot.idx_va] = actuated
+        for name in passive_joints or ():
+            i = robot.joint_v_index(name)
+            fv[i], fc[i] = passive
+        return cls(fv, fc, v_smooth)
+
+    def __call__(self, v):
+        return self.viscous * v + self.coulomb * np.tanh(v / self.v_smooth)
+
+
+@dataclass
+class Sensors:
+    """Actuated-joint sensors.
+
+    counts_per_rev: encoder counts per revolution (None = exact positions); prismatic joints use
+    `counts_per_m`. velocity: 'exact' or 'difference' (backward difference of the measured positions
+    through a first-order low-pass of `velocity_cutoff_hz`). noise_std: white noise on positions [rad or m].
+    """
+
+    counts_per_rev: float | None = None
+    counts_per_m: float | None = None
+    velocity: str = "exact"
+    velocity_cutoff_hz: float = 500.0
+    noise_std: float = 0.0
+
+
+@dataclass
+class Payload:
+    """A rigid payload added to the task link at `time` [s]: mass [kg], inertia about its CoM
+    (3x3, link frame) [kg m^2], CoM in the link frame [m]."""
+
+    time: float
+    mass: float
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+    com: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+@dataclass
+class SimulationOptions:
+    """How `simulate` runs: control period and integration, plant additions (limits, friction,
+    disturbances, payload), sensors, constrained-dynamics settings, engine, logging."""
+
+    dt_control: float = 1e-4  # controller period [s] (zero-order hold)
+    substeps: int = 1  # integration steps per control period
+    torque_limit: float | np.ndarray | None = None  # |tau_a| <= limit [N m or N]
+    friction: Friction | None = None
+    sensors: Sensors = field(default_factory=Sensors)
+    disturbance: Callable | None = None  # t -> joint efforts (nv,) added to the plant
+    task_wrench: Callable | None = None  # t -> external wrench (force [N], moment [N m]) (6,) on the task
+    # link at its frame origin, world-aligned axes (a push on the platform, a tool force)
+    extra_sensors: Callable | None = None  # (q, v) -> dict given to the controller as Measurement.extra
+    payload: Payload | None = None
+    # Closure drift correction (Kp [1/s^2], Kd [1/s]), critically damped; at dt = 1e-4 it holds the
+    # closure error of a 27-velocity, 24-closure-row robot near 2e-7 m with no measurable effect on tracking (compared with 1e2..1e6).
+    baumgarte: tuple = (1e4, 200.0)
+    # Project (q, v) back onto the closure manifold after every control period (minimal-norm
+    # Gauss-Newton on q, then v -= J^+ J v): removes the integrator's closure drift that Baumgarte only
+    # damps. Costs ~0.1 ms per projection: for slow control rates (5 ms), not 10 kHz.
+    project: bool = False
+    proximal: tuple = PROXIMAL  # constraintDynamics' proximal solver: (abs., rel. accuracy, mu, max_iter)
+    # "python": the loop of `simulate` (loop.py). "native": parallel_dyn.native's C++ (the same
+    # operations, built on first use): the plant's control period always, and the whole loop (sensors,
+    # law, logs) when the controller has a C++ law (parallel_dyn.native.laws) and no Python callable
+    # runs every period (extra_sensors) and no projection is asked for. "auto": native when it can be
+    # built and no Python callable acts inside a period (disturbance, task_wrench), else python. Which
+    # options each compiled engine honours or refuses: engines.py. The log's metadata "engine" says
+    # which ran: python, native (plant step only) or native-loop.
+    engine: str = "auto"
+    v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
+    seed: int = 0
+    log_every: int = 1  # log one control step in `log_every`
+    log_state: bool = True  # also log the full plant state q (nq), v (nv)
+
+
+def check_options(o: SimulationOptions):
+    """Raise InputError naming the first invalid option."""
+    def bad(what):
+        raise InputError(f"SimulationOptions.{what}")
+    if not o.dt_control > 0:
+        bad(f"dt_control must be > 0, got {o.dt_control}")
+    if int(o.substeps) < 1 or int(o.log_every) < 1:
+        bad(f"substeps and log_every must be >= 1, got {o.substeps}, {o.log_every}")
+    if o.torque_limit is not None and not np.all(np.asarray(o.torque_limit, float) > 0):
+        bad(f"torque_limit must be > 0, got {o.torque_limit}")
+    s = o.sensors
+    if not s.velocity_cutoff_hz > 0 or s.noise_std < 0:
+        bad(f"sensors: velocity_cutoff_hz must be > 0 and noise_std >= 0, got {s.velocity_cutoff_hz}, {s.noise_std}")
+    for name in ("counts_per_rev", "counts_per_m"):
+        c = getattr(s, name)
+        if c is not None and not c > 0:
+            bad(f"sensors.{name} must be > 0 (or None for exact sensing), got {c}")
+    if s.velocity not in ("exact", "difference"):
+        bad(f"sensors.velocity must be 'exact' or 'difference', got {s.velocity!r}")
+    if o.friction is not None and not o.friction.v_smooth > 0:
+        bad(f"friction.v_smooth must be > 0, got {o.friction.v_smooth}")
+    if o.engine not in ("auto", "native", "python"):
+        bad(f"engine must be 'auto', 'native' or 'python', got {o.engine!r}")

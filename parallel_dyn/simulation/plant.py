@@ -1,0 +1,112 @@
+"""The simulated plant: a private copy of the robot's model with its constraints set up for
+`pin.constraintDynamics`, and one control period of it in Python (the definition that the compiled
+plant step of parallel_dyn.native follows operation by operation).
+
+Plant equations: M a + b = S^T sat(tau_a) - tau_friction(v) + tau_ext(t) + J_c^T lam (closures), with
+Baumgarte drift correction inside the KKT solve; semi-implicit Euler v+ = v + h a, q+ = q (+) h v+.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .. import closure, kinematics
+from ..dynamics import ForwardDynamicsSettings, init_constraint_dynamics
+from ..errors import InputError
+from ..robot import Robot, copy_rigid_constraint_models
+from .options import Payload, SimulationOptions
+
+
+class Plant:
+    """A run's plant: `model` (a private copy: a payload edits its inertias), `data`, the constraint
+    models with the Baumgarte gains of `settings`, their datas and the proximal settings."""
+
+    def __init__(self, robot: Robot, settings: ForwardDynamicsSettings):
+        self.robot = robot
+        self.model = pin.Model(robot.model)
+        self.data = self.model.createData()
+        self.constraint_models = copy_rigid_constraint_models(robot)
+        self.constraint_datas, self.prox = init_constraint_dynamics(self.model, self.data, self.constraint_models,
+                                                                    settings)
+
+    def check_mass_matrix(self, q):
+        """Raise InputError when the tree's mass matrix at q is singular: such a model can serve as a
+        controller's nominal model, not as a plant."""
+        if np.linalg.eigvalsh(pin.crba(self.model, self.data, q)).min() <= 1e-12:
+            raise InputError(f"{self.robot.name}: the tree's mass matrix is singular (massless bodies such as "
+                             f"the simplified forearms); this model can serve as a controller's nominal model, "
+                             f"not as a plant")
+
+    def add_payload(self, payload: Payload):
+        """Add `payload` to this plant's model (from now on)."""
+        add_payload(self.model, self.robot, payload)
+
+
+def add_payload(model: pin.Model, robot: Robot, payload: Payload):
+    """Add the rigid `payload` (mass [kg], inertia about its CoM [kg m^2] and CoM [m] in the task link's
+    frame) to the inertia of the joint that carries `robot`'s task frame, in `model` (edited in place:
+    pass a copy to keep the robot's own model)."""
+    f = robot.model.frames[robot.task_frame_id]
+    Y = pin.Inertia(payload.mass, np.asarray(payload.com, float), np.asarray(payload.inertia, float))
+    model.inertias[f.parentJoint] = model.inertias[f.parentJoint] + f.placement.act(Y)
+
+
+class PythonPlantStep:
+    """One control period of the plant in Python, on the state arrays q, v (updated in place):
+    saturation, friction, disturbance and task wrench, `constraintDynamics` and semi-implicit Euler for
+    every substep. After `step`: `tau_applied` (the saturated efforts), `task_x` (task coordinates at the
+    period's start, when recorded) and `t_end` [s]."""
+
+    def __init__(self, plant: Plant, o: SimulationOptions, q, v, h: float, limit):
+        robot = plant.robot
+        self.plant, self.q, self.v, self.h = plant, q, v, h
+        self.substeps, self.v_max = o.substeps, o.v_max
+        self.friction, self.disturbance, self.task_wrench = o.friction, o.disturbance, o.task_wrench
+        self.limit, self.neg_limit = limit, None if limit is None else -limit
+        self.ia = robot.idx_va
+        self.tau_full = np.zeros(plant.model.nv)
+        self.tau_applied = np.zeros(robot.n_act)
+        self.task_x = np.zeros(robot.n_task)
+        self.read_task = kinematics.task_reader(robot)
+        self.t_end = 0.0
+
+    def step(self, tau_a, record: bool, t: float) -> bool:
+        """Hold tau_a over the period that starts at t [s]; False when v diverged (non-finite, or
+        |v|_inf > v_max), the state then left as computed for the caller's message."""
+        p = self.plant
+        m, d, cms, cds, prox = p.model, p.data, p.constraint_models, p.constraint_datas, p.prox
+        if self.limit is not None:  # (np.clip costs several times more on short vectors)
+            tau_a = np.minimum(np.maximum(tau_a, self.neg_limit), self.limit)
+        self.tau_applied[:] = tau_a
+        self.tau_full[self.ia] = tau_a
+        q, v, h = self.q, self.v, self.h
+        friction, disturbance, task_wrench = self.friction, self.disturbance, self.task_wrench
+        for sub in range(self.substeps):
+            tau = self.tau_full
+            if friction is not None:
+                tau = tau - friction(v)
+            if disturbance is not None:
+                tau = tau + disturbance(t)
+            if task_wrench is not None:  # tau_ext = J^T F, J the task frame's world-aligned Jacobian
+                Jf = pin.computeFrameJacobian(m, d, q, p.robot.task_frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+                tau = tau + Jf.T @ np.asarray(task_wrench(t), float)
+            a = pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox)
+            if record and sub == 0:  # constraintDynamics left the placements of q in d
+                self.read_task(m, d, q, self.task_x)
+            v = v + h * a
+            q = pin.integrate(m, q, h * v)
+            t += h
+        self.q[:], self.v[:], self.t_end = q, v, t
+        # |v|_inf <= |v|_2: one dot product clears the common case; NaN fails the comparison
+        return v.dot(v) <= self.v_max ** 2 or (np.isfinite(v).all() and np.abs(v).max() <= self.v_max)
+
+
+def project_state(robot: Robot, rd, q, v, iterations: int = 2):
+    """(q, v) moved to the nearest closure-consistent state (minimal-norm corrections; q [rad or m],
+    v [rad/s or m/s])."""
+    for _ in range(iterations):
+        r, J = closure.residual_and_jacobian(robot, rd, q)
+        q = pin.integrate(robot.model, q, -np.linalg.lstsq(J, r, rcond=1e-10)[0])
+    _, J = closure.residual_and_jacobian(robot, rd, q)
+    v = v - np.linalg.lstsq(J, J @ v, rcond=1e-10)[0]
+    return q, v
