@@ -60,16 +60,10 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
 
 def _bare_cpp_us(r, rd, q, v, dt, repeat=2000):
     """constraintDynamics + integrate called from C++ (parallel_dyn.native) [us], None without it:
-    the floor of one step, free of Python's per-call cost."""
-    from . import native
-    from .simulation import _NativeStepper
-    mod = native.load()
-    if mod is None:
-        return None
-    cds = pin.StdVec_RigidConstraintData([cm.createData() for cm in rd.rigid_constraint_models])
-    stepper = _NativeStepper(mod, r, r.model, r.model.createData(), rd.rigid_constraint_models, cds, rd.prox,
-                             q.copy(), v.copy(), dt, 1, 1e3, None, None)
-    return 1e6 * min(stepper._c.bare_step_seconds(repeat) for _ in range(5))
+    the floor of one step, free of Python's per-call cost (rd's forward-dynamics settings)."""
+    from .simulation import bare_step_seconds
+    times = [bare_step_seconds(r, q, v, dt, rd.fd_settings, repeat) for _ in range(5)]
+    return None if times[0] is None else 1e6 * min(times)
 
 
 def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = None, repeat: int = 3) -> dict:
