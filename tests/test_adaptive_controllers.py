@@ -1,4 +1,4 @@
-"""Adaptive controllers (parallel_dyn.controllers.adaptive) on simulated plants.
+"""Adaptive controllers (parallel_dyn.controllers: adaptive_computed_torque, desired_compensation, slotine_li, mrac_adaptive_pd) on simulated plants.
 
 Plants, simulated here with the torque held over each control period (ZOH, 1 kHz) and semi-implicit
 Euler at 1e-4 s:

@@ -88,13 +88,14 @@ def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
 
 
 class CompiledPlantStep:
-    """The compiled plant step (parallel_dyn.native PlantStepper) on a run's plant and state arrays,
-    with `PythonPlantStep`'s interface: step(tau_a, record, t) -> ok, tau_applied, task_x, t_end."""
+    """The compiled plant step (parallel_dyn.native PlantStepper) on a run's plant, with
+    `PythonPlantStep`'s interface: step(tau_a, x_out, t) -> ok, q, v (updated in place), set_state,
+    tau_applied, t_end."""
 
     def __init__(self, mod, plant: Plant, o: SimulationOptions, q, v, h: float, limit):
         robot = plant.robot
-        self.q = q
-        self.tau_applied, self.frame_pose, self.task_x = np.zeros(robot.n_act), np.zeros(12), np.zeros(robot.n_task)
+        self.q, self.v = q, v
+        self.tau_applied, self.frame_pose = np.zeros(robot.n_act), np.zeros(12)
         self.handle = mod.PlantStepper(plant.model, plant.data, plant.constraint_models, plant.constraint_datas,
                                        plant.prox, q, v, self.tau_applied, self.frame_pose,
                                        [int(i) for i in robot.idx_va], h, o.substeps, int(robot.task_frame_id),
@@ -106,22 +107,32 @@ class CompiledPlantStep:
         else:
             self.handle.set_friction(np.ascontiguousarray(f.viscous, float), np.ascontiguousarray(f.coulomb, float),
                                      float(f.v_smooth))
-        self.substeps, self.h, self.t_end = o.substeps, h, 0.0
+        self.substeps, self.h, self._t = o.substeps, h, 0.0
         reader = kinematics.task_reader(robot)
         self._from_pose, self._from_joints, self._joints = reader.from_pose, reader.from_joints, bool(reader.joint_out.size)
 
-    def step(self, tau_a, record: bool, t: float) -> bool:
+    def step(self, tau_a, x_out, t: float) -> bool:
         """As PythonPlantStep.step (the task's joint coordinates read from q before the step, the
         pose ones from the placement the step records)."""
         if type(tau_a) is not np.ndarray or tau_a.dtype != np.float64 or not tau_a.flags.c_contiguous:
             tau_a = np.ascontiguousarray(tau_a, float)
-        if record and self._joints:
-            self._from_joints(self.q, self.task_x)
-        ok = self.handle.step(tau_a, record)
-        if record:
-            self._from_pose(self.frame_pose, self.task_x)
-        self.t_end = t + self.substeps * self.h
+        self._t = t
+        if x_out is None:
+            return self.handle.step(tau_a, False)
+        if self._joints:
+            self._from_joints(self.q, x_out)
+        ok = self.handle.step(tau_a, True)
+        self._from_pose(self.frame_pose, x_out)
         return ok
+
+    @property
+    def t_end(self) -> float:
+        """The end [s] of the last period stepped."""
+        return self._t + self.substeps * self.h
+
+    def set_state(self, q, v):
+        """Continue from (q, v) (copied into the arrays the compiled step holds)."""
+        self.q[:], self.v[:] = q, v
 
     def bare_step_seconds(self, repeat: int) -> float:
         """Mean wall time [s] of one constraintDynamics + integrate called from C++ at the current state

@@ -43,7 +43,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     if q0 is None:
         guess = ref.q[0] if getattr(ref, "q", None) is not None else None
         q0 = kinematics.complete_configuration(robot, rd, ref.qa[0], q_guess=guess)
-    q = np.array(vector(q0, robot.nq, "q0"), float)  # own arrays, updated in place by the plant step
+    q = np.array(vector(q0, robot.nq, "q0"), float)  # own arrays: the compiled plant step updates them in place
     v = np.array(kinematics.velocity_map(robot, rd, q) @ ref.va[0] if v0 is None else vector(v0, robot.nv, "v0"), float)
     plant.check_mass_matrix(q)
     h = o.dt_control / o.substeps
@@ -141,14 +141,17 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
                     sig_logs = {n: np.empty((n_log,) + np.shape(s)) for n, s in sig.items()}
                 for n, s in sig.items():
                     sig_logs[n][i] = s
-        # --- plant (q, v updated in place)
-        ok = plant_step(tau_a, logging, t)
+        # --- plant
+        ok = plant_step(tau_a, log_x[i] if logging else None, t)
+        q, v = step.q, step.v
         if logging:
-            log_tau[i], log_x[i] = step.tau_applied, step.task_x
+            log_tau[i] = step.tau_applied
         if not ok:
             _diverged(robot, controller, v, step.t_end, o.v_max, log_qa[k // log_every])
         if project:
-            q[:], v[:] = project_state(robot, rd, q, v)
+            q, v = project_state(robot, rd, q, v)
+            step.set_state(q, v)
+            q, v = step.q, step.v
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)

@@ -52,32 +52,34 @@ def add_payload(model: pin.Model, robot: Robot, payload: Payload):
 
 
 class PythonPlantStep:
-    """One control period of the plant in Python, on the state arrays q, v (updated in place):
-    saturation, friction, disturbance and task wrench, `constraintDynamics` and semi-implicit Euler for
-    every substep. After `step`: `tau_applied` (the saturated efforts), `task_x` (task coordinates at the
-    period's start, when recorded) and `t_end` [s]."""
+    """One control period of the plant in Python: saturation, friction, disturbance and task wrench,
+    `constraintDynamics` and semi-implicit Euler for every substep. The state is `q`, `v` (new arrays
+    after each step; `set_state` replaces them); after `step`: `tau_applied` (the saturated efforts
+    [N m or N]) and `t_end` [s]."""
 
     def __init__(self, plant: Plant, o: SimulationOptions, q, v, h: float, limit):
         robot = plant.robot
-        self.plant, self.q, self.v, self.h = plant, q, v, h
-        self.substeps, self.v_max = o.substeps, o.v_max
+        self.m, self.d, self.cms, self.cds, self.prox = (plant.model, plant.data, plant.constraint_models,
+                                                          plant.constraint_datas, plant.prox)
+        self.frame = robot.task_frame_id
+        self.q, self.v, self.h = q, v, h
+        self.substeps, self.v_max, self.v_max2 = o.substeps, o.v_max, o.v_max ** 2
         self.friction, self.disturbance, self.task_wrench = o.friction, o.disturbance, o.task_wrench
         self.limit, self.neg_limit = limit, None if limit is None else -limit
         self.ia = robot.idx_va
         self.tau_full = np.zeros(plant.model.nv)
-        self.tau_applied = np.zeros(robot.n_act)
-        self.task_x = np.zeros(robot.n_task)
+        self.tau_applied = None
         self.read_task = kinematics.task_reader(robot)
         self.t_end = 0.0
 
-    def step(self, tau_a, record: bool, t: float) -> bool:
-        """Hold tau_a over the period that starts at t [s]; False when v diverged (non-finite, or
-        |v|_inf > v_max), the state then left as computed for the caller's message."""
-        p = self.plant
-        m, d, cms, cds, prox = p.model, p.data, p.constraint_models, p.constraint_datas, p.prox
+    def step(self, tau_a, x_out, t: float) -> bool:
+        """Hold tau_a over the period that starts at t [s], writing the task coordinates at its start
+        into x_out (n_task,) unless it is None; False when v diverged (non-finite, or |v|_inf > v_max),
+        the state then left as computed for the caller's message."""
+        m, d, cms, cds, prox = self.m, self.d, self.cms, self.cds, self.prox
         if self.limit is not None:  # (np.clip costs several times more on short vectors)
             tau_a = np.minimum(np.maximum(tau_a, self.neg_limit), self.limit)
-        self.tau_applied[:] = tau_a
+        self.tau_applied = tau_a
         self.tau_full[self.ia] = tau_a
         q, v, h = self.q, self.v, self.h
         friction, disturbance, task_wrench = self.friction, self.disturbance, self.task_wrench
@@ -88,17 +90,21 @@ class PythonPlantStep:
             if disturbance is not None:
                 tau = tau + disturbance(t)
             if task_wrench is not None:  # tau_ext = J^T F, J the task frame's world-aligned Jacobian
-                Jf = pin.computeFrameJacobian(m, d, q, p.robot.task_frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+                Jf = pin.computeFrameJacobian(m, d, q, self.frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
                 tau = tau + Jf.T @ np.asarray(task_wrench(t), float)
             a = pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox)
-            if record and sub == 0:  # constraintDynamics left the placements of q in d
-                self.read_task(m, d, q, self.task_x)
+            if x_out is not None and sub == 0:  # constraintDynamics left the placements of q in d
+                self.read_task(m, d, q, x_out)
             v = v + h * a
             q = pin.integrate(m, q, h * v)
             t += h
-        self.q[:], self.v[:], self.t_end = q, v, t
+        self.q, self.v, self.t_end = q, v, t
         # |v|_inf <= |v|_2: one dot product clears the common case; NaN fails the comparison
-        return v.dot(v) <= self.v_max ** 2 or (np.isfinite(v).all() and np.abs(v).max() <= self.v_max)
+        return v.dot(v) <= self.v_max2 or (np.isfinite(v).all() and np.abs(v).max() <= self.v_max)
+
+    def set_state(self, q, v):
+        """Continue from (q, v)."""
+        self.q, self.v = q, v
 
 
 def project_state(robot: Robot, rd, q, v, iterations: int = 2):
