@@ -105,17 +105,18 @@ def _interface(props: dict, target: str, prop: str, seen=None) -> list[str]:
     """The usage requirement `prop` (INTERFACE_COMPILE_DEFINITIONS, INTERFACE_INCLUDE_DIRECTORIES) of
     `target` and of the targets it links, CMake's `$<TARGET_PROPERTY:t,p>` resolved; targets declared
     elsewhere (Boost's) are skipped. Other generator expressions are refused rather than guessed."""
-    seen = set() if seen is None else seen
-    if target in seen or target not in props:
+    seen = set() if seen is None else seen  # (target, property) pairs already collected
+    if (target, prop) in seen or target not in props:
         return []
-    seen.add(target)
+    seen.add((target, prop))
     out = []
     for item in filter(None, props[target].get(prop, "").split(";")):
         m = re.fullmatch(r"\$<TARGET_PROPERTY:([^,>]+),(\w+)>", item)
         if m:
             out += _interface(props, m[1], m[2], seen)
         elif "$<" in item:
-            raise NativeBuildError(f"parallel_dyn.native: cannot read {prop} of {target}: generator expression {item!r}")
+            raise NativeBuildError(f"parallel_dyn.native: cannot read {prop} of {target}: "
+                                   f"generator expression {item!r}")
         else:
             out.append(item)
     for dep in props[target].get("INTERFACE_LINK_LIBRARIES", "").split(";"):

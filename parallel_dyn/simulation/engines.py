@@ -109,7 +109,8 @@ class CompiledPlantStep:
                                      float(f.v_smooth))
         self.substeps, self.h, self._t = o.substeps, h, 0.0
         reader = kinematics.task_reader(robot)
-        self._from_pose, self._from_joints, self._joints = reader.from_pose, reader.from_joints, bool(reader.joint_out.size)
+        self._from_pose, self._from_joints = reader.from_pose, reader.from_joints
+        self._joints = bool(reader.joint_out.size)
 
     def step(self, tau_a, x_out, t: float) -> bool:
         """As PythonPlantStep.step (the task's joint coordinates read from q before the step, the

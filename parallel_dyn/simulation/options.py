@@ -81,7 +81,8 @@ class SimulationOptions:
     extra_sensors: Callable | None = None  # (q, v) -> dict given to the controller as Measurement.extra
     payload: Payload | None = None
     # Closure drift correction (Kp [1/s^2], Kd [1/s]), critically damped; at dt = 1e-4 it holds the
-    # closure error of a 27-velocity, 24-closure-row robot near 2e-7 m with no measurable effect on tracking (compared with 1e2..1e6).
+    # closure error of a 27-velocity, 24-closure-row robot near 2e-7 m with no measurable effect on
+    # tracking (compared with 1e2..1e6).
     baumgarte: tuple = (1e4, 200.0)
     # Project (q, v) back onto the closure manifold after every control period (minimal-norm
     # Gauss-Newton on q, then v -= J^+ J v): removes the integrator's closure drift that Baumgarte only
