@@ -3,11 +3,12 @@ from __future__ import annotations
 
 import json
 import timeit
+from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
 
-from . import closure, dynamics, kinematics
+from . import closure, dynamics, kinematics, registry
 from .robot import load, robots
 
 
@@ -66,46 +67,7 @@ def _bare_cpp_us(r, rd, q, v, dt, repeat=2000):
     return None if times[0] is None else 1e6 * min(times)
 
 
-def veloce_extended_l1_rtf(duration: float = 1.0, bare_calls_us: float | None = None, repeat: int = 3) -> dict:
-    """Real-time factor (simulated s per wall s) of the 10 kHz Veloce closed loop with extended L1,
-    in the veloce-l1 reproduction setup (full plant, friction, payload, encoders); reference sampling
-    and feed-forward precomputation excluded (they are done once per trajectory). Best of `repeat`
-    runs per configuration (the machine's load only ever slows a run down); engine 'auto' (the
-    compiled loop) and engine='python' with the Python law, i.e. the code before parallel_dyn.native."""
-    from . import controllers as ctl, simulation as S, trajectories
-    from .nominal import veloce_book_feedforward
-    from .studies import veloce_l1
-    robot = load("veloce")
-    dt = 1e-4
-    times = np.arange(int(round(duration / dt))) * dt
-    ref = trajectories.sample_actuated(robot, robot.create_data(), trajectories.get("veloce", "pick-and-place"), times)
-    ref.tau_ff = veloce_book_feedforward(ref)
-    opts = veloce_l1.plant_options(robot, veloce_l1.PlantSetup(), dt)
-    out = {}
-    for engine in ("python", "auto"):
-        opts.engine = engine
-        for log_state in (True, False):
-            opts.log_state = log_state
-            c = ctl.create("extended_l1", None, 4, dt, veloce_l1._NoModel())
-            if engine == "python":
-                c.use_native = False  # the Python definition of the law too
-            rtf = []
-            for _ in range(repeat):
-                log = S.simulate(robot, c, ref, opts)
-                rtf.append(log.metadata["real_time_factor"])
-            key = ("rtf_log_state" if log_state else "rtf") + ("_python" if engine == "python" else "")
-            out[key] = max(rtf)
-        if engine == "auto":
-            out["engine"] = log.metadata["engine"]
-    out["step_us"] = 1e6 * dt / out["rtf"]
-    out["step_us_python"] = 1e6 * dt / out["rtf_python"]
-    out["bare_calls_us"] = bare_calls_us or _bare_calls_us(core_timings("veloce"))  # one of each per control step
-    out["ratio"] = out["step_us"] / out["bare_calls_us"]
-    out["rtf_bound"] = 1e6 * dt / out["bare_calls_us"]  # if everything but Pinocchio cost nothing
-    return out
-
-
-def _bare_calls_us(timings: dict) -> float:
+def bare_calls_us(timings: dict) -> float:
     """The Pinocchio calls of one simulation step: constraintDynamics + integrate [us]."""
     return timings["constraintDynamics_us"] + timings["integrate_us"]
 
@@ -115,8 +77,6 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repe
     """One full simulation step (controller + constrained dynamics + integration + logging) against
     the bare Pinocchio calls it makes (constraintDynamics + integrate), both medians measured in this
     process (bare_calls_us: already measured by `core_timings`). engine: SimulationOptions.engine."""
-    from types import SimpleNamespace
-
     from . import controllers as ctl, simulation as S
     r = load(name)
     rd = r.create_data()
@@ -130,56 +90,18 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repe
     for _ in range(repeat):
         log = S.simulate(r, c, ref, opts, q0=q, v0=np.zeros(r.nv))
         per_step.append(1e6 * log.metadata["wall_time_s"] / steps)
-    bare = bare_calls_us or _bare_calls_us(core_timings(name))
+    bare = bare_calls_us or bare_calls_us(core_timings(name))
     step_us = float(np.median(per_step))
     return {"robot": name, "controller": controller, "full_step_us": step_us, "bare_calls_us": bare,
             "ratio": step_us / bare, "engine": log.metadata["engine"]}
 
 
-def gough_stewart_id_rate(samples: int = 200) -> float:
-    """Inverse-dynamics samples per second along the Tsai trajectory 1 (IK + maps + ID per sample)."""
-    import time
-
-    from . import trajectories
-    r = load("gough_stewart")
-    rd = r.create_data()
-    tr = trajectories.get("gough_stewart", "tsai-constant-orientation")
-    ts = tr.times(samples)
-    t0 = time.perf_counter()
-    for t in ts:
-        dynamics.inverse_dynamics_task(r, rd, *tr(t))
-    return samples / (time.perf_counter() - t0)
-
-
-def study_scaling(runs: int = 4, workers=(1, 2)) -> dict:
-    """Throughput of the extended-CTC study runner (Dask LocalCluster) with each number of workers:
-    `runs` x levels (0, 100) x configurations (1, 4), 3.5 s runs, each in a fresh output directory.
-    Also checks that every worker count gives the same numbers."""
-    import tempfile
-    import time
-
-    from .studies.extended_ctc_study import run_study
-    out, first = {"runs": 4 * runs, "workers": {}}, None
-    for w in workers:
-        with tempfile.TemporaryDirectory() as tmp:
-            t0 = time.perf_counter()
-            summary = run_study(runs=runs, levels=(0, 100), configs=("1", "4"), workers=w, out=tmp, progress=False)
-            wall = time.perf_counter() - t0
-        out["workers"][str(w)] = {"wall_s": wall, "runs_per_s": 4 * runs / wall}
-        means = {c: d["iae_pos"] + d["iae_ori"] for c, d in summary["configs"].items()}
-        first = first or means
-        out["workers"][str(w)]["same_results"] = means == first
-    base = out["workers"][str(workers[0])]["wall_s"]
-    for w in workers:
-        out["workers"][str(w)]["speedup"] = base / out["workers"][str(w)]["wall_s"]
-    return out
-
-
 def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     """`parallel-dyn bench`: the per-robot table (bare Pinocchio calls, closure solve, inverse
-    dynamics, full step and its ratio to the bare calls, MuJoCo), the Veloce 10 kHz extended-L1
-    real-time factor, the Gough-Stewart inverse-dynamics rate and, with scaling_runs > 0, the study
-    runner's throughput with 1 and 2 workers."""
+    dynamics, full step and its ratio to the bare calls, MuJoCo), then each benched robot's registered
+    benchmarks (robot.yaml `benchmarks`: fn(timings, options) -> dict with a 'summary' line, or None
+    to skip; options.study_scaling = scaling_runs, the runs per configuration of a study-scaling
+    measurement, 0 = none)."""
     import sys
 
     from tqdm import tqdm
@@ -190,8 +112,8 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
         row = core_timings(n)
         try:
-            py = full_step_timings(n, bare_calls_us=_bare_calls_us(row), engine="python")
-            row.update(full_step_timings(n, bare_calls_us=_bare_calls_us(row)))
+            py = full_step_timings(n, bare_calls_us=bare_calls_us(row), engine="python")
+            row.update(full_step_timings(n, bare_calls_us=bare_calls_us(row)))
             row.update(full_step_us_python=py["full_step_us"], ratio_python=py["ratio"],
                        ratio_cpp=None if row["bare_cpp_us"] is None else row["full_step_us"] / row["bare_cpp_us"])
         except InputError:  # a nominal-only model (singular tree mass matrix) is not simulated
@@ -204,10 +126,13 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
             except ImportError:
                 row["mujoco_step_us"] = row["ours_over_mujoco"] = None
         rows.append(row)
-    veloce = next((r for r in rows if r["robot"] == "veloce"), None)
-    extra = {"veloce_extended_l1": veloce_extended_l1_rtf(bare_calls_us=_bare_calls_us(veloce)) if veloce else None,
-             "gough_stewart_id_per_s": gough_stewart_id_rate() if "gough_stewart" in names else None,
-             "study_scaling": study_scaling(scaling_runs) if scaling_runs > 0 else None}
+    options = SimpleNamespace(study_scaling=scaling_runs)
+    extra = {}
+    for row in rows:
+        for key, fn in registry.get(row["robot"]).benchmarks().items():
+            result = fn(row, options)
+            if result is not None:
+                extra[registry.normalize_name(key)] = result
     if json_out:
         print(json.dumps({"robots": rows, **extra}, indent=1))
         return rows, extra
@@ -223,17 +148,6 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     for row in sorted(rows, key=lambda r: r["nc"]):  # by number of closure rows: how cost grows with closures
         cells = "".join(f"{'-':>11}" if row.get(k) is None else f"{row[k]:>11{f}}" for k, _, f in cols)
         print(f"{row['robot']:<18}{cells}")
-    if extra["veloce_extended_l1"]:
-        v = extra["veloce_extended_l1"]
-        print(f"Veloce 10 kHz extended L1 (veloce-l1 setup): real-time factor {v['rtf']:.2f} ({v['step_us']:.1f} us per "
-              f"control step = {v['ratio']:.2f} x its bare Pinocchio calls {v['bare_calls_us']:.1f} us; bound with "
-              f"everything else free: {v['rtf_bound']:.1f}; engine {v['engine']}); engine='python': "
-              f"{v['rtf_python']:.2f} ({v['step_us_python']:.1f} us)")
-    if extra["gough_stewart_id_per_s"]:
-        print(f"Gough-Stewart inverse dynamics along Tsai trajectory 1: {extra['gough_stewart_id_per_s']:.0f} samples/s")
-    if extra["study_scaling"]:
-        sc = extra["study_scaling"]
-        for w, d in sc["workers"].items():
-            print(f"extended-CTC study, {sc['runs']} runs on {w} worker(s): {d['wall_s']:.1f} s, "
-                  f"{d['runs_per_s']:.2f} runs/s, speed-up {d['speedup']:.2f}, same results: {d['same_results']}")
+    for result in extra.values():
+        print(result["summary"])
     return rows, extra

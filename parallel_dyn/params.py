@@ -1,28 +1,44 @@
 """Robot parameter files: models/<name>/params.yaml, each entry {value, unit, source[, placeholder]}."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import yaml
 
 from .errors import DescriptionError, UnknownNameError
-from .robot import MODELS_DIR, normalize_name
 
 KNOWN_UNITS = {"1", "m", "kg", "kg*m^2", "rad", "deg", "s", "m/s", "rad/s", "m/s^2", "N", "N*m", "m/rev",
                "N*s/m", "N*m*s/rad"}
 
 
 def load_params(name: str, with_meta: bool = False) -> dict:
-    """{key: value} (floats or numpy arrays, SI) of a robot's parameter file.
+    """{key: value} (floats or numpy arrays, SI) of a registered robot's parameter file (a variant
+    reads its base model's file).
 
     with_meta=True returns the full entries {key: {value, unit, source, placeholder}}.
     """
-    path = _params_path(normalize_name(name))
+    from . import registry
+    entry = registry.get(name)
+    if entry.params_file is None:
+        raise UnknownNameError(f"robot {entry.name!r} has no parameter file ({entry.folder / 'params.yaml'})")
+    return read_params(entry.params_file, with_meta)
+
+
+def read_yaml_mapping(path, what: str) -> dict:
+    """The YAML mapping in file `path` (empty file: {}); DescriptionError naming the file otherwise."""
     try:
-        raw = yaml.safe_load(path.read_text()) or {}
+        raw = yaml.safe_load(Path(path).read_text()) or {}
     except yaml.YAMLError as e:
         raise DescriptionError(f"{path}: not valid YAML: {e}") from None
     if not isinstance(raw, dict):
-        raise DescriptionError(f"{path}: expected a mapping of parameter names to entries")
+        raise DescriptionError(f"{path}: expected a mapping of {what}")
+    return raw
+
+
+def read_params(path, with_meta: bool = False) -> dict:
+    """`load_params` of the file at `path`."""
+    raw = read_yaml_mapping(path, "parameter names to entries")
     out = {}
     for key, entry in raw.items():
         if not isinstance(entry, dict) or "value" not in entry or "unit" not in entry:
@@ -43,14 +59,3 @@ def load_params(name: str, with_meta: bool = False) -> dict:
             except (TypeError, ValueError):
                 raise DescriptionError(f"{path}: entry {key!r}: value {v!r} is not a number or a list of numbers") from None
     return out
-
-
-def _params_path(name: str):
-    """models/<name>/params.yaml, or the base model's file for a variant listed in a variants.yaml."""
-    path = MODELS_DIR / name / "params.yaml"
-    if path.is_file():
-        return path
-    for variants in MODELS_DIR.glob("*/variants.yaml"):
-        if name in (yaml.safe_load(variants.read_text()) or {}):
-            return variants.parent / "params.yaml"
-    raise UnknownNameError(f"no parameter file for robot {name!r} ({path})")

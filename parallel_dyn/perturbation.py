@@ -42,7 +42,7 @@ def perturbed(robot: Robot, level: float, seed: int, bounds: Perturbation = Pert
 
     def anchor(M):
         return pin.SE3(M.rotation, M.translation + level * bounds.distance * u(3))
-    r._build_closures(anchor)
+    r.rebuild_closures(anchor)
     try:  # over-constrained loops (parallelograms) may no longer assemble with independent offsets
         closure.solve_closure(r, r.create_data(), r.q_home, fixed_v=[])
     except ClosureError as e:

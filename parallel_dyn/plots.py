@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 
-def _plt():
+def pyplot():
+    """matplotlib.pyplot with the Agg backend (figures go to files, never to a window)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -13,7 +14,7 @@ def _plt():
 
 def plot_efforts(t, tau, robot, title, path):
     """Actuator efforts against time, one curve per actuated joint; saved to `path` (PNG)."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
     prismatic = {robot.model.joints[robot.model.getJointId(j)].shortname() for j in robot.actuated_joints}
     unit = "N" if all("P" in s for s in prismatic) else "N m"

@@ -5,7 +5,6 @@ gives the scratch buffers (`RobotData`) that every algorithm takes.
 """
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -14,15 +13,6 @@ import pinocchio as pin
 
 from .description import ClosureSpec, Description, parse
 from .errors import DescriptionError, UnknownNameError
-
-ROOT = Path(os.environ.get("PARALLEL_DYN_ROOT", Path(__file__).resolve().parents[1]))
-MODELS_DIR = ROOT / "models"
-URDF_DIR = ROOT / "urdf"
-
-
-def normalize_name(name: str) -> str:
-    """Robot and trajectory names: hyphens and underscores are interchangeable."""
-    return name.strip().replace("-", "_")
 
 
 @dataclass(frozen=True)
@@ -79,23 +69,24 @@ class Robot:
         task = description.task
         self.task = task
         self.task_names = task.names
-        self.task_frame_id = self._frame_id(task.link)
-        self._task_joint = [(m.joints[self._joint_id(jc.joint)].idx_q, m.joints[self._joint_id(jc.joint)].idx_v,
-                             jc.scale) for jc in task.joint_coordinates]
+        self.task_frame_id = self.frame_id(task.link)
+        # (configuration index, velocity index, scale) of each joint task coordinate
+        self.task_joint_indices = tuple((m.joints[self._joint_id(jc.joint)].idx_q, m.joints[self._joint_id(jc.joint)].idx_v,
+                                         jc.scale) for jc in task.joint_coordinates)
 
-        self._build_closures()
+        self.rebuild_closures()
         self.q_home = self._home_guess()
 
-    def _build_closures(self, perturb_anchor=None):
-        """(Re)build the Pinocchio constraint models; `perturb_anchor(SE3) -> SE3` edits every anchor
-        placement (used to perturb geometry)."""
+    def rebuild_closures(self, perturb_anchor=None):
+        """(Re)build the Pinocchio constraint models from the description; `perturb_anchor(SE3) -> SE3`
+        edits every anchor placement (used to perturb the geometry)."""
         m = self.model
         self.constraint_models = pin.StdVec_ConstraintModel()
         self.rigid_constraint_models = pin.StdVec_RigidConstraintModel()
         self.closures = []
         row = 0
         for c in self.description.closures:
-            pairs = self._anchor_pairs(c)
+            pairs = self.anchor_pairs(c)
             if perturb_anchor is not None:
                 pairs = [(j1, perturb_anchor(M1), j2, perturb_anchor(M2), six) for j1, M1, j2, M2, six in pairs]
             start = row
@@ -151,7 +142,8 @@ class Robot:
             raise UnknownNameError(f"{self.description.source}: no joint named {name!r}")
         return self.model.getJointId(name)
 
-    def _frame_id(self, link):
+    def frame_id(self, link: str) -> int:
+        """Pinocchio frame id of the body frame of `link`."""
         if not self.model.existBodyName(link):
             raise UnknownNameError(f"{self.description.source}: no link named {link!r}")
         return self.model.getFrameId(link, pin.FrameType.BODY)
@@ -169,10 +161,12 @@ class Robot:
         local = pin.SE3(pin.rpy.rpyToMatrix(*anchor.rpy), np.array(anchor.xyz))
         if anchor.link == "world":
             return 0, local
-        f = self.model.frames[self._frame_id(anchor.link)]
+        f = self.model.frames[self.frame_id(anchor.link)]
         return f.parentJoint, f.placement * local
 
-    def _anchor_pairs(self, c: ClosureSpec):
+    def anchor_pairs(self, c: ClosureSpec) -> list:
+        """The point (3-D) and frame (6-D) constraints of closure `c`: [(joint1, placement1, joint2,
+        placement2, six_d)], placements in the joint frames; a revolute closure is two points on its axis."""
         j1, M1 = self._anchor_placement(c.link1)
         j2, M2 = self._anchor_placement(c.link2)
         if j1 == j2:
@@ -223,8 +217,14 @@ def copy_rigid_constraint_models(robot: Robot) -> pin.StdVec_RigidConstraintMode
 
 # --- loading ---------------------------------------------------------------------------------------
 def robots() -> list[str]:
-    """Names of the robots shipped in urdf/."""
-    return sorted(p.stem for p in URDF_DIR.glob("*.urdf"))
+    """Names of the registered robots (`parallel_dyn.registry`)."""
+    from . import registry
+    return registry.names()
+
+
+def robot_from_text(urdf_text: str, source: str, path: Path | None = None) -> Robot:
+    """A robot from URDF text with parallel_dyn extension elements; `source` names it in errors."""
+    return Robot(parse(urdf_text, source), urdf_text, path)
 
 
 def load_urdf(path) -> Robot:
@@ -232,17 +232,11 @@ def load_urdf(path) -> Robot:
     path = Path(path)
     if not path.is_file():
         raise DescriptionError(f"{path}: no such file")
-    text = path.read_text()
-    return Robot(parse(text, str(path)), text, path)
+    return robot_from_text(path.read_text(), str(path), path)
 
 
 def load(name: str) -> Robot:
-    """Load a shipped robot by name (see `robots()`); hyphens and underscores are interchangeable.
-    The robot's name is the file's (a variant such as veloce_simplified keeps its own name)."""
-    key = normalize_name(name)
-    path = URDF_DIR / f"{key}.urdf"
-    if not path.is_file():
-        raise UnknownNameError(f"unknown robot {name!r}; available: {', '.join(robots())}")
-    robot = load_urdf(path)
-    robot.name = key
-    return robot
+    """Load a registered robot by name (see `robots()`); hyphens and underscores are interchangeable.
+    The robot's name is its registry name (a variant such as a simplified model keeps its own name)."""
+    from . import registry
+    return registry.get(name).load()

@@ -7,7 +7,6 @@ Building blocks (all analytic, no finite differences):
 - `quintic(x0, x1, T)`: one rest-to-rest 5th-order segment, s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5;
 - `piecewise_quintic(waypoints, segment_time, dwell)`: rest-to-rest segments chained through waypoints;
 - `sinusoid(center, amplitude, omega, phase, duration)`: x = c + A sin(omega t + phase) per coordinate;
-- `helix(center_x, duration)`: the Gough-Stewart helicoidal reference of spec 02 eq 67.
 
 `sample_actuated(robot, rd, traj, times)` turns a task trajectory into actuated references
 (qa, va, aa) by inverse kinematics and the exact velocity/acceleration maps.
@@ -21,8 +20,7 @@ from typing import Callable
 import numpy as np
 import pinocchio as pin
 
-from .errors import InputError, ParallelDynError, UnknownNameError
-from .robot import normalize_name
+from .errors import InputError, ParallelDynError
 
 
 @dataclass(frozen=True)
@@ -191,120 +189,17 @@ def piecewise_quintic(waypoints, segment_time, dwell=0.0) -> PiecewiseQuintic:
     return PiecewiseQuintic(waypoints, segment_time, dwell)
 
 
-# --- Veloce pick-and-place -----------------------------------------------------------------------------
-PICK_AND_PLACE_MOVE_TIME = 0.2  # s, spec 01 §11: 5th-order segments of 0.2 s each
-PICK_AND_PLACE_DWELL = 0.2  # s held at each pick and place point (gripper time); 0.1 s at the two ends
-_PICK = (-0.10, 0.05)
-_PLACE = (0.10, -0.05)
-_Z_WORK, _Z_UP = -0.55, -0.45
-_CYCLES = 5
-
-
-def _pick_and_place_waypoints():
-    """Waypoints and per-waypoint dwells of the Veloce pick-and-place cycle, repeated _CYCLES times."""
-    wps, dwell = [(*_PICK, _Z_WORK, 0.0)], [PICK_AND_PLACE_DWELL / 2]
-    for k in range(_CYCLES):
-        s = 0.5 if k % 2 == 0 else -0.5  # the tool turns by +-0.5 rad during each transfer
-        for w, d in [((*_PICK, _Z_UP, 0.0), 0.0),  # lift
-                     ((*_PLACE, _Z_UP, s), 0.0),  # transfer and turn
-                     ((*_PLACE, _Z_WORK, s), PICK_AND_PLACE_DWELL),  # lower, place
-                     ((*_PLACE, _Z_UP, s), 0.0),  # lift
-                     ((*_PICK, _Z_UP, 0.0), 0.0),  # transfer back, turn back
-                     ((*_PICK, _Z_WORK, 0.0), PICK_AND_PLACE_DWELL)]:  # lower, pick
-            wps.append(w)
-            dwell.append(d)
-    dwell[-1] = PICK_AND_PLACE_DWELL / 2
-    return np.array(wps), np.array(dwell)
-
-
-def pick_and_place() -> Trajectory:
-    """Veloce pick-and-place (spec 01 §11): rest-to-rest 0.2 s quintic moves, 8.0 s in all.
-
-    Cycle (1.6 s, 5 cycles): pick P = (-0.10, 0.05, -0.55) m, s = 0 -> lift to z = -0.45 -> transfer to
-    (0.10, -0.05, -0.45) while turning s to +0.5 rad (odd cycles) or -0.5 rad (even cycles) -> lower to
-    place at z = -0.55 -> lift -> transfer back turning s to 0 -> lower to P. The plate rests 0.2 s at
-    each pick and place (0.1 s at t = 0 and at the end) and stops without dwelling at the lifted points.
-    Path range: x in [-0.10, 0.10], y in [-0.05, 0.05], z in [-0.55, -0.45] m, s in [-0.5, 0.5] rad,
-    reachable everywhere (checked with analytic.veloce.inverse_kinematics on dense samples).
-    Peaks: translation speed 2.10 m/s and acceleration 32.3 m/s^2 (transfers; limits 10 m/s, 200 m/s^2),
-    vertical moves 0.94 m/s, 14.4 m/s^2; tool rotation 4.69 rad/s, 72.2 rad/s^2.
-    """
-    W, d = _pick_and_place_waypoints()
-    pq = piecewise_quintic(W, PICK_AND_PLACE_MOVE_TIME, d)
-    return Trajectory("pick-and-place", pq.duration, pq, pick_and_place.__doc__.splitlines()[0])
-
-
-# --- Gough-Stewart helix ----------------------------------------------------------------------------------
-HELIX_CENTER_X = -1.5  # m, spec 02 §9: the offset lost in extraction (Fig. 9 axes, workspace centre)
-HELIX_DURATION = 3.5  # s, spec 02 §9: time axes of Figs. 12-13
-_HELIX_R, _HELIX_W, _HELIX_Z0, _HELIX_VZ = 0.4, 10.0, 1.2, 0.1592  # m, rad/s, m, m/s (eq 67)
-_HELIX_ANG, _HELIX_WANG = 10 * np.pi / 180, 12.0  # rad, rad/s (eq 67)
-
-
-def helix(center_x=HELIX_CENTER_X, duration=HELIX_DURATION) -> Trajectory:
-    """Helicoidal reference of spec 02 eq 67, horizontally centred at (center_x, 0):
-        x = center_x + 0.4 cos 10t,  y = 0.4 sin 10t,  z = 1.2 + 0.1592 t            [m]
-        roll = a sin 12t,  pitch = a cos 12t,  yaw = a sin 12t,  a = 10 pi / 180      [rad]
-    center_x = 0 is eq 67 as printed; the default -1.5 m is the workspace centre (spec 02 §9).
-    Analytic derivatives. Duration 3.5 s by default (z from 1.2 to 1.757 m)."""
-    cx, duration = float(center_x), float(duration)
-    if not np.isfinite(cx) or not (np.isfinite(duration) and duration > 0):
-        raise InputError(f"helix: center_x must be finite and duration positive, got {center_x}, {duration}")
-    R, w, a, wa = _HELIX_R, _HELIX_W, _HELIX_ANG, _HELIX_WANG
-
-    def fn(t):
-        c, s, ca, sa = np.cos(w * t), np.sin(w * t), np.cos(wa * t), np.sin(wa * t)
-        x = np.array([cx + R * c, R * s, _HELIX_Z0 + _HELIX_VZ * t, a * sa, a * ca, a * sa])
-        xd = np.array([-R * w * s, R * w * c, _HELIX_VZ, a * wa * ca, -a * wa * sa, a * wa * ca])
-        xdd = np.array([-R * w * w * c, -R * w * w * s, 0.0, -a * wa * wa * sa, -a * wa * wa * ca,
-                        -a * wa * wa * sa])
-        return x, xd, xdd
-    return Trajectory("helix", duration, fn, f"spec 02 eq 67 helix centred at x = {cx:g} m, {duration:g} s")
-
-
-# --- registry -------------------------------------------------------------------------------------------
-_TSAI_OMEGA = 3.0  # rad/s, spec 02 section 6.2
-_TSAI_HOME = [-1.5, 0.0, 1.0, 0.0, 0.0, 0.0]
-
-_REGISTRY = {
-    "gough_stewart": [
-        Trajectory("tsai-constant-orientation", 2 * np.pi / _TSAI_OMEGA,
-                   _sine(_TSAI_HOME, [0.2, 0.2, 0.2, 0, 0, 0], _TSAI_OMEGA),
-                   "spec 02 6.2 trajectory 1: p = [-1.5 + 0.2 sin 3t, 0.2 sin 3t, 1 + 0.2 sin 3t], zero orientation"),
-        Trajectory("tsai-constant-position", 2 * np.pi / _TSAI_OMEGA,
-                   _sine(_TSAI_HOME, [0, 0, 0, 0, 0, 0.35], _TSAI_OMEGA),
-                   "spec 02 6.2 trajectory 2: p = [-1.5, 0, 1], yaw = 0.35 sin 3t"),
-        helix(),
-    ],
-    "veloce": [
-        Trajectory("sine", 2.0, _sine([0, 0, -0.5, 0], [0.05, 0.05, 0.03, 0.3], [np.pi, np.pi, 2 * np.pi, np.pi],
-                                      [0, np.pi / 2, 0, 0]),
-                   "a circle of radius 5 cm with a 3 cm vertical oscillation and +-0.3 rad of s"),
-        pick_and_place(),
-    ],
-    "delta": [
-        Trajectory("sine", 2.0, _sine([0, 0, -0.6], [0.08, 0.08, 0.04], [np.pi, np.pi, 2 * np.pi], [0, np.pi / 2, 0]),
-                   "a circle of radius 8 cm with a 4 cm vertical oscillation"),
-    ],
-    "fourbar": [
-        Trajectory("sine", 2.0, _sine([1.95], [0.3], [np.pi]), "rocker angle 1.95 + 0.3 sin(pi t) rad"),
-    ],
-}
-_REGISTRY["veloce_simplified"] = _REGISTRY["veloce"]
-
-
+# --- named trajectories of the registered robots -----------------------------------------------------------
 def names(robot: str) -> list[str]:
-    return [t.name for t in _REGISTRY.get(normalize_name(robot), [])]
+    """The trajectory names registered for `robot` (its registry entry)."""
+    from . import registry
+    return registry.get(robot).trajectory_names()
 
 
 def get(robot: str, name: str) -> Trajectory:
-    """The named trajectory of a robot; hyphens and underscores are interchangeable."""
-    trajs = _REGISTRY.get(normalize_name(robot), [])
-    for t in trajs:
-        if normalize_name(t.name) == normalize_name(name):
-            return t
-    raise UnknownNameError(f"unknown trajectory {name!r} for robot {robot!r}; available: "
-                           f"{', '.join(t.name for t in trajs) or 'none'}")
+    """The named trajectory of a registered robot; hyphens and underscores are interchangeable."""
+    from . import registry
+    return registry.get(robot).trajectory(name)
 
 
 # --- actuated references --------------------------------------------------------------------------------
@@ -335,9 +230,9 @@ def sample_actuated(robot, rd, traj, times, q_guess=None) -> ActuatedReference:
     round-off), then v = task_to_joint_velocity(q, xd) and a = task_to_joint_acceleration(q, v, xdd)
     (exact Jacobians and drift terms, no finite differences); va, aa are their actuated entries.
     Warm start: q_guess (default rd.q_warm) for the first instant, then the previous solution advanced
-    by v dt + a dt^2 / 2, so each IK is two or three residual evaluations. Silent. Measured on Veloce:
-    about 0.66 ms per sample, the 80,000 samples of pick-and-place at 10 kHz in about 53 s (cache the
-    result, e.g. np.savez(..., **vars(ref)), if you need it repeatedly).
+    by v dt + a dt^2 / 2, so each IK is two or three residual evaluations. Silent. Measured on a
+    27-velocity robot with 24 closure rows: about 0.66 ms per sample, 80,000 samples in about 53 s
+    (cache the result, e.g. np.savez(..., **vars(ref)), if you need it repeatedly).
     Raises the kinematics errors (unreachable pose, singularity) with the failing instant prepended.
     """
     from . import kinematics as K

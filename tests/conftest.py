@@ -2,16 +2,11 @@ import numpy as np
 import pytest
 
 import parallel_dyn as pd
+from parallel_dyn import registry
 
-# Task-space boxes (centre, half-width) that lie inside each robot's reachable workspace, in the
-# robot's task coordinates (m, rad).
-WORKSPACE = {
-    "gough_stewart": ([-1.5, 0.0, 1.0, 0.0, 0.0, 0.0], [0.25, 0.25, 0.2, 0.25, 0.25, 0.4]),
-    "veloce": ([0.0, 0.0, -0.5, 0.0], [0.15, 0.15, 0.08, 1.5]),
-    "veloce_simplified": ([0.0, 0.0, -0.5, 0.0], [0.15, 0.15, 0.08, 1.5]),
-    "delta": ([0.0, 0.0, -0.6], [0.15, 0.15, 0.08]),
-    "fourbar": ([1.95], [0.35]),
-}
+# Task-space boxes (centre, half-width) inside each robot's reachable workspace, in its task
+# coordinates (m, rad): the registry's `workspace` of every robot that declares one.
+WORKSPACE = {e.name: e.workspace for e in registry.entries() if e.workspace is not None}
 
 
 def random_poses(name, n, seed=0):

@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from parallel_dyn.analytic import gough_stewart as gs
-from parallel_dyn.analytic import veloce as ve
+from parallel_dyn.cases.gough_stewart import analytic as gs
+from parallel_dyn.cases.veloce import analytic as ve
 
 _spec = importlib.util.spec_from_file_location(
     "tsai_lagrangian", Path(__file__).parent / "reference" / "tsai_lagrangian.py")

@@ -36,7 +36,7 @@ def test_inverse_dynamics_csv(tmp_path, traj, capsys):
     (["inverse-dynamics", "gough_stewart", "--trajectory", "nope", "--csv", "f.csv"], "unknown trajectory 'nope'"),
     (["inverse-dynamics", "gough_stewart", "--trajectory", "tsai-constant-position", "--samples", "1",
       "--csv", "f.csv"], "at least 2 samples"),
-    (["build-urdf", "nobot"], "no description"),
+    (["build-urdf", "nobot"], "unknown robot 'nobot'"),
     (["build-urdf"], "give a robot NAME or --all"),
 ])
 def test_bad_input_gives_one_line_and_exit_2(tmp_path, monkeypatch, capsys, argv, msg):

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import control_coordinates as CC, dynamics as D, kinematics as K, trajectories
-from parallel_dyn.analytic import gough_stewart as gs
+from parallel_dyn import dynamics as D, kinematics as K, trajectories
+from parallel_dyn.cases.gough_stewart import control_coordinates as CC
+from parallel_dyn.cases.gough_stewart import analytic as gs
 from parallel_dyn.errors import InputError, UnknownNameError
 from parallel_dyn.perturbation import perturbed
 

@@ -4,7 +4,7 @@ import pinocchio as pin
 import pytest
 
 from parallel_dyn import closure, dynamics as D, kinematics as K, trajectories
-from parallel_dyn.analytic import veloce as veloce_book
+from parallel_dyn.cases.veloce import analytic as veloce_book
 
 from conftest import WORKSPACE, random_poses
 from reference import tsai_lagrangian as tsai

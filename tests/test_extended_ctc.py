@@ -3,11 +3,12 @@ import numpy as np
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import control_coordinates as CC, controllers as ctl, dynamics as D
+from parallel_dyn import controllers as ctl, dynamics as D
+from parallel_dyn.cases.gough_stewart import control_coordinates as CC
 from parallel_dyn.controllers.extended_ctc import ctc_gains
 from parallel_dyn.errors import InputError, UnknownNameError
 from parallel_dyn.nominal import ClosedChainModel
-from parallel_dyn.studies import extended_ctc as study
+from parallel_dyn.cases.gough_stewart import ectc_protocol as study
 
 DT = 5e-3
 
@@ -162,13 +163,17 @@ def test_bad_arguments_raise_and_divergence_is_reported():
 
 
 @pytest.mark.parametrize("key", ["p1-c1-l0-r0-s0-d3.5", "p1-c3-l50-r7-s0-d3.5"])
-def test_committed_study_runs_are_reproduced_bitwise(key):
+def test_committed_study_runs_are_reproduced(key):
     """Two rows of the committed full-size study (results/extended-ctc/runs.csv), run again by
-    today's code (the compiled plant step included): the same IAEs to the last bit."""
+    today's code (the compiled plant step included). On the machine that computed them the IAEs are
+    equal to the last bit. Another CPU makes OpenBLAS choose other kernels, whose rounding differs in
+    the last digits: on an AMD EPYC (AVX2) 3.5e-14 and 2.9e-13 relative for these rows, and forcing
+    OPENBLAS_CORETYPE=Haswell, Sandybridge or Prescott gives yet other last digits. 1e-12 relative
+    allows that rounding and nothing more."""
     import csv
 
-    from parallel_dyn import report
-    path = report.RESULTS_DIR / "extended-ctc" / "runs.csv"
+    from parallel_dyn import registry
+    path = registry.results_dir() / "extended-ctc" / "runs.csv"
     if not path.exists():
         pytest.skip(f"{path} is not in this checkout")
     row = next(r for r in csv.DictReader(path.open()) if r["key"] == key)
@@ -176,4 +181,4 @@ def test_committed_study_runs_are_reproduced_bitwise(key):
                         float(row["duration"]))
     assert out["status"] == "ok"
     for k in ("iae_pos", "iae_pos_norm", "iae_ori", "iae_ori_norm"):
-        assert out[k] == float(row[k]), k
+        assert out[k] == pytest.approx(float(row[k]), rel=1e-12, abs=0), k

@@ -5,7 +5,8 @@ import pytest
 
 import parallel_dyn as pd
 from parallel_dyn import closure, kinematics as K
-from parallel_dyn.analytic import gough_stewart as gs_book, veloce as veloce_book
+from parallel_dyn.cases.gough_stewart import analytic as gs_book
+from parallel_dyn.cases.veloce import analytic as veloce_book
 
 from conftest import WORKSPACE, random_poses
 
@@ -202,8 +203,8 @@ def test_veloce_jacobian_full_rank_over_the_workspace(robots):
 
 def _fourbar_with_closure(tmp_path, ctype, rpy="0 0 0", link2="rocker", xyz2="0.8 0 0"):
     import re
-    from parallel_dyn.robot import URDF_DIR
-    text = (URDF_DIR / "fourbar.urdf").read_text()
+    from parallel_dyn.registry import urdf_dir
+    text = (urdf_dir() / "fourbar.urdf").read_text()
     text = re.sub(r"<loop_closure.*?</loop_closure>",
                   f'<loop_closure name="loop" type="{ctype}"><link1 link="coupler" xyz="1 0 0" rpy="{rpy}"/>'
                   f'<link2 link="{link2}" xyz="{xyz2}" rpy="{rpy}"/></loop_closure>', text, flags=re.S)

@@ -269,8 +269,8 @@ def test_mujoco_step_time():
 
 def _fourbar_with_closure(tmp_path, ctype, rpy="0 0 0", xyz2="0.8 0 0"):
     import re
-    from parallel_dyn.robot import URDF_DIR
-    text = (URDF_DIR / "fourbar.urdf").read_text()
+    from parallel_dyn.registry import urdf_dir
+    text = (urdf_dir() / "fourbar.urdf").read_text()
     text = re.sub(r"<loop_closure.*?</loop_closure>",
                   f'<loop_closure name="loop" type="{ctype}"><link1 link="coupler" xyz="1 0 0" rpy="{rpy}"/>'
                   f'<link2 link="rocker" xyz="{xyz2}" rpy="{rpy}"/></loop_closure>', text, flags=re.S)

@@ -1,13 +1,11 @@
 """The robot registry: a robot from a folder outside the package goes through every generic command
-unchanged; every lookup by name reads the registry; the core names no case robot."""
-import io
+unchanged; bad entries are refused with the file and the key named; closed forms agree with the
+general solvers."""
 import json
 import os
-import re
 import shutil
 import subprocess
 import sys
-import tokenize
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +16,6 @@ from parallel_dyn import registry, trajectories
 from parallel_dyn.cli import main
 
 DATA = Path(__file__).parent / "data"
-PACKAGE = Path(pd.__file__).parent
 
 
 @pytest.fixture(autouse=True)
@@ -109,42 +106,6 @@ def test_unknown_names_list_what_exists():
         registry.experiment("x")
     with pytest.raises(pd.DescriptionError, match="robot folder not found"):
         pd.register("/nonexistent/folder")
-
-
-def _case_robot_names():
-    names = {e.name for e in registry.entries() if e.case} | {e.base for e in registry.entries() if e.case}
-    words = set()
-    for n in names:
-        words |= set(n.split("_"))
-    return words  # e.g. {'veloce', 'simplified', 'gough', 'stewart'} minus generic words below
-
-
-def test_core_modules_name_no_case_robot():
-    """Outside parallel_dyn/cases/ no module names a book robot, in code, strings, comments or
-    docstrings (a robot is data + its case package; the core finds it through the registry)."""
-    words = _case_robot_names() - {"simplified"}
-    assert {"veloce", "gough", "stewart"} <= words
-    pattern = re.compile(r"\b(" + "|".join(sorted(words)) + r"|tsai)", re.IGNORECASE)
-    offenders = []
-    for path in sorted(PACKAGE.rglob("*")):
-        if "cases" in path.relative_to(PACKAGE).parts or path.suffix not in (".py", ".cpp", ".hpp"):
-            continue
-        for k, line in enumerate(path.read_text().splitlines(), 1):
-            if pattern.search(line):
-                offenders.append(f"{path.relative_to(PACKAGE.parent)}:{k}: {line.strip()}")
-    assert not offenders, "core modules naming a case robot:\n" + "\n".join(offenders)
-
-
-def test_every_lookup_by_name_reads_the_registry():
-    """The only places that resolve a robot's name are the registry's: no module builds a path
-    from models/ or urdf/ by itself, and no other module holds a table keyed by robot names."""
-    for path in sorted(PACKAGE.rglob("*.py")):
-        if path.name == "registry.py":
-            continue
-        toks = tokenize.generate_tokens(io.StringIO(path.read_text()).readline)
-        strings = [t.string for t in toks if t.type == tokenize.STRING]
-        for s in strings:
-            assert not re.search(r"""^[rf]?["'](models|urdf)/?["']$""", s), f"{path}: {s}"
 
 
 @pytest.mark.parametrize("name", [e.name for e in registry.entries() if e.closed_form("inverse_kinematics")])

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from parallel_dyn.errors import InputError
-from parallel_dyn.studies import extended_ctc_study as study
+from parallel_dyn.cases.gough_stewart import ectc_study as study
 from parallel_dyn.studies.runner import StudyError, Task, connect, run_tasks
 
 FIELDS = ["key", "i", "seed", "status", "reason", "value", "wall_s"]

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from parallel_dyn import InputError, UnreachablePoseError, trajectories as T
-from parallel_dyn.analytic import veloce as ve
+from parallel_dyn.cases.gough_stewart.trajectories import helix
+from parallel_dyn.cases.veloce import analytic as ve
 
 H = 1e-6  # central-difference step [s]
 
@@ -137,7 +138,7 @@ def test_sinusoid_factory():
 
 # --- Gough-Stewart helix (spec 02 eq 67) -------------------------------------------------------------------
 def test_helix_matches_eq67_literally_at_center_zero():
-    tr = T.helix(center_x=0.0)
+    tr = helix(center_x=0.0)
     a = 10 * np.pi / 180
     for t in np.linspace(0, 3.5, 15):
         eq67 = [0.4 * np.cos(10 * t), 0.4 * np.sin(10 * t), 1.2 + 0.1592 * t,
@@ -150,11 +151,11 @@ def test_helix_default_is_registered_and_centred_at_minus_1_5():
     tr = T.get("gough_stewart", "helix")
     assert "helix" in T.names("gough_stewart") and tr.duration == 3.5
     for t in [0.0, 0.3, 2.9]:
-        shifted = T.helix(0.0)(t)[0] + [-1.5, 0, 0, 0, 0, 0]
+        shifted = helix(0.0)(t)[0] + [-1.5, 0, 0, 0, 0, 0]
         np.testing.assert_allclose(tr(t)[0], shifted, atol=1e-15)
-    assert T.helix(-1.2, duration=2.0).duration == 2.0
+    assert helix(-1.2, duration=2.0).duration == 2.0
     with pytest.raises(InputError):
-        T.helix(duration=0.0)
+        helix(duration=0.0)
 
 
 # --- registry ------------------------------------------------------------------------------------------------
@@ -266,7 +267,7 @@ def test_sample_actuated_names_the_failing_instant(robots):
 def test_veloce_closed_form_actuated_reference_equals_sampled():
     import parallel_dyn as pd
     from parallel_dyn import trajectories as T
-    from parallel_dyn.analytic import veloce as vb
+    from parallel_dyn.cases.veloce import analytic as vb
     r = pd.load("veloce")
     tr = T.get("veloce", "pick-and-place")
     ts = np.linspace(0.12, 1.55, 23)  # inside moves, not only dwells

@@ -4,7 +4,8 @@ import json
 import numpy as np
 
 from parallel_dyn.cli import main
-from parallel_dyn.nominal import ClosedChainModel, feedforward, veloce_book_feedforward
+from parallel_dyn.cases.veloce.feedforward import book_feedforward
+from parallel_dyn.nominal import ClosedChainModel, feedforward
 from parallel_dyn import load, trajectories
 
 
@@ -12,7 +13,7 @@ def test_book_feedforward_equals_pinocchio_simplified_model():
     r = load("veloce")
     tr = trajectories.get("veloce", "pick-and-place")
     ref = trajectories.sample_actuated(r, r.create_data(), tr, np.linspace(0.1, 1.5, 15))
-    np.testing.assert_allclose(veloce_book_feedforward(ref), feedforward(ClosedChainModel(load("veloce_simplified")), ref),
+    np.testing.assert_allclose(book_feedforward(ref), feedforward(ClosedChainModel(load("veloce_simplified")), ref),
                                rtol=1e-8, atol=1e-9)
 
 

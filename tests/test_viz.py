@@ -8,7 +8,7 @@ import pytest
 import umsgpack
 
 import parallel_dyn as pd
-from parallel_dyn import kinematics as K, report, viz
+from parallel_dyn import kinematics as K, registry, report, viz
 from parallel_dyn.errors import InputError, UnknownNameError
 from parallel_dyn.simulation import SimulationLog
 
@@ -174,11 +174,11 @@ def test_report_extended_ctc_section_short(tmp_path):
     assert "claim (spec 02 §11)" in html and "cf. Figs. 10-11" in html
     frames = re.findall(r'<iframe src="([^"]+)"', html)
     assert frames == ["extended_ctc/animation_config4_level100.html"]
-    committed = report.RESULTS_DIR / "extended-ctc" / "runs.csv"
+    committed = registry.results_dir() / "extended-ctc" / "runs.csv"
     assert html.count("<img src=") == (2 if committed.exists() else 1)
     assert len((tmp_path / "extended_ctc" / "runs.csv").read_text().splitlines()) == 1 + 16
 
 
 def test_report_unknown_experiment(tmp_path):
-    with pytest.raises(UnknownNameError, match="available: gough_stewart_id, veloce_l1, extended_ctc"):
+    with pytest.raises(UnknownNameError, match="available: gough-stewart-id, extended-ctc, veloce-l1"):
         report.reproduce_all(tmp_path, experiments=["nope"], progress=False)

@@ -3,11 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import controllers as ctl, kinematics, metrics, simulation as S, trajectories
+from .. import controllers as ctl, kinematics, metrics, registry, simulation as S, trajectories
 from ..errors import InputError
 from ..nominal import ClosedChainModel, feedforward
-from ..params import load_params
-from ..robot import load, normalize_name
+from ..robot import load
 
 
 def run(robot_name: str, controller: str, trajectory: str, duration: float | None = None,
@@ -15,14 +14,14 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
         engine: str = "auto"):
     """Simulate `robot_name` (the plant) tracking a named trajectory with a named controller.
 
-    The controller's model is the robot's `nominal_model` (params file) or the robot itself. The
-    control period comes from the params file (`control_period`). engine: SimulationOptions.engine
-    (when `options` is not given). Returns (log, summary dict).
+    The controller's model is the robot's registered nominal model (default: the robot itself), the
+    control period its registered one (default 1 ms). engine: SimulationOptions.engine (when `options`
+    is not given). Returns (log, summary dict).
     """
-    plant = load(robot_name)
-    p = load_params(robot_name)
-    dt = float(p.get("control_period", 1e-3))
-    traj = trajectories.get(robot_name, trajectory)
+    entry = registry.get(robot_name)
+    plant = entry.load()
+    dt = entry.control_period or 1e-3
+    traj = entry.trajectory(trajectory)
     duration = traj.duration if duration is None else float(duration)
     if not duration > 0:
         raise InputError(f"--duration must be > 0, got {duration}")
@@ -31,12 +30,12 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
     cls = ctl.get(controller)
     model = None
     if cls.needs_model:
-        model = ClosedChainModel(load(p.get("nominal_model", normalize_name(robot_name))))
+        model = ClosedChainModel(load(entry.nominal))
         if getattr(cls, "feedforward", False):  # depends on the reference only: compute it once
             ref.tau_ff = feedforward(model, ref)
     c = ctl.create(controller, params, plant.n_act, dt, model)
-    # integrate at <= 0.125 ms whatever the control period (the step the Veloce and Gough-Stewart
-    # studies validated: halving it changes their IAE/RMS by < 1 %)
+    # integrate at <= 0.125 ms whatever the control period (the step the book robots' studies
+    # validated: halving it changes their IAE/RMS by < 1 %)
     opts = options or S.SimulationOptions(dt_control=dt, substeps=max(1, int(np.ceil(dt / 1.25e-4 - 1e-9))),
                                           engine=engine)
     log = S.simulate(plant, c, ref, opts, progress=progress)
