@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from parallel_dyn import closure, controllers as ctl, load, native, simulation as S
-from parallel_dyn.controllers.classical import PD
+from parallel_dyn.controllers.pd import PD
 from parallel_dyn.errors import InputError, SimulationDiverged
 from parallel_dyn.native import laws
 from parallel_dyn.simulation import engines

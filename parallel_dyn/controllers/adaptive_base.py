@@ -2,7 +2,7 @@
 desired_compensation.py, slotine_li.py; mrac_adaptive_pd.py is model-free): the regressor-model checks,
 the estimate p_hat and its projected Euler update.
 
-Error convention (as in classical.py, spec 01 §14): e = qa_d - qa, ed = va_d - va.
+Error convention (as in pd.py, spec 01 §14): e = qa_d - qa, ed = va_d - va.
 
 Model-based laws adapt the parameters of a linear parametrisation tau = Y(qa, va, aa) p supplied as the
 controller's `model`: any `RegressorModel` (`parallel_dyn.regressor`: `ClosedChainRegressorModel` for a

@@ -1,4 +1,4 @@
-// Control laws in C++ for the compiled closed loop: PD (parallel_dyn.controllers.classical.PD) and
+// Control laws in C++ for the compiled closed loop: PD (parallel_dyn.controllers.pd.PD) and
 // the L1 adaptive law (parallel_dyn.controllers.l1, spec 01 eqs 47-61).
 //
 // The Python classes remain the definitions: these are the same sequences of operations on the same
@@ -182,7 +182,7 @@ void export_laws() {
   bp::class_<Law, boost::noncopyable>("Law", "A control law the compiled closed loop can call.", bp::no_init)
       .add_property("needs_feedforward", &Law::needs_feedforward);
   bp::class_<PDLaw, bp::bases<Law>, boost::noncopyable>(
-      "PDLaw", "tau = Kp (qa_d - qa) + Kd (va_d - va) (see parallel_dyn.controllers.classical.PD).",
+      "PDLaw", "tau = Kp (qa_d - qa) + Kd (va_d - va) (see parallel_dyn.controllers.pd.PD).",
       bp::init<bp::object, bp::object, Eigen::Index>((bp::arg("Kp"), "Kd", "n")));
   bp::class_<L1Law, bp::bases<Law>, boost::noncopyable>(
       "L1Law", "One period of the L1 adaptive law on the controller's arrays (see parallel_dyn.controllers.l1).",

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..controllers.classical import PD
+from ..controllers.pd import PD
 from ..controllers.l1 import ExtendedL1, L1Adaptive
 
 

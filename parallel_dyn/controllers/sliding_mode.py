@@ -1,0 +1,66 @@
+"""Sliding mode with a boundary layer, on the nominal model at the measured state.
+
+Error convention (spec 01 §14): e = qa_d - qa, ed = va_d - va (desired minus actual).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .base import Controller, as_matrix, as_vector, register
+
+
+@dataclass
+class SlidingModeParams:
+    """s = ed + Lambda e, tau = M (aa_d + Lambda ed) + c + g + K sat(s / phi).
+
+    Lambda [1/s]: sliding-surface slope (scalar, vector or symmetric PD matrix);
+    K [N*m or N]: switching gain per joint (scalar or vector, >= 0);
+    phi [rad/s or m/s]: boundary-layer width per joint (scalar or vector, > 0).
+    With an exact model, |s_i| decays at rate K_i / (M_ii phi_i) inside the layer."""
+
+    Lambda: object = 50.0
+    K: object = 5.0
+    phi: object = 0.1
+
+    def validate(self, n_act: int, dt: float) -> None:
+        as_matrix(self.Lambda, n_act, "Lambda", kind="pd")
+        as_vector(self.K, n_act, "K [switching gain]", nonneg=True)
+        as_vector(self.phi, n_act, "phi [boundary layer]", positive=True)
+
+
+@register
+class SlidingMode(Controller):
+    """Sliding mode with boundary layer (saturation instead of sign), nominal model at the measured state."""
+
+    name = "sliding_mode"
+    Params = SlidingModeParams
+    needs_model = True
+
+    def _setup(self):
+        n = self.n_act
+        self.Lambda = as_matrix(self.params.Lambda, n, "Lambda", kind="pd")
+        self.K = as_vector(self.params.K, n, "K", nonneg=True)
+        self.phi = as_vector(self.params.phi, n, "phi", positive=True)
+        self._s = np.zeros(n)
+        self._a = np.zeros(n)
+
+    def reset(self):
+        self._s[:] = 0.0
+
+    def _compute(self, t, qa, va, ref):
+        M, c, g = self._model(qa, va)
+        ed = ref.va - va
+        np.dot(self.Lambda, ref.qa - qa, out=self._s)
+        self._s += ed
+        np.dot(self.Lambda, ed, out=self._a)
+        self._a += ref.aa
+        np.dot(M, self._a, out=self._tau)
+        self._tau += c
+        self._tau += g
+        self._tau += self.K * np.clip(self._s / self.phi, -1.0, 1.0)
+        return self._tau
+
+    def _signals(self):
+        return {"s": self._s}
