@@ -89,6 +89,20 @@ def test_payload_change_is_felt_by_the_plant():
     assert before < 1e-6 and after > 1e-4  # PD sag ~ m g / stiffness
 
 
+def test_add_payload_edits_the_given_model_only():
+    """S.add_payload adds the payload's mass, first moment and inertia to the joint carrying the task
+    frame, in the model it is given (a copy here: the robot's own model is untouched)."""
+    r = pd.load("fourbar")
+    m = pin.Model(r.model)
+    j = r.model.frames[r.task_frame_id].parentJoint
+    before = r.model.inertias[j].mass
+    S.add_payload(m, r, S.Payload(0.0, 0.7, 1e-3 * np.eye(3), np.array([0.0, 0.0, 0.1])))
+    assert m.inertias[j].mass == pytest.approx(before + 0.7)
+    assert r.model.inertias[j].mass == before
+    others = [k for k in range(1, m.njoints) if k != j]
+    assert all(m.inertias[k] == r.model.inertias[k] for k in others)
+
+
 def test_friction_dissipates():
     r = pd.load("fourbar")
     ref = hold_reference(r, [1.95], 0.5)
