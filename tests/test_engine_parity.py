@@ -163,13 +163,15 @@ def test_each_option_is_honoured_or_refused(field):
             with pytest.raises(InputError, match=rf"cannot honour the option {top} "):
                 run(name, kwargs, "native", law)
             auto = run(name, kwargs, "auto", law)
-            assert auto.metadata["engine"] == "python"
+            assert auto.metadata["engine"] == "python" and f"option {top} " in auto.metadata["engine_reason"]
             assert_same(py, auto, 0)
             continue
         compiled = run(name, kwargs, "native", law)
         if not isinstance(compiled, str):
             expected = engine_name if table_why == engines.HONOURED else "native"  # the loop falls back
             assert compiled.metadata["engine"] == expected, (field, law.__name__)
+            if law is PD and table_why != engines.HONOURED:
+                assert f"compiled loop refuses the option {top} " in compiled.metadata["engine_reason"]
         assert_same(py, compiled, tol)
 
 
@@ -197,6 +199,7 @@ def test_each_compiled_law_equals_its_python_law(cls):
         py = run("fourbar", opts, "python", cls, tau_ff)
         compiled = run("fourbar", opts, "native", cls, tau_ff)
         assert compiled.metadata["engine"] == ("native" if needs_ff and not tau_ff else "native-loop")
+        assert (compiled.metadata["engine_reason"] is None) == (compiled.metadata["engine"] == "native-loop")
         assert_same(py, compiled, 1e-12)  # (matrix products in another order than BLAS)
         if cls.has_signals():
             assert any(k.startswith("ctrl_") for k in compiled.signals)

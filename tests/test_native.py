@@ -114,12 +114,16 @@ def test_engine_choice_and_its_errors():
     push = lambda t: np.zeros(r.nv)  # noqa: E731
     log = S.simulate(r, c, ref, S.SimulationOptions(disturbance=push), q0=q0)
     assert log.metadata["engine"] == "python"  # auto: a Python callable inside the period
-    assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "native-loop"
+    assert "disturbance" in log.metadata["engine_reason"]
+    full = S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata
+    assert (full["engine"], full["engine_reason"]) == ("native-loop", None)
     extra = S.SimulationOptions(extra_sensors=lambda q, v: {})  # a Python callable every period
-    assert S.simulate(r, c, ref, extra, q0=q0).metadata["engine"] == "native"
+    meta = S.simulate(r, c, ref, extra, q0=q0).metadata
+    assert meta["engine"] == "native" and "refuses the option extra_sensors" in meta["engine_reason"]
     pdg = ctl.create("pd_gravity", None, 1, DT, model=ctl.FunctionModel(lambda qa, va: (np.eye(1), np.zeros(1), np.zeros(1))))
     assert laws.has_compiled_form(c) and not laws.has_compiled_form(pdg)  # a subclass of PD adds a term
-    assert S.simulate(r, pdg, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "native"
+    meta = S.simulate(r, pdg, ref, S.SimulationOptions(), q0=q0).metadata
+    assert meta["engine"] == "native" and meta["engine_reason"] == "PDGravity (pd_gravity) has no compiled law"
     with pytest.raises(InputError, match="engine='native' .* disturbance"):
         S.simulate(r, c, ref, S.SimulationOptions(engine="native", disturbance=push), q0=q0)
     with pytest.raises(InputError, match="engine must be 'auto', 'native' or 'python', got 'fast'"):
@@ -132,7 +136,9 @@ def test_unavailable_native_falls_back_or_says_why(monkeypatch):
     c = ctl.create("pd", None, 1, DT)
     monkeypatch.setattr(native, "load", lambda *a, **k: None)
     monkeypatch.setattr(native, "_failure", "no C++ compiler (test)")
-    assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "python"
+    meta = S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata
+    assert meta["engine"] == "python"
+    assert meta["engine_reason"] == "parallel_dyn.native is unavailable: no C++ compiler (test)"
     with pytest.raises(NativeBuildError, match=r"engine='native' is unavailable: no C\+\+ compiler \(test\)"):
         S.simulate(r, c, ref, S.SimulationOptions(engine="native"), q0=q0)
 

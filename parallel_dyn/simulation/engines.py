@@ -57,34 +57,44 @@ def refused(table: dict, o: SimulationOptions) -> list[tuple[str, str]]:
     return out
 
 
+def _fields(no):
+    return "; ".join(f"{f} (SimulationOptions.{f}: {why})" for f, why in no)
+
+
 def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit):
-    """The compiled plant step for this run (on q, v in place), or None for the Python one: always None
-    for engine="python"; for "auto" when an option is refused or the compiled code is unavailable; for
-    "native" those raise InputError (naming the option) or NativeBuildError (with the reason)."""
+    """(the compiled plant step for this run, on q, v in place, None) or (None, why the Python one
+    runs): engine="python"; under "auto" an option the compiled step refuses or the compiled code
+    unavailable, which under "native" raise InputError (naming the option) or NativeBuildError."""
     if o.engine == "python":
-        return None
+        return None, "engine='python'"
     no = refused(PLANT_STEP, o)
     if no:
         if o.engine == "native":
-            raise InputError("engine='native' runs whole control periods in C++ and cannot honour the option "
-                             + "; ".join(f"{f} (SimulationOptions.{f}: {why})" for f, why in no)
-                             + ": use engine='auto' or 'python'")
-        return None
+            raise InputError(f"engine='native' runs whole control periods in C++ and cannot honour the option "
+                             f"{_fields(no)}: use engine='auto' or 'python'")
+        return None, f"the compiled plant step refuses the option {_fields(no)}"
     mod = native.load()
     if mod is None:
         if o.engine == "native":
             raise NativeBuildError(f"engine='native' is unavailable: {native.unavailable_reason()}")
-        return None
-    return CompiledPlantStep(mod, plant, o, q, v, h, limit)
+        return None, f"parallel_dyn.native is unavailable: {native.unavailable_reason()}"
+    return CompiledPlantStep(mod, plant, o, q, v, h, limit), None
 
 
 def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
-    """The controller's C++ law when the whole loop can run compiled (call after controller.reset()),
-    else None."""
-    if not isinstance(step, CompiledPlantStep) or refused(WHOLE_LOOP, o):
-        return None
+    """(the controller's C++ law, None) when the whole loop can run compiled (call after
+    controller.reset()), else (None, why not)."""
+    if not isinstance(step, CompiledPlantStep):
+        return None, "the plant step runs in Python"
+    no = refused(WHOLE_LOOP, o)
+    if no:
+        return None, f"the compiled loop refuses the option {_fields(no)}"
     law = laws.compiled_law(controller, native.load())
-    return None if law is None or (law.needs_feedforward and not has_tau_ff) else law
+    if law is None:
+        return None, f"{type(controller).__name__} ({controller.name}) has no compiled law"
+    if law.needs_feedforward and not has_tau_ff:
+        return None, f"{controller.name}'s compiled law needs the reference's precomputed tau_ff"
+    return law, None
 
 
 class CompiledPlantStep:

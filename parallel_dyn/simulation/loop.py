@@ -73,12 +73,12 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     vm = v[ia].copy()
     qm_prev = measure(q[iqa] - vm * o.dt_control)  # so the first difference sees the initial velocity
 
-    step = engines.plant_step(o, plant, q, v, h, limit)
+    step, why = engines.plant_step(o, plant, q, v, h, limit)
     engine = "python" if step is None else "native"
     if step is None:
         step = PythonPlantStep(plant, o, q, v, h, limit)
     controller.reset()  # a controller object can be reused: every run starts from its initial state
-    law = engines.whole_loop_law(o, controller, step, tau_ff is not None)
+    law, why_not_loop = engines.whole_loop_law(o, controller, step, tau_ff is not None)
     if law is not None:
         engine = "native-loop"
         loop = engines.CompiledLoop(step, law, robot, L, controller, t_ref, ref_qa, ref_va, ref_aa, tau_ff,
@@ -160,7 +160,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     if has_x:
         L["x_ref"] = np.asarray(ref.x)[::log_every].copy()
     signals = {**L, **{f"ctrl_{n}": a for n, a in (sig_logs or {}).items()}}
-    meta = run_metadata(robot, controller, o, wall, engine, n_steps * o.dt_control)
+    meta = run_metadata(robot, controller, o, wall, engine, why or why_not_loop, n_steps * o.dt_control)
     return SimulationLog(t_ref[::log_every].copy(), signals, meta)
 
 
