@@ -196,6 +196,29 @@ class CompiledLoop:
         self.handle = native.load().ClosedLoop(step.handle, law, arrays, scalars)
         self.run = self.handle.run
 
+    def run_all(self, t_ref, plant: Plant, payload, progress) -> int:
+        """Every period, in segments cut at each 1000th (for `progress(k, n)`) and where the payload
+        comes (added to the plant between segments). Returns -1, or the period at whose end the state
+        diverged."""
+        n = len(t_ref)
+        cuts = {0, n}
+        if progress is not None:
+            cuts.update(range(1000, n, 1000))
+        if payload is not None:
+            cuts.add(min(int(np.searchsorted(t_ref, payload.time)), n))
+        cuts = sorted(cuts)
+        payload_done = payload is None
+        for k0, k1 in zip(cuts, cuts[1:]):
+            if progress is not None and k0 % 1000 == 0:
+                progress(k0, n)
+            if not payload_done and t_ref[k0] >= payload.time:
+                plant.add_payload(payload)
+                payload_done = True
+            bad = self.run(k0, k1)
+            if bad >= 0:
+                return bad
+        return -1
+
     def closure_residuals(self, robot, rd):
         """Fill the log's closure residual from the configurations the loop kept."""
         res = self.L["closure_residual"]

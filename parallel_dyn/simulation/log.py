@@ -72,3 +72,30 @@ def run_metadata(plant, controller, o, wall: float, engine: str, engine_reason: 
             "real_time_factor": duration / wall if wall > 0 else float("inf"),
             "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
     return json.loads(json.dumps(meta, default=_jsonable))
+
+
+def allocate_signals(robot, n_log: int, log_state: bool) -> dict:
+    """The log arrays of a run, one row per logged period: actuated qa, va, their measurements,
+    applied tau, task x, closure residual (every 100th row, NaN elsewhere) and, with log_state, q, v."""
+    na = robot.n_act
+    L = {"qa": np.empty((n_log, na)), "va": np.empty((n_log, na)), "qa_meas": np.empty((n_log, na)),
+         "va_meas": np.empty((n_log, na)), "tau": np.empty((n_log, na)), "x": np.empty((n_log, robot.n_task)),
+         "closure_residual": np.full(n_log, np.nan)}
+    if log_state:
+        L["q"], L["v"] = np.empty((n_log, robot.nq)), np.empty((n_log, robot.nv))
+    return L
+
+
+def finish_signals(L: dict, controller_signals: dict | None, ref_qa, ref_va, ref_x, log_every: int) -> dict:
+    """A run's signals: `L` with the closure residual interpolated between its samples, the reference
+    of the logged periods (qa_ref, va_ref, x_ref when given) and the controller's signals as ctrl_<name>."""
+    L["closure_residual"] = _fill_nan(L["closure_residual"])
+    L["qa_ref"], L["va_ref"] = ref_qa[::log_every].copy(), ref_va[::log_every].copy()
+    if ref_x is not None:
+        L["x_ref"] = np.asarray(ref_x)[::log_every].copy()
+    return {**L, **{f"ctrl_{n}": a for n, a in (controller_signals or {}).items()}}
+
+
+def _fill_nan(a):
+    idx = np.flatnonzero(~np.isnan(a))
+    return np.interp(np.arange(len(a)), idx, a[idx]) if len(idx) else a

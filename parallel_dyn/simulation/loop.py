@@ -16,7 +16,7 @@ from ..errors import InputError, SimulationDiverged
 from ..robot import Robot
 from ..validate import vector
 from . import engines
-from .log import SimulationLog, run_metadata
+from .log import SimulationLog, allocate_signals, finish_signals, run_metadata
 from .options import SimulationOptions, check_options
 from .plant import Plant, PythonPlantStep, project_state
 from .sensors import Encoders
@@ -52,11 +52,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     encoders = Encoders(o.sensors, robot, plant.model, o.dt_control, rng)
 
     n_log = (n_steps + o.log_every - 1) // o.log_every
-    L = {"qa": np.empty((n_log, na)), "va": np.empty((n_log, na)), "qa_meas": np.empty((n_log, na)),
-         "va_meas": np.empty((n_log, na)), "tau": np.empty((n_log, na)), "x": np.empty((n_log, robot.n_task)),
-         "closure_residual": np.full(n_log, np.nan)}
-    if o.log_state:
-        L["q"], L["v"] = np.empty((n_log, robot.nq)), np.empty((n_log, robot.nv))
+    L = allocate_signals(robot, n_log, o.log_state)
     # The hot loop below reads everything through locals; it allocates only what numpy returns.
     log_qa, log_va, log_qm, log_vm, log_tau, log_x = (L[k] for k in ("qa", "va", "qa_meas", "va_meas", "tau", "x"))
     log_q, log_v = L.get("q"), L.get("v")
@@ -86,28 +82,16 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         sig_logs = loop.sig_logs
     payload_done = o.payload is None
     wall0 = time.perf_counter()
-    k_python = 0  # the first period the Python loop runs
-    if law is not None:  # the whole loop in C++, in segments for the progress and the payload
-        cuts = {0, n_steps}
-        if progress is not None:
-            cuts.update(range(1000, n_steps, 1000))
-        if o.payload is not None:
-            cuts.add(min(int(np.searchsorted(t_ref, o.payload.time)), n_steps))
-        cuts = sorted(cuts)
-        for k0, k1 in zip(cuts, cuts[1:]):
-            if progress is not None and k0 % 1000 == 0:
-                progress(k0, n_steps)
-            if not payload_done and t_ref[k0] >= o.payload.time:
-                plant.add_payload(o.payload)
-                payload_done = True
-            bad = loop.run(k0, k1)
-            if bad >= 0:
-                _diverged(robot, controller, v, t_ref[bad] + o.substeps * h, o.v_max, log_qa[bad // log_every])
+    python_periods = range(n_steps)
+    if law is not None:  # the whole loop in C++ instead
+        python_periods = range(0)
+        bad = loop.run_all(t_ref, plant, o.payload, progress)
+        if bad >= 0:
+            _diverged(robot, controller, v, t_ref[bad] + o.substeps * h, o.v_max, log_qa[bad // log_every])
         loop.closure_residuals(robot, rd)
-        k_python = n_steps
 
     plant_step = step.step
-    for k in range(k_python, n_steps):
+    for k in python_periods:
         t = t_ref[k]
         if progress is not None and k % 1000 == 0:
             progress(k, n_steps)
@@ -155,11 +139,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)
-    L["closure_residual"] = _fill_nan(L["closure_residual"])
-    L["qa_ref"], L["va_ref"] = ref_qa[::log_every].copy(), ref_va[::log_every].copy()
-    if has_x:
-        L["x_ref"] = np.asarray(ref.x)[::log_every].copy()
-    signals = {**L, **{f"ctrl_{n}": a for n, a in (sig_logs or {}).items()}}
+    signals = finish_signals(L, sig_logs, ref_qa, ref_va, ref.x if has_x else None, log_every)
     meta = run_metadata(robot, controller, o, wall, engine, why or why_not_loop, n_steps * o.dt_control)
     return SimulationLog(t_ref[::log_every].copy(), signals, meta)
 
@@ -192,7 +172,3 @@ def _diverged(plant, controller, v, t, v_max, qa_logged):
     raise SimulationDiverged(f"{plant.name} with {controller.name}: {bad} at t = {t:.6g} s; "
                              f"last logged actuated positions {qa_logged.tolist()}")
 
-
-def _fill_nan(a):
-    idx = np.flatnonzero(~np.isnan(a))
-    return np.interp(np.arange(len(a)), idx, a[idx]) if len(idx) else a
