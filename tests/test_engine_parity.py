@@ -39,8 +39,15 @@ def wobble(robot, steps=STEPS, dt=DT, amp=0.02):
     return q, SimpleNamespace(t=np.arange(steps) * dt, qa=qa, va=va, aa=np.gradient(va, dt, axis=0))
 
 
-def fric(r, **kw):
-    return dataclasses.replace(S.Friction.for_robot(r, actuated=(0.5, 0.2)), **kw)
+class RobotFriction:
+    """A Friction on the actuated joints of the robot the variant runs on (its arrays have the robot's
+    size), with `kw` replaced."""
+
+    def __init__(self, **kw):
+        self.kw = kw
+
+    def __call__(self, robot):
+        return dataclasses.replace(S.Friction.for_robot(robot, actuated=(0.5, 0.2)), **self.kw)
 
 
 def pay(**kw):
@@ -52,7 +59,7 @@ VARIANTS = {
     "dt_control": ("fourbar", {}, {"dt_control": 2e-4}),
     "substeps": ("fourbar", {}, {"substeps": 3}),
     "torque_limit": ("fourbar", {}, {"torque_limit": 1e-3}),
-    "friction": ("fourbar", {}, {"friction": "fric()"}),
+    "friction": ("fourbar", {}, {"friction": RobotFriction()}),
     "sensors": ("fourbar", {}, {"sensors": S.Sensors(counts_per_rev=4096)}),
     "disturbance": ("fourbar", {}, {"disturbance": lambda t: np.full(3, 0.01)}),
     "task_wrench": ("fourbar", {}, {"task_wrench": lambda t: [1.0, 0.0, -1.0, 0.0, 0.1, 0.0]}),
@@ -72,9 +79,12 @@ VARIANTS = {
     "Sensors.velocity_cutoff_hz": ("fourbar", {"sensors": S.Sensors(velocity="difference")},
                                    {"sensors": S.Sensors(velocity="difference", velocity_cutoff_hz=80.0)}),
     "Sensors.noise_std": ("fourbar", {}, {"sensors": S.Sensors(noise_std=1e-4)}),
-    "Friction.viscous": ("fourbar", {"friction": "fric()"}, {"friction": "fric(viscous=2.0 * np.ones(3))"}),
-    "Friction.coulomb": ("fourbar", {"friction": "fric()"}, {"friction": "fric(coulomb=np.ones(3))"}),
-    "Friction.v_smooth": ("fourbar", {"friction": "fric()"}, {"friction": "fric(v_smooth=0.1)"}),
+    "Friction.viscous": ("fourbar", {"friction": RobotFriction()},
+                         {"friction": RobotFriction(viscous=2.0 * np.ones(3))}),
+    "Friction.coulomb": ("fourbar", {"friction": RobotFriction()},
+                         {"friction": RobotFriction(coulomb=np.ones(3))}),
+    "Friction.v_smooth": ("fourbar", {"friction": RobotFriction()},
+                          {"friction": RobotFriction(v_smooth=0.1)}),
     "Payload.time": ("fourbar", {"payload": pay()}, {"payload": pay(time=0.0)}),
     "Payload.mass": ("fourbar", {"payload": pay()}, {"payload": pay(mass=2.0)}),
     "Payload.inertia": ("fourbar", {"payload": pay()}, {"payload": pay(inertia=0.5 * np.eye(3))}),
@@ -84,10 +94,8 @@ NO_EFFECT_ON_PD = {"extra_sensors"}  # the PD law ignores the extra sensors it i
 
 
 def options(robot, kwargs, engine):
-    """SimulationOptions from the variant's kwargs; friction is written as an expression of the robot
-    ("fric(...)"), as its arrays have the robot's size."""
-    kw = {k: eval(v, {"fric": lambda **f: fric(robot, **f), "np": np}) if isinstance(v, str) else v
-          for k, v in kwargs.items()}
+    """SimulationOptions from the variant's kwargs (a RobotFriction made for the robot)."""
+    kw = {k: v(robot) if isinstance(v, RobotFriction) else v for k, v in kwargs.items()}
     kw.setdefault("dt_control", DT)
     return S.SimulationOptions(engine=engine, **kw)
 
@@ -150,8 +158,8 @@ CASES = [k for k, v in VARIANTS.items() if v is not None]
 @pytest.mark.parametrize("field", CASES)
 def test_each_option_is_honoured_or_refused(field):
     name, context, change = VARIANTS[field]
-    top = field.split(".")[0] if "." not in field else {"Sensors": "sensors", "Friction": "friction",
-                                                        "Payload": "payload"}[field.split(".")[0]]
+    part, _, _ = field.partition(".")
+    top = {"Sensors": "sensors", "Friction": "friction", "Payload": "payload"}.get(part, field)  # its option
     kwargs = {**context, **change}
     tol = 1e-12 if "friction" in kwargs else 0  # libm's tanh against numpy's
     py = run(name, kwargs, "python")
