@@ -179,14 +179,13 @@ def setup_forward_dynamics(robot: Robot, rd: RobotData, settings: ForwardDynamic
     # rd's own constraint models: other datas keep their settings
     rd.rigid_constraint_datas, rd.prox = init_constraint_dynamics(robot.model, rd.data, rd.rigid_constraint_models, s)
     rd.fd_settings = s
-    rd._constraint_dynamics_ready = True
 
 
 def forward_dynamics(robot: Robot, rd: RobotData, q, v, tau) -> np.ndarray:
     """Joint accelerations a (nv,) of the closed chain under joint efforts tau (nv,) (use S^T tau_a
     for actuator efforts). Closure forces are left in rd.rigid_constraint_datas[i].contact_force
     (legacy sign: equal to -lam)."""
-    if not rd._constraint_dynamics_ready:
+    if rd.fd_settings is None:
         setup_forward_dynamics(robot, rd)
     return pin.constraintDynamics(robot.model, rd.data, q, v, tau, rd.rigid_constraint_models,
                                   rd.rigid_constraint_datas, rd.prox)

@@ -1,4 +1,4 @@
-"""Robot parameter files: models/<name>/params.yaml, each entry {value, unit, source[, placeholder]}."""
+"""Robot parameter files: a robot folder's params.yaml, each entry {value, unit, source[, placeholder]}."""
 from __future__ import annotations
 
 from pathlib import Path

@@ -203,7 +203,7 @@ class RobotData:
         self.rigid_constraint_datas = pin.StdVec_RigidConstraintData()
         for rcm in self.rigid_constraint_models:
             self.rigid_constraint_datas.append(rcm.createData())
-        self._constraint_dynamics_ready = False
+        self.fd_settings = None  # the dynamics.ForwardDynamicsSettings these datas are set up with, once they are
         self.q_warm = robot.q_home.copy()  # warm start of closure solves along trajectories
 
 

@@ -118,3 +118,22 @@ def test_registered_closed_form_ik_equals_the_general_solver(name):
     for x in random_poses(name, 20, seed=3):
         qa, _ = K.inverse_kinematics(robot, rd, x)
         np.testing.assert_allclose(ik(x), qa, rtol=0, atol=1e-9)
+
+
+def test_entry_points_and_the_environment_register_folders(fivebar_dir, monkeypatch):
+    """A package's `parallel_dyn.robots` entry point (a callable returning folders), and
+    PARALLEL_DYN_PATH, are read when the registry is first scanned."""
+    import importlib.metadata
+
+    class EntryPoint:
+        def load(self):
+            return lambda: [fivebar_dir]
+
+    monkeypatch.setattr(importlib.metadata, "entry_points",
+                        lambda group: [EntryPoint()] if group == registry.ENTRY_POINT_GROUP else [])
+    monkeypatch.setattr(registry, "_REGISTRY", registry._Registry())
+    assert "fivebar" in registry.names() and registry.get("fivebar").folder == fivebar_dir
+    monkeypatch.setattr(importlib.metadata, "entry_points", lambda group: [])
+    monkeypatch.setenv("PARALLEL_DYN_PATH", str(fivebar_dir.parent))
+    monkeypatch.setattr(registry, "_REGISTRY", registry._Registry())
+    assert registry.get("fivebar").folder == fivebar_dir

@@ -36,9 +36,7 @@ def rtf(duration: float = 1.0, bare_calls_us: float | None = None, repeat: int =
         opts.engine = engine
         for log_state in (True, False):
             opts.log_state = log_state
-            c = ctl.create("extended_l1", None, 4, dt, l1_study._NoModel())
-            if engine == "python":
-                c.use_native = False  # the Python definition of the law too
+            c = ctl.create("extended_l1", None, 4, dt, l1_study.NoModel())  # engine python: Python law too
             rtf = []
             for _ in range(repeat):
                 log = S.simulate(robot, c, ref, opts)
