@@ -67,7 +67,7 @@ def _bare_cpp_us(r, rd, q, v, dt, repeat=2000):
     return None if times[0] is None else 1e6 * min(times)
 
 
-def bare_calls_us(timings: dict) -> float:
+def bare_step_us(timings: dict) -> float:
     """The Pinocchio calls of one simulation step: constraintDynamics + integrate [us]."""
     return timings["constraintDynamics_us"] + timings["integrate_us"]
 
@@ -90,7 +90,7 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repe
     for _ in range(repeat):
         log = S.simulate(r, c, ref, opts, q0=q, v0=np.zeros(r.nv))
         per_step.append(1e6 * log.metadata["wall_time_s"] / steps)
-    bare = bare_calls_us or bare_calls_us(core_timings(name))
+    bare = bare_calls_us or bare_step_us(core_timings(name))
     step_us = float(np.median(per_step))
     return {"robot": name, "controller": controller, "full_step_us": step_us, "bare_calls_us": bare,
             "ratio": step_us / bare, "engine": log.metadata["engine"]}
@@ -112,8 +112,8 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
         row = core_timings(n)
         try:
-            py = full_step_timings(n, bare_calls_us=bare_calls_us(row), engine="python")
-            row.update(full_step_timings(n, bare_calls_us=bare_calls_us(row)))
+            py = full_step_timings(n, bare_calls_us=bare_step_us(row), engine="python")
+            row.update(full_step_timings(n, bare_calls_us=bare_step_us(row)))
             row.update(full_step_us_python=py["full_step_us"], ratio_python=py["ratio"],
                        ratio_cpp=None if row["bare_cpp_us"] is None else row["full_step_us"] / row["bare_cpp_us"])
         except InputError:  # a nominal-only model (singular tree mass matrix) is not simulated

@@ -215,23 +215,24 @@ def _build_trajectory(name, spec, where):
 class _Registry:
     def __init__(self):
         self.entries: dict[str, RobotEntry] = {}
-        self.folders: list[Path] = []  # registered by register()
-        self._scanned = False
+        self._scanned = self._plugins_scanned = False
 
-    def scan(self):
-        if self._scanned:
-            return
-        self._scanned = True
-        for folder in _robot_folders(models_dir()):
-            self._add(folder, shipped=True)
-        for item in filter(None, os.environ.get("PARALLEL_DYN_PATH", "").split(os.pathsep)):
-            for folder in _robot_folders(Path(item)):
-                self._add(folder)
-        for folder in _entry_point_folders():
-            for f in _robot_folders(folder):
-                self._add(f)
-        for folder in self.folders:
-            self._add(folder)
+    def scan(self, plugins: bool = True):
+        """Read the shipped folders and PARALLEL_DYN_PATH (once), and with `plugins` the entry points
+        (once: reading every installed package's metadata costs tens of ms, so a lookup of a name
+        found without them skips it)."""
+        if not self._scanned:
+            self._scanned = True
+            for folder in _robot_folders(models_dir()):
+                self._add(folder, shipped=True)
+            for item in filter(None, os.environ.get("PARALLEL_DYN_PATH", "").split(os.pathsep)):
+                for folder in _robot_folders(Path(item)):
+                    self._add(folder)
+        if plugins and not self._plugins_scanned:
+            self._plugins_scanned = True
+            for folder in _entry_point_folders():
+                for f in _robot_folders(folder):
+                    self._add(f)
 
     def _add(self, folder: Path, shipped: bool = False) -> list[RobotEntry]:
         added = []
@@ -331,7 +332,6 @@ def register(folder) -> list[str]:
     names = []
     for f in folders:
         names += [e.name for e in _REGISTRY._add(f)]
-        _REGISTRY.folders.append(f)
     return names
 
 
@@ -343,8 +343,10 @@ def names() -> list[str]:
 
 def get(name: str) -> RobotEntry:
     """The registry entry of robot `name` (hyphens and underscores are interchangeable)."""
-    _REGISTRY.scan()
     key = normalize_name(name)
+    _REGISTRY.scan(plugins=False)
+    if key not in _REGISTRY.entries:
+        _REGISTRY.scan()
     try:
         return _REGISTRY.entries[key]
     except KeyError:

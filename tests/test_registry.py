@@ -23,7 +23,6 @@ def isolated_registry(monkeypatch):
     """Robots registered by a test are forgotten after it."""
     registry.names()  # scanned once
     monkeypatch.setattr(registry._REGISTRY, "entries", dict(registry._REGISTRY.entries))
-    monkeypatch.setattr(registry._REGISTRY, "folders", list(registry._REGISTRY.folders))
 
 
 @pytest.fixture

@@ -11,7 +11,7 @@ from .feedforward import book_feedforward
 
 def extended_l1_rtf(timings: dict, options) -> dict:
     """`rtf` with the bare calls of this bench run's timings, and its summary line."""
-    v = rtf(bare_calls_us=benchmark.bare_calls_us(timings))
+    v = rtf(bare_calls_us=benchmark.bare_step_us(timings))
     v["summary"] = (f"Veloce 10 kHz extended L1 (veloce-l1 setup): real-time factor {v['rtf']:.2f} ({v['step_us']:.1f} us "
                     f"per control step = {v['ratio']:.2f} x its bare Pinocchio calls {v['bare_calls_us']:.1f} us; bound "
                     f"with everything else free: {v['rtf_bound']:.1f}; engine {v['engine']}); engine='python': "
@@ -47,7 +47,7 @@ def rtf(duration: float = 1.0, bare_calls_us: float | None = None, repeat: int =
             out["engine"] = log.metadata["engine"]
     out["step_us"] = 1e6 * dt / out["rtf"]
     out["step_us_python"] = 1e6 * dt / out["rtf_python"]
-    out["bare_calls_us"] = bare_calls_us or benchmark.bare_calls_us(benchmark.core_timings("veloce"))  # one of each per control step
+    out["bare_calls_us"] = bare_calls_us or benchmark.bare_step_us(benchmark.core_timings("veloce"))  # one of each per control step
     out["ratio"] = out["step_us"] / out["bare_calls_us"]
     out["rtf_bound"] = 1e6 * dt / out["bare_calls_us"]  # if everything but Pinocchio cost nothing
     return out
