@@ -18,7 +18,8 @@ its numbers (`params.yaml`, optional) and its registry entry (`robot.yaml`, opti
 
 Closed forms are optional solvers that the general numerical ones must agree with (the tests check
 it): `inverse_kinematics(x) -> qa`, the task pose x (n_task,) in task units to the actuated positions
-(n_act,) in the robot's actuated order [rad or m], raising UnreachablePoseError out of reach.
+(n_act,) in the robot's actuated order [rad or m], raising UnreachablePoseError out of reach;
+`forward_kinematics(qa, x0) -> x`, the pose near the guess x0 (both may be stacked (N, ...) arrays).
 
 The control period and the controllers' nominal model are parameters (`control_period` [s] and
 `nominal_model` in params.yaml, with their sources). A variant inherits its base's workspace,
@@ -33,7 +34,7 @@ from __future__ import annotations
 
 import importlib
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
@@ -159,14 +160,17 @@ class RobotEntry:
         return normalize_name(self.params().get("nominal_model", self.name))
 
     # --- loading ---
-    def load(self):
-        """A new `robot.Robot` of this entry."""
+    def load(self, xacro_args: dict | None = None):
+        """A new `robot.Robot` of this entry; `xacro_args` {name: value} overrides its xacro arguments
+        (the robot is then built from its xacro, e.g. for a parameter study)."""
         from .robot import load_urdf, robot_from_text
-        if self.urdf is not None:
+        if self.urdf is not None and not xacro_args:
             robot = load_urdf(self.urdf)
         else:
             from .build import build_entry
-            robot = robot_from_text(build_entry(self), str(self.xacro))
+            entry = self if not xacro_args else replace(
+                self, xacro_args={**self.xacro_args, **{k: str(v) for k, v in xacro_args.items()}})
+            robot = robot_from_text(build_entry(entry), str(self.xacro))
         robot.name = self.name
         return robot
 

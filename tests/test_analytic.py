@@ -120,7 +120,10 @@ def test_veloce_inconsistent_state_is_rejected():
 # --- Veloce: simplified dynamic model -----------------------------------------------------------------
 
 def test_veloce_placeholder_arm_values():
-    assert ve.arm_inertia()[0, 0] == pytest.approx(8.81e-3, rel=2e-3)
+    # spec 01 6.4: 8.81e-3 kg m^2 "plus the (unknown) rotor inertia", a parameter of ours
+    assert ve.arm_inertia({**P, "rotor_inertia": 0.0})[0, 0] == pytest.approx(8.81e-3, rel=2e-3)
+    assert P["rotor_inertia"] > 0
+    assert ve.arm_inertia()[0, 0] - ve.arm_inertia({**P, "rotor_inertia": 0.0})[0, 0] == pytest.approx(P["rotor_inertia"])
     assert ve.arm_mass_moment() / (P["m_a"] + P["m_f"] / 2) == pytest.approx(0.1069, abs=1e-4)
     Mp = ve.platform_mass_matrix()
     assert Mp[0, 0] == pytest.approx(P["m_p"] + 2 * P["m_f"])  # 1.159 kg (spec 01 §6.4)

@@ -106,7 +106,7 @@ def test_analytic_defaults_agree_with_the_parameter_files():
     from parallel_dyn.cases.gough_stewart import analytic as gs
     from parallel_dyn.cases.veloce import analytic as ve
     p = pd.load_params("veloce")
-    for k in ("L", "l", "r_b", "r_p", "m_a", "m_f", "m_p", "g", "m_plate_upper", "m_plate_lower"):
+    for k in ("L", "l", "r_b", "r_p", "m_a", "m_f", "m_p", "g", "m_plate_upper", "m_plate_lower", "rotor_inertia"):
         assert ve.DEFAULT[k] == p[k], k
     assert ve.DEFAULT["lead"] == p["plate_lead"]
     g = pd.load_params("gough_stewart")

@@ -136,3 +136,20 @@ def test_entry_points_and_the_environment_register_folders(fivebar_dir, monkeypa
     monkeypatch.setenv("PARALLEL_DYN_PATH", str(fivebar_dir.parent))
     monkeypatch.setattr(registry, "_REGISTRY", registry._Registry())
     assert registry.get("fivebar").folder == fivebar_dir
+
+
+@pytest.mark.parametrize("name", [e.name for e in registry.entries() if e.closed_form("forward_kinematics")])
+def test_registered_closed_form_fk_equals_the_general_solver(name):
+    """From a guess 1 cm / 0.05 rad off, one pose at a time and stacked."""
+    from conftest import random_poses
+    from parallel_dyn import kinematics as K
+    fk = registry.get(name).closed_form("forward_kinematics")
+    robot = pd.load(name)
+    rd = robot.create_data()
+    X = random_poses(name, 20, seed=4)
+    QA = np.array([K.inverse_kinematics(robot, rd, x)[0] for x in X])
+    guess = X + 0.01 * np.sign(np.sin(np.arange(X.size))).reshape(X.shape)
+    np.testing.assert_allclose(fk(QA, guess), X, rtol=0, atol=1e-10)
+    for qa, x, g in zip(QA[:5], X, guess):
+        x_general, _ = K.forward_kinematics(robot, rd, qa)
+        np.testing.assert_allclose(fk(qa, g), x_general, rtol=0, atol=1e-10)

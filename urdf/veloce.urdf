@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- Generated from models/veloce/veloce.urdf.xacro simplified:=false by `parallel-dyn build-urdf`. Do not edit. -->
+<!-- Generated from models/veloce/veloce.urdf.xacro rotor_inertia:=from_params simplified:=false by `parallel-dyn build-urdf`. Do not edit. -->
 <robot name="veloce">
   <material name="grey">
     <color rgba="0.6 0.6 0.6 1"/>
@@ -75,7 +75,7 @@
     <inertial>
       <origin rpy="0 0 0" xyz="0.1 0 0"/>
       <mass value="0.541"/>
-      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="0.0018033333333333339" iyz="0" izz="0.0018033333333333339"/>
+      <inertia ixx="0.00251" ixy="0" ixz="0" iyy="0.006803333333333334" iyz="0" izz="0.004303333333333334"/>
     </inertial>
     <visual>
       <origin rpy="0 1.5707963267948966 0" xyz="0.1 0 0"/>
@@ -176,7 +176,7 @@
     <inertial>
       <origin rpy="0 0 0" xyz="0.1 0 0"/>
       <mass value="0.541"/>
-      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="0.0018033333333333339" iyz="0" izz="0.0018033333333333339"/>
+      <inertia ixx="0.00251" ixy="0" ixz="0" iyy="0.006803333333333334" iyz="0" izz="0.004303333333333334"/>
     </inertial>
     <visual>
       <origin rpy="0 1.5707963267948966 0" xyz="0.1 0 0"/>
@@ -277,7 +277,7 @@
     <inertial>
       <origin rpy="0 0 0" xyz="0.1 0 0"/>
       <mass value="0.541"/>
-      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="0.0018033333333333339" iyz="0" izz="0.0018033333333333339"/>
+      <inertia ixx="0.00251" ixy="0" ixz="0" iyy="0.006803333333333334" iyz="0" izz="0.004303333333333334"/>
     </inertial>
     <visual>
       <origin rpy="0 1.5707963267948966 0" xyz="0.1 0 0"/>
@@ -378,7 +378,7 @@
     <inertial>
       <origin rpy="0 0 0" xyz="0.1 0 0"/>
       <mass value="0.541"/>
-      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="0.0018033333333333339" iyz="0" izz="0.0018033333333333339"/>
+      <inertia ixx="0.00251" ixy="0" ixz="0" iyy="0.006803333333333334" iyz="0" izz="0.004303333333333334"/>
     </inertial>
     <visual>
       <origin rpy="0 1.5707963267948966 0" xyz="0.1 0 0"/>

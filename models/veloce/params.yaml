@@ -17,6 +17,11 @@ g: {value: 9.81, unit: m/s^2, source: "spec 01 6.2"}
 
 w: {value: 0.06, unit: m, source: "ours (parallelogram bar spacing)", placeholder: true}
 arm_axial_inertia: {value: 1.0e-5, unit: kg*m^2, source: "ours (rear arm as a uniform rod, axial part)", placeholder: true}
+# Rotor of each direct-drive motor (ETEL TMB0140-100, spec 01 11), turning with its rear arm about the
+# joint axis (no gearbox: nothing multiplies it). Spec 01 6.4: I_a includes it; the book gives no value.
+# Ours, from the motor's size: a rotor ring of about 1.8 kg between radii 30 and 60 mm,
+# m (r_i^2 + r_o^2) / 2 = 4.1e-3 kg m^2, rounded up to 5e-3 (57 % of the arm's own 8.8e-3 about its axis).
+rotor_inertia: {value: 5.0e-3, unit: kg*m^2, source: "ours (direct-drive torque motor of 140 mm frame, estimated from its size)", placeholder: true}
 bar_axial_inertia: {value: 1.0e-6, unit: kg*m^2, source: "ours (bar as a uniform rod, axial part)", placeholder: true}
 m_plate_upper: {value: 0.6, unit: kg, source: "ours (split of m_p: upper part A; m_plate_upper + m_plate_lower = m_p)", placeholder: true}
 m_plate_lower: {value: 0.399, unit: kg, source: "ours (split of m_p: lower part B)", placeholder: true}

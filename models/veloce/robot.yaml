@@ -14,6 +14,7 @@ trajectories:
   pick-and-place: {factory: "parallel_dyn.cases.veloce.trajectories:pick_and_place"}
 closed_forms:
   inverse_kinematics: "parallel_dyn.cases.veloce.analytic:inverse_kinematics"
+  forward_kinematics: "parallel_dyn.cases.veloce.analytic:forward_kinematics"
 experiments:
   veloce-l1:
     module: parallel_dyn.cases.veloce.l1_experiment

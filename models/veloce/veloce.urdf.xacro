@@ -14,6 +14,14 @@
   <xacro:arg name="simplified" default="false"/>
   <xacro:property name="simplified" value="$(arg simplified)"/>
   <xacro:property name="P" value="${xacro.load_yaml('params.yaml')}" lazy_eval="false"/>
+  <!-- rotor inertia of each motor [kg m^2]: params.yaml unless the arg rotor_inertia:=VALUE is given -->
+  <xacro:arg name="rotor_inertia" default="from_params"/>
+  <xacro:if value="${'$(arg rotor_inertia)' == 'from_params'}">
+    <xacro:property name="I_r" value="${P.rotor_inertia.value}"/>
+  </xacro:if>
+  <xacro:unless value="${'$(arg rotor_inertia)' == 'from_params'}">
+    <xacro:property name="I_r" value="$(arg rotor_inertia)"/>
+  </xacro:unless>
   <xacro:property name="L" value="${P.L.value}"/>
   <xacro:property name="l" value="${P.l.value}"/>
   <xacro:property name="w" value="${P.w.value}"/>
@@ -105,8 +113,11 @@
   <xacro:macro name="chain" params="i part">
     <xacro:property name="alpha" value="${(i - 1) * pi / 2}"/>
     <link name="arm${i}">
-      <xacro:inertial_diag m="${P.m_a.value}" ixx="${P.arm_axial_inertia.value}" iyy="${P.m_a.value * L**2 / 12}"
-                           izz="${P.m_a.value * L**2 / 12}" xyz="${L / 2} 0 0"/>
+      <!-- the rear arm as a uniform rod, plus the motor's rotor: a disc about the joint axis (y), I_r axial
+           and I_r / 2 transverse; its mass sits on the fixed axis and is carried by the base -->
+      <xacro:inertial_diag m="${P.m_a.value}" ixx="${P.arm_axial_inertia.value + I_r / 2}"
+                           iyy="${P.m_a.value * L**2 / 12 + I_r}" izz="${P.m_a.value * L**2 / 12 + I_r / 2}"
+                           xyz="${L / 2} 0 0"/>
       <xacro:visual_cylinder_x length="${L}" radius="${P.vis_arm_radius.value}" material="red"/>
       <xacro:visual_cylinder_y length="${P.vis_motor_length.value}" radius="${P.vis_motor_radius.value}" material="grey"/>
       <xacro:visual_cylinder_y length="${w}" radius="${P.vis_arm_radius.value}" material="red" xyz="${L} 0 0"/>

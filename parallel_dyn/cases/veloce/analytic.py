@@ -16,7 +16,7 @@ Parameters come as a plain dict `p` (see DEFAULT).  Everything here is plain num
 """
 import numpy as np
 
-from ...errors import InputError, SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
+from ...errors import ClosureError, InputError, SingularityError, UnreachablePoseError  # noqa: F401  (re-exported)
 from ...validate import vector as _vec
 
 N_CHAINS = 4
@@ -33,6 +33,7 @@ DEFAULT = {
     "m_f": 0.08,  # one forearm (kg), Table 2
     "m_p": 0.999,  # whole plate (kg), Table 2 = m_plate_upper + m_plate_lower
     "g": 9.81,  # gravity (m/s^2), acting along -z
+    "rotor_inertia": 5e-3,  # one motor's rotor about its axis (kg m^2), placeholder (params.yaml)
     "w": 0.06,  # plate width (m), placeholder, not used by this kinematic/dynamic model
     "m_plate_upper": 0.6,  # upper plate part (kg), placeholder split of m_p
     "m_plate_lower": 0.399,  # lower plate part (kg), placeholder split of m_p
@@ -94,7 +95,8 @@ def _chain_coordinates(X, p):
 
 
 def inverse_kinematics(X, p=None):
-    """q (4,) in rad for the plate pose X: circle-sphere intersection, eqs. 6-12.
+    """q (4,) in rad for the plate pose X (4,): circle-sphere intersection, eqs. 6-12; X of shape (N, 4)
+    gives q (N, 4), pose by pose.
 
     Uses the corrected S_i = L^2 - l^2 + x_C^2 + y_C^2 + z_C^2 (spec 01 §4) and the larger x_B root
     (elbow outward).  The line-circle form used here never divides by z_C: with rho^2 = x_C^2 + z_C^2
@@ -103,27 +105,70 @@ def inverse_kinematics(X, p=None):
     Raises UnreachablePoseError if D < 0, or if z_C = 0 (the two roots tie, the rule is undefined).
     """
     p = _params(p)
+    X = np.asarray(X, dtype=float)
+    if X.ndim != 2:
+        return _inverse_kinematics(_vec(X, 4, "X")[None], p, None)[0]
+    if X.shape[1:] != (4,) or not np.isfinite(X).all():
+        raise InputError(f"X: expected finite poses of shape (N, 4), got shape {X.shape}")
+    return _inverse_kinematics(X, p, "pose")
+
+
+def _inverse_kinematics(X, p, label):
     L, l = p["L"], p["l"]
-    xc, yc, zc = _chain_coordinates(X, p)
+    u, v = actuator_axes()
+    C = p["r_p"] * u + X[:, None, :3]
+    C[:, :, 2] += screw_ratio(p) * X[:, 3:4] * LOWER
+    d = C - base_points(p)
+    xc, yc, zc = np.sum(d * u, axis=2), np.sum(d * v, axis=2), d[:, :, 2]
     S = L**2 - l**2 + xc**2 + yc**2 + zc**2
     rho2 = xc**2 + zc**2
     D = 4 * rho2 * L**2 - S**2
-    bad = np.flatnonzero(D < 0)
+    where = (lambda k: "") if label is None else (lambda k: f"{label} {k}: ")
+    bad = np.flatnonzero((D < 0).any(axis=1))
     if bad.size:
-        which = ", ".join(f"chain {i + 1} (discriminant 4(x_C^2+z_C^2)L^2 - S^2 = {D[i]:.6g} m^4 < 0)"
-                          for i in bad)
-        raise UnreachablePoseError(f"X={np.asarray(X).tolist()} is out of reach of {which}")
-    q = np.empty(N_CHAINS)
-    for i in range(N_CHAINS):
-        if abs(zc[i]) <= 1e-12 * L:
-            raise UnreachablePoseError(
-                f"chain {i + 1}: C_i lies in the actuator plane (z_C = {zc[i]:.3g} m); both elbow "
-                "solutions have the same x_B, so the larger-root (elbow-outward) rule is undefined")
-        root, sgn = np.sqrt(D[i]), np.sign(zc[i])
-        xb = (S[i] * xc[i] + sgn * zc[i] * root) / (2 * rho2[i])
-        zb = (S[i] * zc[i] - sgn * xc[i] * root) / (2 * rho2[i])
-        q[i] = np.arctan2(zb, xb)
-    return q
+        k = bad[0]
+        which = ", ".join(f"chain {i + 1} (discriminant 4(x_C^2+z_C^2)L^2 - S^2 = {D[k, i]:.6g} m^4 < 0)"
+                          for i in np.flatnonzero(D[k] < 0))
+        raise UnreachablePoseError(f"{where(k)}X={X[k].tolist()} is out of reach of {which}")
+    flat = np.argwhere(np.abs(zc) <= 1e-12 * L)
+    if flat.size:
+        k, i = flat[0]
+        raise UnreachablePoseError(
+            f"{where(k)}chain {i + 1}: C_i lies in the actuator plane (z_C = {zc[k, i]:.3g} m); both elbow "
+            "solutions have the same x_B, so the larger-root (elbow-outward) rule is undefined")
+    root, sgn = np.sqrt(D), np.sign(zc)
+    xb = (S * xc + sgn * zc * root) / (2 * rho2)
+    zb = (S * zc - sgn * xc * root) / (2 * rho2)
+    return np.arctan2(zb, xb)
+
+
+def forward_kinematics(q, X0, p=None, tol=1e-12, max_iter=20):
+    """Plate poses X (N, 4) of actuated angles q (N, 4) [rad] (or one pose of q (4,)): Newton on
+    IK(X) = q from the guesses X0, X <- X + J(IK(X), X) (q - IK(X)) with J^-1 of eqs 15-21 (the pose a
+    controller's online FK finds from its encoders: the solution in the assembly mode of X0). Raises
+    ClosureError if |IK(X) - q| does not fall below tol [rad] in max_iter steps."""
+    p = _params(p)
+    single = np.ndim(q) == 1
+    q, X = np.atleast_2d(np.asarray(q, float)), np.atleast_2d(np.array(X0, float))
+    if q.shape != X.shape or q.shape[1:] != (4,):
+        raise InputError(f"forward_kinematics: q and X0 must both be (4,) or (N, 4), got {q.shape} and {X.shape}")
+    u, v = actuator_axes()
+    dC = platform_points_jacobian(X[0], p)
+    for _ in range(max_iter):
+        qX = _inverse_kinematics(X, p, "pose")
+        dq = q - qX
+        if np.abs(dq).max() <= tol:
+            return X[0] if single else X
+        t = np.stack([np.cos(ALPHA) * np.cos(qX), np.sin(ALPHA) * np.cos(qX), np.sin(qX)], axis=2)
+        C = p["r_p"] * u + X[:, None, :3]
+        C[:, :, 2] += screw_ratio(p) * X[:, 3:4] * LOWER
+        s = (C - base_points(p) - p["L"] * t) / p["l"]
+        ws = np.sum(np.cross(t, v) * s, axis=2)
+        J_inv = np.einsum("nik,ikj->nij", s, dC) / (p["L"] * ws)[:, :, None]  # qd = J^-1 Xd (eq 15)
+        X = X + np.linalg.solve(J_inv, dq[:, :, None])[:, :, 0]
+    k = int(np.argmax(np.abs(dq).max(axis=1)))
+    raise ClosureError(f"forward kinematics, pose {k}: |IK(X) - q| = {np.abs(dq[k]).max():.3g} rad after {max_iter} "
+                       f"Newton steps from X0 = {np.atleast_2d(X0)[k].tolist()} (q = {q[k].tolist()})")
 
 
 def elbows(q, p=None):
@@ -246,13 +291,14 @@ def platform_mass_matrix(p=None):
 
 
 def arm_inertia(p=None, I_a=None):
-    """I_a (4,4) (kg m^2): uniform rear-arm about its axis (m_a L^2/3) + half forearm at the elbow.
+    """I_a (4,4) (kg m^2): uniform rear-arm about its axis (m_a L^2/3) + half forearm at the elbow +
+    the motor's rotor (p["rotor_inertia"], spec 01 6.4: I_a includes it; 0 when p has none).
 
     `I_a` overrides it: a scalar, a (4,) diagonal or a (4,4) matrix.
     """
     p = _params(p)
     if I_a is None:
-        I_a = p["m_a"] * p["L"] ** 2 / 3 + p["m_f"] / 2 * p["L"] ** 2
+        I_a = p["m_a"] * p["L"] ** 2 / 3 + p["m_f"] / 2 * p["L"] ** 2 + p.get("rotor_inertia", 0.0)
     I_a = np.asarray(I_a, dtype=float)
     if I_a.ndim == 0 or I_a.shape == (4,):
         return np.eye(4) * I_a

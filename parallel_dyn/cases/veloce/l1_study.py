@@ -5,7 +5,13 @@ The plant differs from the controllers' model as the real robot does:
   controller's feed-forward uses the book's simplified model (Assumption 2, eq 28);
 - a payload on the plate unknown to the controllers, joint friction (viscous + Coulomb) on the motors
   and on the elbow U joints, incremental encoders with velocity by filtered differences;
-- both controllers use the Table 3 parameters.
+- both controllers use the Table 3 parameters;
+- each motor's rotor inertia (params `rotor_inertia`, ours) is in the plant and in the controllers'
+  model alike (spec 01 6.4: I_a includes it); `PlantSetup.rotor_inertia` changes it in both.
+
+The errors are reported twice: from the plant's true state, and as the book measured them (spec 01
+12: no external sensor) from the encoder readings, the plate pose by forward kinematics of the encoder
+angles at every control period (`encoder_poses`).
 """
 from __future__ import annotations
 
@@ -15,10 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ... import controllers as ctl, kinematics, metrics, simulation as S, trajectories
-from .feedforward import book_feedforward
+from ... import controllers as ctl, kinematics, metrics, registry, simulation as S, trajectories
 from ...params import load_params
-from ...robot import load
+from . import analytic
+from .feedforward import book_feedforward
 
 BOOK = {"l1": {"rmsj_deg": 0.1012, "rmsc_mm": 0.4634}, "extended_l1": {"rmsj_deg": 0.0486, "rmsc_mm": 0.195},
         "improvement_pct": {"rmsj": 52.0, "rmsc": 69.7}}
@@ -35,6 +41,7 @@ class PlantSetup:
     velocity_cutoff_hz: float = 500.0
     seed: int = 0
     duration: float | None = None  # default: the whole pick-and-place path
+    rotor_inertia: float | None = None  # [kg m^2] per motor, plant and model alike; default: params.yaml
 
 
 def plant_options(robot, setup: PlantSetup, dt):
@@ -49,37 +56,65 @@ def plant_options(robot, setup: PlantSetup, dt):
                                payload=S.Payload(0.0, setup.payload_kg), seed=setup.seed)
 
 
-def task_errors(robot, log):
-    """x_ref - x (N, 4): desired minus actual, as in spec 01 section 12."""
-    return kinematics.task_error(robot, log["x_ref"], log["x"])
+def task_errors(robot, log, x=None):
+    """x_ref - x (N, 4): desired minus actual, as in spec 01 section 12 (x: default the true pose)."""
+    return kinematics.task_error(robot, log["x_ref"], log["x"] if x is None else x)
+
+
+def encoder_poses(log, p=None) -> np.ndarray:
+    """The plate poses (N, 4) the robot's online FK finds from its encoder readings (log "qa_meas"):
+    the book's closed-form FK (`analytic.forward_kinematics`), each period started from its reference
+    pose, which the controller knows (the FK solution near it is unique: the same pose as a solver
+    warm-started from the previous period). p: the book's parameters (default analytic.DEFAULT)."""
+    return analytic.forward_kinematics(log["qa_meas"], log["x_ref"], p)
+
+
+def tracking_errors(robot, log, x=None, qa=None) -> dict:
+    """RMSJ [deg], RMSC [mm, s in deg] and its translation part [mm] (spec 01 eqs 73-74) of a run, from
+    the actual joint angles `qa` and plate poses `x` (default: the plant's true ones)."""
+    e_q = log["qa_ref"] - (log["qa"] if qa is None else qa)
+    e_x = task_errors(robot, log, x)
+    return {"rmsj_deg": metrics.rmsj(e_q, unit="deg"), "rmsc_mm": metrics.rmsc(e_x, s_unit="deg"),
+            "rmsc_translation_mm": metrics.rmsc_translation(e_x)}
+
+
+def improvement_pct(l1: dict, extended: dict) -> dict:
+    """Relative improvement [%] of extended L1 over L1, per metric of `tracking_errors`."""
+    return {k: 100.0 * (l1[m] - extended[m]) / l1[m]
+            for k, m in (("rmsj", "rmsj_deg"), ("rmsc", "rmsc_mm"), ("rmsc_translation", "rmsc_translation_mm"))}
 
 
 def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
     """Run both controllers; return the Table-4-style summary. Writes logs and figures to out_dir."""
     setup = setup or PlantSetup()
-    robot = load("veloce")
-    dt = load_params("veloce")["control_period"]
-    traj = trajectories.get("veloce", "pick-and-place")
+    entry = registry.get("veloce")
+    book_p = analytic.DEFAULT
+    if setup.rotor_inertia is None:
+        robot = entry.load()
+    else:  # the same robot with another rotor, in the plant (its xacro) and in the book's model alike
+        robot = entry.load(xacro_args={"rotor_inertia": repr(float(setup.rotor_inertia))})
+        book_p = {**book_p, "rotor_inertia": float(setup.rotor_inertia)}
+    dt = entry.control_period
+    traj = entry.trajectory("pick-and-place")
     duration = setup.duration or traj.duration
     times = np.arange(int(round(duration / dt))) * dt
     ref = trajectories.sample_actuated(robot, robot.create_data(), traj, times)
-    ref.tau_ff = book_feedforward(ref)
+    ref.tau_ff = book_feedforward(ref, book_p)
     opts = plant_options(robot, setup, dt)
     logs, out = {}, {}
     for name in ("l1", "extended_l1"):
         c = ctl.create(name, None, robot.n_act, dt, NoModel() if name == "extended_l1" else None)
         cb = None if progress is None else (lambda k, n, name=name: progress(name, k, n))
         log = S.simulate(robot, c, ref, opts, progress=cb)
+        log.signals["x_encoders"] = encoder_poses(log, book_p)
         logs[name] = log
-        e_q = log["qa_ref"] - log["qa"]
-        e_x = task_errors(robot, log)
-        out[name] = {"rmsj_deg": metrics.rmsj(e_q, unit="deg"), "rmsc_mm": metrics.rmsc(e_x, s_unit="deg"),
-                     "rmsc_translation_mm": metrics.rmsc_translation(e_x),
+        out[name] = {**tracking_errors(robot, log),
+                     "as_measured": tracking_errors(robot, log, log["x_encoders"], log["qa_meas"]),
                      "max_tau_Nm": float(np.abs(log["tau"]).max()),
                      "real_time_factor": log.metadata["real_time_factor"]}
-    out["improvement_pct"] = {
-        k: 100.0 * (out["l1"][m] - out["extended_l1"][m]) / out["l1"][m]
-        for k, m in (("rmsj", "rmsj_deg"), ("rmsc", "rmsc_mm"), ("rmsc_translation", "rmsc_translation_mm"))}
+    out["improvement_pct"] = improvement_pct(out["l1"], out["extended_l1"])
+    out["improvement_pct_as_measured"] = improvement_pct(out["l1"]["as_measured"], out["extended_l1"]["as_measured"])
+    out["rotor_inertia"] = book_p["rotor_inertia"]
     out["setup"] = asdict(setup)
     out["book"] = BOOK
     if out_dir is not None:
@@ -103,13 +138,16 @@ class NoModel:
 
 
 def table(out) -> str:
-    """Table-4-style text."""
+    """Table-4-style text: the errors as the book measured them (encoders + FK), then from the true state."""
     rows = [("RMSJ [deg]", "rmsj_deg", "rmsj"), ("RMSC [mm, s in deg]", "rmsc_mm", "rmsc"),
             ("RMSC translation [mm]", "rmsc_translation_mm", "rmsc_translation")]
-    lines = [f"{'':24}{'L1-AC':>10}{'Ext. L1-AC':>12}{'improvement':>13}   book (L1, ext., impr.)"]
-    for label, key, imp in rows:
-        book = BOOK["l1"].get(key), BOOK["extended_l1"].get(key), BOOK["improvement_pct"].get(imp)
-        btxt = f"{book[0]}, {book[1]}, {book[2]} %" if book[0] is not None else "-"
-        lines.append(f"{label:24}{out['l1'][key]:>10.4f}{out['extended_l1'][key]:>12.4f}"
-                     f"{out['improvement_pct'][imp]:>12.1f}%   {btxt}")
+    lines = [f"rotor inertia {out['rotor_inertia']:g} kg m^2 per motor",
+             f"{'':38}{'L1-AC':>10}{'Ext. L1-AC':>12}{'improvement':>13}   book (L1, ext., impr.)"]
+    for how, l1, ext, imp_all in (("encoders + FK", out["l1"]["as_measured"], out["extended_l1"]["as_measured"],
+                                   out["improvement_pct_as_measured"]),
+                                  ("true state", out["l1"], out["extended_l1"], out["improvement_pct"])):
+        for label, key, imp in rows:
+            book = BOOK["l1"].get(key), BOOK["extended_l1"].get(key), BOOK["improvement_pct"].get(imp)
+            btxt = f"{book[0]}, {book[1]}, {book[2]} %" if book[0] is not None else "-"
+            lines.append(f"{label + ', ' + how:38}{l1[key]:>10.4f}{ext[key]:>12.4f}{imp_all[imp]:>12.1f}%   {btxt}")
     return "\n".join(lines)

@@ -39,7 +39,7 @@ def pick_and_place() -> Trajectory:
     place at z = -0.55 -> lift -> transfer back turning s to 0 -> lower to P. The plate rests 0.2 s at
     each pick and place (0.1 s at t = 0 and at the end) and stops without dwelling at the lifted points.
     Path range: x in [-0.10, 0.10], y in [-0.05, 0.05], z in [-0.55, -0.45] m, s in [-0.5, 0.5] rad,
-    reachable everywhere (checked with analytic.veloce.inverse_kinematics on dense samples).
+    reachable everywhere (checked with analytic.inverse_kinematics on dense samples).
     Peaks: translation speed 2.10 m/s and acceleration 32.3 m/s^2 (transfers; limits 10 m/s, 200 m/s^2),
     vertical moves 0.94 m/s, 14.4 m/s^2; tool rotation 4.69 rad/s, 72.2 rad/s^2.
     """
