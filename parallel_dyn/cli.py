@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -19,7 +20,8 @@ def _cmd_robots(args):
         q = closure.solve_closure(r, rd, r.q_home)
         rows.append({"name": entry.name, "dof": kinematics.mobility(r, rd, q), "actuators": r.n_act,
                      "closures": len(r.closures), "nq": r.nq, "nv": r.nv, "task": list(r.task_names),
-                     "trajectories": entry.trajectory_names(), "folder": str(entry.folder), "doc": entry.doc})
+                     "trajectories": entry.trajectory_names(), "plant": entry.plant, "folder": str(entry.folder),
+                     "doc": entry.doc})
     if args.json:
         print(json.dumps(rows, indent=1))
         return
@@ -40,6 +42,9 @@ def _cmd_build_urdf(args):
 
 def _cmd_inverse_dynamics(args):
     from . import dynamics, registry
+    if args.plot:
+        from .plots import check_figure_path
+        check_figure_path(args.plot)  # before the computation, not after it
     entry = registry.get(args.robot)
     robot = entry.load()
     traj = entry.trajectory(args.trajectory)
@@ -88,16 +93,29 @@ def _parse_params(items):
             out[key] = json.loads(val)
         except json.JSONDecodeError:
             out[key] = val
+        if isinstance(out[key], bool) or out[key] is None:  # JSON true/null: no parameter is one
+            raise ValueError(f"--param {it!r}: {val!r} is not a parameter value; give a number (or a list)")
     return out
 
 
 def _cmd_simulate(args):
     from .studies import simulate
-    log, summary = simulate.run(args.robot, args.controller, args.trajectory, args.duration,
-                                _parse_params(args.param), progress=None if args.json else _progress_bar(args.controller),
-                                engine=args.engine)
+    if args.out and Path(args.out).is_dir():  # before the run, not after it
+        raise ValueError(f"--out {args.out}: is a folder; give the log a file name (e.g. {Path(args.out) / 'run.npz'})")
+    params = _parse_params(args.param)
+    try:
+        log, summary = simulate.run(args.robot, args.controller, args.trajectory, args.duration, params,
+                                    progress=None if args.json else _progress_bar(args.controller), engine=args.engine)
+    except KeyboardInterrupt as e:
+        partial = getattr(e, "partial_log", None)
+        if args.out and partial is not None:
+            partial.save(args.out)
+            t_end = partial.metadata["periods_done"] * partial.metadata["options"]["dt_control"]
+            print(f"parallel-dyn simulate: interrupted at t = {t_end:.6g} s; the partial log is in {args.out}",
+                  file=sys.stderr)
+        raise
     if args.out:
-        log.save(args.out)
+        log.save(args.out)  # exactly this file name, whatever its suffix
         summary["log"] = str(args.out)
     if args.json:
         print(json.dumps(summary))
@@ -186,6 +204,24 @@ def _cmd_build_native(args):
     print(f"native plant step: {path}")
 
 
+MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: a closure solve each, ~1 ms: minutes already
+
+
+def _count(lo, hi):
+    """An argparse type: an integer in [lo, hi] (written 201 or 2e3)."""
+    def parse(text):
+        try:
+            x = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not (np.isfinite(x) and x == int(x)):
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number")
+        if not lo <= x <= hi:
+            raise argparse.ArgumentTypeError(f"{text} is outside [{lo}, {hi}]")
+        return int(x)
+    return parse
+
+
 def build_parser():
     p = argparse.ArgumentParser(prog="parallel-dyn", description="Dynamics and control of parallel robots")
     sub = p.add_subparsers(dest="command", required=True)
@@ -202,7 +238,7 @@ def build_parser():
     s = sub.add_parser("inverse-dynamics", help="actuator efforts along a named trajectory")
     s.add_argument("robot")
     s.add_argument("--trajectory", required=True)
-    s.add_argument("--samples", type=int, default=201)
+    s.add_argument("--samples", type=_count(2, MAX_SAMPLES), default=201, help=f"2 .. {MAX_SAMPLES}")
     s.add_argument("--csv", required=True)
     s.add_argument("--plot")
     s.set_defaults(func=_cmd_inverse_dynamics)
@@ -270,6 +306,14 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
         args.func(args)
+        sys.stdout.flush()  # a closed pipe shows here, not at exit
+    except KeyboardInterrupt:
+        print(f"parallel-dyn {args.command}: interrupted", file=sys.stderr)
+        return 130  # 128 + SIGINT, as a shell reports it
+    except BrokenPipeError:  # `parallel-dyn robots --json | head`: the reader has gone, nothing to report
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # Python's flush at exit would raise again
+        return 141  # 128 + SIGPIPE
     except (ParallelDynError, OSError, ValueError, RuntimeError) as e:
         print(f"parallel-dyn {args.command}: error: {e}", file=sys.stderr)
         return 2

@@ -153,3 +153,9 @@ def test_registered_closed_form_fk_equals_the_general_solver(name):
     for qa, x, g in zip(QA[:5], X, guess):
         x_general, _ = K.forward_kinematics(robot, rd, qa)
         np.testing.assert_allclose(fk(qa, g), x_general, rtol=0, atol=1e-10)
+
+
+def test_a_nominal_only_variant_is_not_simulated(capsys):
+    assert registry.get("veloce_simplified").plant is False and registry.get("veloce").plant is True
+    assert main(["simulate", "veloce_simplified", "--controller", "pd", "--trajectory", "sine"]) == 2
+    assert "nominal model only" in capsys.readouterr().err

@@ -19,13 +19,14 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
     is not given). Returns (log, summary dict).
     """
     entry = registry.get(robot_name)
+    if not entry.plant:
+        raise InputError(f"robot {entry.name!r} is a nominal model only (robot.yaml: plant: false): simulate the "
+                         f"plant {entry.base!r}, whose controllers use it as their model")
     plant = entry.load()
     dt = entry.control_period or 1e-3
     traj = entry.trajectory(trajectory)
     duration = traj.duration if duration is None else float(duration)
-    if not duration > 0:
-        raise InputError(f"--duration must be > 0, got {duration}")
-    times = np.arange(int(round(duration / dt))) * dt
+    times = np.arange(control_periods(duration, dt)) * dt
     ref = trajectories.sample_actuated(plant, plant.create_data(), traj, times)
     cls = ctl.get(controller)
     model = None
@@ -40,6 +41,24 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
                                           engine=engine)
     log = S.simulate(plant, c, ref, opts, progress=progress)
     return log, summary(plant, log)
+
+
+# The log holds every period (q, v and a dozen signals): 10^7 periods are gigabytes already.
+MAX_PERIODS = 10_000_000
+
+
+def control_periods(duration: float, dt: float) -> int:
+    """The number of control periods of `duration` [s] at period `dt` [s]; InputError unless the
+    duration is finite, >= 2 periods and <= MAX_PERIODS periods."""
+    if not np.isfinite(duration) or not duration > 0:
+        raise InputError(f"--duration must be a finite number of seconds > 0, got {duration}")
+    n = int(round(duration / dt))
+    if n < 2:
+        raise InputError(f"--duration {duration:g} s is shorter than two control periods of {dt:g} s")
+    if n > MAX_PERIODS:
+        raise InputError(f"--duration {duration:g} s is {n:.3g} control periods of {dt:g} s; the limit is "
+                         f"{MAX_PERIODS:.0e} ({MAX_PERIODS * dt:g} s)")
+    return n
 
 
 def summary(plant, log) -> dict:
