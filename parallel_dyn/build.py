@@ -14,6 +14,7 @@ import xacro
 
 from . import registry
 from .errors import DescriptionError
+from .physics_checks import check_urdf
 
 
 def model_names() -> list[str]:
@@ -36,7 +37,9 @@ def build_entry(entry: registry.RobotEntry) -> str:
     arg_text = " ".join(f"{k}:={v}" for k, v in sorted(args.items()))
     header = f" Generated from models/{entry.base}/{path.name}{' ' + arg_text if arg_text else ''} by `parallel-dyn build-urdf`. Do not edit. "
     doc.insertBefore(doc.createComment(header), doc.documentElement)
-    return doc.toprettyxml(indent="  ").rstrip("\n") + "\n"
+    text = doc.toprettyxml(indent="  ").rstrip("\n") + "\n"
+    check_urdf(text, f"{path} (xacro output)")  # never write mass="nan" or a negative mass
+    return text
 
 
 def build(name: str) -> str:

@@ -42,6 +42,8 @@ def _cmd_build_urdf(args):
 
 def _cmd_inverse_dynamics(args):
     from . import dynamics, registry
+    if args.samples > MAX_SAMPLES:
+        raise ValueError(f"--samples {args.samples:.3g} is more than the limit of {MAX_SAMPLES:.0e} samples")
     if args.plot:
         from .plots import check_figure_path
         check_figure_path(args.plot)  # before the computation, not after it
@@ -207,19 +209,15 @@ def _cmd_build_native(args):
 MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: a closure solve each, ~1 ms: minutes already
 
 
-def _count(lo, hi):
-    """An argparse type: an integer in [lo, hi] (written 201 or 2e3)."""
-    def parse(text):
-        try:
-            x = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-        if not (np.isfinite(x) and x == int(x)):
-            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number")
-        if not lo <= x <= hi:
-            raise argparse.ArgumentTypeError(f"{text} is outside [{lo}, {hi}]")
-        return int(x)
-    return parse
+def _whole(text):
+    """An argparse type: a whole number, written 201 or 2e3."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (np.isfinite(x) and x == int(x)):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number")
+    return int(x)
 
 
 def build_parser():
@@ -238,7 +236,7 @@ def build_parser():
     s = sub.add_parser("inverse-dynamics", help="actuator efforts along a named trajectory")
     s.add_argument("robot")
     s.add_argument("--trajectory", required=True)
-    s.add_argument("--samples", type=_count(2, MAX_SAMPLES), default=201, help=f"2 .. {MAX_SAMPLES}")
+    s.add_argument("--samples", type=_whole, default=201, help=f"2 .. {MAX_SAMPLES}")
     s.add_argument("--csv", required=True)
     s.add_argument("--plot")
     s.set_defaults(func=_cmd_inverse_dynamics)

@@ -111,9 +111,12 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
     links = tuple(l.get("name") for l in root.findall("link"))
     joints = {j.get("name"): j.get("type") for j in root.findall("joint")}
 
-    actuated = []
+    actuated, tr_names = [], set()
     for k, tr in enumerate(root.findall("transmission")):
         where = f"{source}: <transmission name={tr.get('name')!r}>"
+        if tr.get("name") in tr_names:
+            raise DescriptionError(f"{where}: duplicate transmission name")
+        tr_names.add(tr.get("name"))
         js = tr.findall("joint")
         if len(js) != 1:
             raise DescriptionError(f"{where}: expected exactly one <joint>, found {len(js)}")

@@ -85,10 +85,13 @@ def actuated_model(robot: Robot, rd: RobotData, q, v=None, *, va=None) -> Actuat
     acceleration that keeps the loops closed when qdd_a = 0.
     """
     m, d = robot.model, rd.data
+    q = vector(q, robot.nq, "q")  # a NaN would surface as a LinAlgError of the velocity map
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     G = kinematics.velocity_map(robot, rd, q, Jc)
     if v is None:
         v = G @ vector(va, robot.n_act, "va")
+    else:
+        v = vector(v, robot.nv, "v")
     a0 = kinematics.acceleration_offset(robot, rd, q, v, Jc)
     M = pin.crba(m, d, q)
     grav = pin.computeGeneralizedGravity(m, d, q)
@@ -106,18 +109,24 @@ class TaskModel:
     J: np.ndarray  # (n_task, n_act)
 
 
+# Beyond this scale-aware condition of J (kinematics.actuated_conditioning) J^-1 and Lambda ~ J^-T M J^-1
+# are numerical noise: the same bound as check_singularity's fail_cond.
+TASK_MODEL_MAX_COND = 1e8
+
+
 def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
-    """Task-space form of the actuated model (for n_task == n_act, non-singular J)."""
+    """Task-space form of the actuated model (for n_task == n_act, non-singular J); raises
+    SingularityError near a type-I singularity."""
     if robot.n_task != robot.n_act:
         raise InputError(f"{robot.name}: task-space model needs as many task coordinates "
                          f"({robot.n_task}) as actuators ({robot.n_act})")
     am = actuated_model(robot, rd, q, v)
     Jx = kinematics.task_jacobian(robot, rd, q)
     J = Jx @ am.G
-    sv = np.linalg.svd(J, compute_uv=False)
-    if sv[-1] <= 1e-10 * max(sv[0], 1.0):
-        raise SingularityError(f"{robot.name}: actuated Jacobian singular (condition {sv[0] / max(sv[-1], 1e-300):.3g}): "
-                               f"no task-space model at a serial singularity")
+    cond = kinematics.actuated_conditioning(robot, J)  # scale-aware: a 1 x 1 J has condition 1
+    if cond > TASK_MODEL_MAX_COND:
+        raise SingularityError(f"{robot.name}: actuated Jacobian singular (scale-aware condition {cond:.3g} > "
+                               f"{TASK_MODEL_MAX_COND:g}): no task-space model at a serial (type-I) singularity")
     K = np.linalg.inv(J)  # qdot_a = K xdot
     delta = Jx @ am.a0 + kinematics.task_drift(robot, rd, q, v)  # xdd = J qdd_a + delta
     return TaskModel(K.T @ am.M @ K, K.T @ (am.c - am.M @ K @ delta), K.T @ am.g, J)

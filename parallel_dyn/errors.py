@@ -20,6 +20,10 @@ class InputError(ParallelDynError, ValueError):
     """A numeric input with the wrong size or a non-finite value."""
 
 
+class LogFileError(ParallelDynError, ValueError):
+    """A file that is not a readable simulation log (truncated, no metadata, not an npz); names the file."""
+
+
 class ClosureError(ParallelDynError, RuntimeError):
     """The loop-closure equations could not be solved (names the worst loop and its residual)."""
 

@@ -7,6 +7,7 @@ roll-pitch-yaw with R = Rz(yaw) Ry(pitch) Rx(roll) [rad]; joint coordinates are 
 from __future__ import annotations
 
 import warnings
+import weakref
 
 import numpy as np
 import pinocchio as pin
@@ -374,10 +375,41 @@ def _consistent_solve(robot, A, b, q, what):
 
 
 # --- singularities -----------------------------------------------------------------------------------
+_JACOBIAN_SCALE = weakref.WeakKeyDictionary()  # Robot -> sigma_max of its actuated Jacobian at home
+
+
+def jacobian_scale(robot: Robot) -> float:
+    """The largest singular value of the actuated Jacobian J (xdot = J qdot_a) at the robot's home
+    configuration, closure solved [m/rad, rad/rad, ...]: the scale a small singular value is compared
+    with (computed once per robot; 0 when home cannot be closed or is itself singular)."""
+    if robot not in _JACOBIAN_SCALE:
+        rd = robot.create_data()
+        try:
+            q = closure.solve_closure(robot, rd, robot.q_home)
+            scale = float(np.linalg.svd(actuated_jacobian(robot, rd, q), compute_uv=False)[0])
+        except (ClosureError, SingularityError):
+            scale = 0.0
+        _JACOBIAN_SCALE[robot] = scale
+    return _JACOBIAN_SCALE[robot]
+
+
+def actuated_conditioning(robot: Robot, J) -> float:
+    """Scale-aware condition number of the actuated Jacobian J (n_task, n_act): sigma_max / sigma_min with
+    sigma_max at least the Jacobian's scale at home (`jacobian_scale`). Unlike sigma_max / sigma_min of J
+    alone it is not 1 for a 1 x 1 J at a type-I singularity (the four-bar at its dead point: J = 0);
+    inf when J has lost rank."""
+    sv = np.linalg.svd(np.atleast_2d(J), compute_uv=False)
+    top = max(float(sv[0]), jacobian_scale(robot))
+    return top / float(sv[-1]) if sv[-1] > 0 else np.inf
+
+
 def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
     """Conditioning of the passive closure Jacobian (type II, parallel) and of the actuated task
     Jacobian (type I, serial). Returns {'cond_passive', 'cond_actuated', 'sigma_min_passive',
-    'sigma_min_actuated'}; cond = inf at a singularity."""
+    'sigma_min_actuated', 'cond_actuated_scaled'}; cond = inf at a singularity. cond_actuated is
+    sigma_max / sigma_min of J (always 1 for one actuator); cond_actuated_scaled
+    (`actuated_conditioning`) compares sigma_min with the Jacobian's scale at home too, and is the
+    type-I test of `check_singularity`."""
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     Jx = task_jacobian(robot, rd, q, kinematics_done=True)
     Jp = Jc[:, robot.idx_vp]
@@ -387,24 +419,31 @@ def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
            "cond_passive": float(sp[0] / sp[-1]) if sp[-1] > 0 else np.inf}
     try:
         G = velocity_map(robot, rd, q, Jc)
-        sa = np.linalg.svd(Jx @ G, compute_uv=False)
+        J = Jx @ G
+        sa = np.linalg.svd(J, compute_uv=False)
         # J_x G maps qdot_a to xdot; its inverse (the IK Jacobian) blows up at a type-I singularity
         out["sigma_min_actuated"] = float(sa[-1])
         out["cond_actuated"] = float(sa[0] / sa[-1]) if sa[-1] > 0 else np.inf
+        out["cond_actuated_scaled"] = actuated_conditioning(robot, J)
     except SingularityError:
-        out["sigma_min_actuated"], out["cond_actuated"] = 0.0, np.inf
+        out["sigma_min_actuated"], out["cond_actuated"], out["cond_actuated_scaled"] = 0.0, np.inf, np.inf
     return out
 
 
 def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=1e4, fail_cond=1e8) -> dict:
-    """Warn (SingularityWarning) above `warn_cond`, raise SingularityError above `fail_cond`."""
+    """Warn (SingularityWarning) above `warn_cond`, raise SingularityError above `fail_cond`: the
+    condition number of the passive closure Jacobian (type II) and the scale-aware one of the actuated
+    Jacobian (type I, `actuated_conditioning`). Returns `singularity_measures`."""
     s = singularity_measures(robot, rd, q)
-    for kind, key in (("parallel (type-II)", "cond_passive"), ("serial (type-I)", "cond_actuated")):
+    for kind, key in (("parallel (type-II)", "cond_passive"), ("serial (type-I)", "cond_actuated_scaled")):
+        what = f"condition number {s[key]:.3g}"
+        if key == "cond_actuated_scaled":
+            what += (f" (sigma_min of the actuated Jacobian {s['sigma_min_actuated']:.3g} against its scale "
+                     f"{jacobian_scale(robot):.3g} at home)")
         if s[key] > fail_cond:
-            raise SingularityError(f"{robot.name}: {kind} singularity: condition number {s[key]:.3g}")
+            raise SingularityError(f"{robot.name}: {kind} singularity: {what}")
         if s[key] > warn_cond:
-            warnings.warn(f"{robot.name}: near a {kind} singularity: condition number {s[key]:.3g}",
-                          SingularityWarning, stacklevel=2)
+            warnings.warn(f"{robot.name}: near a {kind} singularity: {what}", SingularityWarning, stacklevel=2)
     return s
 
 

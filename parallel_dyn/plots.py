@@ -1,7 +1,11 @@
 """Matplotlib figures (Agg backend: files, no window)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
+
+from .errors import InputError
 
 
 def pyplot():
@@ -12,8 +16,30 @@ def pyplot():
     return plt
 
 
+def check_figure_path(path):
+    """Raise InputError unless `path` can take a figure: not a folder; its suffix (if any) an image
+    format matplotlib writes (png, pdf, svg, ...)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder; give the figure a file name (e.g. {path / 'efforts.png'})")
+    fmt = path.suffix[1:].lower()
+    if fmt and fmt not in FigureCanvasAgg.get_supported_filetypes():
+        raise InputError(f"{path}: unknown image format {fmt!r}; use .png, .pdf or .svg")
+
+
+def save_figure(fig, path):
+    """Save `fig` to exactly `path` (matplotlib would append .png to a name without a suffix): the format
+    is the suffix's, PNG without one."""
+    check_figure_path(path)
+    fmt = Path(path).suffix[1:].lower() or "png"
+    with open(path, "wb") as f:
+        fig.savefig(f, format=fmt)
+
+
 def plot_efforts(t, tau, robot, title, path):
-    """Actuator efforts against time, one curve per actuated joint; saved to `path` (PNG)."""
+    """Actuator efforts [N or N m] against time [s], one curve per actuated joint; saved to exactly `path`
+    (PNG unless its suffix says otherwise)."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
     prismatic = {robot.model.joints[robot.model.getJointId(j)].shortname() for j in robot.actuated_joints}
@@ -26,5 +52,5 @@ def plot_efforts(t, tau, robot, title, path):
     ax.grid(True, alpha=0.3)
     ax.legend(ncol=3, fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
+    save_figure(fig, path)
     plt.close(fig)

@@ -13,6 +13,7 @@ import pinocchio as pin
 
 from .description import ClosureSpec, Description, parse
 from .errors import DescriptionError, UnknownNameError
+from .physics_checks import check_urdf
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,7 @@ class Robot:
         self.urdf_text = urdf_text
         self.urdf_path = urdf_path
         src = description.source
+        check_urdf(urdf_text, src)  # Pinocchio accepts negative masses, NaNs, zero axes
         try:
             self.model = pin.buildModelFromXML(urdf_text)
             self.visual_model = pin.buildGeomFromUrdfString(self.model, urdf_text, pin.GeometryType.VISUAL)

@@ -1,10 +1,12 @@
 """Closed-loop kinematics against finite differences, analytic solutions and round trips."""
+import warnings
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import closure, kinematics as K
+from parallel_dyn import closure, dynamics as D, kinematics as K
 from parallel_dyn.cases.gough_stewart import analytic as gs_book
 from parallel_dyn.cases.veloce import analytic as veloce_book
 
@@ -233,3 +235,43 @@ def test_weld_closure_locks_the_loop(tmp_path):
     q = closure.solve_closure(r, rd, r.q_home, fixed_v=[])  # the crank must move to weld the frames
     assert r.nc == 6 and K.mobility(r, rd, q) == 0
     assert np.linalg.norm(closure.residual(r, rd, q)) < 1e-10
+
+
+def _fourbar_dead_point(r, rd):
+    """A crank angle where the rocker reverses (dphi/dtheta = 0: a type-I singularity of the four-bar),
+    found by bracketing the sign change of the 1 x 1 actuated Jacobian along a crank turn."""
+    from scipy.optimize import brentq
+    q = [r.q_home]
+
+    def J(theta):
+        _, q[0] = K.forward_kinematics(r, rd, [theta], q_guess=q[0])
+        return K.actuated_jacobian(r, rd, q[0])[0, 0]
+    thetas = np.linspace(-np.pi, np.pi, 73)
+    vals = np.array([J(t) for t in thetas])
+    k = int(np.flatnonzero(np.sign(vals[:-1]) != np.sign(vals[1:]))[0])
+    theta = brentq(J, thetas[k], thetas[k + 1], xtol=1e-15)
+    J(theta)
+    return theta, q[0], np.abs(vals).max()
+
+
+def test_type1_singularity_of_a_one_actuator_robot_is_detected(robots):
+    """The four-bar at its dead point: a 1 x 1 Jacobian's plain condition number is 1; the scale-aware
+    one (against the Jacobian at home) flags it, and task_model refuses it."""
+    r = robots["fourbar"]
+    rd = r.create_data()
+    theta, q, j_max = _fourbar_dead_point(r, rd)
+    s = K.singularity_measures(r, rd, q)
+    assert s["sigma_min_actuated"] < 1e-12 * j_max and s["cond_actuated"] == 1.0
+    assert s["cond_actuated_scaled"] > 1e10
+    with pytest.raises(pd.SingularityError, match=r"fourbar: serial \(type-I\) singularity.*sigma_min"):
+        K.check_singularity(r, rd, q)
+    with pytest.raises(pd.SingularityError, match="type-I"):
+        D.task_model(r, rd, q, np.zeros(r.nv))
+    # a little away (1e-6 rad of crank): a warning, not an error; far away: nothing
+    _, q_near = K.forward_kinematics(r, rd, [theta + 1e-6], q_guess=q)
+    with pytest.warns(K.SingularityWarning, match="near a serial"):
+        K.check_singularity(r, rd, q_near)
+    _, q_far = K.forward_kinematics(r, rd, [theta + 1.0], q_guess=q)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert K.check_singularity(r, rd, q_far)["cond_actuated_scaled"] < 10

@@ -128,3 +128,59 @@ def test_small_extended_ctc_study_on_a_local_cluster(tmp_path):
                          progress=False)  # resumes: nothing left to run, same numbers
     assert _rows(tmp_path / "runs.csv") == rows and s2["configs"] == s["configs"]
     assert (tmp_path / "fig10_11_iae.png").stat().st_size > 10_000
+
+
+def flaky_run(i, seed, marker):
+    """Run 2 fails until `marker` exists (a transient cause); run 3 always fails."""
+    if i == 2 and not Path(marker).exists():
+        raise RuntimeError("transient failure")
+    return toy_run(i, seed)
+
+
+def test_failed_runs_are_retried_on_resume_with_their_reason_kept(tmp_path, client2):
+    path, marker = tmp_path / "runs.csv", tmp_path / "fixed"
+    fields = FIELDS + ["marker"]
+    tasks = [Task(f"r{i}", {"i": i, "seed": 1, "marker": str(marker)}) for i in range(5)]
+    first = run_tasks(flaky_run, tasks, path, fields, client2, progress=False)
+    assert first["r2"]["status"] == first["r3"]["status"] == "failed"
+    ok_lines = [ln for ln in path.read_text().splitlines()[1:] if ",ok," in ln]
+    assert len(ok_lines) == 3
+    marker.touch()
+    second = run_tasks(flaky_run, tasks, path, fields, client2, progress=False)
+    rows = {r["key"]: r for r in _rows(path)}
+    assert len(_rows(path)) == 5 == len(rows)  # every run once: the retry's ok row replaced the failed one
+    assert rows["r2"]["status"] == "ok" and second["r2"]["status"] == "ok"
+    assert rows["r3"]["status"] == "failed" and second["r3"]["status"] == "failed"
+    assert all(ln in path.read_text().splitlines() for ln in ok_lines)  # finished runs kept as written
+    assert [r["value"] for k, r in sorted(rows.items()) if k != "r3"] == \
+        [str(toy_run(i, 1)["value"]) for i in (0, 1, 2, 4)]
+    failures = _rows(path.with_name("runs.failures.csv"))  # every failed attempt, with its reason
+    assert sorted((r["key"], r["reason"]) for r in failures) == [
+        ("r2", "RuntimeError: transient failure"), ("r3", "RuntimeError: diverged on purpose"),
+        ("r3", "RuntimeError: diverged on purpose")]
+    third = run_tasks(flaky_run, tasks, path, fields, client2, progress=False)  # only r3 is run again
+    assert len(_rows(path.with_name("runs.failures.csv"))) == 4 and third["r3"]["status"] == "failed"
+    assert {r["key"]: r for r in _rows(path)} == rows  # r2 is not run again
+
+
+def test_a_second_study_on_the_same_results_is_refused(tmp_path, client2):
+    """Two processes, one results file: the second is refused with the holder's PID; the first
+    finishes and writes every run once."""
+    path = tmp_path / "runs.csv"
+    code = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r});"
+            "from test_runner import toy_run, toy_tasks, FIELDS;"
+            "from parallel_dyn.studies.runner import connect, run_tasks;"
+            f"run_tasks(toy_run, toy_tasks(12, sleep=0.3), {str(path)!r}, FIELDS + ['sleep'], connect(workers=1), progress=False)")
+    p = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE)
+    lock = Path(str(path) + ".lock")
+    t0 = time.time()
+    while time.time() - t0 < 120 and not (lock.exists() and lock.read_text().strip()):
+        assert p.poll() is None, p.stderr.read().decode()[-2000:]
+        time.sleep(0.05)
+    with pytest.raises(StudyError, match=rf"runs.csv is in use by another study \(pid {p.pid} on "):
+        run_tasks(toy_run, toy_tasks(12, sleep=0.3), path, FIELDS + ["sleep"], client2, progress=False)
+    assert p.wait(timeout=180) == 0, p.stderr.read().decode()[-2000:]
+    keys = [r["key"] for r in _rows(path)]
+    assert len(keys) == 12 == len(set(keys))
+    done = run_tasks(toy_run, toy_tasks(12), path, FIELDS + ["sleep"], client2, progress=False)  # free again
+    assert len(done) == 12 and len(_rows(path)) == 12

@@ -195,15 +195,15 @@ class CompiledLoop:
         self._arrays = arrays  # the C++ loop holds buffers of these; keep them alive with it
         self.handle = native.load().ClosedLoop(step.handle, law, arrays, scalars)
         self.run = self.handle.run
+        self.k_done = 0  # periods finished before the segment being run (run_all)
 
     def run_all(self, t_ref, plant: Plant, payload, progress) -> int:
-        """Every period, in segments cut at each 1000th (for `progress(k, n)`) and where the payload
-        comes (added to the plant between segments). Returns -1, or the period at whose end the state
-        diverged."""
+        """Every period, in segments cut at each 1000th (for `progress(k, n)`, and so that Ctrl-C keeps
+        the segments done: `k_done`) and where the payload comes (added to the plant between segments).
+        Returns -1, or the period at whose end the state diverged."""
         n = len(t_ref)
         cuts = {0, n}
-        if progress is not None:
-            cuts.update(range(1000, n, 1000))
+        cuts.update(range(1000, n, 1000))  # also what an interrupted run keeps (self.k_done)
         if payload is not None:
             cuts.add(min(int(np.searchsorted(t_ref, payload.time)), n))
         cuts = sorted(cuts)
@@ -214,6 +214,7 @@ class CompiledLoop:
             if not payload_done and t_ref[k0] >= payload.time:
                 plant.add_payload(payload)
                 payload_done = True
+            self.k_done = k0
             bad = self.run(k0, k1)
             if bad >= 0:
                 return bad

@@ -5,11 +5,15 @@ from __future__ import annotations
 import dataclasses
 import json
 import platform
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+
+from ..errors import LogFileError
 
 
 @dataclass
@@ -25,17 +29,39 @@ class SimulationLog:
         return self.t if key == "t" else self.signals[key]
 
     def save(self, path) -> Path:
+        """Write the log to exactly `path` (an npz whatever the suffix: numpy would append .npz to a
+        name, so it writes through a file object); refuses a folder. Returns the path."""
         path = Path(path)
+        if path.is_dir():
+            raise LogFileError(f"{path}: is a folder; give the log a file name (e.g. {path / 'run.npz'})")
         path.parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(path, t=self.t, metadata=json.dumps(self.metadata, default=_jsonable), **self.signals)
+        with open(path, "wb") as f:
+            np.savez_compressed(f, t=self.t, metadata=json.dumps(self.metadata, default=_jsonable), **self.signals)
         return path
 
 
 def load_log(path) -> SimulationLog:
-    """The log that `SimulationLog.save` wrote to `path`."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["metadata"]))
-        return SimulationLog(z["t"], {k: z[k] for k in z.files if k not in ("t", "metadata")}, meta)
+    """The log that `SimulationLog.save` wrote to `path`; LogFileError naming the file if it is not one."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogFileError(f"{path}: no such log file")
+    try:
+        z = np.load(path, allow_pickle=False)
+        if isinstance(z, np.ndarray):
+            raise LogFileError(f"{path}: not a simulation log (a single numpy array, not an npz archive)")
+        with z:
+            if "metadata" not in z.files or "t" not in z.files:
+                raise LogFileError(f"{path}: not a simulation log (no 't' or 'metadata' in the npz; has "
+                                   f"{sorted(z.files)[:8]})")
+            meta = json.loads(str(z["metadata"]))
+            return SimulationLog(z["t"], {k: z[k] for k in z.files if k not in ("t", "metadata")}, meta)
+    except LogFileError:
+        raise
+    except (ValueError, OSError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as e:
+        # np.load says "pickled data ... allow_pickle" of any file it does not recognise
+        what = "not an npz archive" if "pickle" in str(e) else f"{type(e).__name__}: {e}"
+        raise LogFileError(f"{path}: not a readable simulation log (truncated or not written by parallel_dyn: "
+                           f"{what})") from None
 
 
 def _jsonable(o):

@@ -44,6 +44,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         guess = ref.q[0] if getattr(ref, "q", None) is not None else None
         q0 = kinematics.complete_configuration(robot, rd, ref.qa[0], q_guess=guess)
     q = np.array(vector(q0, robot.nq, "q0"), float)  # own arrays: the compiled plant step updates them in place
+    _check_on_manifold(robot, rd, q)
     v = np.array(kinematics.velocity_map(robot, rd, q) @ ref.va[0] if v0 is None else vector(v0, robot.nv, "v0"), float)
     plant.check_mass_matrix(q)
     h = o.dt_control / o.substeps
@@ -83,65 +84,100 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     payload_done = o.payload is None
     wall0 = time.perf_counter()
     python_periods = range(n_steps)
-    if law is not None:  # the whole loop in C++ instead
-        python_periods = range(0)
-        bad = loop.run_all(t_ref, plant, o.payload, progress)
-        if bad >= 0:
-            _diverged(robot, controller, v, t_ref[bad] + o.substeps * h, o.v_max, log_qa[bad // log_every])
-        loop.closure_residuals(robot, rd)
+    k = 0  # the period being run (read on Ctrl-C)
+    try:
+        if law is not None:  # the whole loop in C++ instead
+            python_periods = range(0)
+            bad = loop.run_all(t_ref, plant, o.payload, progress)
+            if bad >= 0:
+                _diverged(robot, controller, v, t_ref[bad] + o.substeps * h, o.v_max, log_qa[bad // log_every])
+            loop.closure_residuals(robot, rd)
 
-    plant_step = step.step
-    for k in python_periods:
-        t = t_ref[k]
-        if progress is not None and k % 1000 == 0:
-            progress(k, n_steps)
-        if not payload_done and t >= o.payload.time:
-            plant.add_payload(o.payload)
-            payload_done = True
-        # --- sensors
-        qa_true, va_true = q[iqa], v[ia]
-        qm = measure(qa_true)
-        vm = velocity(vm, qm, qm_prev, va_true)
-        qm_prev = qm
-        # --- controller (zero-order hold over the control period); inputs are finite arrays of the
-        # right size (reference checked once above, state every step below)
-        r = (Reference(ref_qa[k], ref_va[k], ref_aa[k], ref_task[0][k], ref_task[1][k], ref_task[2][k])
-             if ref_task is not None else Reference(ref_qa[k], ref_va[k], ref_aa[k]))
-        if tau_ff is not None:
-            r.tau_ff = tau_ff[k]
-        tau_a = compute(t, qm, vm, r, None if extra_sensors is None else extra_sensors(q.copy(), v.copy()))
-        # --- log (state at the start of the period)
-        logging = k % log_every == 0
-        if logging:
-            i = k // log_every
-            log_qa[i], log_va[i], log_qm[i], log_vm[i] = qa_true, va_true, qm, vm
-            if log_q is not None:
-                log_q[i], log_v[i] = q, v
-            if i % 100 == 0:
-                L["closure_residual"][i] = np.linalg.norm(closure.residual(robot, rd, q))
-            sig = controller.signals(copy=False) if has_signals else None
-            if sig:
-                if sig_logs is None:
-                    sig_logs = {n: np.empty((n_log,) + np.shape(s)) for n, s in sig.items()}
-                for n, s in sig.items():
-                    sig_logs[n][i] = s
-        # --- plant
-        ok = plant_step(tau_a, log_x[i] if logging else None, t)
-        q, v = step.q, step.v
-        if logging:
-            log_tau[i] = step.tau_applied
-        if not ok:
-            _diverged(robot, controller, v, step.t_end, o.v_max, log_qa[k // log_every])
-        if project:
-            q, v = project_state(robot, rd, q, v)
-            step.set_state(q, v)
+        plant_step = step.step
+        for k in python_periods:
+            t = t_ref[k]
+            if progress is not None and k % 1000 == 0:
+                progress(k, n_steps)
+            if not payload_done and t >= o.payload.time:
+                plant.add_payload(o.payload)
+                payload_done = True
+            # --- sensors
+            qa_true, va_true = q[iqa], v[ia]
+            qm = measure(qa_true)
+            vm = velocity(vm, qm, qm_prev, va_true)
+            qm_prev = qm
+            # --- controller (zero-order hold over the control period); inputs are finite arrays of the
+            # right size (reference checked once above, state every step below)
+            r = (Reference(ref_qa[k], ref_va[k], ref_aa[k], ref_task[0][k], ref_task[1][k], ref_task[2][k])
+                 if ref_task is not None else Reference(ref_qa[k], ref_va[k], ref_aa[k]))
+            if tau_ff is not None:
+                r.tau_ff = tau_ff[k]
+            tau_a = compute(t, qm, vm, r, None if extra_sensors is None else extra_sensors(q.copy(), v.copy()))
+            # --- log (state at the start of the period)
+            logging = k % log_every == 0
+            if logging:
+                i = k // log_every
+                log_qa[i], log_va[i], log_qm[i], log_vm[i] = qa_true, va_true, qm, vm
+                if log_q is not None:
+                    log_q[i], log_v[i] = q, v
+                if i % 100 == 0:
+                    L["closure_residual"][i] = np.linalg.norm(closure.residual(robot, rd, q))
+                sig = controller.signals(copy=False) if has_signals else None
+                if sig:
+                    if sig_logs is None:
+                        sig_logs = {n: np.empty((n_log,) + np.shape(s)) for n, s in sig.items()}
+                    for n, s in sig.items():
+                        sig_logs[n][i] = s
+            # --- plant
+            ok = plant_step(tau_a, log_x[i] if logging else None, t)
             q, v = step.q, step.v
+            if logging:
+                log_tau[i] = step.tau_applied
+            if not ok:
+                _diverged(robot, controller, v, step.t_end, o.v_max, log_qa[k // log_every])
+            if project:
+                q, v = project_state(robot, rd, q, v)
+                step.set_state(q, v)
+                q, v = step.q, step.v
+    except KeyboardInterrupt as e:
+        # Ctrl-C: hand the periods already run to the caller (it may save them), as e.partial_log
+        done = loop.k_done if law is not None else max(k, 0)
+        e.partial_log = _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, why or why_not_loop,
+                                     time.perf_counter() - wall0)
+        raise
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)
     signals = finish_signals(L, sig_logs, ref_qa, ref_va, ref.x if has_x else None, log_every)
     meta = run_metadata(robot, controller, o, wall, engine, why or why_not_loop, n_steps * o.dt_control)
     return SimulationLog(t_ref[::log_every].copy(), signals, meta)
+
+
+def _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, reason, wall):
+    """The log of the first `done` periods of an interrupted run (None if none has finished); its metadata
+    says `interrupted` and how many periods ran."""
+    n_rows = (done + o.log_every - 1) // o.log_every
+    if n_rows == 0:
+        return None
+    has_x = getattr(ref, "x", None) is not None
+    signals = finish_signals(L, sig_logs, np.asarray(ref.qa, float), np.asarray(ref.va, float),
+                             ref.x if has_x else None, o.log_every)
+    meta = run_metadata(robot, controller, o, wall, engine, reason, done * o.dt_control)
+    meta["interrupted"], meta["periods_done"] = True, int(done)
+    return SimulationLog(t_ref[::o.log_every][:n_rows].copy(), {n: a[:n_rows] for n, a in signals.items()}, meta)
+
+
+# A start this far off the closure manifold [m, rad] is a wrong q0, not drift for Baumgarte to remove
+# (a solved closure is within 1e-10; an integrator's drift over a run within 1e-5).
+Q0_CLOSURE_TOL = 1e-6
+
+
+def _check_on_manifold(robot, rd, q):
+    r = closure.residual(robot, rd, q)
+    if robot.nc and np.abs(r).max() > Q0_CLOSURE_TOL:
+        c = max(robot.closures, key=lambda c: np.abs(r[c.rows]).max())
+        raise InputError(f"q0 is off the closure manifold of {robot.name}: residual {np.abs(r).max():.3g} at closure "
+                         f"{c.spec.name!r} (> {Q0_CLOSURE_TOL:g}); close it first (closure.solve_closure)")
 
 
 def _check_run(plant, controller, ref, o, t_ref):

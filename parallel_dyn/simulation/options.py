@@ -104,25 +104,57 @@ class SimulationOptions:
 
 
 def check_options(o: SimulationOptions):
-    """Raise InputError naming the first invalid option."""
+    """Raise InputError naming the first invalid option (a NaN compares false, so every test is
+    written as `not good`)."""
     def bad(what):
         raise InputError(f"SimulationOptions.{what}")
-    if not o.dt_control > 0:
-        bad(f"dt_control must be > 0, got {o.dt_control}")
-    if int(o.substeps) < 1 or int(o.log_every) < 1:
-        bad(f"substeps and log_every must be >= 1, got {o.substeps}, {o.log_every}")
+    if not (np.isfinite(o.dt_control) and o.dt_control > 0):
+        bad(f"dt_control must be a finite period > 0 [s], got {o.dt_control}")
+    for name in ("substeps", "log_every"):
+        n = getattr(o, name)
+        # a bool is an int to Python but not a count; 2.7 steps would be truncated silently
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            bad(f"{name} must be an integer >= 1, got {n!r}")
     if o.torque_limit is not None and not np.all(np.asarray(o.torque_limit, float) > 0):
         bad(f"torque_limit must be > 0, got {o.torque_limit}")
     s = o.sensors
-    if not s.velocity_cutoff_hz > 0 or s.noise_std < 0:
-        bad(f"sensors: velocity_cutoff_hz must be > 0 and noise_std >= 0, got {s.velocity_cutoff_hz}, {s.noise_std}")
+    if not s.velocity_cutoff_hz > 0 or not (np.isfinite(s.noise_std) and s.noise_std >= 0):
+        bad(f"sensors: velocity_cutoff_hz must be > 0 and noise_std finite and >= 0, got {s.velocity_cutoff_hz}, "
+            f"{s.noise_std}")
     for name in ("counts_per_rev", "counts_per_m"):
         c = getattr(s, name)
-        if c is not None and not c > 0:
-            bad(f"sensors.{name} must be > 0 (or None for exact sensing), got {c}")
+        if c is not None and not (np.isfinite(c) and c > 0):
+            bad(f"sensors.{name} must be finite and > 0 (or None for exact sensing), got {c}")
     if s.velocity not in ("exact", "difference"):
         bad(f"sensors.velocity must be 'exact' or 'difference', got {s.velocity!r}")
-    if o.friction is not None and not o.friction.v_smooth > 0:
-        bad(f"friction.v_smooth must be > 0, got {o.friction.v_smooth}")
+    f = o.friction
+    if f is not None:
+        if not f.v_smooth > 0:
+            bad(f"friction.v_smooth must be > 0, got {f.v_smooth}")
+        for name in ("viscous", "coulomb"):
+            a = np.asarray(getattr(f, name), float)
+            if not np.all(np.isfinite(a)) or np.any(a < 0):
+                bad(f"friction.{name} must be finite and >= 0, got {a.tolist()}")
+    if not (o.v_max > 0):  # inf allowed: no velocity bound
+        bad(f"v_max must be > 0 [rad/s or m/s], got {o.v_max}")
+    b = np.asarray(o.baumgarte, float)
+    if b.shape != (2,) or not np.all(np.isfinite(b)) or np.any(b < 0):
+        bad(f"baumgarte must be (Kp, Kd), finite and >= 0, got {o.baumgarte}")
+    if o.payload is not None:
+        _check_payload(o.payload, bad)
     if o.engine not in ("auto", "native", "python"):
         bad(f"engine must be 'auto', 'native' or 'python', got {o.engine!r}")
+
+
+def _check_payload(p: Payload, bad):
+    from ..physics_checks import inertia_problem
+    if not np.isfinite(p.time):
+        bad(f"payload.time must be finite [s], got {p.time}")
+    if not (np.isfinite(p.mass) and p.mass >= 0):
+        bad(f"payload.mass must be finite and >= 0 [kg], got {p.mass}")
+    com = np.asarray(p.com, float)
+    if com.shape != (3,) or not np.all(np.isfinite(com)):
+        bad(f"payload.com must be 3 finite numbers [m], got {com.tolist()}")
+    problem = inertia_problem(p.inertia, p.mass)
+    if problem:
+        bad(f"payload: {problem}")

@@ -7,13 +7,24 @@
   and nothing is duplicated.
 - Every run is seeded from its own key, never from worker order: results do not depend on the number
   of workers.
+- A failed run (its row has status 'failed' and the reason) is retried on resume; every failed attempt
+  is also appended to `<out>/<name>.failures.csv`, so a reason is kept when the retry succeeds (its ok
+  row then replaces the failed one: a key is in the results file once).
+- One study at a time per results file: `claim` takes an exclusive lock (`fcntl.flock` on
+  `<results file>.lock`, which names the holder's PID and host); a second study on the same folder is
+  refused with a message naming the holder, so no run is ever computed or written twice.
 """
 from __future__ import annotations
 
+import contextlib
 import csv
+import fcntl
 import io
 import json
+import math
 import os
+import socket
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -64,31 +75,119 @@ def _read_done(path: Path, fields) -> dict:
 
 
 class ResultFile:
-    """Append-only CSV of finished runs (one line per run, durable before the next is written)."""
+    """Append-only CSV of finished runs (one line per run, durable before the next is written). A failed
+    run's row is replaced by its successful retry (the file rewritten atomically, under the study's
+    claim); every failed attempt is also kept in `failures_path`."""
 
     def __init__(self, path: Path, fields):
         self.path, self.fields = Path(path), list(fields)
+        self.failures_path = failures_path(self.path)
         self.done = _read_done(self.path, self.fields)
         new = not self.path.exists() or self.path.stat().st_size == 0
-        self._f = open(self.path, "a", newline="")
-        self._w = csv.DictWriter(self._f, fieldnames=self.fields, extrasaction="ignore")
+        self._open()
         if new:
             self._w.writeheader()
-            self._sync()
+            self._sync(self._f)
 
-    def _sync(self):
-        self._f.flush()
-        os.fsync(self._f.fileno())
+    def _open(self):
+        self._f = open(self.path, "a", newline="")
+        self._w = csv.DictWriter(self._f, fieldnames=self.fields, extrasaction="ignore")
+
+    @staticmethod
+    def _sync(f):
+        f.flush()
+        os.fsync(f.fileno())
+
+    def failed(self) -> set:
+        """Keys whose recorded row is a failure (to retry)."""
+        return {k for k, r in self.done.items() if r.get("status") == "failed"}
 
     def append(self, row: dict):
-        if row["key"] in self.done:  # a duplicate (e.g. a retried task): keep the first
-            return
+        old = self.done.get(row["key"])
+        if row.get("status") == "failed":
+            self._record_failure(row)
+            if old is not None:  # failed again: its first row stays, the new reason is in the failures file
+                self.done[row["key"]] = row
+                return
+        elif old is not None:
+            if old.get("status") != "failed":  # a duplicate (e.g. a retried task): keep the first
+                return
+            self._drop(row["key"])  # a successful retry replaces the failed row
         self._w.writerow({k: _cell(row.get(k)) for k in self.fields})
-        self._sync()
+        self._sync(self._f)
         self.done[row["key"]] = row
+
+    def _record_failure(self, row):
+        new = not self.failures_path.exists()
+        with open(self.failures_path, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=self.fields, extrasaction="ignore")
+            if new:
+                w.writeheader()
+            w.writerow({k: _cell(row.get(k)) for k in self.fields})
+            self._sync(f)
+
+    def _drop(self, key):
+        """Rewrite the file without `key`'s row (tmp file, fsync, rename: a kill leaves one or the other)."""
+        self._f.close()
+        lines = self.path.read_bytes().decode().splitlines(keepends=True)
+        keep = [ln for k, ln in enumerate(lines) if k == 0 or next(csv.reader([ln]), [""])[0] != key]
+        tmp = self.path.with_name(self.path.name + ".tmp")
+        with open(tmp, "w", newline="") as f:
+            f.write("".join(keep))
+            self._sync(f)
+        tmp.replace(self.path)
+        self._open()
 
     def close(self):
         self._f.close()
+
+
+def failures_path(path: Path) -> Path:
+    """The side file of every failed attempt of a results file: runs.csv -> runs.failures.csv."""
+    path = Path(path)
+    return path.with_name(path.stem + ".failures" + path.suffix)
+
+
+# --- one study per folder ---------------------------------------------------------------------------
+_HELD: dict = {}  # lock path -> (open file, depth) held by this process (a claim is re-entrant)
+
+
+@contextlib.contextmanager
+def claim(path: Path):
+    """Exclusive claim on a results file for this process: `<path>.lock`, flock'ed, holding the PID and
+    host. Raises StudyError naming the holder when another process has it. Re-entrant in a process."""
+    lock = Path(str(path) + ".lock").resolve()
+    if lock in _HELD:
+        f, depth = _HELD[lock]
+        _HELD[lock] = (f, depth + 1)
+        try:
+            yield lock
+        finally:
+            _HELD[lock] = (f, _HELD[lock][1] - 1)
+        return
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    f = open(lock, "a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        holder = f.read().strip() or "another process"
+        f.close()
+        raise StudyError(f"{path} is in use by another study ({holder}); wait for it to end or use another "
+                         f"--out (remove {lock.name} only if that process is gone)") from None
+    f.seek(0)
+    f.truncate()
+    f.write(f"pid {os.getpid()} on {socket.gethostname()} since {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
+    f.flush()
+    _HELD[lock] = (f, 1)
+    try:
+        yield lock
+    finally:
+        # the file stays (unlinking a flock'ed file races with a process about to lock it); only the
+        # lock is released
+        _HELD.pop(lock, None)
+        fcntl.flock(f, fcntl.LOCK_UN)
+        f.close()
 
 
 def _cell(v):
@@ -128,31 +227,48 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
 
 
 def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, progress: bool = True) -> dict:
-    """Run the tasks not yet in `out_csv` on `client`; append each result as it completes.
-    Returns {key: row} of all finished runs (old and new)."""
+    """Run the tasks not yet in `out_csv` (and retry the failed ones) on `client`; append each result as
+    it completes, under an exclusive claim on `out_csv` (`claim`). Returns {key: row} of all recorded
+    runs (old and new; a failed run's row is its latest attempt)."""
     from dask.distributed import as_completed
-    results = ResultFile(out_csv, fields)
-    todo = [t for t in tasks if t.key not in results.done]
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc="runs", unit="run", dynamic_ncols=True)
-    try:
-        if todo:
-            futures = client.map(_call, [fn] * len(todo), todo, key=[f"run-{t.key}" for t in todo], pure=False)
-            for fut in as_completed(futures):
-                results.append(fut.result())
-                if bar is not None:
-                    bar.update(1)
-                fut.release()
-    finally:
-        results.close()
-        if bar is not None:
-            bar.close()
-    return results.done
+    with claim(out_csv):
+        results = ResultFile(out_csv, fields)
+        retry = results.failed()
+        todo = [t for t in tasks if t.key not in results.done or t.key in retry]
+        n_retry = sum(t.key in retry for t in todo)
+        if n_retry and progress:
+            print(f"retrying {n_retry} failed run(s); earlier reasons in {results.failures_path}", file=sys.stderr)
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc="runs", unit="run", dynamic_ncols=True)
+        try:
+            if todo:
+                futures = client.map(_call, [fn] * len(todo), todo, key=[f"run-{t.key}" for t in todo], pure=False)
+                for fut in as_completed(futures):
+                    results.append(fut.result())
+                    if bar is not None:
+                        bar.update(1)
+                    fut.release()
+        finally:
+            results.close()
+            if bar is not None:
+                bar.close()
+        return results.done
+
+
+def json_safe(obj):
+    """`obj` with every non-finite float (NaN: no data; inf) replaced by None, for strict JSON."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_safe(v) for v in obj]
+    return obj
 
 
 def write_json(path: Path, obj):
     tmp = Path(str(path) + ".tmp")
-    tmp.write_text(json.dumps(obj, indent=1))
+    tmp.write_text(json.dumps(json_safe(obj), indent=1, allow_nan=False))  # strict JSON: null, never NaN
     tmp.replace(path)

@@ -6,6 +6,7 @@ import json
 
 from ... import registry
 from ...report import Context, Section, log_robot
+from ...studies.runner import StudyError, json_safe
 
 COMMAND = "study"
 
@@ -27,12 +28,18 @@ def main(args, progress_bar=None):
     from . import ectc_study as st
     if args.workers is not None and args.scheduler:
         raise ValueError("give --workers or --scheduler, not both")
-    summary = st.run_study(args.runs, st.parse_list(args.levels, "levels"), st.parse_list(args.configs, "configs"),
-                           args.workers, args.scheduler, args.out, args.seed, args.duration, progress=not args.json)
-    if args.json:
-        print(json.dumps({"levels": summary["levels"],
-                          "configs": {c: {"iae_pos": d["iae_pos"], "iae_ori": d["iae_ori"]}
-                                      for c, d in summary["configs"].items()}}))
+    levels, configs = st.parse_list(args.levels, "levels"), st.parse_list(args.configs, "configs")
+    st.make_tasks(args.runs, levels, configs, args.seed, args.duration)  # refuse bad arguments before Dask starts
+    summary = st.run_study(args.runs, levels, configs, args.workers, args.scheduler, args.out, args.seed,
+                           args.duration, progress=not args.json)
+    n_runs = args.runs * len(levels) * len(configs)
+    if summary["n_failed"] == n_runs:
+        raise StudyError(f"all {n_runs} runs failed (they are retried on the next run of this command); first: "
+                         f"{summary['first_failure']}; every reason in {args.out}/runs.failures.csv")
+    if args.json:  # strict JSON: a level without a finished run is null
+        print(json.dumps(json_safe({"levels": summary["levels"], "n_failed": summary["n_failed"],
+                                    "configs": {c: {"iae_pos": d["iae_pos"], "iae_ori": d["iae_ori"]}
+                                                for c, d in summary["configs"].items()}}), allow_nan=False))
         return
     print(st.table(summary))
     print(f"runs, summary.json and fig10_11_iae.png in {args.out}")

@@ -121,9 +121,19 @@ def _check_args(config, level, run, duration):
         raise InputError(f"level must be in [0, 1] (fraction of the maximum perturbation), got {level}")
     if isinstance(run, bool) or not isinstance(run, (int, np.integer)) or run < 0:
         raise InputError(f"run must be an integer >= 0, got {run!r}")
-    if not (np.isfinite(duration) and duration >= 2 * DT_CONTROL):
-        raise InputError(f"duration must be at least {2 * DT_CONTROL} s, got {duration}")
+    check_duration(duration)
     return cc, level
+
+
+def check_duration(duration):
+    """Raise InputError unless `duration` [s] is finite and holds at least two control periods."""
+    try:
+        ok = np.isfinite(float(duration)) and float(duration) >= 2 * DT_CONTROL
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise InputError(f"duration must be a finite number of seconds >= {2 * DT_CONTROL:g} (two control "
+                         f"periods), got {duration}")
 
 
 def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, substeps=SUBSTEPS,

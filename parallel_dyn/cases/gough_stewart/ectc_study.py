@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import InputError
-from ...studies.runner import Task, connect, run_tasks, write_json
+from ...studies.runner import Task, claim, connect, run_tasks, write_json
 
 CONFIGS = ("1", "2", "3", "4")
 FIELDS = ["key", "config", "level", "run", "seed", "duration", "status", "reason", "iae_pos", "iae_pos_norm",
@@ -47,16 +47,28 @@ def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[T
     for c in configs:
         if str(c) not in CONFIGS:
             raise InputError(f"--configs: unknown sensor configuration {c!r}; available: {', '.join(CONFIGS)}")
-    if not duration > 0:
-        raise InputError(f"duration must be > 0, got {duration}")
-    from .ectc_protocol import PROTOCOL
+    from .ectc_protocol import PROTOCOL, check_duration
+    try:
+        check_duration(duration)
+    except InputError as e:
+        raise InputError(f"--{e}") from None
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError(f"--seed must be an integer >= 0, got {seed!r}")
     return [Task(f"{PROTOCOL}-c{c}-l{v:g}-r{r}-s{int(seed)}-d{float(duration):g}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
                                        "duration": float(duration)})
             for r in range(int(runs)) for v in lv for c in configs]  # run-major: a partial study covers every level
 
 
-def summarize(rows: dict, levels, configs) -> dict:
-    """Means (and std, counts, failures) of IAE per configuration and level."""
+def _number(row, column, source):
+    try:
+        return float(row[column])
+    except (TypeError, ValueError):
+        raise InputError(f"{source}: run {row.get('key')!r}: column {column!r} holds {row[column]!r}, not a number") from None
+
+
+def summarize(rows: dict, levels, configs, source="runs") -> dict:
+    """Means (and std, counts, failures) of IAE per configuration and level; `source` (the results
+    file) names a bad cell."""
     levels = [float(x) for x in levels]
     out = {"levels": levels, "configs": {}}
     for c in configs:
@@ -65,7 +77,7 @@ def summarize(rows: dict, levels, configs) -> dict:
             sel = [r for r in rows.values() if str(r["config"]) == str(c) and float(r["level"]) == v]
             ok = [r for r in sel if r["status"] == "ok"]
             for k in ("iae_pos", "iae_ori"):
-                vals = np.array([float(r[k]) for r in ok]) if ok else np.array([np.nan])
+                vals = np.array([_number(r, k, source) for r in ok]) if ok else np.array([np.nan])
                 d[k].append(float(np.mean(vals)))
                 d[k + "_std"].append(float(np.std(vals)))
             d["n_ok"].append(len(ok))
@@ -83,7 +95,7 @@ def summarize_csv(path, runs=None, levels=(0, 25, 50, 75, 100), configs=CONFIGS,
     rows = read_rows(Path(path), FIELDS)
     rows = {k: r for k, r in rows.items() if k.startswith(f"{PROTOCOL}-") and int(r["seed"]) == int(seed)
             and float(r["duration"]) == float(duration) and (runs is None or int(r["run"]) < int(runs))}
-    out = summarize(rows, levels, configs)
+    out = summarize(rows, levels, configs, path)
     out["seed"], out["duration_s"], out["rows"] = int(seed), float(duration), len(rows)
     return out
 
@@ -112,17 +124,22 @@ def run_study(runs=350, levels=(0, 25, 50, 75, 100), configs=CONFIGS, workers=No
     tasks = make_tasks(runs, levels, configs, seed, duration)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    client = connect(workers, scheduler)
-    try:
-        rows = run_tasks(_run, tasks, out / "runs.csv", FIELDS, client, progress=progress)
-    finally:
-        cluster = getattr(client, "cluster", None)
-        client.close()
-        if cluster is not None and scheduler is None:
-            cluster.close()
+    with claim(out / "runs.csv"):  # before the cluster starts: a second study on `out` is refused at once
+        client = connect(workers, scheduler)
+        try:
+            rows = run_tasks(_run, tasks, out / "runs.csv", FIELDS, client, progress=progress)
+        finally:
+            cluster = getattr(client, "cluster", None)
+            client.close()
+            if cluster is not None and scheduler is None:
+                cluster.close()
     keys = {t.key for t in tasks}
-    summary = summarize({k: r for k, r in rows.items() if k in keys}, levels, configs)
+    mine = {k: r for k, r in rows.items() if k in keys}
+    summary = summarize(mine, levels, configs, out / "runs.csv")
     summary["runs"], summary["seed"], summary["duration_s"] = int(runs), int(seed), float(duration)
+    failed = [r for r in mine.values() if r["status"] != "ok"]
+    summary["n_failed"] = len(failed)
+    summary["first_failure"] = f"run {failed[0]['key']}: {failed[0]['reason']}" if failed else None
     write_json(out / "summary.json", summary)
     plot(summary, out / "fig10_11_iae.png")
     return summary

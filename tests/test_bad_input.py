@@ -1,0 +1,447 @@
+"""Bad input, table-driven (issue 11): one row a case, over the command line and the API.
+
+A CLI row asserts exit code 2, one line on stderr, no traceback, and the words of the message; an API
+row asserts the ParallelDynError subclass and the words. Rows that need a process of their own
+(signals, pipes, two studies at once) are at the end.
+"""
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import parallel_dyn as pd
+from parallel_dyn import build, registry
+from parallel_dyn import controllers as ctl
+from parallel_dyn import simulation as S
+from parallel_dyn.cli import main
+from parallel_dyn.errors import DescriptionError, InputError, ParallelDynError
+
+FOURBAR = (registry.urdf_dir() / "fourbar.urdf").read_text()
+
+
+def _mutate(pattern, repl, text=FOURBAR):
+    new = re.sub(pattern, repl, text, count=1, flags=re.S)
+    assert new != text, pattern
+    return new
+
+
+def _inertia(link, values):
+    """The fourbar URDF with `link`'s <inertia> attributes replaced (ixx iyy izz ixy ixz iyz)."""
+    ixx, iyy, izz, ixy, ixz, iyz = values
+    return _mutate(rf'(<link name="{link}">.*?)<inertia [^>]*/>',
+                   rf'\1<inertia ixx="{ixx}" ixy="{ixy}" ixz="{ixz}" iyy="{iyy}" iyz="{iyz}" izz="{izz}"/>')
+
+
+# --- invalid physics in a URDF: (id, URDF text, words of the message) --------------------------------------
+URDF_ROWS = [
+    ("negative mass", _mutate(r'(<link name="coupler">.*?<mass value=")[^"]*', r"\g<1>-1.0"),
+     "<link name='coupler'>: negative mass -1 kg"),
+    ("nan mass", _mutate(r'(<link name="crank">.*?<mass value=")[^"]*', r"\g<1>nan"),
+     "<link name='crank'>/<inertial>/<mass> value: expected finite"),
+    ("inf mass", _mutate(r'(<link name="rocker">.*?<mass value=")[^"]*', r"\g<1>inf"),
+     "<link name='rocker'>/<inertial>/<mass> value: expected finite"),
+    ("mass not a number", _mutate(r'(<link name="rocker">.*?<mass value=")[^"]*', r"\g<1>heavy"),
+     "<link name='rocker'>/<inertial>/<mass> value: expected 1 number"),
+    ("inertial without mass", _mutate(r'(<link name="rocker">.*?)<mass [^>]*/>', r"\1"), "no <mass>"),
+    ("zero mass with inertia", _mutate(r'(<link name="rocker">.*?<mass value=")[^"]*', r"\g<1>0"),
+     "<link name='rocker'>: mass 0 with a non-zero inertia"),
+    ("not PSD", _inertia("coupler", (0.1, 0.1, 0.1, 0.2, 0, 0)), "<link name='coupler'>: inertia is not positive semi-definite"),
+    ("negative moment", _inertia("coupler", (-0.1, 0.1, 0.1, 0, 0, 0)), "not positive semi-definite"),
+    ("triangle inequality", _inertia("crank", (0.001, 0.001, 0.01, 0, 0, 0)),
+     "<link name='crank'>: inertia breaks the triangle inequality"),
+    ("nan inertia", _inertia("crank", ("nan", 0.001, 0.001, 0, 0, 0)), "<inertia> ixx: expected finite"),
+    ("inf inertial origin", _mutate(r'(<link name="crank">\s*<inertial>\s*<origin rpy="0 0 0" xyz=")[^"]*',
+                                    r"\g<1>inf 0 0"), "<link name='crank'>/<inertial>/<origin> xyz"),
+    ("nan joint origin", _mutate(r'(<joint name="coupler_joint".*?<origin rpy="0 0 0" xyz=")[^"]*', r"\g<1>nan 0 0"),
+     "<joint name='coupler_joint'>/<origin> xyz: expected finite"),
+    ("zero axis", _mutate(r'(<joint name="rocker_joint".*?<axis xyz=")[^"]*', r"\g<1>0 0 0"),
+     "<joint name='rocker_joint'>: joint axis is zero"),
+    ("nan axis", _mutate(r'(<joint name="rocker_joint".*?<axis xyz=")[^"]*', r"\g<1>0 nan 0"),
+     "<joint name='rocker_joint'>/<axis> xyz: expected finite"),
+    ("nan limit", _mutate(r'(<joint name="crank_joint".*?<limit [^>]*lower=")[^"]*', r"\g<1>nan"),
+     "<joint name='crank_joint'>/<limit> lower: expected finite"),
+    ("inverted limits", _mutate(r'(<joint name="crank_joint".*?<limit [^>]*lower=")[^"]*', r"\g<1>7"),
+     "<joint name='crank_joint'>/<limit>: lower 7 > upper 6.28319 (inverted limits)"),
+    ("negative effort", _mutate(r'(<joint name="crank_joint".*?<limit [^>]*effort=")[^"]*', r"\g<1>-5"),
+     "<joint name='crank_joint'>/<limit>: effort must be >= 0"),
+]
+
+
+@pytest.mark.parametrize("text,words", [r[1:] for r in URDF_ROWS], ids=[r[0] for r in URDF_ROWS])
+def test_invalid_physics_refused_at_load(tmp_path, text, words):
+    path = tmp_path / "bad.urdf"
+    path.write_text(text)
+    with pytest.raises(DescriptionError) as e:
+        pd.load_urdf(path)
+    assert words in str(e.value) and str(path) in str(e.value)
+    with pytest.raises(DescriptionError, match=re.escape(words)):  # the text API too
+        pd.robot.robot_from_text(text, "text")
+
+
+def test_massless_links_and_point_masses_load():
+    """What is legitimate: no <inertial> (massless bar), mass 0 with zero inertia, a point mass."""
+    no_inertial = _mutate(r'(<link name="coupler">\s*)<inertial>.*?</inertial>', r"\1")
+    zero = _mutate(r'(<link name="coupler">.*?<mass value=")[^"]*', r"\g<1>0",
+                   _inertia("coupler", (0, 0, 0, 0, 0, 0)))
+    point = _inertia("coupler", (0, 0, 0, 0, 0, 0))
+    for text in (no_inertial, zero, point):
+        r = pd.robot.robot_from_text(text, "ok")
+        assert r.model.inertias[r.model.getJointId("coupler_joint")].mass in (0.0, 1.0)
+    assert pd.load("veloce_simplified").n_act == 4  # massless bars, fixed point-mass links
+
+
+def _robot_folder(tmp_path, name, params_edit):
+    """A copy of the shipped fourbar folder as robot `name` with its params.yaml edited."""
+    folder = tmp_path / "robots" / name
+    shutil.copytree(registry.models_dir() / "fourbar", folder)
+    shutil.copy(registry.models_dir() / "common.xacro", tmp_path / "robots" / "common.xacro")
+    (folder / "fourbar.urdf.xacro").rename(folder / f"{name}.urdf.xacro")
+    p = folder / "params.yaml"
+    p.write_text(params_edit(p.read_text()))
+    return folder
+
+
+def test_build_urdf_writes_no_nan_mass(tmp_path):
+    folder = _robot_folder(tmp_path, "nanbar", lambda t: t.replace("crank_mass: {value: 0.5", "crank_mass: {value: .nan"))
+    entry = registry.read_entry(folder, False)[0]
+    with pytest.raises(DescriptionError, match=r"nanbar.urdf.xacro \(xacro output\): <link name='crank'>.*finite"):
+        build.build_entry(entry)
+    with pytest.raises(DescriptionError, match="negative mass"):
+        neg = _robot_folder(tmp_path, "negbar", lambda t: t.replace("coupler_mass: {value: 1.0", "coupler_mass: {value: -1.0"))
+        build.build_entry(registry.read_entry(neg, False)[0])
+
+
+# --- API calls: (id, call, exception type, words) ------------------------------------------------------------
+def _options(**kw):
+    return lambda: S.check_options(S.SimulationOptions(**kw))
+
+
+def _payload(**kw):
+    args = {"time": 0.0, "mass": 1.0, **kw}
+    return _options(payload=S.Payload(**args))
+
+
+API_ROWS = [
+    ("payload negative mass", _payload(mass=-1.0), InputError, "payload.mass must be finite and >= 0"),
+    ("payload nan mass", _payload(mass=float("nan")), InputError, "payload.mass must be finite"),
+    ("payload non-PSD inertia", _payload(inertia=np.diag([0.1, 0.1, -0.1])), InputError,
+     "payload: inertia is not positive semi-definite"),
+    ("payload triangle", _payload(inertia=np.diag([0.01, 0.01, 0.1])), InputError, "triangle inequality"),
+    ("payload nan inertia", _payload(inertia=np.full((3, 3), np.nan)), InputError, "finite 3x3"),
+    ("payload nan com", _payload(com=[0, np.nan, 0]), InputError, "payload.com must be 3 finite"),
+    ("payload nan time", _payload(time=float("nan")), InputError, "payload.time must be finite"),
+    ("substeps 2.7", _options(substeps=2.7), InputError, "SimulationOptions.substeps must be an integer >= 1, got 2.7"),
+    ("substeps True", _options(substeps=True), InputError, "substeps must be an integer"),
+    ("log_every 0", _options(log_every=0), InputError, "log_every must be an integer >= 1"),
+    ("dt_control nan", _options(dt_control=float("nan")), InputError, "dt_control must be a finite period"),
+    ("dt_control negative", _options(dt_control=-1e-3), InputError, "dt_control must be a finite period > 0"),
+    ("v_max nan", _options(v_max=float("nan")), InputError, "v_max must be > 0"),
+    ("baumgarte nan", _options(baumgarte=(float("nan"), 200.0)), InputError, "baumgarte must be (Kp, Kd), finite"),
+    ("baumgarte one number", _options(baumgarte=(1.0,)), InputError, "baumgarte must be (Kp, Kd)"),
+    ("noise_std nan", _options(sensors=S.Sensors(noise_std=float("nan"))), InputError, "noise_std finite and >= 0"),
+    ("counts_per_rev inf", _options(sensors=S.Sensors(counts_per_rev=float("inf"))), InputError,
+     "counts_per_rev must be finite"),
+    ("friction nan", _options(friction=S.Friction(np.array([np.nan]), np.zeros(1))), InputError,
+     "friction.viscous must be finite"),
+]
+
+
+def _fourbar_state():
+    from parallel_dyn import closure
+    r = pd.load("fourbar")
+    rd = r.create_data()
+    return r, rd, closure.solve_closure(r, rd, r.q_home)
+
+
+def _actuated_model_nan_q():
+    from parallel_dyn import dynamics as D
+    r, rd, q = _fourbar_state()
+    q[0] = np.nan
+    D.actuated_model(r, rd, q, np.zeros(r.nv))
+
+
+def _simulate_off_manifold():
+    from types import SimpleNamespace
+    r, rd, q = _fourbar_state()
+    n, z = 10, np.zeros((10, 1))
+    ref = SimpleNamespace(t=np.arange(n) * 1e-3, qa=np.tile(q[r.idx_qa], (n, 1)), va=z, aa=z)
+    q0 = q.copy()
+    q0[1] += 0.5
+    S.simulate(r, ctl.create("pd", None, 1, 1e-3), ref, S.SimulationOptions(dt_control=1e-3), q0=q0)
+
+
+def _kinematics(call):
+    def run():
+        from parallel_dyn import dynamics as D, kinematics as K  # noqa: F401  (used by the lambdas)
+        r, rd, q = _fourbar_state()
+        call(r, rd, q, K, D)
+    return run
+
+
+def _bad_runs_cell(tmp):
+    from parallel_dyn.cases.gough_stewart import ectc_study
+    path = tmp / "runs.csv"
+    path.write_text(",".join(ectc_study.FIELDS) + "\n" + "p1-c1-l0-r0-s0-d3.5,1,0.0,0,0,3.5,ok,,abc,1,1,1,1\n")
+    ectc_study.summarize_csv(path)
+
+
+API_ROWS += [
+    ("duplicate transmission", lambda: pd.robot.robot_from_text(
+        _mutate(r"(<transmission .*?</transmission>)", r"\1\1"), "dup"), DescriptionError, "duplicate transmission name"),
+    ("actuated_model nan q", _actuated_model_nan_q, InputError, "q: non-finite value(s) at index [0]"),
+    ("simulate q0 off the closure manifold", _simulate_off_manifold, InputError,
+     "q0 is off the closure manifold of fourbar: residual"),
+    ("FK nan qa", _kinematics(lambda r, rd, q, K, D: K.forward_kinematics(r, rd, [np.nan])), InputError, "non-finite"),
+    ("FK wrong size", _kinematics(lambda r, rd, q, K, D: K.forward_kinematics(r, rd, [0.1, 0.2])), InputError,
+     "expected a vector of length 1"),
+    ("IK wrong size", _kinematics(lambda r, rd, q, K, D: K.inverse_kinematics(r, rd, [0.1, 0.2])), InputError,
+     "expected a vector of length 1"),
+    ("task velocity nan", _kinematics(lambda r, rd, q, K, D: K.task_to_joint_velocity(r, rd, q, [np.nan])),
+     InputError, "task velocity xd: non-finite"),
+    ("inverse dynamics nan", _kinematics(lambda r, rd, q, K, D: D.inverse_dynamics(r, rd, q, np.zeros(r.nv),
+                                                                                   np.full(r.nv, np.nan))),
+     InputError, "non-finite"),
+    ("unknown controller", lambda: ctl.create("nope"), pd.UnknownNameError, "nope"),
+    ("load_urdf missing", lambda: pd.load_urdf("/nonexistent/x.urdf"), DescriptionError, "no such file"),
+]
+
+
+def test_a_bad_cell_of_runs_csv_names_file_and_run(tmp_path):
+    with pytest.raises(InputError, match=r"runs.csv: run 'p1-c1-l0-r0-s0-d3.5': column 'iae_pos' holds 'abc', not a number"):
+        _bad_runs_cell(tmp_path)
+
+
+@pytest.mark.parametrize("call,exc,words", [r[1:] for r in API_ROWS], ids=[r[0] for r in API_ROWS])
+def test_api_bad_input(call, exc, words):
+    with pytest.raises(exc) as e:
+        call()
+    assert isinstance(e.value, ParallelDynError)
+    assert words in str(e.value), str(e.value)
+
+
+def test_valid_payload_and_options_pass():
+    S.check_options(S.SimulationOptions(substeps=np.int64(3), v_max=float("inf"),
+                                        payload=S.Payload(0.0, 1.0, 0.06 * np.eye(3))))
+
+
+# --- the command line: (id, argv (a function of the temporary folder), words of the last stderr line) ------
+def _npz_without_metadata(tmp):
+    np.savez(tmp / "nometa.npz", t=np.arange(3.0))
+    return tmp / "nometa.npz"
+
+
+def _truncated_npz(tmp):
+    np.savez(tmp / "full.npz", t=np.arange(1000.0), metadata="{}")
+    data = (tmp / "full.npz").read_bytes()
+    (tmp / "cut.npz").write_bytes(data[:len(data) // 2])
+    return tmp / "cut.npz"
+
+
+def _random_bytes(tmp):
+    (tmp / "noise.npz").write_bytes(np.random.default_rng(0).bytes(4096))
+    return tmp / "noise.npz"
+
+
+def _npy(tmp):
+    np.save(tmp / "array.npy", np.zeros(3))
+    return tmp / "array.npy"
+
+
+SIM = ["simulate", "fourbar", "--controller", "pd", "--trajectory", "sine"]
+ID = ["inverse-dynamics", "fourbar", "--trajectory", "sine"]
+STUDY = ["study", "extended-ctc", "--runs", "1", "--levels", "0", "--configs", "1", "--workers", "1"]
+
+CLI_ROWS = [
+    ("simulate duration inf", lambda tmp: SIM + ["--duration", "inf"], "--duration must be a finite number of seconds > 0, got inf"),
+    ("simulate duration nan", lambda tmp: SIM + ["--duration", "nan"], "--duration must be a finite number of seconds > 0, got nan"),
+    ("simulate duration 1e12", lambda tmp: SIM + ["--duration", "1e12"], "control periods of 0.001 s; the limit is 1e+07"),
+    ("simulate duration 0", lambda tmp: SIM + ["--duration", "0"], "--duration must be a finite number of seconds > 0, got 0"),
+    ("simulate duration too short", lambda tmp: SIM + ["--duration", "0.001"], "shorter than two control periods"),
+    ("simulate param bool", lambda tmp: SIM + ["--param", "Kp=true"], "--param 'Kp=true': 'true' is not a parameter value"),
+    ("simulate param null", lambda tmp: SIM + ["--param", "Kp=null"], "is not a parameter value"),
+    ("simulate param without =", lambda tmp: SIM + ["--param", "Kp"], "--param 'Kp': expected KEY=VALUE"),
+    ("simulate unknown param", lambda tmp: SIM + ["--param", "Kq=3"], "Kq"),
+    ("simulate out folder", lambda tmp: SIM + ["--duration", "0.01", "--out", str(tmp)], "is a folder; give the log a file name"),
+    ("simulate unknown trajectory", lambda tmp: ["simulate", "fourbar", "--controller", "pd", "--trajectory", "x"],
+     "unknown trajectory 'x' for robot 'fourbar'; available: sine"),
+    ("simulate unknown controller", lambda tmp: ["simulate", "fourbar", "--controller", "nope", "--trajectory", "sine"], "nope"),
+    ("id samples 1e12", lambda tmp: ID + ["--samples", "1e12", "--csv", str(tmp / "f.csv")], "--samples 1e+12 is more than the limit of 1e+06 samples"),
+    ("id samples 2.5", lambda tmp: ID + ["--samples", "2.5", "--csv", str(tmp / "f.csv")], "'2.5' is not a whole number"),
+    ("id samples 1", lambda tmp: ID + ["--samples", "1", "--csv", str(tmp / "f.csv")], "need at least 2 samples, got 1"),
+    ("id plot folder", lambda tmp: ID + ["--samples", "3", "--csv", str(tmp / "f.csv"), "--plot", str(tmp)],
+     "is a folder; give the figure a file name"),
+    ("id plot format", lambda tmp: ID + ["--samples", "3", "--csv", str(tmp / "f.csv"), "--plot", str(tmp / "f.txt")],
+     "unknown image format 'txt'"),
+    ("id csv folder", lambda tmp: ID + ["--samples", "3", "--csv", str(tmp)], "Is a directory"),
+    ("view truncated log", lambda tmp: ["view", "fourbar", "--log", str(_truncated_npz(tmp)), "--html", str(tmp / "v.html")],
+     "cut.npz: not a readable simulation log (truncated or not written by parallel_dyn"),
+    ("view log without metadata", lambda tmp: ["view", "fourbar", "--log", str(_npz_without_metadata(tmp)), "--html",
+                                               str(tmp / "v.html")], "nometa.npz: not a simulation log (no 't' or 'metadata'"),
+    ("view random bytes", lambda tmp: ["view", "fourbar", "--log", str(_random_bytes(tmp)), "--html", str(tmp / "v.html")],
+     "noise.npz: not a readable simulation log (truncated or not written by parallel_dyn: not an npz archive)"),
+    ("view npy", lambda tmp: ["view", "fourbar", "--log", str(_npy(tmp)), "--html", str(tmp / "v.html")],
+     "array.npy: not a simulation log (a single numpy array"),
+    ("view missing log", lambda tmp: ["view", "fourbar", "--log", str(tmp / "none.npz"), "--html", str(tmp / "v.html")],
+     "none.npz: no such log file"),
+    ("study duration 0", lambda tmp: STUDY + ["--duration", "0", "--out", str(tmp)], "--duration must be a finite number of seconds >= 0.01"),
+    ("study duration inf", lambda tmp: STUDY + ["--duration", "inf", "--out", str(tmp)], "got inf"),
+    ("study duration nan", lambda tmp: STUDY + ["--duration", "nan", "--out", str(tmp)], "got nan"),
+    ("study duration too short", lambda tmp: STUDY + ["--duration", "0.001", "--out", str(tmp)], "(two control periods), got 0.001"),
+    ("study seed -1", lambda tmp: STUDY + ["--seed", "-1", "--out", str(tmp)], "--seed must be an integer >= 0, got -1"),
+    ("study runs 0", lambda tmp: STUDY[:2] + ["--runs", "0", "--out", str(tmp)], "--runs must be >= 1"),
+    ("study bad level", lambda tmp: STUDY[:2] + ["--levels", "0,x", "--out", str(tmp)], "--levels: 'x' is not a number"),
+    ("study workers and scheduler", lambda tmp: STUDY + ["--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp)],
+     "give --workers or --scheduler, not both"),
+    ("unknown robot", lambda tmp: ["simulate", "nobot", "--controller", "pd", "--trajectory", "sine"], "unknown robot 'nobot'"),
+]
+
+
+def _cli(argv, capsys):
+    """main(argv) in this process: (exit code, stderr); an exception escaping main fails the row."""
+    try:
+        rc = main(argv)
+    except SystemExit as e:  # argparse's usage errors
+        rc = e.code
+    return rc, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv,words", [r[1:] for r in CLI_ROWS], ids=[r[0] for r in CLI_ROWS])
+def test_cli_bad_input(tmp_path, capsys, argv, words):
+    rc, err = _cli(argv(tmp_path), capsys)
+    assert rc == 2, err
+    assert "Traceback" not in err
+    lines = err.strip().splitlines()
+    assert words in lines[-1], err
+    assert len(lines) == 1 or lines[0].startswith("usage:"), err  # one line (argparse adds its usage)
+
+
+# --- output where it is said to be ---------------------------------------------------------------------------
+def test_log_and_figure_go_exactly_where_asked(tmp_path, capsys):
+    log = S.SimulationLog(np.arange(3.0), {"qa": np.zeros((3, 1))}, {"robot": "fourbar"})
+    assert log.save(tmp_path / "run.txt") == tmp_path / "run.txt"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.txt"]  # not run.txt.npz
+    assert S.load_log(tmp_path / "run.txt").metadata == {"robot": "fourbar"}
+    with pytest.raises(ParallelDynError, match="is a folder"):
+        log.save(tmp_path)
+    assert main(ID + ["--samples", "3", "--csv", str(tmp_path / "f.csv"), "--plot", str(tmp_path / "plot")]) == 0
+    assert (tmp_path / "plot").read_bytes()[:4] == b"\x89PNG" and not (tmp_path / "plot.png").exists()
+
+
+# --- rows that need a process of their own -------------------------------------------------------------------
+CLI = [sys.executable, "-m", "parallel_dyn.cli"]
+
+
+def _wait_for(p, cond, what, timeout=120):
+    t0 = time.time()
+    while not cond():
+        if p.poll() is not None:
+            pytest.fail(f"the process ended before {what}: {p.communicate()[1][-2000:]}")
+        if time.time() - t0 > timeout:
+            p.kill()
+            pytest.fail(f"no {what} within {timeout} s")
+        time.sleep(0.05)
+
+
+def _stderr_reader(p):
+    """Collect a process's stderr in a thread (the tqdm bars never end a line); returns the buffer."""
+    import threading
+    buf = []
+
+    def read():
+        for ch in iter(lambda: p.stderr.read(1), ""):
+            buf.append(ch)
+    threading.Thread(target=read, daemon=True).start()
+    return buf
+
+
+def test_ctrl_c_of_simulate_saves_the_partial_log(tmp_path):
+    p = subprocess.Popen(CLI + ["simulate", "fourbar", "--controller", "computed_torque", "--trajectory", "sine",
+                                "--duration", "10", "--engine", "python", "--param", "Kp=100", "--param", "Kd=20",
+                                "--out", "run.txt"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    err = _stderr_reader(p)
+    _wait_for(p, lambda: "1.00k/" in "".join(err), "1000 periods simulated")  # the progress bar
+    p.send_signal(signal.SIGINT)
+    assert p.wait(timeout=60) == 130
+    time.sleep(0.2)
+    lines = "".join(err).replace("\r", "\n").strip().splitlines()
+    assert "Traceback" not in "".join(err)
+    assert lines[-1] == "parallel-dyn simulate: interrupted"
+    assert re.search(r"parallel-dyn simulate: interrupted at t = [\d.]+ s; the partial log is in run.txt$", lines[-2])
+    log = S.load_log(tmp_path / "run.txt")
+    assert log.metadata["interrupted"] and 1000 <= log.metadata["periods_done"] < 10_000
+    assert len(log.t) == log.metadata["periods_done"] and np.isfinite(log["qa"]).all()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.txt"]
+
+
+def test_ctrl_c_of_a_study_is_one_line(tmp_path):
+    p = subprocess.Popen(CLI + STUDY[:2] + ["--runs", "1", "--levels", "0", "--configs", "1,2,3,4", "--workers", "1",
+                                            "--duration", "3.5", "--out", str(tmp_path)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lock = tmp_path / "runs.csv.lock"
+    _wait_for(p, lambda: lock.exists() and lock.read_text().strip(), "the study's claim")
+    time.sleep(3)  # the cluster is up, runs under way
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 130 and "Traceback" not in err, err
+    assert err.strip().splitlines()[-1] == "parallel-dyn study: interrupted"
+
+
+def test_a_closed_pipe_is_not_an_error():
+    """`parallel-dyn robots --json | head`: the reader is gone before the output is written."""
+    p = subprocess.Popen(CLI + ["robots", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p.stdout.close()
+    err = p.communicate(timeout=120)[1].decode()
+    assert p.returncode == 141 and err == "", err
+
+
+def test_two_studies_into_one_folder(tmp_path):
+    """Two `study` commands on one --out at once: the second is refused in one line naming the first's
+    PID; the first writes every run once."""
+    args = STUDY[:2] + ["--runs", "1", "--levels", "0", "--configs", "1,2,3,4", "--workers", "1",
+                        "--duration", "0.3", "--out", str(tmp_path)]
+    first = subprocess.Popen(CLI + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lock = tmp_path / "runs.csv.lock"
+    _wait_for(first, lambda: lock.exists() and lock.read_text().strip(), "the first study's claim")
+    second = subprocess.run(CLI + args, capture_output=True, text=True, timeout=120)
+    assert second.returncode == 2 and "Traceback" not in second.stderr
+    assert re.fullmatch(rf"parallel-dyn study: error: {re.escape(str(tmp_path))}/runs.csv is in use by another study "
+                        rf"\(pid {first.pid} on .*\); wait for it to end or use another --out .*\n", second.stderr)
+    assert first.wait(timeout=300) == 0, first.stderr.read()[-2000:]
+    keys = [ln.split(",")[0] for ln in (tmp_path / "runs.csv").read_text().splitlines()[1:]]
+    assert len(keys) == 4 == len(set(keys))
+
+
+def test_a_study_whose_runs_all_fail_exits_2_with_strict_json(tmp_path, monkeypatch, capsys):
+    """Every run fails (here: run_one patched on an in-process cluster): exit 2 naming the first
+    failure; summary.json strict JSON with null means; the next invocation retries them."""
+    import json
+    from dask.distributed import LocalCluster
+    from parallel_dyn.cases.gough_stewart import ectc_protocol
+
+    def failing(*args, **kwargs):
+        raise pd.SimulationDiverged("diverged on purpose")
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster:
+        argv = STUDY[:2] + ["--runs", "1", "--levels", "0", "--configs", "1", "--duration", "0.05",
+                            "--scheduler", cluster.scheduler_address, "--out", str(tmp_path), "--json"]
+        monkeypatch.setattr(ectc_protocol, "run_one", failing)
+        rc, err = _cli(argv, capsys)
+        assert rc == 2 and "Traceback" not in err
+        assert "all 1 runs failed" in err and "SimulationDiverged: diverged on purpose" in err
+        assert "runs.failures.csv" in err and len(err.strip().splitlines()) == 1
+        strict = json.loads((tmp_path / "summary.json").read_text(),
+                            parse_constant=lambda c: pytest.fail(f"summary.json holds {c}"))
+        assert strict["configs"]["1"]["iae_pos"] == [None] and strict["n_failed"] == 1
+        monkeypatch.undo()
+        assert main(argv) == 0  # the failed run is retried, and succeeds
+        out = capsys.readouterr().out
+        data = json.loads(out, parse_constant=lambda c: pytest.fail(f"--json holds {c}"))
+        assert data["n_failed"] == 0 and data["configs"]["1"]["iae_pos"][0] > 0
+    assert len((tmp_path / "runs.failures.csv").read_text().splitlines()) == 2  # header + the first failure
