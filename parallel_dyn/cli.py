@@ -82,6 +82,11 @@ def _progress_bar(desc):
         bar[label].refresh()
         if k >= n:
             bar[label].close()
+
+    def close():  # clear the bars' line, so that a message after an interruption starts a line of its own
+        for b in bar.values():
+            b.close()
+    cb.close = close
     return cb
 
 
@@ -105,10 +110,13 @@ def _cmd_simulate(args):
     if args.out and Path(args.out).is_dir():  # before the run, not after it
         raise ValueError(f"--out {args.out}: is a folder; give the log a file name (e.g. {Path(args.out) / 'run.npz'})")
     params = _parse_params(args.param)
+    progress = None if args.json else _progress_bar(args.controller)
     try:
         log, summary = simulate.run(args.robot, args.controller, args.trajectory, args.duration, params,
-                                    progress=None if args.json else _progress_bar(args.controller), engine=args.engine)
+                                    progress=progress, engine=args.engine)
     except KeyboardInterrupt as e:
+        if progress is not None:
+            progress.close()
         partial = getattr(e, "partial_log", None)
         if args.out and partial is not None:
             partial.save(args.out)
@@ -135,6 +143,8 @@ def _cmd_simulate(args):
 
 def _cmd_view(args):
     from .viz import view_command
+    if not (np.isfinite(args.speed) and args.speed > 0):  # checked even without --log: a typo is a typo
+        raise ValueError(f"--speed must be a finite playback factor > 0, got {args.speed}")
     view_command(args.robot, log=args.log, html=args.html, speed=args.speed)
 
 
@@ -162,8 +172,9 @@ def _run_experiment(ex, command, argv):
     that has none, its report section alone (`reproduce NAME --out DIR [--full]`)."""
     mod = ex.load()
     prog = f"parallel-dyn {command} {ex.name.replace('_', '-')}"
-    if getattr(mod, "COMMAND", "reproduce") != command:
-        raise ValueError(f"{ex.name.replace('_', '-')} is run by `parallel-dyn {mod.COMMAND}`, not `{command}`")
+    runs_by = getattr(mod, "COMMAND", "reproduce")  # an experiment without its own command is reproduced
+    if runs_by != command:
+        raise ValueError(f"{ex.name.replace('_', '-')} is run by `parallel-dyn {runs_by}`, not `{command}`")
     p = argparse.ArgumentParser(prog=prog, description=ex.title)
     if hasattr(mod, "main"):
         mod.add_arguments(p)
@@ -194,7 +205,10 @@ def _cmd_export_mjcf(args):
 
 
 def _cmd_bench(args):
+    from . import registry
     from .benchmark import run_bench
+    for name in args.robot or ():
+        registry.get(name)  # an unknown name before the progress bar starts
     if args.study_scaling < 0:
         raise ValueError(f"--study-scaling must be >= 0 runs, got {args.study_scaling}")
     run_bench(args.robot or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling)

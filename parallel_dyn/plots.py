@@ -33,6 +33,7 @@ def save_figure(fig, path):
     is the suffix's, PNG without one."""
     check_figure_path(path)
     fmt = Path(path).suffix[1:].lower() or "png"
+    Path(path).parent.mkdir(parents=True, exist_ok=True)  # as the CSV and the log do
     with open(path, "wb") as f:
         fig.savefig(f, format=fmt)
 

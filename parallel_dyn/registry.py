@@ -33,6 +33,7 @@ returning folder paths), and `register(folder)` calls. A later entry may not reu
 from __future__ import annotations
 
 import importlib
+import math
 import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -152,7 +153,15 @@ class RobotEntry:
     def control_period(self) -> float | None:
         """The controller period [s] (params `control_period`), None when the robot does not say."""
         v = self.params().get("control_period")
-        return None if v is None else float(v)
+        if v is None:
+            return None
+        try:
+            dt = float(v)
+        except (TypeError, ValueError):
+            dt = float("nan")
+        if not (math.isfinite(dt) and dt > 0):  # else "cannot convert float NaN to integer" far away
+            raise DescriptionError(f"{self.params_file}: control_period must be a finite period > 0 [s], got {v!r}")
+        return dt
 
     @property
     def nominal(self) -> str:

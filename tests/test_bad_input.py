@@ -108,6 +108,30 @@ def _robot_folder(tmp_path, name, params_edit):
     return folder
 
 
+@pytest.fixture
+def scratch_registry(monkeypatch):
+    """Robots registered by a test are forgotten after it (a bad robot would break later listings)."""
+    registry.names()  # scanned once, before the snapshot
+    monkeypatch.setattr(registry._REGISTRY, "entries", dict(registry._REGISTRY.entries))
+
+
+def test_build_urdf_command_refuses_a_nan_mass(tmp_path, capsys, scratch_registry):
+    folder = _robot_folder(tmp_path, "nanbar_cli", lambda t: t.replace("rocker_mass: {value: 0.8", "rocker_mass: {value: .nan"))
+    assert pd.register(folder) == ["nanbar_cli"]
+    rc, err = _cli(["build-urdf", "nanbar_cli"], capsys)
+    assert rc == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "nanbar_cli.urdf.xacro (xacro output): <link name='rocker'>/<inertial>/<mass> value: expected finite" in err
+    assert not (registry.urdf_dir() / "nanbar_cli.urdf").exists()
+
+
+def test_a_nan_control_period_is_named(tmp_path, scratch_registry):
+    from parallel_dyn.studies import simulate
+    folder = _robot_folder(tmp_path, "nandt", lambda t: t.replace("control_period: {value: 1.0e-3", "control_period: {value: .nan"))
+    pd.register(folder)
+    with pytest.raises(DescriptionError, match=r"nandt/params.yaml: control_period must be a finite period > 0 \[s\], got nan"):
+        simulate.run("nandt", "pd", "sine", 0.1)
+
+
 def test_build_urdf_writes_no_nan_mass(tmp_path):
     folder = _robot_folder(tmp_path, "nanbar", lambda t: t.replace("crank_mass: {value: 0.5", "crank_mass: {value: .nan"))
     entry = registry.read_entry(folder, False)[0]
@@ -213,6 +237,20 @@ API_ROWS += [
 ]
 
 
+def _fourbar_at_its_dead_point():
+    from test_kinematics import _fourbar_dead_point
+    from parallel_dyn import kinematics as K
+    r = pd.load("fourbar")
+    rd = r.create_data()
+    K.check_singularity(r, rd, _fourbar_dead_point(r, rd)[1])
+
+
+API_ROWS += [
+    ("one-actuator type-I singularity", _fourbar_at_its_dead_point, pd.SingularityError,
+     "fourbar: serial (type-I) singularity: condition number"),
+]
+
+
 def test_a_bad_cell_of_runs_csv_names_file_and_run(tmp_path):
     with pytest.raises(InputError, match=r"runs.csv: run 'p1-c1-l0-r0-s0-d3.5': column 'iae_pos' holds 'abc', not a number"):
         _bad_runs_cell(tmp_path)
@@ -254,6 +292,11 @@ def _npy(tmp):
     return tmp / "array.npy"
 
 
+def _negative_mass_urdf(tmp):
+    (tmp / "neg.urdf").write_text(URDF_ROWS[0][1])
+    return tmp / "neg.urdf"
+
+
 SIM = ["simulate", "fourbar", "--controller", "pd", "--trajectory", "sine"]
 ID = ["inverse-dynamics", "fourbar", "--trajectory", "sine"]
 STUDY = ["study", "extended-ctc", "--runs", "1", "--levels", "0", "--configs", "1", "--workers", "1"]
@@ -268,6 +311,10 @@ CLI_ROWS = [
     ("simulate param null", lambda tmp: SIM + ["--param", "Kp=null"], "is not a parameter value"),
     ("simulate param without =", lambda tmp: SIM + ["--param", "Kp"], "--param 'Kp': expected KEY=VALUE"),
     ("simulate unknown param", lambda tmp: SIM + ["--param", "Kq=3"], "Kq"),
+    ("simulate param inf", lambda tmp: SIM + ["--param", "Kp=1e400"], "controller 'pd': Kp: non-finite entries"),
+    ("simulate param negative", lambda tmp: SIM + ["--param", "Kp=-5"], "Kp: gains must be >= 0"),
+    ("simulate param wrong size", lambda tmp: SIM + ["--param", "Kp=[1,2]"], "Kp: expected a scalar, a vector of length 1"),
+    ("simulate param text", lambda tmp: SIM + ["--param", "Kp=abc"], "Kp: expected numbers, got 'abc'"),
     ("simulate out folder", lambda tmp: SIM + ["--duration", "0.01", "--out", str(tmp)], "is a folder; give the log a file name"),
     ("simulate unknown trajectory", lambda tmp: ["simulate", "fourbar", "--controller", "pd", "--trajectory", "x"],
      "unknown trajectory 'x' for robot 'fourbar'; available: sine"),
@@ -300,6 +347,25 @@ CLI_ROWS = [
     ("study workers and scheduler", lambda tmp: STUDY + ["--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp)],
      "give --workers or --scheduler, not both"),
     ("unknown robot", lambda tmp: ["simulate", "nobot", "--controller", "pd", "--trajectory", "sine"], "unknown robot 'nobot'"),
+    ("view speed 0", lambda tmp: ["view", "fourbar", "--speed", "0", "--html", str(tmp / "v.html")],
+     "--speed must be a finite playback factor > 0, got 0.0"),
+    ("view speed nan", lambda tmp: ["view", "fourbar", "--speed", "nan", "--html", str(tmp / "v.html")], "got nan"),
+    ("view a URDF with a negative mass", lambda tmp: ["view", str(_negative_mass_urdf(tmp)), "--html", str(tmp / "v.html")],
+     "neg.urdf: <link name='coupler'>: negative mass -1 kg"),
+    ("view unknown robot", lambda tmp: ["view", "nobot", "--html", str(tmp / "v.html")], "nobot"),
+    ("export-mjcf to a folder", lambda tmp: ["export-mjcf", "fourbar", str(tmp)], "Is a directory"),
+    ("bench unknown robot", lambda tmp: ["bench", "--robot", "nobot", "--no-mujoco"], "unknown robot 'nobot'"),
+    ("bench negative scaling", lambda tmp: ["bench", "--study-scaling", "-1"], "--study-scaling must be >= 0"),
+    ("reproduce unknown", lambda tmp: ["reproduce", "nope"], "unknown experiment 'nope'; available:"),
+    ("study unknown", lambda tmp: ["study", "nope"], "unknown experiment 'nope'; available:"),
+    ("study of a reproduce experiment", lambda tmp: ["study", "gough-stewart-id"],
+     "gough-stewart-id is run by `parallel-dyn reproduce`, not `study`"),
+    ("reproduce of a study", lambda tmp: ["reproduce", "extended-ctc"], "extended-ctc is run by `parallel-dyn study`, not `reproduce`"),
+    ("study empty levels", lambda tmp: STUDY[:2] + ["--levels", "", "--out", str(tmp)], "--levels: empty list"),
+    ("study unknown config", lambda tmp: STUDY[:2] + ["--configs", "9", "--out", str(tmp)],
+     "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
+    ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
+    ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
 ]
 
 
@@ -332,6 +398,8 @@ def test_log_and_figure_go_exactly_where_asked(tmp_path, capsys):
         log.save(tmp_path)
     assert main(ID + ["--samples", "3", "--csv", str(tmp_path / "f.csv"), "--plot", str(tmp_path / "plot")]) == 0
     assert (tmp_path / "plot").read_bytes()[:4] == b"\x89PNG" and not (tmp_path / "plot.png").exists()
+    assert main(ID + ["--samples", "3", "--csv", str(tmp_path / "f.csv"), "--plot", str(tmp_path / "new" / "p.svg")]) == 0
+    assert (tmp_path / "new" / "p.svg").read_text().lstrip().startswith("<?xml")
 
 
 # --- rows that need a process of their own -------------------------------------------------------------------
@@ -374,7 +442,7 @@ def test_ctrl_c_of_simulate_saves_the_partial_log(tmp_path):
     lines = "".join(err).replace("\r", "\n").strip().splitlines()
     assert "Traceback" not in "".join(err)
     assert lines[-1] == "parallel-dyn simulate: interrupted"
-    assert re.search(r"parallel-dyn simulate: interrupted at t = [\d.]+ s; the partial log is in run.txt$", lines[-2])
+    assert re.fullmatch(r"parallel-dyn simulate: interrupted at t = [\d.]+ s; the partial log is in run.txt", lines[-2])
     log = S.load_log(tmp_path / "run.txt")
     assert log.metadata["interrupted"] and 1000 <= log.metadata["periods_done"] < 10_000
     assert len(log.t) == log.metadata["periods_done"] and np.isfinite(log["qa"]).all()
