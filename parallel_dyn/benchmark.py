@@ -134,7 +134,8 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
             if result is not None:
                 extra[registry.normalize_name(key)] = result
     if json_out:
-        print(json.dumps({"robots": rows, **extra}, indent=1))
+        from .studies.runner import json_safe
+        print(json.dumps(json_safe({"robots": rows, **extra}), indent=1, allow_nan=False))  # strict: null, not NaN
         return rows, extra
     cols = [("nc", "nc", "d"), ("rnea_us", "rnea", ".1f"), ("aba_us", "aba", ".1f"),
             ("constraintDynamics_us", "constrDyn", ".1f"), ("lcaba_us", "lcaba", ".1f"),

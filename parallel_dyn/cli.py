@@ -128,7 +128,8 @@ def _cmd_simulate(args):
         log.save(args.out)  # exactly this file name, whatever its suffix
         summary["log"] = str(args.out)
     if args.json:
-        print(json.dumps(summary))
+        from .studies.runner import json_safe
+        print(json.dumps(json_safe(summary), allow_nan=False))  # strict JSON: an undefined number is null
         return
     print(f"{summary['robot']} / {summary['controller']} / {args.trajectory}: {summary['duration_s']:.3g} s simulated, "
           f"real-time factor {summary['real_time_factor']:.2f} (engine {summary['engine']})")

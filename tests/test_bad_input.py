@@ -513,3 +513,11 @@ def test_a_study_whose_runs_all_fail_exits_2_with_strict_json(tmp_path, monkeypa
         data = json.loads(out, parse_constant=lambda c: pytest.fail(f"--json holds {c}"))
         assert data["n_failed"] == 0 and data["configs"]["1"]["iae_pos"][0] > 0
     assert len((tmp_path / "runs.failures.csv").read_text().splitlines()) == 2  # header + the first failure
+
+
+def test_json_outputs_are_strict(capsys):
+    import json
+    from parallel_dyn.studies.runner import json_safe
+    assert json_safe({"a": [float("nan"), np.float64("inf"), 1.0], "b": (2, "x")}) == {"a": [None, None, 1.0], "b": [2, "x"]}
+    assert main(SIM + ["--duration", "0.05", "--json"]) == 0
+    json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(f"simulate --json holds {c}"))
