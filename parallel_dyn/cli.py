@@ -253,7 +253,8 @@ def build_parser():
     s.add_argument("--trajectory", required=True)
     s.add_argument("--samples", type=_whole, default=201, help=f"2 .. {MAX_SAMPLES}")
     s.add_argument("--csv", required=True)
-    s.add_argument("--plot")
+    s.add_argument("--plot", help="figure file, written under exactly this name (format from the suffix: "
+                                  ".png, .pdf, .svg; PNG without one); a folder is refused")
     s.set_defaults(func=_cmd_inverse_dynamics)
 
     s = sub.add_parser("simulate", help="closed-loop simulation of a robot with a controller along a trajectory")
@@ -262,7 +263,8 @@ def build_parser():
     s.add_argument("--trajectory", required=True)
     s.add_argument("--duration", type=float)
     s.add_argument("--param", action="append", metavar="KEY=VALUE", help="controller parameter (JSON value)")
-    s.add_argument("--out", help="log file (.npz)")
+    s.add_argument("--out", help="log file, written under exactly this name (an npz archive whatever the suffix; "
+                                 "a folder is refused); on Ctrl-C it holds the periods run so far")
     s.add_argument("--engine", choices=("auto", "native", "python"), default="auto",
                    help="auto: compiled C++ where it applies (default); python: the Python loop")
     s.add_argument("--json", action="store_true")

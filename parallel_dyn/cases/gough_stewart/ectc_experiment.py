@@ -17,9 +17,13 @@ def add_arguments(parser):
     parser.add_argument("--configs", default="1,2,3,4", help="sensor configurations of spec 02 Table 2")
     parser.add_argument("--workers", type=int, help="LocalCluster processes (default: number of cores)")
     parser.add_argument("--scheduler", help="address of an existing Dask scheduler, e.g. tcp://host:8786")
-    parser.add_argument("--out", default="out/extended-ctc")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--duration", type=float, default=3.5, help="simulated seconds per run")
+    parser.add_argument("--out", default="out/extended-ctc",
+                        help="results folder: runs.csv (resumed; failed runs retried), runs.failures.csv (every failed "
+                             "attempt's reason), summary.json, the figure; one study at a time per folder")
+    parser.add_argument("--seed", type=int, default=0, help="study seed (>= 0)")
+    from .ectc_protocol import DT_CONTROL
+    parser.add_argument("--duration", type=float, default=3.5,
+                        help=f"simulated seconds per run (finite, >= {2 * DT_CONTROL:g}: two control periods)")
     parser.add_argument("--json", action="store_true")
 
 
