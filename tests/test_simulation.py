@@ -166,4 +166,5 @@ def test_task_wrench_equals_the_weight_of_a_payload():
         log = S.simulate(r, ctl.create("pd", None, 4, DT), ref, opts)
         sag[kind] = log["x"][-1] - log["x"][0]
     assert abs(sag["payload"][2]) > 1e-4  # it sagged
-    np.testing.assert_allclose(sag["force"], sag["payload"], atol=2e-3 * abs(sag["payload"][2]))
+    # per coordinate (x, y, z in m, s in rad): the payload's inertia alone makes the transients differ
+    np.testing.assert_allclose(sag["force"], sag["payload"], rtol=2e-3, atol=1e-12)
