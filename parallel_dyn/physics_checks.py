@@ -29,6 +29,8 @@ def check_urdf(xml, source: str = "<string>") -> None:
         where = f"{source}: <link name={link.get('name')!r}>"
         for inertial in link.findall("inertial"):
             _check_inertial(inertial, where)
+        for shape in link.findall("visual") + link.findall("collision"):
+            _check_origin(shape, f"{where}/<{shape.tag}>")  # a NaN placement breaks viewers and MJCF export
     for joint in root.findall("joint"):
         _check_joint(joint, f"{source}: <joint name={joint.get('name')!r}>")
 

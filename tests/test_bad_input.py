@@ -59,6 +59,8 @@ URDF_ROWS = [
     ("nan inertia", _inertia("crank", ("nan", 0.001, 0.001, 0, 0, 0)), "<inertia> ixx: expected finite"),
     ("inf inertial origin", _mutate(r'(<link name="crank">\s*<inertial>\s*<origin rpy="0 0 0" xyz=")[^"]*',
                                     r"\g<1>inf 0 0"), "<link name='crank'>/<inertial>/<origin> xyz"),
+    ("nan visual origin", _mutate(r'(<link name="rocker">.*?<visual>\s*<origin rpy=")[^"]*', r"\g<1>0 nan 0"),
+     "<link name='rocker'>/<visual>/<origin> rpy: expected finite"),
     ("nan joint origin", _mutate(r'(<joint name="coupler_joint".*?<origin rpy="0 0 0" xyz=")[^"]*', r"\g<1>nan 0 0"),
      "<joint name='coupler_joint'>/<origin> xyz: expected finite"),
     ("zero axis", _mutate(r'(<joint name="rocker_joint".*?<axis xyz=")[^"]*', r"\g<1>0 0 0"),
