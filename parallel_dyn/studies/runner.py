@@ -21,6 +21,7 @@ import csv
 import fcntl
 import io
 import json
+import logging
 import math
 import os
 import socket
@@ -221,8 +222,10 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
     if workers is not None and int(workers) < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
     n = int(workers or os.cpu_count() or 1)
+    # Dask's own logs only when critical: a run's failure is recorded in its row (and runs.failures.csv),
+    # and on Ctrl-C the workers' heartbeats to the stopped scheduler would each print a traceback.
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=40)
+                           silence_logs=logging.CRITICAL)
     return Client(cluster)
 
 
