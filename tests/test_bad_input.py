@@ -359,6 +359,8 @@ CLI_ROWS = [
     ("bench unknown robot", lambda tmp: ["bench", "--robot", "nobot", "--no-mujoco"], "unknown robot 'nobot'"),
     ("bench negative scaling", lambda tmp: ["bench", "--study-scaling", "-1"], "--study-scaling must be >= 0"),
     ("reproduce unknown", lambda tmp: ["reproduce", "nope"], "unknown experiment 'nope'; available:"),
+    ("veloce-l1 of zero duration", lambda tmp: ["reproduce", "veloce-l1", "--duration", "0", "--out", str(tmp / "o")],
+     "duration must be at least two control periods"),
     ("study unknown", lambda tmp: ["study", "nope"], "unknown experiment 'nope'; available:"),
     ("study of a reproduce experiment", lambda tmp: ["study", "gough-stewart-id"],
      "gough-stewart-id is run by `parallel-dyn reproduce`, not `study`"),

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import controllers as ctl, kinematics, metrics, registry, simulation as S, trajectories
+from ...errors import InputError
 from ...params import load_params
 from . import analytic
 from .feedforward import book_feedforward
@@ -96,7 +97,10 @@ def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
         book_p = {**book_p, "rotor_inertia": float(setup.rotor_inertia)}
     dt = entry.control_period
     traj = entry.trajectory("pick-and-place")
-    duration = setup.duration or traj.duration
+    duration = traj.duration if setup.duration is None else float(setup.duration)
+    if not (np.isfinite(duration) and duration >= 2 * dt):
+        raise InputError(f"veloce-l1: duration must be at least two control periods ({2 * dt:g} s) and finite, "
+                         f"got {setup.duration}")
     times = np.arange(int(round(duration / dt))) * dt
     ref = trajectories.sample_actuated(robot, robot.create_data(), traj, times)
     ref.tau_ff = book_feedforward(ref, book_p)
