@@ -13,22 +13,29 @@ import numpy as np
 
 def _cmd_robots(args):
     from . import closure, kinematics, registry
-    rows = []
+    from .errors import DescriptionError, ParallelDynError
+    rows, broken = [], []
     for entry in registry.entries():
-        r = entry.load()
-        rd = r.create_data()
-        q = closure.solve_closure(r, rd, r.q_home)
+        try:  # one invalid robot (of a user's folder, say) does not hide the others
+            r = entry.load()
+            rd = r.create_data()
+            q = closure.solve_closure(r, rd, r.q_home)
+        except ParallelDynError as e:
+            broken.append(f"{entry.name}: {e}")
+            continue
         rows.append({"name": entry.name, "dof": kinematics.mobility(r, rd, q), "actuators": r.n_act,
                      "closures": len(r.closures), "nq": r.nq, "nv": r.nv, "task": list(r.task_names),
                      "trajectories": entry.trajectory_names(), "plant": entry.plant, "folder": str(entry.folder),
                      "doc": entry.doc})
     if args.json:
         print(json.dumps(rows, indent=1))
-        return
-    print(f"{'robot':<20}{'DOF':>4}{'actuators':>10}{'closures':>9}  {'task coordinates':<24}what")
-    for row in rows:
-        print(f"{row['name']:<20}{row['dof']:>4}{row['actuators']:>10}{row['closures']:>9}  "
-              f"{' '.join(row['task']):<24}{row['doc']}")
+    else:
+        print(f"{'robot':<20}{'DOF':>4}{'actuators':>10}{'closures':>9}  {'task coordinates':<24}what")
+        for row in rows:
+            print(f"{row['name']:<20}{row['dof']:>4}{row['actuators']:>10}{row['closures']:>9}  "
+                  f"{' '.join(row['task']):<24}{row['doc']}")
+    if broken:
+        raise DescriptionError(f"{len(broken)} registered robot(s) cannot be loaded: {'; '.join(broken)}")
 
 
 def _cmd_build_urdf(args):

@@ -159,3 +159,16 @@ def test_a_nominal_only_variant_is_not_simulated(capsys):
     assert registry.get("veloce_simplified").plant is False and registry.get("veloce").plant is True
     assert main(["simulate", "veloce_simplified", "--controller", "pd", "--trajectory", "sine"]) == 2
     assert "nominal model only" in capsys.readouterr().err
+
+
+def test_robots_lists_the_valid_robots_and_names_a_broken_one(fivebar_dir, tmp_path):
+    """A registered robot whose description is invalid is named on stderr (exit 2); the others are listed."""
+    xacro = fivebar_dir / "fivebar.urdf.xacro"
+    xacro.write_text(xacro.read_text().replace('<xacro:bar name="proximal${i}" l="${L1}" m="0.3"',
+                                               '<xacro:bar name="proximal${i}" l="${L1}" m="-0.3"'))
+    env = dict(os.environ, PARALLEL_DYN_PATH=str(fivebar_dir.parent))
+    r = subprocess.run([sys.executable, "-m", "parallel_dyn.cli", "robots", "--json"], cwd=tmp_path, env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "fivebar" in r.stderr and "proximal1" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert {row["name"] for row in json.loads(r.stdout)} >= {"veloce", "gough_stewart"}
