@@ -70,17 +70,24 @@ def base_points(p=None):
 
 def platform_points(X, p=None):
     """C_i (4,3) in O-xyz (m): plate-side ball-joint centres of the articulated plate (eq. 3 at s = 0)."""
-    p = _params(p)
-    X = _vec(X, 4, "X")
+    return _platform_points(_vec(X, 4, "X"), _params(p))
+
+
+def _platform_points(X, p):
+    """`platform_points` of X (4,) or stacked poses (N, 4): (..., 4, 3)."""
     u, _ = actuator_axes()
-    C = p["r_p"] * u + X[:3]
-    C[:, 2] += screw_ratio(p) * X[3] * LOWER
+    C = p["r_p"] * u + X[..., None, :3]
+    C[..., 2] += screw_ratio(p) * X[..., 3:4] * LOWER
     return C
 
 
 def platform_points_jacobian(X, p=None):
     """dC_i/dX (4,3,4): [I3 | delta_i c e_z] per chain; constant in this plate model (X unused)."""
     _vec(X, 4, "X")
+    return _platform_points_jacobian(p)
+
+
+def _platform_points_jacobian(p):
     dC = np.zeros((N_CHAINS, 3, 4))
     dC[:, :, :3] = np.eye(3)
     dC[:, 2, 3] = screw_ratio(p) * LOWER
@@ -88,10 +95,10 @@ def platform_points_jacobian(X, p=None):
 
 
 def _chain_coordinates(X, p):
-    """x_C, y_C, z_C (each (4,)) of C_i in the actuator frames A_i-u_i v_i z (m)."""
-    d = platform_points(X, p) - base_points(p)
+    """x_C, y_C, z_C (each (..., 4)) of C_i in the actuator frames A_i-u_i v_i z (m), X (4,) or (N, 4)."""
+    d = _platform_points(X, p) - base_points(p)
     u, v = actuator_axes()
-    return np.sum(d * u, axis=1), np.sum(d * v, axis=1), d[:, 2]
+    return np.sum(d * u, axis=-1), np.sum(d * v, axis=-1), d[..., 2]
 
 
 def inverse_kinematics(X, p=None):
@@ -115,11 +122,7 @@ def inverse_kinematics(X, p=None):
 
 def _inverse_kinematics(X, p, label):
     L, l = p["L"], p["l"]
-    u, v = actuator_axes()
-    C = p["r_p"] * u + X[:, None, :3]
-    C[:, :, 2] += screw_ratio(p) * X[:, 3:4] * LOWER
-    d = C - base_points(p)
-    xc, yc, zc = np.sum(d * u, axis=2), np.sum(d * v, axis=2), d[:, :, 2]
+    xc, yc, zc = _chain_coordinates(X, p)
     S = L**2 - l**2 + xc**2 + yc**2 + zc**2
     rho2 = xc**2 + zc**2
     D = 4 * rho2 * L**2 - S**2
@@ -152,20 +155,13 @@ def forward_kinematics(q, X0, p=None, tol=1e-12, max_iter=20):
     q, X = np.atleast_2d(np.asarray(q, float)), np.atleast_2d(np.array(X0, float))
     if q.shape != X.shape or q.shape[1:] != (4,):
         raise InputError(f"forward_kinematics: q and X0 must both be (4,) or (N, 4), got {q.shape} and {X.shape}")
-    u, v = actuator_axes()
-    dC = platform_points_jacobian(X[0], p)
     for _ in range(max_iter):
         qX = _inverse_kinematics(X, p, "pose")
         dq = q - qX
         if np.abs(dq).max() <= tol:
             return X[0] if single else X
-        t = np.stack([np.cos(ALPHA) * np.cos(qX), np.sin(ALPHA) * np.cos(qX), np.sin(qX)], axis=2)
-        C = p["r_p"] * u + X[:, None, :3]
-        C[:, :, 2] += screw_ratio(p) * X[:, 3:4] * LOWER
-        s = (C - base_points(p) - p["L"] * t) / p["l"]
-        ws = np.sum(np.cross(t, v) * s, axis=2)
-        J_inv = np.einsum("nik,ikj->nij", s, dC) / (p["L"] * ws)[:, :, None]  # qd = J^-1 Xd (eq 15)
-        X = X + np.linalg.solve(J_inv, dq[:, :, None])[:, :, 0]
+        Jx, jq, *_ = _jx_jq(qX, X, p)
+        X = X + np.linalg.solve(Jx / jq[..., None], dq[..., None])[..., 0]  # J^-1 = J_q^-1 J_x (eq 15)
     k = int(np.argmax(np.abs(dq).max(axis=1)))
     raise ClosureError(f"forward kinematics, pose {k}: |IK(X) - q| = {np.abs(dq[k]).max():.3g} rad after {max_iter} "
                        f"Newton steps from X0 = {np.atleast_2d(X0)[k].tolist()} (q = {q[k].tolist()})")
@@ -179,34 +175,41 @@ def elbows(q, p=None):
 
 
 def _arm_directions(q):
-    """t_i (4,3): unit vectors A_i -> B_i (eq. 19)."""
+    """t_i (..., 4, 3): unit vectors A_i -> B_i (eq. 19), q (4,) or (N, 4)."""
     c = np.cos(q)
-    return np.column_stack([np.cos(ALPHA) * c, np.sin(ALPHA) * c, np.sin(q)])
+    return np.stack([np.cos(ALPHA) * c, np.sin(ALPHA) * c, np.sin(q)], axis=-1)
+
+
+def _pose_label(index):
+    """"pose k: " for an entry of stacked (N, ...) arrays, "" for a single pose."""
+    return f"pose {index[0]}: " if len(index) else ""
 
 
 def _chain_vectors(q, X, p):
-    """t, s, w (each (4,3)) and w_i^T s_i (4,); checks that q and X close the loops."""
-    q = _vec(q, 4, "q")
+    """t, s, w (each (..., 4, 3)) and w_i^T s_i (..., 4) of q, X (4,) or stacked (N, 4); checks that q
+    and X close the loops."""
+    q = _vec(q, 4, "q") if np.ndim(q) == 1 else q
     t = _arm_directions(q)
-    BC = platform_points(X, p) - (base_points(p) + p["L"] * t)
-    length = np.linalg.norm(BC, axis=1)
-    bad = np.flatnonzero(np.abs(length - p["l"]) > CLOSURE_TOL * p["l"])
+    BC = _platform_points(X if np.ndim(X) != 1 else _vec(X, 4, "X"), p) - (base_points(p) + p["L"] * t)
+    length = np.linalg.norm(BC, axis=-1)
+    bad = np.argwhere(np.abs(length - p["l"]) > CLOSURE_TOL * p["l"])
     if bad.size:
-        i = bad[0]
-        raise InputError(f"chain {i + 1}: q and X are inconsistent, |B_i C_i| = {length[i]:.9g} m "
-                         f"but l = {p['l']} m (pass q = inverse_kinematics(X))")
+        *k, i = bad[0]
+        raise InputError(f"{_pose_label(k)}chain {i + 1}: q and X are inconsistent, |B_i C_i| = "
+                         f"{length[tuple(bad[0])]:.9g} m but l = {p['l']} m (pass q = inverse_kinematics(X))")
     s = BC / p["l"]
     # With B_i = A_i + L t_i, dt_i/dq_i = [-cos a sin q, -sin a sin q, cos q] = t_i x v_i, so the
     # book's w_i (eq. 18) is exactly the elbow velocity direction: dB_i/dt = L qd_i w_i.
     _, v = actuator_axes()
     w = np.cross(t, v)
-    return t, s, w, np.sum(w * s, axis=1)
+    return t, s, w, np.sum(w * s, axis=-1)
 
 
 def _check_serial(ws):
-    i = int(np.argmin(np.abs(ws)))
-    if abs(ws[i]) < SERIAL_TOL:
-        raise SingularityError(f"serial (type-I) singularity at chain {i + 1}: w_i^T s_i = {ws[i]:.3g}")
+    *k, i = np.unravel_index(np.argmin(np.abs(ws)), np.shape(ws))
+    if abs(ws[(*k, i)]) < SERIAL_TOL:
+        raise SingularityError(f"{_pose_label(k)}serial (type-I) singularity at chain {i + 1}: "
+                               f"w_i^T s_i = {ws[(*k, i)]:.3g}")
 
 
 def _check_parallel(Jx, p):
@@ -220,10 +223,11 @@ def _check_parallel(Jx, p):
 
 
 def _jx_jq(q, X, p):
-    """J_x (4,4) and the diagonal of J_q (4,) of J_x Xd = J_q qd (eq. 15), plus t, s, w."""
+    """J_x (..., 4, 4) and the diagonal of J_q (..., 4) of J_x Xd = J_q qd (eq. 15), plus t, s, w; q, X
+    (4,) or stacked (N, 4)."""
     t, s, w, ws = _chain_vectors(q, X, p)
     _check_serial(ws)
-    Jx = np.einsum("ik,ikj->ij", s, platform_points_jacobian(X, p))
+    Jx = np.einsum("...ik,ikj->...ij", s, _platform_points_jacobian(p))
     # Rear-arm length L, not the printed forearm l: d/dt |B_i C_i|^2 = 0 gives s^T Cd = L (w^T s) qd.
     return Jx, p["L"] * ws, t, s, w
 
