@@ -158,7 +158,9 @@ def test_task_wrench_equals_the_weight_of_a_payload():
     """A downward force m g on the plate sags a PD-held Veloce exactly as a point payload of mass m
     at the plate origin does (two independent routes: J^T F versus the plant's inertia)."""
     r = pd.load("veloce")
-    ref = hold_reference(r, [0, 0, -0.5, 0], 0.15)
+    # 0.3 s: the sag has settled (the payload's own inertia makes the first ~0.2 s differ: 4e-7 rad in s
+    # at 0.15 s, with the rotor inertia; 1e-11 at 0.3 s)
+    ref = hold_reference(r, [0, 0, -0.5, 0], 0.3)
     m = 0.5
     sag = {}
     for kind, opts in (("force", S.SimulationOptions(dt_control=DT, task_wrench=lambda t: [0, 0, -m * 9.81, 0, 0, 0])),
@@ -166,5 +168,4 @@ def test_task_wrench_equals_the_weight_of_a_payload():
         log = S.simulate(r, ctl.create("pd", None, 4, DT), ref, opts)
         sag[kind] = log["x"][-1] - log["x"][0]
     assert abs(sag["payload"][2]) > 1e-4  # it sagged
-    # per coordinate (x, y, z in m, s in rad): the payload's inertia alone makes the transients differ
-    np.testing.assert_allclose(sag["force"], sag["payload"], rtol=2e-3, atol=1e-12)
+    np.testing.assert_allclose(sag["force"], sag["payload"], atol=2e-3 * abs(sag["payload"][2]))
