@@ -13,6 +13,10 @@
 - One study at a time per results file: `claim` takes an exclusive lock (`fcntl.flock` on
   `<results file>.lock`, which names the holder's PID and host); a second study on the same folder is
   refused with a message naming the holder, so no run is ever computed or written twice.
+- Cluster faults end in one line, never a Dask traceback or a silent wait, and keep every row written
+  so far (the next run of the same command resumes): a run whose worker process died (`KilledWorker`:
+  a crash, out of memory) is a failed row, retried on resume; a lost scheduler, or a scheduler without
+  a worker for `worker_timeout` seconds, raises `StudyError` naming the scheduler's address.
 """
 from __future__ import annotations
 
@@ -27,6 +31,7 @@ import os
 import socket
 import sys
 import time
+from concurrent.futures import CancelledError
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -36,6 +41,10 @@ from ..errors import InputError, ParallelDynError
 
 class StudyError(ParallelDynError, RuntimeError):
     """The study could not run (cluster unreachable, inconsistent result file, ...)."""
+
+
+WORKER_TIMEOUT = 60.0  # [s] how long a study waits for a scheduler that has no worker before giving up
+POLL = 1.0  # [s] how often the client looks at the cluster while no run finishes
 
 
 @dataclass(frozen=True)
@@ -217,7 +226,7 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
     if scheduler:
         try:
             return Client(scheduler, timeout=timeout)
-        except (OSError, TimeoutError) as e:
+        except (OSError, TimeoutError, ValueError, TypeError) as e:  # ValueError, TypeError: a malformed address
             raise StudyError(f"cannot reach the Dask scheduler at {scheduler!r} within {timeout:g} s: {e}") from None
     if workers is not None and int(workers) < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
@@ -229,11 +238,13 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
     return Client(cluster)
 
 
-def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, progress: bool = True) -> dict:
+def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, progress: bool = True,
+              worker_timeout: float = WORKER_TIMEOUT) -> dict:
     """Run the tasks not yet in `out_csv` (and retry the failed ones) on `client`; append each result as
     it completes, under an exclusive claim on `out_csv` (`claim`). Returns {key: row} of all recorded
-    runs (old and new; a failed run's row is its latest attempt)."""
-    from dask.distributed import as_completed
+    runs (old and new; a failed run's row is its latest attempt). A run whose worker died is a failed
+    row; StudyError (rows so far kept) when the scheduler is lost or has had no worker for
+    `worker_timeout` [s]."""
     with claim(out_csv):
         results = ResultFile(out_csv, fields)
         retry = results.failed()
@@ -247,17 +258,92 @@ def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, pr
             bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc="runs", unit="run", dynamic_ncols=True)
         try:
             if todo:
-                futures = client.map(_call, [fn] * len(todo), todo, key=[f"run-{t.key}" for t in todo], pure=False)
-                for fut in as_completed(futures):
-                    results.append(fut.result())
-                    if bar is not None:
-                        bar.update(1)
-                    fut.release()
+                with _quiet_client_logs():
+                    _collect(fn, todo, results, client, bar, worker_timeout, out_csv)
         finally:
             results.close()
             if bar is not None:
                 bar.close()
         return results.done
+
+
+def scheduler_address(client) -> str:
+    """The address of the scheduler `client` talks to (for messages)."""
+    return str(getattr(getattr(client, "scheduler", None), "address", None) or "?")
+
+
+def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
+    """Submit `todo` and append each result as it arrives (the loop of `run_tasks`)."""
+    from dask.distributed import wait
+    address = scheduler_address(client)
+    lost = (f"lost the Dask scheduler at {address}; the runs finished so far are kept in {out_csv}: run the "
+            f"same command again to resume")
+    try:
+        futures = client.map(_call, [fn] * len(todo), todo, key=[f"run-{t.key}" for t in todo], pure=False)
+    except (OSError, CancelledError) as e:  # (the scheduler went away before the runs were submitted)
+        raise StudyError(f"{lost} ({type(e).__name__})") from None
+    task_of = {f.key: t for f, t in zip(futures, todo)}
+    pending, idle_since = set(futures), None
+    while pending:
+        try:
+            done, pending = wait(pending, timeout=POLL, return_when="FIRST_COMPLETED")
+        except TimeoutError:
+            done = set()
+        except CancelledError:  # every future is cancelled when the client loses its scheduler
+            raise StudyError(lost) from None
+        for fut in done:
+            if fut.status == "cancelled":
+                raise StudyError(lost)
+            results.append(fut.result() if fut.status == "finished" else _lost_run(fut, task_of[fut.key]))
+            if bar is not None:
+                bar.update(1)
+            fut.release()
+        if done:
+            idle_since = None
+            continue
+        if client.status not in ("running", "newly-created"):
+            raise StudyError(lost)
+        try:
+            n_workers = len(client.nthreads())
+        except (OSError, CancelledError, TimeoutError):
+            raise StudyError(lost) from None
+        if n_workers:
+            idle_since = None
+        elif idle_since is None:
+            idle_since = time.monotonic()
+        elif time.monotonic() - idle_since > worker_timeout:
+            with contextlib.suppress(Exception):
+                client.cancel(list(pending))
+            raise StudyError(f"the Dask scheduler at {address} has had no worker for {worker_timeout:g} s "
+                             f"({len(pending)} runs waiting; the finished ones are kept in {out_csv}); start "
+                             f"workers with `dask worker {address}`, then run the same command again")
+
+
+def _lost_run(fut, task: Task) -> dict:
+    """The failed row of a run whose future ended in an error outside `_call` (its worker died, or the
+    worker could not unpickle the run function)."""
+    from dask.distributed import KilledWorker
+    e = fut.exception()
+    if isinstance(e, KilledWorker):
+        worker = getattr(e.last_worker, "address", e.last_worker)
+        reason = (f"KilledWorker: the worker process died while running it (crash or out of memory?), "
+                  f"{e.allowed_failures + 1} attempt(s), last on {worker}")
+    else:
+        reason = f"{type(e).__name__}: {e}"
+    return {"status": "failed", "reason": reason, "wall_s": float("nan"), **task.args, "key": task.key}
+
+
+@contextlib.contextmanager
+def _quiet_client_logs():
+    """Dask's client logs a traceback-like ERROR when it loses the scheduler; the StudyError says it in
+    one line instead."""
+    log = logging.getLogger("distributed.client")
+    level = log.level
+    log.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        log.setLevel(level)
 
 
 def json_safe(obj):
