@@ -15,6 +15,11 @@ from .errors import DescriptionError
 
 CLOSURE_TYPES = ("spherical", "weld", "revolute")
 POSE_COORDINATES = ("x", "y", "z", "roll", "pitch", "yaw")
+# Deepest kinematic tree accepted (links from the root to the farthest leaf). Pinocchio's URDF parser
+# recurses once per link on the C stack and dies of a segfault past ~3750 links in an 8 MiB main thread
+# and ~930 in a thread with a 2 MiB stack (glibc's thread default when `ulimit -s` is unlimited; Dask
+# runs tasks in threads): tools/urdf_depth_limit.py. Real robots are tens of links deep.
+MAX_TREE_DEPTH = 500
 
 
 @dataclass(frozen=True)
@@ -99,12 +104,50 @@ def _anchor(el, tag, where, links):
                   _floats(a.get("rpy"), 3, f"{where}/<{tag}> rpy"))
 
 
-def parse(xml_text: str, source: str = "<string>") -> Description:
-    """Parse URDF text with parallel_dyn extensions. Raises DescriptionError naming `source`."""
+def tree_depth(root) -> tuple[int, str | None]:
+    """(depth, deepest link) of the URDF tree of an lxml <robot> element: the number of joints from a
+    root link to its farthest descendant (0 for a single link). Cycles and links with two parents are
+    left to Pinocchio's parser, which refuses them; they are only not followed twice here."""
+    children: dict = {}
+    for j in root.findall("joint"):
+        p, c = j.find("parent"), j.find("child")
+        if p is not None and c is not None:
+            children.setdefault(p.get("link"), []).append(c.get("link"))
+    child_links = {c for cs in children.values() for c in cs}
+    best, deepest, seen = 0, None, set()
+    stack = [(ln.get("name"), 0) for ln in root.findall("link") if ln.get("name") not in child_links]
+    while stack:  # iterative: this check must not recurse either
+        link, d = stack.pop()
+        if link in seen:
+            continue
+        seen.add(link)
+        if d > best:
+            best, deepest = d, link
+        stack.extend((c, d + 1) for c in children.get(link, ()))
+    return best, deepest
+
+
+def check_tree_depth(xml, source: str = "<string>") -> None:
+    """Raise DescriptionError naming `source` when the URDF tree (text or lxml root) is deeper than
+    MAX_TREE_DEPTH links: refused before Pinocchio's recursive parser would crash on it."""
+    root = xml if isinstance(xml, etree._Element) else _xml_root(xml, source)
+    depth, link = tree_depth(root)
+    if depth > MAX_TREE_DEPTH:
+        raise DescriptionError(f"{source}: the kinematic tree is {depth} joints deep (root to link {link!r}); at most "
+                               f"{MAX_TREE_DEPTH} are accepted (Pinocchio's URDF parser overflows the stack "
+                               f"at a few thousand)")
+
+
+def _xml_root(xml_text, source):
     try:
-        root = etree.fromstring(xml_text.encode() if isinstance(xml_text, str) else xml_text)
+        return etree.fromstring(xml_text.encode() if isinstance(xml_text, str) else xml_text)
     except etree.XMLSyntaxError as e:
         raise DescriptionError(f"{source}: not well-formed XML: {e}") from None
+
+
+def parse(xml_text: str, source: str = "<string>") -> Description:
+    """Parse URDF text with parallel_dyn extensions. Raises DescriptionError naming `source`."""
+    root = _xml_root(xml_text, source)
     if root.tag != "robot":
         raise DescriptionError(f"{source}: root element is <{root.tag}>, expected <robot>")
     name = root.get("name") or Path(source).stem

@@ -11,9 +11,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .description import ClosureSpec, Description, parse
+from .description import ClosureSpec, Description, check_tree_depth, parse
 from .errors import DescriptionError, UnknownNameError
 from .physics_checks import check_urdf
+
+STANDARD_GRAVITY = 9.81  # [m/s^2] the gravity of a robot whose params.yaml has no `g`
 
 
 @dataclass(frozen=True)
@@ -31,7 +33,8 @@ class Robot:
     Attributes
     ----------
     name : str
-    model : pin.Model            the kinematic tree (closures cut), gravity -z
+    model : pin.Model            the kinematic tree (closures cut), gravity (0, 0, -gravity)
+    gravity : float               magnitude of gravity [m/s^2], along -z (a registered robot: params `g`)
     visual_model : pin.GeometryModel
     description : Description    the parsed extension elements
     closures : list[Closure]
@@ -45,19 +48,22 @@ class Robot:
     nc : int                      number of closure rows
     """
 
-    def __init__(self, description: Description, urdf_text: str, urdf_path: Path | None = None):
+    def __init__(self, description: Description, urdf_text: str, urdf_path: Path | None = None,
+                 gravity: float = STANDARD_GRAVITY):
         self.description = description
         self.name = description.name
         self.urdf_text = urdf_text
         self.urdf_path = urdf_path
         src = description.source
         check_urdf(urdf_text, src)  # Pinocchio accepts negative masses, NaNs, zero axes
+        check_tree_depth(urdf_text, src)  # and segfaults on a chain a few thousand links deep
         try:
             self.model = pin.buildModelFromXML(urdf_text)
             self.visual_model = pin.buildGeomFromUrdfString(self.model, urdf_text, pin.GeometryType.VISUAL)
         except Exception as e:  # Pinocchio raises plain RuntimeError/ValueError with terse text
             raise DescriptionError(f"{src}: Pinocchio cannot build the model: {e}") from None
-        self.model.gravity.linear = np.array([0.0, 0.0, -9.81])
+        self.gravity = float(gravity)
+        self.model.gravity.linear = np.array([0.0, 0.0, -self.gravity])
         m = self.model
 
         self.actuated_joints = description.actuated_joints
@@ -127,7 +133,7 @@ class Robot:
     def copy(self) -> "Robot":
         """An independent robot built from the same description (its model can be edited). Edits made
         to this robot's model (a payload, a perturbation) are not carried over."""
-        r = Robot(self.description, self.urdf_text, self.urdf_path)
+        r = Robot(self.description, self.urdf_text, self.urdf_path, self.gravity)
         r.name = self.name
         return r
 
@@ -224,17 +230,19 @@ def robots() -> list[str]:
     return registry.names()
 
 
-def robot_from_text(urdf_text: str, source: str, path: Path | None = None) -> Robot:
-    """A robot from URDF text with parallel_dyn extension elements; `source` names it in errors."""
-    return Robot(parse(urdf_text, source), urdf_text, path)
+def robot_from_text(urdf_text: str, source: str, path: Path | None = None,
+                    gravity: float = STANDARD_GRAVITY) -> Robot:
+    """A robot from URDF text with parallel_dyn extension elements; `source` names it in errors;
+    `gravity` [m/s^2] along -z."""
+    return Robot(parse(urdf_text, source), urdf_text, path, gravity)
 
 
-def load_urdf(path) -> Robot:
-    """Load a URDF file with parallel_dyn extension elements."""
+def load_urdf(path, gravity: float = STANDARD_GRAVITY) -> Robot:
+    """Load a URDF file with parallel_dyn extension elements; `gravity` [m/s^2] along -z."""
     path = Path(path)
     if not path.is_file():
         raise DescriptionError(f"{path}: no such file")
-    return robot_from_text(path.read_text(), str(path), path)
+    return robot_from_text(path.read_text(), str(path), path, gravity)
 
 
 def load(name: str) -> Robot:
