@@ -23,9 +23,16 @@ it always matches the Pinocchio that Python imports. The result is cached in `$P
 be built (no compiler, say: `NativeBuildError`), `available()` is False with the reason in
 `unavailable_reason()`, and the simulator falls back to Python. `PARALLEL_DYN_NATIVE=0` in the
 environment turns it off.
+
+A cached module is verified before it is loaded: importing a truncated shared library ends the
+process with SIGBUS (the loader maps pages past the end of the file), which no `try` can catch. The
+build records the module's size and SHA-256 beside it (`.sha256`); a module whose bytes differ is
+rebuilt (or, when building is not allowed, reported by `unavailable_reason()` and not loaded). A module
+cached before these records existed is checked for a complete ELF image, then recorded.
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import importlib.machinery
@@ -33,6 +40,7 @@ import importlib.util
 import os
 import re
 import shutil
+import struct
 import subprocess
 import sys
 import sysconfig
@@ -179,13 +187,17 @@ def build(verbose: bool = False) -> Path:
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
     key = _key(tuple(compile_command(cxx, Path("x"))))
     target = d / f"{MODULE}-{key}{suffix}"
-    if target.exists():
+    if target.exists() and damage(target) is None:
         return target
     import fcntl  # (POSIX; the pin wheels this builds against are Linux/macOS)
     with open(d / f".{key}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # another process may be building it
-        if target.exists():
+        problem = damage(target) if target.exists() else None
+        if target.exists() and problem is None:
             return target
+        if problem is not None:
+            print(f"parallel_dyn.native: {problem}; rebuilding it", file=sys.stderr)
+            target.unlink()
         if verbose:
             print(f"parallel_dyn.native: compiling {', '.join(p.name for p in SOURCES)} (once; about a minute)",
                   file=sys.stderr)
@@ -198,8 +210,87 @@ def build(verbose: bool = False) -> Path:
                 target.with_suffix(".log").write_text(r.stderr)
                 if verbose:
                     print(r.stderr, file=sys.stderr)
+            _record(out, target)  # the record first: a module that is visible always has one
             os.replace(out, target)
     return target
+
+
+# --- verification of a cached module ------------------------------------------------------------------
+def record_path(module: Path) -> Path:
+    """The file beside a built module that holds its size and SHA-256 (`<size> <hex digest>`)."""
+    return Path(module).with_suffix(".sha256")
+
+
+def _digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _record(built: Path, module: Path) -> None:
+    """Write the record of `built` (to be moved to `module`) atomically."""
+    rec = record_path(module)
+    tmp = rec.with_name(rec.name + f".{os.getpid()}.tmp")
+    tmp.write_text(f"{built.stat().st_size} {_digest(built)}\n")
+    os.replace(tmp, rec)
+
+
+def elf_problem(path: Path) -> str | None:
+    """Why the file is not a complete 64/32-bit ELF image (its program segments and section headers must
+    lie inside the file), or None. Catches a truncated copy, not changed bytes."""
+    size = Path(path).stat().st_size
+    with open(path, "rb") as f:
+        head = f.read(64)
+        if len(head) < 52 or head[:4] != b"\x7fELF" or head[4] not in (1, 2) or head[5] not in (1, 2):
+            return "not an ELF shared library"
+        bits64, end = head[4] == 2, "<" if head[5] == 1 else ">"
+        if bits64:
+            phoff, shoff = struct.unpack_from(end + "QQ", head, 32)
+            phentsize, phnum, shentsize, shnum = struct.unpack_from(end + "HHHH", head, 54)
+        else:
+            phoff, shoff = struct.unpack_from(end + "II", head, 28)
+            phentsize, phnum, shentsize, shnum = struct.unpack_from(end + "HHHH", head, 42)
+        extent = max(phoff + phentsize * phnum, shoff + shentsize * shnum)
+        if extent > size:
+            return f"ELF headers end at byte {extent} of a {size}-byte file (truncated)"
+        f.seek(phoff)
+        table = f.read(phentsize * phnum)
+        for k in range(phnum):
+            if bits64:
+                off, filesz = struct.unpack_from(end + "8xQ16xQ", table, k * phentsize)
+            else:
+                off, filesz = struct.unpack_from(end + "4xI8xI", table, k * phentsize)
+            if off + filesz > size:
+                return f"segment {k} ends at byte {off + filesz} of a {size}-byte file (truncated)"
+    return None
+
+
+def damage(module: Path) -> str | None:
+    """What is wrong with a cached module file, or None when it is the one that was built: its size and
+    SHA-256 against its record; a module without a record (cached by an older parallel_dyn) must be a
+    complete ELF image, and is then recorded."""
+    module = Path(module)
+    rec = record_path(module)
+    size = module.stat().st_size
+    if not rec.exists():
+        problem = elf_problem(module)
+        if problem is not None:
+            return f"cached module {module} is damaged ({problem})"
+        with contextlib.suppress(OSError):  # a read-only cache: checked again next time
+            _record(module, module)
+        return None
+    try:
+        want_size, want_digest = rec.read_text().split()
+        want_size = int(want_size)
+    except (OSError, ValueError):
+        return f"cached module {module}: unreadable record {rec.name}"
+    if size != want_size:
+        return f"cached module {module} is damaged ({size} bytes, {want_size} were built)"
+    if _digest(module) != want_digest:
+        return f"cached module {module} is damaged (its SHA-256 differs from the build's, {rec.name})"
+    return None
 
 
 def load(build_if_missing: bool = True, verbose: bool = True):
@@ -226,14 +317,20 @@ def load(build_if_missing: bool = True, verbose: bool = True):
 
 
 def _cached_path() -> Path | None:
+    global _failure
     try:
         key = _key(tuple(compile_command(_compiler(), Path("x"))))
     except NativeBuildError as e:
-        global _failure
         _failure = str(e)
         return None
     path = cache_dir() / f"{MODULE}-{key}{importlib.machinery.EXTENSION_SUFFIXES[0]}"
-    return path if path.exists() else None
+    if not path.exists():
+        return None
+    problem = damage(path)
+    if problem is not None:  # not imported: a truncated library kills the process (SIGBUS)
+        _failure = f"{problem}; `parallel-dyn build-native` rebuilds it"
+        return None
+    return path
 
 
 def available(build_if_missing: bool = True) -> bool:
