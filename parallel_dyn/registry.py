@@ -164,6 +164,17 @@ class RobotEntry:
         return dt
 
     @property
+    def gravity(self) -> float:
+        """The magnitude of gravity [m/s^2] along -z: params `g` (the one source), else the standard 9.81."""
+        from .robot import STANDARD_GRAVITY
+        v = self.params().get("g", STANDARD_GRAVITY)
+        g = float(v) if isinstance(v, float) else float("nan")
+        if not (math.isfinite(g) and g >= 0):  # a flipped sign would pull the robot upwards
+            raise DescriptionError(f"{self.params_file}: g must be a finite magnitude >= 0 [m/s^2] (gravity acts "
+                                   f"along -z), got {v!r}")
+        return g
+
+    @property
     def nominal(self) -> str:
         """The robot whose model the controllers use (params `nominal_model`; default: itself)."""
         return normalize_name(self.params().get("nominal_model", self.name))
@@ -174,12 +185,12 @@ class RobotEntry:
         (the robot is then built from its xacro, e.g. for a parameter study)."""
         from .robot import load_urdf, robot_from_text
         if self.urdf is not None and not xacro_args:
-            robot = load_urdf(self.urdf)
+            robot = load_urdf(self.urdf, self.gravity)
         else:
             from .build import build_entry
             entry = self if not xacro_args else replace(
                 self, xacro_args={**self.xacro_args, **{k: str(v) for k, v in xacro_args.items()}})
-            robot = robot_from_text(build_entry(entry), str(self.xacro))
+            robot = robot_from_text(build_entry(entry), str(self.xacro), gravity=self.gravity)
         robot.name = self.name
         return robot
 

@@ -29,8 +29,7 @@ TABLE1 = {
     "I_p": 0.08,  # platform centroidal inertia, isotropic (kg m^2)
     "I_1": 0.00625,  # cylinder inertia, isotropic (kg m^2)
     "I_2": 0.00625,  # rod inertia, isotropic (kg m^2)
-    "g": 9.81,  # gravity (m/s^2) along -z
-}
+}  # no gravity here: nothing in this module uses it; the model's is params.yaml's `g` (Robot.gravity)
 
 SINGULAR_COS_PHI = 1e-9  # |cos phi_i| below this: the U joint azimuth is undefined (leg vertical)
 
