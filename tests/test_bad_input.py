@@ -75,6 +75,13 @@ URDF_ROWS = [
      "<joint name='crank_joint'>/<limit>: effort must be >= 0"),
 ]
 
+URDF_ROWS += [
+    ("6000-joint chain", _mutate(r"</robot>", "".join(
+        f'<link name="x{i}"/><joint name="xj{i}" type="fixed"><parent link="{f"x{i - 1}" if i else "rocker"}"/>'
+        f'<child link="x{i}"/></joint>' for i in range(6000)) + "</robot>"),
+     "the kinematic tree is 6001 joints deep (root to link 'x5999'); at most 500 are accepted"),
+]
+
 
 @pytest.mark.parametrize("text,words", [r[1:] for r in URDF_ROWS], ids=[r[0] for r in URDF_ROWS])
 def test_invalid_physics_refused_at_load(tmp_path, text, words):
@@ -370,6 +377,12 @@ CLI_ROWS = [
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
     ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
+]
+CLI_ROWS += [
+    ("study, scheduler address without a port", lambda tmp: [*STUDY[:-2], "--scheduler", "nonsense", "--out", str(tmp)],
+     "cannot reach the Dask scheduler at 'nonsense'"),
+    ("study, scheduler address of an unknown scheme", lambda tmp: [*STUDY[:-2], "--scheduler", "bogus://x", "--out", str(tmp)],
+     "unknown address scheme 'bogus'"),
 ]
 
 
