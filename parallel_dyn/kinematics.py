@@ -144,17 +144,57 @@ def task_error(robot: Robot, x, x_ref) -> np.ndarray:
 
 
 # --- forward / inverse kinematics --------------------------------------------------------------------
+# Largest actuated displacement [rad or m] from the start configuration that the closure solver takes in
+# one go; a larger one is continued in steps of at most this (a Newton solve from far away may converge
+# on another assembly mode: the four-bar's crank moved 2 rad from home lands on the mirrored rocker).
+FK_STEP = 0.1
+
+
 def complete_configuration(robot: Robot, rd: RobotData, qa, q_guess=None) -> np.ndarray:
-    """Full configuration q (nq,) with actuated positions qa, loops closed. Warm-starts from the last
-    solution (or q_guess)."""
+    """Full configuration q (nq,) with actuated positions qa, loops closed, on the assembly mode of the
+    start configuration: q_guess, else rd.q_warm (the last solution, the robot's home for a new
+    RobotData). When qa is more than FK_STEP from the start's actuated positions the start is moved to
+    qa along the straight actuated path, so the result is the start's branch (the solution the mechanism
+    reaches by moving its motors), whatever the data object's history; if that path crosses a
+    singularity, the solution nearest to the start. Raises ClosureError when no solution is found."""
     qa = vector(qa, robot.n_act, "actuated positions qa")
-    q0 = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
+    start = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
+    q0 = start.copy()
     q0[robot.idx_qa] = qa
-    return closure.solve_closure(robot, rd, q0)
+    step = float(np.abs(qa - start[robot.idx_qa]).max()) if robot.n_act else 0.0
+    if step <= FK_STEP:
+        return closure.solve_closure(robot, rd, q0)
+    try:
+        q, error = closure.solve_closure(robot, rd, q0), None
+    except ClosureError as e:
+        q, error = None, e
+    qc = _continued_configuration(robot, rd, start, qa, int(np.ceil(step / FK_STEP)))
+    if qc is None and q is None:
+        raise error
+    if qc is not None and (q is None or np.abs(pin.difference(robot.model, q, qc)).max() > 1e-8):
+        q = qc  # the direct solve left the start's assembly mode
+    rd.q_warm = q.copy()
+    return q
+
+
+def _continued_configuration(robot, rd, start, qa, n):
+    """The closed configuration at qa reached from `start` in n equal actuated steps, or None when a step
+    does not converge (a singularity on the way)."""
+    try:
+        q = closure.solve_closure(robot, rd, start)
+        qa0 = q[robot.idx_qa].copy()
+        for s in np.linspace(0.0, 1.0, n + 1)[1:]:
+            q = q.copy()
+            q[robot.idx_qa] = qa0 + s * (qa - qa0)
+            q = closure.solve_closure(robot, rd, q)
+    except ClosureError:
+        return None
+    return q
 
 
 def forward_kinematics(robot: Robot, rd: RobotData, qa, q_guess=None):
-    """Actuated positions -> (task pose x, full configuration q)."""
+    """Actuated positions -> (task pose x, full configuration q): the assembly mode of q_guess, else of
+    rd.q_warm (the last solution; the robot's home for a new RobotData), see `complete_configuration`."""
     q = complete_configuration(robot, rd, qa, q_guess)
     return task_pose(robot, rd, q), q
 
