@@ -231,6 +231,18 @@ def _cmd_build_native(args):
 MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: a closure solve each, ~1 ms: minutes already
 
 
+def _cmd_import(args):
+    from pathlib import Path
+    from .importers import import_file
+    out = Path(args.out)
+    if out.is_dir():
+        raise ValueError(f"--out {out}: is a folder; give the file to write (NAME.urdf)")
+    res = import_file(args.format, args.files, out, task=args.task, coordinates=args.coordinates,
+                      base=args.base)
+    out.write_text(res.urdf_text)
+    print(f"wrote {out}\n{res.report()}")
+
+
 def _whole(text):
     """An argparse type: a whole number, written 201 or 2e3."""
     try:
@@ -319,6 +331,19 @@ def build_parser():
     s = sub.add_parser("build-native", help="compile the C++ plant step (parallel_dyn.native) now instead "
                                             "of at the first simulation; prints the cached module's path")
     s.set_defaults(func=_cmd_build_native)
+
+    s = sub.add_parser("import", help="convert a peer robot format to this toolkit's description (a URDF with "
+                                      "closures, actuation, task and home): epr ROBOT.urdf ROBOT.yaml | mjcf MODEL.xml")
+    s.add_argument("format", choices=("epr", "mjcf"))
+    s.add_argument("files", nargs="+", help="epr: ROBOT.urdf ROBOT.yaml; mjcf: MODEL.xml")
+    s.add_argument("--out", required=True, help="the URDF to write (exactly this name)")
+    s.add_argument("--task", action="append", help="task frame (repeatable: one <task> each; default: the "
+                                                   "effector / foot link, or the MJCF's feet)")
+    s.add_argument("--coordinates", action="append", help="pose coordinates of each --task, e.g. 'x y z' "
+                                                          "(default: the best conditioned, as many as motors)")
+    s.add_argument("--base", choices=("fixed", "floating"), default="fixed",
+                   help="mjcf: a free joint becomes a weld to the world at its pose (default) or a floating joint")
+    s.set_defaults(func=_cmd_import)
 
     return p
 

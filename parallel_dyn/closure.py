@@ -115,3 +115,36 @@ def solve_closure(robot: Robot, rd: RobotData, q0, fixed_v=None, tol=1e-12, max_
                            f"||r|| = {nr:.3g}; worst loop {name!r} residual {worst:.3g} m")
     rd.q_warm = q.copy()
     return q
+
+
+def assemble(robot: Robot, rd: RobotData, q0=None, tol=1e-12, max_iter=200, restarts=30):
+    """An assembled configuration near q0 (default: the robot's `<home>`, or q = 0): every joint, the
+    actuated ones too, may move (`solve_closure` with `fixed_v=[]`; damped least squares takes the
+    smallest correction). For a robot whose q = 0 is far from closing: when the direct solve stalls in a
+    local minimum, the anchor points are closed one loop more at a time, then the whole frames, and then
+    up to `restarts` seeded restarts near q0. Raises ClosureError."""
+    q0 = robot.q_home if q0 is None else q0
+    try:
+        return solve_closure(robot, rd, q0, fixed_v=[], tol=tol, max_iter=max_iter)
+    except ClosureError as e:
+        first = e
+    full = lambda x: residual_and_jacobian(robot, rd, x)  # noqa: E731
+    pos = np.concatenate([np.arange(c.rows.start, c.rows.stop)[:3] if c.rows.stop - c.rows.start == 6
+                          else np.arange(c.rows.start, c.rows.stop) for c in robot.closures])
+    q = np.array(q0, float)
+    # the anchor points first (fewer local minima than whole frames), loop by loop, then the frames
+    for rows in [pos[pos < c.rows.stop] for c in robot.closures] + [np.arange(robot.nc)]:
+        def fun(x, rows=rows):
+            r, J = full(x)
+            return r[rows], J[rows]
+        q, _, _ = solve_least_squares(robot, rd, q, fun, np.arange(robot.nv), tol=tol, max_iter=max_iter)
+    rng = np.random.default_rng(0)  # seeded: the same assembly every time
+    for _ in range(restarts + 1):
+        try:
+            return solve_closure(robot, rd, q, fixed_v=[], tol=tol, max_iter=max_iter)
+        except ClosureError:
+            # a local minimum: restart from home with every joint turned by up to +-pi/2
+            q = pin.integrate(robot.model, np.array(q0, float), rng.uniform(-np.pi / 2, np.pi / 2, robot.nv))
+    else:
+        raise ClosureError(f"{first} (assembling from {'home' if q0 is robot.q_home else 'the given q'} with every "
+                           f"joint free, loop by loop and from {restarts} restarts)") from None

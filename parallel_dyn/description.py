@@ -19,11 +19,29 @@ POSE_COORDINATES = ("x", "y", "z", "roll", "pitch", "yaw")
 
 @dataclass(frozen=True)
 class Anchor:
-    """A frame attached to a link: `xyz` [m] and `rpy` [rad] in the link frame."""
+    """A frame attached to a link or to any named frame (a joint's frame, a `<frame>`): `xyz` [m] and
+    `rpy` [rad] in that frame. `link` holds the name either way (`world`: the ground)."""
 
     link: str
     xyz: tuple
     rpy: tuple
+
+
+@dataclass(frozen=True)
+class FrameSpec:
+    """A named frame `<frame name link xyz rpy/>`: a placement [m, rad] in a link's (or frame's) frame."""
+
+    name: str
+    anchor: Anchor
+
+
+@dataclass(frozen=True)
+class SphericalSpec:
+    """`<spherical_joint name joints="j1 j2 j3"/>`: three consecutive revolute joints whose axes meet at
+    one point, built as one Pinocchio spherical joint (the links between them must be massless)."""
+
+    name: str
+    joints: tuple
 
 
 @dataclass(frozen=True)
@@ -46,13 +64,15 @@ class JointCoordinate:
 class TaskSpec:
     """Task coordinates: pose coordinates of `link`'s frame, then scaled joint coordinates."""
 
-    link: str
+    link: str  # a link or any named frame
     coordinates: tuple  # subset of POSE_COORDINATES, in order
     joint_coordinates: tuple = ()
+    name: str = ""  # prefixes the coordinate names ("left.x") when given
 
     @property
     def names(self):
-        return tuple(self.coordinates) + tuple(j.name for j in self.joint_coordinates)
+        pre = f"{self.name}." if self.name else ""
+        return tuple(pre + c for c in self.coordinates) + tuple(j.name for j in self.joint_coordinates)
 
 
 @dataclass(frozen=True)
@@ -68,10 +88,21 @@ class Description:
     source: str  # file path or "<string>"
     actuated_joints: tuple
     closures: tuple
-    task: TaskSpec
+    tasks: tuple  # of TaskSpec, in the order of the task vector
     home: HomeSpec = HomeSpec()
     links: tuple = field(default=())
     joints: tuple = field(default=())
+    frames: tuple = ()  # of FrameSpec
+    spherical_joints: tuple = ()  # of SphericalSpec
+    # {joint: (lower or None, upper or None)} of revolute/prismatic joints; None = unbounded on that side
+    position_limits: dict = field(default_factory=dict)
+    reductions: tuple = ()  # mechanicalReduction of each actuated joint (motor turns per joint turn)
+    armature: tuple = ()  # ((joint, value [kg m^2 or kg]), ...) from <armature joint value/>
+
+    @property
+    def task(self) -> TaskSpec:
+        """The first task (the only one of most robots)."""
+        return self.tasks[0]
 
 
 def _floats(text, n, where):
@@ -86,17 +117,45 @@ def _floats(text, n, where):
     return vals
 
 
-def _anchor(el, tag, where, links):
-    a = el.find(tag)
+def _anchor(el, tag, where, links, frames=()):
+    """The Anchor of child `tag` of `el` (or of `el` itself when tag is None): `link=` names a link,
+    `frame=` a link, a joint's frame or a `<frame>`."""
+    a = el if tag is None else el.find(tag)
     if a is None:
         raise DescriptionError(f"{where}: missing <{tag}> child")
-    link = a.get("link")
-    if not link:
-        raise DescriptionError(f"{where}/<{tag}>: missing attribute 'link'")
-    if link != "world" and link not in links:
-        raise DescriptionError(f"{where}/<{tag}>: unknown link {link!r}")
-    return Anchor(link, _floats(a.get("xyz"), 3, f"{where}/<{tag}> xyz"),
-                  _floats(a.get("rpy"), 3, f"{where}/<{tag}> rpy"))
+    where = where if tag is None else f"{where}/<{tag}>"
+    link, frame = a.get("link"), a.get("frame")
+    if link and frame:
+        raise DescriptionError(f"{where}: give 'link' or 'frame', not both")
+    if not (link or frame):
+        raise DescriptionError(f"{where}: missing attribute 'link' (or 'frame')")
+    if link and link != "world" and link not in links:
+        raise DescriptionError(f"{where}: unknown link {link!r}")
+    if frame and frame not in frames:
+        raise DescriptionError(f"{where}: unknown frame {frame!r} (not a link, a joint or a <frame>)")
+    return Anchor(link or frame, _floats(a.get("xyz"), 3, f"{where} xyz"), _floats(a.get("rpy"), 3, f"{where} rpy"))
+
+
+def _limits(j, where):
+    """(lower or None, upper or None) of a joint's <limit>; a missing bound is unbounded on its side."""
+    lim = j.find("limit")
+    if lim is None:
+        return None, None
+    return tuple(None if lim.get(k) is None else _floats(lim.get(k), 1, f"{where}/<limit> {k}")[0]
+                 for k in ("lower", "upper"))
+
+
+def _reduction(tr, where):
+    """mechanicalReduction of a transmission's actuator (1 when absent); must be finite and non-zero."""
+    el = tr.find("actuator/mechanicalReduction")
+    if el is None:
+        el = tr.find("joint/mechanicalReduction")
+    if el is None:
+        return 1.0
+    n = _floats(el.text, 1, f"{where}/<mechanicalReduction>")[0]
+    if n == 0:
+        raise DescriptionError(f"{where}/<mechanicalReduction>: must be non-zero")
+    return n
 
 
 def parse(xml_text: str, source: str = "<string>") -> Description:
@@ -110,8 +169,23 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
     name = root.get("name") or Path(source).stem
     links = tuple(l.get("name") for l in root.findall("link"))
     joints = {j.get("name"): j.get("type") for j in root.findall("joint")}
+    for j in root.findall("joint"):
+        if j.find("mimic") is not None:
+            raise DescriptionError(f"{source}: <joint name={j.get('name')!r}> has a <mimic>: mimic joints are not "
+                                   f"supported (write the coupling as a loop closure, or drop the <mimic>)")
+    limits = {j.get("name"): _limits(j, f"{source}: <joint name={j.get('name')!r}>")
+              for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")}
+    spherical = _spherical_joints(root, source, joints)
+    frames, frame_names = [], set(links) | set(joints) | {sp.name for sp in spherical}
+    for f in root.findall("frame"):
+        fname = f.get("name")
+        where = f"{source}: <frame name={fname!r}>"
+        if not fname or fname in frame_names:
+            raise DescriptionError(f"{where}: a frame needs a name that no link, joint or other frame has")
+        frames.append(FrameSpec(fname, _anchor(f, None, where, links, frame_names)))
+        frame_names.add(fname)
 
-    actuated, tr_names = [], set()
+    actuated, tr_names, reductions = [], set(), []
     for k, tr in enumerate(root.findall("transmission")):
         where = f"{source}: <transmission name={tr.get('name')!r}>"
         if tr.get("name") in tr_names:
@@ -128,7 +202,10 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
                                    f"(with limits) or prismatic joint")
         if jn in actuated:
             raise DescriptionError(f"{where}: joint {jn!r} is actuated twice")
+        if any(jn in sp.joints for sp in spherical):
+            raise DescriptionError(f"{where}: joint {jn!r} is part of a <spherical_joint>; it cannot be actuated")
         actuated.append(jn)
+        reductions.append(_reduction(tr, where))
 
     closures = []
     for el in root.findall("loop_closure"):
@@ -141,7 +218,7 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         ctype = el.get("type")
         if ctype not in CLOSURE_TYPES:
             raise DescriptionError(f"{where}: type {ctype!r} is not one of {CLOSURE_TYPES}")
-        l1, l2 = _anchor(el, "link1", where, links), _anchor(el, "link2", where, links)
+        l1, l2 = _anchor(el, "link1", where, links, frame_names), _anchor(el, "link2", where, links, frame_names)
         if l1.link == "world":
             raise DescriptionError(f"{where}: link1 must be a robot link; put 'world' in link2")
         axis_length = _floats(el.get("axis_length", "0.1"), 1, f"{where} axis_length")[0]
@@ -149,41 +226,86 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
             raise DescriptionError(f"{where}: axis_length must be > 0, got {axis_length}")
         closures.append(ClosureSpec(cname, ctype, l1, l2, axis_length))
 
-    tasks = root.findall("task")
-    if len(tasks) != 1:
-        raise DescriptionError(f"{source}: expected exactly one <task> element, found {len(tasks)}")
-    t = tasks[0]
-    tlink = t.get("link")
-    if tlink not in links:
-        raise DescriptionError(f"{source}: <task link={tlink!r}>: unknown link")
-    coords = tuple((t.get("coordinates") or "").split())
-    for c in coords:
-        if c not in POSE_COORDINATES:
-            raise DescriptionError(f"{source}: <task>: coordinate {c!r} is not one of {POSE_COORDINATES}")
-    jcs = []
-    for jc in t.findall("joint_coordinate"):
-        jn = jc.get("joint")
-        if joints.get(jn) == "continuous":
-            raise DescriptionError(f"{source}: <task>/<joint_coordinate joint={jn!r}>: a continuous joint has no "
-                                   f"scalar position; use a revolute joint with limits")
-        if jn not in joints:
-            raise DescriptionError(f"{source}: <task>/<joint_coordinate name={jc.get('name')!r}>: unknown joint {jn!r}")
-        scale = _floats(jc.get("scale", "1"), 1, f"{source}: <joint_coordinate name={jc.get('name')!r}> scale")[0]
-        jcs.append(JointCoordinate(jc.get("name") or jn, jn, scale))
-    task = TaskSpec(tlink, coords, tuple(jcs))
-    if len(set(task.names)) != len(task.names):
-        raise DescriptionError(f"{source}: <task>: duplicate coordinate names {task.names}")
+    tasks = [_task(t, source, links, joints, frame_names) for t in root.findall("task")]
+    if not tasks:
+        raise DescriptionError(f"{source}: no <task> element (the task frame and its coordinates)")
+    names = [n for t in tasks for n in t.names]
+    if len(set(names)) != len(names):
+        raise DescriptionError(f"{source}: <task>: duplicate coordinate names {tuple(names)} (give each <task> "
+                               f"a 'name' to prefix its coordinates)")
     homes = root.findall("home")
     if len(homes) > 1:
         raise DescriptionError(f"{source}: more than one <home> element")
     home_joints = []
     for hj in (homes[0].findall("joint") if homes else []):
         jn = hj.get("name")
+        if jn in (sp.name for sp in spherical):  # a ball: its quaternion
+            home_joints.append((jn, _floats(hj.get("value"), 4, f"{source}: <home>/<joint name={jn!r}> value (qx qy qz qw)")))
+            continue
         if jn not in joints:
             raise DescriptionError(f"{source}: <home>/<joint name={jn!r}>: unknown joint")
         if joints[jn] == "continuous":
             raise DescriptionError(f"{source}: <home>/<joint name={jn!r}>: continuous joints are not supported here")
         n = 7 if joints[jn] == "floating" else 1
         home_joints.append((jn, _floats(hj.get("value"), n, f"{source}: <home>/<joint name={jn!r}> value")))
-    return Description(name, source, tuple(actuated), tuple(closures), task, HomeSpec(tuple(home_joints)),
-                       links, tuple(joints))
+    armature = []
+    for el in root.findall("armature"):
+        jn = el.get("joint")
+        where = f"{source}: <armature joint={jn!r}>"
+        if joints.get(jn) not in ("revolute", "prismatic", "continuous") and not any(jn == sp.name for sp in spherical):
+            raise DescriptionError(f"{where}: not a revolute, prismatic or spherical joint")
+        value = _floats(el.get("value"), 1, f"{where} value")[0]
+        if value < 0:
+            raise DescriptionError(f"{where}: value must be >= 0, got {value}")
+        armature.append((jn, value))
+    return Description(name, source, tuple(actuated), tuple(closures), tuple(tasks), HomeSpec(tuple(home_joints)),
+                       links, tuple(joints), tuple(frames), spherical, limits, tuple(reductions), tuple(armature))
+
+
+def _task(t, source, links, joints, frame_names):
+    where = f"{source}: <task{' name=' + repr(t.get('name')) if t.get('name') else ''}>"
+    tlink = t.get("link") or t.get("frame")
+    if t.get("frame") and t.get("link") or tlink not in (links if t.get("link") else frame_names):
+        raise DescriptionError(f"{where}: unknown link/frame {tlink!r}")
+    coords = tuple((t.get("coordinates") or "").split())
+    for c in coords:
+        if c not in POSE_COORDINATES:
+            raise DescriptionError(f"{where}: coordinate {c!r} is not one of {POSE_COORDINATES}")
+    jcs = []
+    for jc in t.findall("joint_coordinate"):
+        jn = jc.get("joint")
+        if joints.get(jn) == "continuous":
+            raise DescriptionError(f"{where}/<joint_coordinate joint={jn!r}>: a continuous joint has no "
+                                   f"scalar position; use a revolute joint with limits")
+        if jn not in joints:
+            raise DescriptionError(f"{where}/<joint_coordinate name={jc.get('name')!r}>: unknown joint {jn!r}")
+        scale = _floats(jc.get("scale", "1"), 1, f"{source}: <joint_coordinate name={jc.get('name')!r}> scale")[0]
+        jcs.append(JointCoordinate(jc.get("name") or jn, jn, scale))
+    return TaskSpec(tlink, coords, tuple(jcs), t.get("name") or "")
+
+
+def _spherical_joints(root, source, joints):
+    """The <spherical_joint> elements: three revolute joints in a chain (child link of one = parent
+    link of the next). Whether their axes meet and the links between are massless is checked by Robot."""
+    parent = {j.get("name"): (j.find("parent").get("link") if j.find("parent") is not None else None,
+                              j.find("child").get("link") if j.find("child") is not None else None)
+              for j in root.findall("joint")}
+    out, used = [], set()
+    for el in root.findall("spherical_joint"):
+        name, js = el.get("name"), tuple((el.get("joints") or "").split())
+        where = f"{source}: <spherical_joint name={name!r}>"
+        if not name or name in joints or name in (o.name for o in out):
+            raise DescriptionError(f"{where}: needs a name that no joint has")
+        if len(js) != 3:
+            raise DescriptionError(f"{where}: 'joints' must name 3 revolute joints, got {js}")
+        for k, jn in enumerate(js):
+            if joints.get(jn) not in ("revolute", "continuous"):
+                raise DescriptionError(f"{where}: {jn!r} is not a revolute joint of the tree")
+            if jn in used:
+                raise DescriptionError(f"{where}: joint {jn!r} is in two spherical joints")
+            if k and parent[jn][0] != parent[js[k - 1]][1]:
+                raise DescriptionError(f"{where}: {jn!r} does not follow {js[k - 1]!r} (its parent link is "
+                                       f"{parent[jn][0]!r}, not {parent[js[k - 1]][1]!r})")
+        used.update(js)
+        out.append(SphericalSpec(name, js))
+    return tuple(out)

@@ -45,6 +45,13 @@ def inverse_dynamics(robot: Robot, rd: RobotData, q, v, a) -> InverseDynamicsRes
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     G = kinematics.velocity_map(robot, rd, q, Jc)
     tau_tree = pin.rnea(robot.model, rd.data, q, v, a)
+    if kinematics.idle_dofs(robot):
+        # Idle internal DOFs carry no effort: give them the acceleration for which N^T rnea = 0
+        N = kinematics.idle_basis(robot, rd, q, Jc)
+        if N.shape[1]:
+            MN = pin.crba(robot.model, rd.data, q) @ N
+            a = a - N @ np.linalg.solve(N.T @ MN, N.T @ tau_tree)
+            tau_tree = pin.rnea(robot.model, rd.data, q, v, a)
     tau_a = G.T @ tau_tree
     lam = np.linalg.lstsq(Jc.T, tau_tree - robot.S.T @ tau_a, rcond=None)[0] if robot.nc else np.zeros(0)
     return InverseDynamicsResult(tau_a, lam, q, v, a)

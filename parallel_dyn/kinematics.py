@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import warnings
 import weakref
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
@@ -42,33 +43,36 @@ class TaskReader:
     call): the robot's task-coordinate bookkeeping resolved once into index arrays, for loops."""
 
     def __init__(self, robot: Robot):
-        coords = robot.task.coordinates
         self.frame_id, self.n = robot.task_frame_id, robot.n_task
-        idx = lambda table: (np.array([k for k, c in enumerate(coords) if c in table], int),  # noqa: E731
-                             np.array([table[c] for c in coords if c in table], int))
-        self.pos_out, self.pos_src = idx(_POS)
-        self.rot_out, self.rot_src = idx(_ROT)
-        nc = len(coords)
-        self.joint_out = np.arange(nc, nc + len(robot.task_joint_indices))
-        self.joint_q = np.array([iq for iq, _, _ in robot.task_joint_indices], int)
-        self.joint_scale = np.array([s for _, _, s in robot.task_joint_indices], float)
+        # per task frame: (frame id, rows and sources of its positions, rows and sources of its angles)
+        self.parts = []
+        for fid, coords, row in robot.task_frames:
+            idx = lambda table: (row + np.array([k for k, c in enumerate(coords) if c in table], int),  # noqa: E731
+                                 np.array([table[c] for c in coords if c in table], int))
+            self.parts.append((fid, *idx(_POS), *idx(_ROT)))
+        _, self.pos_out, self.pos_src, self.rot_out, self.rot_src = self.parts[0]
+        self.joint_out = np.array([r for *_, r in robot.task_joint_indices], int)
+        self.joint_q = np.array([iq for iq, *_ in robot.task_joint_indices], int)
+        self.joint_scale = np.array([s for _, _, s, _ in robot.task_joint_indices], float)
 
     def __call__(self, model, data, q, out=None):
-        M = pin.updateFramePlacement(model, data, self.frame_id)
         x = np.empty(self.n) if out is None else out
-        self._pose_part(M.translation, M.rotation, x)
+        for fid, pos_out, pos_src, rot_out, rot_src in self.parts:
+            M = pin.updateFramePlacement(model, data, fid)
+            self._pose_part(M.translation, M.rotation, x, pos_out, pos_src, rot_out, rot_src)
         return self.from_joints(q, x)
 
     def from_pose(self, pose, out):
         """The pose part of x from the task frame's placement given as 12 numbers (translation, then
-        the rotation row-major; world frame), as the native plant step records it."""
-        return self._pose_part(pose[:3], pose[3:].reshape(3, 3), out)
+        the rotation row-major; world frame), as the native plant step records it (one task frame)."""
+        return self._pose_part(pose[:3], pose[3:].reshape(3, 3), out, *self.parts[0][1:])
 
-    def _pose_part(self, translation, rotation, out):
-        if self.pos_out.size:
-            out[self.pos_out] = translation[self.pos_src]
-        if self.rot_out.size:
-            out[self.rot_out] = pin.rpy.matrixToRpy(rotation)[self.rot_src]
+    @staticmethod
+    def _pose_part(translation, rotation, out, pos_out, pos_src, rot_out, rot_src):
+        if pos_out.size:
+            out[pos_out] = translation[pos_src]
+        if rot_out.size:
+            out[rot_out] = pin.rpy.matrixToRpy(rotation)[rot_src]
         return out
 
     def from_joints(self, q, out):
@@ -91,18 +95,16 @@ def task_jacobian(robot: Robot, rd: RobotData, q, kinematics_done=False) -> np.n
     m, d = robot.model, rd.data
     if not kinematics_done:
         pin.computeJointJacobians(m, d, q)
-    pin.updateFramePlacement(m, d, robot.task_frame_id)
-    Jf = pin.getFrameJacobian(m, d, robot.task_frame_id, LWA)
-    coords = robot.task.coordinates
     J = np.zeros((robot.n_task, m.nv))
-    if any(c in _ROT for c in coords):
-        rpy = pin.rpy.matrixToRpy(d.oMf[robot.task_frame_id].rotation)
-        Einv = _rpy_rate_inverse(rpy)
-        Jrpy = Einv @ Jf[3:]
-    for k, c in enumerate(coords):
-        J[k] = Jf[_POS[c]] if c in _POS else Jrpy[_ROT[c]]
-    for k, (_, iv, scale) in enumerate(robot.task_joint_indices):
-        J[len(coords) + k, iv] = scale
+    for fid, coords, row in robot.task_frames:
+        pin.updateFramePlacement(m, d, fid)
+        Jf = pin.getFrameJacobian(m, d, fid, LWA)
+        if any(c in _ROT for c in coords):
+            Jrpy = _rpy_rate_inverse(pin.rpy.matrixToRpy(d.oMf[fid].rotation)) @ Jf[3:]
+        for k, c in enumerate(coords):
+            J[row + k] = Jf[_POS[c]] if c in _POS else Jrpy[_ROT[c]]
+    for _, iv, scale, row in robot.task_joint_indices:
+        J[row, iv] = scale
     return J
 
 
@@ -118,28 +120,29 @@ def task_drift(robot: Robot, rd: RobotData, q, v) -> np.ndarray:
     """J_x_dot v (n_task,): xddot = J_x a + J_x_dot v."""
     m, d = robot.model, rd.data
     pin.forwardKinematics(m, d, q, v, np.zeros(m.nv))
-    pin.updateFramePlacement(m, d, robot.task_frame_id)
-    acc = pin.getFrameClassicalAcceleration(m, d, robot.task_frame_id, LWA)
-    coords = robot.task.coordinates
     out = np.zeros(robot.n_task)
-    if any(c in _ROT for c in coords):
-        rpy = pin.rpy.matrixToRpy(d.oMf[robot.task_frame_id].rotation)
-        omega = pin.getFrameVelocity(m, d, robot.task_frame_id, LWA).angular
-        Einv = _rpy_rate_inverse(rpy)
-        rpy_dot = Einv @ omega
-        Edot = pin.rpy.computeRpyJacobianTimeDerivative(rpy, rpy_dot, pin.ReferenceFrame.WORLD)
-        rot = Einv @ (acc.angular - Edot @ rpy_dot)
-    for k, c in enumerate(coords):
-        out[k] = acc.linear[_POS[c]] if c in _POS else rot[_ROT[c]]
+    for fid, coords, row in robot.task_frames:
+        pin.updateFramePlacement(m, d, fid)
+        acc = pin.getFrameClassicalAcceleration(m, d, fid, LWA)
+        if any(c in _ROT for c in coords):
+            rpy = pin.rpy.matrixToRpy(d.oMf[fid].rotation)
+            omega = pin.getFrameVelocity(m, d, fid, LWA).angular
+            Einv = _rpy_rate_inverse(rpy)
+            rpy_dot = Einv @ omega
+            Edot = pin.rpy.computeRpyJacobianTimeDerivative(rpy, rpy_dot, pin.ReferenceFrame.WORLD)
+            rot = Einv @ (acc.angular - Edot @ rpy_dot)
+        for k, c in enumerate(coords):
+            out[row + k] = acc.linear[_POS[c]] if c in _POS else rot[_ROT[c]]
     return out  # joint coordinates have no drift
 
 
 def task_error(robot: Robot, x, x_ref) -> np.ndarray:
     """x - x_ref with angles wrapped to [-pi, pi); x, x_ref (n_task,) or (N, n_task)."""
     e = np.asarray(x, float) - np.asarray(x_ref, float)
-    for k, c in enumerate(robot.task.coordinates):
-        if c in _ROT:
-            e[..., k] = (e[..., k] + np.pi) % (2 * np.pi) - np.pi
+    for _, coords, row in robot.task_frames:
+        for k, c in enumerate(coords):
+            if c in _ROT:
+                e[..., row + k] = (e[..., row + k] + np.pi) % (2 * np.pi) - np.pi
     return e
 
 
@@ -225,7 +228,7 @@ def closure_branches(robot: Robot) -> dict:
     named after the branch's first joint from the base."""
     m, groups = robot.model, {}
     for k, c in enumerate(robot.closures):
-        j = robot.model.frames[robot.frame_id(c.spec.link1.link)].parentJoint
+        j = robot.model.frames[robot.anchor_frame_id(c.spec.link1)].parentJoint
         while m.parents[j] != 0:
             j = m.parents[j]
         groups.setdefault(m.names[j], []).append(k)
@@ -271,12 +274,13 @@ def _seed_task_frame(robot, q, x):
     if j.nq != 7 or m.parents[jid] != 0 or not np.allclose(m.frames[robot.task_frame_id].placement.np, np.eye(4)):
         return q
     q = q.copy()
-    for k, c in enumerate(robot.task.coordinates):
+    coords = robot.task_frames[0][1]
+    for k, c in enumerate(coords):
         if c in _POS:
             q[j.idx_q + _POS[c]] = x[k]
-    if any(c in _ROT for c in robot.task.coordinates):
+    if any(c in _ROT for c in coords):
         rpy = pin.rpy.matrixToRpy(pin.Quaternion(q[j.idx_q + 3:j.idx_q + 7]).normalized().matrix())
-        for k, c in enumerate(robot.task.coordinates):
+        for k, c in enumerate(coords):
             if c in _ROT:
                 rpy[_ROT[c]] = x[k]
         q[j.idx_q + 3:j.idx_q + 7] = pin.Quaternion(pin.rpy.rpyToMatrix(rpy)).coeffs()
@@ -286,20 +290,42 @@ def _seed_task_frame(robot, q, x):
 # --- velocity and acceleration maps ------------------------------------------------------------------
 def passive_map(robot: Robot, Jc) -> np.ndarray:
     """K_p = -pinv(J_cp) J_ca (n_passive, n_act): v_p = K_p v_a. Raises SingularityError when the
-    passive Jacobian loses column rank (the loops do not lock the passive joints: type-II singularity)."""
+    passive Jacobian loses column rank (the loops do not lock the passive joints: type-II singularity).
+    Idle internal DOFs (`idle_dofs`: a rod spinning about its own axis) are expected rank loss: the map
+    is then the minimum-norm one (the idle joints do not move with the actuators)."""
     Jp, Ja = Jc[:, robot.idx_vp], Jc[:, robot.idx_va]
     if Jp.shape[1] == 0:
         return np.zeros((0, robot.n_act))
-    if Jp.shape[0] < Jp.shape[1]:
+    n_idle = len(idle_dofs(robot))
+    need = Jp.shape[1] - n_idle
+    if Jp.shape[0] < need:
         raise SingularityError(f"{robot.name}: {Jp.shape[0]} closure rows cannot lock {Jp.shape[1]} passive joints: "
-                               f"the passive joints move with the actuators locked")
+                               f"the passive joints move with the actuators locked{_mobility_note(robot, Jc)}")
+    if n_idle:
+        U, sv, Vt = np.linalg.svd(Jp, full_matrices=False)
+        if sv[need - 1] <= 1e-9 * max(sv[0], 1.0):
+            raise SingularityError(f"{robot.name}: passive-joint Jacobian rank-deficient beyond its {n_idle} idle "
+                                   f"DOF(s) (sigma = {sv[need - 1]:.2e}): parallel (type-II) singularity"
+                                   f"{_mobility_note(robot, Jc)}")
+        return -(Vt[:need].T / sv[:need]) @ (U[:, :need].T @ Ja)
     # QR (half the cost of an SVD): least squares over redundant rows, |R_ii| flags rank loss
     Qm, R = np.linalg.qr(Jp)
     d = np.abs(np.diag(R))
     if d.min() <= 1e-9 * max(d.max(), 1.0):
         raise SingularityError(f"{robot.name}: passive-joint Jacobian rank-deficient (min/max |R_ii| = "
-                               f"{d.min() / max(d.max(), 1e-300):.2e}): parallel (type-II) singularity")
+                               f"{d.min() / max(d.max(), 1e-300):.2e}): parallel (type-II) singularity"
+                               f"{_mobility_note(robot, Jc)}")
     return -np.linalg.solve(R, Qm.T @ Ja)
+
+
+def _mobility_note(robot, Jc):
+    """'; mobility m for n actuators' when the chain has more DOFs than actuators at this configuration."""
+    s = np.linalg.svd(Jc, compute_uv=False) if Jc.size else np.zeros(0)
+    mob = robot.nv - int(np.sum(s > 1e-9 * max(s[0], 1.0))) if s.size else robot.nv
+    if mob <= robot.n_act:
+        return ""
+    return (f"; mobility {mob} for {robot.n_act} actuators ({len(idle_dofs(robot))} idle internal DOF(s) at home: "
+            f"`kinematics.idle_dofs`)")
 
 
 def velocity_map(robot: Robot, rd: RobotData, q, Jc=None) -> np.ndarray:
@@ -454,3 +480,84 @@ def mobility(robot: Robot, rd: RobotData, q, tol=1e-9) -> int:
         return robot.nv
     s = np.linalg.svd(Jc, compute_uv=False)
     return robot.nv - int(np.sum(s > tol * max(s[0], 1.0)))
+
+
+# --- idle internal DOFs ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class IdleDof:
+    """A motion of the passive joints with the actuators locked that moves no task frame: a rod between two
+    ball joints spinning about its own axis, two revolutes in series on one axis. `axis` (unit) and `point`
+    [m] give the world rotation axis of the moving bodies at the configuration analysed."""
+
+    joints: tuple  # the joints that move
+    bodies: tuple  # the links that move (massive ones first)
+    axis: tuple
+    point: tuple
+
+    def __str__(self):
+        return (f"{', '.join(self.bodies)} turn(s) about the axis {np.round(self.axis, 4).tolist()} through "
+                f"{np.round(self.point, 4).tolist()} m (joints {', '.join(self.joints)})")
+
+
+_IDLE = weakref.WeakKeyDictionary()  # Robot -> its idle DOFs at home
+
+
+def idle_dofs(robot: Robot) -> tuple:
+    """The robot's idle internal DOFs (IdleDof), found once at its home configuration assembled
+    (`closure.assemble`). They carry no actuator effort: the velocity map leaves them at rest, inverse
+    dynamics gives them the acceleration for which they need no effort, the simulator integrates them."""
+    if robot not in _IDLE:
+        _IDLE[robot] = ()  # while computing (passive_map asks)
+        if robot.nc == 0:
+            return ()
+        rd = robot.create_data()
+        try:
+            q = closure.assemble(robot, rd, robot.q_home)
+            _IDLE[robot] = describe_idle(robot, rd, q, idle_basis(robot, rd, q))
+        except (ClosureError, SingularityError):
+            _IDLE[robot] = ()
+    return _IDLE[robot]
+
+
+def idle_basis(robot: Robot, rd: RobotData, q, Jc=None, tol=1e-8) -> np.ndarray:
+    """Orthonormal basis (nv, k) of the joint velocities with zero actuated part that keep the loops closed
+    and move no task coordinate at q."""
+    if Jc is None:
+        _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    Jx = task_jacobian(robot, rd, q, kinematics_done=True)
+    # passive velocities in the null space of both the closure and the task Jacobians
+    A = np.vstack([Jc[:, robot.idx_vp], Jx[:, robot.idx_vp]])
+    if A.shape[1] == 0:
+        return np.zeros((robot.nv, 0))
+    _, sv, Vt = np.linalg.svd(A)
+    rank = int(np.sum(sv > tol * max(sv[0] if sv.size else 0.0, 1.0)))
+    N = np.zeros((robot.nv, A.shape[1] - rank))
+    N[robot.idx_vp] = Vt[rank:].T
+    return N
+
+
+def describe_idle(robot: Robot, rd: RobotData, q, N, tol=1e-8) -> tuple:
+    """IdleDof entries for a basis N of idle motions: one per group of joints that move together."""
+    if N.shape[1] == 0:
+        return ()
+    from scipy.sparse.csgraph import connected_components
+    m, d = robot.model, rd.data
+    P = N @ N.T
+    moving = np.flatnonzero(np.diag(P) > tol)
+    _, labels = connected_components(np.abs(P[np.ix_(moving, moving)]) > tol, directed=False)
+    out = []
+    for g in range(labels.max() + 1):
+        idx = moving[labels == g]
+        for col in np.linalg.svd(P[:, idx], full_matrices=False)[0].T[:np.linalg.matrix_rank(P[np.ix_(idx, idx)], tol)]:
+            pin.forwardKinematics(m, d, q, col)
+            vel = [(j, d.oMi[j].act(d.v[j])) for j in range(1, m.njoints)]
+            vel = [(j, w) for j, w in vel if np.linalg.norm(w.vector) > tol]
+            joints = tuple(m.names[j] for j in range(1, m.njoints) if np.any(np.abs(col[m.idx_vs[j]:m.idx_vs[j] + m.nvs[j]]) > tol))
+            links = [(m.inertias[f.parentJoint].mass, f.name) for f in m.frames
+                     if f.type == pin.FrameType.BODY and f.parentJoint in dict(vel)]
+            heaviest = max(vel, key=lambda jw: m.inertias[jw[0]].mass)[1]
+            w = heaviest.angular
+            axis = w / max(np.linalg.norm(w), 1e-300)
+            point = np.cross(w, heaviest.linear) / max(w @ w, 1e-300)
+            out.append(IdleDof(joints, tuple(n for _, n in sorted(links, key=lambda t: -t[0])), tuple(axis), tuple(point)))
+    return tuple(out)

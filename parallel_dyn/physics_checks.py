@@ -5,8 +5,14 @@ Pinocchio's URDF parser accepts a negative mass, an inertia that is not positive
 then gives wrong dynamics without an error. `check_urdf` refuses them with a `DescriptionError` naming
 the file and the link or joint. A massless link (no <inertial>, or mass 0 with zero inertia) and a
 point mass (zero inertia) are legitimate.
+
+Numbers that are valid but implausible load with a `PhysicsWarning` naming the links: a link heavier
+than `MASS_OUTLIER_RATIO` times the median mass of the robot's other links (CAD exports give dummy
+spheres at a closure 654 t), since such a body dominates every dynamic result.
 """
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 from lxml import etree
@@ -18,6 +24,12 @@ from .errors import DescriptionError
 INERTIA_RTOL = 1e-9
 INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 MOVING_JOINTS = ("revolute", "continuous", "prismatic")
+MASS_OUTLIER_RATIO = 1000.0  # a link this many times heavier than the median link is warned about
+MIN_COUNTED_MASS = 1e-6  # [kg] lighter links (dummy frames) do not enter the median
+
+
+class PhysicsWarning(UserWarning):
+    """A valid but implausible number in a description (an outlier mass)."""
 
 
 def check_urdf(xml, source: str = "<string>") -> None:
@@ -25,14 +37,37 @@ def check_urdf(xml, source: str = "<string>") -> None:
     of URDF text (or an lxml root element): masses [kg], inertias [kg m^2], origins [m, rad], joint
     axes and limits [rad or m]."""
     root = xml if isinstance(xml, etree._Element) else _root(xml, source)
+    masses = {}
     for link in root.findall("link"):
         where = f"{source}: <link name={link.get('name')!r}>"
         for inertial in link.findall("inertial"):
-            _check_inertial(inertial, where)
+            masses[link.get("name")] = _check_inertial(inertial, where)
         for shape in link.findall("visual") + link.findall("collision"):
             _check_origin(shape, f"{where}/<{shape.tag}>")  # a NaN placement breaks viewers and MJCF export
     for joint in root.findall("joint"):
         _check_joint(joint, f"{source}: <joint name={joint.get('name')!r}>")
+    _warn_mass_outliers(masses, source)
+
+
+def mass_outliers(masses: dict) -> dict:
+    """{link: mass} of the links heavier than MASS_OUTLIER_RATIO x the median mass of the other links
+    (links of at most MIN_COUNTED_MASS kg are not counted)."""
+    counted = {k: m for k, m in masses.items() if m > MIN_COUNTED_MASS}
+    out = {}
+    for k, m in counted.items():
+        others = [v for kk, v in counted.items() if kk != k]
+        if others and m > MASS_OUTLIER_RATIO * float(np.median(others)):
+            out[k] = m
+    return out
+
+
+def _warn_mass_outliers(masses, source):
+    bad = mass_outliers(masses)
+    if bad:
+        med = float(np.median([m for m in masses.values() if m > MIN_COUNTED_MASS]))
+        warnings.warn(f"{source}: implausible link mass(es) " + ", ".join(f"{k!r} {m:.4g} kg" for k, m in bad.items())
+                      + f" (more than {MASS_OUTLIER_RATIO:g} x the median link mass {med:.3g} kg): they dominate "
+                      f"the dynamics; check the description", PhysicsWarning, stacklevel=3)
 
 
 def _root(text, source):
@@ -85,6 +120,7 @@ def _check_inertial(inertial, where):
     problem = inertia_problem(I, mass)
     if problem:
         raise DescriptionError(f"{where}: {problem}")
+    return mass
 
 
 def inertia_problem(I, mass: float) -> str | None:

@@ -14,6 +14,10 @@ import pinocchio as pin
 from .description import ClosureSpec, Description, parse
 from .errors import DescriptionError, UnknownNameError
 from .physics_checks import check_urdf
+from .spherical import merge_spherical
+
+# Frame types an anchor or a task may name, in the order a shared name is resolved (a link first)
+_FRAME_ORDER = (pin.FrameType.BODY, pin.FrameType.OP_FRAME, pin.FrameType.FIXED_JOINT, pin.FrameType.JOINT)
 
 
 @dataclass(frozen=True)
@@ -40,8 +44,10 @@ class Robot:
     actuated_joints : tuple[str]  in actuated order
     idx_qa, idx_va : int arrays   configuration / velocity index of each actuated joint
     idx_vp : int array            velocity indices of the passive joints
-    task_frame_id : int           the platform / end-effector frame (task `link`)
+    task_frame_id : int           the platform / end-effector frame (the first task's `link`)
+    task_frames : tuple           (frame id, pose coordinates, first row) of every <task>, in task order
     task_names : tuple[str]
+    reduction : float array       mechanicalReduction of each actuated joint (motor / joint position)
     nc : int                      number of closure rows
     """
 
@@ -57,8 +63,14 @@ class Robot:
             self.visual_model = pin.buildGeomFromUrdfString(self.model, urdf_text, pin.GeometryType.VISUAL)
         except Exception as e:  # Pinocchio raises plain RuntimeError/ValueError with terse text
             raise DescriptionError(f"{src}: Pinocchio cannot build the model: {e}") from None
+        self.model, (self.visual_model,) = merge_spherical(self.model, [self.visual_model],
+                                                           description.spherical_joints, src)
         self.model.gravity.linear = np.array([0.0, 0.0, -9.81])
         m = self.model
+        self._apply_joint_data(description)
+        for fs in description.frames:  # named frames: operational frames on their link's joint
+            j, M = self._anchor_placement(fs.anchor)
+            m.addFrame(pin.Frame(fs.name, j, self._frame_index(fs.anchor.link), M, pin.FrameType.OP_FRAME), False)
 
         self.actuated_joints = description.actuated_joints
         jids = [self._joint_id(j) for j in self.actuated_joints]
@@ -68,16 +80,40 @@ class Robot:
         self.S = np.zeros((len(jids), m.nv))  # actuation selection: tau = S^T tau_a
         self.S[np.arange(len(jids)), self.idx_va] = 1.0
 
-        task = description.task
-        self.task = task
-        self.task_names = task.names
-        self.task_frame_id = self.frame_id(task.link)
-        # (configuration index, velocity index, scale) of each joint task coordinate
-        self.task_joint_indices = tuple((m.joints[self._joint_id(jc.joint)].idx_q, m.joints[self._joint_id(jc.joint)].idx_v,
-                                         jc.scale) for jc in task.joint_coordinates)
+        self.reduction = np.array(description.reductions or [1.0] * len(jids), float)
+        self.task = description.task
+        self.tasks = description.tasks
+        self.task_names = tuple(n for t in self.tasks for n in t.names)
+        frames, row, jcs = [], 0, []
+        for t in self.tasks:
+            frames.append((self._frame_index(t.link), tuple(t.coordinates), row))
+            row += len(t.coordinates)
+            # (configuration index, velocity index, scale, row) of each joint task coordinate
+            for jc in t.joint_coordinates:
+                j = m.joints[self._joint_id(jc.joint)]
+                jcs.append((j.idx_q, j.idx_v, jc.scale, row))
+                row += 1
+        self.task_frames = tuple(frames)
+        self.task_frame_id = frames[0][0]
+        self.task_joint_indices = tuple(jcs)
 
         self.rebuild_closures()
         self.q_home = self._home_guess()
+
+    def _apply_joint_data(self, description):
+        """URDF numbers Pinocchio's parser does not keep: a revolute/prismatic joint without `lower`/`upper`
+        is unbounded on that side (the parser reads 0); `<armature>` values [kg m^2 or kg]."""
+        m = self.model
+        for jn, bounds in description.position_limits.items():
+            if not m.existJointName(jn):
+                continue  # merged into a ball joint
+            iq = m.joints[m.getJointId(jn)].idx_q
+            for bound, arr, inf in zip(bounds, (m.lowerPositionLimit, m.upperPositionLimit), (-np.inf, np.inf)):
+                if bound is None:
+                    arr[iq] = inf
+        for jn, value in description.armature:
+            j = m.joints[self._joint_id(jn)]
+            m.armature[j.idx_v:j.idx_v + j.nv] = value
 
     def rebuild_closures(self, perturb_anchor=None):
         """(Re)build the Pinocchio constraint models from the description; `perturb_anchor(SE3) -> SE3`
@@ -150,6 +186,20 @@ class Robot:
             raise UnknownNameError(f"{self.description.source}: no link named {link!r}")
         return self.model.getFrameId(link, pin.FrameType.BODY)
 
+    def _frame_index(self, name: str) -> int:
+        """Frame id of a link, a named frame, a fixed joint's or a joint's frame called `name`, in that order
+        of preference (a link and a joint may share a name)."""
+        for t in _FRAME_ORDER:
+            if self.model.existFrame(name, t):
+                return self.model.getFrameId(name, t)
+        raise UnknownNameError(f"{self.description.source}: no link or frame named {name!r}"
+                               + (" (merged into a <spherical_joint>)" if any(name in sp.joints for sp in
+                                                                              self.description.spherical_joints) else ""))
+
+    def anchor_frame_id(self, anchor) -> int:
+        """Frame id an anchor is attached to (0: the world)."""
+        return 0 if anchor.link == "world" else self._frame_index(anchor.link)
+
     def joint_q_index(self, name) -> int:
         """Configuration index of a 1-DOF joint."""
         return self.model.joints[self._joint_id(name)].idx_q
@@ -163,7 +213,7 @@ class Robot:
         local = pin.SE3(pin.rpy.rpyToMatrix(*anchor.rpy), np.array(anchor.xyz))
         if anchor.link == "world":
             return 0, local
-        f = self.model.frames[self.frame_id(anchor.link)]
+        f = self.model.frames[self._frame_index(anchor.link)]
         return f.parentJoint, f.placement * local
 
     def anchor_pairs(self, c: ClosureSpec) -> list:
@@ -187,6 +237,8 @@ class Robot:
         q = pin.neutral(self.model)
         home = self.description.home
         for jname, value in home.joints:
+            if any(jname in sp.joints for sp in self.description.spherical_joints):
+                continue  # a ball starts at identity
             j = self.model.joints[self._joint_id(jname)]
             q[j.idx_q:j.idx_q + j.nq] = value
         return q

@@ -69,7 +69,7 @@ def _mutate(pattern, repl, text=FOURBAR):
     (r"<link2[^>]*/>", "", "missing <link2>"),
     (r'(<link1[^>]*xyz=")[^"]*', r"\g<1>1 2", "expected 3 finite numbers"),
     (r'(<transmission.*?<joint name=")[a-z_]+', r"\1ghost", "unknown joint 'ghost'"),
-    (r"<task[^>]*>.*?</task>|<task[^>]*/>", "", "exactly one <task>"),
+    (r"<task[^>]*>.*?</task>|<task[^>]*/>", "", "no <task> element"),
     (r'(<task[^>]*link=")[a-z_]+', r"\1nolink", "unknown link"),
     (r'(<joint_coordinate[^>]*scale=")[^"]*', r"\1nan", "finite"),
 ])

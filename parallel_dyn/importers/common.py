@@ -1,0 +1,206 @@
+"""What the importers share: the extension elements written into a URDF tree, the choice of task
+coordinates, the assembled `<home>`, and the report of what was kept, changed or dropped."""
+from __future__ import annotations
+
+import os
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import scipy.linalg
+from lxml import etree
+
+from .. import closure, kinematics
+from ..errors import ClosureError, DescriptionError, SingularityError
+from ..robot import robot_from_text
+
+# Link names taken as the task frame when none is given, in this order
+TASK_NAMES = ("effector", "end_effector", "ee", "tool", "tcp", "foot")
+
+
+@dataclass
+class ImportResult:
+    """The toolkit description (`urdf_text`, a file to commit and edit) and what the import did."""
+
+    urdf_text: str
+    notes: list = field(default_factory=list)  # one line each: kept / changed / dropped / warned
+
+    def report(self) -> str:
+        return "\n".join(f"- {n}" for n in self.notes)
+
+
+def sub(parent, tag, **attrs):
+    el = etree.SubElement(parent, tag)
+    for k, v in attrs.items():
+        el.set(k, v)
+    return el
+
+
+def fmt(x) -> str:
+    return " ".join(repr(float(v)) for v in np.atleast_1d(x))
+
+
+def add_transmission(root, joint: str, reduction: float = 1.0, motor: str | None = None):
+    tr = sub(root, "transmission", name=f"{joint}_transmission")
+    etree.SubElement(tr, "type").text = "transmission_interface/SimpleTransmission"
+    j = sub(tr, "joint", name=joint)
+    etree.SubElement(j, "hardwareInterface").text = "hardware_interface/EffortJointInterface"
+    a = sub(tr, "actuator", name=motor or f"{joint}_motor")
+    etree.SubElement(a, "mechanicalReduction").text = repr(float(reduction))
+
+
+def add_closure(root, name, ctype, a1: dict, a2: dict):
+    """a1, a2: attributes of <link1>/<link2> ({'frame': ..} or {'link': .., 'xyz': ..})."""
+    c = sub(root, "loop_closure", name=name, type=ctype)
+    sub(c, "link1", **a1)
+    sub(c, "link2", **a2)
+
+
+def text(root) -> str:
+    return etree.tostring(root, pretty_print=True, encoding="unicode")
+
+
+def strip_extensions(root):
+    for tag in ("transmission", "loop_closure", "task", "home", "spherical_joint", "frame", "armature"):
+        for el in root.findall(tag):
+            root.remove(el)
+
+
+def finish(root, source: str, task_frames, coordinates, result: ImportResult, q_start=None, out=None) -> ImportResult:
+    """Add `<task>` (coordinates chosen when `coordinates` is None) and an assembled `<home>` to `root`,
+    load the result and note its idle DOFs and mass warnings. `task_frames`: frame names, one <task> each;
+    `coordinates`: one string per frame, or None."""
+    multi = len(task_frames) > 1
+
+    def with_tasks(coords):
+        for el in root.findall("task"):
+            root.remove(el)
+        for f, c in zip(task_frames, coords):
+            kw = {"name": f} if multi else {}
+            sub(root, "task", frame=f, coordinates=c, **kw)
+        return text(root)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        probe = robot_from_text(with_tasks(["x y z roll pitch yaw"] * len(task_frames)), source)
+    rd = probe.create_data()
+    q0 = probe.q_home if q_start is None else q_start
+    try:
+        q = closure.assemble(probe, rd, q0)
+    except ClosureError as e:
+        raise DescriptionError(f"{source}: cannot assemble the imported robot from q = 0: {e}") from None
+    if coordinates is None:
+        coordinates = choose_coordinates(probe, rd, q)
+        result.notes.append(f"task coordinates chosen for {probe.n_act} actuators (best conditioned at home): "
+                            + "; ".join(f"{f}: {c}" for f, c in zip(task_frames, coordinates)))
+    with_tasks(coordinates)
+    _set_home(root, probe, q)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = robot_from_text(text(root), source)
+    for w in caught:
+        result.notes.append(f"warning: {w.message}")
+    for idle in kinematics.idle_dofs(robot):
+        result.notes.append(f"idle internal DOF (carries no effort; the velocity map leaves it at rest): {idle}")
+    result.urdf_text = text(root) if out is None else relative_meshes(text(root), Path(out).parent)
+    return result
+
+
+def _set_home(root, robot, q):
+    """<home> with every 1-DOF joint and ball of the assembled configuration q."""
+    for el in root.findall("home"):
+        root.remove(el)
+    home = sub(root, "home")
+    m = robot.model
+    for j in range(1, m.njoints):
+        jm = m.joints[j]
+        if jm.nq == 1 or jm.shortname() == "JointModelSpherical" or jm.nq == 7:
+            sub(home, "joint", name=m.names[j], value=fmt(q[jm.idx_q:jm.idx_q + jm.nq]))
+
+
+def choose_coordinates(robot, rd, q) -> list:
+    """For each task frame, the pose coordinates that make the actuated Jacobian best conditioned, as many
+    in all as actuators: positions first (pivoted QR on the position rows), then the angles that add most."""
+    J = kinematics.task_jacobian(robot, rd, q)
+    try:
+        J = J @ kinematics.velocity_map(robot, rd, q)
+    except SingularityError as e:
+        raise DescriptionError(f"{robot.description.source}: the imported robot is singular at home ({e}); "
+                               f"give the task coordinates (--coordinates)") from None
+    names = [(k, c) for k, (_, coords, _) in enumerate(robot.task_frames) for c in coords]
+    rows = np.arange(J.shape[0])
+    pos = rows[[c in ("x", "y", "z") for _, c in names]]
+    rot = rows[[c not in ("x", "y", "z") for _, c in names]]
+    chosen = _pivot(J[pos], robot.n_act, pos)
+    if len(chosen) < robot.n_act:
+        # what the positions already span is projected out of the angle rows
+        Q = scipy.linalg.orth(J[chosen].T) if chosen else np.zeros((J.shape[1], 0))
+        R = J[rot] - (J[rot] @ Q) @ Q.T
+        chosen += _pivot(R, robot.n_act - len(chosen), rot)
+    if len(chosen) < robot.n_act:
+        raise DescriptionError(f"{robot.description.source}: no {robot.n_act} independent task coordinates at home "
+                               f"(the task frames move in {len(chosen)} directions); give them (--coordinates)")
+    out = []
+    for k in range(len(robot.task_frames)):
+        out.append(" ".join(c for r, (kk, c) in enumerate(names) if kk == k and r in chosen))
+    return out
+
+
+def _pivot(A, n, labels) -> list:
+    """Up to n rows of A (their labels) that are independent, largest first (QR with column pivoting)."""
+    if A.shape[0] == 0 or n <= 0:
+        return []
+    _, R, piv = scipy.linalg.qr(A.T, mode="economic", pivoting=True)
+    d = np.abs(np.diag(R))
+    keep = [int(labels[p]) for p, dd in zip(piv, d) if dd > 1e-6 * max(d[0], 1e-300)]
+    return keep[:n]
+
+
+def massless(link) -> bool:
+    """A link without <inertial> or with a mass of at most 1e-6 kg (dummy frames of CAD exports)."""
+    m = link.find("inertial/mass")
+    return m is None or float(m.get("value", "0")) <= 1e-6
+
+
+def origin(el):
+    """SE3 of an element's <origin> (identity if absent)."""
+    o = el.find("origin")
+    xyz = np.fromstring(o.get("xyz", "0 0 0"), sep=" ") if o is not None else np.zeros(3)
+    rpy = np.fromstring(o.get("rpy", "0 0 0"), sep=" ") if o is not None else np.zeros(3)
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
+
+
+def resolve_meshes(root, src_dir: Path, result: ImportResult):
+    """Point every mesh of `root` at its file found next to the source (`package://name` and relative
+    paths are looked up in `src_dir`), as an absolute path (`relative_meshes` rewrites them for the output
+    file). A <visual>/<collision> whose mesh is not found is dropped, with a note naming the files."""
+    missing = []
+    for link in root.findall("link"):
+        for shape in link.findall("visual") + link.findall("collision"):
+            mesh = shape.find("geometry/mesh")
+            if mesh is None:
+                continue
+            fn = mesh.get("filename", "")
+            rel = fn.split("://", 1)[1].lstrip("/") if "://" in fn else fn
+            cands = [src_dir / rel, src_dir / Path(rel).name] if not Path(rel).is_absolute() else [Path(rel)]
+            found = next((c for c in cands if c.is_file()), None)
+            if found is None:
+                missing.append(fn)
+                link.remove(shape)
+                continue
+            mesh.set("filename", str(found.resolve()))
+    if missing:
+        result.notes.append(f"{len(missing)} visual/collision meshes not found next to the source, dropped: "
+                            f"{', '.join(sorted(set(missing))[:6])}{' ...' if len(set(missing)) > 6 else ''}")
+
+
+def relative_meshes(urdf_text: str, out_dir: Path) -> str:
+    """The text with absolute mesh paths made relative to `out_dir` (where the file is written)."""
+    root = etree.fromstring(urdf_text.encode())
+    for mesh in root.iter("mesh"):
+        fn = mesh.get("filename", "")
+        if os.path.isabs(fn):
+            mesh.set("filename", os.path.relpath(fn, Path(out_dir).resolve()))
+    return text(root)
