@@ -98,6 +98,7 @@ class Description:
     position_limits: dict = field(default_factory=dict)
     reductions: tuple = ()  # mechanicalReduction of each actuated joint (motor turns per joint turn)
     armature: tuple = ()  # ((joint, value [kg m^2 or kg]), ...) from <armature joint value/>
+    link_masses: dict = field(default_factory=dict)  # {link: mass [kg]} of the links with an <inertial>
 
     @property
     def task(self) -> TaskSpec:
@@ -141,8 +142,13 @@ def _limits(j, where):
     lim = j.find("limit")
     if lim is None:
         return None, None
-    return tuple(None if lim.get(k) is None else _floats(lim.get(k), 1, f"{where}/<limit> {k}")[0]
-                 for k in ("lower", "upper"))
+    out = []
+    for k in ("lower", "upper"):
+        try:
+            out.append(None if lim.get(k) is None else float(lim.get(k)))
+        except ValueError:
+            out.append(0.0)  # physics_checks names the bad number
+    return tuple(out)
 
 
 def _reduction(tr, where):
@@ -259,7 +265,19 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
             raise DescriptionError(f"{where}: value must be >= 0, got {value}")
         armature.append((jn, value))
     return Description(name, source, tuple(actuated), tuple(closures), tuple(tasks), HomeSpec(tuple(home_joints)),
-                       links, tuple(joints), tuple(frames), spherical, limits, tuple(reductions), tuple(armature))
+                       links, tuple(joints), tuple(frames), spherical, limits, tuple(reductions), tuple(armature),
+                       _link_masses(root))
+
+
+def _link_masses(root):
+    out = {}
+    for lk in root.findall("link"):
+        el = lk.find("inertial/mass")
+        try:
+            out[lk.get("name")] = float(el.get("value")) if el is not None else 0.0
+        except (TypeError, ValueError):
+            out[lk.get("name")] = 0.0  # physics_checks names the bad number
+    return out
 
 
 def _task(t, source, links, joints, frame_names):

@@ -553,11 +553,13 @@ def describe_idle(robot: Robot, rd: RobotData, q, N, tol=1e-8) -> tuple:
             vel = [(j, d.oMi[j].act(d.v[j])) for j in range(1, m.njoints)]
             vel = [(j, w) for j, w in vel if np.linalg.norm(w.vector) > tol]
             joints = tuple(m.names[j] for j in range(1, m.njoints) if np.any(np.abs(col[m.idx_vs[j]:m.idx_vs[j] + m.nvs[j]]) > tol))
-            links = [(m.inertias[f.parentJoint].mass, f.name) for f in m.frames
+            masses = robot.description.link_masses
+            links = [(masses.get(f.name, 0.0), f.name) for f in m.frames
                      if f.type == pin.FrameType.BODY and f.parentJoint in dict(vel)]
             heaviest = max(vel, key=lambda jw: m.inertias[jw[0]].mass)[1]
             w = heaviest.angular
             axis = w / max(np.linalg.norm(w), 1e-300)
             point = np.cross(w, heaviest.linear) / max(w @ w, 1e-300)
-            out.append(IdleDof(joints, tuple(n for _, n in sorted(links, key=lambda t: -t[0])), tuple(axis), tuple(point)))
+            named = [n for mass, n in sorted(links, key=lambda t: -t[0]) if mass > 1e-6] or [n for _, n in links]
+            out.append(IdleDof(joints, tuple(named), tuple(axis), tuple(point)))
     return tuple(out)

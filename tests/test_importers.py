@@ -122,3 +122,82 @@ def test_assembly_from_far_away():
     rd = r.create_data()
     q = closure.assemble(r, rd, np.zeros(r.nq) + 2.5)
     assert np.linalg.norm(closure.residual(r, rd, q)) < 1e-10
+
+
+CASSIE = PEER / "mujoco_menagerie" / "agility_cassie" / "cassie.xml"
+
+
+@pytest.fixture(scope="session")
+def cassie():
+    from parallel_dyn.importers.mjcf import import_mjcf
+    res = import_mjcf(CASSIE)
+    return res, _load(res.urdf_text, "cassie")
+
+
+@pytest.mark.skipif(not CASSIE.is_file(), reason=f"peer model not found: {CASSIE} (PARALLEL_DYN_PEER_MODELS)")
+def test_mjcf_cassie_imports_and_runs(cassie):
+    """MuJoCo's Cassie: 10 motors (gear kept as mechanicalReduction), 4 connect equalities as spherical
+    closures, the achilles ball joints in the tree, two feet as tasks, the springs locked and reported; the
+    two achilles rods spin idle. Closure solve, FK o IK, FD(ID) on the imported robot."""
+    res, r = cassie
+    assert r.n_act == 10 and len(r.closures) == 4 and len(r.tasks) == 2
+    assert sorted(r.reduction) == sorted([25, 25, 16, 16, 50] * 2)
+    assert any("springs" in n and "left-shin" in n for n in res.notes)
+    assert len(r.description.spherical_joints) == 2 and len(K.idle_dofs(r)) == 2
+    assert {i.bodies[0] for i in K.idle_dofs(r)} == {"left-achilles-rod", "right-achilles-rod"}
+    assert r.model.armature[r.joint_v_index("left-hip-pitch")] == pytest.approx(0.09344)
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home)
+    qa = q[r.idx_qa] + 1e-3
+    x, q1 = K.forward_kinematics(r, rd, qa)
+    np.testing.assert_allclose(K.inverse_kinematics(r, rd, x, q_guess=q)[0], qa, atol=1e-8)
+    tau_a = np.linspace(-1, 1, r.n_act)
+    v = K.velocity_map(r, rd, q1) @ np.linspace(0.5, -0.5, r.n_act)
+    a = D.forward_dynamics(r, rd, q1, v, D.actuator_torque_vector(r, tau_a))
+    np.testing.assert_allclose(D.inverse_dynamics(r, rd, q1, v, a).tau_a, tau_a, atol=1e-6)
+
+
+@pytest.mark.skipif(not CASSIE.is_file(), reason=f"peer model not found: {CASSIE} (PARALLEL_DYN_PEER_MODELS)")
+def test_mjcf_import_keeps_mujoco_inertia(cassie):
+    """The imported tree has MuJoCo's joint-space mass matrix (armature included) at the same qpos:
+    mj_fullM of the compiled MJCF (springs locked there too) against pin.crba of the import."""
+    import mujoco
+    from lxml import etree
+    from parallel_dyn.importers.mjcf import _strip_files
+    _, r = cassie
+    xml = etree.parse(str(CASSIE)).getroot()
+    _strip_files(xml)
+    m = mujoco.MjModel.from_xml_string(etree.tostring(xml, encoding="unicode"))
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)  # qpos0
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    q = r.q_home.copy()
+    for j in range(1, r.model.njoints):  # MuJoCo's qpos0, in the import's coordinates (same names)
+        name, jm = r.model.names[j], r.model.joints[j]
+        mj = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+        a = m.jnt_qposadr[mj]
+        q[jm.idx_q:jm.idx_q + jm.nq] = (m.qpos0[a:a + 4][[1, 2, 3, 0]] if jm.nq == 4 else m.qpos0[a])
+    Mp = pin.crba(r.model, r.create_data().data, q)
+    idx = []  # MuJoCo dof of each Pinocchio velocity (a ball's angular velocity: same local frame)
+    for j in range(1, r.model.njoints):
+        mj = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, r.model.names[j])
+        idx += list(range(m.jnt_dofadr[mj], m.jnt_dofadr[mj] + r.model.nvs[j]))
+    np.testing.assert_allclose(Mp, M[np.ix_(idx, idx)], atol=1e-10 * np.abs(M).max())
+
+
+def test_export_import_round_trip(tmp_path):
+    """export-mjcf then import mjcf gives back the robot: the same forward kinematics and actuated mass
+    matrix (a shipped robot, no peer model needed)."""
+    from parallel_dyn.importers.mjcf import import_mjcf
+    from parallel_dyn.mjcf import export_mjcf
+    r0 = pd.load("delta")
+    path = export_mjcf(r0, tmp_path / "delta.xml")
+    r1 = _load(import_mjcf(path, task=["task"], coordinates=[" ".join(r0.task.coordinates)]).urdf_text, "rt")
+    d0, d1 = r0.create_data(), r1.create_data()
+    qa = closure.solve_closure(r0, d0, r0.q_home)[r0.idx_qa] + 0.1
+    x0, q0 = K.forward_kinematics(r0, d0, qa)
+    x1, q1 = K.forward_kinematics(r1, d1, qa, q_guess=q0)
+    np.testing.assert_allclose(x1, x0, atol=1e-9)
+    va = np.zeros(r0.n_act)
+    np.testing.assert_allclose(D.actuated_model(r1, d1, q1, va=va).M, D.actuated_model(r0, d0, q0, va=va).M, rtol=1e-7)
