@@ -238,7 +238,7 @@ def _cmd_import(args):
     if out.is_dir():
         raise ValueError(f"--out {out}: is a folder; give the file to write (NAME.urdf)")
     res = import_file(args.format, args.files, out, task=args.task, coordinates=args.coordinates,
-                      base=args.base)
+                      base=args.base, lock=args.lock)
     out.write_text(res.urdf_text)
     print(f"wrote {out}\n{res.report()}")
 
@@ -343,6 +343,8 @@ def build_parser():
                                                           "(default: the best conditioned, as many as motors)")
     s.add_argument("--base", choices=("fixed", "floating"), default="fixed",
                    help="mjcf: a free joint becomes a weld to the world at its pose (default) or a floating joint")
+    s.add_argument("--lock", action="append", metavar="JOINT", help="make this joint fixed (repeatable): a spin "
+                                                                    "meant idle that the CAD rounding couples to the task")
     s.set_defaults(func=_cmd_import)
 
     return p

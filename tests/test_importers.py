@@ -21,9 +21,12 @@ EPR = PEER / "example-parallel-robots"
 needs_peer = pytest.mark.skipif(not EPR.is_dir(), reason=f"peer models not found at {EPR} "
                                 "(set PARALLEL_DYN_PEER_MODELS to the folder holding example-parallel-robots/)")
 EPR_MODELS = sorted(p.name for p in EPR.iterdir() if (p / "robot.yaml").is_file()) if EPR.is_dir() else []
-# Published as they are, these two do not make a rigid mechanism with their motors locked (see README)
-NOT_YET = {"disney_like": "mobility 9 for 6 motors and 2 idle DOFs: one passive DOF moves the foot",
-           "kangaroo_like": "loop 7 (a 6d weld) does not close from q = 0 or 30 restarts"}
+# As published, kangaroo_like's loops do not close: residual >= 0.029 m even for the anchor points alone
+# (scipy's least_squares from q = 0 and random starts too); the yaml skips its closedloop1 pair.
+NOT_YET = {"kangaroo_like": "its 11 loops do not close (residual >= 0.029 m from every start tried)"}
+# disney_like: free_universal4's axis misses the ankle ball's centre by 0.3 mm (CAD rounding), so the spin of
+# universal_2 between them is not exactly idle and moves the foot (3e-4 per unit speed): locked on import
+LOCK = {"disney_like": ["free_universal4"]}
 
 
 def _load(text, source):
@@ -38,7 +41,7 @@ def imported():
     out = {}
     for n in EPR_MODELS:
         if n not in NOT_YET:
-            r = import_epr(EPR / n / "robot.urdf", EPR / n / "robot.yaml")
+            r = import_epr(EPR / n / "robot.urdf", EPR / n / "robot.yaml", lock=LOCK.get(n, ()))
             out[n] = _load(r.urdf_text, n)
     return out
 
@@ -201,3 +204,11 @@ def test_export_import_round_trip(tmp_path):
     np.testing.assert_allclose(x1, x0, atol=1e-9)
     va = np.zeros(r0.n_act)
     np.testing.assert_allclose(D.actuated_model(r1, d1, q1, va=va).M, D.actuated_model(r0, d0, q0, va=va).M, rtol=1e-7)
+
+
+@needs_peer
+def test_near_idle_spin_named_with_its_remedy():
+    """disney_like without the lock: the import fails naming the joints whose motion moves the foot with
+    the motors locked, the mobility, and the remedy (--lock) — not a bare 'type-II singularity'."""
+    with pytest.raises(pd.DescriptionError, match=r"free_universal4.*mobility 9 for 6 motors and 2 idle.*--lock"):
+        import_epr(EPR / "disney_like" / "robot.urdf", EPR / "disney_like" / "robot.yaml")

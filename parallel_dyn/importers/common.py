@@ -127,8 +127,7 @@ def choose_coordinates(robot, rd, q) -> list:
     try:
         J = J @ kinematics.velocity_map(robot, rd, q)
     except SingularityError as e:
-        raise DescriptionError(f"{robot.description.source}: the imported robot is singular at home ({e}); "
-                               f"give the task coordinates (--coordinates)") from None
+        raise DescriptionError(f"{robot.description.source}: {unlocked_motion(robot, rd, q) or e}") from None
     names = [(k, c) for k, (_, coords, _) in enumerate(robot.task_frames) for c in coords]
     rows = np.arange(J.shape[0])
     pos = rows[[c in ("x", "y", "z") for _, c in names]]
@@ -204,3 +203,47 @@ def relative_meshes(urdf_text: str, out_dir: Path) -> str:
         if os.path.isabs(fn):
             mesh.set("filename", os.path.relpath(fn, Path(out_dir).resolve()))
     return text(root)
+
+
+def unlocked_motion(robot, rd, q) -> str:
+    """What moves the task frames with the motors locked, beyond the idle DOFs (named by their largest
+    joints), or '' when nothing does."""
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    Jp = Jc[:, robot.idx_vp]
+    _, sv, Vt = np.linalg.svd(Jp)
+    rank = int(np.sum(sv > 1e-8 * max(sv[0], 1.0)))
+    N = Vt[rank:].T
+    idle = kinematics.idle_basis(robot, rd, q, Jc)[robot.idx_vp]
+    if idle.shape[1]:
+        N = N - idle @ (idle.T @ N)
+    U, s, _ = np.linalg.svd(N, full_matrices=False)
+    N = U[:, s > 1e-6]
+    if N.shape[1] == 0:
+        return ""
+    Jx = kinematics.task_jacobian(robot, rd, q, kinematics_done=True)[:, robot.idx_vp]
+    m, names = robot.model, {}
+    for j in range(1, m.njoints):
+        for iv in range(m.idx_vs[j], m.idx_vs[j] + m.nvs[j]):
+            names[iv] = m.names[j]
+    vp = list(robot.idx_vp)
+    parts = []
+    for k in range(N.shape[1]):
+        top = np.argsort(-np.abs(N[:, k]))[:3]
+        parts.append(f"joints {', '.join(names[vp[i]] for i in top)} (task motion {np.linalg.norm(Jx @ N[:, k]):.2g} per "
+                     f"unit joint speed)")
+    mob = kinematics.mobility(robot, rd, q)
+    return (f"with the motors locked, passive joints still move the task frame: {'; '.join(parts)} (mobility {mob} "
+            f"for {robot.n_act} motors and {len(kinematics.idle_dofs(robot))} idle DOFs). If that motion is meant to "
+            f"be idle (a revolute meant coaxial with a ball, off by CAD rounding), lock one of its joints (--lock "
+            f"JOINT); else give the task coordinates (--coordinates)")
+
+
+def lock_joints(root, names, source, result: ImportResult):
+    """Turn the named joints into fixed joints (at their zero), with a note."""
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    for n in names:
+        if n not in joints:
+            raise DescriptionError(f"{source}: --lock {n!r}: no such joint")
+        joints[n].set("type", "fixed")
+    if names:
+        result.notes.append(f"locked at 0 (now fixed joints): {', '.join(names)}")

@@ -17,17 +17,19 @@ import yaml
 from lxml import etree
 
 from ..errors import DescriptionError
-from .common import (TASK_NAMES, ImportResult, add_closure, add_transmission, finish, massless, origin, resolve_meshes,
+from .common import (TASK_NAMES, ImportResult, add_closure, add_transmission, finish, lock_joints, massless, origin,
+                     resolve_meshes,
                      strip_extensions, sub)
 
 CLOSURE_TYPES = {"3d": "spherical", "6d": "weld"}
 
 
-def import_epr(urdf_path, yaml_path, out=None, task=None, coordinates=None, spherical=True) -> ImportResult:
+def import_epr(urdf_path, yaml_path, out=None, task=None, coordinates=None, spherical=True, lock=()) -> ImportResult:
     """Read an example-parallel-robots model (ROBOT.urdf, ROBOT.yaml); `task`: frame name(s) of the task
     (one <task> each); `coordinates`: their pose coordinates (one string per frame, e.g. "x z");
     `spherical`: merge three-revolute balls into ball joints; `out`: where the result will be written (mesh
-    paths are made relative to its folder). Raises DescriptionError naming the file."""
+    paths are made relative to its folder); `lock`: joints to make fixed (a near-idle spin that would move the
+    task). Raises DescriptionError naming the file."""
     urdf_path, yaml_path = Path(urdf_path), Path(yaml_path)
     for p in (urdf_path, yaml_path):
         if not p.is_file():
@@ -40,6 +42,7 @@ def import_epr(urdf_path, yaml_path, out=None, task=None, coordinates=None, sphe
     result = ImportResult("")
     strip_extensions(root)
     resolve_meshes(root, urdf_path.parent, result)
+    lock_joints(root, list(lock), str(urdf_path), result)
     joints = {j.get("name"): j for j in root.findall("joint")}
     frames = set(joints) | {lk.get("name") for lk in root.findall("link")}
     for m in spec["name_mot"]:

@@ -26,16 +26,16 @@ import pinocchio as pin
 from lxml import etree
 
 from ..errors import DescriptionError
-from .common import TASK_NAMES, ImportResult, add_closure, add_transmission, finish, fmt, sub
+from .common import TASK_NAMES, ImportResult, add_closure, add_transmission, finish, fmt, lock_joints, sub
 
 
 NO_LIMIT = "1e9"  # the effort / velocity limit written when the MJCF has none (URDF needs a number)
 
 
-def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed") -> ImportResult:
+def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed", lock=()) -> ImportResult:
     """Read MJCF file `path`; `task`: body/site names of the task frames (default: a site `task`, else the
-    bodies named ...foot / effector); `coordinates`: their pose coordinates; `base`: 'fixed' or 'floating'.
-    Raises DescriptionError naming the file."""
+    bodies named ...foot / effector); `coordinates`: their pose coordinates; `base`: 'fixed' or 'floating';
+    `lock`: joints to make fixed. Raises DescriptionError naming the file."""
     import mujoco
     path = Path(path)
     if not path.is_file():
@@ -62,6 +62,7 @@ def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed") -> Im
         result.notes.append(f"gravity {m.opt.gravity.tolist()} not kept (the toolkit uses 0 0 -9.81)")
     key = next((k for k in range(m.nkey) if mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_KEY, k) == "home"), None)
     w.home(m.key_qpos[key] if key is not None else m.qpos0)
+    lock_joints(w.root, list(lock), str(path), result)
     task_frames = list(task) if task else w.default_tasks()
     for f in task_frames:
         if f not in w.frame_names:
