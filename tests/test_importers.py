@@ -212,3 +212,26 @@ def test_near_idle_spin_named_with_its_remedy():
     the motors locked, the mobility, and the remedy (--lock) — not a bare 'type-II singularity'."""
     with pytest.raises(pd.DescriptionError, match=r"free_universal4.*mobility 9 for 6 motors and 2 idle.*--lock"):
         import_epr(EPR / "disney_like" / "robot.urdf", EPR / "disney_like" / "robot.yaml")
+
+
+@pytest.mark.skipif(not CASSIE.is_file(), reason=f"peer model not found: {CASSIE} (PARALLEL_DYN_PEER_MODELS)")
+def test_imported_two_feet_robot_in_the_simulator(cassie):
+    """The simulator on the imported Cassie (two task frames, two idle rod spins): a PD law holding home
+    for 50 ms; the compiled and the Python engines log the same two-feet task pose, read from each foot."""
+    from types import SimpleNamespace
+
+    from parallel_dyn import controllers as ctl, simulation as S
+    _, r = cassie
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home)
+    n = 50
+    ref = SimpleNamespace(t=np.arange(n) * 1e-3, qa=np.tile(q[r.idx_qa], (n, 1)), va=np.zeros((n, r.n_act)),
+                          aa=np.zeros((n, r.n_act)), q=np.tile(q, (n, 1)))
+    logs = {}
+    for engine in ("auto", "python"):
+        c = ctl.create("pd", {"Kp": 400.0, "Kd": 20.0}, r.n_act, 1e-3)
+        logs[engine] = S.simulate(r, c, ref, S.SimulationOptions(dt_control=1e-3, substeps=8, engine=engine))
+    x = logs["python"].signals["x"]
+    np.testing.assert_allclose(logs["auto"].signals["x"], x, atol=1e-9)
+    np.testing.assert_allclose(x[0], K.task_pose(r, rd, q), atol=1e-9)  # both feet, in task order
+    assert np.all(np.isfinite(x)) and np.abs(x - x[0]).max() < 0.05  # held near home under gravity

@@ -15,6 +15,7 @@ tests/test_engine_parity.py checks every field against these tables.
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from .. import closure, kinematics, native
 from ..dynamics import ForwardDynamicsSettings
@@ -86,6 +87,8 @@ def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
     controller.reset()), else (None, why not)."""
     if not isinstance(step, CompiledPlantStep):
         return None, "the plant step runs in Python"
+    if step._several is not None:
+        return None, "several task frames: the compiled loop logs one frame's pose"
     no = refused(WHOLE_LOOP, o)
     if no:
         return None, f"the compiled loop refuses the option {_fields(no)}"
@@ -121,6 +124,8 @@ class CompiledPlantStep:
         reader = kinematics.task_reader(robot)
         self._from_pose, self._from_joints = reader.from_pose, reader.from_joints
         self._joints = bool(reader.joint_out.size)
+        # the compiled step records one frame's pose: several task frames are read here, from q
+        self._several = (reader, plant.model, plant.model.createData()) if len(robot.task_frames) > 1 else None
 
     def step(self, tau_a, x_out, t: float) -> bool:
         """As PythonPlantStep.step (the task's joint coordinates read from q before the step, the
@@ -129,6 +134,11 @@ class CompiledPlantStep:
             tau_a = np.ascontiguousarray(tau_a, float)
         self._t = t
         if x_out is None:
+            return self.handle.step(tau_a, False)
+        if self._several is not None:
+            reader, m, d = self._several
+            pin.forwardKinematics(m, d, self.q)
+            reader(m, d, self.q, x_out)
             return self.handle.step(tau_a, False)
         if self._joints:
             self._from_joints(self.q, x_out)
