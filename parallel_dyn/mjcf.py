@@ -15,8 +15,9 @@ merged into their parent joint's body):
 * sites at the closure anchors and one `<equality>` per Pinocchio constraint model: `connect` (site1,
   site2) for a spherical closure, `weld` for a weld, two `connect`s `axis_length` apart on the z axis for
   a revolute closure (the same two points as `Robot.anchor_pairs`); a site `task` at the task frame;
-* one `<motor>` (gear 1) per actuated joint, in actuated order, so `data.ctrl = tau_a`; `ctrlrange` is
-  the URDF effort limit when `ctrl_limits` is set and the limit is finite;
+* one `<motor>` per actuated joint, in actuated order, with gear = the transmission's mechanicalReduction n,
+  so `data.ctrl = robot.motor_efforts(tau_a)` = tau_a / n (tau_a itself for n = 1, every shipped robot);
+  `ctrlrange` is the URDF effort limit / n when `ctrl_limits` is set and the limit is finite;
 * gravity (0, 0, -9.81), timestep 1e-4 s, `implicitfast` integrator (MuJoCo's recommended default; with
   no joint damping and no velocity-dependent actuators it is semi-implicit Euler, the scheme of
   `simulation.py`); pass integrator="RK4" for the 4th-order scheme of `dynamics.simulate_passive`;
@@ -418,9 +419,9 @@ def to_mjcf(robot: Robot, timestep: float = DEFAULT_TIMESTEP, integrator: str = 
         out += ["  <equality>"] + eqs + ["  </equality>"]
     if robot.n_act:
         out.append("  <actuator>")
-        for jn, iv in zip(robot.actuated_joints, robot.idx_va):
-            attrs = dict(name=f"{jn}_motor", joint=jn, gear="1")
-            lim = float(m.effortLimit[iv])
+        for jn, iv, n in zip(robot.actuated_joints, robot.idx_va, robot.reduction):
+            attrs = dict(name=f"{jn}_motor", joint=jn, gear=_f([n]))
+            lim = float(m.effortLimit[iv]) / abs(n)  # ctrl is the motor effort
             if ctrl_limits and np.isfinite(lim) and lim > 0:
                 attrs["ctrlrange"] = _f([-lim, lim])
             out.append(f"    <motor {_a(**attrs)}/>")

@@ -174,6 +174,17 @@ class Robot:
         return (f"Robot({self.name!r}: nq={self.nq}, nv={self.nv}, {len(self.closures)} closures "
                 f"({self.nc} rows), actuated={list(self.actuated_joints)}, task={list(self.task_names)})")
 
+    # --- transmissions -------------------------------------------------------------------------
+    def motor_positions(self, qa) -> np.ndarray:
+        """Motor-side positions [rad or m] of actuated joint positions qa: reduction * qa (the encoders
+        of the simulator count on this side)."""
+        return self.reduction * np.asarray(qa, float)
+
+    def motor_efforts(self, tau_a) -> np.ndarray:
+        """Motor-side efforts [N m or N] of actuated joint efforts tau_a: tau_a / reduction (an ideal
+        transmission: the power is the same on both sides)."""
+        return np.asarray(tau_a, float) / self.reduction
+
     # --- names ---------------------------------------------------------------------------------
     def _joint_id(self, name):
         if not self.model.existJointName(name):

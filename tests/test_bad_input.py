@@ -72,7 +72,25 @@ URDF_ROWS = [
     ("inverted limits", _mutate(r'(<joint name="crank_joint".*?<limit [^>]*lower=")[^"]*', r"\g<1>7"),
      "<joint name='crank_joint'>/<limit>: lower 7 > upper 6.28319 (inverted limits)"),
     ("negative effort", _mutate(r'(<joint name="crank_joint".*?<limit [^>]*effort=")[^"]*', r"\g<1>-5"),
-     "<joint name='crank_joint'>/<limit>: effort must be >= 0"),
+     "<joint name='crank_joint'>/<limit>: effort must be >= 0"),    # issue 13: the format's new elements
+    ("mimic joint", _mutate(r'(<joint name="rocker_joint"[^>]*>)', r'\1<mimic joint="crank_joint"/>'),
+     "<joint name='rocker_joint'> has a <mimic>: mimic joints are not supported"),
+    ("closure on an unknown frame", _mutate(r'<link1 link="coupler"', '<link1 frame="nosuch"'),
+     "<loop_closure name='loop'>/<link1>: unknown frame 'nosuch'"),
+    ("closure link and frame", _mutate(r'<link1 link="coupler"', '<link1 link="coupler" frame="crank_joint"'),
+     "<loop_closure name='loop'>/<link1>: give 'link' or 'frame', not both"),
+    ("ball of two joints", _mutate(r"<task ", '<spherical_joint name="b" joints="crank_joint coupler_joint"/><task '),
+     "<spherical_joint name='b'>: 'joints' must name 3 revolute joints"),
+    ("ball not a chain", _mutate(r"<task ", '<spherical_joint name="b" joints="crank_joint coupler_joint rocker_joint"/><task '),
+     "<spherical_joint name='b'>: 'rocker_joint' does not follow 'coupler_joint'"),
+    ("zero reduction", _mutate(r"<mechanicalReduction>1<", "<mechanicalReduction>0<"),
+     "<transmission name='crank_transmission'>/<mechanicalReduction>: must be non-zero"),
+    ("two tasks, one name", _mutate(r"<home>", '<task link="rocker" coordinates="x"/><task link="crank" coordinates="x"/><home>'),
+     "<task>: duplicate coordinate names"),
+    ("negative armature", _mutate(r"<home>", '<armature joint="crank_joint" value="-1"/><home>'),
+     "<armature joint='crank_joint'>: value must be >= 0"),
+    ("frame named like a link", _mutate(r"<home>", '<frame name="rocker" link="crank"/><home>'),
+     "<frame name='rocker'>: a frame needs a name that no link, joint or other frame has"),
 ]
 
 
@@ -299,6 +317,19 @@ def _negative_mass_urdf(tmp):
     return tmp / "neg.urdf"
 
 
+def _write(path, text):
+    path.write_text(text)
+    return path
+
+
+def _epr(tmp, type_="3d", motor="crank_joint", frame="coupler"):
+    """An example-parallel-robots pair (ROBOT.urdf: the four-bar's tree; ROBOT.yaml) in tmp."""
+    tree = re.sub(r"<(loop_closure|transmission|task|home)\b.*?</\1>", "", FOURBAR, flags=re.S)
+    (tmp / "robot.urdf").write_text(tree)
+    (tmp / "robot.yaml").write_text(f"closed_loop: [['{frame}', 'rocker']]\ntype: ['{type_}']\nname_mot: ['{motor}']\n")
+    return tmp / "robot.urdf", tmp / "robot.yaml"
+
+
 SIM = ["simulate", "fourbar", "--controller", "pd", "--trajectory", "sine"]
 ID = ["inverse-dynamics", "fourbar", "--trajectory", "sine"]
 STUDY = ["study", "extended-ctc", "--runs", "1", "--levels", "0", "--configs", "1", "--workers", "1"]
@@ -369,7 +400,25 @@ CLI_ROWS = [
     ("study unknown config", lambda tmp: STUDY[:2] + ["--configs", "9", "--out", str(tmp)],
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
-    ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
+    ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),    # issue 13: importers
+    ("import epr missing yaml", lambda tmp: ["import", "epr", str(_epr(tmp)[0]), str(tmp / "no.yaml"), "--out",
+                                             str(tmp / "o.urdf")], "no.yaml: no such file"),
+    ("import epr unknown type", lambda tmp: ["import", "epr", *map(str, _epr(tmp, type_="9d")), "--out", str(tmp / "o.urdf")],
+     "type[0] = '9d' is not one of ['3d', '6d']"),
+    ("import epr unknown motor", lambda tmp: ["import", "epr", *map(str, _epr(tmp, motor="nomotor")), "--out",
+                                              str(tmp / "o.urdf")], "name_mot: 'nomotor' is not a joint"),
+    ("import epr unknown frame", lambda tmp: ["import", "epr", *map(str, _epr(tmp, frame="nosuch")), "--out",
+                                              str(tmp / "o.urdf")], "closed_loop[0]: 'nosuch' is not a link or joint"),
+    ("import epr lock unknown", lambda tmp: ["import", "epr", *map(str, _epr(tmp)), "--out", str(tmp / "o.urdf"),
+                                             "--lock", "nosuch"], "--lock 'nosuch': no such joint"),
+    ("import epr one file", lambda tmp: ["import", "epr", str(_epr(tmp)[0]), "--out", str(tmp / "o.urdf")],
+     "import epr: give ROBOT.urdf ROBOT.yaml, got 1 file(s)"),
+    ("import mjcf missing", lambda tmp: ["import", "mjcf", str(tmp / "no.xml"), "--out", str(tmp / "o.urdf")],
+     "no.xml: no such file"),
+    ("import mjcf bad joint", lambda tmp: ["import", "mjcf", str(_write(tmp / "m.xml", '<mujoco><worldbody><body><joint '
+                                                                         'type="nope"/></body></worldbody></mujoco>')),
+                                           "--out", str(tmp / "o.urdf")], "m.xml: MuJoCo cannot compile the model"),
+    ("import out folder", lambda tmp: ["import", "epr", *map(str, _epr(tmp)), "--out", str(tmp)], "is a folder"),
 ]
 
 

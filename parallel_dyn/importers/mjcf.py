@@ -51,7 +51,7 @@ def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed", lock=
     try:
         m = mujoco.MjModel.from_xml_string(etree.tostring(xml, encoding="unicode"))
     except ValueError as e:
-        raise DescriptionError(f"{path}: MuJoCo cannot compile the model: {e}") from None
+        raise DescriptionError(f"{path}: MuJoCo cannot compile the model: {' '.join(str(e).split())}") from None
     d = mujoco.MjData(m)
     mujoco.mj_kinematics(m, d)  # at qpos0: the configuration the equalities are defined in
     w = _Writer(m, path, base, result)

@@ -18,7 +18,8 @@ class Encoders:
         for k, j in enumerate(robot.actuated_joints):
             prismatic = "P" in model.joints[model.getJointId(j)].shortname()
             cpr = sensors.counts_per_m if prismatic else sensors.counts_per_rev
-            res[k] = 0.0 if cpr is None else (1.0 if prismatic else 2 * np.pi) / cpr
+            # the encoder counts on the motor shaft: n motor turns per joint turn (mechanicalReduction)
+            res[k] = 0.0 if cpr is None else (1.0 if prismatic else 2 * np.pi) / (cpr * abs(robot.reduction[k]))
         self.resolution = res
         self.quantize = bool(np.any(res > 0))
         self.difference = sensors.velocity == "difference"
