@@ -292,7 +292,7 @@ def passive_map(robot: Robot, Jc) -> np.ndarray:
     """K_p = -pinv(J_cp) J_ca (n_passive, n_act): v_p = K_p v_a. Raises SingularityError when the
     passive Jacobian loses column rank (the loops do not lock the passive joints: type-II singularity).
     Idle internal DOFs (`idle_dofs`: a rod spinning about its own axis) are expected rank loss: the map
-    is then the minimum-norm one (the idle joints do not move with the actuators)."""
+    is then the minimum-norm one (`velocity_map` then removes the idle DOFs' momentum)."""
     Jp, Ja = Jc[:, robot.idx_vp], Jc[:, robot.idx_va]
     if Jp.shape[1] == 0:
         return np.zeros((0, robot.n_act))
@@ -335,7 +335,7 @@ def velocity_map(robot: Robot, rd: RobotData, q, Jc=None) -> np.ndarray:
     G = np.zeros((robot.nv, robot.n_act))
     G[robot.idx_va] = np.eye(robot.n_act)
     G[robot.idx_vp] = passive_map(robot, Jc)
-    return G
+    return _without_idle_momentum(robot, rd, q, Jc, G) if idle_dofs(robot) else G
 
 
 def complete_velocity(robot: Robot, rd: RobotData, q, va) -> np.ndarray:
@@ -361,7 +361,7 @@ def acceleration_offset(robot, rd, q, v, Jc=None):
     if robot.nc:
         Jp = Jc[:, robot.idx_vp]
         a0[robot.idx_vp] = -np.linalg.lstsq(Jp, gamma, rcond=None)[0]
-    return a0
+    return _without_idle_momentum(robot, rd, q, Jc, a0[:, None])[:, 0] if idle_dofs(robot) else a0
 
 
 def actuated_jacobian(robot: Robot, rd: RobotData, q) -> np.ndarray:
@@ -504,8 +504,9 @@ _IDLE = weakref.WeakKeyDictionary()  # Robot -> its idle DOFs at home
 
 def idle_dofs(robot: Robot) -> tuple:
     """The robot's idle internal DOFs (IdleDof), found once at its home configuration assembled
-    (`closure.assemble`). They carry no actuator effort: the velocity map leaves them at rest, inverse
-    dynamics gives them the acceleration for which they need no effort, the simulator integrates them."""
+    (`closure.assemble`). They carry no actuator effort: the velocity map and the acceleration offset give
+    them no momentum (N^T M G = 0), inverse dynamics the acceleration for which they need no effort, the
+    simulator integrates them."""
     if robot not in _IDLE:
         _IDLE[robot] = ()  # while computing (passive_map asks)
         if robot.nc == 0:
@@ -519,12 +520,24 @@ def idle_dofs(robot: Robot) -> tuple:
     return _IDLE[robot]
 
 
+def _without_idle_momentum(robot, rd, q, Jc, X):
+    """X (nv, k) minus its idle part, the one that leaves X's columns without momentum along the idle DOFs
+    (N^T M X = 0: the kinetic-energy-minimal choice, the same for any coordinates of the joints, e.g. a
+    ball as a quaternion or as three angles). Leaves the joint Jacobians of q in rd.data."""
+    M = pin.crba(robot.model, rd.data, q)
+    N = idle_basis(robot, rd, q, Jc)
+    if N.shape[1] == 0:
+        return X
+    MN = M @ N
+    return X - N @ np.linalg.solve(N.T @ MN, MN.T @ X)
+
+
 def idle_basis(robot: Robot, rd: RobotData, q, Jc=None, tol=1e-8) -> np.ndarray:
     """Orthonormal basis (nv, k) of the joint velocities with zero actuated part that keep the loops closed
     and move no task coordinate at q."""
     if Jc is None:
         _, Jc = closure.residual_and_jacobian(robot, rd, q)
-    Jx = task_jacobian(robot, rd, q, kinematics_done=True)
+    Jx = task_jacobian(robot, rd, q)
     # passive velocities in the null space of both the closure and the task Jacobians
     A = np.vstack([Jc[:, robot.idx_vp], Jx[:, robot.idx_vp]])
     if A.shape[1] == 0:

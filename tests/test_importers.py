@@ -115,16 +115,73 @@ def test_ball_joints_match_three_revolutes():
     rb, rr = ball.create_data(), rev.create_data()
     qa = ball.q_home[ball.idx_qa]
     np.testing.assert_allclose(K.forward_kinematics(ball, rb, qa)[0], K.forward_kinematics(rev, rr, qa)[0], atol=1e-9)
+    # the same physics at the same configuration (the rods' idle spins set equal: their CoMs are a little
+    # off their axes): the actuated model and the foot's acceleration from rest under the same efforts
+    qb = closure.solve_closure(ball, rb, ball.q_home)
+    qr = _same_configuration(ball, qb, rev)
+    assert np.linalg.norm(closure.residual(rev, rr, qr)) < 1e-10
+    amb, amr = D.actuated_model(ball, rb, qb, va=np.zeros(6)), D.actuated_model(rev, rr, qr, va=np.zeros(6))
+    np.testing.assert_allclose(amb.M, amr.M, rtol=1e-8, atol=1e-10 * np.abs(amr.M).max())
+    np.testing.assert_allclose(amb.g, amr.g, rtol=1e-8, atol=1e-10 * np.abs(amr.g).max())
+    tau = np.linspace(-1, 1, 6)
+    xdd = [K.task_jacobian(r, d, q) @ D.forward_dynamics(r, d, q, np.zeros(r.nv), D.actuator_torque_vector(r, tau))
+           for r, d, q in ((ball, rb, qb), (rev, rr, qr))]
+    np.testing.assert_allclose(xdd[0], xdd[1], rtol=1e-7, atol=1e-9 * np.abs(xdd[1]).max())
 
 
-def test_assembly_from_far_away():
-    """A four-bar whose q = 0 is far from closed: with the crank held at 0 the loop cannot close from
-    there in one solve for every robot, but `closure.assemble` (every joint free) finds a closed
-    configuration."""
-    r = pd.load("fourbar")
+def _same_configuration(ball, qb, rev):
+    """rev's configuration equal to ball's qb: 1-DOF joints copied, each ball's three angles solved so that
+    the body after them has the ball's orientation."""
+    from scipy.optimize import least_squares
+    qr = pin.neutral(rev.model)
+    for j in range(1, rev.model.njoints):
+        n = rev.model.names[j]
+        if ball.model.existJointName(n):
+            qr[rev.model.joints[j].idx_q] = qb[ball.model.joints[ball.model.getJointId(n)].idx_q]
+    mb, mr = ball.model, rev.model
+    for sp in ball.description.spherical_joints:
+        jb = mb.joints[mb.getJointId(sp.name)]
+        R = pin.Quaternion(qb[jb.idx_q:jb.idx_q + 4]).matrix()
+        ids = [mr.getJointId(n) for n in sp.joints]
+        target = R @ mr.jointPlacements[ids[1]].rotation @ mr.jointPlacements[ids[2]].rotation  # at q = 0
+
+        def resid(t):
+            d = mr.createData()
+            q = qr.copy()
+            q[[mr.joints[i].idx_q for i in ids]] = t
+            pin.forwardKinematics(mr, d, q)
+            Rj = (d.oMi[mr.parents[ids[0]]] * mr.jointPlacements[ids[0]]).rotation.T @ d.oMi[ids[2]].rotation
+            return pin.log3(Rj.T @ target)
+        t = least_squares(resid, np.zeros(3), xtol=1e-15, ftol=1e-15, gtol=1e-15).x
+        qr[[mr.joints[i].idx_q for i in ids]] = t
+    return qr
+
+
+@needs_peer
+def test_assembly_from_far_away(imported):
+    """wl16_like at q = 0: with its motors held at 0 the loops cannot close (the issue's symptom);
+    `closure.assemble` (every joint free, loop by loop if needed) finds an assembled configuration."""
+    r = imported["wl16_like"]
     rd = r.create_data()
-    q = closure.assemble(r, rd, np.zeros(r.nq) + 2.5)
-    assert np.linalg.norm(closure.residual(r, rd, q)) < 1e-10
+    q0 = pin.neutral(r.model)
+    with pytest.raises(pd.ClosureError, match="did not converge"):
+        closure.solve_closure(r, rd, q0)
+    q = closure.assemble(r, rd, q0)
+    assert np.linalg.norm(closure.residual(r, rd, q)) < 1e-10 and np.abs(q[r.idx_qa]).max() > 0.1
+
+
+def test_true_type_two_singularity_keeps_its_error(imported):
+    """With an idle DOF the velocity map works; a passive Jacobian losing one rank more than the idle DOFs
+    (a type-II singularity) still raises its own SingularityError."""
+    r = imported["5bar_linkage"] if EPR.is_dir() else pytest.skip(f"peer models not found at {EPR}")
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home)
+    _, Jc = closure.residual_and_jacobian(r, rd, q)
+    K.passive_map(r, Jc)  # fine: only the idle spin is missing
+    bad = Jc.copy()
+    bad[:, r.joint_v_index("free2")] = bad[:, r.joint_v_index("free1")]  # one more direction the loops cannot lock
+    with pytest.raises(pd.SingularityError, match=r"beyond its 1 idle DOF.*type-II"):
+        K.passive_map(r, bad)
 
 
 CASSIE = PEER / "mujoco_menagerie" / "agility_cassie" / "cassie.xml"
