@@ -14,12 +14,13 @@ import xacro
 
 from . import registry
 from .errors import DescriptionError
+from .packages import require_share_dir
 from .physics_checks import check_urdf
 
 
 def model_names() -> list[str]:
     """The shipped robots built from a xacro (variants included), sorted: the URDFs in urdf/."""
-    return [e.name for e in registry.entries() if e.shipped and e.xacro.is_file()]
+    return [e.name for e in registry.entries() if e.shipped and e.xacro.is_file() and not e.packages]
 
 
 def build_entry(entry: registry.RobotEntry) -> str:
@@ -27,14 +28,16 @@ def build_entry(entry: registry.RobotEntry) -> str:
     path, args = entry.xacro, entry.xacro_args
     if not path.is_file():
         raise DescriptionError(f"robot {entry.name!r}: no description {path}")
+    shares = {p.replace("-", "_"): str(require_share_dir(p)) for p in entry.packages}  # machine paths: not in the header
     try:
-        doc = xacro.process_file(str(path), mappings=args)
+        mappings = {**shares, **args}
+        doc = xacro.process_file(str(path), mappings=mappings)  # xacro adds the arguments' defaults to it
     except Exception as e:  # xacro raises XacroException, ExpatError, NameError, ...
         raise DescriptionError(f"{path}: xacro failed: {e}") from None
     for node in list(doc.childNodes):
         if node.nodeType == minidom.Node.COMMENT_NODE:
             doc.removeChild(node)
-    arg_text = " ".join(f"{k}:={v}" for k, v in sorted(args.items()))
+    arg_text = " ".join(f"{k}:={v}" for k, v in sorted(mappings.items()) if k not in shares)
     header = f" Generated from models/{entry.base}/{path.name}{' ' + arg_text if arg_text else ''} by `parallel-dyn build-urdf`. Do not edit. "
     doc.insertBefore(doc.createComment(header), doc.documentElement)
     text = doc.toprettyxml(indent="  ").rstrip("\n") + "\n"

@@ -15,6 +15,7 @@ its numbers (`params.yaml`, optional) and its registry entry (`robot.yaml`, opti
     benchmarks: {name: "package.module:function"}   # timings shown by `parallel-dyn bench`
     variants:                                 # more robots from the same xacro with other arguments
       name_b: {xacro_args: {arg: value}, doc: "...", plant: false}
+    packages: [example-robot-data]            # installed packages the xacro composes files from
 
 Closed forms are optional solvers that the general numerical ones must agree with (the tests check
 it): `inverse_kinematics(x) -> qa`, the task pose x (n_task,) in task units to the actuated positions
@@ -29,6 +30,10 @@ Where entries come from, in order: the shipped `models/` folder, the folders lis
 variable PARALLEL_DYN_PATH (os.pathsep-separated; each a robot folder or a folder of robot folders),
 the `parallel_dyn.robots` entry points of installed packages (each a folder path, or a callable
 returning folder paths), and `register(folder)` calls. A later entry may not reuse a name.
+
+A robot listing `packages` gets each one's installed share folder as the xacro argument of the same
+name with `_` for `-` (`$(arg example_robot_data)/robots/...`; `packages.share_dir`), and is built
+from its xacro at load time: the composed files stay in their package, no URDF of it is committed.
 """
 from __future__ import annotations
 
@@ -43,7 +48,8 @@ from .errors import DescriptionError, UnknownNameError
 
 _PACKAGE = Path(__file__).resolve().parent
 ENTRY_POINT_GROUP = "parallel_dyn.robots"
-ENTRY_KEYS = {"doc", "case", "workspace", "trajectories", "closed_forms", "experiments", "benchmarks", "variants"}
+ENTRY_KEYS = {"doc", "case", "workspace", "trajectories", "closed_forms", "experiments", "benchmarks", "variants",
+              "packages"}
 VARIANT_KEYS = {"xacro_args", "doc", "plant", "workspace"}
 
 
@@ -126,6 +132,7 @@ class RobotEntry:
     experiments: dict = field(default_factory=dict)
     benchmark_refs: dict = field(default_factory=dict)
     shipped: bool = False  # from the package's models/ (its URDF is generated and committed in urdf/)
+    packages: tuple = ()  # installed packages its xacro composes from (their share folders as xacro args)
 
     # --- files ---
     @property
@@ -140,7 +147,9 @@ class RobotEntry:
     @property
     def urdf(self) -> Path | None:
         """The generated URDF to load: urdf/<name>.urdf for shipped robots, <folder>/<name>.urdf for others
-        when present (else the robot is built from its xacro at load time)."""
+        when present (else the robot is built from its xacro at load time, always when it uses `packages`)."""
+        if self.packages:
+            return None
         p = urdf_dir() / f"{self.name}.urdf" if self.shipped else self.folder / f"{self.name}.urdf"
         return p if p.is_file() else None
 
@@ -307,7 +316,8 @@ def read_entry(folder: Path, shipped: bool = False) -> list[RobotEntry]:
         experiments[normalize_name(ename)] = Experiment(normalize_name(ename), e.get("title", ename), name, e["module"])
     common = dict(folder=folder, base=folder.name, case=raw.get("case"),
                   workspace=_workspace(raw.get("workspace"), path), trajectory_specs=raw.get("trajectories", {}),
-                  closed_form_refs=raw.get("closed_forms", {}), shipped=shipped)
+                  closed_form_refs=raw.get("closed_forms", {}), shipped=shipped,
+                  packages=tuple(str(x) for x in raw.get("packages") or ()))
     out = [RobotEntry(name=name, doc=raw.get("doc", ""), experiments=experiments,
                       benchmark_refs=raw.get("benchmarks", {}), **common)]
     for vname, v in raw.get("variants", {}).items():

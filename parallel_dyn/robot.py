@@ -5,15 +5,22 @@ gives the scratch buffers (`RobotData`) that every algorithm takes.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from lxml import etree
 
 from .description import ClosureSpec, Description, parse
 from .errors import DescriptionError, UnknownNameError
+from .packages import resolve_mesh
 from .physics_checks import check_urdf
+
+
+class MissingMeshWarning(UserWarning):
+    """A mesh named by a URDF visual cannot be found: the visual is left out (the dynamics do not use it)."""
 
 
 @dataclass(frozen=True)
@@ -51,10 +58,14 @@ class Robot:
         self.urdf_text = urdf_text
         self.urdf_path = urdf_path
         src = description.source
+        # relative and package:// mesh names are looked up from the description's folder
+        self.mesh_dir = Path(urdf_path).parent if urdf_path is not None else (
+            Path(src).parent if Path(src).is_file() else None)
         check_urdf(urdf_text, src)  # Pinocchio accepts negative masses, NaNs, zero axes
         try:
             self.model = pin.buildModelFromXML(urdf_text)
-            self.visual_model = pin.buildGeomFromUrdfString(self.model, urdf_text, pin.GeometryType.VISUAL)
+            self.visual_model = pin.buildGeomFromUrdfString(self.model, visual_urdf(urdf_text, src, self.mesh_dir),
+                                                             pin.GeometryType.VISUAL)
         except Exception as e:  # Pinocchio raises plain RuntimeError/ValueError with terse text
             raise DescriptionError(f"{src}: Pinocchio cannot build the model: {e}") from None
         self.model.gravity.linear = np.array([0.0, 0.0, -9.81])
@@ -217,6 +228,95 @@ def copy_rigid_constraint_models(robot: Robot) -> pin.StdVec_RigidConstraintMode
     return out
 
 
+# --- meshes --------------------------------------------------------------------------------------------
+def visual_urdf(urdf_text: str, source: str, mesh_dir: Path | None) -> str:
+    """The URDF text for the visual model: every `<visual>` mesh name replaced by the file it denotes
+    (`packages.resolve_mesh`: package://, file://, absolute, or relative to `mesh_dir`); a visual whose
+    mesh is nowhere is dropped with a MissingMeshWarning naming the file and the link."""
+    if "<mesh" not in urdf_text:
+        return urdf_text
+    root = etree.fromstring(urdf_text.encode())
+    changed = False
+    for link in root.findall("link"):
+        for vis in link.findall("visual"):
+            mesh = vis.find("geometry/mesh")
+            name = mesh.get("filename", "") if mesh is not None else None
+            if name is None:
+                continue
+            path = resolve_mesh(name, mesh_dir)
+            changed = True
+            if path is None:
+                warnings.warn(f"{source}: link {link.get('name')!r}: mesh {name!r} not found (looked in "
+                              f"{mesh_dir or 'no folder'}, ROS_PACKAGE_PATH and the installed robot-data "
+                              f"packages); that visual is left out", MissingMeshWarning, stacklevel=4)
+                link.remove(vis)
+            else:
+                mesh.set("filename", str(path))
+    return etree.tostring(root, encoding="unicode") if changed else urdf_text
+
+
+# --- serial robots ----------------------------------------------------------------------------------
+SERIAL_POSE = "x y z roll pitch yaw"
+
+
+def end_link(urdf_text: str) -> str:
+    """The last link of a serial chain: from the root, follow the child whose subtree holds a moving
+    joint while there is exactly one such child. A chain ending in fixed frames (a tool flange, a
+    sensor frame) ends at the link of its last moving joint; a gripper's fingers (two moving branches)
+    end it at the hand that carries them."""
+    root = etree.fromstring(urdf_text.encode())
+    children = {}
+    parents = set()
+    for j in root.findall("joint"):
+        p, c = j.find("parent"), j.find("child")
+        if p is None or c is None:
+            continue
+        children.setdefault(p.get("link"), []).append((c.get("link"), j.get("type") != "fixed"))
+        parents.add(c.get("link"))
+    roots = [lk.get("name") for lk in root.findall("link") if lk.get("name") not in parents]
+    if len(roots) != 1:
+        raise DescriptionError(f"URDF has {len(roots)} root links {roots}; a robot tree has one")
+
+    def moves(link):
+        return any(m or moves(c) for c, m in children.get(link, []))
+
+    link = roots[0]
+    while True:
+        moving = [c for c, m in children.get(link, []) if m or moves(c)]
+        if len(moving) != 1:
+            return link
+        link = moving[0]
+
+
+def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = None,
+                         task_coordinates: str | None = None) -> str:
+    """A plain URDF without loop closures and without a `<task>` (a serial robot) gets the defaults of
+    docs/description-format.md: every revolute and prismatic joint actuated when no `<transmission>`
+    says otherwise, and a `<task>` on `task_link` (default `end_link`) with `task_coordinates` (default
+    the full pose x y z roll pitch yaw, or x y z for fewer than six moving joints). Other texts are
+    returned unchanged (their `<task>` and actuation are their own)."""
+    if "<loop_closure" in urdf_text or "<task" in urdf_text:
+        if task_link is not None or task_coordinates is not None:
+            raise DescriptionError(f"{source}: task_link / task_coordinates are for a serial URDF without a "
+                                   f"<task> or <loop_closure>; this one has its own")
+        return urdf_text
+    try:
+        root = etree.fromstring(urdf_text.encode())
+    except etree.XMLSyntaxError:
+        return urdf_text  # parse() names the syntax error
+    moving = [j.get("name") for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")]
+    if root.find("transmission") is None:
+        for jn in moving:
+            tr = etree.SubElement(root, "transmission", name=f"{jn}_transmission")
+            etree.SubElement(tr, "type").text = "transmission_interface/SimpleTransmission"
+            etree.SubElement(tr, "joint", name=jn)
+            etree.SubElement(etree.SubElement(tr, "actuator", name=f"{jn}_motor"), "mechanicalReduction").text = "1"
+    link = task_link if task_link is not None else end_link(urdf_text)
+    coords = task_coordinates or (SERIAL_POSE if len(moving) >= 6 else "x y z")
+    etree.SubElement(root, "task", link=link, coordinates=coords)
+    return etree.tostring(root, encoding="unicode")
+
+
 # --- loading ---------------------------------------------------------------------------------------
 def robots() -> list[str]:
     """Names of the registered robots (`parallel_dyn.registry`)."""
@@ -224,17 +324,23 @@ def robots() -> list[str]:
     return registry.names()
 
 
-def robot_from_text(urdf_text: str, source: str, path: Path | None = None) -> Robot:
-    """A robot from URDF text with parallel_dyn extension elements; `source` names it in errors."""
+def robot_from_text(urdf_text: str, source: str, path: Path | None = None, task_link: str | None = None,
+                    task_coordinates: str | None = None) -> Robot:
+    """A robot from URDF text with parallel_dyn extension elements; `source` names it in errors. A serial
+    URDF without them takes the serial defaults (`with_serial_defaults`, `task_link` / `task_coordinates`)."""
+    urdf_text = with_serial_defaults(urdf_text, source, task_link, task_coordinates)
     return Robot(parse(urdf_text, source), urdf_text, path)
 
 
-def load_urdf(path) -> Robot:
-    """Load a URDF file with parallel_dyn extension elements."""
+def load_urdf(path, task_link: str | None = None, task_coordinates: str | None = None) -> Robot:
+    """Load a URDF file with parallel_dyn extension elements, or a plain serial URDF (e.g. an arm of
+    example-robot-data: every joint actuated, the task on its last link or `task_link`, coordinates
+    `task_coordinates` such as "x y z"). Meshes resolve against the file's folder, ROS_PACKAGE_PATH and
+    the installed robot-data packages (`parallel_dyn.packages`)."""
     path = Path(path)
     if not path.is_file():
         raise DescriptionError(f"{path}: no such file")
-    return robot_from_text(path.read_text(), str(path), path)
+    return robot_from_text(path.read_text(), str(path), path, task_link, task_coordinates)
 
 
 def load(name: str) -> Robot:

@@ -15,7 +15,8 @@ FOURBAR = (urdf_dir() / "fourbar.urdf").read_text()
 
 
 def test_every_model_has_a_committed_up_to_date_urdf():
-    assert build.model_names() == [e.name for e in registry.entries() if e.shipped]  # variants included
+    # variants included; a robot composed from an installed package (robot.yaml `packages`) is built at load
+    assert build.model_names() == [e.name for e in registry.entries() if e.shipped and not e.packages]
     for name in build.model_names():
         path = urdf_dir() / f"{name}.urdf"
         assert path.is_file(), f"{path} missing: run `parallel-dyn build-urdf --all`"
@@ -30,8 +31,11 @@ def test_generated_urdf_has_no_machine_paths():
 
 
 @pytest.mark.parametrize("name", pd.robots())
-def test_urdf_loads_unchanged_in_pinocchio_and_yourdfpy(name):
-    path = urdf_dir() / f"{name}.urdf"
+def test_urdf_loads_unchanged_in_pinocchio_and_yourdfpy(name, tmp_path):
+    path = registry.get(name).urdf
+    if path is None:  # composed from an installed package at load time: its xacro's output
+        path = tmp_path / f"{name}.urdf"
+        path.write_text(build.build(name))
     model = pin.buildModelFromUrdf(str(path))
     robot = pd.load(name)
     assert model.nq == robot.nq and model.nv == robot.nv

@@ -78,9 +78,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="0.45 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.04"/>
+        <cylinder length="0.9" radius="0.04"/>
       </geometry>
       <material name="blue"/>
     </visual>
@@ -106,9 +106,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="-0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="-0.65 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.025"/>
+        <cylinder length="1.3" radius="0.025"/>
       </geometry>
       <material name="grey"/>
     </visual>
@@ -146,9 +146,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="0.45 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.04"/>
+        <cylinder length="0.9" radius="0.04"/>
       </geometry>
       <material name="blue"/>
     </visual>
@@ -174,9 +174,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="-0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="-0.65 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.025"/>
+        <cylinder length="1.3" radius="0.025"/>
       </geometry>
       <material name="grey"/>
     </visual>
@@ -214,9 +214,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="0.45 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.04"/>
+        <cylinder length="0.9" radius="0.04"/>
       </geometry>
       <material name="blue"/>
     </visual>
@@ -242,9 +242,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="-0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="-0.65 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.025"/>
+        <cylinder length="1.3" radius="0.025"/>
       </geometry>
       <material name="grey"/>
     </visual>
@@ -282,9 +282,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="0.45 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.04"/>
+        <cylinder length="0.9" radius="0.04"/>
       </geometry>
       <material name="blue"/>
     </visual>
@@ -310,9 +310,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="-0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="-0.65 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.025"/>
+        <cylinder length="1.3" radius="0.025"/>
       </geometry>
       <material name="grey"/>
     </visual>
@@ -350,9 +350,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="0.45 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.04"/>
+        <cylinder length="0.9" radius="0.04"/>
       </geometry>
       <material name="blue"/>
     </visual>
@@ -378,9 +378,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="-0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="-0.65 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.025"/>
+        <cylinder length="1.3" radius="0.025"/>
       </geometry>
       <material name="grey"/>
     </visual>
@@ -418,9 +418,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="0.45 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.04"/>
+        <cylinder length="0.9" radius="0.04"/>
       </geometry>
       <material name="blue"/>
     </visual>
@@ -446,9 +446,9 @@
       <inertia ixx="0.00625" ixy="0.0" ixz="0.0" iyy="0.00625" iyz="0.0" izz="0.00625"/>
     </inertial>
     <visual>
-      <origin rpy="0 1.5707963267948966 0" xyz="-0.25 0 0"/>
+      <origin rpy="0 1.5707963267948966 0" xyz="-0.65 0 0"/>
       <geometry>
-        <cylinder length="0.5" radius="0.025"/>
+        <cylinder length="1.3" radius="0.025"/>
       </geometry>
       <material name="grey"/>
     </visual>

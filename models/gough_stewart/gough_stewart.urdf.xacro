@@ -51,7 +51,9 @@
 
     <link name="leg${i}_cyl">
       <xacro:inertial_tensor m="${P.m_i1.value}" I="${P.I_i1.value}" xyz="${P.l_ci1.value} 0 0"/>
-      <xacro:visual_cylinder_x length="${P.l_i1.value}" radius="${P.vis_cylinder_radius.value}" material="blue"/>
+      <!-- drawn as a telescope's barrel: the rod (below) slides inside it, connected over the leg lengths
+           up to 2.2 m (params.yaml; the physical l_i1, l_i2 of 0.5 m each could not span the legs' 0.9-2.2 m) -->
+      <xacro:visual_cylinder_x length="${P.vis_cylinder_length.value}" radius="${P.vis_cylinder_radius.value}" material="blue"/>
       <xacro:visual_sphere radius="${P.vis_joint_radius.value}" material="dark"/>
     </link>
     <joint name="leg${i}_phi" type="revolute">
@@ -64,8 +66,8 @@
 
     <link name="leg${i}_rod">
       <xacro:inertial_tensor m="${P.m_i2.value}" I="${P.I_i2.value}" xyz="${-P.l_ci2.value} 0 0"/>
-      <xacro:visual_cylinder_x length="${P.l_i2.value}" radius="${P.vis_rod_radius.value}" material="grey"
-                               x0="${-P.l_i2.value}"/>
+      <xacro:visual_cylinder_x length="${P.vis_rod_length.value}" radius="${P.vis_rod_radius.value}" material="grey"
+                               x0="${-P.vis_rod_length.value}"/>
       <xacro:visual_sphere radius="${P.vis_joint_radius.value}" material="orange"/>
     </link>
     <joint name="leg${i}_l" type="prismatic">
@@ -97,7 +99,12 @@
   <xacro:actuator name="leg5" joint="leg5_l"/>
   <xacro:actuator name="leg6" joint="leg6_l"/>
 
+  <!-- a robot that includes this file to carry something on the platform sets gs_standalone to false
+       before the include and writes its own <task> and <home> (it may call leg_home) -->
+  <xacro:property name="gs_standalone" default="true"/>
+  <xacro:if value="${gs_standalone}">
   <task link="platform" coordinates="x y z roll pitch yaw"/>
+  </xacro:if>
 
   <!-- starting guess: the home pose, legs pointing at their platform points (exact IK, R = I) -->
   <xacro:macro name="leg_home" params="i">
@@ -106,6 +113,7 @@
     <joint name="leg${i}_phi" value="${atan2(lv[2], sqrt(lv[0]**2 + lv[1]**2))}"/>
     <joint name="leg${i}_l" value="${sqrt(lv[0]**2 + lv[1]**2 + lv[2]**2)}"/>
   </xacro:macro>
+  <xacro:if value="${gs_standalone}">
   <home>
     <joint name="platform_free" value="${vec(P.home_position.value)} 0 0 0 1"/>
     <xacro:leg_home i="1"/>
@@ -115,4 +123,5 @@
     <xacro:leg_home i="5"/>
     <xacro:leg_home i="6"/>
   </home>
+  </xacro:if>
 </robot>

@@ -52,6 +52,12 @@ passive_velocity: {value: 100.0, unit: rad/s, source: "ours (wide)", placeholder
 vis_cylinder_radius: {value: 0.04, unit: m, source: "ours (visual)", placeholder: true}
 vis_rod_radius: {value: 0.025, unit: m, source: "ours (visual)", placeholder: true}
 vis_joint_radius: {value: 0.05, unit: m, source: "ours (visual)", placeholder: true}
+# The legs are drawn as telescopes: a barrel from the U joint and a rod back from the S joint, overlapping
+# (no gap) for leg lengths up to vis_cylinder_length + vis_rod_length = 2.2 m (the helix reaches 2.17 m),
+# the barrel short of the S joint down to 0.9 m (the Tsai trajectories reach 0.92 m); below 1.3 m the rod's
+# end shows behind the U joint by 1.3 m - l (hidden in the joint's sphere at the 1.26 m home length).
+vis_cylinder_length: {value: 0.9, unit: m, source: "ours (visual: telescope barrel)", placeholder: true}
+vis_rod_length: {value: 1.3, unit: m, source: "ours (visual: telescope rod)", placeholder: true}
 vis_base_radius: {value: 1.6, unit: m, source: "ours (visual)", placeholder: true}
 vis_base_thickness: {value: 0.02, unit: m, source: "ours (visual)", placeholder: true}
 vis_platform_radius: {value: 0.65, unit: m, source: "ours (visual)", placeholder: true}

@@ -1,0 +1,84 @@
+"""Installed robot-data packages and the resolution of mesh file names in URDFs.
+
+A URDF names its meshes `package://PKG/path`, `file:///abs/path`, an absolute path or a path relative
+to the URDF file. `resolve_mesh` turns each into a file on this machine, looking in order at:
+
+1. the URDF's own folder and its parents: a folder named PKG (a ROS package `PKG/urdf/x.urdf` whose
+   meshes are in `PKG/meshes/`), or a folder holding PKG;
+2. the folders of `ROS_PACKAGE_PATH` (os.pathsep-separated; each a package or a folder of packages);
+3. the installed Python distributions that ship robot data in a share folder
+   (`DATA_DISTRIBUTIONS`, e.g. example-robot-data's wheel: `<site-packages>/cmeel.prefix/share/
+   example-robot-data/robots/...`, its URDFs name `package://example-robot-data/robots/...`).
+
+No ROS installation is needed. `share_dir(name)` gives an installed package's share folder, which the
+registry passes to xacro as the argument of the same name (with `_` for `-`) for the robots that
+declare `packages: [name]` in their robot.yaml (see registry.py).
+"""
+from __future__ import annotations
+
+import functools
+import importlib.metadata as md
+import os
+from pathlib import Path
+
+from .errors import DescriptionError
+
+DATA_DISTRIBUTIONS = ("example-robot-data",)  # pip distributions shipping share/<name>/ robot data
+
+
+@functools.lru_cache(maxsize=None)
+def share_dir(name: str) -> Path | None:
+    """The share folder of the installed distribution `name` (e.g. `.../cmeel.prefix/share/
+    example-robot-data`), found from the distribution's file list; None when not installed."""
+    try:
+        files = md.files(name) or []
+    except md.PackageNotFoundError:
+        return None
+    for f in files:
+        parts = Path(str(f)).parts
+        if "share" in parts:
+            k = parts.index("share")
+            if len(parts) > k + 1 and parts[k + 1] == name:
+                d = Path(str(f.locate())).parents[len(parts) - k - 3]
+                if d.is_dir():
+                    return d
+    return None
+
+
+def require_share_dir(name: str) -> Path:
+    """`share_dir(name)`, or a DescriptionError saying how to install it."""
+    d = share_dir(name)
+    if d is None:
+        raise DescriptionError(f"package {name!r} is not installed (pip install {name}): a robot description "
+                               f"composes files from it")
+    return d
+
+
+def search_roots(urdf_dir: Path | None) -> list[Path]:
+    """Folders in which `package://PKG/...` is looked up, in order (see the module docstring)."""
+    roots = []
+    if urdf_dir is not None:
+        d = Path(urdf_dir).resolve()
+        roots += [d, *d.parents]
+    roots += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    roots += [d.parent for d in map(share_dir, DATA_DISTRIBUTIONS) if d is not None]
+    return roots
+
+
+def resolve_mesh(filename: str, urdf_dir: Path | None) -> Path | None:
+    """The file a URDF mesh name denotes, or None when it is nowhere to be found."""
+    if filename.startswith("package://"):
+        pkg, _, rest = filename[len("package://"):].partition("/")
+        for root in search_roots(urdf_dir):
+            for cand in ((root / rest) if root.name == pkg else None, root / pkg / rest):
+                if cand is not None and cand.is_file():
+                    return cand.resolve()
+        return None
+    if filename.startswith("file://"):
+        filename = filename[len("file://"):]
+    p = Path(filename)
+    if not p.is_absolute():
+        if urdf_dir is None:
+            return None
+        p = Path(urdf_dir) / p
+    return p.resolve() if p.is_file() else None
