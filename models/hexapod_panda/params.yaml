@@ -19,7 +19,11 @@ finger_home: {value: 0.02, unit: m, source: "ours (half open; the srdf's 0.001 s
 platform_weight:
   value: 1.0
   unit: "1"
-  source: "ours: secondary-task gain of the platform pose (keeps the hexapod at home / compensating the base)"
+  source: "ours: Gauss-Newton gain of the platform-pose task (1 = full step: the platform pose is met exactly)"
   placeholder: true
-posture_weight: {value: 0.1, unit: "1", source: "ours: tertiary task gain, joints towards their home", placeholder: true}
+posture_weight:
+  value: 1.0
+  unit: "1"
+  source: "ours: gain of the posture task (1: the closest actuated posture to home that tasks 1-2 allow)"
+  placeholder: true
 control_period: {value: 1.0e-3, unit: s, source: "ours (1 kHz, a typical arm controller rate)", placeholder: true}
