@@ -65,7 +65,7 @@ class Robot:
         try:
             self.model = pin.buildModelFromXML(urdf_text)
             self.visual_model = pin.buildGeomFromUrdfString(self.model, visual_urdf(urdf_text, src, self.mesh_dir),
-                                                             pin.GeometryType.VISUAL)
+                                                             pin.GeometryType.VISUAL, None, None, _mesh_loader())
         except Exception as e:  # Pinocchio raises plain RuntimeError/ValueError with terse text
             raise DescriptionError(f"{src}: Pinocchio cannot build the model: {e}") from None
         self.model.gravity.linear = np.array([0.0, 0.0, -9.81])
@@ -229,6 +229,18 @@ def copy_rigid_constraint_models(robot: Robot) -> pin.StdVec_RigidConstraintMode
 
 
 # --- meshes --------------------------------------------------------------------------------------------
+_MESH_LOADER = []
+
+
+def _mesh_loader():
+    """One coal CachedMeshLoader per process: a mesh file is read once (an arm's meshes take seconds),
+    again only when the file changes; the robots share the loaded (read-only) meshes."""
+    if not _MESH_LOADER:
+        import coal
+        _MESH_LOADER.append(coal.CachedMeshLoader())
+    return _MESH_LOADER[0]
+
+
 def visual_urdf(urdf_text: str, source: str, mesh_dir: Path | None) -> str:
     """The URDF text for the visual model: every `<visual>` mesh name replaced by the file it denotes
     (`packages.resolve_mesh`: package://, file://, absolute, or relative to `mesh_dir`); a visual whose

@@ -250,6 +250,21 @@ def _fourbar_at_its_dead_point():
 API_ROWS += [
     ("one-actuator type-I singularity", _fourbar_at_its_dead_point, pd.SingularityError,
      "fourbar: serial (type-I) singularity: condition number"),
+    ("serial task_link unknown", lambda: pd.robot.robot_from_text(
+        '<robot name="s"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+        '<child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>', "s.urdf",
+        task_link="nope"), DescriptionError, "s.urdf: <task link='nope'>: unknown link"),
+    ("serial continuous joint", lambda: pd.robot.robot_from_text(
+        '<robot name="s"><link name="a"/><link name="b"/><joint name="w" type="continuous"><parent link="a"/>'
+        '<child link="b"/></joint><transmission name="t"><joint name="w"/></transmission></robot>', "s.urdf"),
+     DescriptionError, "joint 'w' is 'continuous'"),
+    ("task_link on a robot with closures", lambda: pd.robot.robot_from_text(
+        (registry.urdf_dir() / "fourbar.urdf").read_text(), "fourbar.urdf", task_link="crank"), DescriptionError,
+     "fourbar.urdf: task_link / task_coordinates are for a serial URDF"),
+    ("package not installed", lambda: __import__("parallel_dyn.packages").packages.require_share_dir("no-such-pkg"),
+     DescriptionError, "package 'no-such-pkg' is not installed (pip install no-such-pkg)"),
+    ("macro-mini unknown mode", lambda: __import__("parallel_dyn.cases.hexapod_panda.experiment").cases
+     .hexapod_panda.experiment.run(0.01, "legs"), InputError, "macro-mini: mode must be one of ('hexapod', 'arm'), got 'legs'"),
 ]
 
 

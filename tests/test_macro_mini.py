@@ -79,3 +79,15 @@ def test_macro_mini_tracks_the_tool_while_the_hexapod_compensates(hybrid):
     assert hx["tool_error_max_mm"] < 0.05 * moved and arm["tool_error_max_mm"] < 0.05 * moved
     assert hx["platform_world_motion_max_mm"] < 0.05 * moved < 0.9 * moved < arm["platform_world_motion_max_mm"]
     assert arm["arm_joint_range_rad"] > 2 * hx["arm_joint_range_rad"]
+
+
+def test_report_section_with_the_arms_meshes(tmp_path):
+    from parallel_dyn import report
+    index = report.reproduce_all(tmp_path, experiments=["macro-mini"], durations={"macro-mini": 0.02}, progress=False)
+    html = index.read_text()
+    assert "compensated by" in html and "macro_mini/macro_mini.png" in html
+    page = (tmp_path / "macro_mini" / "animation_macro_mini.html").read_text()
+    assert "panda_link7" in page or len(page) > 5_000_000  # the arm's meshes are inlined in the page
+    import json
+    data = json.loads((tmp_path / "report.json").read_text())["experiments"]["macro_mini"]
+    assert data["hexapod"]["duration_s"] == 0.02 and data["arm"]["tool_error_max_mm"] < 0.05

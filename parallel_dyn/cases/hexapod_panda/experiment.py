@@ -145,7 +145,7 @@ def section(ctx):
     from ...report import Section
     from ...viz import Viewer
 
-    duration = 2.0 if ctx.full else 0.5
+    duration = ctx.duration if ctx.duration is not None else (2.0 if ctx.full else 0.5)
     robot = load(NAME)
     runs = {}
     for k, mode in enumerate(MODES):

@@ -1,18 +1,20 @@
 """Redundancy resolution of the macro-mini chain: 15 actuators (6 legs, 7 arm joints, 2 fingers) for a
 6-coordinate tool task.
 
-Three tasks in strict priority (Siciliano-Slotine), solved by damped Gauss-Newton over the full joint
-velocity space with the loop closures as hard equations:
+Three tasks in strict priority (Siciliano-Slotine), solved by Gauss-Newton steps over the full joint
+velocity space (truncated pseudo-inverses) with the loop closures as hard equations:
 
 1. the loops closed and the tool frame at its pose x (6 task coordinates, world frame);
 2. in the null space of 1, the platform frame at its pose p (the hexapod at home, or compensating a
    base motion: its home minus the base displacement), weight `platform_weight`;
-3. in the null space of 1 and 2, every actuated joint towards its home value (`posture_weight`):
-   the arm's self-motion (7 joints for 6 - 6 = 0 left after task 2 would need 13, so 1 joint of
-   freedom) and the fingers, which no other task moves.
+3. in the null space of 1 and 2, every actuated joint towards its home value (`posture_weight`): what
+   tasks 1-2 leave free, the arm's one self-motion (7 joints + 6 legs for 12 task rows) and the two
+   fingers, which no other task moves.
 
 With a 7-joint arm and a 6-leg hexapod, tasks 1 and 2 are both met whenever the arm can reach the tool
-pose from the platform pose; task 3 then fixes the arm's elbow and the fingers. Step:
+pose from the platform pose; task 3 then fixes the arm's elbow and the fingers. With both gains 1 each
+iteration is a full Gauss-Newton step of every level, and at the converged q the actuated posture error is
+stationary (locally least) over the configurations meeting tasks 1 and 2 (a test checks it). Step:
 dv = A1^+ e1 + N1 (A2 N1)^+ (w2 e2 - A2 A1^+ e1) + N12 (A3 N12)^+ (w3 e3 - A3 dv12), N = I - A^+ A.
 """
 from __future__ import annotations
@@ -62,8 +64,8 @@ def resolve(robot, rd, x, p_platform, q_guess, weights=None, tol=1e-11, max_iter
     q = np.array(q_guess, float)
     for it in range(max_iter):
         r, Jc = closure.residual_and_jacobian(robot, rd, q)  # joint Jacobians of q in rd.data
-        et = K.task_error(robot, K._task_from_placement(robot, rd, q), x)
         Jt = K.task_jacobian(robot, rd, q, kinematics_done=True)
+        et = K.task_error(robot, K.task_pose(robot, rd, q), x)
         A1, e1 = np.vstack([Jc, Jt]), -np.concatenate([r, et])
         ep, A2 = _pose_error_and_jacobian(robot, rd, fid_p, p_platform)
         A3 = np.zeros((robot.n_act, robot.nv))
