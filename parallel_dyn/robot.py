@@ -271,12 +271,12 @@ def visual_urdf(urdf_text: str, source: str, mesh_dir: Path | None) -> str:
 SERIAL_POSE = "x y z roll pitch yaw"
 
 
-def end_link(urdf_text: str) -> str:
+def end_link(urdf_text: str, source: str = "<string>") -> str:
     """The last link of a serial chain: from the root, follow the child whose subtree holds a moving
     joint while there is exactly one such child. A chain ending in fixed frames (a tool flange, a
     sensor frame) ends at the link of its last moving joint; a gripper's fingers (two moving branches)
-    end it at the hand that carries them."""
-    root = etree.fromstring(urdf_text.encode())
+    end it at the hand that carries them. urdf_text: the URDF's text or its parsed root element."""
+    root = etree.fromstring(urdf_text.encode()) if isinstance(urdf_text, str) else urdf_text
     children = {}
     parents = set()
     for j in root.findall("joint"):
@@ -287,7 +287,7 @@ def end_link(urdf_text: str) -> str:
         parents.add(c.get("link"))
     roots = [lk.get("name") for lk in root.findall("link") if lk.get("name") not in parents]
     if len(roots) != 1:
-        raise DescriptionError(f"URDF has {len(roots)} root links {roots}; a robot tree has one")
+        raise DescriptionError(f"{source}: {len(roots)} root links {roots}; a robot tree has one")
 
     def moves(link):
         return any(m or moves(c) for c, m in children.get(link, []))
@@ -307,15 +307,15 @@ def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = No
     says otherwise, and a `<task>` on `task_link` (default `end_link`) with `task_coordinates` (default
     the full pose x y z roll pitch yaw, or x y z for fewer than six moving joints). Other texts are
     returned unchanged (their `<task>` and actuation are their own)."""
-    if "<loop_closure" in urdf_text or "<task" in urdf_text:
-        if task_link is not None or task_coordinates is not None:
-            raise DescriptionError(f"{source}: task_link / task_coordinates are for a serial URDF without a "
-                                   f"<task> or <loop_closure>; this one has its own")
-        return urdf_text
     try:
         root = etree.fromstring(urdf_text.encode())
     except etree.XMLSyntaxError:
         return urdf_text  # parse() names the syntax error
+    if root.find("loop_closure") is not None or root.find("task") is not None:
+        if task_link is not None or task_coordinates is not None:
+            raise DescriptionError(f"{source}: task_link / task_coordinates are for a serial URDF without a "
+                                   f"<task> or <loop_closure>; this one has its own")
+        return urdf_text
     moving = [j.get("name") for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")]
     if root.find("transmission") is None:
         for jn in moving:
@@ -323,7 +323,7 @@ def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = No
             etree.SubElement(tr, "type").text = "transmission_interface/SimpleTransmission"
             etree.SubElement(tr, "joint", name=jn)
             etree.SubElement(etree.SubElement(tr, "actuator", name=f"{jn}_motor"), "mechanicalReduction").text = "1"
-    link = task_link if task_link is not None else end_link(urdf_text)
+    link = task_link if task_link is not None else end_link(root, source)
     coords = task_coordinates or (SERIAL_POSE if len(moving) >= 6 else "x y z")
     etree.SubElement(root, "task", link=link, coordinates=coords)
     return etree.tostring(root, encoding="unicode")

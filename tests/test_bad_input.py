@@ -258,6 +258,10 @@ API_ROWS += [
         '<robot name="s"><link name="a"/><link name="b"/><joint name="w" type="continuous"><parent link="a"/>'
         '<child link="b"/></joint><transmission name="t"><joint name="w"/></transmission></robot>', "s.urdf"),
      DescriptionError, "joint 'w' is 'continuous'"),
+    ("serial URDF with two roots", lambda: pd.robot.robot_from_text(
+        '<robot name="s"><link name="a"/><link name="b"/><link name="c"/><joint name="j" type="revolute">'
+        '<parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+        "s.urdf"), DescriptionError, "s.urdf: 2 root links ['a', 'c']; a robot tree has one"),
     ("task_link on a robot with closures", lambda: pd.robot.robot_from_text(
         (registry.urdf_dir() / "fourbar.urdf").read_text(), "fourbar.urdf", task_link="crank"), DescriptionError,
      "fourbar.urdf: task_link / task_coordinates are for a serial URDF"),

@@ -13,7 +13,8 @@ semi-implicit Euler at `dt_control / substeps`; its gravity is updated every ste
 
 Controller (every 1 ms): computed torque in the 15 actuated coordinates on the closed-chain actuated
 model (`dynamics.actuated_model`, gravity g - p̈_b from an accelerometer on the ground, noiseless here):
-τ_a = M (q̈_a,ref + K_d ė + K_p e) + c + g. The reference q_a,ref(t) is `redundancy.resolve` at 100 Hz
+τ_a = M (q̈_a,ref + K_d ė + K_p e) + c + g, fed back the plant's full state (q, v): a model-based
+demonstration without sensor models; the fingers are held at their home opening. The reference q_a,ref(t) is `redundancy.resolve` at 100 Hz
 (tool pose, then platform pose, then posture), interpolated by cubic splines (which give q̇, q̈ too).
 The errors are measured in the world: tool position (the plant's tool frame + p_b) against the circle.
 """
