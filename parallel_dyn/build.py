@@ -54,6 +54,9 @@ def write_urdf(name: str, out_dir: Path | None = None) -> list[Path]:
     """Write <out_dir>/<robot>.urdf (default: the shipped urdf/ folder) for robot `name` and, when it
     is a base model, for its variants; return the paths."""
     entry = registry.get(name)
+    if entry.packages and out_dir is None:
+        raise DescriptionError(f"robot {entry.name!r} is composed from the installed {', '.join(entry.packages)} and "
+                               f"built at load time: no URDF of it goes in urdf/ (its text: parallel_dyn.build.build)")
     family = [entry] + [e for e in registry.entries() if e.base == entry.name and e.name != e.base]
     return [_write(e, out_dir) for e in family]
 

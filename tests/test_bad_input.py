@@ -389,6 +389,8 @@ CLI_ROWS = [
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
     ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
+    ("build-urdf of a composed robot", lambda tmp: ["build-urdf", "hexapod_panda"],
+     "robot 'hexapod_panda' is composed from the installed example-robot-data and built at load time"),
 ]
 
 
