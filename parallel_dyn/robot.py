@@ -19,7 +19,11 @@ from .packages import resolve_mesh
 from .physics_checks import check_urdf
 
 
-class MissingMeshWarning(UserWarning):
+class LoadWarning(UserWarning):
+    """Something of a URDF that the toolkit cannot use was left out at load; the message names it."""
+
+
+class MissingMeshWarning(LoadWarning):
     """A mesh named by a URDF visual cannot be found: the visual is left out (the dynamics do not use it)."""
 
 
@@ -269,6 +273,7 @@ def visual_urdf(urdf_text: str, source: str, mesh_dir: Path | None) -> str:
 
 # --- serial robots ----------------------------------------------------------------------------------
 SERIAL_POSE = "x y z roll pitch yaw"
+UNLIMITED = 1e9  # rad: the limits of a continuous joint read as a revolute one (no stop)
 
 
 def end_link(urdf_text: str, source: str = "<string>") -> str:
@@ -303,10 +308,12 @@ def end_link(urdf_text: str, source: str = "<string>") -> str:
 def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = None,
                          task_coordinates: str | None = None) -> str:
     """A plain URDF without loop closures and without a `<task>` (a serial robot) gets the defaults of
-    docs/description-format.md: every revolute and prismatic joint actuated when no `<transmission>`
-    says otherwise, and a `<task>` on `task_link` (default `end_link`) with `task_coordinates` (default
-    the full pose x y z roll pitch yaw, or x y z for fewer than six moving joints). Other texts are
-    returned unchanged (their `<task>` and actuation are their own)."""
+    docs/description-format.md: a continuous joint read as a revolute one without stops (limits
+    +-UNLIMITED); a `<transmission>` of a fixed joint left out (LoadWarning); every revolute and prismatic joint actuated (the URDF's own `<transmission>`s first,
+    in their order, then a default one for each joint they leave out: a serial chain has no passive
+    joint); a `<task>` on `task_link` (default `end_link`) with `task_coordinates` (default the full
+    pose x y z roll pitch yaw, or x y z for fewer than six moving joints). Other texts are returned
+    unchanged (their `<task>` and actuation are their own)."""
     try:
         root = etree.fromstring(urdf_text.encode())
     except etree.XMLSyntaxError:
@@ -316,9 +323,25 @@ def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = No
             raise DescriptionError(f"{source}: task_link / task_coordinates are for a serial URDF without a "
                                    f"<task> or <loop_closure>; this one has its own")
         return urdf_text
+    for j in root.findall("joint"):
+        if j.get("type") == "continuous":  # one angle (Pinocchio's continuous joint has a (cos, sin) pair)
+            j.set("type", "revolute")
+            lim = j.find("limit")
+            if lim is None:
+                lim = etree.SubElement(j, "limit", effort="0", velocity="0")
+            lim.set("lower", repr(-UNLIMITED))
+            lim.set("upper", repr(UNLIMITED))
+    types = {j.get("name"): j.get("type") for j in root.findall("joint")}
+    for tr in root.findall("transmission"):
+        fixed = [tj.get("name") for tj in tr.findall("joint") if types.get(tj.get("name")) == "fixed"]
+        if fixed:
+            warnings.warn(f"{source}: <transmission name={tr.get('name')!r}> of the fixed joint(s) {fixed} is "
+                          f"left out (nothing moves there)", LoadWarning, stacklevel=4)
+            root.remove(tr)
     moving = [j.get("name") for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")]
-    if root.find("transmission") is None:
-        for jn in moving:
+    named = {tj.get("name") for tj in root.findall("transmission/joint")}
+    for jn in moving:
+        if jn not in named:
             tr = etree.SubElement(root, "transmission", name=f"{jn}_transmission")
             etree.SubElement(tr, "type").text = "transmission_interface/SimpleTransmission"
             etree.SubElement(tr, "joint", name=jn)

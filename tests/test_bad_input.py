@@ -254,10 +254,10 @@ API_ROWS += [
         '<robot name="s"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
         '<child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>', "s.urdf",
         task_link="nope"), DescriptionError, "s.urdf: <task link='nope'>: unknown link"),
-    ("serial continuous joint", lambda: pd.robot.robot_from_text(
+    ("serial transmission of an unknown joint", lambda: pd.robot.robot_from_text(
         '<robot name="s"><link name="a"/><link name="b"/><joint name="w" type="continuous"><parent link="a"/>'
-        '<child link="b"/></joint><transmission name="t"><joint name="w"/></transmission></robot>', "s.urdf"),
-     DescriptionError, "joint 'w' is 'continuous'"),
+        '<child link="b"/></joint><transmission name="t"><joint name="v"/></transmission></robot>', "s.urdf"),
+     DescriptionError, "s.urdf: <transmission name='t'>: unknown joint 'v'"),
     ("serial URDF with two roots", lambda: pd.robot.robot_from_text(
         '<robot name="s"><link name="a"/><link name="b"/><link name="c"/><joint name="j" type="revolute">'
         '<parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',

@@ -57,6 +57,26 @@ def test_serial_inverse_dynamics_is_rnea(arms, name):
     assert np.abs(tau).max() > 1.0  # gravity at least: the comparison is not of zeros
 
 
+def test_continuous_joints_and_untransmitted_joints_of_serial_arms():
+    """Kinova's continuous joints become one-angle revolute joints without stops (same dynamics as
+    Pinocchio's (cos, sin) joints); Z1's gripper joint, which its transmissions leave out, is actuated."""
+    f = ERD / "robots/kinova_description/robots/kinova.urdf"
+    with pytest.warns(pd.robot.LoadWarning, match="j2s6s200_joint_finger_1_trans'> of the fixed joint"):
+        r = pd.load_urdf(f)
+    m = pin.buildModelFromUrdf(str(f))
+    assert r.n_act == r.nv == m.nv == 6 and m.nq == 9  # three continuous joints: (cos, sin) in Pinocchio
+    rng = np.random.default_rng(2)
+    q = (r.model.lowerPositionLimit + r.model.upperPositionLimit) / 2
+    q = np.clip(q, -1, 1) + rng.uniform(-0.5, 0.5, r.nq)
+    v, a = rng.normal(size=r.nv), rng.normal(size=r.nv)
+    q_pin = np.concatenate([[np.cos(q[k]), np.sin(q[k])] if m.joints[k + 1].nq == 2 else [q[k]] for k in range(r.nq)])
+    tau = pin.rnea(m, m.createData(), q_pin, v, a)
+    assert np.abs(D.inverse_dynamics(r, r.create_data(), q, v, a).tau_a - tau).max() < 1e-10
+    assert r.model.upperPositionLimit[0] >= 1e9
+    z1 = pd.load_urdf(ERD / "robots/z1_description/urdf/z1.urdf")
+    assert z1.actuated_joints[-1] == "jointGripper" and z1.n_act == z1.nv == 7
+
+
 def test_task_link_and_coordinates_can_be_chosen():
     r = pd.load_urdf(ERD / "robots" / ARMS["ur5"], task_link="tool0", task_coordinates="x y z")
     assert r.task.link == "tool0" and r.n_task == 3
