@@ -26,6 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from ... import closure, dynamics as D, kinematics as K
+from ...errors import InputError, SimulationDiverged
 from ...params import load_params
 from ...robot import load
 from . import redundancy as R
@@ -84,7 +85,6 @@ def run(duration=2.0, mode="hexapod", setup: Setup | None = None, robot=None):
     world platform displacement, actuator efforts, full q) and metrics."""
     s = setup or Setup()
     if mode not in MODES:
-        from ...errors import InputError
         raise InputError(f"macro-mini: mode must be one of {MODES}, got {mode!r}")
     robot = robot or load(NAME)
     plant = ctrl = robot  # one model; its gravity is set before each use (controller, then each substep)
@@ -103,29 +103,34 @@ def run(duration=2.0, mode="hexapod", setup: Setup | None = None, robot=None):
     out = {k: [] for k in ("t", "tool_error", "platform_world", "tau", "q")}
     fid_p = plant.frame_id(R.PLATFORM)
     h = dt / s.substeps
-    for k in range(n + 1):
-        t = k * dt
-        pb, ab = base_motion(s, t)
-        x = K.task_pose(plant, rd, q)
-        pw = pin.updateFramePlacement(plant.model, rd.data, fid_p).translation + pb
-        out["t"].append(t)
-        out["tool_error"].append(x[:3] + pb - tool_target(s, x0, t)[:3])
-        out["platform_world"].append(pw - p0[:3])
-        out["q"].append(q.copy())
-        if k == n:
-            break
-        ctrl.model.gravity.linear = g0 - ab
-        am = D.actuated_model(ctrl, rc, q, v)
-        qa, va = q[plant.idx_qa], v[plant.idx_va]
-        tau_a = am.M @ (d2(t) + Kd * (d1(t) - va) + Kp * (spline(t) - qa)) + am.c + am.g
-        out["tau"].append(tau_a)
-        tau = plant.S.T @ tau_a
-        for j in range(s.substeps):
-            plant.model.gravity.linear = g0 - base_motion(s, t + j * h)[1]
-            a = D.forward_dynamics(plant, rd, q, v, tau)
-            v = v + h * a
-            q = pin.integrate(plant.model, q, h * v)
-    plant.model.gravity.linear = g0
+    try:
+        for k in range(n + 1):
+            t = k * dt
+            pb, ab = base_motion(s, t)
+            x = K.task_pose(plant, rd, q)
+            pw = pin.updateFramePlacement(plant.model, rd.data, fid_p).translation + pb
+            out["t"].append(t)
+            out["tool_error"].append(x[:3] + pb - tool_target(s, x0, t)[:3])
+            out["platform_world"].append(pw - p0[:3])
+            out["q"].append(q.copy())
+            if k == n:
+                break
+            ctrl.model.gravity.linear = g0 - ab
+            am = D.actuated_model(ctrl, rc, q, v)
+            qa, va = q[plant.idx_qa], v[plant.idx_va]
+            tau_a = am.M @ (d2(t) + Kd * (d1(t) - va) + Kp * (spline(t) - qa)) + am.c + am.g
+            out["tau"].append(tau_a)
+            tau = plant.S.T @ tau_a
+            for j in range(s.substeps):
+                plant.model.gravity.linear = g0 - base_motion(s, t + j * h)[1]
+                a = D.forward_dynamics(plant, rd, q, v, tau)
+                v = v + h * a
+                q = pin.integrate(plant.model, q, h * v)
+            if not (np.all(np.isfinite(v)) and np.abs(v).max() < 1e3):
+                raise SimulationDiverged(f"macro-mini ({mode}): the state diverged at t = {t + dt:.4g} s "
+                                         f"(|v| max {np.abs(v).max():.3g})")
+    finally:
+        plant.model.gravity.linear = g0  # the robot may be the caller's
     res = {k: np.array(val) for k, val in out.items()}
     e = np.linalg.norm(res["tool_error"], axis=1)
     res["metrics"] = {

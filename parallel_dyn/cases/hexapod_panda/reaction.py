@@ -38,6 +38,7 @@ class Split:
         self.hexapod = load("gough_stewart")
         self.hexapod_data = self.hexapod.create_data()
         self.robot = robot
+        self._data = robot.model.createData()
         # joint name -> (q slice, v slice) in the combined model, for the hexapod's and the arm's joints
         m = robot.model
         self._slices = {m.names[j]: (slice(m.joints[j].idx_q, m.joints[j].idx_q + m.joints[j].nq),
@@ -57,7 +58,7 @@ class Split:
     def arm_base_wrench(self, q, v, a):
         """(w, tau_arm): the wrench [N, N m] the platform exerts on the arm's base, world-aligned axes at
         the platform frame's origin, and the arm's joint efforts (9,), by RNEA of the arm alone."""
-        r, d = self.robot, self.robot.create_data().data
+        r, d = self.robot, self._data
         pin.forwardKinematics(r.model, d, q, v, a)
         fb = r.model.getFrameId(ARM_BASE)
         oMb = pin.updateFramePlacement(r.model, d, fb)
