@@ -38,6 +38,8 @@ def test_redundancy_meets_both_tasks_and_keeps_posture(hybrid):
     assert np.abs(K.task_error(r, K.task_pose(r, rd, q), x0 + dx)).max() < 1e-9
     assert np.abs(R.platform_pose(r, rd, q) - (p0 + dp)).max() < 1e-8
     assert np.abs(q[r.idx_qa[13:]] - q0[r.idx_qa[13:]]).max() < 1e-9  # fingers: only the posture task moves them
+    x_fk, _ = K.forward_kinematics(r, rd, q[r.idx_qa], q_guess=q0)  # the core's FK of the 15 actuators
+    assert np.abs(K.task_error(r, x_fk, x0 + dx)).max() < 1e-9
     # the remaining self-motion of the arm is at a minimum of the posture error: a null-space step
     # along the self-motion direction cannot reduce it
     _, Jc = closure.residual_and_jacobian(r, rd, q)
