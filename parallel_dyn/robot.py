@@ -5,14 +5,17 @@ gives the scratch buffers (`RobotData`) that every algorithm takes.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from lxml import etree
 
 from .description import ClosureSpec, Description, check_tree_depth, parse
 from .errors import DescriptionError, UnknownNameError
+from .packages import resolve_mesh
 from .physics_checks import check_urdf
 from .spherical import merge_spherical
 
@@ -20,6 +23,14 @@ from .spherical import merge_spherical
 _FRAME_ORDER = (pin.FrameType.BODY, pin.FrameType.OP_FRAME, pin.FrameType.FIXED_JOINT, pin.FrameType.JOINT)
 
 STANDARD_GRAVITY = 9.81  # [m/s^2] the gravity of a robot whose params.yaml has no `g`
+
+
+class LoadWarning(UserWarning):
+    """Something of a URDF that the toolkit cannot use was left out at load; the message names it."""
+
+
+class MissingMeshWarning(LoadWarning):
+    """A mesh named by a URDF visual cannot be found: the visual is left out (the dynamics do not use it)."""
 
 
 @dataclass(frozen=True)
@@ -61,11 +72,15 @@ class Robot:
         self.urdf_text = urdf_text
         self.urdf_path = urdf_path
         src = description.source
+        # relative and package:// mesh names are looked up from the description's folder
+        self.mesh_dir = Path(urdf_path).parent if urdf_path is not None else (
+            Path(src).parent if Path(src).is_file() else None)
         check_urdf(urdf_text, src)  # Pinocchio accepts negative masses, NaNs, zero axes
         check_tree_depth(urdf_text, src)  # and segfaults on a chain a few thousand links deep
         try:
             self.model = pin.buildModelFromXML(urdf_text)
-            self.visual_model = pin.buildGeomFromUrdfString(self.model, urdf_text, pin.GeometryType.VISUAL)
+            self.visual_model = pin.buildGeomFromUrdfString(self.model, visual_urdf(urdf_text, src, self.mesh_dir),
+                                                             pin.GeometryType.VISUAL, None, None, _mesh_loader())
         except Exception as e:  # Pinocchio raises plain RuntimeError/ValueError with terse text
             raise DescriptionError(f"{src}: Pinocchio cannot build the model: {e}") from None
         self.model, (self.visual_model,) = merge_spherical(self.model, [self.visual_model],
@@ -286,6 +301,126 @@ def copy_rigid_constraint_models(robot: Robot) -> pin.StdVec_RigidConstraintMode
     return out
 
 
+# --- meshes --------------------------------------------------------------------------------------------
+_MESH_LOADER = []
+
+
+def _mesh_loader():
+    """One coal CachedMeshLoader per process: a mesh file is read once (an arm's meshes take seconds),
+    again only when the file changes; the robots share the loaded (read-only) meshes."""
+    if not _MESH_LOADER:
+        import coal
+        _MESH_LOADER.append(coal.CachedMeshLoader())
+    return _MESH_LOADER[0]
+
+
+def visual_urdf(urdf_text: str, source: str, mesh_dir: Path | None) -> str:
+    """The URDF text for the visual model: every `<visual>` mesh name replaced by the file it denotes
+    (`packages.resolve_mesh`: package://, file://, absolute, or relative to `mesh_dir`); a visual whose
+    mesh is nowhere is dropped with a MissingMeshWarning naming the file and the link."""
+    if "<mesh" not in urdf_text:
+        return urdf_text
+    root = etree.fromstring(urdf_text.encode())
+    changed = False
+    for link in root.findall("link"):
+        for vis in link.findall("visual"):
+            mesh = vis.find("geometry/mesh")
+            name = mesh.get("filename", "") if mesh is not None else None
+            if name is None:
+                continue
+            path = resolve_mesh(name, mesh_dir)
+            changed = True
+            if path is None:
+                warnings.warn(f"{source}: link {link.get('name')!r}: mesh {name!r} not found (looked in "
+                              f"{mesh_dir or 'no folder'}, ROS_PACKAGE_PATH and the installed robot-data "
+                              f"packages); that visual is left out", MissingMeshWarning, stacklevel=4)
+                link.remove(vis)
+            else:
+                mesh.set("filename", str(path))
+    return etree.tostring(root, encoding="unicode") if changed else urdf_text
+
+
+# --- serial robots ----------------------------------------------------------------------------------
+SERIAL_POSE = "x y z roll pitch yaw"
+UNLIMITED = 1e9  # rad: the limits of a continuous joint read as a revolute one (no stop)
+
+
+def end_link(urdf_text: str, source: str = "<string>") -> str:
+    """The last link of a serial chain: from the root, follow the child whose subtree holds a moving
+    joint while there is exactly one such child. A chain ending in fixed frames (a tool flange, a
+    sensor frame) ends at the link of its last moving joint; a gripper's fingers (two moving branches)
+    end it at the hand that carries them. urdf_text: the URDF's text or its parsed root element."""
+    root = etree.fromstring(urdf_text.encode()) if isinstance(urdf_text, str) else urdf_text
+    children = {}
+    parents = set()
+    for j in root.findall("joint"):
+        p, c = j.find("parent"), j.find("child")
+        if p is None or c is None:
+            continue
+        children.setdefault(p.get("link"), []).append((c.get("link"), j.get("type") != "fixed"))
+        parents.add(c.get("link"))
+    roots = [lk.get("name") for lk in root.findall("link") if lk.get("name") not in parents]
+    if len(roots) != 1:
+        raise DescriptionError(f"{source}: {len(roots)} root links {roots}; a robot tree has one")
+
+    def moves(link):
+        return any(m or moves(c) for c, m in children.get(link, []))
+
+    link = roots[0]
+    while True:
+        moving = [c for c, m in children.get(link, []) if m or moves(c)]
+        if len(moving) != 1:
+            return link
+        link = moving[0]
+
+
+def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = None,
+                         task_coordinates: str | None = None) -> str:
+    """A plain URDF without loop closures and without a `<task>` (a serial robot) gets the defaults of
+    docs/description-format.md: a continuous joint read as a revolute one without stops (limits
+    +-UNLIMITED); a `<transmission>` of a fixed joint left out (LoadWarning); every revolute and prismatic joint actuated (the URDF's own `<transmission>`s first,
+    in their order, then a default one for each joint they leave out: a serial chain has no passive
+    joint); a `<task>` on `task_link` (default `end_link`) with `task_coordinates` (default the full
+    pose x y z roll pitch yaw, or x y z for fewer than six moving joints). Other texts are returned
+    unchanged (their `<task>` and actuation are their own)."""
+    try:
+        root = etree.fromstring(urdf_text.encode())
+    except etree.XMLSyntaxError:
+        return urdf_text  # parse() names the syntax error
+    if root.find("loop_closure") is not None or root.find("task") is not None:
+        if task_link is not None or task_coordinates is not None:
+            raise DescriptionError(f"{source}: task_link / task_coordinates are for a serial URDF without a "
+                                   f"<task> or <loop_closure>; this one has its own")
+        return urdf_text
+    for j in root.findall("joint"):
+        if j.get("type") == "continuous":  # one angle (Pinocchio's continuous joint has a (cos, sin) pair)
+            j.set("type", "revolute")
+            lim = j.find("limit")
+            if lim is None:
+                lim = etree.SubElement(j, "limit", effort="0", velocity="0")
+            lim.set("lower", repr(-UNLIMITED))
+            lim.set("upper", repr(UNLIMITED))
+    types = {j.get("name"): j.get("type") for j in root.findall("joint")}
+    for tr in root.findall("transmission"):
+        fixed = [tj.get("name") for tj in tr.findall("joint") if types.get(tj.get("name")) == "fixed"]
+        if fixed:
+            warnings.warn(f"{source}: <transmission name={tr.get('name')!r}> of the fixed joint(s) {fixed} is "
+                          f"left out (nothing moves there)", LoadWarning, stacklevel=4)
+            root.remove(tr)
+    moving = [j.get("name") for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")]
+    named = {tj.get("name") for tj in root.findall("transmission/joint")}
+    for jn in moving:
+        if jn not in named:
+            tr = etree.SubElement(root, "transmission", name=f"{jn}_transmission")
+            etree.SubElement(tr, "type").text = "transmission_interface/SimpleTransmission"
+            etree.SubElement(tr, "joint", name=jn)
+            etree.SubElement(etree.SubElement(tr, "actuator", name=f"{jn}_motor"), "mechanicalReduction").text = "1"
+    link = task_link if task_link is not None else end_link(root, source)
+    coords = task_coordinates or (SERIAL_POSE if len(moving) >= 6 else "x y z")
+    etree.SubElement(root, "task", link=link, coordinates=coords)
+    return etree.tostring(root, encoding="unicode")
+
+
 # --- loading ---------------------------------------------------------------------------------------
 def robots() -> list[str]:
     """Names of the registered robots (`parallel_dyn.registry`)."""
@@ -293,19 +428,26 @@ def robots() -> list[str]:
     return registry.names()
 
 
-def robot_from_text(urdf_text: str, source: str, path: Path | None = None,
-                    gravity: float = STANDARD_GRAVITY) -> Robot:
+def robot_from_text(urdf_text: str, source: str, path: Path | None = None, gravity: float = STANDARD_GRAVITY,
+                    *, task_link: str | None = None, task_coordinates: str | None = None) -> Robot:
     """A robot from URDF text with parallel_dyn extension elements; `source` names it in errors;
-    `gravity` [m/s^2] along -z."""
+    `gravity` [m/s^2] along -z. A serial URDF without them takes the serial defaults
+    (`with_serial_defaults`, `task_link` / `task_coordinates`)."""
+    urdf_text = with_serial_defaults(urdf_text, source, task_link, task_coordinates)
     return Robot(parse(urdf_text, source), urdf_text, path, gravity)
 
 
-def load_urdf(path, gravity: float = STANDARD_GRAVITY) -> Robot:
-    """Load a URDF file with parallel_dyn extension elements; `gravity` [m/s^2] along -z."""
+def load_urdf(path, gravity: float = STANDARD_GRAVITY, *, task_link: str | None = None,
+              task_coordinates: str | None = None) -> Robot:
+    """Load a URDF file with parallel_dyn extension elements, or a plain serial URDF (e.g. an arm of
+    example-robot-data: every joint actuated, the task on its last link or `task_link`, coordinates
+    `task_coordinates` such as "x y z"); `gravity` [m/s^2] along -z. Meshes resolve against the file's
+    folder, ROS_PACKAGE_PATH and the installed robot-data packages (`parallel_dyn.packages`)."""
     path = Path(path)
     if not path.is_file():
         raise DescriptionError(f"{path}: no such file")
-    return robot_from_text(path.read_text(), str(path), path, gravity)
+    return robot_from_text(path.read_text(), str(path), path, gravity, task_link=task_link,
+                           task_coordinates=task_coordinates)
 
 
 def load(name: str) -> Robot:

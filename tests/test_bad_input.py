@@ -275,6 +275,25 @@ def _fourbar_at_its_dead_point():
 API_ROWS += [
     ("one-actuator type-I singularity", _fourbar_at_its_dead_point, pd.SingularityError,
      "fourbar: serial (type-I) singularity: condition number"),
+    ("serial task_link unknown", lambda: pd.robot.robot_from_text(
+        '<robot name="s"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+        '<child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>', "s.urdf",
+        task_link="nope"), DescriptionError, "s.urdf: <task link='nope'>: unknown link"),
+    ("serial transmission of an unknown joint", lambda: pd.robot.robot_from_text(
+        '<robot name="s"><link name="a"/><link name="b"/><joint name="w" type="continuous"><parent link="a"/>'
+        '<child link="b"/></joint><transmission name="t"><joint name="v"/></transmission></robot>', "s.urdf"),
+     DescriptionError, "s.urdf: <transmission name='t'>: unknown joint 'v'"),
+    ("serial URDF with two roots", lambda: pd.robot.robot_from_text(
+        '<robot name="s"><link name="a"/><link name="b"/><link name="c"/><joint name="j" type="revolute">'
+        '<parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+        "s.urdf"), DescriptionError, "s.urdf: 2 root links ['a', 'c']; a robot tree has one"),
+    ("task_link on a robot with closures", lambda: pd.robot.robot_from_text(
+        (registry.urdf_dir() / "fourbar.urdf").read_text(), "fourbar.urdf", task_link="crank"), DescriptionError,
+     "fourbar.urdf: task_link / task_coordinates are for a serial URDF"),
+    ("package not installed", lambda: __import__("parallel_dyn.packages").packages.require_share_dir("no-such-pkg"),
+     DescriptionError, "package 'no-such-pkg' is not installed (pip install no-such-pkg)"),
+    ("macro-mini unknown mode", lambda: __import__("parallel_dyn.cases.hexapod_panda.experiment").cases
+     .hexapod_panda.experiment.run(0.01, "legs"), InputError, "macro-mini: mode must be one of ('hexapod', 'arm'), got 'legs'"),
 ]
 
 
@@ -408,6 +427,8 @@ CLI_ROWS = [
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
     ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),    # issue 13: importers
+    ("build-urdf of a composed robot", lambda tmp: ["build-urdf", "hexapod_panda"],
+     "robot 'hexapod_panda' is composed from the installed example-robot-data and built at load time"),
     ("import epr missing yaml", lambda tmp: ["import", "epr", str(_epr(tmp)[0]), str(tmp / "no.yaml"), "--out",
                                              str(tmp / "o.urdf")], "no.yaml: no such file"),
     ("import epr unknown type", lambda tmp: ["import", "epr", *map(str, _epr(tmp, type_="9d")), "--out", str(tmp / "o.urdf")],
