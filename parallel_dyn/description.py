@@ -104,6 +104,8 @@ class Description:
     reductions: tuple = ()  # mechanicalReduction of each actuated joint (motor turns per joint turn)
     armature: tuple = ()  # ((joint, value [kg m^2 or kg]), ...) from <armature joint value/>
     link_masses: dict = field(default_factory=dict)  # {link: mass [kg]} of the links with an <inertial>
+    # {joint: (primary joint, multiplier, offset)}: q_joint = multiplier q_primary + offset (URDF <mimic>)
+    mimic: dict = field(default_factory=dict)
 
     @property
     def task(self) -> TaskSpec:
@@ -210,6 +212,33 @@ def _xml_root(xml_text, source):
         raise DescriptionError(f"{source}: not well-formed XML: {e}") from None
 
 
+def _mimic_joints(root, source, joints) -> dict:
+    """{joint: (primary, multiplier, offset)} of the joints with a URDF `<mimic>`. Honoured in a robot
+    without loop closures (Pinocchio builds them as mimic joints, without a coordinate of their own);
+    Pinocchio 4.1's constraint algorithms reject mimic joints, so a closed-chain robot must declare each
+    one an independent joint (`<independent_mimic joints="..."/>`) or be refused."""
+    mimic = {}
+    for j in root.findall("joint"):
+        el = j.find("mimic")
+        if el is None:
+            continue
+        jn, where = j.get("name"), f"{source}: <joint name={j.get('name')!r}> <mimic>"
+        primary = el.get("joint")
+        if primary not in joints:
+            raise DescriptionError(f"{where}: joint={primary!r} is not a joint of this robot")
+        if joints[jn] not in ("revolute", "prismatic", "continuous") or joints[primary] != joints[jn]:
+            raise DescriptionError(f"{where}: a {joints[jn]!r} joint cannot mimic the {joints[primary]!r} joint "
+                                   f"{primary!r} (both must be revolute, or both prismatic)")
+        mult = _floats(el.get("multiplier", "1"), 1, f"{where} multiplier")[0]
+        offset = _floats(el.get("offset", "0"), 1, f"{where} offset")[0]
+        mimic[jn] = (primary, mult, offset)
+    for jn, (primary, _, _) in mimic.items():
+        if primary in mimic:
+            raise DescriptionError(f"{source}: <joint name={jn!r}> <mimic>: its joint {primary!r} is itself a mimic "
+                                   f"joint; mimic the primary {mimic[primary][0]!r} directly")
+    return mimic
+
+
 def parse(xml_text: str, source: str = "<string>") -> Description:
     """Parse URDF text with parallel_dyn extensions. Raises DescriptionError naming `source`."""
     root = _xml_root(xml_text, source)
@@ -218,10 +247,7 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
     name = root.get("name") or Path(source).stem
     links = tuple(l.get("name") for l in root.findall("link"))
     joints = {j.get("name"): j.get("type") for j in root.findall("joint")}
-    for j in root.findall("joint"):
-        if j.find("mimic") is not None:
-            raise DescriptionError(f"{source}: <joint name={j.get('name')!r}> has a <mimic>: mimic joints are not "
-                                   f"supported (write the coupling as a loop closure, or drop the <mimic>)")
+    mimic = _mimic_joints(root, source, joints)
     limits = {j.get("name"): _limits(j, f"{source}: <joint name={j.get('name')!r}>")
               for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")}
     spherical = _spherical_joints(root, source, joints)
@@ -275,6 +301,19 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
             raise DescriptionError(f"{where}: axis_length must be > 0, got {axis_length}")
         closures.append(ClosureSpec(cname, ctype, l1, l2, axis_length))
 
+    kept = {jn for el in root.findall("independent_mimic") for jn in (el.get("joints") or "").split()}
+    for jn in sorted(kept - set(mimic)):
+        raise DescriptionError(f"{source}: <independent_mimic>: {jn!r} is not a joint with a <mimic>")
+    if closures and set(mimic) - kept:
+        raise DescriptionError(f"{source}: joint(s) {sorted(set(mimic) - kept)} have a <mimic>, which Pinocchio 4.1's "
+                               f"constraint algorithms do not support in a robot with loop closures: write the "
+                               f"coupling as a closure, drop the <mimic>, or declare them independent joints with "
+                               f"<independent_mimic joints=\"...\"/>")
+    if not closures:  # honoured (see _mimic_joints): a mimic joint has no coordinate to actuate
+        for jn in actuated:
+            if jn in mimic:
+                raise DescriptionError(f"{source}: <transmission> of joint {jn!r}: it mimics {mimic[jn][0]!r} (<mimic>) "
+                                       f"and has no coordinate of its own; actuate {mimic[jn][0]!r} instead")
     tasks = [_task(t, source, links, joints, frame_names) for t in root.findall("task")]
     if not tasks:
         raise DescriptionError(f"{source}: no <task> element (the task frame and its coordinates)")
@@ -309,7 +348,7 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         armature.append((jn, value))
     return Description(name, source, tuple(actuated), tuple(closures), tuple(tasks), HomeSpec(tuple(home_joints)),
                        links, tuple(joints), tuple(frames), spherical, limits, tuple(reductions), tuple(armature),
-                       _link_masses(root))
+                       _link_masses(root), mimic)
 
 
 def _link_masses(root):

@@ -77,8 +77,11 @@ class Robot:
             Path(src).parent if Path(src).is_file() else None)
         check_urdf(urdf_text, src)  # Pinocchio accepts negative masses, NaNs, zero axes
         check_tree_depth(urdf_text, src)  # and segfaults on a chain a few thousand links deep
+        # Pinocchio 4.1's constraint algorithms reject mimic joints: honoured only without closures (a
+        # closed-chain robot declares them <independent_mimic>, description.parse)
+        self.mimic_honoured = bool(description.mimic) and not description.closures
         try:
-            self.model = pin.buildModelFromXML(urdf_text)
+            self.model = pin.buildModelFromXML(urdf_text, mimic=self.mimic_honoured)
             self.visual_model = pin.buildGeomFromUrdfString(self.model, visual_urdf(urdf_text, src, self.mesh_dir),
                                                              pin.GeometryType.VISUAL, None, None, _mesh_loader())
         except Exception as e:  # Pinocchio raises plain RuntimeError/ValueError with terse text
@@ -126,8 +129,8 @@ class Robot:
         is unbounded on that side (the parser reads 0); `<armature>` values [kg m^2 or kg]."""
         m = self.model
         for jn, bounds in description.position_limits.items():
-            if not m.existJointName(jn):
-                continue  # merged into a ball joint
+            if not m.existJointName(jn) or jn in description.mimic:
+                continue  # merged into a ball joint, or a mimic joint (no coordinate of its own)
             iq = m.joints[m.getJointId(jn)].idx_q
             for bound, arr, inf in zip(bounds, (m.lowerPositionLimit, m.upperPositionLimit), (-np.inf, np.inf)):
                 if bound is None:
@@ -407,7 +410,8 @@ def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = No
             warnings.warn(f"{source}: <transmission name={tr.get('name')!r}> of the fixed joint(s) {fixed} is "
                           f"left out (nothing moves there)", LoadWarning, stacklevel=4)
             root.remove(tr)
-    moving = [j.get("name") for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")]
+    moving = [j.get("name") for j in root.findall("joint")  # a <mimic> joint follows its primary
+              if j.get("type") in ("revolute", "prismatic") and j.find("mimic") is None]
     named = {tj.get("name") for tj in root.findall("transmission/joint")}
     for jn in moving:
         if jn not in named:

@@ -73,8 +73,12 @@ URDF_ROWS = [
      "<joint name='crank_joint'>/<limit>: lower 7 > upper 6.28319 (inverted limits)"),
     ("negative effort", _mutate(r'(<joint name="crank_joint".*?<limit [^>]*effort=")[^"]*', r"\g<1>-5"),
      "<joint name='crank_joint'>/<limit>: effort must be >= 0"),    # issue 13: the format's new elements
-    ("mimic joint", _mutate(r'(<joint name="rocker_joint"[^>]*>)', r'\1<mimic joint="crank_joint"/>'),
-     "<joint name='rocker_joint'> has a <mimic>: mimic joints are not supported"),
+    ("mimic in a closed chain", _mutate(r'(<joint name="rocker_joint"[^>]*>)', r'\1<mimic joint="crank_joint"/>'),
+     "joint(s) ['rocker_joint'] have a <mimic>, which Pinocchio 4.1's constraint algorithms do not support"),
+    ("independent_mimic of a plain joint", _mutate(r'(<task )', r'<independent_mimic joints="crank_joint"/>\1'),
+     "<independent_mimic>: 'crank_joint' is not a joint with a <mimic>"),
+    ("mimic of an unknown joint", _mutate(r'(<joint name="rocker_joint"[^>]*>)', r'\1<mimic joint="nojoint"/>'),
+     "<joint name='rocker_joint'> <mimic>: joint='nojoint' is not a joint of this robot"),
     ("closure on an unknown frame", _mutate(r'<link1 link="coupler"', '<link1 frame="nosuch"'),
      "<loop_closure name='loop'>/<link1>: unknown frame 'nosuch'"),
     ("closure link and frame", _mutate(r'<link1 link="coupler"', '<link1 link="coupler" frame="crank_joint"'),
@@ -278,7 +282,7 @@ API_ROWS += [
     ("serial task_link unknown", lambda: pd.robot.robot_from_text(
         '<robot name="s"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
         '<child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>', "s.urdf",
-        task_link="nope"), DescriptionError, "s.urdf: <task link='nope'>: unknown link"),
+        task_link="nope"), DescriptionError, "s.urdf: <task>: unknown link/frame 'nope'"),
     ("serial transmission of an unknown joint", lambda: pd.robot.robot_from_text(
         '<robot name="s"><link name="a"/><link name="b"/><joint name="w" type="continuous"><parent link="a"/>'
         '<child link="b"/></joint><transmission name="t"><joint name="v"/></transmission></robot>', "s.urdf"),
@@ -287,6 +291,13 @@ API_ROWS += [
         '<robot name="s"><link name="a"/><link name="b"/><link name="c"/><joint name="j" type="revolute">'
         '<parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
         "s.urdf"), DescriptionError, "s.urdf: 2 root links ['a', 'c']; a robot tree has one"),
+    ("serial transmission of a mimic joint", lambda: pd.robot.robot_from_text(
+        '<robot name="s"><link name="a"/><link name="b"/><link name="c"/><joint name="j" type="prismatic">'
+        '<parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        '<joint name="k" type="prismatic"><parent link="a"/><child link="c"/><mimic joint="j"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint><transmission name="t"><joint name="k"/>'
+        '</transmission></robot>', "s.urdf"),
+     DescriptionError, "s.urdf: <transmission> of joint 'k': it mimics 'j' (<mimic>) and has no coordinate"),
     ("task_link on a robot with closures", lambda: pd.robot.robot_from_text(
         (registry.urdf_dir() / "fourbar.urdf").read_text(), "fourbar.urdf", task_link="crank"), DescriptionError,
      "fourbar.urdf: task_link / task_coordinates are for a serial URDF"),

@@ -36,8 +36,8 @@ def test_urdf_loads_unchanged_in_pinocchio_and_yourdfpy(name, tmp_path):
     if path is None:  # composed from an installed package at load time: its xacro's output
         path = tmp_path / f"{name}.urdf"
         path.write_text(build.build(name))
-    model = pin.buildModelFromUrdf(str(path))
     robot = pd.load(name)
+    model = pin.buildModelFromUrdf(str(path), mimic=robot.mimic_honoured)  # an honoured <mimic>: no coordinate
     assert model.nq == robot.nq and model.nv == robot.nv
     u = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
     assert u.validate()

@@ -24,11 +24,12 @@ def test_share_dir_is_the_installed_wheel():
     assert packages.share_dir("no-such-distribution") is None
 
 
-@pytest.mark.parametrize("name, n, end", [("ur5", 6, "wrist_3_link"), ("panda", 9, "panda_hand")])
+@pytest.mark.parametrize("name, n, end", [("ur5", 6, "wrist_3_link"), ("panda", 8, "panda_hand")])
 def test_serial_arm_loads_as_it_is(arms, name, n, end):
     r = arms[name]
-    independent = pin.buildModelFromUrdf(str(ERD / "robots" / ARMS[name]))
-    assert r.nc == 0 and r.n_act == r.nv == independent.nv == n  # every joint actuated, no closure
+    independent = pin.buildModelFromUrdf(str(ERD / "robots" / ARMS[name]), mimic=True)
+    # every joint actuated but a <mimic> one (the Panda's second finger follows the first), no closure
+    assert r.nc == 0 and r.n_act == r.nv == independent.nv == n and r.mimic_honoured == (name == "panda")
     assert r.task.link == end and r.task_names == ("x", "y", "z", "roll", "pitch", "yaw")
     # every visual is a mesh found in the installed package
     assert r.visual_model.ngeoms >= 7
@@ -41,7 +42,7 @@ def test_serial_inverse_dynamics_is_rnea(arms, name):
     loaded by Pinocchio alone, at the joint motion the task motion implies."""
     r = arms[name]
     rd = r.create_data()
-    m = pin.buildModelFromUrdf(str(ERD / "robots" / ARMS[name]))
+    m = pin.buildModelFromUrdf(str(ERD / "robots" / ARMS[name]), mimic=True)  # the Panda's fingers: one coordinate
     d = m.createData()
     rng = np.random.default_rng(1)
     q0 = (m.lowerPositionLimit + m.upperPositionLimit) / 2 + rng.uniform(-0.3, 0.3, m.nq) * np.minimum(

@@ -8,7 +8,8 @@
        Tree: the hexapod's (base, six U-P legs, floating platform; six spherical closures), then
        platform -> arm_mount (fixed, params.yaml mount_xyz) -> panda_link0 ... panda_hand -> fingers.
        Actuated, in order: leg1_l .. leg6_l, panda_joint1 .. panda_joint7, panda_finger_joint1, _joint2
-       (15: the fingers are independent joints in this URDF reading; they are held still).
+       (15: Pinocchio 4.1's constraint algorithms do not support the URDF's finger <mimic> in a
+       closed-chain robot, so <independent_mimic> makes finger_joint2 a joint of its own; both are held still).
        Task: the tool frame panda_hand_tcp, x y z roll pitch yaw (world frame). -->
   <xacro:arg name="example_robot_data" default=""/>
   <xacro:property name="H" value="${xacro.load_yaml('params.yaml')}" lazy_eval="false"/>
@@ -32,6 +33,8 @@
   <xacro:actuator name="panda_joint7" joint="panda_joint7"/>
   <xacro:actuator name="panda_finger_joint1" joint="panda_finger_joint1"/>
   <xacro:actuator name="panda_finger_joint2" joint="panda_finger_joint2"/>
+
+  <independent_mimic joints="panda_finger_joint2"/>
 
   <task link="panda_hand_tcp" coordinates="x y z roll pitch yaw"/>
 
