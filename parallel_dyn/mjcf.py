@@ -8,8 +8,9 @@ merged into their parent joint's body):
   the Pinocchio joint frame, so every placement in the Pinocchio model carries over unchanged;
 * the body's `<inertial>` is `model.inertias[j]` (mass, CoM `lever`, full inertia about the CoM);
 * its joint: `hinge` for RX/RY/RZ/RevoluteUnaligned/RevoluteUnbounded*, `slide` for PX/PY/PZ/
-  PrismaticUnaligned, `ball` for Spherical, `free` for the free-flyer; no limits, damping, friction or
-  armature (Pinocchio's `constraintDynamics` has none of them);
+  PrismaticUnaligned, `ball` for Spherical, `free` for the free-flyer; the description's `<armature>`
+  (which Pinocchio's mass matrix includes); no limits, damping or friction (Pinocchio's
+  `constraintDynamics` has none of them);
 * visual geoms from the URDF primitives (box, cylinder, sphere, capsule), `contype = conaffinity = 0`
   and contacts disabled: nothing collides;
 * sites at the closure anchors and one `<equality>` per Pinocchio constraint model: `connect` (site1,
@@ -389,6 +390,9 @@ def to_mjcf(robot: Robot, timestep: float = DEFAULT_TIMESTEP, integrator: str = 
             attrs = dict(name=m.names[j], type=jtype)
             if jtype != "ball":
                 attrs["axis"] = _f(axis)
+            arm = m.armature[m.joints[j].idx_v]
+            if arm > 0:  # <armature> of the description: in Pinocchio's mass matrix, so in MuJoCo's too
+                attrs["armature"] = repr(float(arm))
             lines.append(f'{ind}  <joint {_a(**attrs)}/>')
         if visuals:
             lines += _geoms(robot, j, ind + "  ")

@@ -292,3 +292,25 @@ def test_imported_two_feet_robot_in_the_simulator(cassie):
     np.testing.assert_allclose(logs["auto"].signals["x"], x, atol=1e-9)
     np.testing.assert_allclose(x[0], K.task_pose(r, rd, q), atol=1e-9)  # both feet, in task order
     assert np.all(np.isfinite(x)) and np.abs(x - x[0]).max() < 0.05  # held near home under gravity
+
+
+@pytest.mark.skipif(not CASSIE.is_file(), reason=f"peer model not found: {CASSIE} (PARALLEL_DYN_PEER_MODELS)")
+def test_imported_cassie_round_trips_through_export_mjcf(cassie, tmp_path):
+    """import mjcf -> export-mjcf -> import mjcf: the same joints, balls, gears, armature and closures;
+    the same mass matrix at home and the same feet for the same motor angles."""
+    from parallel_dyn.importers.mjcf import import_mjcf
+    from parallel_dyn.mjcf import export_mjcf
+    _, r1 = cassie
+    path = export_mjcf(r1, tmp_path / "cassie.xml")
+    r2 = _load(import_mjcf(path, task=[t.link for t in r1.tasks],
+                           coordinates=[" ".join(t.coordinates) for t in r1.tasks]).urdf_text, "cassie2")
+    assert r2.model.names.tolist() == r1.model.names.tolist() and r2.nq == r1.nq
+    np.testing.assert_allclose(r2.reduction, r1.reduction)
+    np.testing.assert_allclose(r2.model.armature, r1.model.armature)
+    assert len(r2.closures) == len(r1.closures)
+    d1, d2 = r1.create_data(), r2.create_data()
+    q1 = closure.solve_closure(r1, d1, r1.q_home)
+    np.testing.assert_allclose(pin.crba(r2.model, d2.data, q1), pin.crba(r1.model, d1.data, q1), atol=1e-12)
+    qa = q1[r1.idx_qa] + 1e-3
+    np.testing.assert_allclose(K.forward_kinematics(r2, d2, qa, q_guess=q1)[0], K.forward_kinematics(r1, d1, qa)[0],
+                               atol=1e-9)
