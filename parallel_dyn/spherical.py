@@ -16,6 +16,11 @@ import pinocchio as pin
 from .errors import DescriptionError
 
 MAX_DROPPED_MASS = 1e-6  # [kg] the mass a link between the three revolutes may carry (dummy links: 1e-9)
+# Model arrays indexed by configuration or velocity coordinate (those this Pinocchio has are copied)
+_PER_COORDINATE = ("lowerPositionLimit", "upperPositionLimit", "positionLimitMargin", "effortLimit", "velocityLimit",
+                   "lowerEffortLimit", "upperEffortLimit", "lowerVelocityLimit", "upperVelocityLimit",
+                   "lowerDryFrictionLimit", "upperDryFrictionLimit", "armature", "damping", "friction",
+                   "rotorInertia", "rotorGearRatio")
 
 
 def merge_spherical(model: pin.Model, geom_models: list, specs, source: str):
@@ -51,13 +56,16 @@ def merge_spherical(model: pin.Model, geom_models: list, specs, source: str):
         name = sp.name if sp is not None else model.names[j]
         nj = new.addJoint(jmap[parent], jm, placement, name)
         jmap[j] = nj
-        if sp is None:  # copy the per-coordinate data of an unchanged joint
+        if sp is None:  # copy the per-coordinate data of an unchanged joint (nq- or nv-sized arrays)
             a, b = model.joints[j], new.joints[nj]
-            for attr in ("lowerPositionLimit", "upperPositionLimit"):
-                getattr(new, attr)[b.idx_q:b.idx_q + b.nq] = getattr(model, attr)[a.idx_q:a.idx_q + a.nq]
-            for attr in ("effortLimit", "velocityLimit", "armature", "damping", "friction", "rotorInertia",
-                         "rotorGearRatio"):
-                getattr(new, attr)[b.idx_v:b.idx_v + b.nv] = getattr(model, attr)[a.idx_v:a.idx_v + a.nv]
+            for attr in _PER_COORDINATE:
+                src, dst = getattr(model, attr, None), getattr(new, attr, None)
+                if src is None or dst is None:
+                    continue
+                if len(src) == model.nq and len(dst) == new.nq:
+                    dst[b.idx_q:b.idx_q + b.nq] = src[a.idx_q:a.idx_q + a.nq]
+                elif len(src) == model.nv and len(dst) == new.nv:
+                    dst[b.idx_v:b.idx_v + b.nv] = src[a.idx_v:a.idx_v + a.nv]
     for j in range(1, model.njoints):
         new.inertias[jmap[j]] = new.inertias[jmap[j]] + offset[j].act(model.inertias[j])
     fmap = {0: 0}

@@ -314,3 +314,24 @@ def test_imported_cassie_round_trips_through_export_mjcf(cassie, tmp_path):
     qa = q1[r1.idx_qa] + 1e-3
     np.testing.assert_allclose(K.forward_kinematics(r2, d2, qa, q_guess=q1)[0], K.forward_kinematics(r1, d1, qa)[0],
                                atol=1e-9)
+
+
+@needs_peer
+def test_import_command_writes_a_robot_folder_file(tmp_path, capsys, monkeypatch):
+    """`parallel-dyn import epr ... --out F/NAME.urdf` writes a file that loads as a registered robot of
+    its own folder, and prints the notes (the dummy spheres' warning among them)."""
+    from parallel_dyn import registry
+    from parallel_dyn.cli import main
+    registry.names()
+    monkeypatch.setattr(registry._REGISTRY, "entries", dict(registry._REGISTRY.entries))  # forgotten after
+    out = tmp_path / "fivebar_epr" / "fivebar_epr.urdf"
+    out.parent.mkdir()
+    src = EPR / "5bar_linkage"
+    assert main(["import", "epr", str(src / "robot.urdf"), str(src / "robot.yaml"), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert f"wrote {out}" in printed and "implausible link mass" in printed and "idle internal DOF" in printed
+    assert pd.register(out.parent) == ["fivebar_epr"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicsWarning)
+        r = pd.load("fivebar_epr")
+    assert r.n_act == 2 and r.task_names == ("y", "z")
