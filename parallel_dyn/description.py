@@ -94,11 +94,11 @@ class Description:
     joints: tuple = field(default=())
     frames: tuple = ()  # of FrameSpec
     spherical_joints: tuple = ()  # of SphericalSpec
-    # {joint: (lower or None, upper or None)} of revolute/prismatic joints; None = unbounded on that side
-    position_limits: dict = field(default_factory=dict)
+    # ((joint, lower or None, upper or None), ...) of revolute/prismatic joints; None = unbounded on that side
+    position_limits: tuple = ()
     reductions: tuple = ()  # mechanicalReduction of each actuated joint (motor turns per joint turn)
     armature: tuple = ()  # ((joint, value [kg m^2 or kg]), ...) from <armature joint value/>
-    link_masses: dict = field(default_factory=dict)  # {link: mass [kg]} of the links with an <inertial>
+    link_masses: tuple = ()  # ((link, mass [kg]), ...); 0 for a link without <inertial>
 
     @property
     def task(self) -> TaskSpec:
@@ -137,7 +137,7 @@ def _anchor(el, tag, where, links, frames=()):
     return Anchor(link or frame, _floats(a.get("xyz"), 3, f"{where} xyz"), _floats(a.get("rpy"), 3, f"{where} rpy"))
 
 
-def _limits(j, where):
+def _limits(j):
     """(lower or None, upper or None) of a joint's <limit>; a missing bound is unbounded on its side."""
     lim = j.find("limit")
     if lim is None:
@@ -179,8 +179,7 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         if j.find("mimic") is not None:
             raise DescriptionError(f"{source}: <joint name={j.get('name')!r}> has a <mimic>: mimic joints are not "
                                    f"supported (write the coupling as a loop closure, or drop the <mimic>)")
-    limits = {j.get("name"): _limits(j, f"{source}: <joint name={j.get('name')!r}>")
-              for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")}
+    limits = tuple((j.get("name"), *_limits(j)) for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic"))
     spherical = _spherical_joints(root, source, joints)
     frames, frame_names = [], set(links) | set(joints) | {sp.name for sp in spherical}
     for f in root.findall("frame"):
@@ -270,14 +269,14 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
 
 
 def _link_masses(root):
-    out = {}
+    out = []
     for lk in root.findall("link"):
         el = lk.find("inertial/mass")
         try:
-            out[lk.get("name")] = float(el.get("value")) if el is not None else 0.0
+            out.append((lk.get("name"), float(el.get("value")) if el is not None else 0.0))
         except (TypeError, ValueError):
-            out[lk.get("name")] = 0.0  # physics_checks names the bad number
-    return out
+            out.append((lk.get("name"), 0.0))  # physics_checks names the bad number
+    return tuple(out)
 
 
 def _task(t, source, links, joints, frame_names):

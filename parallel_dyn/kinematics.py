@@ -566,7 +566,7 @@ def describe_idle(robot: Robot, rd: RobotData, q, N, tol=1e-8) -> tuple:
             vel = [(j, d.oMi[j].act(d.v[j])) for j in range(1, m.njoints)]
             vel = [(j, w) for j, w in vel if np.linalg.norm(w.vector) > tol]
             joints = tuple(m.names[j] for j in range(1, m.njoints) if np.any(np.abs(col[m.idx_vs[j]:m.idx_vs[j] + m.nvs[j]]) > tol))
-            masses = robot.description.link_masses
+            masses = dict(robot.description.link_masses)
             links = [(masses.get(f.name, 0.0), f.name) for f in m.frames
                      if f.type == pin.FrameType.BODY and f.parentJoint in dict(vel)]
             heaviest = max(vel, key=lambda jw: m.inertias[jw[0]].mass)[1]

@@ -104,7 +104,7 @@ class Robot:
         """URDF numbers Pinocchio's parser does not keep: a revolute/prismatic joint without `lower`/`upper`
         is unbounded on that side (the parser reads 0); `<armature>` values [kg m^2 or kg]."""
         m = self.model
-        for jn, bounds in description.position_limits.items():
+        for jn, *bounds in description.position_limits:
             if not m.existJointName(jn):
                 continue  # merged into a ball joint
             iq = m.joints[m.getJointId(jn)].idx_q
