@@ -335,3 +335,12 @@ def test_import_command_writes_a_robot_folder_file(tmp_path, capsys, monkeypatch
         warnings.simplefilter("ignore", PhysicsWarning)
         r = pd.load("fivebar_epr")
     assert r.n_act == 2 and r.task_names == ("y", "z")
+
+
+@pytest.mark.skipif(not CASSIE.is_file(), reason=f"peer model not found: {CASSIE} (PARALLEL_DYN_PEER_MODELS)")
+def test_floating_base_import_says_what_moves():
+    """--base floating keeps Cassie's free pelvis: nothing holds it, and the refusal names the floating
+    joint and the two ways out instead of calling it a singularity."""
+    from parallel_dyn.importers.mjcf import import_mjcf
+    with pytest.raises(pd.DescriptionError, match=r"floating joint cassie-pelvis_free0 moves freely: fix the base"):
+        import_mjcf(CASSIE, base="floating")

@@ -226,16 +226,18 @@ def unlocked_motion(robot, rd, q) -> str:
         for iv in range(m.idx_vs[j], m.idx_vs[j] + m.nvs[j]):
             names[iv] = m.names[j]
     vp = list(robot.idx_vp)
-    parts = []
+    parts, free = [], set()
     for k in range(N.shape[1]):
-        top = np.argsort(-np.abs(N[:, k]))[:3]
-        parts.append(f"joints {', '.join(names[vp[i]] for i in top)} (task motion {np.linalg.norm(Jx @ N[:, k]):.2g} per "
-                     f"unit joint speed)")
+        top = list(dict.fromkeys(names[vp[i]] for i in np.argsort(-np.abs(N[:, k]))[:6]))[:3]
+        free |= {n for n in top if m.joints[m.getJointId(n)].nq == 7}
+        parts.append(f"joints {', '.join(top)} (task motion {np.linalg.norm(Jx @ N[:, k]):.2g} per unit joint speed)")
     mob = kinematics.mobility(robot, rd, q)
+    hint = (f"the floating joint {', '.join(sorted(free))} moves freely: fix the base (--base fixed) or close the feet "
+            f"on the world" if free else
+            "if that motion is meant to be idle (a revolute meant coaxial with a ball, off by CAD rounding), lock one "
+            "of its joints (--lock JOINT); else give the task coordinates (--coordinates)")
     return (f"with the motors locked, passive joints still move the task frame: {'; '.join(parts)} (mobility {mob} "
-            f"for {robot.n_act} motors and {len(kinematics.idle_dofs(robot))} idle DOFs). If that motion is meant to "
-            f"be idle (a revolute meant coaxial with a ball, off by CAD rounding), lock one of its joints (--lock "
-            f"JOINT); else give the task coordinates (--coordinates)")
+            f"for {robot.n_act} motors and {len(kinematics.idle_dofs(robot))} idle DOFs). {hint[0].upper()}{hint[1:]}")
 
 
 def lock_joints(root, names, source, result: ImportResult):

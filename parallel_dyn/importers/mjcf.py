@@ -132,7 +132,7 @@ class _Writer:
                                            f"body's origin (pos {m.jnt_pos[j].tolist()}); not supported yet")
             chain = []  # (name, type, axis, ref) of each 1-DOF joint, in order
             for j in joints:
-                jn = self.name(mj.mjtObj.mjOBJ_JOINT, j) or f"joint{j}"
+                jn = self.name(mj.mjtObj.mjOBJ_JOINT, j) or f"{link}_{'free' if m.jnt_type[j] == 0 else 'joint'}{j}"
                 t = int(m.jnt_type[j])
                 if t == mj.mjtJoint.mjJNT_FREE:
                     if self.base == "fixed" and self._carries_motors(b):
