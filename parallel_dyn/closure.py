@@ -102,7 +102,8 @@ def solve_closure(robot: Robot, rd: RobotData, q0, fixed_v=None, tol=1e-12, max_
     """Complete a configuration: keep the velocity coordinates `fixed_v` (default: the actuated
     joints) at their values in q0 and solve the passive joints so that every loop closes.
 
-    Raises ClosureError naming the loop with the largest residual when it does not converge.
+    Raises ClosureError naming the loop with the largest residual when it does not converge. From far
+    away (q = 0 of an imported robot), `assemble` lets the actuated joints move too.
     """
     fixed_v = robot.idx_va if fixed_v is None else np.asarray(fixed_v, dtype=int)
     free_v = np.setdiff1d(np.arange(robot.nv), fixed_v)
