@@ -128,8 +128,9 @@ class Robot:
         """URDF numbers Pinocchio's parser does not keep: a revolute/prismatic joint without `lower`/`upper`
         is unbounded on that side (the parser reads 0); `<armature>` values [kg m^2 or kg]."""
         m = self.model
-        for jn, bounds in description.position_limits.items():
-            if not m.existJointName(jn) or jn in description.mimic:
+        mimic = {jm[0] for jm in description.mimic}
+        for jn, *bounds in description.position_limits:
+            if not m.existJointName(jn) or jn in mimic:
                 continue  # merged into a ball joint, or a mimic joint (no coordinate of its own)
             iq = m.joints[m.getJointId(jn)].idx_q
             for bound, arr, inf in zip(bounds, (m.lowerPositionLimit, m.upperPositionLimit), (-np.inf, np.inf)):

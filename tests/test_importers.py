@@ -292,3 +292,55 @@ def test_imported_two_feet_robot_in_the_simulator(cassie):
     np.testing.assert_allclose(logs["auto"].signals["x"], x, atol=1e-9)
     np.testing.assert_allclose(x[0], K.task_pose(r, rd, q), atol=1e-9)  # both feet, in task order
     assert np.all(np.isfinite(x)) and np.abs(x - x[0]).max() < 0.05  # held near home under gravity
+
+
+@pytest.mark.skipif(not CASSIE.is_file(), reason=f"peer model not found: {CASSIE} (PARALLEL_DYN_PEER_MODELS)")
+def test_imported_cassie_round_trips_through_export_mjcf(cassie, tmp_path):
+    """import mjcf -> export-mjcf -> import mjcf: the same joints, balls, gears, armature and closures;
+    the same mass matrix at home and the same feet for the same motor angles."""
+    from parallel_dyn.importers.mjcf import import_mjcf
+    from parallel_dyn.mjcf import export_mjcf
+    _, r1 = cassie
+    path = export_mjcf(r1, tmp_path / "cassie.xml")
+    r2 = _load(import_mjcf(path, task=[t.link for t in r1.tasks],
+                           coordinates=[" ".join(t.coordinates) for t in r1.tasks]).urdf_text, "cassie2")
+    assert r2.model.names.tolist() == r1.model.names.tolist() and r2.nq == r1.nq
+    np.testing.assert_allclose(r2.reduction, r1.reduction)
+    np.testing.assert_allclose(r2.model.armature, r1.model.armature)
+    assert len(r2.closures) == len(r1.closures)
+    d1, d2 = r1.create_data(), r2.create_data()
+    q1 = closure.solve_closure(r1, d1, r1.q_home)
+    np.testing.assert_allclose(pin.crba(r2.model, d2.data, q1), pin.crba(r1.model, d1.data, q1), atol=1e-12)
+    qa = q1[r1.idx_qa] + 1e-3
+    np.testing.assert_allclose(K.forward_kinematics(r2, d2, qa, q_guess=q1)[0], K.forward_kinematics(r1, d1, qa)[0],
+                               atol=1e-9)
+
+
+@needs_peer
+def test_import_command_writes_a_robot_folder_file(tmp_path, capsys, monkeypatch):
+    """`parallel-dyn import epr ... --out F/NAME.urdf` writes a file that loads as a registered robot of
+    its own folder, and prints the notes (the dummy spheres' warning among them)."""
+    from parallel_dyn import registry
+    from parallel_dyn.cli import main
+    registry.names()
+    monkeypatch.setattr(registry._REGISTRY, "entries", dict(registry._REGISTRY.entries))  # forgotten after
+    out = tmp_path / "fivebar_epr" / "fivebar_epr.urdf"
+    out.parent.mkdir()
+    src = EPR / "5bar_linkage"
+    assert main(["import", "epr", str(src / "robot.urdf"), str(src / "robot.yaml"), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert f"wrote {out}" in printed and "implausible link mass" in printed and "idle internal DOF" in printed
+    assert pd.register(out.parent) == ["fivebar_epr"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicsWarning)
+        r = pd.load("fivebar_epr")
+    assert r.n_act == 2 and r.task_names == ("y", "z")
+
+
+@pytest.mark.skipif(not CASSIE.is_file(), reason=f"peer model not found: {CASSIE} (PARALLEL_DYN_PEER_MODELS)")
+def test_floating_base_import_says_what_moves():
+    """--base floating keeps Cassie's free pelvis: nothing holds it, and the refusal names the floating
+    joint and the two ways out instead of calling it a singularity."""
+    from parallel_dyn.importers.mjcf import import_mjcf
+    with pytest.raises(pd.DescriptionError, match=r"floating joint cassie-pelvis_free0 moves freely: fix the base"):
+        import_mjcf(CASSIE, base="floating")
