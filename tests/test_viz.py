@@ -180,5 +180,5 @@ def test_report_extended_ctc_section_short(tmp_path):
 
 
 def test_report_unknown_experiment(tmp_path):
-    with pytest.raises(UnknownNameError, match="available: gough-stewart-id, extended-ctc, veloce-l1"):
+    with pytest.raises(UnknownNameError, match="available: gough-stewart-id, extended-ctc, macro-mini, veloce-l1"):
         report.reproduce_all(tmp_path, experiments=["nope"], progress=False)
