@@ -48,7 +48,7 @@ def _cmd_build_urdf(args):
 
 
 def _cmd_inverse_dynamics(args):
-    from . import dynamics, registry
+    from . import batch, registry
     if args.samples > MAX_SAMPLES:
         raise ValueError(f"--samples {args.samples:.3g} is more than the limit of {MAX_SAMPLES:.0e} samples")
     if args.plot:
@@ -57,12 +57,8 @@ def _cmd_inverse_dynamics(args):
     entry = registry.get(args.robot)
     robot = entry.load()
     traj = entry.trajectory(args.trajectory)
-    rd = robot.create_data()
     ts = traj.times(args.samples)
-    tau = np.empty((len(ts), robot.n_act))
-    for k, t in enumerate(ts):
-        x, xd, xdd = traj(t)
-        tau[k] = dynamics.inverse_dynamics_task(robot, rd, x, xd, xdd).tau_a
+    tau = batch.inverse_dynamics(robot, traj, ts).tau_a  # the robot's closed forms where it has them
     if not np.all(np.isfinite(tau)):
         raise RuntimeError("non-finite actuator effort computed")  # never write NaN
     Path(args.csv).parent.mkdir(parents=True, exist_ok=True)

@@ -40,7 +40,10 @@ class Trajectory:
         return np.linspace(0.0, self.duration, int(samples))
 
     def sample(self, times):
-        """(x, xd, xdd), each (N, n), at the instants `times` (N,)."""
+        """(x, xd, xdd), each (N, n), at the instants `times` (N,): all at once when the trajectory's
+        function has a vectorised `sample` (the building blocks here do), else instant by instant."""
+        if hasattr(self.fn, "sample"):
+            return self.fn.sample(times)
         return _sample(self, times)
 
 
@@ -66,15 +69,28 @@ def _finite(a, name):
 
 
 # --- sinusoids ---------------------------------------------------------------------------------------
-def _sine(center, amplitude, omega, phase=None):
-    """x = center + amplitude * sin(omega t + phase), per coordinate."""
-    c, A, w = (np.asarray(v, float) for v in (center, amplitude, omega))
-    ph = np.zeros_like(c) if phase is None else np.asarray(phase, float)
+class _Sine:
+    """x = center + amplitude * sin(omega t + phase), per coordinate; callable t -> (x, xd, xdd)."""
 
-    def fn(t):
+    def __init__(self, center, amplitude, omega, phase=None):
+        self.c, self.A, self.w = (np.asarray(v, float) for v in (center, amplitude, omega))
+        self.ph = np.zeros_like(self.c) if phase is None else np.asarray(phase, float)
+
+    def __call__(self, t):
+        return self._at(t)
+
+    def _at(self, t):
+        c, A, w, ph = self.c, self.A, self.w, self.ph
         s, co = np.sin(w * t + ph), np.cos(w * t + ph)
         return c + A * s, A * w * co, -A * w ** 2 * s
-    return fn
+
+    def sample(self, times):
+        """(x, xd, xdd), each (N, n), at the instants `times` (N,), all at once."""
+        return self._at(_times(times)[:, None])
+
+
+def _sine(center, amplitude, omega, phase=None):
+    return _Sine(center, amplitude, omega, phase)
 
 
 def sinusoid(center, amplitude, omega, phase=None, duration=None, name="sinusoid", doc="") -> Trajectory:
@@ -165,8 +181,20 @@ class PiecewiseQuintic:
         return tuple(o[0] for o in out) if self._scalar else out
 
     def sample(self, times):
-        """(x, xd, xdd), each (N, n), at the instants `times` (N,)."""
-        return _sample(self, times)
+        """(x, xd, xdd), each (N, n), at the instants `times` (N,), all at once (equal to a call per instant
+        to round-off)."""
+        t = _times(times)
+        k = np.searchsorted(self.starts, t, side="right") - 1
+        before = k < 0
+        k = np.maximum(k, 0)
+        T = self.segment_times[k]
+        tau = np.minimum((t - self.starts[k]) / T, 1.0)
+        s = tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
+        ds = 30 * tau ** 2 * (1 - tau) ** 2 / T
+        dds = 60 * tau * (1 - tau) * (1 - 2 * tau) / T ** 2
+        s[before] = ds[before] = dds[before] = 0.0  # the first waypoint held before t = 0
+        D = self.waypoints[k + 1] - self.waypoints[k]
+        return self.waypoints[k] + D * s[:, None], D * ds[:, None], D * dds[:, None]
 
 
 def quintic(x0, x1, T) -> PiecewiseQuintic:
@@ -235,9 +263,14 @@ def sample_actuated(robot, rd, traj, times, q_guess=None) -> ActuatedReference:
     (cache the result, e.g. np.savez(..., **vars(ref)), if you need it repeatedly).
     Raises the kinematics errors (unreachable pose, singularity) with the failing instant prepended.
     """
+    t = _times(times)
+    return _actuated_loop(robot, rd, t, lambda k: traj(float(t[k])), q_guess)
+
+
+def _actuated_loop(robot, rd, t, task_at, q_guess=None) -> ActuatedReference:
+    """`sample_actuated`'s loop over the instants t (N,), task_at(k) -> (x, xd, xdd) of instant k."""
     from . import kinematics as K
 
-    t = _times(times)
     n = len(t)
     X, Xd, Xdd = (np.empty((n, robot.n_task)) for _ in range(3))
     Qa, Va, Aa = (np.empty((n, robot.n_act)) for _ in range(3))
@@ -245,7 +278,7 @@ def sample_actuated(robot, rd, traj, times, q_guess=None) -> ActuatedReference:
     guess = q_guess
     for k, tk in enumerate(t):
         try:
-            x, xd, xdd = traj(float(tk))
+            x, xd, xdd = task_at(k)
             _, q = K.inverse_kinematics(robot, rd, x, q_guess=guess)
             v = K.task_to_joint_velocity(robot, rd, q, xd)
             a = K.task_to_joint_acceleration(robot, rd, q, v, xdd)

@@ -13,6 +13,7 @@ trajectories:
   helix: {factory: "parallel_dyn.cases.gough_stewart.trajectories:helix"}
 closed_forms:
   inverse_kinematics: "parallel_dyn.cases.gough_stewart.analytic:leg_lengths"
+  batch: "parallel_dyn.cases.gough_stewart.analytic:batch_solver"  # whole trajectories at once (parallel_dyn.batch)
 experiments:
   gough-stewart-id:
     module: parallel_dyn.cases.gough_stewart.id_experiment

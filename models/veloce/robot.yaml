@@ -15,6 +15,7 @@ trajectories:
 closed_forms:
   inverse_kinematics: "parallel_dyn.cases.veloce.analytic:inverse_kinematics"
   forward_kinematics: "parallel_dyn.cases.veloce.analytic:forward_kinematics"
+  batch: "parallel_dyn.cases.veloce.analytic:batch_solver"  # whole trajectories at once (parallel_dyn.batch)
 experiments:
   veloce-l1:
     module: parallel_dyn.cases.veloce.l1_experiment

@@ -1,16 +1,37 @@
 """Discrete filters and projection operators used by the adaptive controllers.
 
 - `LowPassFilter`: a SISO transfer function num(s)/den(s), discretised exactly by zero-order hold
-  (scipy.signal.cont2discrete, once at construction) and applied independently to n channels.
+  (`zoh_state_space`, once at construction) and applied independently to n channels.
 - `proj`, `proj_box`: the Hovakimyan-Cao projection operator (spec 01 §8) and its per-component form;
   `proj_update` is the forward-Euler estimate update used by the L1 controllers.
 """
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
+
+
+def zoh_state_space(num, den, dt):
+    """(Ad, Bd, Cd, Dd) of num(s)/den(s) in controllable canonical form, discretised by zero-order hold
+    at period dt [s]: scipy.signal.tf2ss then cont2discrete(method="zoh"), the same arithmetic (a test
+    checks they are bitwise equal) with scipy.linalg.expm only, whose import costs a fraction of
+    scipy.signal's (about 1 s of CPU at every command's start here)."""
+    from scipy.linalg import expm
+    num, den = np.asarray(num, float) / den[0], np.asarray(den, float) / den[0]
+    K = len(den)
+    num = np.concatenate([np.zeros(K - len(num)), num])
+    D = np.array([[num[0]]])
+    if K == 1:  # a pure gain: one idle state, as tf2ss gives
+        A, B, C = np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1))
+    else:
+        A = np.vstack([-den[None, 1:], np.eye(K - 2, K - 1)])
+        B = np.eye(K - 1, 1)
+        C = num[None, 1:] - np.outer(num[:1], den[1:])
+    n = A.shape[0]
+    em = np.vstack([np.hstack([A, B]), np.zeros((1, n + 1))])
+    ms = expm(dt * em)[:n, :]
+    return ms[:, :n], ms[:, n:], C, D
 
 
 class LowPassFilter:
@@ -42,8 +63,7 @@ class LowPassFilter:
             raise InputError(f"filter: dt must be > 0, got {dt!r}")
         self.num, self.den, self.n, self.dt = num, den, int(n), float(dt)
         self.poles = poles
-        A, B, C, D = signal.tf2ss(num, den)
-        Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, C, D), dt, method="zoh")
+        Ad, Bd, Cd, Dd = zoh_state_space(num, den, dt)
         self.Ad = np.ascontiguousarray(Ad)
         self.Bd = np.ascontiguousarray(Bd[:, 0])
         self.Cd = np.ascontiguousarray(Cd[0, :])

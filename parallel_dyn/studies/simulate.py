@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import controllers as ctl, kinematics, metrics, registry, simulation as S, trajectories
+from .. import batch, controllers as ctl, kinematics, metrics, registry, simulation as S
 from ..errors import InputError
-from ..nominal import ClosedChainModel, feedforward
+from ..nominal import ClosedChainModel
 from ..robot import load
 
 
@@ -27,13 +27,13 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
     traj = entry.trajectory(trajectory)
     duration = traj.duration if duration is None else float(duration)
     times = np.arange(control_periods(duration, dt)) * dt
-    ref = trajectories.sample_actuated(plant, plant.create_data(), traj, times)
+    ref = batch.actuated_reference(plant, traj, times)  # the robot's closed forms where it has them
     cls = ctl.get(controller)
     model = None
     if cls.needs_model:
         model = ClosedChainModel(load(entry.nominal))
         if getattr(cls, "feedforward", False):  # depends on the reference only: compute it once
-            ref.tau_ff = feedforward(model, ref)
+            ref.tau_ff = batch.feedforward(model, ref)
     c = ctl.create(controller, params, plant.n_act, dt, model)
     # integrate at <= 0.125 ms whatever the control period (the step the book robots' studies
     # validated: halving it changes their IAE/RMS by < 1 %)

@@ -180,3 +180,253 @@ def J_q_dot(x, xd, p=None):
         Jxd[i, :, 3:] = -skew(Rd_dot) @ E - skew(Rd[i]) @ Ed
     Jid = np.linalg.solve(A, Jxd - Ad @ Ji)
     return _stack(Jid)
+
+
+# --- whole trajectories at once: closed-form IK, maps and inverse dynamics of N poses ------------------------
+def _index_error(cls, k, msg):
+    """An error of class `cls` carrying the index `k` of the failing sample (read by parallel_dyn.batch)."""
+    e = cls(msg)
+    e.index = int(k)
+    return e
+
+
+def _cross(a, b):
+    """a x b over the last axis (faster than np.cross for small stacked vectors)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def _dot(a, b):
+    return np.einsum("...k,...k->...", a, b)
+
+
+def _rotations(psi):
+    """R (N,3,3) = Rz Ry Rx of roll-pitch-yaw rows psi (N,3), and E (N,3,3) of omega = E psid (eq 29)."""
+    a, b, g = psi.T
+    ca, sa, cb, sb, cg, sg = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(g), np.sin(g)
+    z = np.zeros_like(a)
+    R = np.stack([cg * cb, cg * sb * sa - sg * ca, sg * sa + cg * sb * ca,
+                  sg * cb, cg * ca + sg * sb * sa, sg * sb * ca - cg * sa,
+                  -sb, cb * sa, cb * ca], axis=-1).reshape(-1, 3, 3)
+    E = np.stack([cg * cb, -sg, z, sg * cb, cg, z, -sb, z, z + 1.0], axis=-1).reshape(-1, 3, 3)
+    return R, E
+
+
+def _E_dot_psid(psi, psid):
+    """dE/dt psid (N,3): the rate map's derivative along psid applied to psid."""
+    _, b, g = psi.T
+    _, bd, gd = psid.T
+    cb, sb, cg, sg = np.cos(b), np.sin(b), np.cos(g), np.sin(g)
+    ad = psid[:, 0]
+    return np.stack([(-sg * cb * gd - cg * sb * bd) * ad - cg * gd * bd,
+                     (cg * cb * gd - sg * sb * bd) * ad - sg * gd * bd,
+                     -cb * bd * ad], axis=-1)
+
+
+def quaternions_rpy(psi):
+    """Unit quaternions (N,4) as (x, y, z, w), Pinocchio's coefficient order, of R = Rz Ry Rx (psi (N,3) [rad])."""
+    h = 0.5 * np.asarray(psi, float)
+    ca, sa = np.cos(h[:, 0]), np.sin(h[:, 0])
+    cb, sb = np.cos(h[:, 1]), np.sin(h[:, 1])
+    cg, sg = np.cos(h[:, 2]), np.sin(h[:, 2])
+    return np.stack([sa * cb * cg - ca * sb * sg, ca * sb * cg + sa * cb * sg,
+                     ca * cb * sg - sa * sb * cg, ca * cb * cg + sa * sb * sg], axis=-1)
+
+
+def leg_motion(X, Xd, Xdd, a, d):
+    """Joint motion of every leg along N platform motions: X, Xd, Xdd (N,6) (pose [m, rad], rpy rates) with
+    base points a (6,3) and platform points d (6,3). Returns a dict of (N,6) arrays l, theta, phi and their
+    first and second time derivatives (ld, thd, phd, ldd, thdd, phdd), the unit vectors u, u_t = e_z x u,
+    u_p (N,6,3), and the platform's R, omega, alpha, R d_i. Leg vector L = l u(theta, phi) (eq 18); its
+    rates are projected on the orthogonal u, u_t, u_p (|u_t| = cos phi), so no 3 x 3 solve is needed.
+    Raises SingularityError (carrying the sample index) where a leg is vertical."""
+    R, E = _rotations(X[:, 3:])
+    w = np.einsum("nij,nj->ni", E, Xd[:, 3:])
+    al = np.einsum("nij,nj->ni", E, Xdd[:, 3:]) + _E_dot_psid(X[:, 3:], Xd[:, 3:])
+    rho = np.einsum("ij,nkj->nik", d, R)  # R d_i (N,6,3)
+    W, Al = w[:, None, :], al[:, None, :]
+    L = X[:, None, :3] + rho - a
+    Ld = Xd[:, None, :3] + _cross(W, rho)
+    Ldd = Xdd[:, None, :3] + _cross(Al, rho) + _cross(W, _cross(W, rho))
+    l = np.sqrt(_dot(L, L))
+    th, ph = np.arctan2(L[..., 1], L[..., 0]), np.arctan2(L[..., 2], np.hypot(L[..., 0], L[..., 1]))
+    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ph), np.sin(ph)
+    bad = np.argwhere(np.abs(cp) < SINGULAR_COS_PHI)
+    if bad.size:
+        k, i = bad[0]
+        raise _index_error(SingularityError, k, f"pose {k}: leg {i + 1}: cos(phi) = {cp[k, i]:.3g}, the leg is "
+                                                "vertical and its U-joint azimuth theta is undefined (det J_q_i = 0)")
+    z = np.zeros_like(ct)
+    u = np.stack([ct * cp, st * cp, sp], axis=-1)
+    ut = np.stack([-st * cp, ct * cp, z], axis=-1)
+    up = np.stack([-ct * sp, -st * sp, cp], axis=-1)
+    lc2 = l * cp * cp
+    ld, thd, phd = _dot(u, Ld), _dot(ut, Ld) / lc2, _dot(up, Ld) / l
+    utt = np.stack([-ct * cp, -st * cp, z], axis=-1)
+    utp = np.stack([st * sp, -ct * sp, z], axis=-1)
+    h = (2 * ld[..., None] * (thd[..., None] * ut + phd[..., None] * up)
+         + l[..., None] * (thd[..., None] ** 2 * utt + 2 * (thd * phd)[..., None] * utp - phd[..., None] ** 2 * u))
+    r = Ldd - h
+    return dict(l=l, theta=th, phi=ph, ld=ld, thd=thd, phd=phd, ldd=_dot(u, r), thdd=_dot(ut, r) / lc2,
+                phdd=_dot(up, r) / l, u=u, ut=ut, up=up, trig=(ct, st, cp, sp), R=R, omega=w, alpha=al, rho=rho)
+
+
+class LegModel:
+    """The Newton-Euler inverse dynamics of the 6-UPS platform over N samples at once, with every number
+    read from a Pinocchio model of the same topology (`from_robot`: base points a_i, platform points d_i,
+    the masses, centres of mass and inertias of the yaw link, cylinder, rod and platform, gravity), so it
+    holds for any such model, not only Table 1's.
+
+    Per leg (U joint theta about z then phi about -y, prismatic l along the leg, S joint at the rod's
+    origin): the generalised inertial forces Q_theta = e_z . M_a, Q_phi = e_phi . M_a (moments about the
+    base point a_i of the bodies each joint carries), Q_l = u . F_rod. With f_i the S-joint force of the
+    platform on rod i, the two U-joint equations fix its part normal to the leg,
+    f_perp = (Q_phi u_p + Q_theta u_t / cos^2 phi) / l; the platform's six Newton-Euler equations then give
+    the six axial parts f_par (one 6 x 6 solve a sample, columns the legs' Plücker lines), and the leg
+    force is tau_i = Q_l - f_par."""
+
+    def __init__(self, a, d, bodies, platform, gravity):
+        self.a, self.d = np.asarray(a, float), np.asarray(d, float)
+        self.bodies = bodies  # {"yaw"|"cyl"|"rod": (m (6,), lever (6,3), I (6,3,3))}
+        self.platform = platform  # (m, lever (3,), I (3,3))
+        self.g = np.asarray(gravity, float)
+
+    @classmethod
+    def from_robot(cls, robot):
+        """The model of `robot` if it has this platform's topology (joints leg{i}_theta (about z, on the base),
+        leg{i}_phi (about -y), leg{i}_l (along x), closures leg{i}_S at the rod's origin, a floating platform
+        carrying the task frame, pose task coordinates); else None."""
+        m = robot.model
+        eye = np.eye(3)
+        try:
+            if (tuple(robot.task.coordinates) != ("x", "y", "z", "roll", "pitch", "yaw") or robot.task_joint_indices
+                    or list(robot.actuated_joints) != [f"leg{i}_l" for i in range(1, 7)] or m.njoints != 20
+                    or len(robot.closures) != N_LEGS):
+                return None
+            jp = m.frames[robot.task_frame_id].parentJoint
+            if (m.joints[jp].shortname() != "JointModelFreeFlyer" or m.parents[jp] != 0
+                    or not m.frames[robot.task_frame_id].placement.isIdentity()
+                    or not m.jointPlacements[jp].isIdentity()):
+                return None
+            a, d, bodies = [], [], {"yaw": [], "cyl": [], "rod": []}
+            for i in range(1, 7):
+                jt, jph, jl = (m.getJointId(f"leg{i}_{s}") for s in ("theta", "phi", "l"))
+                ok = (m.joints[jt].shortname() == "JointModelRZ" and m.parents[jt] == 0
+                      and np.allclose(m.jointPlacements[jt].rotation, eye, atol=0)
+                      and m.joints[jph].shortname() == "JointModelRevoluteUnaligned" and m.parents[jph] == jt
+                      and np.array_equal(m.joints[jph].extract().axis, [0.0, -1.0, 0.0])
+                      and m.jointPlacements[jph].isIdentity()
+                      and m.joints[jl].shortname() == "JointModelPX" and m.parents[jl] == jph
+                      and m.jointPlacements[jl].isIdentity())
+                cl = robot.closures[i - 1]
+                rcm = robot.rigid_constraint_models[i - 1]
+                ok = ok and (cl.spec.name == f"leg{i}_S" and cl.spec.type == "spherical" and rcm.joint1_id == jl
+                             and rcm.joint2_id == jp and rcm.joint1_placement.isIdentity()
+                             and cl.rows == slice(3 * (i - 1), 3 * i))
+                if not ok:
+                    return None
+                a.append(m.jointPlacements[jt].translation.copy())
+                d.append(rcm.joint2_placement.translation.copy())
+                for key, j in (("yaw", jt), ("cyl", jph), ("rod", jl)):
+                    I = m.inertias[j]
+                    bodies[key].append((I.mass, I.lever.copy(), I.inertia.copy()))
+        except (IndexError, AttributeError, RuntimeError, ValueError):
+            return None
+        bodies = {k: tuple(np.array([b[n] for b in v]) for n in range(3)) for k, v in bodies.items()}
+        P = m.inertias[jp]
+        return cls(a, d, bodies, (P.mass, P.lever.copy(), P.inertia.copy()), m.gravity.linear.copy())
+
+    def motion(self, X, Xd, Xdd):
+        return leg_motion(X, Xd, Xdd, self.a, self.d)
+
+    def inverse_dynamics(self, X, Xd, Xdd, motion=None):
+        """(tau (N,6) [N] along the legs, f (N,6,3) [N] the S-joint force of the platform on each rod, world
+        frame) for N platform motions (N,6); `motion`: `self.motion(X, Xd, Xdd)` if already computed."""
+        k = self.motion(X, Xd, Xdd) if motion is None else motion
+        u, ut, up = k["u"], k["ut"], k["up"]
+        ct, st, cp, sp = k["trig"]
+        z, one = np.zeros_like(ct), np.ones_like(ct)
+        ez = np.stack([z, z, one], axis=-1)
+        ephi = np.stack([st, -ct, z], axis=-1)
+        thd, phd, thdd, phdd = (k[n][..., None] for n in ("thd", "phd", "thdd", "phdd"))
+        w_yaw, al_yaw = thd * ez, thdd * ez
+        w_leg = w_yaw + phd * ephi
+        al_leg = al_yaw + phdd * ephi + phd * thd * np.stack([ct, st, z], axis=-1)
+        R_yaw = np.stack([ct, -st, z, st, ct, z, z, z, one], axis=-1).reshape(ct.shape + (3, 3))
+        R_leg = np.stack([u, -ephi, up], axis=-1)  # Rz(theta) Ry(-phi): columns u, -e_phi, u_p
+        zero3 = np.zeros_like(u)
+        _, M_yaw = self._wrench("yaw", R_yaw, w_yaw, al_yaw, zero3, zero3)
+        _, M_cyl = self._wrench("cyl", R_leg, w_leg, al_leg, zero3, zero3)
+        l, ld, ldd = k["l"][..., None], k["ld"][..., None], k["ldd"][..., None]
+        rod_origin = l * u
+        acc_rod = ldd * u + 2 * ld * _cross(w_leg, u) + _cross(al_leg, rod_origin) + _cross(w_leg, _cross(w_leg, rod_origin))
+        F_rod, M_rod = self._wrench("rod", R_leg, w_leg, al_leg, acc_rod, rod_origin)
+        M_leg = M_cyl + M_rod
+        Q_th = _dot(ez, M_leg + M_yaw)
+        Q_ph = _dot(ephi, M_leg)
+        Q_l = _dot(u, F_rod)
+        f_perp = (Q_ph[..., None] * up + (Q_th / (cp * cp))[..., None] * ut) / l
+        # the platform: F_p = -sum f_i, N_p = -sum (rho_i - r_c) x f_i about its centre of mass
+        mp, lever, Ip = self.platform
+        R, w, al = k["R"], k["omega"], k["alpha"]
+        rc = R @ lever
+        acc_c = Xdd[:, :3] + _cross(al, rc) + _cross(w, _cross(w, rc))
+        Fp = mp * (acc_c - self.g)
+        Iw = R @ Ip @ np.swapaxes(R, -1, -2)
+        Np = np.einsum("nij,nj->ni", Iw, al) + _cross(w, np.einsum("nij,nj->ni", Iw, w))
+        arm = k["rho"] - rc[:, None, :]
+        A = np.concatenate([u, _cross(arm, u)], axis=-1)  # (N, 6 legs, 6)
+        rhs = -np.concatenate([Fp + f_perp.sum(axis=1), Np + _cross(arm, f_perp).sum(axis=1)], axis=-1)
+        f_par = np.linalg.solve(np.swapaxes(A, -1, -2), rhs[..., None])[..., 0]
+        return Q_l - f_par, f_perp + f_par[..., None] * u, R_leg
+
+    def _wrench(self, key, Rb, w, al, acc_origin, r_origin):
+        """Inertial force F = m (a_c - g) and moment about the leg's base point, r_c x F + I_w alpha + w x I_w w,
+        of body `key` of every leg (rotation Rb, angular velocity and acceleration w, al; its frame origin at
+        r_origin from the base point, accelerating at acc_origin apart from the rotation's part)."""
+        m, lever, I = self.bodies[key]
+        rc_local = (Rb @ lever[:, :, None])[..., 0]
+        rc = r_origin + rc_local
+        ac = acc_origin + _cross(al, rc_local) + _cross(w, _cross(w, rc_local))
+        F = m[:, None] * (ac - self.g)
+        Iw = Rb @ I @ np.swapaxes(Rb, -1, -2)
+        return F, _cross(rc, F) + (Iw @ al[..., None])[..., 0] + _cross(w, (Iw @ w[..., None])[..., 0])
+
+
+class BatchSolver:
+    """The registered closed forms of whole trajectories (robot.yaml `closed_forms.batch`, protocol
+    `parallel_dyn.batch.BatchSolver`) of a robot with this platform's topology: leg IK and joint rates in
+    closed form, inverse dynamics by `LegModel`, full Pinocchio configurations."""
+
+    def __init__(self, robot, legs: LegModel):
+        self.legs, self.nq = legs, robot.nq
+        self.iq = {s: np.array([robot.joint_q_index(f"leg{i}_{s}") for i in range(1, 7)]) for s in ("theta", "phi", "l")}
+        jp = robot.model.frames[robot.task_frame_id].parentJoint
+        self.iq_platform = robot.model.joints[jp].idx_q
+
+    def _configurations(self, X, k):
+        q = np.empty((len(X), self.nq))
+        for s, key in (("theta", "theta"), ("phi", "phi"), ("l", "l")):
+            q[:, self.iq[s]] = k[key]
+        i = self.iq_platform
+        q[:, i:i + 3] = X[:, :3]
+        q[:, i + 3:i + 7] = quaternions_rpy(X[:, 3:])
+        return q
+
+    def actuated_reference(self, X, Xd, Xdd):
+        k = self.legs.motion(X, Xd, Xdd)
+        return k["l"], k["ld"], k["ldd"], self._configurations(X, k)
+
+    def inverse_dynamics(self, X, Xd, Xdd):
+        k = self.legs.motion(X, Xd, Xdd)
+        tau, f, R_leg = self.legs.inverse_dynamics(X, Xd, Xdd, motion=k)
+        # lam: the closure's force on the platform (-f), in the rod's anchor frame (R_leg)
+        lam = -np.einsum("nlji,nlj->nli", R_leg, f).reshape(len(X), 3 * N_LEGS)
+        return k["l"], k["ld"], k["ldd"], tau, lam, self._configurations(X, k)
+
+
+def batch_solver(robot):
+    """`BatchSolver` of `robot`, or None when it is not a 6-UPS platform of this topology (`LegModel.from_robot`)."""
+    legs = LegModel.from_robot(robot)
+    return None if legs is None else BatchSolver(robot, legs)

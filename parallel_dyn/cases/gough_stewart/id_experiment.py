@@ -20,7 +20,7 @@ GS_TOL = 0.05  # N
 
 def section(ctx: Context) -> Section:
     """The report's section: leg forces along both trajectories against the spec's ranges, Figs. 6-7."""
-    from ... import dynamics, trajectories
+    from ... import batch, trajectories
     from ...plots import pyplot
     from ...robot import load
 
@@ -29,7 +29,9 @@ def section(ctx: Context) -> Section:
     samples = 421 if ctx.full else 211
     parts = [ctx.para(
         "Actuator (leg) forces of the 6-UPS Tsai benchmark along the two validation trajectories, from "
-        "dynamics.inverse_dynamics_task (null-space projection of Pinocchio's RNEA on the cut tree). The book's "
+        "parallel_dyn.batch.inverse_dynamics (the platform's registered closed form, a Newton-Euler model of the legs "
+        "read from the Pinocchio model, equal to dynamics.inverse_dynamics_task's null-space projection of RNEA on "
+        "the cut tree to 1e-12 N, a test checks it). The book's "
         "Figs. 6-7 give only curves on 0-18 N and 4-11 N axes; the reference numbers are the spec's derived "
         f"per-leg ranges (an independent Newton-Euler + virtual-work model), tolerance ±{GS_TOL} N.")]
     summary, motion = {}, None
@@ -37,12 +39,8 @@ def section(ctx: Context) -> Section:
     for k_traj, (tname, spec) in enumerate(GS_SPEC.items()):
         traj = trajectories.get("gough_stewart", tname)
         ts = traj.times(samples)
-        tau, Q, q = np.empty((len(ts), robot.n_act)), np.empty((len(ts), robot.nq)), None
-        for k, t in enumerate(ts):
-            res = dynamics.inverse_dynamics_task(robot, rd, *traj(t), q_guess=q)
-            tau[k], Q[k], q = res.tau_a, res.q, res.q
-            if ctx.progress and (k % 50 == 0 or k == len(ts) - 1):
-                ctx.progress(f"gough-stewart {tname}", k + 1, len(ts))
+        res = batch.inverse_dynamics(robot, traj, ts, rd=rd)  # all samples at once (closed form)
+        tau, Q = res.tau_a, res.q
         if motion is None:
             motion = (ts, Q, np.array([traj(t)[0][:3] for t in ts]))
         np.savetxt(ctx.out_dir / f"forces_{tname}.csv", np.column_stack([ts, tau]), delimiter=",",

@@ -132,12 +132,12 @@ def _inverse_kinematics(X, p, label):
         k = bad[0]
         which = ", ".join(f"chain {i + 1} (discriminant 4(x_C^2+z_C^2)L^2 - S^2 = {D[k, i]:.6g} m^4 < 0)"
                           for i in np.flatnonzero(D[k] < 0))
-        raise UnreachablePoseError(f"{where(k)}X={X[k].tolist()} is out of reach of {which}")
+        raise _index_error(UnreachablePoseError, k, f"{where(k)}X={X[k].tolist()} is out of reach of {which}")
     flat = np.argwhere(np.abs(zc) <= 1e-12 * L)
     if flat.size:
         k, i = flat[0]
-        raise UnreachablePoseError(
-            f"{where(k)}chain {i + 1}: C_i lies in the actuator plane (z_C = {zc[k, i]:.3g} m); both elbow "
+        raise _index_error(
+            UnreachablePoseError, k, f"{where(k)}chain {i + 1}: C_i lies in the actuator plane (z_C = {zc[k, i]:.3g} m); both elbow "
             "solutions have the same x_B, so the larger-root (elbow-outward) rule is undefined")
     root, sgn = np.sqrt(D), np.sign(zc)
     xb = (S * xc + sgn * zc * root) / (2 * rho2)
@@ -163,7 +163,7 @@ def forward_kinematics(q, X0, p=None, tol=1e-12, max_iter=20):
         Jx, jq, *_ = _jx_jq(qX, X, p)
         X = X + np.linalg.solve(Jx / jq[..., None], dq[..., None])[..., 0]  # J^-1 = J_q^-1 J_x (eq 15)
     k = int(np.argmax(np.abs(dq).max(axis=1)))
-    raise ClosureError(f"forward kinematics, pose {k}: |IK(X) - q| = {np.abs(dq[k]).max():.3g} rad after {max_iter} "
+    raise _index_error(ClosureError, k, f"forward kinematics, pose {k}: |IK(X) - q| = {np.abs(dq[k]).max():.3g} rad after {max_iter} "
                        f"Newton steps from X0 = {np.atleast_2d(X0)[k].tolist()} (q = {q[k].tolist()})")
 
 
@@ -360,3 +360,113 @@ def actuated_reference(X, Xd, Xdd, p=None):
     qd = Jinv @ np.asarray(Xd, float)
     qdd = Jinv @ (np.asarray(Xdd, float) - jacobian_dot(q, qd, X, Xd, p) @ qd)
     return q, qd, qdd
+
+
+# --- whole trajectories at once (stacked (N, 4) arrays) ---------------------------------------------------
+def _index_error(cls, k, msg):
+    """An error of class `cls` carrying the index `k` of the failing sample (read by parallel_dyn.batch)."""
+    e = cls(msg)
+    e.index = int(k)
+    return e
+
+
+def _stacked_maps(q, X, p):
+    """J_x (N,4,4), J_q's diagonal (N,4) and the chain vectors t, s, w (N,4,3) of stacked (q, X); a serial
+    singularity raises SingularityError carrying the pose's index."""
+    t, s, w, ws = _chain_vectors(q, X, p)
+    bad = np.flatnonzero((np.abs(ws) < SERIAL_TOL).any(axis=1))
+    if bad.size:
+        k = bad[0]
+        i = int(np.argmin(np.abs(ws[k])))
+        raise _index_error(SingularityError, k, f"pose {k}: serial (type-I) singularity at chain {i + 1}: "
+                                                f"w_i^T s_i = {ws[k, i]:.3g}")
+    return _rows_times_dC(s, p), p["L"] * ws, t, s, w
+
+
+def _rows_times_dC(s, p):
+    """Rows s_i^T dC_i/dX (..., 4, 4) of (..., 4, 3) vectors s_i: [s_i, delta_i c s_iz] (dC_i/dX = [I3 | delta_i c e_z])."""
+    out = np.empty(s.shape[:-1] + (4,))
+    out[..., :3] = s
+    out[..., 3] = screw_ratio(p) * LOWER * s[..., 2]
+    return out
+
+
+def _stacked_rates(q, qd, Xd, t, s, w, p):
+    """The time derivatives of J_x's rows and of J_q's diagonal, (N,4,4) and (N,4), along (qd, Xd)."""
+    Cd = np.repeat(Xd[:, None, :3], N_CHAINS, axis=1)  # dC_i/dX Xd
+    Cd[..., 2] += screw_ratio(p) * LOWER * Xd[:, 3:4]
+    sd = (Cd - p["L"] * qd[..., None] * w) / p["l"]
+    wd = -qd[..., None] * t
+    jqd = p["L"] * (np.sum(wd * s, axis=-1) + np.sum(w * sd, axis=-1))
+    return _rows_times_dC(sd, p), jqd
+
+
+def _check_parallel_stacked(Jx, p):
+    """`_check_parallel` of stacked J_x (N,4,4), with an SVD only where it can fail: the scaled rows have
+    norms in [1, sqrt 2] (s_i unit), so sigma_max <= sqrt 6 and |det| / prod |row_i| <= 36 sigma_min/sigma_max;
+    a ratio below PARALLEL_TOL needs |det| / prod |row_i| below 36 PARALLEL_TOL."""
+    Js = Jx * np.array([1.0, 1.0, 1.0, 1.0 / screw_ratio(p)])
+    hadamard = np.abs(np.linalg.det(Js)) / np.prod(np.linalg.norm(Js, axis=-1), axis=-1)
+    for k in np.flatnonzero(hadamard < 36 * PARALLEL_TOL * 10):
+        sv = np.linalg.svd(Js[k], compute_uv=False)
+        if sv[-1] < PARALLEL_TOL * sv[0]:
+            raise _index_error(SingularityError, k, f"pose {k}: parallel (type-II) singularity: J_x is rank "
+                                                    f"deficient (sigma_min/sigma_max = {sv[-1] / sv[0]:.3g})")
+
+
+def actuated_references(X, Xd, Xdd, p=None):
+    """`actuated_reference` of N task samples at once: X, Xd, Xdd (N, 4) -> q, qd, qdd (N, 4) [rad, rad/s,
+    rad/s^2]. From J_x Xd = J_q qd (J_q diagonal) and its time derivative,
+    qdd = (J_x Xdd + Jd_x Xd - Jd_q qd) / J_q (no inverse of J_x is formed). Errors (out of reach, serial or
+    parallel singularity) name the first failing pose and carry its index (`error.index`)."""
+    p = _params(p)
+    X, Xd, Xdd = (np.asarray(a, float) for a in (X, Xd, Xdd))
+    q = _inverse_kinematics(X, p, "pose")
+    Jx, jq, t, s, w = _stacked_maps(q, X, p)
+    _check_parallel_stacked(Jx, p)
+    qd = np.einsum("nij,nj->ni", Jx, Xd) / jq
+    Jxd, jqd = _stacked_rates(q, qd, Xd, t, s, w, p)
+    qdd = (np.einsum("nij,nj->ni", Jx, Xdd) + np.einsum("nij,nj->ni", Jxd, Xd) - jqd * qd) / jq
+    return q, qd, qdd
+
+
+def simplified_inverse_dynamics(q, qd, qdd, X, p=None, r_Ga=None, I_a=None):
+    """The book's simplified model (eq 28, `simplified_model`) along N samples at once: Gamma (N, 4) [N m] =
+    M qdd + C qd + G, q, qd, qdd (N, 4) the actuated motion and X (N, 4) the matching plate poses. Written as
+    Gamma = I_a qdd + J^T (M_p (Xdd + g e_z)) + m r_Ga g cos q, with Xdd = J qdd + Jd qd =
+    J_x^-1 (J_q qdd + Jd_q qd - Jd_x Xd) and J^T = J_q J_x^-T: two 4 x 4 solves a sample, no J or Jd formed."""
+    p = _params(p)
+    q, qd, qdd, X = (np.asarray(a, float) for a in (q, qd, qdd, X))
+    Jx, jq, t, s, w = _stacked_maps(q, X, p)
+    _check_parallel_stacked(Jx, p)
+    Xd = np.linalg.solve(Jx, (jq * qd)[..., None])[..., 0]
+    Jxd, jqd = _stacked_rates(q, qd, Xd, t, s, w, p)
+    Xdd = np.linalg.solve(Jx, (jq * qdd + jqd * qd - np.einsum("nij,nj->ni", Jxd, Xd))[..., None])[..., 0]
+    Xdd[:, 2] += p["g"]
+    y = Xdd @ platform_mass_matrix(p)  # M_p symmetric
+    Jt_y = jq * np.linalg.solve(np.swapaxes(Jx, -1, -2), y[..., None])[..., 0]
+    return np.einsum("ij,nj->ni", arm_inertia(p, I_a), qdd) + Jt_y + arm_mass_moment(p, r_Ga) * p["g"] * np.cos(q)
+
+
+class BatchSolver:
+    """The registered closed forms of whole trajectories (robot.yaml `closed_forms.batch`, protocol
+    `parallel_dyn.batch.BatchSolver`): the actuated reference (eqs 6-21) and, for a model of the book's
+    Assumption 2, its inverse dynamics (eq 28) at actuated states, plate poses by `forward_kinematics`.
+    parallel_dyn.batch uses each only where it reproduces the general solver on the robot at hand (the
+    full-mass plant is not Assumption 2's model: its dynamics stay with the general solver)."""
+
+    def __init__(self, p=None):
+        self.p = _params(p)
+
+    def actuated_reference(self, X, Xd, Xdd):
+        return (*actuated_references(X, Xd, Xdd, self.p), None)
+
+    def actuated_dynamics(self, qa, va, aa, X_guess):
+        X = forward_kinematics(qa, X_guess, self.p)
+        return simplified_inverse_dynamics(qa, va, aa, X, self.p)
+
+
+def batch_solver(robot):
+    """`BatchSolver` with the book's parameters for a robot with the Veloce's four actuators and task
+    coordinates x, y, z, s; else None."""
+    return BatchSolver() if (robot.n_act, robot.n_task) == (4, 4) else None

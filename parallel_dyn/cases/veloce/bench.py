@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import benchmark, controllers as ctl, simulation as S, trajectories
+from ... import batch, benchmark, controllers as ctl, simulation as S, trajectories
 from ...robot import load
 from . import l1_study
 from .feedforward import book_feedforward
@@ -28,7 +28,7 @@ def rtf(duration: float = 1.0, bare_calls_us: float | None = None, repeat: int =
     robot = load("veloce")
     dt = 1e-4
     times = np.arange(int(round(duration / dt))) * dt
-    ref = trajectories.sample_actuated(robot, robot.create_data(), trajectories.get("veloce", "pick-and-place"), times)
+    ref = batch.actuated_reference(robot, trajectories.get("veloce", "pick-and-place"), times)
     ref.tau_ff = book_feedforward(ref)
     opts = l1_study.plant_options(robot, l1_study.PlantSetup(), dt)
     out = {}

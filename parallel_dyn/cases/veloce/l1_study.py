@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ... import controllers as ctl, kinematics, metrics, registry, simulation as S, trajectories
+from ... import batch, controllers as ctl, kinematics, metrics, registry, simulation as S
 from ...errors import InputError
 from ...params import load_params
 from . import analytic
@@ -102,7 +102,7 @@ def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
         raise InputError(f"veloce-l1: duration must be at least two control periods ({2 * dt:g} s) and finite, "
                          f"got {setup.duration}")
     times = np.arange(int(round(duration / dt))) * dt
-    ref = trajectories.sample_actuated(robot, robot.create_data(), traj, times)
+    ref = batch.actuated_reference(robot, traj, times)
     ref.tau_ff = book_feedforward(ref, book_p)
     opts = plant_options(robot, setup, dt)
     logs, out = {}, {}
