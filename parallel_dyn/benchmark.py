@@ -18,6 +18,19 @@ def _median_us(fn, repeat, number=None):
     return 1e6 * float(np.median(times)) / number
 
 
+def per_sample_us(fn, n: int, repeat: int = 1) -> tuple[float, float]:
+    """(wall, CPU) time of fn() per sample [us], fn processing n samples; the best of `repeat` calls each.
+    The CPU time (this process's, time.process_time) does not count what other processes take from the
+    machine's cores; the wall time does."""
+    import time
+    wall = cpu = float("inf")
+    for _ in range(repeat):
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall, cpu = min(wall, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+    return 1e6 * wall / n, 1e6 * cpu / n
+
+
 def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
     """Median wall times [us] for one robot at its home configuration."""
     r = load(name)

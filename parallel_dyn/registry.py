@@ -20,6 +20,9 @@ Closed forms are optional solvers that the general numerical ones must agree wit
 it): `inverse_kinematics(x) -> qa`, the task pose x (n_task,) in task units to the actuated positions
 (n_act,) in the robot's actuated order [rad or m], raising UnreachablePoseError out of reach;
 `forward_kinematics(qa, x0) -> x`, the pose near the guess x0 (both may be stacked (N, ...) arrays).
+`batch(robot) -> solver or None`: whole trajectories at once for that robot object (`batch.BatchSolver`:
+stacked references, inverse dynamics, feed-forward), used by parallel_dyn.batch where it reproduces the
+general solver on the robot.
 
 The control period and the controllers' nominal model are parameters (`control_period` [s] and
 `nominal_model` in params.yaml, with their sources). A variant inherits its base's workspace,

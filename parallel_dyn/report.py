@@ -12,6 +12,10 @@ title: ...}}`, see `registry`) and give that module
                        summary={...})        # summary: JSON-able numbers for report.json
 
 ctx.full says whether to run the book-sized study; ctx.duration overrides the simulated duration [s].
+
+After the experiments, `reproduce all` adds the robot-generic performance section (`performance_section`,
+name "performance"): whole-trajectory cost against the number of samples, measured for every registered
+plant, and the study wall time against runs and workers from the committed bench results.
 """
 from __future__ import annotations
 
@@ -129,8 +133,10 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     """
     from . import __version__
 
-    chosen = (list(registry.experiments().values()) if experiments is None
-              else [registry.experiment(n) for n in experiments])
+    names = None if experiments is None else [n for n in experiments if registry.normalize_name(n) != PERFORMANCE]
+    chosen = (list(registry.experiments().values()) if names is None else [registry.experiment(n) for n in names])
+    if experiments is None or len(names) < len(experiments):
+        chosen.append(_Performance())
     durations = {registry.normalize_name(k): v for k, v in (durations or {}).items()}
     root = Path(out_dir)
     root.mkdir(parents=True, exist_ok=True)
@@ -174,6 +180,132 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     index = root / "index.html"
     index.write_text(page, encoding="utf-8")
     return index
+
+
+# --- the performance section ---------------------------------------------------------------------------------
+PERFORMANCE = "performance"
+BENCH_RESULTS = "performance/bench.json"  # under results/: `parallel-dyn bench --json --study-scaling R` output
+
+
+class _Performance:
+    """The performance section in the place of a registered experiment."""
+
+    name = PERFORMANCE
+    title = "Performance: whole trajectories at once, and how the cost grows"
+
+    def load(self):
+        return self
+
+    @staticmethod
+    def section(ctx):
+        return performance_section(ctx)
+
+
+def trajectory_cost(robot, traj, sizes, general_samples=20) -> dict:
+    """CPU time per sample [us] of `batch.actuated_reference` and `batch.inverse_dynamics` along `traj`
+    sampled at each of `sizes` instants over its duration, where the robot's closed form applies (else at
+    `general_samples` only: the general path's cost per sample does not depend on the count), and of the
+    general path at `general_samples`: {kind: {"method", "sizes": {n: us}, "general_us"}}."""
+    from . import batch
+    from .benchmark import per_sample_us
+    fns = {"actuated_reference": batch.actuated_reference, "inverse_dynamics": batch.inverse_dynamics}
+    status = batch.closed_form_status(robot)
+    out = {}
+    for kind, fn in fns.items():
+        ts = np.linspace(0.0, traj.duration, general_samples)
+        row = {"method": status[kind], "general_us": per_sample_us(lambda: fn(robot, traj, ts, method="general"),
+                                                                   general_samples)[1], "sizes": {}}
+        if status[kind] == "closed form":
+            for n in sizes:
+                ts = np.linspace(0.0, traj.duration, n)
+                row["sizes"][str(n)] = per_sample_us(lambda: fn(robot, traj, ts), n, 3 if n <= 10_000 else 1)[1]
+        out[kind] = row
+    return out
+
+
+def _study_points(bench: dict) -> dict:
+    """{workers: [(runs, wall s)]} from any entries of a bench result shaped {"runs", "workers": {w: {"wall_s"}}}
+    (also nested under "by_runs")."""
+    points = {}
+
+    def visit(d):
+        if isinstance(d, dict) and "runs" in d and isinstance(d.get("workers"), dict):
+            for w, v in d["workers"].items():
+                points.setdefault(int(w), []).append((int(d["runs"]), float(v["wall_s"])))
+        elif isinstance(d, dict):
+            for v in d.values():
+                visit(v)
+    visit(bench)
+    return {w: sorted(p) for w, p in sorted(points.items())}
+
+
+def performance_section(ctx: Context) -> Section:
+    """Per-sample cost of whole-trajectory references and inverse dynamics against the number of samples,
+    for every registered plant along its first registered trajectory (closed forms where they apply,
+    parallel_dyn.batch; the general path for comparison), and the study wall time against runs and
+    workers from the committed `parallel-dyn bench` results (results/performance/bench.json)."""
+    from .plots import pyplot
+    sizes = (100, 1_000, 10_000, 100_000) if ctx.full else (100, 1_000, 10_000)
+    costs = {}
+    for entry in registry.entries():
+        if not entry.plant or not entry.trajectory_names():
+            continue
+        name = entry.trajectory_names()[0]
+        costs[entry.name] = {"trajectory": name, **trajectory_cost(entry.load(), entry.trajectory(name), sizes)}
+        if ctx.progress:
+            ctx.progress("performance", len(costs), len(costs))
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.6), dpi=100)
+    rows = []
+    for k, (robot, c) in enumerate(costs.items()):
+        color = f"C{k}"
+        for kind, style in (("actuated_reference", "-"), ("inverse_dynamics", "--")):
+            row = c[kind]
+            label = f"{robot} {kind.replace('_', ' ')}"
+            if row["sizes"]:
+                n = [int(v) for v in row["sizes"]]
+                ax.loglog(n, list(row["sizes"].values()), style, marker="o", color=color, label=f"{label} (closed form)")
+            ax.loglog([sizes[0], sizes[-1]], [row["general_us"]] * 2, style, color=color, alpha=0.35, lw=1,
+                      label=f"{label} (general)" if not row["sizes"] else None)
+            rows.append((robot, c["trajectory"], kind.replace("_", " "), row["method"], f"{row['general_us']:.0f}",
+                         *[f"{row['sizes'][str(n)]:.2f}" if str(n) in row["sizes"] else "-" for n in sizes]))
+    ax.set_xlabel("samples along the trajectory")
+    ax.set_ylabel("CPU time per sample [µs]")
+    ax.set_title("Whole trajectories at once: cost per sample (faint: the general solver, sample by sample)", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    png = ctx.out_dir / "cost_per_sample.png"
+    fig.savefig(png)
+    plt.close(fig)
+    parts = [ctx.para("parallel_dyn.batch computes references (IK, velocity and acceleration maps) and inverse dynamics "
+                      "with closure forces for a whole trajectory at once: with a robot's registered closed forms, "
+                      "vectorised over the samples, where they reproduce the general solver on that robot; else with "
+                      "the general solver sample by sample. CPU time per sample, measured now on this machine."),
+             ctx.table(["robot", "trajectory", "what", "method", "general [µs]", *[f"{n:.0e} samples [µs]" for n in sizes]],
+                       rows, "CPU time per sample"),
+             ctx.figure(png, "Cost per sample against the number of samples (log-log).")]
+    summary = {"cost_per_sample_us": costs}
+    bench_file = registry.results_dir() / BENCH_RESULTS
+    if bench_file.is_file():
+        points = _study_points(json.loads(bench_file.read_text()))
+        if points:
+            fig, ax = plt.subplots(figsize=(6, 4), dpi=100)
+            for w, pts in points.items():
+                ax.plot([r for r, _ in pts], [s for _, s in pts], marker="o", label=f"{w} worker(s)")
+            ax.set_xlabel("runs")
+            ax.set_ylabel("wall time [s]")
+            ax.set_title("Study wall time against runs and workers (committed bench)")
+            ax.grid(True, alpha=0.3)
+            ax.legend()
+            fig.tight_layout()
+            png = ctx.out_dir / "study_wall_time.png"
+            fig.savefig(png)
+            plt.close(fig)
+            parts.append(ctx.figure(png, f"From {BENCH_RESULTS} (`parallel-dyn bench --json --study-scaling R`), "
+                                         "including each Dask cluster's start-up."))
+            summary["study_wall_s"] = {str(w): pts for w, pts in points.items()}
+    return Section("".join(parts), summary)
 
 
 def reproduce_command(out="out/report", full=False, progress=True, out_stream=None) -> int:

@@ -258,7 +258,8 @@ def sample_actuated(robot, rd, traj, times, q_guess=None) -> ActuatedReference:
     round-off), then v = task_to_joint_velocity(q, xd) and a = task_to_joint_acceleration(q, v, xdd)
     (exact Jacobians and drift terms, no finite differences); va, aa are their actuated entries.
     Warm start: q_guess (default rd.q_warm) for the first instant, then the previous solution advanced
-    by v dt + a dt^2 / 2, so each IK is two or three residual evaluations. Silent. Measured on a
+    by v dt + a dt^2 / 2, so each IK is two or three residual evaluations (if that guess fails, as it can
+    with samples far apart, the previous solution itself). Silent. Measured on a
     27-velocity robot with 24 closure rows: about 0.66 ms per sample, 80,000 samples in about 53 s
     (cache the result, e.g. np.savez(..., **vars(ref)), if you need it repeatedly).
     Raises the kinematics errors (unreachable pose, singularity) with the failing instant prepended.
@@ -276,10 +277,17 @@ def _actuated_loop(robot, rd, t, task_at, q_guess=None) -> ActuatedReference:
     Qa, Va, Aa = (np.empty((n, robot.n_act)) for _ in range(3))
     Q = np.empty((n, robot.nq))
     guess = q_guess
+    q = None
     for k, tk in enumerate(t):
         try:
             x, xd, xdd = task_at(k)
-            _, q = K.inverse_kinematics(robot, rd, x, q_guess=guess)
+            try:
+                _, q = K.inverse_kinematics(robot, rd, x, q_guess=guess)
+            except ParallelDynError:
+                if q is None:
+                    raise
+                # sparse samples: the extrapolated guess can land past a limit or on another branch
+                _, q = K.inverse_kinematics(robot, rd, x, q_guess=q)
             v = K.task_to_joint_velocity(robot, rd, q, xd)
             a = K.task_to_joint_acceleration(robot, rd, q, v, xdd)
         except ParallelDynError as e:

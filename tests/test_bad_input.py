@@ -253,6 +253,27 @@ API_ROWS += [
 ]
 
 
+
+def _batch(call):
+    def run():
+        from parallel_dyn import batch, trajectories as T
+        r = pd.load("fourbar")
+        call(r, batch, T.get("fourbar", "sine"))
+    return run
+
+
+API_ROWS += [
+    ("batch samples wrong shape", _batch(lambda r, B, tr: B.actuated_reference(
+        r, B.TaskSamples(np.arange(3.0), np.zeros((3, 2)), np.zeros((3, 1)), np.zeros((3, 1))))), InputError,
+     "task samples x: expected shape (3, 1)"),
+    ("batch samples nan", _batch(lambda r, B, tr: B.inverse_dynamics(
+        r, B.TaskSamples(np.arange(3.0), np.full((3, 1), 1.9), np.array([[0.0], [np.nan], [0.0]]), np.zeros((3, 1))))),
+     InputError, "task samples xd: non-finite value at t = 1 s (sample 1)"),
+    ("batch without instants", _batch(lambda r, B, tr: B.inverse_dynamics(r, tr)), InputError, "give the instants"),
+    ("batch unknown method", _batch(lambda r, B, tr: B.actuated_reference(r, tr, [0.0, 0.5], method="fast")), InputError,
+     "method must be 'auto' or 'general', got 'fast'"),
+]
+
 def test_a_bad_cell_of_runs_csv_names_file_and_run(tmp_path):
     with pytest.raises(InputError, match=r"runs.csv: run 'p1-c1-l0-r0-s0-d3.5': column 'iae_pos' holds 'abc', not a number"):
         _bad_runs_cell(tmp_path)

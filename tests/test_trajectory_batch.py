@@ -183,3 +183,16 @@ def test_zoh_discretisation_is_scipy_signals():
         want = signal.cont2discrete(signal.tf2ss(num, den), dt, method="zoh")[:4]
         for got, w in zip(zoh_state_space(np.array(num), np.array(den), dt), want):
             np.testing.assert_array_equal(got, w)
+
+
+def test_performance_section_helpers(gs_robot, robots):
+    from parallel_dyn import report
+    tr = T.get("gough_stewart", "tsai-constant-orientation")
+    c = report.trajectory_cost(gs_robot, tr, sizes=(10, 30), general_samples=2)
+    assert c["inverse_dynamics"]["method"] == "closed form" and set(c["inverse_dynamics"]["sizes"]) == {"10", "30"}
+    assert c["inverse_dynamics"]["general_us"] > 0 and all(v > 0 for v in c["actuated_reference"]["sizes"].values())
+    general = report.trajectory_cost(robots["fourbar"], T.get("fourbar", "sine"), sizes=(10,), general_samples=20)
+    assert general["inverse_dynamics"]["sizes"] == {}  # no closed form: the general path only
+    bench = {"a": {"runs": 8, "workers": {"1": {"wall_s": 10.0}, "2": {"wall_s": 6.0}}},
+             "b": {"by_runs": {"4": {"runs": 4, "workers": {"1": {"wall_s": 5.0}}}}}, "c": [1, 2]}
+    assert report._study_points(bench) == {1: [(4, 5.0), (8, 10.0)], 2: [(8, 6.0)]}

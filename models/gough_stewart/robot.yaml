@@ -24,3 +24,6 @@ experiments:
 benchmarks:
   gough-stewart-id: "parallel_dyn.cases.gough_stewart.bench:inverse_dynamics_rate"
   extended-ctc-scaling: "parallel_dyn.cases.gough_stewart.bench:extended_ctc_scaling"
+  batch-inverse-dynamics: "parallel_dyn.cases.gough_stewart.bench:batch_inverse_dynamics"
+  inverse-dynamics-growth: "parallel_dyn.cases.gough_stewart.bench:inverse_dynamics_growth"
+  study-runs-scaling: "parallel_dyn.cases.gough_stewart.bench:study_runs_scaling"

@@ -22,6 +22,8 @@ experiments:
     title: "Veloce: L1 vs extended L1 adaptive control (spec 01 Table 4, Figs. 12-16)"
 benchmarks:
   veloce-extended-l1: "parallel_dyn.cases.veloce.bench:extended_l1_rtf"
+  reference-preparation: "parallel_dyn.cases.veloce.bench:reference_preparation"
+  reference-growth: "parallel_dyn.cases.veloce.bench:reference_growth"
 variants:
   # the book's Assumption 2 (massless bars, forearm masses lumped at the bar ends): a nominal model
   veloce_simplified:

@@ -94,11 +94,16 @@ def _platform_points_jacobian(p):
     return dC
 
 
+def _dot(a, b):
+    """a . b over the last axis (einsum: a reduction over 3 entries costs more than the products)."""
+    return np.einsum("...k,...k->...", a, b)
+
+
 def _chain_coordinates(X, p):
     """x_C, y_C, z_C (each (..., 4)) of C_i in the actuator frames A_i-u_i v_i z (m), X (4,) or (N, 4)."""
     d = _platform_points(X, p) - base_points(p)
     u, v = actuator_axes()
-    return np.sum(d * u, axis=-1), np.sum(d * v, axis=-1), d[..., 2]
+    return _dot(d, u), _dot(d, v), d[..., 2]
 
 
 def inverse_kinematics(X, p=None):
@@ -191,7 +196,7 @@ def _chain_vectors(q, X, p):
     q = _vec(q, 4, "q") if np.ndim(q) == 1 else q
     t = _arm_directions(q)
     BC = _platform_points(X if np.ndim(X) != 1 else _vec(X, 4, "X"), p) - (base_points(p) + p["L"] * t)
-    length = np.linalg.norm(BC, axis=-1)
+    length = np.sqrt(_dot(BC, BC))
     bad = np.argwhere(np.abs(length - p["l"]) > CLOSURE_TOL * p["l"])
     if bad.size:
         *k, i = bad[0]
@@ -202,7 +207,7 @@ def _chain_vectors(q, X, p):
     # book's w_i (eq. 18) is exactly the elbow velocity direction: dB_i/dt = L qd_i w_i.
     _, v = actuator_axes()
     w = np.cross(t, v)
-    return t, s, w, np.sum(w * s, axis=-1)
+    return t, s, w, _dot(w, s)
 
 
 def _check_serial(ws):
@@ -397,7 +402,7 @@ def _stacked_rates(q, qd, Xd, t, s, w, p):
     Cd[..., 2] += screw_ratio(p) * LOWER * Xd[:, 3:4]
     sd = (Cd - p["L"] * qd[..., None] * w) / p["l"]
     wd = -qd[..., None] * t
-    jqd = p["L"] * (np.sum(wd * s, axis=-1) + np.sum(w * sd, axis=-1))
+    jqd = p["L"] * (_dot(wd, s) + _dot(w, sd))
     return _rows_times_dC(sd, p), jqd
 
 
@@ -406,7 +411,7 @@ def _check_parallel_stacked(Jx, p):
     norms in [1, sqrt 2] (s_i unit), so sigma_max <= sqrt 6 and |det| / prod |row_i| <= 36 sigma_min/sigma_max;
     a ratio below PARALLEL_TOL needs |det| / prod |row_i| below 36 PARALLEL_TOL."""
     Js = Jx * np.array([1.0, 1.0, 1.0, 1.0 / screw_ratio(p)])
-    hadamard = np.abs(np.linalg.det(Js)) / np.prod(np.linalg.norm(Js, axis=-1), axis=-1)
+    hadamard = np.abs(np.linalg.det(Js)) / np.sqrt(np.prod(_dot(Js, Js), axis=-1))
     for k in np.flatnonzero(hadamard < 36 * PARALLEL_TOL * 10):
         sv = np.linalg.svd(Js[k], compute_uv=False)
         if sv[-1] < PARALLEL_TOL * sv[0]:
@@ -434,17 +439,18 @@ def simplified_inverse_dynamics(q, qd, qdd, X, p=None, r_Ga=None, I_a=None):
     """The book's simplified model (eq 28, `simplified_model`) along N samples at once: Gamma (N, 4) [N m] =
     M qdd + C qd + G, q, qd, qdd (N, 4) the actuated motion and X (N, 4) the matching plate poses. Written as
     Gamma = I_a qdd + J^T (M_p (Xdd + g e_z)) + m r_Ga g cos q, with Xdd = J qdd + Jd qd =
-    J_x^-1 (J_q qdd + Jd_q qd - Jd_x Xd) and J^T = J_q J_x^-T: two 4 x 4 solves a sample, no J or Jd formed."""
+    J_x^-1 (J_q qdd + Jd_q qd - Jd_x Xd) and J^T = J_q J_x^-T: one 4 x 4 inverse a sample, no J or Jd formed."""
     p = _params(p)
     q, qd, qdd, X = (np.asarray(a, float) for a in (q, qd, qdd, X))
     Jx, jq, t, s, w = _stacked_maps(q, X, p)
     _check_parallel_stacked(Jx, p)
-    Xd = np.linalg.solve(Jx, (jq * qd)[..., None])[..., 0]
+    Jx_inv = np.linalg.inv(Jx)  # one inverse for the three solves below
+    Xd = np.einsum("nij,nj->ni", Jx_inv, jq * qd)
     Jxd, jqd = _stacked_rates(q, qd, Xd, t, s, w, p)
-    Xdd = np.linalg.solve(Jx, (jq * qdd + jqd * qd - np.einsum("nij,nj->ni", Jxd, Xd))[..., None])[..., 0]
+    Xdd = np.einsum("nij,nj->ni", Jx_inv, jq * qdd + jqd * qd - np.einsum("nij,nj->ni", Jxd, Xd))
     Xdd[:, 2] += p["g"]
     y = Xdd @ platform_mass_matrix(p)  # M_p symmetric
-    Jt_y = jq * np.linalg.solve(np.swapaxes(Jx, -1, -2), y[..., None])[..., 0]
+    Jt_y = jq * np.einsum("nji,nj->ni", Jx_inv, y)
     return np.einsum("ij,nj->ni", arm_inertia(p, I_a), qdd) + Jt_y + arm_mass_moment(p, r_Ga) * p["g"] * np.cos(q)
 
 
