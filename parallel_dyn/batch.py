@@ -315,6 +315,51 @@ def feedforward(model, ref, method="auto") -> np.ndarray:
         raise type(e)(f"at t = {t[k]:.6g} s: {robot.name}: {e}") from e
 
 
+@dataclass
+class ActuatedMaps:
+    """Velocity and acceleration maps along task samples: t (N,) [s], x, xd (N, n_task), qa, va (N, n_act);
+    J (N, n_task, n_act) with xd = J va (spec 01 eq 13), J_inv (N, n_act, n_task) its inverse (pseudo-inverse
+    when not square), and Jd_va (N, n_task) = dJ/dt va, so that xdd = J aa + Jd_va; method as in
+    TrajectoryDynamics."""
+
+    t: np.ndarray
+    x: np.ndarray
+    xd: np.ndarray
+    qa: np.ndarray
+    va: np.ndarray
+    J: np.ndarray
+    J_inv: np.ndarray
+    Jd_va: np.ndarray
+    method: str = "general"
+
+
+def actuated_maps(robot, traj, times=None, *, rd=None, q_guess=None, method="auto") -> ActuatedMaps:
+    """The velocity and acceleration maps (`ActuatedMaps`) along a task trajectory at `times` (or TaskSamples
+    `traj`; their xdd is not used). Closed form: J^-1 column by column from the closed-form reference (va is
+    linear in xd), Jd va = -J aa0 with aa0 the actuated acceleration for xdd = 0. General: J = J_x G per
+    sample (`kinematics.actuated_jacobian`) at the configurations of the general reference."""
+    from . import kinematics
+    s = samples(robot, traj, times)
+    zero = TaskSamples(s.t, s.x, s.xd, np.zeros_like(s.xdd))
+    fn = _pick(robot, "actuated_reference", method)
+    ref = actuated_reference(robot, zero, rd=rd, q_guess=q_guess, method=method)  # the errors, the limits
+    if fn is not None:
+        n, m = robot.n_task, robot.n_act
+        J_inv = np.empty((len(s), m, n))
+        for k in range(n):
+            e = np.zeros_like(s.xd)
+            e[:, k] = 1.0
+            J_inv[:, :, k] = fn(s.x, e, zero.xdd)[1]
+        J = np.linalg.inv(J_inv) if m == n else np.linalg.pinv(J_inv)
+        how = "closed form"
+    else:
+        data = robot.create_data() if rd is None else rd
+        J = np.array([kinematics.actuated_jacobian(robot, data, q) for q in ref.q])
+        J_inv = np.linalg.inv(J) if robot.n_act == robot.n_task else np.linalg.pinv(J)
+        how = "general"
+    return ActuatedMaps(s.t, s.x, s.xd, ref.qa, ref.va, J, J_inv, -np.einsum("nij,nj->ni", J, ref.aa), how)
+
+
 def _pick(robot, kind, method):
     if method not in ("auto", "general"):
         raise InputError(f"method must be 'auto' or 'general', got {method!r}")

@@ -9,7 +9,8 @@ Building blocks (all analytic, no finite differences):
 - `sinusoid(center, amplitude, omega, phase, duration)`: x = c + A sin(omega t + phase) per coordinate;
 
 `sample_actuated(robot, rd, traj, times)` turns a task trajectory into actuated references
-(qa, va, aa) by inverse kinematics and the exact velocity/acceleration maps.
+(qa, va, aa) by inverse kinematics and the exact velocity/acceleration maps, sample by sample;
+`parallel_dyn.batch` does it for all samples at once with a robot's closed forms where it has them.
 """
 from __future__ import annotations
 

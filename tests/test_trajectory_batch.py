@@ -196,3 +196,18 @@ def test_performance_section_helpers(gs_robot, robots):
     bench = {"a": {"runs": 8, "workers": {"1": {"wall_s": 10.0}, "2": {"wall_s": 6.0}}},
              "b": {"by_runs": {"4": {"runs": 4, "workers": {"1": {"wall_s": 5.0}}}}}, "c": [1, 2]}
     assert report._study_points(bench) == {1: [(4, 5.0), (8, 10.0)], 2: [(8, 6.0)]}
+
+
+@pytest.mark.parametrize("name", ["veloce", "gough_stewart"])
+def test_actuated_maps_closed_form_equal_general(robots, name):
+    r = robots[name]
+    tr = T.get(name, "pick-and-place" if name == "veloce" else "tsai-constant-orientation")
+    s = _gs_motion(n=5) if name == "gough_stewart" else batch.samples(r, tr, np.linspace(0.12, 1.55, 6))
+    fast, slow = batch.actuated_maps(r, s), batch.actuated_maps(r, s, method="general")
+    assert (fast.method, slow.method) == ("closed form", "general")
+    for k in ("J", "J_inv", "Jd_va"):
+        _close(getattr(fast, k), getattr(slow, k), 1e-10)
+    # the maps reproduce the task motion: xd = J va and xdd = J aa + Jd va
+    ref = batch.actuated_reference(r, s)
+    _close(np.einsum("nij,nj->ni", fast.J, ref.va), s.xd, 1e-12)
+    _close(np.einsum("nij,nj->ni", fast.J, ref.aa) + fast.Jd_va, s.xdd, 1e-10)
