@@ -180,7 +180,7 @@ def _probe(robot, kind):
                 ok = _close(fn(qa[None], va[None], aa[None], X)[0], ref.tau_a)
     except ParallelDynError as e:
         return None, f"the probe failed ({e})"
-    return (fn, "") if ok else (None, f"its closed form differs from the general solver on this model")
+    return (fn, "") if ok else (None, "its closed form differs from the general solver on this model")
 
 
 # --- errors ----------------------------------------------------------------------------------------------

@@ -211,3 +211,12 @@ def test_actuated_maps_closed_form_equal_general(robots, name):
     ref = batch.actuated_reference(r, s)
     _close(np.einsum("nij,nj->ni", fast.J, ref.va), s.xd, 1e-12)
     _close(np.einsum("nij,nj->ni", fast.J, ref.aa) + fast.Jd_va, s.xdd, 1e-10)
+
+
+def test_study_runs_scaling_only_when_asked(monkeypatch):
+    from types import SimpleNamespace
+    from parallel_dyn.cases.gough_stewart import bench
+    monkeypatch.setattr(bench, "study_scaling", lambda n: {"runs": 4 * n, "workers": {"1": {"wall_s": 1.0 * n}}})
+    assert bench.study_runs_scaling({}, SimpleNamespace(study_scaling=0)) is None
+    assert bench.study_runs_scaling({}, SimpleNamespace(study_scaling=1)) is None  # extended_ctc_scaling's own count
+    assert set(bench.study_runs_scaling({}, SimpleNamespace(study_scaling=8))["by_runs"]) == {"4", "16"}

@@ -140,7 +140,7 @@ def study_runs_scaling(timings: dict, options) -> dict | None:
     """With --study-scaling R: `study_scaling` at the smaller run counts 1 and R // 2 (R itself is
     `extended_ctc_scaling`'s), so that the bench gives the study's wall time against runs and workers."""
     R = int(options.study_scaling or 0)
-    counts = sorted({1, R // 2} - {0, R})
+    counts = sorted({1, R // 2} - {0, R}) if R > 0 else []
     if not counts:
         return None
     out = {"by_runs": {str(4 * n): study_scaling(n) for n in counts}}
