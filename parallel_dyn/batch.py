@@ -28,6 +28,7 @@ from .errors import InputError, ParallelDynError, UnknownNameError
 from .trajectories import ActuatedReference, _times
 
 PROBE_RTOL = 1e-7  # closed form vs general solver at the probe state, relative to max(1, |value|)
+CHUNK = 10_000  # samples per closed-form call: bounded memory (a million samples would need gigabytes at once)
 KINDS = ("actuated_reference", "inverse_dynamics", "actuated_dynamics")
 
 
@@ -249,7 +250,7 @@ def actuated_reference(robot, traj, times=None, *, rd=None, q_guess=None, method
     if fn is None:
         return general_at(None)
     try:
-        qa, va, aa, q = fn(s.x, s.xd, s.xdd)
+        qa, va, aa, q = _chunked(fn, s.x, s.xd, s.xdd)
     except ParallelDynError as e:
         _reraise(robot, s, e, general_at)
     _check_closed_form_limits(robot, s, qa, q, general_at)
@@ -286,7 +287,7 @@ def inverse_dynamics(robot, traj, times=None, *, rd=None, q_guess=None, method="
     if fn is None:
         return general_at(None)
     try:
-        qa, va, aa, tau, lam, q = fn(s.x, s.xd, s.xdd)
+        qa, va, aa, tau, lam, q = _chunked(fn, s.x, s.xd, s.xdd)
     except ParallelDynError as e:
         _reraise(robot, s, e, general_at)
     _check_closed_form_limits(robot, s, qa, q, general_at)
@@ -306,7 +307,7 @@ def feedforward(model, ref, method="auto") -> np.ndarray:
         return general(model, ref)
     qa, va, aa = (np.asarray(getattr(ref, k), float) for k in ("qa", "va", "aa"))
     try:
-        return fn(qa, va, aa, np.asarray(x, float))
+        return _chunked(fn, qa, va, aa, np.asarray(x, float))
     except ParallelDynError as e:
         t = getattr(ref, "t", None)
         k = getattr(e, "index", None)
@@ -349,7 +350,7 @@ def actuated_maps(robot, traj, times=None, *, rd=None, q_guess=None, method="aut
         for k in range(n):
             e = np.zeros_like(s.xd)
             e[:, k] = 1.0
-            J_inv[:, :, k] = fn(s.x, e, zero.xdd)[1]
+            J_inv[:, :, k] = _chunked(fn, s.x, e, zero.xdd)[1]
         J = np.linalg.inv(J_inv) if m == n else np.linalg.pinv(J_inv)
         how = "closed form"
     else:
@@ -358,6 +359,25 @@ def actuated_maps(robot, traj, times=None, *, rd=None, q_guess=None, method="aut
         J_inv = np.linalg.inv(J) if robot.n_act == robot.n_task else np.linalg.pinv(J)
         how = "general"
     return ActuatedMaps(s.t, s.x, s.xd, ref.qa, ref.va, J, J_inv, -np.einsum("nij,nj->ni", J, ref.aa), how)
+
+
+def _chunked(fn, *arrays):
+    """fn over the samples CHUNK at a time, results concatenated (None stays None); an error's sample
+    index is made global."""
+    n = len(arrays[0])
+    parts = []
+    for start in range(0, n, CHUNK):
+        try:
+            parts.append(fn(*(a[start:start + CHUNK] for a in arrays)))
+        except ParallelDynError as e:
+            if getattr(e, "index", None) is not None:
+                e.index += start
+            raise
+    if len(parts) == 1:
+        return parts[0]
+    if isinstance(parts[0], tuple):
+        return tuple(None if p[0] is None else np.concatenate(p) for p in zip(*parts))
+    return np.concatenate(parts)
 
 
 def _pick(robot, kind, method):

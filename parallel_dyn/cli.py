@@ -224,7 +224,7 @@ def _cmd_build_native(args):
     print(f"native plant step: {path}")
 
 
-MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: a closure solve each, ~1 ms: minutes already
+MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: ~1 ms each by the general solver: minutes already
 
 
 def _whole(text):

@@ -220,3 +220,18 @@ def test_study_runs_scaling_only_when_asked(monkeypatch):
     assert bench.study_runs_scaling({}, SimpleNamespace(study_scaling=0)) is None
     assert bench.study_runs_scaling({}, SimpleNamespace(study_scaling=1)) is None  # extended_ctc_scaling's own count
     assert set(bench.study_runs_scaling({}, SimpleNamespace(study_scaling=8))["by_runs"]) == {"4", "16"}
+
+
+def test_closed_forms_run_in_chunks(veloce, monkeypatch):
+    """Long trajectories go through the closed forms CHUNK samples at a time: the same numbers, and an
+    error in a later chunk names its own instant."""
+    tr = T.get("veloce", "pick-and-place")
+    ts = np.linspace(0.0, 1.6, 23)
+    whole = batch.actuated_reference(veloce, tr, ts)
+    monkeypatch.setattr(batch, "CHUNK", 5)
+    parts = batch.actuated_reference(veloce, tr, ts)
+    for k in ("qa", "va", "aa"):
+        np.testing.assert_array_equal(getattr(parts, k), getattr(whole, k))
+    far = T.quintic([0, 0, -0.5, 0], [0, 0, -0.95, 0], 1.0)
+    with pytest.raises(UnreachablePoseError, match=r"^at t = 1 s: "):
+        batch.actuated_reference(veloce, far, [0.0] * 7 + [1.0])
