@@ -15,12 +15,15 @@ trajectories:
 closed_forms:
   inverse_kinematics: "parallel_dyn.cases.veloce.analytic:inverse_kinematics"
   forward_kinematics: "parallel_dyn.cases.veloce.analytic:forward_kinematics"
+  batch: "parallel_dyn.cases.veloce.analytic:batch_solver"  # whole trajectories at once (parallel_dyn.batch)
 experiments:
   veloce-l1:
     module: parallel_dyn.cases.veloce.l1_experiment
     title: "Veloce: L1 vs extended L1 adaptive control (spec 01 Table 4, Figs. 12-16)"
 benchmarks:
   veloce-extended-l1: "parallel_dyn.cases.veloce.bench:extended_l1_rtf"
+  reference-preparation: "parallel_dyn.cases.veloce.bench:reference_preparation"
+  reference-growth: "parallel_dyn.cases.veloce.bench:reference_growth"
 variants:
   # the book's Assumption 2 (massless bars, forearm masses lumped at the bar ends): a nominal model
   veloce_simplified:
