@@ -204,7 +204,7 @@ def _cmd_experiments(args):
         print(json.dumps(rows, indent=1))
         return
     for r in rows:
-        print(f"{r['command']:<10}{r['name']:<20}{r['robot']:<16}{r['title']}")
+        print(f"{r['command']:<11}{r['name']:<20}{r['robot']:<16}{r['title']}")
 
 
 def _cmd_export_mjcf(args):
@@ -226,6 +226,11 @@ def _cmd_build_native(args):
     from . import native
     path = native.build(verbose=True)
     print(f"native plant step: {path}")
+
+
+def _cmd_synthesize(args):
+    from . import registry
+    _run_experiment(registry.experiment(args.target), "synthesize", args.rest)
 
 
 MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: a closure solve each, ~1 ms: minutes already
@@ -319,6 +324,13 @@ def build_parser():
     s = sub.add_parser("build-native", help="compile the C++ plant step (parallel_dyn.native) now instead "
                                             "of at the first simulation; prints the cached module's path")
     s.set_defaults(func=_cmd_build_native)
+
+    s = sub.add_parser("synthesize", help="structure synthesis of a registered target motion: ranked mechanisms",
+                       description="`synthesize TARGET [its options]` (`synthesize TARGET --help`); targets: the "
+                                   "experiments run by `synthesize` in `parallel-dyn experiments`")
+    s.add_argument("target")
+    s.add_argument("rest", nargs=argparse.REMAINDER, help="the synthesis' options")
+    s.set_defaults(func=_cmd_synthesize)
 
     return p
 

@@ -28,7 +28,7 @@ def _case_robot_names():
 def test_core_modules_name_no_case_robot():
     """Outside parallel_dyn/cases/ no module names a book robot, in code, strings, comments or
     docstrings (a robot is data + its case package; the core finds it through the registry)."""
-    words = _case_robot_names() - {"simplified"}
+    words = _case_robot_names() - {"simplified", "isotropic", "uncoupled"}  # generic adjectives; "2r2t" stays
     assert {"veloce", "gough", "stewart"} <= words
     pattern = re.compile(r"\b(" + "|".join(sorted(words)) + r"|tsai)", re.IGNORECASE)
     offenders = []
