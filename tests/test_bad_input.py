@@ -253,6 +253,37 @@ API_ROWS += [
 ]
 
 
+def _screw_zero_axis():
+    from parallel_dyn import screws
+    screws.revolute([0, 0, 0], [0, 0, 1])
+
+
+def _screw_chain_kind():
+    from parallel_dyn import screws
+    screws.ChainJoint("H", (0, 0, 1))
+
+
+def _screw_limbs_of_parallelograms():
+    from parallel_dyn import closure, screws
+    r = pd.load("delta")
+    rd = r.create_data()
+    screws.robot_limbs(r, rd, closure.solve_closure(r, rd, r.q_home))
+
+
+def _synthesize_max_joints():
+    from parallel_dyn.cases.isotropic_2r2t import synthesis
+    synthesis.synthesize(max_joints=7)
+
+
+API_ROWS += [
+    ("screw zero axis", _screw_zero_axis, ParallelDynError, "axis [0.0, 0.0, 0.0] is not a finite non-zero direction"),
+    ("screw chain joint kind", _screw_chain_kind, ParallelDynError, "chain joint kind 'H' is not 'R' or 'P'"),
+    ("screw limbs of a non-parallel structure", _screw_limbs_of_parallelograms, ParallelDynError,
+     "not disjoint limbs (use closure_mobility)"),
+    ("synthesize max_joints 7", _synthesize_max_joints, InputError, "synthesize: max_joints must be 4, 5 or 6, got 7"),
+]
+
+
 def test_a_bad_cell_of_runs_csv_names_file_and_run(tmp_path):
     with pytest.raises(InputError, match=r"runs.csv: run 'p1-c1-l0-r0-s0-d3.5': column 'iae_pos' holds 'abc', not a number"):
         _bad_runs_cell(tmp_path)
@@ -370,6 +401,15 @@ CLI_ROWS = [
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
     ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
+    ("synthesize unknown target", lambda tmp: ["synthesize", "3r1t"], "3r1t"),
+    ("synthesize of a reproduce experiment", lambda tmp: ["synthesize", "gough-stewart-id"],
+     "gough-stewart-id is run by `parallel-dyn reproduce`, not `synthesize`"),
+    ("synthesize poses 1", lambda tmp: ["synthesize", "2r2t", "--poses", "1", "--out", str(tmp)],
+     "synthesize: poses must be a whole number in [2, 1000], got 1"),
+    ("synthesize max-joints 3", lambda tmp: ["synthesize", "2r2t", "--max-joints", "3", "--out", str(tmp)],
+     "synthesize: max_joints must be 4, 5 or 6, got 3"),
+    ("synthesize out a file", lambda tmp: ["synthesize", "2r2t", "--out", str(Path(__file__))], "is a file, not a folder"),
+    ("synthesize top negative", lambda tmp: ["synthesize", "2r2t", "--top", "-1", "--out", str(tmp)], "--top must be >= 0"),
 ]
 
 
