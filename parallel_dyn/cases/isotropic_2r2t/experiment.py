@@ -155,7 +155,7 @@ def section(ctx: Context) -> Section:
     summary["cond"] = {k: [float(v.min()), float(np.median(v)), float(v.max())] for k, v in conds.items()}
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.6), dpi=100)
-    ax.boxplot(list(conds.values()), labels=list(conds), whis=(0, 100))
+    ax.boxplot(list(conds.values()), tick_labels=list(conds), whis=(0, 100))
     ax.set_yscale("log")
     ax.set_ylabel("cond J (σmax / σmin)")
     ax.set_title(f"Conditioning of J over each robot's workspace box ({n_c} random poses)")
