@@ -130,7 +130,15 @@ def test_passive_simulation_conserves_energy_and_closure(robots, name):
     assert drift <= 5e-8
 
 
-@pytest.mark.parametrize("name", sorted(set(WORKSPACE) - {"veloce_simplified"}))
+# Their welds repeat constraints in every configuration (4 of 18 rows, two U joints at one point): off the
+# manifold with a random v the KKT system has no solution, neither solve converges (both stop on their cap).
+# On the manifold their inverse and forward dynamics agree (tests/test_isotropic_2r2t.py).
+_NO_KKT_SOLUTION_OFF_MANIFOLD = {"isotropic_2r2t", "uncoupled_2r2t"}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason="structurally redundant rows"))
+                                  if n in _NO_KKT_SOLUTION_OFF_MANIFOLD else n
+                                  for n in sorted(set(WORKSPACE) - {"veloce_simplified"})])
 def test_proximal_early_stop_gives_the_converged_kkt_solution(robots, name):
     """PROXIMAL stops the proximal KKT iterations on a relative test (2 iterations where closures are
     redundant instead of 20): off the closure manifold, with Baumgarte terms active, the acceleration

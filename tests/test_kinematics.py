@@ -12,7 +12,8 @@ from parallel_dyn.cases.veloce import analytic as veloce_book
 
 from conftest import WORKSPACE, random_poses
 
-EXPECTED_DOF = {"gough_stewart": 6, "veloce": 4, "veloce_simplified": 4, "delta": 3, "fourbar": 1}
+EXPECTED_DOF = {"gough_stewart": 6, "veloce": 4, "veloce_simplified": 4, "delta": 3, "fourbar": 1,
+                "isotropic_2r2t": 4, "uncoupled_2r2t": 4}
 
 
 @pytest.mark.parametrize("name", sorted(WORKSPACE))
