@@ -93,8 +93,8 @@ def resolve(ref: str, where: str):
 @dataclass(frozen=True)
 class Experiment:
     """A named experiment of a robot's case: `module` defines `section(ctx) -> report.Section` (its part
-    of the report) and, for the command line, `COMMAND` ('reproduce' or 'study'), `add_arguments(parser)`
-    and `main(args)`."""
+    of the report) and, for the command line, `COMMAND` ('reproduce', 'study' or 'synthesize'),
+    `add_arguments(parser)` and `main(args)`."""
 
     name: str  # normalised (underscores)
     title: str

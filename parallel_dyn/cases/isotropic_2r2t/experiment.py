@@ -177,18 +177,22 @@ def section(ctx: Context) -> Section:
         "alpha output from (0.05, -0.05, 0.2, 0.3): on the isotropic robot the other outputs stay put to the "
         "simulation's precision; on the uncoupled robot the step needs both the alpha and the beta motors "
         "(J is triangular) and beta leaves its value during the transient."))
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), dpi=100, sharey=True)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.6), dpi=100)
     steps = {}
-    for ax, name in zip(axes, ROBOTS):
+    for name, style in zip(ROBOTS, ("-", "--")):
         t, X, target, moved = step_response(name, 2, 0.1, 0.3 if not ctx.full else 0.5)
         steps[name] = moved
-        for k, lab in enumerate(("x", "y", "alpha", "beta")):
-            ax.plot(t, X[:, k] - STEP_FROM[k], label=f"{lab} - {lab}0")
-        ax.set_title(f"{name}: step on alpha (other outputs move ≤ {moved:.1e})")
+        ax1.plot(t, X[:, 2] - STEP_FROM[2], style, label=name)
+        others = np.abs(np.delete(X - STEP_FROM, 2, axis=1)).max(axis=1)
+        ax2.semilogy(t[1:], np.maximum(others[1:], 1e-12), style, label=f"{name} (max {moved:.1e})")
+    ax1.set_title("step of 0.1 rad on alpha: alpha - alpha0")
+    ax1.set_ylabel("[rad]")
+    ax2.set_title("the other outputs: max |x - x0|, |y - y0|, |beta - beta0|")
+    ax2.set_ylabel("[m, rad]")
+    for ax in (ax1, ax2):
         ax.set_xlabel("t [s]")
         ax.grid(True, alpha=0.3)
-    axes[0].set_ylabel("output - start [m, rad]")
-    axes[0].legend(fontsize=8)
+        ax.legend(fontsize=8)
     fig.tight_layout()
     png = ctx.out_dir / "ctc_step_alpha.png"
     fig.savefig(png)

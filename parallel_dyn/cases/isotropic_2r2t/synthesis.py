@@ -5,7 +5,8 @@ changing one limb; the method as published for 2T2R, spec 03-05).
 Target motion: O' = (x, y, z0) and R = Rx(alpha) Ry(beta), outputs X = (x, y, alpha, beta). At a pose the
 platform's twist system is spanned by (0, e_x), (0, e_y) and the rotations about x and y' = Rx(alpha) e_y
 through O'; its reciprocal, the target wrench system, by a force along z through O' and a couple about
-z'' = Rx(alpha) e_z (the normal of x and y').
+z'' = Rx(alpha) e_z (the normal of x and y'; spec 03-05 says "a couple along z'", which holds for the
+intermediate frame's z, not for the platform's z axis R e_z).
 
 1. Limb types from a joint grammar: P and R joints whose axes are the x, y or z axis of the link before
    them (parallel to the base frame, or turned with the earlier revolutes), 4 to `max_joints` joints; two
