@@ -77,7 +77,7 @@ def test_isotropic_jacobian_is_identity_at_1000_poses():
 
 
 def test_uncoupled_jacobian_is_its_triangular_closed_form():
-    jc = E.jacobian_check("uncoupled_2r2t", 15, seed=4)
+    jc = E.jacobian_check("uncoupled_2r2t", 50, seed=4)
     assert jc["max_norm_J_minus_ref"] < 1e-8 and jc["max_ik_error"] < 1e-10 and jc["max_parasitic"] < 1e-10
     r = pd.load("uncoupled_2r2t")
     rd = r.create_data()

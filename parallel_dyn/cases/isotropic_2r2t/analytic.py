@@ -2,13 +2,17 @@
 R = Rx(alpha) Ry(beta)). Checked against the general numerical solvers by the tests."""
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ...errors import UnreachablePoseError
 from ...params import load_params
 
 
+@lru_cache(maxsize=1)
 def _d4():
+    """d4 [m] of models/uncoupled_2r2t/params.yaml (read once)."""
     return float(load_params("uncoupled_2r2t")["d4"])
 
 
