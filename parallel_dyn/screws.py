@@ -319,9 +319,10 @@ def _support_v(model, jid) -> np.ndarray:
     return np.array(idx, int)
 
 
-def _anchor_world(robot, rd, anchor):
-    jid, M = robot._anchor_placement(anchor)
-    return jid, (rd.data.oMi[jid] if jid else pin.SE3.Identity()) * M
+def _closure_anchors(robot, rd, spec):
+    """(joint 1, world placement of anchor 1, joint 2) of a closure, at the placements in rd.data."""
+    j1, M1, j2, _, _ = robot.anchor_pairs(spec)[0]
+    return j1, (rd.data.oMi[j1] if j1 else pin.SE3.Identity()) * M1, j2
 
 
 def closure_wrenches(robot, rd, closure) -> np.ndarray:
@@ -330,7 +331,7 @@ def closure_wrenches(robot, rd, closure) -> np.ndarray:
     spherical closure; three forces and three couples of a weld; three forces and the two couples normal
     to the axis of a revolute closure."""
     spec = closure.spec if hasattr(closure, "spec") else closure
-    _, M = _anchor_world(robot, rd, spec.link1)
+    _, M, _ = _closure_anchors(robot, rd, spec)
     p, R = M.translation, M.rotation
     forces = np.array([force(R[:, k], p) for k in range(3)])
     if spec.type == "spherical":
@@ -350,8 +351,7 @@ def loop_matrix(robot, rd, q) -> np.ndarray:
     T = joint_twists(robot, rd, q)
     rows = []
     for c in robot.closures:
-        j1, _ = _anchor_world(robot, rd, c.spec.link1)
-        j2, _ = _anchor_world(robot, rd, c.spec.link2)
+        j1, _, j2 = _closure_anchors(robot, rd, c.spec)
         sign = np.zeros(m.nv)
         sign[_support_v(m, j2)] += 1.0
         sign[_support_v(m, j1)] -= 1.0
@@ -430,8 +430,7 @@ def robot_limbs(robot, rd, q, link=None) -> list[Limb]:
         platform_path = np.zeros(0, int)  # the platform floats: its free joint belongs to no limb
     for c in robot.closures:
         spec = c.spec
-        j1, M1 = _anchor_world(robot, rd, spec.link1)
-        j2, _ = _anchor_world(robot, rd, spec.link2)
+        j1, M1, j2 = _closure_anchors(robot, rd, spec)
         if pj not in (j1, j2):
             raise ScrewError(f"{robot.name}: closure {spec.name!r} does not attach to the platform {link!r}: "
                              f"not limbs in parallel (use closure_mobility)")
