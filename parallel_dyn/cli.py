@@ -200,7 +200,7 @@ def _cmd_experiments(args):
         print(json.dumps(rows, indent=1))
         return
     for r in rows:
-        print(f"{r['command']:<10}{r['name']:<20}{r['robot']:<16}{r['title']}")
+        print(f"{r['command']:<11}{r['name']:<20}{r['robot']:<16}{r['title']}")
 
 
 def _cmd_export_mjcf(args):
@@ -237,6 +237,11 @@ def _cmd_import(args):
                       base=args.base, lock=args.lock)
     out.write_text(res.urdf_text)
     print(f"wrote {out}\n{res.report()}")
+def _cmd_synthesize(args):
+    from . import registry
+    _run_experiment(registry.experiment(args.target), "synthesize", args.rest)
+
+
 
 
 def _whole(text):
@@ -342,6 +347,12 @@ def build_parser():
     s.add_argument("--lock", action="append", metavar="JOINT", help="make this joint fixed (repeatable): a spin "
                                                                     "meant idle that the CAD rounding couples to the task")
     s.set_defaults(func=_cmd_import)
+    s = sub.add_parser("synthesize", help="structure synthesis of a registered target motion: ranked mechanisms",
+                       description="`synthesize TARGET [its options]` (`synthesize TARGET --help`); targets: the "
+                                   "experiments run by `synthesize` in `parallel-dyn experiments`")
+    s.add_argument("target")
+    s.add_argument("rest", nargs=argparse.REMAINDER, help="the synthesis' options")
+    s.set_defaults(func=_cmd_synthesize)
 
     return p
 
