@@ -21,16 +21,19 @@ def _case_robot_names():
     names = {e.name for e in registry.entries() if e.case} | {e.base for e in registry.entries() if e.case}
     words = set()
     for n in names:
-        words |= set(n.split("_"))
-    return words  # e.g. {'veloce', 'simplified', 'gough', 'stewart'} minus generic words below
+        words |= set(n.split("_")) | {n, n.replace("_", "-")}
+    return words  # e.g. {'veloce', 'simplified', 'gough', 'stewart', 'gough_stewart', ...} minus generic words below
+
+
+GENERIC_WORDS = {"simplified", "wide", "open"}  # parts of robot names that are plain English words (open(...))
 
 
 def test_core_modules_name_no_case_robot():
     """Outside parallel_dyn/cases/ no module names a book robot, in code, strings, comments or
     docstrings (a robot is data + its case package; the core finds it through the registry)."""
-    words = _case_robot_names() - {"simplified"}
-    assert {"veloce", "gough", "stewart"} <= words
-    pattern = re.compile(r"\b(" + "|".join(sorted(words)) + r"|tsai)", re.IGNORECASE)
+    words = _case_robot_names() - GENERIC_WORDS
+    assert {"veloce", "gough", "stewart", "wide_open", "wide-open"} <= words
+    pattern = re.compile(r"\b(" + "|".join(map(re.escape, sorted(words))) + r"|tsai)", re.IGNORECASE)
     offenders = []
     for path in _core_files((".py", ".cpp", ".hpp")):
         for k, line in enumerate(path.read_text().splitlines(), 1):

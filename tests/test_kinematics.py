@@ -12,7 +12,8 @@ from parallel_dyn.cases.veloce import analytic as veloce_book
 
 from conftest import WORKSPACE, random_poses
 
-EXPECTED_DOF = {"gough_stewart": 6, "veloce": 4, "veloce_simplified": 4, "delta": 3, "fourbar": 1}
+EXPECTED_DOF = {"gough_stewart": 6, "veloce": 4, "veloce_simplified": 4, "delta": 3, "fourbar": 1, "wide_open": 6,
+                "wide_open_gs_compare": 6}
 
 
 @pytest.mark.parametrize("name", sorted(WORKSPACE))
