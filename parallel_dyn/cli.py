@@ -231,6 +231,39 @@ def _cmd_build_native(args):
 MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: a closure solve each, ~1 ms: minutes already
 
 
+def _cmd_workspace(args):
+    import json
+    from . import workspace as W
+    if args.plot:
+        from .plots import check_figure_path
+        check_figure_path(args.plot)
+    if args.compare:
+        res = W.compare(args.robot, args.compare, args.resolution)
+        results = [res[k] for k in res if k != "volume_ratio"]
+    else:
+        results, res = [W.analyse(args.robot, args.resolution)], None
+    if args.plot:
+        W.plot(results, args.plot)
+    if args.json:
+        out = W.public(results[0])
+        if res is not None:
+            out["compare"] = {**W.public(results[1]), "volume_ratio": res["volume_ratio"]}
+        print(json.dumps(out))
+        return
+    for r in results:
+        vol = r["volume_m3"]
+        print(f"{r['robot']}: {r['measure']['axes']} measure {r['measure']['value']:.6g} {r['measure']['unit']}"
+              + (f" (volume {vol * 1e6:.0f} cm^3)" if vol is not None else "") + f", {r['method']}, "
+              f"{r['resolution']} points per axis" + (f", access opening {r['opening_deg']:.0f} deg" if "opening_deg" in r else ""))
+        for s in r["slices"]:
+            size = s.get("area", s.get("length"))
+            print(f"  slice {s['level'] or '-'}: {size:.6g}, extent {s['extent']}, dexterity mean {s['dexterity_mean']:.3g}")
+        if "orientation" in r:
+            print(f"  orientation at the centre: ranges [deg] {r['orientation']['ranges_deg']}")
+    if res is not None and res["volume_ratio"] is not None:
+        print(f"volume ratio {results[0]['robot']} / {results[1]['robot']}: {res['volume_ratio']:.3f}")
+
+
 def _whole(text):
     """An argparse type: a whole number, written 201 or 2e3."""
     try:
@@ -319,6 +352,15 @@ def build_parser():
     s = sub.add_parser("build-native", help="compile the C++ plant step (parallel_dyn.native) now instead "
                                             "of at the first simulation; prints the cached module's path")
     s.set_defaults(func=_cmd_build_native)
+
+    s = sub.add_parser("workspace", help="reachable workspace: constant-orientation slices, volume, orientation "
+                                         "workspace, dexterity; --compare another robot")
+    s.add_argument("robot")
+    s.add_argument("--compare", metavar="ROBOT", help="a second robot, on the same search box")
+    s.add_argument("--resolution", type=_whole, help="grid points per axis (default 41 with a closed-form check, else 9)")
+    s.add_argument("--plot", help="figure file of the slices (format from the suffix)")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_workspace)
 
     return p
 

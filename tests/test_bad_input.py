@@ -253,6 +253,20 @@ API_ROWS += [
 ]
 
 
+def _wide_open_ik(x):
+    from parallel_dyn.cases.wide_open import analytic
+    return lambda: analytic.inverse_kinematics(x)
+
+
+API_ROWS += [
+    ("wide_open IK out of the stroke", _wide_open_ik([0, 0, 0.7, 0, 0, 0]), pd.UnreachablePoseError,
+     "out of reach of leg 1: d = 0.7071 m (stroke [0.28, 0.55])"),
+    ("wide_open IK NaN pose", _wide_open_ik([0, 0, float("nan"), 0, 0, 0]), pd.InputError,
+     "wide_open: x has non-finite entries"),
+    ("wide_open IK wrong size", _wide_open_ik([0, 0, 0.35]), pd.InputError, "must be a pose (6,) or a stack (N, 6)"),
+]
+
+
 def test_a_bad_cell_of_runs_csv_names_file_and_run(tmp_path):
     with pytest.raises(InputError, match=r"runs.csv: run 'p1-c1-l0-r0-s0-d3.5': column 'iae_pos' holds 'abc', not a number"):
         _bad_runs_cell(tmp_path)
@@ -370,6 +384,15 @@ CLI_ROWS = [
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
     ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
+    ("workspace unknown robot", lambda tmp: ["workspace", "nobot"], "unknown robot 'nobot'"),
+    ("workspace unknown comparison", lambda tmp: ["workspace", "wide_open", "--compare", "nobot"], "unknown robot 'nobot'"),
+    ("workspace resolution 2", lambda tmp: ["workspace", "wide_open", "--resolution", "2"],
+     "resolution must be at least 3 grid points per axis, got 2"),
+    ("workspace plot into a folder", lambda tmp: ["workspace", "wide_open", "--plot", str(tmp)], "is a folder"),
+    ("wide-open-smc duration 0", lambda tmp: ["reproduce", "wide-open-smc", "--duration", "0", "--out", str(tmp)],
+     "--duration must be a finite number of seconds > 0, got 0.0"),
+    ("wide-open-smc unknown controller", lambda tmp: ["reproduce", "wide-open-smc", "--controllers", "pd,nope",
+                                                       "--out", str(tmp)], "--controllers: unknown ['nope']"),
 ]
 
 

@@ -156,3 +156,52 @@ def test_sliding_mode_reaching_condition_on_the_logged_run(robot):
     assert np.all(Vdot[outside] < 0)
     assert np.all(np.abs(s[-50:]) <= phi)  # reached and held
     np.testing.assert_allclose(log["ctrl_s"][0], s[0], rtol=1e-3)  # the law's s (encoders) is this one
+
+
+@pytest.fixture(scope="module")
+def comparison():
+    from parallel_dyn import workspace as W
+    return W.compare(NAME, "wide_open_gs_compare", resolution=11)
+
+
+def test_workspace_volume_against_monte_carlo_and_the_general_solver(comparison):
+    from parallel_dyn import workspace as W
+    a = comparison[NAME]
+    box = np.array(list(a["search_box"].values()))
+    reach = W.Reachability(NAME)
+    rng = np.random.default_rng(5)
+    X = np.tile(reach.center, (40000, 1))
+    X[:, :3] = box[:, 0] + (box[:, 1] - box[:, 0]) * rng.uniform(size=(40000, 3))
+    ok, dex = reach(X)
+    mc = ok.mean() * np.prod(box[:, 1] - box[:, 0])
+    grid = W.analyse(NAME, 31, half_width=(box[:, 1] - box[:, 0]) / 2)["volume_m3"]
+    assert grid == pytest.approx(mc, rel=0.05)
+    assert 0 < dex[ok].min() and dex[ok].max() < 1
+    # the closed-form check is stricter than the URDF limits the general solver sees (cones, interference)
+    robot = pd.load(NAME)
+    rd = robot.create_data()
+    for x in X[ok][:5]:
+        K.inverse_kinematics(robot, rd, x)  # reachable for the general solver too
+
+
+def test_workspace_json_of_both_robots_and_the_front_opening(comparison, capsys):
+    import json
+    from parallel_dyn.cli import main
+    a, b = comparison[NAME], comparison["wide_open_gs_compare"]
+    assert a["opening_deg"] == pytest.approx(180.0) and b["opening_deg"] == pytest.approx(30.0, abs=1e-6)
+    assert comparison["volume_ratio"] == pytest.approx(a["volume_m3"] / b["volume_m3"])
+    assert len(a["slices"]) == 5 and a["orientation"]["ranges_deg"]["yaw"][0] < -10
+    assert main(["workspace", NAME, "--compare", "wide_open_gs_compare", "--resolution", "7", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["volume_m3"] > 0 and out["compare"]["volume_m3"] > 0 and len(out["slices"]) == 5
+
+
+def test_reproduce_wide_open_smc_json(tmp_path, capsys):
+    import json
+    from parallel_dyn.cli import main
+    assert main(["reproduce", "wide-open-smc", "--duration", "0.05", "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)["controllers"]
+    assert set(out) == {"task_sliding_mode", "task_super_twisting", "computed_torque", "pd"}
+    for s in out.values():
+        assert set(s) == {"pos_rms_mm", "ori_rms_deg", "pos_max_mm", "ori_max_deg", "saturated", "command_tv"}
+        assert 0 < s["pos_rms_mm"] < 1 and s["saturated"] is False

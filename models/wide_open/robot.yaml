@@ -8,6 +8,8 @@ trajectories:
 closed_forms:
   inverse_kinematics: "parallel_dyn.cases.wide_open.analytic:inverse_kinematics"
   forward_kinematics: "parallel_dyn.cases.wide_open.analytic:forward_kinematics"
+  inverse_jacobian: "parallel_dyn.cases.wide_open.analytic:inverse_jacobian"
+  workspace_check: "parallel_dyn.cases.wide_open.workspace_checks:wide_open_workspace_check"
 experiments:
   wide-open-smc:
     module: parallel_dyn.cases.wide_open.smc_experiment

@@ -1,0 +1,290 @@
+"""Reachable workspace and dexterity of any registered robot: constant-orientation slices, the
+constant-orientation volume, the orientation workspace at the centre, the access opening, plots.
+
+A pose is reachable when it satisfies every limit the robot declares. With a registered closed form
+`workspace_check` (x (N, n_task) -> bool (N,): the robot's own joint ranges, strokes, cones, leg
+interference; robot.yaml `closed_forms`) that is what counts, vectorised; otherwise a pose is
+reachable when the general solver closes it within the URDF joint limits (`kinematics.inverse_kinematics`,
+one solve per pose, so the default grids are coarser). Dexterity is 1 / cond of the actuated Jacobian
+(x' = J qa', SI units as they are; the registered `inverse_jacobian` closed form when there is one,
+which has the same condition number), 0 where it is singular.
+
+The search box is centred on the registry's `workspace` box and grows (doubling its half widths, up to
+5 times) until no reachable grid point touches its faces; task coordinates other than x, y, z
+(orientations, joint coordinates) stay at the box centre except in the orientation workspace.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import registry
+from .errors import InputError, ParallelDynError
+
+SPATIAL = ("x", "y", "z")
+ROTATIONS = ("roll", "pitch", "yaw")
+
+
+class Reachability:
+    """reachable(X) and dexterity(X) for poses X (N, n_task) of one registered robot."""
+
+    def __init__(self, name: str):
+        from .robot import load
+        entry = registry.get(name)
+        self.name, self.robot = entry.name, load(name)
+        if entry.workspace is None:
+            raise InputError(f"robot {entry.name!r} has no `workspace` box in its robot.yaml: the workspace "
+                             "search needs a centre and a scale")
+        self.center, self.half_width = (np.asarray(v, float) for v in entry.workspace)
+        self.check = entry.closed_form("workspace_check")
+        self.inverse_jacobian = entry.closed_form("inverse_jacobian")
+        self.closed_form = self.check is not None
+        self.rd = self.robot.create_data()
+        self._q_last = None
+
+    def __call__(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """(reachable (N,) bool, dexterity (N,) in [0, 1], 0 where unreachable)."""
+        X = np.atleast_2d(np.asarray(X, float))
+        ok, dex = np.zeros(len(X), bool), np.zeros(len(X))
+        if self.closed_form:
+            ok = np.asarray(self.check(X), bool)
+            if ok.any() and self.inverse_jacobian is not None:
+                dex[ok] = _inverse_condition(np.asarray(self.inverse_jacobian(X[ok])))
+                return ok, dex
+        for k in (np.flatnonzero(ok) if self.closed_form else range(len(X))):
+            ok[k], dex[k] = self._numeric(X[k])
+        return ok, dex
+
+    def _numeric(self, x):
+        from . import kinematics as K
+        try:
+            _, q = K.inverse_kinematics(self.robot, self.rd, x, q_guess=self._q_last)
+            J = K.actuated_jacobian(self.robot, self.rd, q)
+        except ParallelDynError:
+            return False, 0.0
+        self._q_last = q
+        return True, float(_inverse_condition(J[None])[0])
+
+
+def _inverse_condition(J) -> np.ndarray:
+    s = np.linalg.svd(J, compute_uv=False)
+    return np.where(s[:, 0] > 0, s[:, -1] / np.where(s[:, 0] > 0, s[:, 0], 1.0), 0.0)
+
+
+@dataclass
+class Grid:
+    """Poses on a regular grid of cell centres over `axes` of the task vector; mask, dexterity."""
+
+    axes: list  # task coordinate indices varied
+    values: list  # one (n,) array per axis
+    poses: np.ndarray  # (N, n_task)
+    reachable: np.ndarray = field(default=None)
+    dexterity: np.ndarray = field(default=None)
+
+    @property
+    def cell(self) -> float:
+        return float(np.prod([v[1] - v[0] if len(v) > 1 else 1.0 for v in self.values]))
+
+    @property
+    def shape(self):
+        return tuple(len(v) for v in self.values)
+
+
+def _grid(center, axes, lo, hi, n, fixed=None) -> Grid:
+    values = [lo[i] + (hi[i] - lo[i]) * (np.arange(n) + 0.5) / n for i in range(len(axes))]
+    mesh = np.meshgrid(*values, indexing="ij")
+    P = np.tile(np.asarray(center, float), (mesh[0].size, 1))
+    for k, ax in enumerate(axes):
+        P[:, ax] = mesh[k].ravel()
+    for ax, v in (fixed or {}).items():
+        P[:, ax] = v
+    return Grid(list(axes), values, P)
+
+
+def _evaluate(reach: Reachability, g: Grid) -> Grid:
+    g.reachable, g.dexterity = reach(g.poses)
+    return g
+
+
+def _touches_faces(g: Grid) -> list:
+    """Axes (positions in g.axes) whose first or last grid layer holds a reachable point."""
+    m = g.reachable.reshape(g.shape)
+    return [k for k in range(m.ndim) if np.take(m, 0, axis=k).any() or np.take(m, -1, axis=k).any()]
+
+
+def _grown_grid(reach, axes, center, hw, n, limit=None, fixed=None):
+    hw = np.array(hw, float)
+    for _ in range(6):
+        lo, hi = center[axes] - hw, center[axes] + hw
+        if limit is not None:
+            lo, hi = np.maximum(lo, -limit), np.minimum(hi, limit)
+        g = _evaluate(reach, _grid(center, axes, lo, hi, n, fixed))
+        grow = [k for k in _touches_faces(g) if limit is None or hw[k] < limit[k]]
+        if not grow:
+            return g, hw
+        hw[grow] *= 2.0
+    return g, hw
+
+
+def analyse(name: str, resolution: int | None = None, levels: int = 5, half_width=None, reach=None) -> dict:
+    """The workspace of robot `name`: {"robot", "method", "volume_m3" (None without x, y and z),
+    "measure" {value, unit, axes}, "slices" [...], "orientation" {...} (when the task has rotations),
+    "opening_deg" (when it has x and y), "_grids" (the arrays, for plots; not JSON)}. `resolution`: grid
+    points per axis (default 41 with a closed-form check, 9 without); `half_width`: the starting search
+    box half widths of the spatial axes [m] (default: 3 x the registry box's)."""
+    reach = reach or Reachability(name)
+    names = list(reach.robot.task_names)
+    spatial = [names.index(c) for c in SPATIAL if c in names]
+    rot = [names.index(c) for c in ROTATIONS if c in names]
+    axes = spatial or [0]
+    n = int(resolution or (41 if reach.closed_form else 9))
+    if n < 3:
+        raise InputError(f"workspace: resolution must be at least 3 grid points per axis, got {n}")
+    c = reach.center
+    hw0 = 3.0 * reach.half_width[axes] if half_width is None else np.broadcast_to(np.asarray(half_width, float), len(axes))
+    vol, hw = _grown_grid(reach, axes, c, hw0, n)
+    unit = "m" if spatial else reach.robot.task_names[0]
+    measure = float(vol.reachable.sum() * vol.cell)
+    out = {"robot": reach.name, "method": "closed-form check" if reach.closed_form else "general IK solver",
+           "resolution": n, "volume_m3": measure if len(spatial) == 3 else None,
+           "measure": {"value": measure, "unit": f"{unit}^{len(axes)}" if spatial else "task units",
+                       "axes": [names[a] for a in axes]},
+           "search_box": {names[a]: [float(c[a] - hw[k]), float(c[a] + hw[k])] for k, a in enumerate(axes)},
+           "slices": [], "_grids": {"volume": vol}}
+    m = vol.reachable.reshape(vol.shape)
+    slice_axes = axes[:2]
+    if len(axes) == 3 and m.any():
+        zi = np.flatnonzero(m.any(axis=(0, 1)))
+        zs = np.linspace(vol.values[2][zi[0]], vol.values[2][zi[-1]], levels)
+    else:
+        zs = [None]
+    ns = 2 * n - 1
+    out["_grids"]["slices"] = []
+    for z in zs:
+        fixed = {} if z is None else {axes[2]: z}
+        lo, hi = c[slice_axes] - hw[:len(slice_axes)], c[slice_axes] + hw[:len(slice_axes)]
+        g = _evaluate(reach, _grid(c, slice_axes, lo, hi, ns, fixed))
+        out["_grids"]["slices"].append(g)
+        r = g.reachable
+        ext = {names[a]: ([float(g.poses[r, a].min()), float(g.poses[r, a].max())] if r.any() else None)
+               for a in slice_axes}
+        out["slices"].append({"level": {} if z is None else {names[axes[2]]: float(z)},
+                              "axes": [names[a] for a in slice_axes],
+                              "area" if len(slice_axes) == 2 else "length": float(r.sum() * g.cell),
+                              "extent": ext, "dexterity_mean": float(g.dexterity[r].mean()) if r.any() else 0.0,
+                              "dexterity_min": float(g.dexterity[r].min()) if r.any() else 0.0})
+    if rot:
+        limit = np.array([np.pi if names[a] != "pitch" else np.pi / 2 for a in rot])
+        no = max(7, n // 2)
+        og, ohw = _grown_grid(reach, rot, c, 2.0 * reach.half_width[rot], no, limit=limit)
+        out["_grids"]["orientation"] = og
+        mo = og.reachable.reshape(og.shape)
+        ranges = {}
+        for k, a in enumerate(rot):  # along each rotation axis, the others at the centre's value
+            idx = [int(np.argmin(np.abs(og.values[j] - c[rot[j]]))) for j in range(len(rot))]
+            sl = tuple(slice(None) if j == k else idx[j] for j in range(len(rot)))
+            line = mo[sl]
+            ranges[names[a]] = ([float(np.degrees(og.values[k][line].min())), float(np.degrees(og.values[k][line].max()))]
+                                if line.any() else None)
+        out["orientation"] = {"at": {names[a]: float(c[a]) for a in spatial},
+                              "volume_rad3" if len(rot) == 3 else "measure": float(og.reachable.sum() * og.cell),
+                              "ranges_deg": ranges, "dexterity_mean": float(og.dexterity[og.reachable].mean())
+                              if og.reachable.any() else 0.0}
+    if "x" in names and "y" in names:
+        out["opening_deg"] = opening_deg(reach.robot, c)
+    return out
+
+
+def opening_deg(robot, center) -> float:
+    """The widest free sector [deg] around the vertical through the centre pose: the largest angular gap
+    between the azimuths of the robot's joints and closure anchors (at the centre pose, the closure solved
+    by the general solver), seen from that axis; points within 1 cm of it are ignored."""
+    import pinocchio as pin
+    from . import kinematics as K
+    rd = robot.create_data()
+    _, q = K.inverse_kinematics(robot, rd, center)
+    pin.forwardKinematics(robot.model, rd.data, q)
+    pin.updateFramePlacements(robot.model, rd.data)
+    names = list(robot.task_names)
+    cx, cy = center[names.index("x")], center[names.index("y")]
+    pts = [rd.data.oMi[j].translation for j in range(1, robot.model.njoints)]
+    for c in robot.closures:
+        for link in (c.spec.link1, c.spec.link2):
+            if link.link != "world":
+                M = rd.data.oMf[robot.frame_id(link.link)]
+                pts.append(M.act(np.asarray(link.xyz, float)))
+    P = np.array(pts)
+    d = P[:, :2] - [cx, cy]
+    az = np.sort(np.arctan2(d[:, 1], d[:, 0])[np.hypot(d[:, 0], d[:, 1]) > 0.01])
+    if len(az) < 2:
+        return 360.0
+    gaps = np.diff(np.concatenate([az, [az[0] + 2 * np.pi]]))
+    return float(np.degrees(gaps.max()))
+
+
+def public(result: dict) -> dict:
+    """The JSON-able part of `analyse`'s result (the grids dropped)."""
+    return {k: v for k, v in result.items() if not k.startswith("_")}
+
+
+def plot(results: list, path) -> None:
+    """Constant-orientation slices of one or two robots' workspaces (dexterity in colour; a second
+    robot's boundary as a contour) into the figure file `path`."""
+    from .plots import pyplot
+    plt = pyplot()
+    a = results[0]
+    slices = a["_grids"]["slices"]
+    fig, axes = plt.subplots(1, len(slices), figsize=(3.2 * len(slices), 3.4), dpi=100, squeeze=False)
+    for k, (g, meta) in enumerate(zip(slices, a["slices"])):
+        ax = axes[0, k]
+        if len(g.axes) == 2:
+            D = np.where(g.reachable, g.dexterity, np.nan).reshape(g.shape).T
+            ext = [g.values[0][0], g.values[0][-1], g.values[1][0], g.values[1][-1]]
+            im = ax.imshow(D, origin="lower", extent=ext, vmin=0, cmap="viridis", aspect="equal")
+            for other in results[1:]:
+                og = other["_grids"]["slices"][k] if k < len(other["_grids"]["slices"]) else None
+                if og is not None and og.shape == g.shape:
+                    ax.contour(g.values[0], g.values[1], og.reachable.reshape(og.shape).T.astype(float), [0.5],
+                               colors="red", linewidths=1.2)
+            ax.set_xlabel(meta["axes"][0] + " [m]")
+            ax.set_ylabel(meta["axes"][1] + " [m]")
+        else:
+            ax.plot(g.values[0], g.reachable.astype(float))
+        ax.set_title(", ".join(f"{n} = {v:.3f}" for n, v in meta["level"].items()) or a["robot"], fontsize=9)
+    fig.colorbar(im, ax=axes[0, -1], label="dexterity 1/cond(J)") if len(slices[0].axes) == 2 else None
+    title = a["robot"] + (" (colour) vs " + ", ".join(r["robot"] for r in results[1:]) + " (red boundary)"
+                          if len(results) > 1 else "")
+    fig.suptitle(f"constant-orientation workspace slices: {title}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def boundary_points(result: dict) -> np.ndarray:
+    """(M, 3) positions [m] of the reachable volume-grid points with an unreachable neighbour (the
+    constant-orientation workspace's boundary), for a 3-D view; empty without x, y, z."""
+    g = result["_grids"]["volume"]
+    if len(g.axes) != 3:
+        return np.zeros((0, 3))
+    m = g.reachable.reshape(g.shape)
+    pad = np.pad(m, 1)
+    inner = m & pad[:-2, 1:-1, 1:-1] & pad[2:, 1:-1, 1:-1] & pad[1:-1, :-2, 1:-1] & pad[1:-1, 2:, 1:-1] \
+        & pad[1:-1, 1:-1, :-2] & pad[1:-1, 1:-1, 2:]
+    edge = (m & ~inner).ravel()
+    return g.poses[edge][:, g.axes]
+
+
+def compare(name: str, other: str, resolution: int | None = None) -> dict:
+    """Both robots' workspaces on one search box (the first's, grown until both fit): {name: ..., other:
+    ..., "volume_ratio": first / second}."""
+    ra, rb = Reachability(name), Reachability(other)
+    res = resolution or (41 if ra.closed_form and rb.closed_form else 9)
+    a = analyse(name, res, reach=ra)
+    box = a["search_box"]
+    b = analyse(other, res, half_width=[(hi - lo) / 2 for lo, hi in box.values()], reach=rb)
+    if b["search_box"] != box:  # the second needed more room: redo the first on its box
+        box = b["search_box"]
+        a = analyse(name, res, half_width=[(hi - lo) / 2 for lo, hi in box.values()], reach=ra)
+    ratio = None if not b["measure"]["value"] else a["measure"]["value"] / b["measure"]["value"]
+    return {a["robot"]: a, b["robot"]: b, "volume_ratio": ratio}
