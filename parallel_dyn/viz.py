@@ -185,6 +185,18 @@ class Viewer:
             g.Line(g.PointsGeometry(np.ascontiguousarray(P.T, dtype=np.float32)),
                    g.LineBasicMaterial(color=color, linewidth=linewidth)))
 
+    def draw_points(self, points, name="points", color=0x3366CC, size=0.006) -> None:
+        """Draw points (N, 3) [m, world frame] as a point cloud, node `points/<name>` (e.g. a workspace
+        boundary, `workspace.boundary_points`); colour 0xRRGGBB, point size [m]."""
+        import meshcat.geometry as g
+
+        P = np.asarray(points, float)
+        if P.ndim != 2 or P.shape[1] != 3 or not len(P) or not np.all(np.isfinite(P)):
+            raise InputError(f"draw_points: need a non-empty, finite (N, 3) array of positions, got shape {P.shape}")
+        rgb = np.tile(np.array([(color >> 16) & 255, (color >> 8) & 255, color & 255], np.float32) / 255, (len(P), 1))
+        self.vis[f"points/{name}"].set_object(
+            g.PointCloud(np.ascontiguousarray(P.T, dtype=np.float32), np.ascontiguousarray(rgb.T), size=size))
+
     def task_positions(self, X) -> np.ndarray | None:
         """The (N, 3) platform positions [m] in task coordinates X (N, n_task); position coordinates the
         task lacks (a planar x z task) are the task frame's at the home configuration. None when the task

@@ -10,8 +10,9 @@ one solve per pose, so the default grids are coarser). Dexterity is 1 / cond of 
 which has the same condition number), 0 where it is singular.
 
 The search box is centred on the registry's `workspace` box and grows (doubling its half widths, up to
-5 times) until no reachable grid point touches its faces; task coordinates other than x, y, z
-(orientations, joint coordinates) stay at the box centre except in the orientation workspace.
+5 times) until no reachable grid point touches its faces, then shrinks once onto the reachable points
+(plus a cell) for the final grid; task coordinates other than x, y, z (orientations, joint coordinates)
+stay at the box centre except in the orientation workspace.
 """
 from __future__ import annotations
 
@@ -114,57 +115,80 @@ def _touches_faces(g: Grid) -> list:
 
 
 def _grown_grid(reach, axes, center, hw, n, limit=None, fixed=None):
+    """The grid over `axes` grown (half widths doubled, at most 5 times) until no reachable point touches
+    a face, then refined once onto the reachable points' bounding box plus one cell. (grid, lo, hi)."""
     hw = np.array(hw, float)
+    lim = None if limit is None else np.asarray(limit, float)
     for _ in range(6):
         lo, hi = center[axes] - hw, center[axes] + hw
-        if limit is not None:
-            lo, hi = np.maximum(lo, -limit), np.minimum(hi, limit)
+        if lim is not None:
+            lo, hi = np.maximum(lo, -lim), np.minimum(hi, lim)
         g = _evaluate(reach, _grid(center, axes, lo, hi, n, fixed))
-        grow = [k for k in _touches_faces(g) if limit is None or hw[k] < limit[k]]
+        grow = [k for k in _touches_faces(g) if lim is None or hw[k] < lim[k]]
         if not grow:
-            return g, hw
+            break
         hw[grow] *= 2.0
-    return g, hw
+    if g.reachable.any():
+        P = g.poses[g.reachable][:, axes]
+        cell = (hi - lo) / n
+        lo, hi = np.maximum(P.min(0) - cell, lo), np.minimum(P.max(0) + cell, hi)
+        g = _evaluate(reach, _grid(center, axes, lo, hi, n, fixed))
+    return g, lo, hi
 
 
-def analyse(name: str, resolution: int | None = None, levels: int = 5, half_width=None, reach=None) -> dict:
-    """The workspace of robot `name`: {"robot", "method", "volume_m3" (None without x, y and z),
-    "measure" {value, unit, axes}, "slices" [...], "orientation" {...} (when the task has rotations),
-    "opening_deg" (when it has x and y), "_grids" (the arrays, for plots; not JSON)}. `resolution`: grid
-    points per axis (default 41 with a closed-form check, 9 without); `half_width`: the starting search
-    box half widths of the spatial axes [m] (default: 3 x the registry box's)."""
-    reach = reach or Reachability(name)
+def _axes(reach):
     names = list(reach.robot.task_names)
     spatial = [names.index(c) for c in SPATIAL if c in names]
-    rot = [names.index(c) for c in ROTATIONS if c in names]
-    axes = spatial or [0]
+    return names, spatial or [0], [names.index(c) for c in ROTATIONS if c in names], bool(spatial)
+
+
+def _resolution(reach, resolution):
     n = int(resolution or (41 if reach.closed_form else 9))
     if n < 3:
         raise InputError(f"workspace: resolution must be at least 3 grid points per axis, got {n}")
+    return n
+
+
+def volume_grid(reach: Reachability, resolution: int | None = None):
+    """(grid, lo, hi): the constant-orientation grid over the spatial task axes (all task axes for a
+    robot without x, y, z), searched and refined as the module docstring says; its measure is
+    grid.reachable.sum() * grid.cell [m^k]."""
+    _, axes, _, _ = _axes(reach)
+    return _grown_grid(reach, axes, reach.center, 3.0 * reach.half_width[axes], _resolution(reach, resolution))
+
+
+def analyse(name: str, resolution: int | None = None, levels: int = 5, reach=None, slice_box=None,
+            z_levels=None) -> dict:
+    """The workspace of robot `name`: {"robot", "method", "volume_m3" (None without x, y and z),
+    "measure" {value, unit, axes}, "box" (the reachable bounding box searched), "slices" [...],
+    "orientation" {...} (when the task has rotations), "opening_deg" (when it has x and y), "_grids" (the
+    arrays, for plots; not JSON)}. `resolution`: grid points per axis (default 41 with a closed-form
+    check, 9 without; the slices have 2 n - 1); `slice_box`: (lo, hi) of the slices' two axes (default
+    the reachable box); `z_levels`: the slices' heights (default `levels` heights across the reachable
+    range of the third spatial axis)."""
+    reach = reach or Reachability(name)
+    names, axes, rot, spatial = _axes(reach)
+    n = _resolution(reach, resolution)
     c = reach.center
-    hw0 = 3.0 * reach.half_width[axes] if half_width is None else np.broadcast_to(np.asarray(half_width, float), len(axes))
-    vol, hw = _grown_grid(reach, axes, c, hw0, n)
-    unit = "m" if spatial else reach.robot.task_names[0]
+    vol, lo, hi = volume_grid(reach, n)
     measure = float(vol.reachable.sum() * vol.cell)
     out = {"robot": reach.name, "method": "closed-form check" if reach.closed_form else "general IK solver",
-           "resolution": n, "volume_m3": measure if len(spatial) == 3 else None,
-           "measure": {"value": measure, "unit": f"{unit}^{len(axes)}" if spatial else "task units",
+           "resolution": n, "volume_m3": measure if len(axes) == 3 else None,
+           "measure": {"value": measure, "unit": f"m^{len(axes)}" if spatial else "task units",
                        "axes": [names[a] for a in axes]},
-           "search_box": {names[a]: [float(c[a] - hw[k]), float(c[a] + hw[k])] for k, a in enumerate(axes)},
-           "slices": [], "_grids": {"volume": vol}}
-    m = vol.reachable.reshape(vol.shape)
+           "box": {names[a]: [float(lo[k]), float(hi[k])] for k, a in enumerate(axes)},
+           "slices": [], "_grids": {"volume": vol, "slices": []}}
     slice_axes = axes[:2]
-    if len(axes) == 3 and m.any():
-        zi = np.flatnonzero(m.any(axis=(0, 1)))
-        zs = np.linspace(vol.values[2][zi[0]], vol.values[2][zi[-1]], levels)
+    if z_levels is not None:
+        zs = list(z_levels)
+    elif len(axes) == 3 and vol.reachable.any():
+        zr = vol.poses[vol.reachable, axes[2]]
+        zs = list(np.linspace(zr.min(), zr.max(), levels))
     else:
         zs = [None]
-    ns = 2 * n - 1
-    out["_grids"]["slices"] = []
+    slo, shi = (lo[:2], hi[:2]) if slice_box is None else (np.asarray(slice_box[0]), np.asarray(slice_box[1]))
     for z in zs:
-        fixed = {} if z is None else {axes[2]: z}
-        lo, hi = c[slice_axes] - hw[:len(slice_axes)], c[slice_axes] + hw[:len(slice_axes)]
-        g = _evaluate(reach, _grid(c, slice_axes, lo, hi, ns, fixed))
+        g = _evaluate(reach, _grid(c, slice_axes, slo, shi, 2 * n - 1, {} if z is None else {axes[2]: z}))
         out["_grids"]["slices"].append(g)
         r = g.reachable
         ext = {names[a]: ([float(g.poses[r, a].min()), float(g.poses[r, a].max())] if r.any() else None)
@@ -176,21 +200,19 @@ def analyse(name: str, resolution: int | None = None, levels: int = 5, half_widt
                               "dexterity_min": float(g.dexterity[r].min()) if r.any() else 0.0})
     if rot:
         limit = np.array([np.pi if names[a] != "pitch" else np.pi / 2 for a in rot])
-        no = max(7, n // 2)
-        og, ohw = _grown_grid(reach, rot, c, 2.0 * reach.half_width[rot], no, limit=limit)
+        og, _, _ = _grown_grid(reach, rot, c, 2.0 * reach.half_width[rot], max(7, n // 2), limit=limit)
         out["_grids"]["orientation"] = og
         mo = og.reachable.reshape(og.shape)
+        idx = [int(np.argmin(np.abs(og.values[j] - c[rot[j]]))) for j in range(len(rot))]
         ranges = {}
-        for k, a in enumerate(rot):  # along each rotation axis, the others at the centre's value
-            idx = [int(np.argmin(np.abs(og.values[j] - c[rot[j]]))) for j in range(len(rot))]
-            sl = tuple(slice(None) if j == k else idx[j] for j in range(len(rot)))
-            line = mo[sl]
+        for k, a in enumerate(rot):  # along each rotation axis, the others at (the grid value nearest) the centre's
+            line = mo[tuple(slice(None) if j == k else idx[j] for j in range(len(rot)))]
             ranges[names[a]] = ([float(np.degrees(og.values[k][line].min())), float(np.degrees(og.values[k][line].max()))]
                                 if line.any() else None)
-        out["orientation"] = {"at": {names[a]: float(c[a]) for a in spatial},
+        out["orientation"] = {"at": {names[a]: float(c[a]) for a in axes if spatial},
                               "volume_rad3" if len(rot) == 3 else "measure": float(og.reachable.sum() * og.cell),
-                              "ranges_deg": ranges, "dexterity_mean": float(og.dexterity[og.reachable].mean())
-                              if og.reachable.any() else 0.0}
+                              "ranges_deg": ranges,
+                              "dexterity_mean": float(og.dexterity[og.reachable].mean()) if og.reachable.any() else 0.0}
     if "x" in names and "y" in names:
         out["opening_deg"] = opening_deg(reach.robot, c)
     return out
@@ -244,8 +266,8 @@ def plot(results: list, path) -> None:
             im = ax.imshow(D, origin="lower", extent=ext, vmin=0, cmap="viridis", aspect="equal")
             for other in results[1:]:
                 og = other["_grids"]["slices"][k] if k < len(other["_grids"]["slices"]) else None
-                if og is not None and og.shape == g.shape:
-                    ax.contour(g.values[0], g.values[1], og.reachable.reshape(og.shape).T.astype(float), [0.5],
+                if og is not None and len(og.axes) == 2 and og.reachable.any():
+                    ax.contour(og.values[0], og.values[1], og.reachable.reshape(og.shape).T.astype(float), [0.5],
                                colors="red", linewidths=1.2)
             ax.set_xlabel(meta["axes"][0] + " [m]")
             ax.set_ylabel(meta["axes"][1] + " [m]")
@@ -276,15 +298,17 @@ def boundary_points(result: dict) -> np.ndarray:
 
 
 def compare(name: str, other: str, resolution: int | None = None) -> dict:
-    """Both robots' workspaces on one search box (the first's, grown until both fit): {name: ..., other:
-    ..., "volume_ratio": first / second}."""
+    """Both robots' workspaces, the slices at the first robot's heights on the union of both reachable
+    boxes (so that a plot overlays them): {name: ..., other: ..., "volume_ratio": first / second}."""
     ra, rb = Reachability(name), Reachability(other)
     res = resolution or (41 if ra.closed_form and rb.closed_form else 9)
     a = analyse(name, res, reach=ra)
-    box = a["search_box"]
-    b = analyse(other, res, half_width=[(hi - lo) / 2 for lo, hi in box.values()], reach=rb)
-    if b["search_box"] != box:  # the second needed more room: redo the first on its box
-        box = b["search_box"]
-        a = analyse(name, res, half_width=[(hi - lo) / 2 for lo, hi in box.values()], reach=ra)
+    b = analyse(other, res, reach=rb)
+    if a["measure"]["axes"] == b["measure"]["axes"] and len(a["measure"]["axes"]) >= 2:
+        box = [np.minimum([v[0] for v in a["box"].values()], [v[0] for v in b["box"].values()])[:2],
+               np.maximum([v[1] for v in a["box"].values()], [v[1] for v in b["box"].values()])[:2]]
+        zs = [s["level"][k] for s in a["slices"] for k in s["level"]] or None
+        a = analyse(name, res, reach=ra, slice_box=box, z_levels=zs)
+        b = analyse(other, res, reach=rb, slice_box=box, z_levels=zs)
     ratio = None if not b["measure"]["value"] else a["measure"]["value"] / b["measure"]["value"]
     return {a["robot"]: a, b["robot"]: b, "volume_ratio": ratio}

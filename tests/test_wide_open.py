@@ -167,15 +167,16 @@ def comparison():
 def test_workspace_volume_against_monte_carlo_and_the_general_solver(comparison):
     from parallel_dyn import workspace as W
     a = comparison[NAME]
-    box = np.array(list(a["search_box"].values()))
+    box = np.array(list(a["box"].values()))
     reach = W.Reachability(NAME)
     rng = np.random.default_rng(5)
     X = np.tile(reach.center, (40000, 1))
     X[:, :3] = box[:, 0] + (box[:, 1] - box[:, 0]) * rng.uniform(size=(40000, 3))
     ok, dex = reach(X)
     mc = ok.mean() * np.prod(box[:, 1] - box[:, 0])
-    grid = W.analyse(NAME, 31, half_width=(box[:, 1] - box[:, 0]) / 2)["volume_m3"]
-    assert grid == pytest.approx(mc, rel=0.05)
+    assert a["volume_m3"] == pytest.approx(mc, rel=0.25)  # the coarse 11-point grid of the fixture
+    g, _, _ = W.volume_grid(reach, 31)
+    assert g.reachable.sum() * g.cell == pytest.approx(mc, rel=0.03)
     assert 0 < dex[ok].min() and dex[ok].max() < 1
     # the closed-form check is stricter than the URDF limits the general solver sees (cones, interference)
     robot = pd.load(NAME)

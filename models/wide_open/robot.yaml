@@ -14,3 +14,6 @@ experiments:
   wide-open-smc:
     module: parallel_dyn.cases.wide_open.smc_experiment
     title: "Wide-Open robot: task-space sliding-mode tracking of a fracture reduction (spec 03-05 ch. 5)"
+  wide-open-workspace:
+    module: parallel_dyn.cases.wide_open.workspace_experiment
+    title: "Wide-Open robot: workspace against a Gough-Stewart of the same footprint and stroke, singularity loci"

@@ -1,0 +1,104 @@
+"""Experiment `wide-open-workspace` (a report section; `parallel-dyn reproduce wide-open-workspace --out
+DIR` writes it alone): the Wide-Open robot's workspace against the Gough-Stewart scaled to it, the
+slices, the orientation workspace, the front opening, the singularity loci, and a meshcat view of the
+workspace boundary with the robot."""
+from __future__ import annotations
+
+import numpy as np
+
+from ...report import Context, Section
+
+OTHER = "wide_open_gs_compare"
+
+
+def azimuth_sensitivity(ranges_deg=(45, 60, 90), resolution=31) -> dict:
+    """{range [deg]: Wide-Open constant-orientation volume [m^3]} with the azimuth range changed (the
+    rest of params.yaml kept): how much of the comparison the [OURS] +-45 deg decides."""
+    from ... import workspace as W
+    from . import analytic
+    saved = analytic.geometry().azimuth_range
+    reach = W.Reachability("wide_open")
+    out = {}
+    try:
+        for r in ranges_deg:
+            analytic.geometry().azimuth_range = np.radians(r)
+            out[float(r)] = W.analyse("wide_open", resolution, reach=reach, levels=1)["volume_m3"]
+    finally:
+        analytic.geometry().azimuth_range = saved
+    return out
+
+
+def singular_loci(n=121) -> dict:
+    """On the constant-orientation slice z = home height, R = I: the points where a leg is vertical (type I,
+    rho_min < 1 mm) and where det A changes sign (type II), within the reachable slice."""
+    from . import analytic
+    from .workspace_checks import wide_open_workspace_check
+    g = analytic.geometry()
+    xs = np.linspace(-0.15, 0.15, n)
+    X = np.zeros((n * n, 6))
+    X[:, 0], X[:, 1] = (m.ravel() for m in np.meshgrid(xs, xs, indexing="ij"))
+    X[:, 2] = g.home_height
+    s = analytic.singularity_measures(X)
+    det = s["det_parallel"].reshape(n, n)
+    flip = np.zeros((n, n), bool)
+    flip[:-1] |= np.sign(det[:-1]) != np.sign(det[1:])
+    flip[:, :-1] |= np.sign(det[:, :-1]) != np.sign(det[:, 1:])
+    ok = wide_open_workspace_check(X).reshape(n, n)
+    return {"xs": xs, "reachable": ok, "type1": (s["rho_min"].reshape(n, n) < 1e-3), "type2": flip,
+            "det": det}
+
+
+def section(ctx: Context) -> Section:
+    from ... import workspace as W
+    from ...plots import pyplot
+    from ...robot import load
+    from ...viz import Viewer
+
+    res = 41 if ctx.full else 25
+    cmp = W.compare("wide_open", OTHER, res)
+    a, b = cmp["wide_open"], cmp[OTHER]
+    png = ctx.out_dir / "workspace_slices.png"
+    W.plot([a, b], png)
+    loci = singular_loci()
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(5, 4.5), dpi=100)
+    xs = loci["xs"]
+    ax.contourf(xs, xs, loci["reachable"].T.astype(float), [0.5, 1.5], colors=["#cde"])
+    ax.contour(xs, xs, loci["det"].T, [0.0], colors="red")
+    ty1 = np.argwhere(loci["type1"])
+    ax.plot(xs[ty1[:, 0]], xs[ty1[:, 1]], "k.", ms=2, label="type I (a leg vertical)")
+    ax.plot([], [], "r-", label="type II (det A = 0)")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title("Singularity loci on z = 0.35 m, R = I (blue: reachable)", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.set_aspect("equal")
+    fig.tight_layout()
+    png2 = ctx.out_dir / "singularity_loci.png"
+    fig.savefig(png2)
+    plt.close(fig)
+    sens = azimuth_sensitivity(resolution=25 if not ctx.full else 41)
+    rows = [(r["robot"], r["volume_m3"] * 1e6, r["orientation"]["volume_rad3"],
+             str(r["orientation"]["ranges_deg"]), r["opening_deg"]) for r in (a, b)]
+    parts = [ctx.para(
+        "The claim of the chapter's robot family (spec 03-05): a larger workspace than a Gough-Stewart of the same "
+        "footprint and stroke, with the front half open. Measured against wide_open_gs_compare (6-UPS, the same "
+        "radii, height, strokes, joint cones and leg clearance), every limit checked in closed form "
+        f"(cases/wide_open/workspace_checks.py), {res} grid points per axis."),
+        ctx.table(["robot", "constant-orientation volume [cm³]", "orientation volume at the centre [rad³]",
+                   "roll / pitch / yaw ranges at the centre [deg]", "front opening [deg]"], rows),
+        ctx.para(f"Volume ratio Wide-Open / Gough-Stewart: {cmp['volume_ratio']:.3f}. With our numbers the opening "
+                 "holds (180° free) and the volume claim does not: the ±45° azimuth range (ours) with the 0.1 m "
+                 "radial offset of the semicircles bounds the sideways motion to about ±0.09 m. Wide-Open volume "
+                 "against its azimuth range [deg: cm³]: "
+                 + ", ".join(f"{k:g}: {v * 1e6:.0f}" for k, v in sens.items())
+                 + f" (Gough-Stewart: {b['volume_m3'] * 1e6:.0f})."),
+        ctx.figure(png, "Constant-orientation slices (colour: Wide-Open dexterity 1/cond J; red: the Gough-Stewart's boundary)"),
+        ctx.figure(png2, "Where the two singularity types lie on the home-height slice")]
+    robot = load("wide_open")
+    with Viewer(robot) as v:
+        v.draw_points(W.boundary_points(a), "wide_open_workspace", 0x3366CC)
+        parts.append(ctx.viewer_page(v, "workspace_boundary.html", "The constant-orientation workspace boundary "
+                                                                   "(blue points) with the robot at home"))
+    return Section("".join(parts), {"wide_open": W.public(a), OTHER: W.public(b), "volume_ratio": cmp["volume_ratio"],
+                                    "azimuth_sensitivity_m3": {str(k): v for k, v in sens.items()}})
