@@ -159,11 +159,12 @@ def forward_kinematics(robot: Robot, rd: RobotData, qa, q_guess=None):
     return task_pose(robot, rd, q), q
 
 
-def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, max_iter=80):
+def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, max_iter=80, diagnose=True):
     """Task pose x -> (actuated positions qa, full configuration q), for any described robot.
 
     Solves the closure equations and x(q) = x together (damped Newton over all joints).
-    Raises UnreachablePoseError naming the loop that cannot close (the leg that cannot reach).
+    Raises UnreachablePoseError naming the loop that cannot close (the leg that cannot reach); with
+    diagnose=False without looking for that leg (a few solves per leg saved: for scans of many poses).
     """
     x = vector(x, robot.n_task, f"task pose {list(robot.task_names)}")
     q0 = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
@@ -194,6 +195,8 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
                 q_prev = q
         except ClosureError:
             pass
+        if not ok and not diagnose:
+            raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable (||r|| = {nr:.3g})")
         if not ok:
             _, _, fun_x, _ = solve(q_prev, x) if s < 1.0 else (None, None, fun, None)
             raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable "

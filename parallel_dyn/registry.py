@@ -19,7 +19,9 @@ its numbers (`params.yaml`, optional) and its registry entry (`robot.yaml`, opti
 Closed forms are optional solvers that the general numerical ones must agree with (the tests check
 it): `inverse_kinematics(x) -> qa`, the task pose x (n_task,) in task units to the actuated positions
 (n_act,) in the robot's actuated order [rad or m], raising UnreachablePoseError out of reach;
-`forward_kinematics(qa, x0) -> x`, the pose near the guess x0 (both may be stacked (N, ...) arrays).
+`forward_kinematics(qa, x0) -> x`, the pose near the guess x0 (both may be stacked (N, ...) arrays);
+for `workspace`: `workspace_check(X) -> bool (N,)` (every limit of the robot at poses X (N, n_task))
+and `inverse_jacobian(X) -> (N, n_act, n_task)` (d qa / d x).
 
 The control period and the controllers' nominal model are parameters (`control_period` [s] and
 `nominal_model` in params.yaml, with their sources). A variant inherits its base's workspace,

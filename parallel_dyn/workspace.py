@@ -60,7 +60,7 @@ class Reachability:
     def _numeric(self, x):
         from . import kinematics as K
         try:
-            _, q = K.inverse_kinematics(self.robot, self.rd, x, q_guess=self._q_last)
+            _, q = K.inverse_kinematics(self.robot, self.rd, x, q_guess=self._q_last, max_iter=25, diagnose=False)
             J = K.actuated_jacobian(self.robot, self.rd, q)
         except ParallelDynError:
             return False, 0.0

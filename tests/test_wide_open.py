@@ -61,18 +61,6 @@ def test_jacobian_against_finite_differences_and_the_core(robot, poses):
         np.testing.assert_allclose(K.actuated_jacobian(robot, rd, q), J[k], atol=1e-10)
 
 
-def _bisect(f, a, b, n=60):
-    """Root of the scalar f on [a, b] (a sign change) by bisection."""
-    fa = f(a)
-    for _ in range(n):
-        m = 0.5 * (a + b)
-        if np.sign(f(m)) == np.sign(fa):
-            a, fa = m, f(m)
-        else:
-            b = m
-    return 0.5 * (a + b)
-
-
 def test_both_singularity_types_agree_with_the_core(robot):
     rd = robot.create_data()
     # type I (serial): leg 1's platform point above its base point (x = rb - rp): the azimuth motor is idle
@@ -86,13 +74,11 @@ def test_both_singularity_types_agree_with_the_core(robot):
     assert near[0]["sigma_min_actuated"] < 3e-3 * far["sigma_min_actuated"]
     assert near[1]["sigma_min_actuated"] == pytest.approx(0.1 * near[0]["sigma_min_actuated"], rel=1e-2)
     assert near[1]["cond_passive"] < 10 * far["cond_passive"]  # not a parallel singularity
-    # type II (parallel): det A changes sign along a pure yaw of the platform; at the root the core's passive
-    # Jacobian (the legs' elevations and the platform, actuators locked) loses rank
-    det = lambda yaw: A.singularity_measures([0, 0, 0.35, 0, 0, yaw])["det_parallel"][0]  # noqa: E731
-    yaws = np.linspace(0.0, 1.5, 151)
-    d = np.array([det(y) for y in yaws])
-    k = int(np.flatnonzero(np.sign(d[1:]) != np.sign(d[:-1]))[0])
-    y2 = _bisect(det, yaws[k], yaws[k + 1])
+    # type II (parallel): det A changes sign along a pure yaw of the platform (48.2 deg); at the root the core's
+    # passive Jacobian (the legs' elevations and the platform, actuators locked) loses rank
+    from parallel_dyn.cases.wide_open.workspace_experiment import parallel_singular_yaw_deg
+    y2 = np.radians(parallel_singular_yaw_deg())
+    assert abs(A.singularity_measures([0, 0, 0.35, 0, 0, y2])["det_parallel"][0]) < 1e-12
     rd2 = robot.create_data()
     x2 = np.array([0, 0, 0.35, 0, 0, y2])
     q2 = K.complete_configuration(robot, rd2, A.inverse_kinematics(x2, check_limits=False),
@@ -101,10 +87,11 @@ def test_both_singularity_types_agree_with_the_core(robot):
 
 
 def test_inverse_dynamics_balances_the_mechanical_energy(robot):
-    """int tau_a . qa' dt = Delta(kinetic + potential) over a fast version of the reduction's first two steps."""
+    """int tau_a . qa' dt = Delta(kinetic + potential) over the reduction's first two steps sped up to 0.4 s
+    each (with 20 mm more and a 0.1 rad roll at the middle waypoint, so that every joint moves)."""
     from parallel_dyn.cases.wide_open.trajectories import waypoints
     from parallel_dyn.trajectories import piecewise_quintic
-    traj = piecewise_quintic(waypoints()[:3] * [1, 1, 1, 1, 1, 1] + [[0] * 6, [0, 0, 0.02, 0.1, 0, 0], [0] * 6], 0.4)
+    traj = piecewise_quintic(waypoints()[:3] + [[0] * 6, [0, 0, 0.02, 0.1, 0, 0], [0] * 6], 0.4)
     ts = np.linspace(0.0, traj.duration, 201)
     rd = robot.create_data()
     power, energy, q = [], [], None

@@ -28,6 +28,19 @@ def azimuth_sensitivity(ranges_deg=(45, 60, 90), resolution=31) -> dict:
     return out
 
 
+def parallel_singular_yaw_deg(max_deg=120.0) -> float | None:
+    """The smallest pure yaw [deg] of the platform at the home position where det A vanishes (type II),
+    None below max_deg: the singularity-free yaw range at the centre is +- that."""
+    from scipy.optimize import brentq
+    from . import analytic
+    h = analytic.geometry().home_height
+    det = lambda y: analytic.singularity_measures([0, 0, h, 0, 0, y])["det_parallel"][0]  # noqa: E731
+    ys = np.radians(np.linspace(0.0, max_deg, 241))
+    d = np.array([det(y) for y in ys])
+    k = np.flatnonzero(np.sign(d[1:]) != np.sign(d[:-1]))
+    return None if not len(k) else float(np.degrees(brentq(det, ys[k[0]], ys[k[0] + 1], xtol=1e-12)))
+
+
 def singular_loci(n=121) -> dict:
     """On the constant-orientation slice z = home height, R = I: the points where a leg is vertical (type I,
     rho_min < 1 mm) and where det A changes sign (type II), within the reachable slice."""
@@ -78,6 +91,7 @@ def section(ctx: Context) -> Section:
     fig.savefig(png2)
     plt.close(fig)
     sens = azimuth_sensitivity(resolution=25 if not ctx.full else 41)
+    yaw2 = parallel_singular_yaw_deg()
     rows = [(r["robot"], r["volume_m3"] * 1e6, r["orientation"]["volume_rad3"],
              str(r["orientation"]["ranges_deg"]), r["opening_deg"]) for r in (a, b)]
     parts = [ctx.para(
@@ -94,6 +108,9 @@ def section(ctx: Context) -> Section:
                  + ", ".join(f"{k:g}: {v * 1e6:.0f}" for k, v in sens.items())
                  + f" (Gough-Stewart: {b['volume_m3'] * 1e6:.0f})."),
         ctx.figure(png, "Constant-orientation slices (colour: Wide-Open dexterity 1/cond J; red: the Gough-Stewart's boundary)"),
+        ctx.para(f"Parallel (type-II) singularity at the home position: a pure yaw of {yaw2:.1f}° (inside the "
+                 "reachable yaw range), so the singularity-free yaw range at the centre is ± that."
+                 if yaw2 is not None else "No parallel singularity along a pure yaw at the home position below 120°."),
         ctx.figure(png2, "Where the two singularity types lie on the home-height slice")]
     robot = load("wide_open")
     with Viewer(robot) as v:
@@ -101,4 +118,5 @@ def section(ctx: Context) -> Section:
         parts.append(ctx.viewer_page(v, "workspace_boundary.html", "The constant-orientation workspace boundary "
                                                                    "(blue points) with the robot at home"))
     return Section("".join(parts), {"wide_open": W.public(a), OTHER: W.public(b), "volume_ratio": cmp["volume_ratio"],
-                                    "azimuth_sensitivity_m3": {str(k): v for k, v in sens.items()}})
+                                    "azimuth_sensitivity_m3": {str(k): v for k, v in sens.items()},
+                                    "type2_yaw_deg": yaw2})
