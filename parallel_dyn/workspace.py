@@ -143,7 +143,7 @@ def _axes(reach):
 
 
 def _resolution(reach, resolution):
-    n = int(resolution or (41 if reach.closed_form else 9))
+    n = int(resolution or (41 if reach.closed_form else 7))
     if n < 3:
         raise InputError(f"workspace: resolution must be at least 3 grid points per axis, got {n}")
     return n
@@ -163,7 +163,7 @@ def analyse(name: str, resolution: int | None = None, levels: int = 5, reach=Non
     "measure" {value, unit, axes}, "box" (the reachable bounding box searched), "slices" [...],
     "orientation" {...} (when the task has rotations), "opening_deg" (when it has x and y), "_grids" (the
     arrays, for plots; not JSON)}. `resolution`: grid points per axis (default 41 with a closed-form
-    check, 9 without; the slices have 2 n - 1); `slice_box`: (lo, hi) of the slices' two axes (default
+    check, 7 without; the slices have 2 n - 1); `slice_box`: (lo, hi) of the slices' two axes (default
     the reachable box); `z_levels`: the slices' heights (default `levels` heights across the reachable
     range of the third spatial axis)."""
     reach = reach or Reachability(name)
@@ -301,7 +301,7 @@ def compare(name: str, other: str, resolution: int | None = None) -> dict:
     """Both robots' workspaces, the slices at the first robot's heights on the union of both reachable
     boxes (so that a plot overlays them): {name: ..., other: ..., "volume_ratio": first / second}."""
     ra, rb = Reachability(name), Reachability(other)
-    res = resolution or (41 if ra.closed_form and rb.closed_form else 9)
+    res = resolution or (41 if ra.closed_form and rb.closed_form else 7)
     a = analyse(name, res, reach=ra)
     b = analyse(other, res, reach=rb)
     if a["measure"]["axes"] == b["measure"]["axes"] and len(a["measure"]["axes"]) >= 2:

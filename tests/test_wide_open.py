@@ -121,7 +121,7 @@ def test_sliding_mode_reaching_condition_on_the_logged_run(robot):
     from parallel_dyn.simulation import Payload, SimulationOptions, simulate
     from parallel_dyn.trajectories import get
     setup, dt = S.Setup(), 5e-4
-    ref = S.reference(robot, get(NAME, "reduction"), np.arange(201) * dt)
+    ref = S.reference(get(NAME, "reduction"), np.arange(201) * dt)
     gains = S.GAINS["task_sliding_mode"]
     c = ctl.create("task_sliding_mode", gains, 6, dt, ClosedChainModel(S.scaled_model(robot, 0.3, setup.seed)))
     rd = robot.create_data()

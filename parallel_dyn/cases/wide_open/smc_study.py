@@ -10,7 +10,7 @@ The plant is models/wide_open with, all ours (spec 03-05 where it says so):
   fragments together) from t = 2 s, -50 sin(10 pi t) N along z and 5 sin(6 pi t) N m about z;
 - the actuator limits as saturation (|tau| <= 60 N m, |F| <= 1500 N, params.yaml);
 - encoders: 2^20 counts per revolution on the azimuths, 1 um on the legs (1e6 counts/m), velocities by
-  filtered differences (`Sensors`).
+  differences through a first-order low-pass (`Sensors`, cut-off `Setup.velocity_cutoff_hz`).
 The controllers' model (`nominal_model`) knows neither the payload nor the disturbances, and its
 masses and rotational inertias are the plant's times factors drawn in [0.7, 1.3] (seeded, one per body:
 the "+-30 % inertia error").
@@ -82,7 +82,7 @@ def scaled_model(robot: Robot, bound: float, seed: int) -> Robot:
     return r
 
 
-def reference(robot: Robot, traj, times):
+def reference(traj, times):
     """The actuated reference of `traj` at `times` in closed form (vectorised IK; va = J^-1 xd; aa by a
     central difference of J^-1(x(t)) xd(t) over 1e-5 s of the analytic path, accurate to ~1e-9)."""
     from ...trajectories import ActuatedReference
@@ -127,7 +127,7 @@ def run_controller(name: str, setup: Setup, plant: Robot | None = None, progress
     traj = get("wide_open", "reduction")
     T = traj.duration if setup.duration is None else min(setup.duration, traj.duration)
     times = np.arange(int(round(T / dt)) + 1) * dt
-    ref = reference(plant, traj, times)
+    ref = reference(traj, times)
     model = ClosedChainModel(scaled_model(plant, setup.inertia_error, setup.seed))
     c = ctl.create(name, setup.gains[name], plant.n_act, dt, model)
     options = SimulationOptions(

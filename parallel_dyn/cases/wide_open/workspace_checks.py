@@ -43,15 +43,15 @@ def _cone_ok(L, axis, cone) -> np.ndarray:
     return np.all(np.einsum("nia,na->ni", u, ax) >= np.cos(cone) - 1e-12, axis=1)
 
 
-def wide_open_workspace_check(x) -> np.ndarray:
+def wide_open_workspace_check(x, geo: analytic.Geometry | None = None) -> np.ndarray:
     """(N,) bool for poses x (N, 6): strokes, azimuth and elevation ranges, the spherical joints' cone
-    and leg interference of models/wide_open all satisfied."""
+    and leg interference of models/wide_open (or of the geometry `geo`) all satisfied."""
     from ...params import load_params
-    p, g = load_params("wide_open"), analytic.geometry()
+    p, g = load_params("wide_open"), geo or analytic.geometry()
     X = np.atleast_2d(np.asarray(x, float))
-    L, r = analytic.leg_vectors(X)
+    L, _ = analytic.leg_vectors(X, g)
     R = analytic.rotation_rpy(X[:, 3:])
-    ok = ~analytic.limit_violations(X).any(axis=1)
+    ok = ~analytic.limit_violations(X, g).any(axis=1)
     ok &= _cone_ok(L, R[:, :, 2], p["spherical_cone"])
     return ok & _legs_apart(g.B, L + g.B[None], p["leg_clearance"])
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...report import Context, Section
+from . import analytic
 
 OTHER = "wide_open_gs_compare"
 
@@ -14,17 +15,18 @@ OTHER = "wide_open_gs_compare"
 def azimuth_sensitivity(ranges_deg=(45, 60, 90), resolution=31) -> dict:
     """{range [deg]: Wide-Open constant-orientation volume [m^3]} with the azimuth range changed (the
     rest of params.yaml kept): how much of the comparison the [OURS] +-45 deg decides."""
+    import copy
+
     from ... import workspace as W
-    from . import analytic
-    saved = analytic.geometry().azimuth_range
-    reach = W.Reachability("wide_open")
+    from .workspace_checks import wide_open_workspace_check
     out = {}
-    try:
-        for r in ranges_deg:
-            analytic.geometry().azimuth_range = np.radians(r)
-            out[float(r)] = W.analyse("wide_open", resolution, reach=reach, levels=1)["volume_m3"]
-    finally:
-        analytic.geometry().azimuth_range = saved
+    for r in ranges_deg:
+        geo = copy.copy(analytic.geometry())
+        geo.azimuth_range = np.radians(r)
+        reach = W.Reachability("wide_open")
+        reach.check = lambda X, geo=geo: wide_open_workspace_check(X, geo)
+        g, _, _ = W.volume_grid(reach, resolution)
+        out[float(r)] = float(g.reachable.sum() * g.cell)
     return out
 
 
@@ -32,7 +34,6 @@ def parallel_singular_yaw_deg(max_deg=120.0) -> float | None:
     """The smallest pure yaw [deg] of the platform at the home position where det A vanishes (type II),
     None below max_deg: the singularity-free yaw range at the centre is +- that."""
     from scipy.optimize import brentq
-    from . import analytic
     h = analytic.geometry().home_height
     det = lambda y: analytic.singularity_measures([0, 0, h, 0, 0, y])["det_parallel"][0]  # noqa: E731
     ys = np.radians(np.linspace(0.0, max_deg, 241))
@@ -44,7 +45,6 @@ def parallel_singular_yaw_deg(max_deg=120.0) -> float | None:
 def singular_loci(n=121) -> dict:
     """On the constant-orientation slice z = home height, R = I: the points where a leg is vertical (type I,
     rho_min < 1 mm) and where det A changes sign (type II), within the reachable slice."""
-    from . import analytic
     from .workspace_checks import wide_open_workspace_check
     g = analytic.geometry()
     xs = np.linspace(-0.15, 0.15, n)
