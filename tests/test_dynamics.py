@@ -130,10 +130,11 @@ def test_passive_simulation_conserves_energy_and_closure(robots, name):
     assert drift <= PASSIVE_DRIFT.get(name, 5e-8)
 
 
-# The 3-RRPS Wide-Open collapses under gravity through near-singular configurations (passive-Jacobian
-# condition number 2e3, 17.7 rad/s at t = 0.89 s): measured drift 3.7e-7 m at 0.5 ms, 9.3e-8 m at 0.25 ms
+# The Wide-Open robots (3-RRPS, and its 6-UPS comparison with 1.8 kg legs on a 4 kg platform) collapse
+# under gravity through near-singular configurations (passive-Jacobian condition numbers 2e3 and 1.3e4,
+# about 18 rad/s): measured drift 3.7e-7 m and 7.6e-8 m at 0.5 ms, 9.3e-8 m and 1.9e-8 m at 0.25 ms
 # (truncation error, 4x per halving).
-PASSIVE_DRIFT = {"wide_open": 1e-6}
+PASSIVE_DRIFT = {"wide_open": 1e-6, "wide_open_gs_compare": 2e-7}
 
 
 @pytest.mark.parametrize("name", sorted(set(WORKSPACE) - {"veloce_simplified"}))
