@@ -26,6 +26,8 @@ CASES = {
     "desired_compensation_adaptive": (None, 0.015),  # 0.00487
     "slotine_li": (None, 0.012),  # 0.00384
     "mrac_adaptive_pd": (None, 1.3),  # 0.441: model-free, adapts its PD gains from low defaults
+    "task_sliding_mode": ({"K": [20.0, 20.0, 20.0, 0.05], "phi": [0.02, 0.02, 0.02, 0.5]}, 0.01),  # 0.00332
+    "task_super_twisting": (None, 0.008),  # 0.00261
 }
 REGRESSOR = {"adaptive_computed_torque", "desired_compensation_adaptive", "slotine_li"}
 

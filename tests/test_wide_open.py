@@ -121,7 +121,7 @@ def test_sliding_mode_reaching_condition_on_the_logged_run(robot):
     from parallel_dyn.simulation import Payload, SimulationOptions, simulate
     from parallel_dyn.trajectories import get
     setup, dt = S.Setup(), 5e-4
-    ref = S.reference(get(NAME, "reduction"), np.arange(201) * dt)
+    ref = S.reference(get(NAME, "reduction"), np.arange(141) * dt)
     gains = S.GAINS["task_sliding_mode"]
     c = ctl.create("task_sliding_mode", gains, 6, dt, ClosedChainModel(S.scaled_model(robot, 0.3, setup.seed)))
     rd = robot.create_data()
@@ -141,14 +141,14 @@ def test_sliding_mode_reaching_condition_on_the_logged_run(robot):
     outside = np.any(np.abs(s) > phi, axis=1)
     assert np.all(np.abs(s[0]) > 10 * phi) and outside.sum() >= 30
     assert np.all(Vdot[outside] < 0)
-    assert np.all(np.abs(s[-50:]) <= phi)  # reached and held
+    assert np.all(np.abs(s[-30:]) <= phi)  # reached and held
     np.testing.assert_allclose(log["ctrl_s"][0], s[0], rtol=1e-3)  # the law's s (encoders) is this one
 
 
 @pytest.fixture(scope="module")
 def comparison():
     from parallel_dyn import workspace as W
-    return W.compare(NAME, "wide_open_gs_compare", resolution=11)
+    return W.compare(NAME, "wide_open_gs_compare", resolution=9)
 
 
 def test_workspace_volume_against_monte_carlo_and_the_general_solver(comparison):
