@@ -193,3 +193,19 @@ def test_reproduce_wide_open_smc_json(tmp_path, capsys):
     for s in out.values():
         assert set(s) == {"pos_rms_mm", "ori_rms_deg", "pos_max_mm", "ori_max_deg", "saturated", "command_tv"}
         assert 0 < s["pos_rms_mm"] < 1 and s["saturated"] is False
+
+
+@pytest.mark.parametrize("name", ["task_sliding_mode", "task_super_twisting"])
+def test_task_laws_with_an_exact_model_track_to_round_off(robot, name):
+    """No uncertainty: the equivalent control alone is exact and s stays ~0 (the switching terms idle)."""
+    from parallel_dyn import controllers as ctl
+    from parallel_dyn.cases.wide_open import smc_study as S
+    from parallel_dyn.nominal import ClosedChainModel
+    from parallel_dyn.simulation import SimulationOptions, simulate
+    from parallel_dyn.trajectories import get
+    dt = 5e-4
+    ref = S.reference(get(NAME, "reduction"), 2.0 + np.arange(200) * dt)  # mid-distraction, moving
+    log = simulate(robot, ctl.create(name, None, 6, dt, ClosedChainModel(robot)), ref,
+                   SimulationOptions(dt_control=dt, substeps=4))
+    e = K.task_error(robot, log["x"], log["x_ref"])
+    assert np.abs(e).max() < (1e-7 if name == "task_sliding_mode" else 2e-6)  # zero-order hold; super-twisting: z chatters

@@ -75,11 +75,14 @@ class TaskSlidingModeParams(SlidingModeParams):
     K [N or N m]: switching gain per task coordinate (scalar or vector, >= 0): above the bound of the
     uncertainty's component (module docstring);
     phi [m/s or rad/s]: boundary-layer width per task coordinate (scalar or vector, > 0).
+    Inside the layer the law is a linear feedback K / phi on s: at control period dt it is stable only
+    while K_i / (phi_i M_x,ii) stays well below 2 / dt (M_x,ii the task inertia of the coordinate, e.g.
+    0.1 kg m^2 for a platform's roll); the defaults (K / phi = 10) are meant to be safe, not robust.
     (The checks are sliding_mode's, per task coordinate instead of per joint.)"""
 
     Lambda: object = 40.0
-    K: object = 50.0
-    phi: object = 0.05
+    K: object = 5.0
+    phi: object = 0.5
 
 
 @register
