@@ -23,7 +23,8 @@ it): `inverse_kinematics(x) -> qa`, the task pose x (n_task,) in task units to t
 `forward_kinematics(qa, x0) -> x`, the pose near the guess x0 (both may be stacked (N, ...) arrays).
 `batch(robot) -> solver or None`: whole trajectories at once for that robot object (`batch.BatchSolver`:
 stacked references, inverse dynamics, feed-forward), used by parallel_dyn.batch where it reproduces the
-general solver on the robot.
+general solver on the robot. For `workspace`: `workspace_check(X) -> bool (N,)` (every limit of the robot
+at poses X (N, n_task)) and `inverse_jacobian(X) -> (N, n_act, n_task)` (d qa / d x).
 
 The control period and the controllers' nominal model are parameters (`control_period` [s] and
 `nominal_model` in params.yaml, with their sources). A variant inherits its base's workspace,
