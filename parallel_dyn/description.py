@@ -63,6 +63,14 @@ class HomeSpec:
 
 
 @dataclass(frozen=True)
+class PhaseSpec:
+    """A named set of active closures (a walking robot's stance phase); the others are switched off."""
+
+    name: str
+    closures: tuple  # closure names, in description order
+
+
+@dataclass(frozen=True)
 class Description:
     name: str
     source: str  # file path or "<string>"
@@ -72,6 +80,8 @@ class Description:
     home: HomeSpec = HomeSpec()
     links: tuple = field(default=())
     joints: tuple = field(default=())
+    phases: tuple = ()  # PhaseSpec: named sets of active closures (see `phases.py`)
+    runtime_pose_closures: tuple = ()  # names of closures whose world anchor is given at run time
 
 
 def _floats(text, n, where):
@@ -186,4 +196,44 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         n = 7 if joints[jn] == "floating" else 1
         home_joints.append((jn, _floats(hj.get("value"), n, f"{source}: <home>/<joint name={jn!r}> value")))
     return Description(name, source, tuple(actuated), tuple(closures), task, HomeSpec(tuple(home_joints)),
-                       links, tuple(joints))
+                       links, tuple(joints), _phases(root, closures, source),
+                       _runtime_pose_closures(root, closures, source))
+
+
+def _runtime_pose_closures(root, closures, source):
+    """Names of the `<loop_closure pose="runtime">` elements: closures to the world whose world anchor
+    (link2's xyz/rpy, the default) is replaced at run time (a foot welded where it was placed)."""
+    out = []
+    by_name = {c.name: c for c in closures}
+    for el in root.findall("loop_closure"):
+        pose = el.get("pose")
+        if pose is None:
+            continue
+        where = f"{source}: <loop_closure name={el.get('name')!r}>"
+        if pose != "runtime":
+            raise DescriptionError(f"{where}: pose={pose!r}; the only value is 'runtime'")
+        if by_name[el.get("name")].link2.link != "world":
+            raise DescriptionError(f"{where}: pose='runtime' needs link2 'world' (the pose is a world pose)")
+        out.append(el.get("name"))
+    return tuple(out)
+
+
+def _phases(root, closures, source):
+    """`<phase name="..." closures="a b c"/>` elements -> PhaseSpec tuple (closure names checked)."""
+    names = [c.name for c in closures]
+    out = []
+    for el in root.findall("phase"):
+        pname = el.get("name")
+        where = f"{source}: <phase name={pname!r}>"
+        if not pname:
+            raise DescriptionError(f"{source}: <phase> without a 'name' attribute")
+        if pname in (p.name for p in out):
+            raise DescriptionError(f"{where}: duplicate phase name")
+        listed = (el.get("closures") or "").split()
+        unknown = [c for c in listed if c not in names]
+        if unknown:
+            raise DescriptionError(f"{where}: unknown closure(s) {unknown}; closures are {names}")
+        if len(set(listed)) != len(listed):
+            raise DescriptionError(f"{where}: a closure is listed twice")
+        out.append(PhaseSpec(pname, tuple(c for c in names if c in listed)))
+    return tuple(out)

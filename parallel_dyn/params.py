@@ -9,7 +9,7 @@ import yaml
 from .errors import DescriptionError, UnknownNameError
 
 KNOWN_UNITS = {"1", "m", "kg", "kg*m^2", "rad", "deg", "s", "m/s", "rad/s", "m/s^2", "N", "N*m", "m/rev",
-               "N*s/m", "N*m*s/rad"}
+               "N*s/m", "N*m*s/rad", "N/m"}
 
 
 def load_params(name: str, with_meta: bool = False) -> dict:

@@ -1,0 +1,7 @@
+"""CENTAUROB (book chapter 4): a biped whose legs are 6-UPS hexapods with C-shaped feet.
+
+Modules: `robot_model` (the robot's geometry from its params and the phase views), `terrain`
+(heightfields and boxes), `statics` (support polygon, CoG, stability margin, strut forces), `gait`
+(the nested-feet quasi-static gait planner), `walk` (the constrained-dynamics walking simulation),
+`walk_experiment` (`parallel-dyn reproduce centaurob-stairs`, a report section), `draw` (meshcat).
+"""
