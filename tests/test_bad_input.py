@@ -253,6 +253,27 @@ API_ROWS += [
 ]
 
 
+def _phase(phase, poses=None):
+    from parallel_dyn import phases
+    return lambda: phases.with_phase(pd.load("centaurob"), phase, poses)
+
+
+def _gait(**over):
+    from parallel_dyn.cases.centaurob import gait
+    return lambda: gait.GaitParams.from_params(pd.load_params("centaurob"), **over)
+
+
+API_ROWS += [
+    ("unknown phase", _phase("hop"), pd.UnknownNameError, "unknown phase 'hop'; phases are ['double'"),
+    ("pose to a fixed closure", _phase("stance_A", {"A1_S": np.eye(4)}), InputError, "'A1_S' (phase 'stance_A'): the closure is not declared pose=\"runtime\""),
+    ("pose to an inactive closure", _phase("stance_A", {"footB_ground": np.eye(4)}), InputError, "not active in this phase"),
+    ("pose not a rotation", _phase("stance_A", {"footA_ground": np.diag([1.0, 1.0, -1.0, 1.0])}), InputError,
+     "the rotation is not a proper rotation matrix"),
+    ("gait nan step", _gait(step_length=float("nan")), InputError, "gait parameter step_length = nan: must be a positive number"),
+    ("gait unknown parameter", _gait(stride=0.3), InputError, "gait parameter 'stride' unknown"),
+]
+
+
 def test_a_bad_cell_of_runs_csv_names_file_and_run(tmp_path):
     with pytest.raises(InputError, match=r"runs.csv: run 'p1-c1-l0-r0-s0-d3.5': column 'iae_pos' holds 'abc', not a number"):
         _bad_runs_cell(tmp_path)
@@ -370,6 +391,7 @@ CLI_ROWS = [
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
     ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
+    ("centaurob cycles 0", lambda tmp: ["reproduce", "centaurob-stairs", "--cycles", "0"], "--cycles 0: must be a positive integer"),
 ]
 
 

@@ -57,7 +57,6 @@ passive_velocity: {value: 10.0, unit: rad/s, source: "ours (wide)", placeholder:
 # --- C-shaped feet (annular sectors) -----------------------------------------------------------------
 m_foot: {value: 2.0, unit: kg, source: "spec 03-05 ch. 4 [OURS] (2 kg each)", placeholder: true}
 foot_com_height: {value: 0.02, unit: m, source: "ours (CM on the foot axis: sole + joint ring + arms)", placeholder: true}
-hip_height_high: {value: 0.50, unit: m, source: "ours (hip above the higher sole on stairs and over the obstacle, where the lift is 0.22 m: keeps the struts in 0.45-0.80 m)", placeholder: true}
 I_footA:
   value: [[0.008, 0.0, 0.0], [0.0, 0.008, 0.0], [0.0, 0.0, 0.016]]
   unit: kg*m^2

@@ -51,13 +51,16 @@ class GaitParams:
     cycles: int = 2
     dt: float = 0.1  # s, sample period of the plan
     check_forces: bool = True
+    balance_height: bool = False  # hip height from the strut limits instead of hip_height
+    lead: str = "B"  # the foot that steps first in a cycle
 
     @classmethod
     def from_params(cls, p: dict, terrain: Terrain | None = None, **over) -> "GaitParams":
         """The spec's values; on stairs and over an obstacle the stairs' lift and a lower hip."""
         high = terrain is not None and terrain.name in ("straight_stairs", "circular_stairs", "obstacle")
         g = cls(p["step_length"], p["lift_stairs"] if high else p["lift_flat"], p["hip_speed"], p["swing_speed"],
-                p["hip_height_high"] if high else p["hip_height"], p["min_margin"], p["min_clearance"])
+                p["hip_height"], p["min_margin"], p["min_clearance"], balance_height=high,
+                lead="A" if high else "B")
         for k, v in over.items():
             if not hasattr(g, k):
                 raise InputError(f"gait parameter {k!r} unknown; known: {list(g.__dataclass_fields__)}")
@@ -66,6 +69,8 @@ class GaitParams:
             val = getattr(g, k)
             if not (np.isfinite(val) and val > 0):
                 raise InputError(f"gait parameter {k} = {val!r}: must be a positive number")
+        if g.lead not in LEGS:
+            raise InputError(f"gait parameter lead = {g.lead!r}: must be one of {list(LEGS)}")
         if int(g.cycles) != g.cycles or g.cycles < 1:
             raise InputError(f"gait parameter cycles = {g.cycles!r}: must be a positive integer")
         return g
@@ -151,12 +156,12 @@ class _Planner:
         for k in range(g.cycles):
             if T.treads is not None:
                 start = T.treads[k + 1]
-                # the nested pair in the middle of the places where both soles fit on the tread (the lower
-                # foot's front struts must clear the riser ahead, the upper foot's the next one)
+                # the nested pair as far back on the tread as both soles fit, plus 1 cm: the struts lean
+                # out from the foot joint ring to the wider hip circle and must clear the riser ahead
                 fits = [x for x in np.arange(start, start + T.going, 0.0025) if self._on_one_level(x)]
                 if not fits:
                     self.refuse(f"the nested feet do not fit on tread {k + 1} ({T.going:.3f} m going)")
-                s_new = (fits[0] + fits[-1]) / 2
+                s_new = min(fits[0] + 0.01, fits[-1])
             else:
                 s_new = s + g.step_length
                 if not self._clear(s_new):
@@ -189,19 +194,28 @@ class _Planner:
 
     # --- samples --------------------------------------------------------------------------------------
     def solve_hip(self, feet, target_xy, yaw):
-        """Hip pose putting the CoG's ground projection on target_xy: level, at hip_height above the mean
-        sole height, fixed-point iteration on the horizontal position."""
+        """Hip pose putting the CoG's ground projection on target_xy: level, at hip_height above the
+        higher sole (or, with `balance_height`, at the height that leaves the shortest and the longest
+        strut equally far from their limits); fixed-point iteration on the horizontal position."""
         z = max(feet[leg].translation[2] for leg in LEGS) + self.g.hip_height
         xy = np.array(target_xy, float)
         R = pin.rpy.rpyToMatrix(0, 0, yaw)
-        for _ in range(30):
-            hip = pin.SE3(R, np.array([xy[0], xy[1], z]))
-            q = self.c.configuration(hip, feet)
-            cog = statics.centre_of_mass(self.c.robot, self.rd, q)
-            err = np.asarray(target_xy) - cog[:2]
-            if np.linalg.norm(err) < 1e-6:
-                break
-            xy = xy + 1.4 * err
+        lo, hi = self.p["strut_length_min"], self.p["strut_length_max"]
+        for outer in range(4 if self.g.balance_height else 1):
+            for _ in range(30):
+                hip = pin.SE3(R, np.array([xy[0], xy[1], z]))
+                q = self.c.configuration(hip, feet)
+                cog = statics.centre_of_mass(self.c.robot, self.rd, q)
+                err = np.asarray(target_xy) - cog[:2]
+                if np.linalg.norm(err) < 1e-6:
+                    break
+                xy = xy + 1.4 * err
+            if self.g.balance_height:
+                L = self.c.strut_lengths(q)
+                dz = ((hi - L.max()) - (L.min() - lo)) / 2
+                if abs(dz) < 1e-4:
+                    break
+                z += 0.8 * dz  # lengths grow by about 0.8 dz (the struts are mostly vertical)
         return q, cog
 
     def record(self, feet, stance, target_xy, yaw):
@@ -284,10 +298,10 @@ class _Planner:
 
 
 def plan(terrain: Terrain, params: GaitParams | None = None, robot: Centaurob | None = None,
-         forces: bool = True) -> Plan:
+         forces: bool = True, force_every: int = 1) -> Plan:
     """Plan the quasi-static nested-feet walk on `terrain` (see the module docstring). Raises
     PlanRefused with the reason when a check fails. `forces`: also resolve the strut forces of every
-    sample (minimum-norm and minimum-peak) and check them against `strut_force_max`."""
+    `force_every`-th sample (minimum-norm and minimum-peak) and check them against `strut_force_max`."""
     c = robot or Centaurob()
     g = params or GaitParams.from_params(c.p, terrain)
     P = _Planner(c, terrain, g)
@@ -312,7 +326,7 @@ def plan(terrain: Terrain, params: GaitParams | None = None, robot: Centaurob | 
     cog_xy = P.out[-1][3][:2]
     for s_new in P.footholds():
         xn, yn, yawn = terrain.path(s_new)
-        for leg, other in (("B", "A"), ("A", "B")):
+        for leg, other in ((("B", "A"), ("A", "B")) if g.lead == "B" else (("A", "B"), ("B", "A"))):
             P.step += 1
             # double support: shift the CoG over the other (the stance) foot
             P.phase_name = "double support shift"
@@ -341,7 +355,7 @@ def plan(terrain: Terrain, params: GaitParams | None = None, robot: Centaurob | 
               np.array([c.strut_lengths(q) for q in Q]), segments=P.segments, steps=2 * g.cycles)
     _check_speeds(P, pl)
     if forces:
-        _resolve_forces(P, pl)
+        _resolve_forces(P, pl, force_every)
     return pl
 
 
@@ -354,12 +368,14 @@ def _check_speeds(P, pl):
         P.refuse(f"strut {P.c.robot.actuated_joints[j][:-2]} speed {v[k, j]:.4f} m/s > {vmax} m/s")
 
 
-def _resolve_forces(P, pl):
+def _resolve_forces(P, pl, every=1):
     """Quasi-static strut forces of every sample: minimum-norm and minimum-peak (equal in single support)."""
     c = P.c
-    F, Fp = np.zeros((len(pl.t), c.robot.n_act)), np.zeros((len(pl.t), c.robot.n_act))
+    F, Fp = np.full((len(pl.t), c.robot.n_act), np.nan), np.full((len(pl.t), c.robot.n_act), np.nan)
     views = {}
     for k, (q, st) in enumerate(zip(pl.q, pl.stance)):
+        if k % every and k != len(pl.t) - 1:
+            continue
         feet = {leg: c.foot_pose(q, leg) for leg in LEGS}
         view = c.view(st, feet)
         key = st
@@ -370,7 +386,7 @@ def _resolve_forces(P, pl):
         Fp[k] = F[k] if len(st) == 1 else statics.strut_forces(view, rd, q, method="min_peak")[0]
     pl.strut_forces, pl.strut_forces_peak = F, Fp
     fmax = P.p["strut_force_max"]
-    if np.abs(Fp).max() > fmax:
-        k, j = np.unravel_index(np.argmax(np.abs(Fp)), Fp.shape)
+    if np.nanmax(np.abs(Fp)) > fmax:
+        k, j = np.unravel_index(np.nanargmax(np.abs(Fp)), Fp.shape)
         P.t, P.phase_name = pl.t[k], "force check"
         P.refuse(f"strut {c.robot.actuated_joints[j][:-2]} force {Fp[k, j]:.1f} N beyond {fmax} N")

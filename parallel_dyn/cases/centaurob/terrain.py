@@ -16,6 +16,7 @@ from ...errors import InputError
 
 NAMES = ("flat", "rough", "obstacle", "straight_stairs", "circular_stairs")
 START_X = 0.0  # the nested start foothold, world origin
+START_BACK = 0.15  # m: the start foothold's distance from the riser behind it (foot A's back edge + 1 cm)
 
 
 @dataclass
@@ -63,7 +64,7 @@ def rough(p, seed=3) -> Terrain:
                    doc=f"smooth random heightfield, +-{amp:g} m, wavelengths >= {lam:g} m (seed {seed})")
 
 
-def obstacle(p, x0=0.25) -> Terrain:
+def obstacle(p, x0=0.3) -> Terrain:
     """A beam across the path: `obstacle_depth` long in x from x0, `obstacle_height` high, 1 m wide."""
     h, d = p["obstacle_height"], p["obstacle_depth"]
 
@@ -74,9 +75,11 @@ def obstacle(p, x0=0.25) -> Terrain:
                    _straight_path, doc=f"a {h:g} m high, {d:g} m deep beam at x = {x0:g} m")
 
 
-def straight_stairs(p, n_steps=4, first=0.12) -> Terrain:
-    """Straight stairs along +x: tread k (k = 1..n) is k * rise high from x = first + (k-1) going."""
+def straight_stairs(p, n_steps=4, first=None) -> Terrain:
+    """Straight stairs along +x: tread k (k = 1..n) is k * rise high from x = first + (k-1) going;
+    by default the start foothold (the origin) sits on the floor as the gait places feet on a tread."""
     r, g = p["stair_rise"], p["stair_going"]
+    first = g - START_BACK if first is None else first
 
     def height(x, y):
         x = np.asarray(x, float) + 0 * np.asarray(y, float)
@@ -88,11 +91,12 @@ def straight_stairs(p, n_steps=4, first=0.12) -> Terrain:
                    doc=f"{n_steps} straight steps, {r:g} m rise, {g:g} m going")
 
 
-def circular_stairs(p, n_steps=4, first_arc=0.09) -> Terrain:
+def circular_stairs(p, n_steps=4, first_arc=None) -> Terrain:
     """Circular stairs turning left about the centre (0, R): on the walking line of radius R the
     robot starts at the origin heading +x; tread k spans `circular_yaw_step` of angle."""
     r, R, dpsi = p["stair_rise"], p["circular_radius"], p["circular_yaw_step"]
     c = np.array([0.0, R])
+    first_arc = R * dpsi - START_BACK if first_arc is None else first_arc
     a0 = first_arc / R  # the first riser's angle from the start [rad]
 
     def ang(x, y):
@@ -103,7 +107,7 @@ def circular_stairs(p, n_steps=4, first_arc=0.09) -> Terrain:
         a = ang(x, y)
         rad = np.hypot(np.asarray(x, float) - c[0], np.asarray(y, float) - c[1])
         k = np.clip(np.floor((a - a0) / dpsi) + 1, 0, n_steps)
-        return np.where((rad > R - 0.5) & (rad < R + 0.5) & (a > -np.pi / 2), r * k, 0.0)
+        return np.where((rad > R - 0.6) & (rad < R + 0.6) & (a > -np.pi / 2), r * k, 0.0)
 
     def path(s):
         a = s / R

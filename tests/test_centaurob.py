@@ -1,0 +1,131 @@
+"""CENTAUROB (book ch. 4, our numbers): phases and runtime-pose closures, the closed-form leg IK,
+the CoG, the statics, the gait planner's checks and a passive stance simulation."""
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import parallel_dyn as pd
+from parallel_dyn import closure, dynamics as D, hexapod, phases
+from parallel_dyn.cases.centaurob import gait, statics, terrain as T
+from parallel_dyn.cases.centaurob.model import Centaurob, foot_pose
+from parallel_dyn.cases.gough_stewart import analytic as GS
+
+
+@pytest.fixture(scope="session")
+def cb():
+    return Centaurob()
+
+
+def _poses(rng):
+    hip = pin.SE3(pin.rpy.rpyToMatrix(*rng.uniform(-0.1, 0.1, 3)), np.r_[rng.uniform(-0.05, 0.05, 2), 0.6])
+    feet = {"A": foot_pose(*rng.uniform(-0.05, 0.05, 2), 0.0, rng.uniform(-0.2, 0.2)),
+            "B": foot_pose(*rng.uniform(-0.05, 0.05, 2) + [0.1, 0], 0.05, rng.uniform(-0.2, 0.2))}
+    return hip, feet
+
+
+def test_hexapod_leg_lengths_match_the_gough_stewart_closed_form():
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        x = np.r_[-1.5, 0, 1.0] + rng.uniform(-0.2, 0.2, 3)
+        psi = rng.uniform(-0.25, 0.25, 3)
+        L = hexapod.leg_lengths(GS.TABLE1["a"], GS.TABLE1["d"], x, GS.rotation_rpy(psi))
+        np.testing.assert_allclose(L, GS.leg_lengths(np.r_[x, psi]), atol=1e-13)
+        # ldot = J [v; omega] against a finite difference of the lengths
+        J = hexapod.inverse_jacobian(GS.TABLE1["a"], GS.TABLE1["d"], x, GS.rotation_rpy(psi))
+        tw, h = rng.normal(size=6), 1e-7
+        R2 = pin.exp3(tw[3:] * h) @ GS.rotation_rpy(psi)
+        fd = (hexapod.leg_lengths(GS.TABLE1["a"], GS.TABLE1["d"], x + tw[:3] * h, R2) - L) / h
+        np.testing.assert_allclose(J @ tw, fd, atol=1e-6)
+
+
+def test_closed_form_configuration_closes_every_loop_in_pinocchio(cb):
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        hip, feet = _poses(rng)
+        q = cb.configuration(hip, feet)
+        view = cb.view(("A", "B"), feet)
+        rd = view.create_data()
+        assert np.abs(closure.residual(view, rd, q)).max() < 1e-12
+        # the weld follows the runtime pose: another pose is violated by the foot's offset
+        other = cb.view(("A",), {"A": feet["A"] * pin.SE3(np.eye(3), np.array([0.01, 0, 0]))})
+        assert np.abs(closure.residual(other, other.create_data(), q)).max() == pytest.approx(0.01, abs=1e-9)
+
+
+def test_phases_select_closures_and_refuse_bad_poses(cb):
+    r = cb.robot
+    assert phases.phase_names(r) == ("double", "stance_A", "stance_B")
+    assert phases.with_phase(r, "stance_A").nc == 12 * 3 + 6
+    assert phases.with_phase(r, "double").nc == r.nc == 12 * 3 + 12
+    with pytest.raises(pd.UnknownNameError, match="unknown phase 'hop'"):
+        phases.with_phase(r, "hop")
+    with pytest.raises(pd.InputError, match="not declared pose=\"runtime\""):
+        phases.with_phase(r, "stance_A", {"A1_S": pin.SE3.Identity()})
+    with pytest.raises(pd.InputError, match="not active in this phase"):
+        phases.with_phase(r, "stance_A", {"footB_ground": pin.SE3.Identity()})
+
+
+def test_cog_exactly_at_the_hip_centre_in_the_symmetric_pose(cb):
+    rd = cb.robot.create_data()
+    com = statics.centre_of_mass(cb.robot, rd, cb.robot.q_home)
+    assert np.abs(com[:2] - cb.hip_pose(cb.robot.q_home).translation[:2]).max() < 1e-14
+    # not a property of any pose: one foot forward moves the CoG forward
+    feet = {"A": foot_pose(0, 0, 0, 0), "B": foot_pose(0.1, 0, 0, 0)}
+    q = cb.configuration(pin.SE3(np.eye(3), np.array([0, 0, 0.62])), feet)
+    assert statics.centre_of_mass(cb.robot, rd, q)[0] > 0.005
+
+
+def test_support_polygon_of_a_c_foot_is_cut_at_its_opening(cb):
+    poly = statics.support_polygon(statics.to_world(foot_pose(0, 0, 0, 0), statics.sole_samples(cb.p, "A"))[:, :2])
+    # foot A opens towards +x over 140 deg: the hull's edge is the chord at 0.14 cos 70 deg
+    assert statics.margin(poly, [0, 0]) == pytest.approx(0.14 * np.cos(np.radians(70)), abs=1e-12)
+    assert statics.margin(poly, [0.2, 0]) == pytest.approx(-(0.2 - 0.14 * np.cos(np.radians(70))), abs=1e-9)
+
+
+def test_double_support_strut_forces_min_norm_and_min_peak(cb):
+    feet = {"A": foot_pose(0, 0, 0, 0), "B": foot_pose(0.15, 0, 0, 0)}
+    q = cb.configuration(pin.SE3(np.eye(3), np.array([0.05, 0, 0.62])), feet)
+    view = cb.view(("A", "B"), feet)
+    rd = view.create_data()
+    fn, ln = statics.strut_forces(view, rd, q, method="min_norm")
+    fp, lp = statics.strut_forces(view, rd, q, method="min_peak")
+    _, Jc = closure.residual_and_jacobian(view, rd, q)
+    g = pin.computeGeneralizedGravity(view.model, rd.data, q)
+    for f, lam in ((fn, ln), (fp, lp)):  # both hold the robot
+        np.testing.assert_allclose(view.S.T @ f + Jc.T @ lam, g, atol=1e-8)
+    assert np.abs(fp).max() <= np.abs(fn).max() + 1e-9
+    assert np.linalg.norm(fn) <= np.linalg.norm(fp) + 1e-9
+    assert np.abs(fp).max() < np.abs(fn).max() - 1e-3  # the two criteria differ here
+
+
+@pytest.mark.parametrize("name", ["flat", "rough"])
+def test_plan_margin_at_every_sample(cb, name):
+    ter = T.get(name, cb.p)
+    pl = gait.plan(ter, gait.GaitParams.from_params(cb.p, ter, cycles=1, dt=0.4), robot=cb, forces=False)
+    assert pl.steps == 2 and len(pl.t) > 20
+    assert pl.margin.min() >= cb.p["min_margin"]
+    rd = cb.robot.create_data()
+    for k in range(0, len(pl.t), 7):  # recomputed from the samples' configurations
+        com = statics.centre_of_mass(cb.robot, rd, pl.q[k])
+        assert statics.margin(pl.polygons[k], com[:2]) == pytest.approx(pl.margin[k], abs=1e-9)
+    L = pl.strut_lengths
+    assert L.min() >= cb.p["strut_length_min"] and L.max() <= cb.p["strut_length_max"]
+
+
+def test_plan_on_too_high_stairs_is_refused(cb):
+    p = dict(cb.p, stair_rise=0.35)
+    ter = T.straight_stairs(p)
+    with pytest.raises(gait.PlanRefused, match=r"plan on straight_stairs: step 1 \(swing of foot A\) at t = .* s: strut .. length .* m outside \[0.45, 0.8\] m"):
+        gait.plan(ter, gait.GaitParams.from_params(p, ter, cycles=1, dt=0.4), robot=cb, forces=False)
+
+
+def test_passive_stance_simulation_conserves_energy(cb):
+    feet = {"A": foot_pose(0, 0, 0, 0), "B": foot_pose(0, 0, 0, 0)}
+    q = cb.configuration(pin.SE3(np.eye(3), np.array([0.01, 0, 0.62])), feet)
+    view = cb.view(("A",), feet)
+    rd = view.create_data()
+    t, Q, V = D.simulate_passive(view, rd, q, np.zeros(view.nv), 0.02, 1e-3)
+    E = np.array([D.mechanical_energy(view, rd, Q[k], V[k]) for k in range(len(t))])
+    ke = pin.computeKineticEnergy(view.model, rd.data, Q[-1], V[-1])
+    assert ke > 0.1  # the struts are free: the robot sinks
+    assert np.abs(E - E[0]).max() < 1e-6 * ke
+    assert np.abs(closure.residual(view, rd, Q[-1])).max() < 1e-8
