@@ -82,6 +82,11 @@ class Description:
     joints: tuple = field(default=())
     phases: tuple = ()  # PhaseSpec: named sets of active closures (see `phases.py`)
     runtime_pose_closures: tuple = ()  # names of closures whose world anchor is given at run time
+    all_closures: tuple = ()  # every closure when a default phase leaves some out of `closures`
+
+    def every_closure(self) -> tuple:
+        """All the described closures (`closures` holds those of the default phase, if one is marked)."""
+        return self.all_closures or self.closures
 
 
 def _floats(text, n, where):
@@ -195,9 +200,14 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
             raise DescriptionError(f"{source}: <home>/<joint name={jn!r}>: continuous joints are not supported here")
         n = 7 if joints[jn] == "floating" else 1
         home_joints.append((jn, _floats(hj.get("value"), n, f"{source}: <home>/<joint name={jn!r}> value")))
-    return Description(name, source, tuple(actuated), tuple(closures), task, HomeSpec(tuple(home_joints)),
-                       links, tuple(joints), _phases(root, closures, source),
-                       _runtime_pose_closures(root, closures, source))
+    phases = _phases(root, closures, source)
+    default = [p for p, el in zip(phases, root.findall("phase")) if el.get("default") == "true"]
+    if len(default) > 1:
+        raise DescriptionError(f"{source}: more than one <phase default=\"true\">: {[p.name for p in default]}")
+    active = tuple(c for c in closures if not default or c.name in default[0].closures)
+    return Description(name, source, tuple(actuated), active, task, HomeSpec(tuple(home_joints)),
+                       links, tuple(joints), phases, _runtime_pose_closures(root, closures, source),
+                       tuple(closures) if len(active) < len(closures) else ())
 
 
 def _runtime_pose_closures(root, closures, source):
@@ -219,7 +229,8 @@ def _runtime_pose_closures(root, closures, source):
 
 
 def _phases(root, closures, source):
-    """`<phase name="..." closures="a b c"/>` elements -> PhaseSpec tuple (closure names checked)."""
+    """`<phase name="..." closures="a b c" [default="true"]/>` elements -> PhaseSpec tuple (closure names
+    checked); the robot as loaded has the closures of its default phase (all of them without one)."""
     names = [c.name for c in closures]
     out = []
     for el in root.findall("phase"):

@@ -41,7 +41,7 @@ def _as_se3(pose, where):
 
 
 def with_phase(robot: Robot, phase: str | None = None, poses: dict | None = None) -> Robot:
-    """A view of `robot` whose active closures are those of `phase` (None: all of them), with the
+    """A view of `robot` whose active closures are those of `phase` (None: every described closure), with the
     world anchors of runtime-pose closures set from `poses` {closure name: pin.SE3 or 4x4 matrix, the
     anchor frame in the world frame [m]}; a runtime closure without a pose keeps its default anchor.
 
@@ -51,14 +51,14 @@ def with_phase(robot: Robot, phase: str | None = None, poses: dict | None = None
     desc = robot.description
     src = desc.source
     if phase is None:
-        active = [c.name for c in desc.closures]
+        active = [c.name for c in desc.every_closure()]
     else:
         spec = next((p for p in desc.phases if p.name == phase), None)
         if spec is None:
             raise UnknownNameError(f"{src}: unknown phase {phase!r}; phases are {list(phase_names(robot))}")
         active = list(spec.closures)
     poses = dict(poses or {})
-    known = {c.name for c in desc.closures}
+    known = {c.name for c in desc.every_closure()}
     for name in poses:
         where = f"{src}: pose of closure {name!r} (phase {phase!r})"
         if name not in known:
@@ -68,7 +68,7 @@ def with_phase(robot: Robot, phase: str | None = None, poses: dict | None = None
         if name not in active:
             raise InputError(f"{where}: the closure is not active in this phase")
     closures = []
-    for c in desc.closures:
+    for c in desc.every_closure():
         if c.name not in active:
             continue
         if c.name in poses:

@@ -55,7 +55,8 @@ def test_phases_select_closures_and_refuse_bad_poses(cb):
     r = cb.robot
     assert phases.phase_names(r) == ("double", "stance_A", "stance_B")
     assert phases.with_phase(r, "stance_A").nc == 12 * 3 + 6
-    assert phases.with_phase(r, "double").nc == r.nc == 12 * 3 + 12
+    assert phases.with_phase(r, "double").nc == phases.with_phase(r).nc == 12 * 3 + 12
+    assert r.nc == 12 * 3 + 6  # loaded in its default phase, stance_A
     with pytest.raises(pd.UnknownNameError, match="unknown phase 'hop'"):
         phases.with_phase(r, "hop")
     with pytest.raises(pd.InputError, match="not declared pose=\"runtime\""):

@@ -18,7 +18,7 @@ import pytest
 import parallel_dyn as pd
 from parallel_dyn import closure, dynamics as D, kinematics as K, mjcf
 
-from conftest import random_poses
+from conftest import WORKSPACE, random_poses
 
 mujoco = pytest.importorskip("mujoco", reason="MuJoCo not installed: pip install mujoco (test extra)")
 
@@ -37,8 +37,13 @@ def full_mass_matrix(m, d):
 
 
 def closed_configurations(r, n, seed=0):
-    """Closed configurations at random task poses (key: the URDF file; veloce_simplified is 'veloce')."""
+    """Closed configurations at random task poses (key: the URDF file; veloce_simplified is 'veloce');
+    for a robot without a task workspace, closures solved at random actuated positions near home."""
     rd = r.create_data()
+    if r.urdf_path.stem not in WORKSPACE:
+        rng = np.random.default_rng(seed)
+        return [closure.solve_closure(r, rd, pin.integrate(r.model, r.q_home, 0.01 * rng.normal(size=r.nv)))
+                for _ in range(n)]
     return [K.inverse_kinematics(r, rd, x)[1] for x in random_poses(r.urdf_path.stem, n, seed)]
 
 

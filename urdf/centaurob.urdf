@@ -182,7 +182,7 @@
     </visual>
   </link>
   <joint name="footA_free" type="floating">
-    <parent link="hip"/>
+    <parent link="ground"/>
     <child link="footA"/>
   </joint>
   <loop_closure name="footA_ground" pose="runtime" type="weld">
@@ -323,7 +323,7 @@
     </visual>
   </link>
   <joint name="footB_free" type="floating">
-    <parent link="hip"/>
+    <parent link="ground"/>
     <child link="footB"/>
   </joint>
   <loop_closure name="footB_ground" pose="runtime" type="weld">
@@ -1232,12 +1232,12 @@
   </transmission>
   <task coordinates="x y z roll pitch yaw" link="hip"/>
   <phase closures="A1_S A2_S A3_S A4_S A5_S A6_S B1_S B2_S B3_S B4_S B5_S B6_S footA_ground footB_ground" name="double"/>
-  <phase closures="A1_S A2_S A3_S A4_S A5_S A6_S B1_S B2_S B3_S B4_S B5_S B6_S footA_ground" name="stance_A"/>
+  <phase closures="A1_S A2_S A3_S A4_S A5_S A6_S B1_S B2_S B3_S B4_S B5_S B6_S footA_ground" default="true" name="stance_A"/>
   <phase closures="A1_S A2_S A3_S A4_S A5_S A6_S B1_S B2_S B3_S B4_S B5_S B6_S footB_ground" name="stance_B"/>
   <home>
     <joint name="hip_free" value="0 0 0.62 0 0 0 1"/>
-    <joint name="footA_free" value="0 0 -0.62 0 0 0 1"/>
-    <joint name="footB_free" value="0 0 -0.62 0 0 0 1"/>
+    <joint name="footA_free" value="0 0 0 0 0 0 1"/>
+    <joint name="footB_free" value="0 0 0 0 0 0 1"/>
     <joint name="A1_ux" value="-0.11226231278042288"/>
     <joint name="A1_uy" value="0.14054070272182712"/>
     <joint name="A1_l" value="0.5793226535945533"/>

@@ -6,9 +6,10 @@
              hip -> {leg}{i}_ux (about x, at the hip point) -> {leg}{i}_uy (about y) -> {leg}{i}_cyl
                  -> {leg}{i}_l (prismatic along the strut, value = strut length) -> {leg}{i}_rod,
                  whose frame origin is the S-joint centre; the strut points along -z of the U-joint frame;
-             hip -> foot{leg}_free (floating, the foot pose relative to the hip) -> foot{leg}.
+             ground -> foot{leg}_free (floating, the foot's world pose) -> foot{leg}.
        Closures: {leg}{i}_S (rod S-joint centre on the foot point), foot{leg}_ground (the sole welded to
-       the ground at a pose given at run time). Phases: double support, stance on A, stance on B. -->
+       the ground at a pose given at run time). Phases: double support, stance on A (the default: the robot as loaded),
+       stance on B. -->
   <xacro:include filename="../common.xacro"/>
   <xacro:property name="P" value="${xacro.load_yaml('params.yaml')}" lazy_eval="false"/>
   <xacro:property name="rh" value="${P.hip_joint_radius.value}"/>
@@ -51,7 +52,7 @@
                        span="${P['foot' + leg + '_span'].value}" material="${material}"/>
     </link>
     <joint name="foot${leg}_free" type="floating">
-      <parent link="hip"/>
+      <parent link="ground"/>
       <child link="foot${leg}"/>
     </joint>
     <loop_closure name="foot${leg}_ground" type="weld" pose="runtime">
@@ -126,7 +127,7 @@
 
   <xacro:property name="struts" value="A1_S A2_S A3_S A4_S A5_S A6_S B1_S B2_S B3_S B4_S B5_S B6_S"/>
   <phase name="double" closures="${struts} footA_ground footB_ground"/>
-  <phase name="stance_A" closures="${struts} footA_ground"/>
+  <phase name="stance_A" closures="${struts} footA_ground" default="true"/>
   <phase name="stance_B" closures="${struts} footB_ground"/>
 
   <!-- starting guess: the nested pose (both soles at the world origin, hip H above), exact strut IK:
@@ -148,8 +149,8 @@
   </xacro:macro>
   <home>
     <joint name="hip_free" value="0 0 ${H} 0 0 0 1"/>
-    <joint name="footA_free" value="0 0 ${-H} 0 0 0 1"/>
-    <joint name="footB_free" value="0 0 ${-H} 0 0 0 1"/>
+    <joint name="footA_free" value="0 0 0 0 0 0 1"/>
+    <joint name="footB_free" value="0 0 0 0 0 0 1"/>
     <xacro:leg_home leg="A" offset="0.0"/>
     <xacro:leg_home leg="B" offset="${P.legB_yaw_offset.value}"/>
   </home>

@@ -62,7 +62,7 @@ class Centaurob:
         q[self.iq_hip:self.iq_hip + 7] = pin.SE3ToXYZQUAT(hip)
         for leg in LEGS:
             rel = hip.actInv(feet[leg])
-            q[self.iq[leg]["foot"]:self.iq[leg]["foot"] + 7] = pin.SE3ToXYZQUAT(rel)
+            q[self.iq[leg]["foot"]:self.iq[leg]["foot"] + 7] = pin.SE3ToXYZQUAT(feet[leg])
             w = hexapod.leg_vectors(self.hip_points[leg], self.foot_points[leg], rel.translation, rel.rotation)
             n = np.linalg.norm(w, axis=1)
             q[self.iq[leg]["ux"]] = np.arctan2(w[:, 1], -w[:, 2])
@@ -78,7 +78,7 @@ class Centaurob:
         return pin.XYZQUATToSE3(np.asarray(q)[self.iq_hip:self.iq_hip + 7])
 
     def foot_pose(self, q, leg) -> pin.SE3:
-        return self.hip_pose(q) * pin.XYZQUATToSE3(np.asarray(q)[self.iq[leg]["foot"]:self.iq[leg]["foot"] + 7])
+        return pin.XYZQUATToSE3(np.asarray(q)[self.iq[leg]["foot"]:self.iq[leg]["foot"] + 7])
 
     # --- phases ---------------------------------------------------------------------------------------
     def view(self, stance: tuple, feet: dict) -> Robot:
