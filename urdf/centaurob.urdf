@@ -394,7 +394,7 @@
   </joint>
   <loop_closure name="A1_S" type="spherical">
     <link1 link="A1_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footA" rpy="0 0 0" xyz="0.094582629066192 -0.103218827153417 0.05"/>
+    <link2 link="footA" rpy="0 0 0" xyz="0.094582629066192 -0.103218827153417 0.19"/>
   </loop_closure>
   <link name="A2_cross"/>
   <joint name="A2_ux" type="revolute">
@@ -460,7 +460,7 @@
   </joint>
   <loop_closure name="A2_S" type="spherical">
     <link1 link="A2_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footA" rpy="0 0 0" xyz="0.094582629066192 0.103218827153417 0.05"/>
+    <link2 link="footA" rpy="0 0 0" xyz="0.094582629066192 0.103218827153417 0.19"/>
   </loop_closure>
   <link name="A3_cross"/>
   <joint name="A3_ux" type="revolute">
@@ -526,7 +526,7 @@
   </joint>
   <loop_closure name="A3_S" type="spherical">
     <link1 link="A3_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footA" rpy="0 0 0" xyz="0.042098811930598 0.133520373104752 0.05"/>
+    <link2 link="footA" rpy="0 0 0" xyz="0.042098811930598 0.133520373104752 0.19"/>
   </loop_closure>
   <link name="A4_cross"/>
   <joint name="A4_ux" type="revolute">
@@ -592,7 +592,7 @@
   </joint>
   <loop_closure name="A4_S" type="spherical">
     <link1 link="A4_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footA" rpy="0 0 0" xyz="-0.136681440996791 0.030301545951334 0.05"/>
+    <link2 link="footA" rpy="0 0 0" xyz="-0.136681440996791 0.030301545951334 0.19"/>
   </loop_closure>
   <link name="A5_cross"/>
   <joint name="A5_ux" type="revolute">
@@ -658,7 +658,7 @@
   </joint>
   <loop_closure name="A5_S" type="spherical">
     <link1 link="A5_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footA" rpy="0 0 0" xyz="-0.136681440996791 -0.030301545951334 0.05"/>
+    <link2 link="footA" rpy="0 0 0" xyz="-0.136681440996791 -0.030301545951334 0.19"/>
   </loop_closure>
   <link name="A6_cross"/>
   <joint name="A6_ux" type="revolute">
@@ -724,7 +724,7 @@
   </joint>
   <loop_closure name="A6_S" type="spherical">
     <link1 link="A6_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footA" rpy="0 0 0" xyz="0.042098811930598 -0.133520373104752 0.05"/>
+    <link2 link="footA" rpy="0 0 0" xyz="0.042098811930598 -0.133520373104752 0.19"/>
   </loop_closure>
   <transmission name="A1_transmission">
     <type>transmission_interface/SimpleTransmission</type>
@@ -844,7 +844,7 @@
   </joint>
   <loop_closure name="B1_S" type="spherical">
     <link1 link="B1_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footB" rpy="0 0 0" xyz="-0.094582629066192 0.103218827153417 0.05"/>
+    <link2 link="footB" rpy="0 0 0" xyz="-0.094582629066192 0.103218827153417 0.19"/>
   </loop_closure>
   <link name="B2_cross"/>
   <joint name="B2_ux" type="revolute">
@@ -910,7 +910,7 @@
   </joint>
   <loop_closure name="B2_S" type="spherical">
     <link1 link="B2_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footB" rpy="0 0 0" xyz="-0.094582629066192 -0.103218827153417 0.05"/>
+    <link2 link="footB" rpy="0 0 0" xyz="-0.094582629066192 -0.103218827153417 0.19"/>
   </loop_closure>
   <link name="B3_cross"/>
   <joint name="B3_ux" type="revolute">
@@ -976,7 +976,7 @@
   </joint>
   <loop_closure name="B3_S" type="spherical">
     <link1 link="B3_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footB" rpy="0 0 0" xyz="-0.042098811930598 -0.133520373104752 0.05"/>
+    <link2 link="footB" rpy="0 0 0" xyz="-0.042098811930598 -0.133520373104752 0.19"/>
   </loop_closure>
   <link name="B4_cross"/>
   <joint name="B4_ux" type="revolute">
@@ -1042,7 +1042,7 @@
   </joint>
   <loop_closure name="B4_S" type="spherical">
     <link1 link="B4_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footB" rpy="0 0 0" xyz="0.136681440996791 -0.030301545951334 0.05"/>
+    <link2 link="footB" rpy="0 0 0" xyz="0.136681440996791 -0.030301545951334 0.19"/>
   </loop_closure>
   <link name="B5_cross"/>
   <joint name="B5_ux" type="revolute">
@@ -1108,7 +1108,7 @@
   </joint>
   <loop_closure name="B5_S" type="spherical">
     <link1 link="B5_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footB" rpy="0 0 0" xyz="0.136681440996791 0.030301545951334 0.05"/>
+    <link2 link="footB" rpy="0 0 0" xyz="0.136681440996791 0.030301545951334 0.19"/>
   </loop_closure>
   <link name="B6_cross"/>
   <joint name="B6_ux" type="revolute">
@@ -1174,7 +1174,7 @@
   </joint>
   <loop_closure name="B6_S" type="spherical">
     <link1 link="B6_rod" rpy="0 0 0" xyz="0 0 0"/>
-    <link2 link="footB" rpy="0 0 0" xyz="-0.042098811930598 0.133520373104752 0.05"/>
+    <link2 link="footB" rpy="0 0 0" xyz="-0.042098811930598 0.133520373104752 0.19"/>
   </loop_closure>
   <transmission name="B1_transmission">
     <type>transmission_interface/SimpleTransmission</type>
@@ -1238,41 +1238,41 @@
     <joint name="hip_free" value="0 0 0.62 0 0 0 1"/>
     <joint name="footA_free" value="0 0 0 0 0 0 1"/>
     <joint name="footB_free" value="0 0 0 0 0 0 1"/>
-    <joint name="A1_ux" value="-0.11226231278042288"/>
-    <joint name="A1_uy" value="0.14054070272182712"/>
-    <joint name="A1_l" value="0.5793226535945533"/>
-    <joint name="A2_ux" value="0.11226231278042288"/>
-    <joint name="A2_uy" value="0.14054070272182712"/>
-    <joint name="A2_l" value="0.5793226535945533"/>
-    <joint name="A3_ux" value="-0.06682784377001294"/>
-    <joint name="A3_uy" value="-0.16687403776574894"/>
-    <joint name="A3_l" value="0.5793226535945533"/>
-    <joint name="A4_ux" value="-0.17776728492234475"/>
-    <joint name="A4_uy" value="0.026025057738136338"/>
-    <joint name="A4_l" value="0.5793226535945533"/>
-    <joint name="A5_ux" value="0.17776728492234475"/>
-    <joint name="A5_uy" value="0.026025057738136455"/>
-    <joint name="A5_l" value="0.5793226535945533"/>
-    <joint name="A6_ux" value="0.066827843770013"/>
-    <joint name="A6_uy" value="-0.16687403776574902"/>
-    <joint name="A6_l" value="0.5793226535945533"/>
-    <joint name="B1_ux" value="0.11226231278042288"/>
-    <joint name="B1_uy" value="-0.14054070272182712"/>
-    <joint name="B1_l" value="0.5793226535945533"/>
-    <joint name="B2_ux" value="-0.11226231278042291"/>
-    <joint name="B2_uy" value="-0.14054070272182714"/>
-    <joint name="B2_l" value="0.5793226535945533"/>
-    <joint name="B3_ux" value="0.066827843770013"/>
-    <joint name="B3_uy" value="0.16687403776574877"/>
-    <joint name="B3_l" value="0.5793226535945533"/>
-    <joint name="B4_ux" value="0.17776728492234484"/>
-    <joint name="B4_uy" value="-0.026025057738136455"/>
-    <joint name="B4_l" value="0.5793226535945533"/>
-    <joint name="B5_ux" value="-0.17776728492234467"/>
-    <joint name="B5_uy" value="-0.026025057738136313"/>
-    <joint name="B5_l" value="0.5793226535945533"/>
-    <joint name="B6_ux" value="-0.066827843770013"/>
-    <joint name="B6_uy" value="0.16687403776574902"/>
-    <joint name="B6_l" value="0.5793226535945533"/>
+    <joint name="A1_ux" value="-0.14834335516346414"/>
+    <joint name="A1_uy" value="0.18452646217946764"/>
+    <joint name="A1_l" value="0.4422835481541619"/>
+    <joint name="A2_ux" value="0.14834335516346414"/>
+    <joint name="A2_uy" value="0.18452646217946764"/>
+    <joint name="A2_l" value="0.4422835481541619"/>
+    <joint name="A3_ux" value="-0.08848618708219082"/>
+    <joint name="A3_uy" value="-0.21932002323040956"/>
+    <joint name="A3_l" value="0.4422835481541618"/>
+    <joint name="A4_ux" value="-0.2338035314910417"/>
+    <joint name="A4_uy" value="0.03409153298558442"/>
+    <joint name="A4_l" value="0.4422835481541618"/>
+    <joint name="A5_ux" value="0.2338035314910417"/>
+    <joint name="A5_uy" value="0.03409153298558458"/>
+    <joint name="A5_l" value="0.4422835481541618"/>
+    <joint name="A6_ux" value="0.08848618708219087"/>
+    <joint name="A6_uy" value="-0.21932002323040967"/>
+    <joint name="A6_l" value="0.4422835481541618"/>
+    <joint name="B1_ux" value="0.14834335516346414"/>
+    <joint name="B1_uy" value="-0.18452646217946764"/>
+    <joint name="B1_l" value="0.4422835481541619"/>
+    <joint name="B2_ux" value="-0.14834335516346417"/>
+    <joint name="B2_uy" value="-0.18452646217946767"/>
+    <joint name="B2_l" value="0.4422835481541619"/>
+    <joint name="B3_ux" value="0.08848618708219087"/>
+    <joint name="B3_uy" value="0.21932002323040936"/>
+    <joint name="B3_l" value="0.4422835481541618"/>
+    <joint name="B4_ux" value="0.2338035314910418"/>
+    <joint name="B4_uy" value="-0.03409153298558458"/>
+    <joint name="B4_l" value="0.4422835481541618"/>
+    <joint name="B5_ux" value="-0.23380353149104158"/>
+    <joint name="B5_uy" value="-0.03409153298558439"/>
+    <joint name="B5_l" value="0.4422835481541618"/>
+    <joint name="B6_ux" value="-0.08848618708219087"/>
+    <joint name="B6_uy" value="0.21932002323040967"/>
+    <joint name="B6_l" value="0.4422835481541618"/>
   </home>
 </robot>

@@ -30,7 +30,7 @@ legA_foot_angles:
   placeholder: true
 legB_yaw_offset: {value: 3.141592653589793, unit: rad, source: "ours (leg B = leg A turned 180 deg: point symmetry)", placeholder: true}
 foot_joint_radius: {value: 0.14, unit: m, source: "spec 03-05 ch. 4 [OURS] (foot joint circle 0.14 m; foot B reaches it with three arms)", placeholder: true}
-foot_joint_height: {value: 0.05, unit: m, source: "ours (S-joint centres above the sole)", placeholder: true}
+foot_joint_height: {value: 0.19, unit: m, source: "ours (S-joint ring raised on posts above the sole, so that the struts' lower ends clear a 0.17 m riser: with 0.05 m the planner refuses every stair, the struts of the lower foot hitting the riser ahead)", placeholder: true}
 strut_length_min: {value: 0.45, unit: m, source: "spec 03-05 ch. 4 [OURS] (struts 0.45-0.80 m)", placeholder: true}
 strut_length_max: {value: 0.80, unit: m, source: "spec 03-05 ch. 4 [OURS] (struts 0.45-0.80 m)", placeholder: true}
 strut_force_max: {value: 1200.0, unit: N, source: "spec 03-05 ch. 4 [OURS] (electric spindles, |F| <= 1200 N)", placeholder: true}

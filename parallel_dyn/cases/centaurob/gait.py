@@ -59,7 +59,7 @@ class GaitParams:
         """The spec's values; on stairs and over an obstacle the stairs' lift and a lower hip."""
         high = terrain is not None and terrain.name in ("straight_stairs", "circular_stairs", "obstacle")
         g = cls(p["step_length"], p["lift_stairs"] if high else p["lift_flat"], p["hip_speed"], p["swing_speed"],
-                p["hip_height"], p["min_margin"], p["min_clearance"], balance_height=high,
+                p["hip_height"], p["min_margin"], p["min_clearance"], balance_height=True,
                 lead="A" if high else "B")
         for k, v in over.items():
             if not hasattr(g, k):
@@ -104,6 +104,12 @@ class Plan:
 def _quintic(s):
     s = np.clip(s, 0.0, 1.0)
     return s ** 3 * (10 - 15 * s + 6 * s * s)
+
+
+def _blend(P0: pin.SE3, P1: pin.SE3, s: float) -> pin.SE3:
+    """Position blended straight, rotation along the geodesic (tilt and yaw turn together)."""
+    return pin.SE3(P0.rotation @ pin.exp3(s * pin.log3(P0.rotation.T @ P1.rotation)),
+                   (1 - s) * P0.translation + s * P1.translation)
 
 
 def _wrap(a):
@@ -201,7 +207,7 @@ class _Planner:
         xy = np.array(target_xy, float)
         R = pin.rpy.rpyToMatrix(0, 0, yaw)
         lo, hi = self.p["strut_length_min"], self.p["strut_length_max"]
-        for outer in range(4 if self.g.balance_height else 1):
+        for outer in range(10 if self.g.balance_height else 1):
             for _ in range(30):
                 hip = pin.SE3(R, np.array([xy[0], xy[1], z]))
                 q = self.c.configuration(hip, feet)
@@ -241,7 +247,7 @@ class _Planner:
         for leg in LEGS:
             a = c.hip_points[leg] @ hip.rotation.T + hip.translation
             d = c.foot_points[leg] @ feet[leg].rotation.T + feet[leg].translation
-            s = np.linspace(0.0, 0.85, 6)[:, None, None]  # up to 85 %: the S joint sits on the foot
+            s = np.linspace(0.0, 1.0, 7)[:, None, None]  # hip joint to S joint (on the raised ring)
             pts = (a[None] + s * (d - a)[None]).reshape(-1, 3)
             gap = pts[:, 2] - self.T.height(pts[:, 0], pts[:, 1])
             if gap.min() < g.min_clearance:
@@ -268,8 +274,7 @@ class _Planner:
         other = "B" if leg == "A" else "A"
         start = feet[leg]
         # the move at `lift` above the start, or higher where the terrain under the swept sole needs it
-        sweep = [statics.to_world(pin.SE3(start.rotation, (1 - s) * start.translation + s * target.translation),
-                                  self.samples[leg]) for s in np.linspace(0, 1, 15)]
+        sweep = [statics.to_world(_blend(start, target, s), self.samples[leg]) for s in np.linspace(0, 1, 15)]
         sweep = np.vstack(sweep)
         z_top = max(start.translation[2] + self.g.lift, float(self.T.height(sweep[:, 0], sweep[:, 1]).max())
                     + 2 * self.g.min_clearance)
@@ -285,9 +290,7 @@ class _Planner:
             self.segment = what
             for k in range(n):
                 s = _quintic((k + 1) / n)
-                # position blended straight, rotation along the geodesic (tilt and yaw turn together)
-                pose = pin.SE3(P0.rotation @ pin.exp3(s * pin.log3(P0.rotation.T @ P1.rotation)),
-                               (1 - s) * P0.translation + s * P1.translation)
+                pose = _blend(P0, P1, s)
                 f = dict(feet)
                 f[leg] = pose
                 frac = {"lift": 0.0, "move": s, "lower": 1.0}[what]

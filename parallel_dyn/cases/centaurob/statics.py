@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg import null_space
+from scipy.linalg import qr, solve_triangular
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 
@@ -78,6 +78,16 @@ def centre_of_mass(robot: Robot, rd: RobotData, q) -> np.ndarray:
     return pin.centerOfMass(robot.model, rd.data, q).copy()
 
 
+def _solution_and_null_space(A, b, rtol=1e-10):
+    """A solution x0 of A x = b (A of full row rank r, or rank r with b in its range) and an orthonormal
+    basis N of A's null space, by a pivoted QR of A^T (an SVD of this 54 x 60 matrix is 50x slower here)."""
+    Q, R, piv = qr(A.T, mode="full", pivoting=True)
+    d = np.abs(np.diag(R))
+    r = int(np.sum(d > rtol * d[0]))
+    y = solve_triangular(R[:r, :r].T, b[piv][:r], lower=True)
+    return Q[:, :r] @ y, Q[:, r:]
+
+
 def strut_forces(view: Robot, rd: RobotData, q, v=None, a=None, method: str = "min_norm"):
     """Strut forces tau (n_act,) [N] (> 0 pushes the foot away from the hip) and closure forces lam
     holding the state (q, v, a) of the phase view `view` (quasi-static: v = a = 0 by default).
@@ -91,8 +101,7 @@ def strut_forces(view: Robot, rd: RobotData, q, v=None, a=None, method: str = "m
     _, Jc = closure.residual_and_jacobian(view, rd, q)
     b = pin.rnea(m, rd.data, q, v, a)
     A = np.hstack([view.S.T, Jc.T])
-    x0 = np.linalg.lstsq(A, b, rcond=None)[0]
-    N = null_space(A, rcond=1e-9)
+    x0, N = _solution_and_null_space(A, b)
     na = view.n_act
     if N.shape[1]:
         Nt = N[:na]

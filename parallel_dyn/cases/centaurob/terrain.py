@@ -96,7 +96,10 @@ def circular_stairs(p, n_steps=4, first_arc=None) -> Terrain:
     robot starts at the origin heading +x; tread k spans `circular_yaw_step` of angle."""
     r, R, dpsi = p["stair_rise"], p["circular_radius"], p["circular_yaw_step"]
     c = np.array([0.0, R])
-    first_arc = R * dpsi - START_BACK if first_arc is None else first_arc
+    # the start foothold centred on its tread (the nested feet span 0.23 m of the 0.236 m going)
+    going = R * dpsi
+    ext_back, ext_front = p["footA_radii"][1], p["footB_radii"][1]
+    first_arc = going - ext_back - (going - ext_back - ext_front) / 2 if first_arc is None else first_arc
     a0 = first_arc / R  # the first riser's angle from the start [rad]
 
     def ang(x, y):

@@ -20,7 +20,7 @@ from . import gait, terrain as T
 from .model import Centaurob
 
 COMMAND = "reproduce"
-FORCE_EVERY = 50  # strut forces resolved at every 50th plan sample (each takes ~0.25 s)
+FORCE_EVERY = 1  # strut forces resolved at every plan sample
 
 
 def add_arguments(parser):
