@@ -97,5 +97,5 @@ circular_yaw_step: {value: 0.2617993877991494, unit: rad, source: "spec 03-05 ch
 
 # --- simulation and control (read by the case's walking simulation, not by the xacro) -------------------
 control_period: {value: 2.0e-3, unit: s, source: "ours (quasi-static walk)", placeholder: true}
-Kp_strut: {value: 2.0e5, unit: N/m, source: "ours (strut position gain of the leg-space law)", placeholder: true}
-Kd_strut: {value: 4.0e3, unit: N*s/m, source: "ours (strut velocity gain)", placeholder: true}
+Kp_strut: {value: 20000.0, unit: N/m, source: "ours (strut position gain of the leg-space law)", placeholder: true}
+Kd_strut: {value: 300.0, unit: N*s/m, source: "ours (strut velocity gain)", placeholder: true}

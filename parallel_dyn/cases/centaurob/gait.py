@@ -353,6 +353,7 @@ def plan(terrain: Terrain, params: GaitParams | None = None, robot: Centaurob | 
     centre = np.mean(np.vstack([P.contacts[leg] for leg in LEGS]), axis=0)
     P.shift(feet, LEGS, cog_xy, centre, hip_yaw, hip_yaw)
     P.segments.append((t0, P.t, LEGS, {k: feet[k] for k in LEGS}))
+    P.segments[0] = (0.0,) + tuple(P.segments[0][1:])  # the first shift holds the start sample too
     t, Q, st, cog, polys, mg = (list(z) for z in zip(*P.out))
     pl = Plan(terrain, g, np.array(t), np.array(Q), st, np.array(cog), np.array(mg), polys,
               np.array([c.strut_lengths(q) for q in Q]), segments=P.segments, steps=2 * g.cycles)
