@@ -130,3 +130,52 @@ def test_passive_stance_simulation_conserves_energy(cb):
     assert ke > 0.1  # the struts are free: the robot sinks
     assert np.abs(E - E[0]).max() < 1e-6 * ke
     assert np.abs(closure.residual(view, rd, Q[-1])).max() < 1e-8
+
+
+def test_walk_simulation_switches_closures_and_tracks_the_plan(cb):
+    """A fast plan (strut speed limit lifted for the test) simulated through its first touchdown."""
+    import copy
+    from parallel_dyn.cases.centaurob import walk
+    fast = copy.copy(cb)
+    fast.p = dict(cb.p, strut_speed_max=1.0)
+    ter = T.get("flat", fast.p)
+    g = gait.GaitParams.from_params(fast.p, ter, cycles=1, dt=0.05, swing_speed=0.1, hip_speed=0.1)
+    pl = gait.plan(ter, g, robot=fast, forces=False)
+    t_touch = pl.segments[2][0]  # end of foot B's swing
+    res = walk.simulate(pl, fast, dt=2e-3, duration=t_touch + 0.5)
+    assert res.diverged is None and len(res.touchdown_errors_mm) == 1
+    assert res.touchdown_errors_mm[0] < 2.0
+    assert res.max_tracking_error_mm < 5.0
+    # the swing foot really moved by the step, and stands where it was placed
+    qe = res.q[-1]
+    target = pl.segments[2][3]["B"].translation
+    assert np.linalg.norm(fast.foot_pose(qe, "B").translation - target) < 2e-3
+    assert fast.foot_pose(qe, "B").translation[0] - fast.foot_pose(res.q[0], "B").translation[0] > 0.25
+    assert res.margin.min() > 0.02  # statically stable throughout (faster than the quasi-static plan: some lag)
+
+
+@pytest.mark.parametrize("insert,attr,msg", [
+    ('<phase name="p" closures="loop ghost"/>', "", "<phase name='p'>: unknown closure(s) ['ghost']"),
+    ('<phase name="p" closures="loop loop"/>', "", "a closure is listed twice"),
+    ('<phase name="p" closures="loop" default="true"/><phase name="q" closures="" default="true"/>', "",
+     "more than one <phase default=\"true\">"),
+    ("", ' pose="runtime"', "<loop_closure name='loop'>: pose='runtime' needs link2 'world'"),
+    ("", ' pose="later"', "pose='later'; the only value is 'runtime'"),
+])
+def test_bad_phase_and_runtime_pose_elements_are_refused(tmp_path, insert, attr, msg):
+    from parallel_dyn.registry import urdf_dir
+    text = (urdf_dir() / "fourbar.urdf").read_text()
+    text = text.replace('<loop_closure name="loop" type="spherical">', f'<loop_closure name="loop" type="spherical"{attr}>')
+    text = text.replace("</robot>", insert + "</robot>")
+    (tmp_path / "bad.urdf").write_text(text)
+    with pytest.raises(pd.DescriptionError) as e:
+        pd.load_urdf(tmp_path / "bad.urdf")
+    assert msg in str(e.value) and "bad.urdf" in str(e.value)
+
+
+def test_a_default_phase_is_the_robot_as_loaded(tmp_path):
+    from parallel_dyn.registry import urdf_dir
+    text = (urdf_dir() / "fourbar.urdf").read_text().replace("</robot>", '<phase name="open" closures="" default="true"/></robot>')
+    (tmp_path / "open.urdf").write_text(text)
+    r = pd.load_urdf(tmp_path / "open.urdf")
+    assert r.nc == 0 and phases.with_phase(r).nc == 3 and phases.with_phase(r, "open").nc == 0

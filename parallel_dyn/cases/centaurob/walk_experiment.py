@@ -1,12 +1,11 @@
 """Experiment `centaurob-stairs`: the nested-feet quasi-static gait planned on the five terrains
-(flat, rough, obstacle, straight stairs, circular stairs) with every check of `gait`; per terrain
-whether a plan exists (or the planner's reason for refusing it), the steps, the minimum stability
-margin, the strut force peak and the strut length range; a report section with the margin and strut
-force plots. `parallel-dyn reproduce centaurob-stairs [--json] [--cycles N]` runs it alone (about
-1 min for two cycles on this machine's 2 cores).
-
-Not done yet: the walk simulated with the constrained dynamics (phase switches as closure changes);
-`max_tracking_error_mm` is therefore null.
+(flat, rough, obstacle, straight stairs, circular stairs) with every check of `gait`, then simulated
+with the constrained dynamics (`walk`). Per terrain: completed (a plan exists and the simulated walk
+tracks it within `walk.MAX_ERROR_MM`), the steps, and from the simulation the minimum stability margin
+of the CoG, the peak strut force, the strut length range and the strut tracking error; the planner's
+reason when it refuses a plan. `parallel-dyn reproduce centaurob-stairs [--json] [--cycles N]` runs
+it alone (about 4 min for two cycles on a loaded 2-core machine); a report section with the margin and
+strut-force plots and a meshcat animation.
 """
 from __future__ import annotations
 
@@ -16,7 +15,7 @@ import time
 import numpy as np
 
 from ...report import Context, Section
-from . import gait, terrain as T
+from . import gait, terrain as T, walk
 from .model import Centaurob
 
 COMMAND = "reproduce"
@@ -28,24 +27,37 @@ def add_arguments(parser):
     parser.add_argument("--json", action="store_true")
 
 
-def run(cycles=2, progress=None):
-    """{terrain: (summary dict, Plan or None)} for every terrain."""
+def run(cycles=2, progress=None, simulate=True):
+    """{terrain: (summary dict, Plan or None, WalkResult or None)} for every terrain."""
     c = Centaurob()
     out = {}
     for k, name in enumerate(T.NAMES):
         ter = T.get(name, c.p)
         g = gait.GaitParams.from_params(c.p, ter, cycles=cycles)
+        res = None
         try:
             pl = gait.plan(ter, g, robot=c, force_every=FORCE_EVERY)
-            s = {"completed": True, "steps": pl.steps, "min_margin_m": float(pl.margin.min()),
-                 "max_strut_force_N": float(np.nanmax(np.abs(pl.strut_forces_peak))),
-                 "strut_length_range_m": [float(pl.strut_lengths.min()), float(pl.strut_lengths.max())],
-                 "max_tracking_error_mm": None, "duration_s": pl.duration, "refused": None}
         except gait.PlanRefused as e:
             pl = None
             s = {"completed": False, "steps": 0, "min_margin_m": None, "max_strut_force_N": None,
-                 "strut_length_range_m": None, "max_tracking_error_mm": None, "duration_s": None, "refused": str(e)}
-        out[name] = (s, pl)
+                 "strut_length_range_m": None, "max_tracking_error_mm": None, "refused": str(e)}
+        if pl is not None:
+            s = {"completed": True, "steps": pl.steps, "min_margin_m": float(pl.margin.min()),
+                 "max_strut_force_N": float(np.nanmax(np.abs(pl.strut_forces_peak))),
+                 "strut_length_range_m": [float(pl.strut_lengths.min()), float(pl.strut_lengths.max())],
+                 "max_tracking_error_mm": None, "refused": None, "duration_s": round(pl.duration, 2),
+                 "plan": {"min_margin_m": float(pl.margin.min()),
+                          "max_strut_force_min_norm_N": float(np.nanmax(np.abs(pl.strut_forces))),
+                          "max_strut_force_min_peak_N": float(np.nanmax(np.abs(pl.strut_forces_peak)))}}
+            if simulate:
+                res = walk.simulate(pl, c, dt=c.p["control_period"])
+                s.update({"completed": res.completed, "min_margin_m": float(res.margin.min()),
+                          "max_strut_force_N": float(np.abs(res.f).max()),
+                          "strut_length_range_m": [float(res.l.min()), float(res.l.max())],
+                          "max_tracking_error_mm": res.max_tracking_error_mm,
+                          "max_touchdown_error_mm": float(max(res.touchdown_errors_mm, default=0.0)),
+                          "diverged": res.diverged})
+        out[name] = (s, pl, res)
         if progress:
             progress("centaurob terrains", k + 1, len(T.NAMES))
     return out
@@ -58,54 +70,70 @@ def main(args, progress_bar=None):
     t0 = time.time()
     res = run(args.cycles)
     summary = {"terrains": {k: v[0] for k, v in res.items()}, "runtime_s": round(time.time() - t0, 1)}
+    summary = json.loads(json.dumps(summary))  # plain JSON types
     if args.json:
         print(json.dumps(summary, indent=1))
     else:
-        for name, (s, _) in res.items():
-            if s["completed"]:
-                print(f"{name:16s} completed, {s['steps']} steps, min margin {s['min_margin_m']:.4f} m, "
-                      f"max strut force {s['max_strut_force_N']:.1f} N, struts "
-                      f"[{s['strut_length_range_m'][0]:.3f}, {s['strut_length_range_m'][1]:.3f}] m")
-            else:
+        for name, (s, _, _) in res.items():
+            if s["refused"]:
                 print(f"{name:16s} refused: {s['refused']}")
+            else:
+                print(f"{name:16s} {'completed' if s['completed'] else 'NOT completed'}, {s['steps']} steps, "
+                      f"min margin {s['min_margin_m']:.4f} m, max strut force {s['max_strut_force_N']:.1f} N, "
+                      f"struts [{s['strut_length_range_m'][0]:.3f}, {s['strut_length_range_m'][1]:.3f}] m, "
+                      f"tracking error {s['max_tracking_error_mm']:.3f} mm")
+        print(f"runtime {summary['runtime_s']} s")
     return 0
 
 
 def section(ctx: Context) -> Section:
-    """The report's section: the table of the five terrains, the margin and strut-force plots."""
+    """The report's section: the table of the five terrains, the margin, strut-force and tracking
+    plots of the simulated walks, a meshcat animation of the straight stairs."""
     from ...plots import pyplot
+    from . import draw
 
     res = run(2, ctx.progress)
     rows = []
-    for name, (s, _) in res.items():
-        rows.append((name, "yes" if s["completed"] else "no", s["steps"],
-                     "-" if s["min_margin_m"] is None else f"{s['min_margin_m']:.4f}",
-                     "-" if s["max_strut_force_N"] is None else f"{s['max_strut_force_N']:.1f}",
-                     "-" if s["strut_length_range_m"] is None else "[{:.3f}, {:.3f}]".format(*s["strut_length_range_m"]),
-                     s["refused"] or ""))
-    parts = [ctx.para("Quasi-static nested-feet gait of CENTAUROB (book ch. 4; every number is the project's own, "
-                      "spec 03-05): plans with the stability margin, strut length, speed, force and terrain-clearance "
-                      "checks at every 0.1 s sample. The walking simulation with the constrained dynamics is not done yet."),
-             ctx.table(["terrain", "plan", "steps", "min margin [m]", "max |strut force| [N]", "strut lengths [m]",
-                        "refused because"], rows)]
+    for name, (s, _, _) in res.items():
+        fmt = lambda v, f: "-" if v is None else format(v, f)  # noqa: E731
+        rng = s["strut_length_range_m"]
+        rows.append((name, "yes" if s["completed"] else "no", s["steps"], fmt(s["min_margin_m"], ".4f"),
+                     fmt(s["max_strut_force_N"], ".1f"), "-" if rng is None else f"[{rng[0]:.3f}, {rng[1]:.3f}]",
+                     fmt(s["max_tracking_error_mm"], ".3f"), s["refused"] or ""))
+    parts = [ctx.para("CENTAUROB (book ch. 4; every number is the project's own, spec 03-05): the nested-feet "
+                      "quasi-static gait planned with the stability margin, strut length, speed, force and "
+                      "terrain-clearance checks at every 0.1 s sample, then simulated with the constrained dynamics "
+                      "(a weld per stance foot, switched at touchdown and lift-off; leg-space PD with the planned "
+                      "quasi-static strut forces as feed-forward). Margins, forces, lengths and tracking errors "
+                      "below are those of the simulation."),
+             ctx.table(["terrain", "completed", "steps", "min margin [m]", "max |strut force| [N]", "strut lengths [m]",
+                        "max tracking error [mm]", "refused because"], rows)]
     plt = pyplot()
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), dpi=100, sharex=False)
-    for name, (s, pl) in res.items():
-        if pl is None:
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), dpi=100)
+    for name, (s, pl, wr) in res.items():
+        if wr is None:
             continue
-        axes[0].plot(pl.t, pl.margin, lw=1, label=name)
-        ok = ~np.isnan(pl.strut_forces_peak[:, 0])
-        axes[1].plot(pl.t[ok], np.abs(pl.strut_forces_peak[ok]).max(1), ".-", lw=1, label=name)
+        axes[0].plot(wr.t, wr.margin, lw=1, label=name)
+        axes[1].plot(wr.t, np.abs(wr.f).max(1), lw=1, label=name)
+        axes[2].plot(wr.t, 1e3 * np.abs(wr.l - wr.l_ref).max(1), lw=1, label=name)
     axes[0].axhline(0.04, color="k", ls="--", lw=0.8, label="required 0.04 m")
-    axes[0].set_ylabel("stability margin [m]")
-    axes[1].set_ylabel("max |strut force| [N]")
-    axes[1].set_xlabel("t [s]")
-    for ax in axes:
+    for ax, lab in zip(axes, ("stability margin [m]", "max |strut force| [N]", "max strut error [mm]")):
+        ax.set_ylabel(lab)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, ncol=3)
+    axes[2].set_xlabel("t [s]")
     fig.tight_layout()
     png = ctx.out_dir / "centaurob_margin_forces.png"
     fig.savefig(png)
     plt.close(fig)
-    parts.append(ctx.figure(png, "Stability margin and peak strut force along the planned walks"))
-    return Section(html="".join(parts), summary={"terrains": {k: v[0] for k, v in res.items()}})
+    parts.append(ctx.figure(png, "Simulated walks: stability margin of the CoG, peak strut force, strut tracking error"))
+    s, pl, wr = res["straight_stairs"]
+    if pl is not None:
+        v = draw.walk_viewer(pl, wr)
+        try:
+            parts.append(ctx.viewer_page(v, "centaurob_stairs.html", "CENTAUROB on the straight stairs (5x speed; "
+                                         "red: CoG projection, green: support polygons)"))
+        finally:
+            v.close()
+    summary = json.loads(json.dumps({"terrains": {k: v[0] for k, v in res.items()}}))
+    return Section(html="".join(parts), summary=summary)
