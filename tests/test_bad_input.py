@@ -271,6 +271,10 @@ API_ROWS += [
      "the rotation is not a proper rotation matrix"),
     ("gait nan step", _gait(step_length=float("nan")), InputError, "gait parameter step_length = nan: must be a positive number"),
     ("gait unknown parameter", _gait(stride=0.3), InputError, "gait parameter 'stride' unknown"),
+    ("walk unknown law", lambda: __import__("parallel_dyn.cases.centaurob.walk", fromlist=["simulate"]).simulate(
+        None, law="pid"), InputError, "walk.simulate: law 'pid'; use 'leg_ctc' or 'strut_pd'"),
+    ("walk nan dt", lambda: __import__("parallel_dyn.cases.centaurob.walk", fromlist=["simulate"]).simulate(
+        None, dt=float("nan")), InputError, "walk.simulate: dt = nan must be a positive number of seconds"),
 ]
 
 

@@ -97,5 +97,7 @@ circular_yaw_step: {value: 0.2617993877991494, unit: rad, source: "spec 03-05 ch
 
 # --- simulation and control (read by the case's walking simulation, not by the xacro) -------------------
 control_period: {value: 2.0e-3, unit: s, source: "ours (quasi-static walk)", placeholder: true}
-Kp_strut: {value: 20000.0, unit: N/m, source: "ours (strut position gain of the leg-space law)", placeholder: true}
+ctc_omega: {value: 25.0, unit: rad/s, source: "ours (closed-loop bandwidth of each leg's computed-torque law, task space)", placeholder: true}
+ctc_zeta: {value: 1.0, unit: "1", source: "ours (damping ratio of each leg's computed-torque law)", placeholder: true}
+Kp_strut: {value: 20000.0, unit: N/m, source: "ours (strut position gain of the strut-space PD alternative)", placeholder: true}
 Kd_strut: {value: 300.0, unit: N*s/m, source: "ours (strut velocity gain)", placeholder: true}

@@ -6,12 +6,19 @@ weld of each stance foot at its planned pose), `dynamics.forward_dynamics` (Pino
 active closures: at touchdown the swing foot is welded at its planned foothold, at lift-off its weld
 is removed. The state (q, v) runs on across the switches (one Pinocchio model for all phases).
 
-Control, in leg space (one law per strut, the struts of a leg as a hexapod between the hip and its
-foot): f = f_ff + Kp (l_ref - l) + Kd (ldot_ref - ldot), saturated at `strut_force_max`, with l_ref
-the plan's strut lengths (the core's `hexapod` leg IK of the planned hip and foot poses) and f_ff the
-plan's quasi-static strut forces (the computed-torque feed-forward of the planned motion). In double
-support f_ff moves the load from one foot to the other along the shift (a blend of the two single-
-support equilibria, itself an equilibrium), so that it is continuous at lift-off and touchdown.
+Control, per leg in leg space (law "leg_ctc", the default): each leg is a hexapod whose base is the
+hip and whose platform is its foot (the core's `hexapod`: leg IK, inverse Jacobian J, statics). The
+pose error e of the foot in the hip frame (planned minus measured: position, rotation vector) and its
+rate J^-1 (ldot_ref - ldot) give the leg's task-space computed torque
+    F = Lambda (omega^2 e + 2 zeta omega edot),     f_leg = f_ff,leg + J^-T F,
+with Lambda the composite rigid-body inertia (Pinocchio) of the bodies the leg moves, about its foot's
+origin in the hip-aligned frame (the swing foot with its six rods; for a stance leg every body but the
+stance feet and their rods, halved in double support where both legs carry the hip), and
+f_ff the plan's quasi-static strut forces (the model's gravity and load terms: at the gait's speeds the
+acceleration terms are below 0.1 % of them). Law "strut_pd": f = f_ff + Kp (l_ref - l) + Kd (ldot_ref - ldot)
+per strut. Forces are saturated at `strut_force_max`. In double support f_ff moves the load from one
+foot to the other along the shift (a blend of the two single-support equilibria, itself an
+equilibrium), so that it is continuous at lift-off and touchdown.
 """
 from __future__ import annotations
 
@@ -20,12 +27,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from ... import dynamics as D
+from ... import dynamics as D, hexapod
+from ...errors import InputError
 from . import statics
 from .gait import Plan
 from .model import LEGS, Centaurob
 
 BAUMGARTE = (400.0, 40.0)  # (Kp [1/s^2], Kd [1/s]) of the closure drift correction (welds and struts)
+N_RODS = 6  # struts per leg
 MAX_ERROR_MM = 5.0  # a walk whose strut tracking error stays below this is "completed"
 
 
@@ -85,15 +94,74 @@ def feedforward(plan: Plan, c: Centaurob) -> np.ndarray:
     return F
 
 
-def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, Kp: float | None = None,
-             Kd: float | None = None, record_dt: float = 0.05, duration: float | None = None,
-             progress=None) -> WalkResult:
-    """Simulate `plan` (optionally its first `duration` seconds) at step dt [s]; gains default to the
-    params' Kp_strut [N/m], Kd_strut [N s/m]."""
+class LegCTC:
+    """The per-leg task-space computed-torque law (module docstring), with the leg's inertia Lambda
+    the composite rigid-body inertia (Pinocchio) of the bodies the leg moves, about its foot's origin
+    in the hip-aligned frame: the plan's samples, updated at each sample."""
+
+    def __init__(self, plan: Plan, c: Centaurob, omega: float, zeta: float):
+        self.c = c
+        self.kp, self.kd = omega ** 2, 2 * zeta * omega
+        m = c.robot.model
+        self.rd = c.robot.create_data()
+        jid = lambda name: m.getJointId(name)  # noqa: E731
+        self.foot_joint = {leg: jid(f"foot{leg}_free") for leg in LEGS}
+        self.rods = {leg: [jid(f"{leg}{i}_l") for i in range(1, N_RODS + 1)] for leg in LEGS}
+        self.rel = {leg: [c.hip_pose(q).actInv(c.foot_pose(q, leg)) for q in plan.q] for leg in LEGS}
+        self.cache = {}
+
+    def inertia(self, q, leg, stance):
+        """6x6 [linear; angular] inertia moved by `leg`: its foot and rods when it swings; when it stands,
+        every body but the stance feet and their rods (the hip, the cylinders, a swinging leg)."""
+        c, m, d = self.c, self.c.robot.model, self.rd.data
+        pin.forwardKinematics(m, d, q)
+        group = lambda legs: {j for lg in legs for j in (self.foot_joint[lg], *self.rods[lg])}  # noqa: E731
+        swing = leg not in stance
+        F = pin.SE3(c.hip_pose(q).rotation, c.foot_pose(q, leg).translation)
+        Y = pin.Inertia.Zero()
+        for j in range(1, m.njoints):
+            if (j in group([leg])) if swing else (j not in group(stance)):
+                Y += F.actInv(d.oMi[j]).act(m.inertias[j])
+        return Y.matrix()
+
+    def __call__(self, q, l_err_rate, i0, i1, s, stance):
+        c = self.c
+        hip = c.hip_pose(q)
+        out = np.zeros(c.robot.n_act)
+        for leg in LEGS:
+            swing = leg not in stance
+            key = (i0, leg, swing, len(stance))
+            if key not in self.cache:  # the inertia changes slowly: once per plan sample
+                self.cache = {k: v for k, v in self.cache.items() if k[0] >= i0 - 1}
+                self.cache[key] = self.inertia(q, leg, stance) / (1 if swing else len(stance))
+            rel = hip.actInv(c.foot_pose(q, leg))
+            R0, R1 = self.rel[leg][i0], self.rel[leg][i1]
+            p_d = (1 - s) * R0.translation + s * R1.translation
+            R_d = R0.rotation @ pin.exp3(s * pin.log3(R0.rotation.T @ R1.rotation))
+            J = hexapod.inverse_jacobian(c.hip_points[leg], c.foot_points[leg], rel.translation, rel.rotation)
+            idx = c.strut_index[leg]
+            e = np.r_[p_d - rel.translation, pin.log3(R_d @ rel.rotation.T)]
+            edot = np.linalg.solve(J, l_err_rate[idx])
+            out[idx] = hexapod.leg_forces(J, self.cache[key] @ (self.kp * e + self.kd * edot))
+        return out
+
+
+def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str = "leg_ctc",
+             Kp: float | None = None, Kd: float | None = None, record_dt: float = 0.05,
+             duration: float | None = None, progress=None) -> WalkResult:
+    """Simulate `plan` (optionally its first `duration` seconds) at step dt [s] with the control law
+    `law` ("leg_ctc": omega, zeta = the params' ctc_omega [rad/s], ctc_zeta; "strut_pd": Kp [N/m],
+    Kd [N s/m], default the params' Kp_strut, Kd_strut)."""
+    if law not in ("leg_ctc", "strut_pd"):
+        raise InputError(f"walk.simulate: law {law!r}; use 'leg_ctc' or 'strut_pd'")
+    for name, val in (("dt", dt), ("duration", duration), ("record_dt", record_dt)):
+        if val is not None and not (np.isfinite(val) and val > 0):
+            raise InputError(f"walk.simulate: {name} = {val!r} must be a positive number of seconds")
     c = c or Centaurob()
     p = c.p
     Kp = p["Kp_strut"] if Kp is None else Kp
     Kd = p["Kd_strut"] if Kd is None else Kd
+    ctc = LegCTC(plan, c, p["ctc_omega"], p["ctc_zeta"]) if law == "leg_ctc" else None
     fmax = p["strut_force_max"]
     r = c.robot
     F = feedforward(plan, c)
@@ -127,7 +195,11 @@ def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, Kp: float
         s = x - i0
         l_ref = (1 - s) * L[i0] + s * L[i1]
         ld_ref = (1 - s) * Ld[i0] + s * Ld[i1]
-        f = (1 - s) * F[i0] + s * F[i1] + Kp * (l_ref - q[r.idx_qa]) + Kd * (ld_ref - v[r.idx_va])
+        f = (1 - s) * F[i0] + s * F[i1]
+        if ctc is None:
+            f = f + Kp * (l_ref - q[r.idx_qa]) + Kd * (ld_ref - v[r.idx_va])
+        else:
+            f = f + ctc(q, ld_ref - v[r.idx_va], i0, i1, s, view_stance)
         f = np.clip(f, -fmax, fmax)
         if step % every == 0:
             cog = statics.centre_of_mass(r, rec, q)

@@ -27,6 +27,16 @@ def add_arguments(parser):
     parser.add_argument("--json", action="store_true")
 
 
+def _plan_summary(pl) -> dict:
+    """The plan's own numbers; in double support the two force criteria differ (single support: one solution)."""
+    double = np.array([len(st) == 2 for st in pl.stance]) & ~np.isnan(pl.strut_forces[:, 0])
+    return {"min_margin_m": float(pl.margin.min()),
+            "max_strut_force_min_norm_N": float(np.nanmax(np.abs(pl.strut_forces))),
+            "max_strut_force_min_peak_N": float(np.nanmax(np.abs(pl.strut_forces_peak))),
+            "double_support_peak_min_norm_N": float(np.abs(pl.strut_forces[double]).max()),
+            "double_support_peak_min_peak_N": float(np.abs(pl.strut_forces_peak[double]).max())}
+
+
 def run(cycles=2, progress=None, simulate=True):
     """{terrain: (summary dict, Plan or None, WalkResult or None)} for every terrain."""
     c = Centaurob()
@@ -46,9 +56,7 @@ def run(cycles=2, progress=None, simulate=True):
                  "max_strut_force_N": float(np.nanmax(np.abs(pl.strut_forces_peak))),
                  "strut_length_range_m": [float(pl.strut_lengths.min()), float(pl.strut_lengths.max())],
                  "max_tracking_error_mm": None, "refused": None, "duration_s": round(pl.duration, 2),
-                 "plan": {"min_margin_m": float(pl.margin.min()),
-                          "max_strut_force_min_norm_N": float(np.nanmax(np.abs(pl.strut_forces))),
-                          "max_strut_force_min_peak_N": float(np.nanmax(np.abs(pl.strut_forces_peak)))}}
+                 "plan": _plan_summary(pl)}
             if simulate:
                 res = walk.simulate(pl, c, dt=c.p["control_period"])
                 s.update({"completed": res.completed, "min_margin_m": float(res.margin.min()),
@@ -103,7 +111,8 @@ def section(ctx: Context) -> Section:
     parts = [ctx.para("CENTAUROB (book ch. 4; every number is the project's own, spec 03-05): the nested-feet "
                       "quasi-static gait planned with the stability margin, strut length, speed, force and "
                       "terrain-clearance checks at every 0.1 s sample, then simulated with the constrained dynamics "
-                      "(a weld per stance foot, switched at touchdown and lift-off; leg-space PD with the planned "
+                      "(a weld per stance foot, switched at touchdown and lift-off; per leg, a task-space computed-torque "
+                      "law through the core's hexapod Jacobian with the legs' composite inertias, plus the planned "
                       "quasi-static strut forces as feed-forward). Margins, forces, lengths and tracking errors "
                       "below are those of the simulation."),
              ctx.table(["terrain", "completed", "steps", "min margin [m]", "max |strut force| [N]", "strut lengths [m]",
