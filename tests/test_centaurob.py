@@ -179,3 +179,26 @@ def test_a_default_phase_is_the_robot_as_loaded(tmp_path):
     (tmp_path / "open.urdf").write_text(text)
     r = pd.load_urdf(tmp_path / "open.urdf")
     assert r.nc == 0 and phases.with_phase(r).nc == 3 and phases.with_phase(r, "open").nc == 0
+
+
+def test_walk_viewer_draws_terrain_polygons_cog_and_animation(cb):
+    import base64
+    import re
+    import umsgpack
+    from parallel_dyn.cases.centaurob import draw
+    ter = T.get("straight_stairs", cb.p)
+    pl = gait.plan(ter, gait.GaitParams.from_params(cb.p, ter, cycles=1, dt=0.4), robot=cb, forces=False)
+    v = draw.walk_viewer(pl, speed=40.0, fps=2)
+    try:
+        html = v.static_html()
+    finally:
+        v.close()
+    cmds = [umsgpack.unpackb(base64.b64decode(b)) for b in
+            re.findall(r'data:application/octet-binary;base64,([A-Za-z0-9+/=]+)', html)]
+    paths = {c.get("path", "") for c in cmds}
+    node = "/meshcat/" + draw.NODE
+    assert {f"{node}/terrain/box0", f"{node}/support/polygon0", f"{node}/support/cog_path", f"{node}/cog"} <= paths
+    assert sum(p.startswith(f"{node}/terrain/box") for p in paths) == len(ter.boxes)
+    assert sum(p.startswith(f"{node}/support/polygon") for p in paths) == len(pl.segments)
+    anim = [c for c in cmds if c.get("type") == "set_animation"]
+    assert len(anim) == 1

@@ -50,10 +50,52 @@
   </joint>
   <link name="footA">
     <inertial>
-      <origin rpy="0 0 0" xyz="0 0 0.02"/>
+      <origin rpy="0 0 0" xyz="0 0 0.08"/>
       <mass value="2.0"/>
       <inertia ixx="0.008" ixy="0.0" ixz="0.0" iyy="0.008" iyz="0.0" izz="0.016"/>
     </inertial>
+    <visual>
+      <origin rpy="0 0 0" xyz="0.042098811930598286 -0.13352037310475176 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="-0.13668144099679067 -0.030301545951334476 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="-0.1366814409967907 0.030301545951334385 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="0.04209881193059823 0.1335203731047518 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="0.0945826290661924 0.10321882715341742 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="0.0945826290661924 -0.10321882715341742 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
     <visual>
       <origin rpy="0 0 4.954795820939458" xyz="0.030004973913625707 -0.12134538120770251 0.01"/>
       <geometry>
@@ -191,10 +233,52 @@
   </loop_closure>
   <link name="footB">
     <inertial>
-      <origin rpy="0 0 0" xyz="0 0 0.02"/>
+      <origin rpy="0 0 0" xyz="0 0 0.08"/>
       <mass value="2.0"/>
       <inertia ixx="0.003" ixy="0.0" ixz="0.0" iyy="0.003" iyz="0.0" izz="0.005"/>
     </inertial>
+    <visual>
+      <origin rpy="0 0 0" xyz="-0.04209881193059827 0.13352037310475176 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="0.13668144099679067 0.03030154595133446 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="0.1366814409967907 -0.030301545951334406 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="-0.042098811930598216 -0.1335203731047518 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="-0.09458262906619241 -0.1032188271534174 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
+    <visual>
+      <origin rpy="0 0 0" xyz="-0.0945826290661924 0.10321882715341743 0.095"/>
+      <geometry>
+        <cylinder length="0.19" radius="0.012"/>
+      </geometry>
+      <material name="dark"/>
+    </visual>
     <visual>
       <origin rpy="0 0 8.261225126106492" xyz="-0.02772558362274089 0.06427512748161922 0.01"/>
       <geometry>

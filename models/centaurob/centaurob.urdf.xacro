@@ -44,10 +44,20 @@
     </xacro:if>
   </xacro:macro>
 
-  <xacro:macro name="foot" params="leg material">
+  <!-- the posts (k = 5 .. 0) from the sole up to the S joints of the raised joint ring -->
+  <xacro:macro name="foot_posts" params="k offset">
+    <xacro:property name="ph" value="${P.legA_foot_angles.value[k] + offset}"/>
+    <xacro:visual_cylinder_z length="${hf}" radius="0.012" material="dark" xy="${rf * cos(ph)} ${rf * sin(ph)}"/>
+    <xacro:if value="${k > 0}">
+      <xacro:foot_posts k="${k - 1}" offset="${offset}"/>
+    </xacro:if>
+  </xacro:macro>
+
+  <xacro:macro name="foot" params="leg material offset">
     <xacro:property name="radii" value="${P['foot' + leg + '_radii'].value}"/>
     <link name="foot${leg}">
       <xacro:inertial_tensor m="${P.m_foot.value}" I="${P['I_foot' + leg].value}" xyz="0 0 ${P.foot_com_height.value}"/>
+      <xacro:foot_posts k="5" offset="${offset}"/>
       <xacro:arc_boxes k="17" n="18" r0="${radii[0]}" r1="${radii[1]}" opening="${P['foot' + leg + '_opening'].value}"
                        span="${P['foot' + leg + '_span'].value}" material="${material}"/>
     </link>
@@ -61,8 +71,8 @@
     </loop_closure>
   </xacro:macro>
 
-  <xacro:foot leg="A" material="blue"/>
-  <xacro:foot leg="B" material="yellow"/>
+  <xacro:foot leg="A" material="blue" offset="0.0"/>
+  <xacro:foot leg="B" material="yellow" offset="${P.legB_yaw_offset.value}"/>
 
   <!-- strut i of a leg: hip point at angle th (hip frame), foot point at angle ph (foot frame) -->
   <xacro:macro name="strut" params="leg i th ph">

@@ -56,7 +56,7 @@ passive_velocity: {value: 10.0, unit: rad/s, source: "ours (wide)", placeholder:
 
 # --- C-shaped feet (annular sectors) -----------------------------------------------------------------
 m_foot: {value: 2.0, unit: kg, source: "spec 03-05 ch. 4 [OURS] (2 kg each)", placeholder: true}
-foot_com_height: {value: 0.02, unit: m, source: "ours (CM on the foot axis: sole + joint ring + arms)", placeholder: true}
+foot_com_height: {value: 0.08, unit: m, source: "ours (CM on the foot axis: sole, six posts and the raised joint ring)", placeholder: true}
 I_footA:
   value: [[0.008, 0.0, 0.0], [0.0, 0.008, 0.0], [0.0, 0.0, 0.016]]
   unit: kg*m^2

@@ -6,6 +6,8 @@ phases, the CoG's ground projection (path and an animated marker) and the robot'
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from ...viz import ROOT, Viewer
@@ -16,7 +18,9 @@ NODE = ROOT + "/centaurob"
 
 
 def _mg():
-    import meshcat.geometry as mg
+    with warnings.catch_warnings():  # meshcat's server module warns about pyzmq's old ioloop on import
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import meshcat.geometry as mg
     return mg
 
 
@@ -70,8 +74,8 @@ def draw_support(v: Viewer, plan: Plan) -> None:
 def walk_viewer(plan: Plan, result=None, speed: float = 5.0, fps: int = 10, viewer: Viewer | None = None) -> Viewer:
     """A viewer with the terrain, the support polygons, the CoG path and an animation of the walk (the
     simulated one when `result` is given, else the plan) with a CoG ground marker."""
-    import meshcat.animation as ma
     mg = _mg()
+    import meshcat.animation as ma
     from .model import Centaurob
     v = viewer or Viewer(Centaurob().robot)
     draw_terrain(v, plan.terrain)

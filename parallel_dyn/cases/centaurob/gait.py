@@ -50,7 +50,6 @@ class GaitParams:
     min_clearance: float
     cycles: int = 2
     dt: float = 0.1  # s, sample period of the plan
-    check_forces: bool = True
     balance_height: bool = False  # hip height from the strut limits instead of hip_height
     lead: str = "B"  # the foot that steps first in a cycle
 

@@ -121,7 +121,7 @@ def circular_stairs(p, n_steps=4, first_arc=None) -> Terrain:
         am = a0 + (k - 0.5) * dpsi
         for rr in np.linspace(R - 0.45, R + 0.45, 4):  # a wedge drawn as four boxes
             w = rr * dpsi
-            boxes.append((np.array([c[0] + rr * np.sin(am), c[1] - rr * np.cos(am), (k - 0.5) * r * 0 + k * r / 2]),
+            boxes.append((np.array([c[0] + rr * np.sin(am), c[1] - rr * np.cos(am), k * r / 2]),
                           np.array([w, 0.9 / 4, k * r]), am))
     treads = R * np.concatenate([[a0 - dpsi], a0 + dpsi * np.arange(n_steps)])
     return Terrain("circular_stairs", height, boxes, path, treads, r, R * dpsi,
