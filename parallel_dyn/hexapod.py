@@ -57,7 +57,13 @@ def inverse_jacobian(base_points, platform_points, position, rotation) -> np.nda
         raise SingularityError(f"hexapod: leg {int(np.argmin(n)) + 1} has zero length")
     u = l / n[:, None]
     rd = np.asarray(platform_points, float) @ np.asarray(rotation, float).reshape(3, 3).T
-    return np.hstack([u, np.cross(rd, u)])
+    J = np.empty((len(u), 6))
+    J[:, :3] = u
+    # (R d_i) x u_i, written out: np.cross costs ten times more on these small arrays
+    J[:, 3] = rd[:, 1] * u[:, 2] - rd[:, 2] * u[:, 1]
+    J[:, 4] = rd[:, 2] * u[:, 0] - rd[:, 0] * u[:, 2]
+    J[:, 5] = rd[:, 0] * u[:, 1] - rd[:, 1] * u[:, 0]
+    return J
 
 
 def leg_forces(jacobian, wrench, max_cond=1e8) -> np.ndarray:
@@ -65,7 +71,17 @@ def leg_forces(jacobian, wrench, max_cond=1e8) -> np.ndarray:
     ([force (N); moment about the platform origin (N m)], base frame); minimum norm when n > 6.
     Raises SingularityError when J has rank < 6."""
     J = np.asarray(jacobian, float)
+    w = np.asarray(wrench, float).reshape(6)
+    if J.shape == (6, 6):  # the usual hexapod: one solution (an LU solve, checked by its 1-norm condition)
+        try:
+            f = np.linalg.solve(J.T, w)
+        except np.linalg.LinAlgError:
+            f = None
+        if f is not None and np.linalg.norm(J, 1) * np.linalg.norm(np.linalg.inv(J), 1) < max_cond:
+            return f
+        raise SingularityError("hexapod: leg Jacobian singular (6 legs, condition above "
+                               f"{max_cond:g})")
     s = np.linalg.svd(J, compute_uv=False)
     if s[-1] <= s[0] / max_cond:
         raise SingularityError(f"hexapod: leg Jacobian singular (condition {s[0] / max(s[-1], 1e-300):.3g})")
-    return np.linalg.lstsq(J.T, np.asarray(wrench, float).reshape(6), rcond=None)[0]
+    return np.linalg.lstsq(J.T, w, rcond=None)[0]

@@ -36,6 +36,11 @@ def test_hexapod_leg_lengths_match_the_gough_stewart_closed_form():
         R2 = pin.exp3(tw[3:] * h) @ GS.rotation_rpy(psi)
         fd = (hexapod.leg_lengths(GS.TABLE1["a"], GS.TABLE1["d"], x + tw[:3] * h, R2) - L) / h
         np.testing.assert_allclose(J @ tw, fd, atol=1e-6)
+        w = rng.normal(size=6) * [10, 10, 10, 1, 1, 1]
+        np.testing.assert_allclose(J.T @ hexapod.leg_forces(J, w), w, atol=1e-9)  # J^T f = wrench
+    flat = np.tile([0.0, 0.0, 1.0, 0.0, 0.0, 0.0], (6, 1))  # six parallel legs through one line
+    with pytest.raises(pd.SingularityError, match="leg Jacobian singular"):
+        hexapod.leg_forces(flat, np.ones(6))
 
 
 def test_closed_form_configuration_closes_every_loop_in_pinocchio(cb):

@@ -375,16 +375,18 @@ def _resolve_forces(P, pl, every=1):
     """Quasi-static strut forces of every sample: minimum-norm and minimum-peak (equal in single support)."""
     c = P.c
     F, Fp = np.full((len(pl.t), c.robot.n_act), np.nan), np.full((len(pl.t), c.robot.n_act), np.nan)
-    views = {}
+    datas, views = {}, {}
     for k, (q, st) in enumerate(zip(pl.q, pl.stance)):
         if k % every and k != len(pl.t) - 1:
             continue
         feet = {leg: c.foot_pose(q, leg) for leg in LEGS}
-        view = c.view(st, feet)
-        key = st
-        if key not in views:
-            views[key] = view.create_data()
-        rd = views[key]
+        key = (st, tuple(np.round(np.concatenate([feet[leg].homogeneous.ravel() for leg in st]), 12)))
+        if key not in views:  # the stance feet stand still through a phase: one view per placement
+            views[key] = c.view(st, feet)
+        view = views[key]
+        if st not in datas:
+            datas[st] = view.create_data()
+        rd = datas[st]
         F[k] = statics.strut_forces(view, rd, q, method="min_norm")[0]
         Fp[k] = F[k] if len(st) == 1 else statics.strut_forces(view, rd, q, method="min_peak")[0]
     pl.strut_forces, pl.strut_forces_peak = F, Fp

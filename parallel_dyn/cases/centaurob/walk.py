@@ -76,6 +76,7 @@ def feedforward(plan: Plan, c: Centaurob) -> np.ndarray:
             prev = plan.segments[k - 1][2] if k > 0 else None
             nxt = plan.segments[k + 1][2] if k + 1 < len(plan.segments) else None
             ends = (prev, nxt)
+        views = {}  # the stance feet stand still through a segment: one view per stance set
         for j, i in enumerate(idx):
             q = plan.q[i]
             feet = {leg: c.foot_pose(q, leg) for leg in LEGS}
@@ -85,7 +86,9 @@ def feedforward(plan: Plan, c: Centaurob) -> np.ndarray:
                 if wt == 0:
                     continue
                 st = st if st is not None else stance  # the first / last shift: the minimum-norm forces
-                view = c.view(st, feet)
+                if st not in views:
+                    views[st] = c.view(st, feet)
+                view = views[st]
                 if st not in rds:  # one RobotData per phase: the closures' datas do not depend on the poses
                     rds[st] = view.create_data()
                 rd = rds[st]
