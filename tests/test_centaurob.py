@@ -103,7 +103,7 @@ def test_double_support_strut_forces_min_norm_and_min_peak(cb):
     assert np.abs(fp).max() < np.abs(fn).max() - 1e-3  # the two criteria differ here
 
 
-@pytest.mark.parametrize("name", ["flat", "rough"])
+@pytest.mark.parametrize("name", T.NAMES)
 def test_plan_margin_at_every_sample(cb, name):
     ter = T.get(name, cb.p)
     pl = gait.plan(ter, gait.GaitParams.from_params(cb.p, ter, cycles=1, dt=0.4), robot=cb, forces=False)

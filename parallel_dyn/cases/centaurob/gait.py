@@ -1,21 +1,26 @@
 """The nested-feet quasi-static gait of CENTAUROB (spec 03-05 ch. 4 [OURS]).
 
 One cycle: shift the hip so that the CoG is over foot A; lift foot B, move it forward, place it;
-shift the hip over B; lift foot A, bring it forward and place it around B (nested). Footholds lie on
-the terrain's walking line: `step_length` apart on open ground (shortened before, and lengthened over,
-an obstacle the soles must not touch), one tread per cycle on stairs (the nested pair centred on the
-tread), with the walking line's yaw on circular stairs (the legs turn the feet and the hip).
+shift the hip over B; lift foot A, bring it forward and place it around B (nested). On stairs and
+over the obstacle foot A leads (`lead`): the upper stance foot is then A, whose support polygon
+reaches back towards the lower foot. Footholds lie on the terrain's walking line: `step_length` apart
+on open ground (shortened before, and lengthened over, an obstacle the soles must not touch), one
+tread per cycle on stairs (the nested pair as far back on the tread as both soles fit, plus 1 cm),
+with the walking line's yaw on circular stairs (the legs turn the feet and the hip).
 
-The hip stays level; its height is `hip_height` above the higher of the two soles; its
-horizontal position puts the whole robot's CoG (Pinocchio, with the legs) on the target: in single
-support a point between the stance sole's centre and its support polygon's Chebyshev centre (the point
-of largest margin), the nearest to the centre with 1 cm more than the required margin, in
-double support a quintic blend between two such targets at `hip_speed`. Swing feet follow
-lift / move / lower segments (quintic in time, `swing_speed`), the move at `lift` above the start
-sole. Every sample is checked: margin >= `min_margin`; strut lengths in range and strut speeds below
-the limit; strut forces (minimum-peak) below the limit; swing soles and struts above the terrain by
-`min_clearance`; the feet's soles on the terrain (penetration within the sole pad). A plan that fails
-a check is refused with `PlanRefused` naming the terrain, the step, the phase, the time and the reason.
+The hip stays level. Its height (`balance_height`, the default) leaves the shortest and the longest
+strut equally far from their limits (else `hip_height` above the higher sole); its horizontal
+position puts the whole robot's CoG (Pinocchio, with the legs) on the target: in single support a
+point between the stance sole's centre and its support polygon's Chebyshev centre (the point of
+largest margin), the nearest to the centre with 1 cm more than the required margin; in double
+support a quintic blend between two such targets whose peak speed is `hip_speed`. Swing feet follow
+lift / move / lower segments (quintic in time, peak speed `swing_speed`), the move at `lift` above
+the start sole or higher where the terrain under the swept sole needs it. Every sample is checked:
+margin >= `min_margin`; strut lengths in range and strut speeds below the limit; strut forces
+(minimum-peak) below the limit; swing soles and struts (hip joint to S joint) above the terrain by
+`min_clearance`; the feet resting on the terrain (at least three contacts within the sole pad).
+A plan that fails a check is refused with `PlanRefused` naming the terrain, the step, the phase, the
+time and the reason.
 """
 from __future__ import annotations
 
