@@ -80,7 +80,7 @@ def feedforward(plan: Plan, c: Centaurob) -> np.ndarray:
         for j, i in enumerate(idx):
             q = plan.q[i]
             feet = {leg: c.foot_pose(q, leg) for leg in LEGS}
-            w = (j + 1) / len(idx)
+            w = j / max(len(idx) - 1, 1)  # 0 at touchdown, 1 at lift-off: continuous at both
             f = np.zeros(c.robot.n_act)
             for st, wt in ((ends[0], 1 - w), (ends[1], w)):
                 if wt == 0:
@@ -168,6 +168,7 @@ def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str 
     fmax = p["strut_force_max"]
     r = c.robot
     F = feedforward(plan, c)
+    seg_of = np.searchsorted([sg[0] for sg in plan.segments], plan.t + 1e-9, side="right") - 1
     L = plan.strut_lengths
     Ld = np.gradient(L, plan.t, axis=0)
     T_end = plan.duration if duration is None else min(duration, plan.duration)
@@ -198,7 +199,8 @@ def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str 
         s = x - i0
         l_ref = (1 - s) * L[i0] + s * L[i1]
         ld_ref = (1 - s) * Ld[i0] + s * Ld[i1]
-        f = (1 - s) * F[i0] + s * F[i1]
+        # the feed-forward holds within a phase: a swing foot takes no load before its weld is on
+        f = F[i0] if seg_of[i1] != seg_of[i0] else (1 - s) * F[i0] + s * F[i1]
         if ctc is None:
             f = f + Kp * (l_ref - q[r.idx_qa]) + Kd * (ld_ref - v[r.idx_va])
         else:
