@@ -88,6 +88,14 @@ class HomeSpec:
 
 
 @dataclass(frozen=True)
+class PhaseSpec:
+    """A named set of active closures (a walking robot's stance phase); the others are switched off."""
+
+    name: str
+    closures: tuple  # closure names, in description order
+
+
+@dataclass(frozen=True)
 class Description:
     name: str
     source: str  # file path or "<string>"
@@ -106,11 +114,18 @@ class Description:
     link_masses: tuple = ()  # ((link, mass [kg]), ...); 0 for a link without <inertial>
     # ((joint, primary joint, multiplier, offset), ...): q_joint = multiplier q_primary + offset (URDF <mimic>)
     mimic: tuple = ()
+    phases: tuple = ()  # PhaseSpec: named sets of active closures (see `phases.py`)
+    runtime_pose_closures: tuple = ()  # names of closures whose world anchor is given at run time
+    all_closures: tuple = ()  # every closure when a default phase leaves some out of `closures`
 
     @property
     def task(self) -> TaskSpec:
         """The first task (the only one of most robots)."""
         return self.tasks[0]
+
+    def every_closure(self) -> tuple:
+        """All the described closures (`closures` holds those of the default phase, if one is marked)."""
+        return self.all_closures or self.closures
 
 
 def _floats(text, n, where):
@@ -345,9 +360,16 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         if value < 0:
             raise DescriptionError(f"{where}: value must be >= 0, got {value}")
         armature.append((jn, value))
-    return Description(name, source, tuple(actuated), tuple(closures), tuple(tasks), HomeSpec(tuple(home_joints)),
+    phases = _phases(root, closures, source)
+    default = [p for p, el in zip(phases, root.findall("phase")) if el.get("default") == "true"]
+    if len(default) > 1:
+        raise DescriptionError(f"{source}: more than one <phase default=\"true\">: {[p.name for p in default]}")
+    active = tuple(c for c in closures if not default or c.name in default[0].closures)
+    return Description(name, source, tuple(actuated), active, tuple(tasks), HomeSpec(tuple(home_joints)),
                        links, tuple(joints), tuple(frames), spherical, limits, tuple(reductions), tuple(armature),
-                       _link_masses(root), tuple((jn, *v) for jn, v in mimic.items()))
+                       _link_masses(root), tuple((jn, *v) for jn, v in mimic.items()), phases=phases,
+                       runtime_pose_closures=_runtime_pose_closures(root, closures, source),
+                       all_closures=tuple(closures) if len(active) < len(closures) else ())
 
 
 def _link_masses(root):
@@ -407,4 +429,44 @@ def _spherical_joints(root, source, joints):
                                        f"{parent[jn][0]!r}, not {parent[js[k - 1]][1]!r})")
         used.update(js)
         out.append(SphericalSpec(name, js))
+    return tuple(out)
+
+
+def _runtime_pose_closures(root, closures, source):
+    """Names of the `<loop_closure pose="runtime">` elements: closures to the world whose world anchor
+    (link2's xyz/rpy, the default) is replaced at run time (a foot welded where it was placed)."""
+    out = []
+    by_name = {c.name: c for c in closures}
+    for el in root.findall("loop_closure"):
+        pose = el.get("pose")
+        if pose is None:
+            continue
+        where = f"{source}: <loop_closure name={el.get('name')!r}>"
+        if pose != "runtime":
+            raise DescriptionError(f"{where}: pose={pose!r}; the only value is 'runtime'")
+        if by_name[el.get("name")].link2.link != "world":
+            raise DescriptionError(f"{where}: pose='runtime' needs link2 'world' (the pose is a world pose)")
+        out.append(el.get("name"))
+    return tuple(out)
+
+
+def _phases(root, closures, source):
+    """`<phase name="..." closures="a b c" [default="true"]/>` elements -> PhaseSpec tuple (closure names
+    checked); the robot as loaded has the closures of its default phase (all of them without one)."""
+    names = [c.name for c in closures]
+    out = []
+    for el in root.findall("phase"):
+        pname = el.get("name")
+        where = f"{source}: <phase name={pname!r}>"
+        if not pname:
+            raise DescriptionError(f"{source}: <phase> without a 'name' attribute")
+        if pname in (p.name for p in out):
+            raise DescriptionError(f"{where}: duplicate phase name")
+        listed = (el.get("closures") or "").split()
+        unknown = [c for c in listed if c not in names]
+        if unknown:
+            raise DescriptionError(f"{where}: unknown closure(s) {unknown}; closures are {names}")
+        if len(set(listed)) != len(listed):
+            raise DescriptionError(f"{where}: a closure is listed twice")
+        out.append(PhaseSpec(pname, tuple(c for c in names if c in listed)))
     return tuple(out)
