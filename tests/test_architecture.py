@@ -25,7 +25,7 @@ def _case_robot_names():
     return words  # e.g. {'veloce', 'simplified', 'gough', 'stewart', 'gough_stewart', ...} minus generic words below
 
 
-GENERIC_WORDS = {"simplified", "wide", "open", "isotropic", "uncoupled"}  # plain English parts of robot names
+GENERIC_WORDS = {"simplified", "wide", "open", "isotropic", "uncoupled", "hexapod"}  # plain English parts of robot names
 
 
 def test_core_modules_name_no_case_robot():
