@@ -94,9 +94,11 @@ def test_a_run_that_kills_its_worker_is_a_failed_row_retried_on_resume(tmp_path)
     try:
         first = run_tasks(counted_run, tasks(4, log, die_unless=str(fixed)), path, FIELDS, client, progress=False)
         assert first["r1"]["status"] == "failed"
-        assert first["r1"]["reason"].startswith("KilledWorker: the worker process died while running it")
-        assert "Traceback" not in first["r1"]["reason"] and "\n" not in first["r1"]["reason"]
-        assert {k for k, r in first.items() if r["status"] == "ok"} >= {"r2", "r3"}  # the study went on
+        for r in first.values():  # (runs queued on the dying worker die with it: which ones depends on timing)
+            assert r["status"] == "ok" or r["reason"].startswith("KilledWorker: the worker process died while "
+                                                                 "running it (crash or out of memory?), 1 attempt(s), last on tcp://")
+            assert "\n" not in r["reason"]
+        assert any(r["status"] == "ok" for r in first.values())  # the study went on
         fixed.touch()
         n_before = len(executions(log))
         second = run_tasks(counted_run, tasks(4, log, die_unless=str(fixed)), path, FIELDS, client, progress=False)

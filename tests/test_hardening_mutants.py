@@ -77,3 +77,103 @@ def test_metric_input_errors_name_the_metric_and_the_argument(call, words):
     with pytest.raises(InputError) as e:
         call()
     assert str(e.value).startswith(words), str(e.value)
+
+
+# --- description: exact messages of every refusal, and the defaults ---------------------------------------
+from parallel_dyn import registry  # noqa: E402
+from parallel_dyn.description import MAX_TREE_DEPTH, check_tree_depth, parse  # noqa: E402
+from parallel_dyn.errors import DescriptionError  # noqa: E402
+
+FOURBAR = (registry.urdf_dir() / "fourbar.urdf").read_text()
+SRC = "dir/bar.urdf"
+
+
+def _edit(pattern, repl, text=FOURBAR):
+    new = re.sub(pattern, repl, text, count=1, flags=re.S)
+    assert new != text, pattern
+    return new
+
+
+TRANSMISSION = re.search(r"<transmission .*?</transmission>", FOURBAR, re.S)[0]
+DESCRIPTION_ERRORS = [
+    (_edit(r"<robot ", "<robox "), None, "not well-formed XML"),
+    (_edit(r"<robot [^>]*>(.*)</robot>", r"<model>\1</model>"), None,
+     "dir/bar.urdf: root element is <model>, expected <robot>"),
+    (_edit(r"</transmission>", "</transmission>" + TRANSMISSION), None,
+     "dir/bar.urdf: <transmission name='crank_transmission'>: duplicate transmission name"),
+    (_edit(r"</transmission>", "</transmission>" + TRANSMISSION.replace('name="crank_transmission"', 'name="t2"')), None,
+     "dir/bar.urdf: <transmission name='t2'>: joint 'crank_joint' is actuated twice"),
+    (_edit(r'(<transmission name="crank_transmission">.*?)(<joint name="crank_joint">)', r'\1<joint name="rocker_joint"/>\2'),
+     None, "dir/bar.urdf: <transmission name='crank_transmission'>: expected exactly one <joint>, found 2"),
+    (_edit(r'(<joint name="crank_joint" type=")revolute', r"\1continuous"), None,
+     "dir/bar.urdf: <transmission name='crank_transmission'>: joint 'crank_joint' is 'continuous'; an actuated joint "
+     "must be a revolute (with limits) or prismatic joint"),
+    (_edit(r'<loop_closure name="loop"', "<loop_closure"), None, "dir/bar.urdf: <loop_closure> without a 'name' attribute"),
+    (_edit(r"(<loop_closure .*?</loop_closure>)", r"\1\1"), None, "dir/bar.urdf: <loop_closure name='loop'>: duplicate closure name"),
+    (_edit(r'<link1 link="coupler"', '<link1 link="world"'), None,
+     "dir/bar.urdf: <loop_closure name='loop'>: link1 must be a robot link; put 'world' in link2"),
+    (_edit(r'<link2 link="rocker"', "<link2"), None, "dir/bar.urdf: <loop_closure name='loop'>/<link2>: missing attribute 'link'"),
+    (_edit(r'(<link2 link="rocker" rpy=")[^"]*', r"\g<1>0 x 0"), None,
+     "dir/bar.urdf: <loop_closure name='loop'>/<link2> rpy: expected 3 numbers, got '0 x 0'"),
+    (_edit(r'<loop_closure name="loop"', '<loop_closure name="loop" axis_length="0"'), None,
+     "dir/bar.urdf: <loop_closure name='loop'>: axis_length must be > 0, got 0.0"),
+    (_edit(r'<loop_closure name="loop"', '<loop_closure name="loop" axis_length="a b"'), None,
+     "dir/bar.urdf: <loop_closure name='loop'> axis_length: expected 1 numbers, got 'a b'"),
+    (_edit(r'coordinates=""', 'coordinates="x spin"'), None, "dir/bar.urdf: <task>: coordinate 'spin' is not one of"),
+    (_edit(r'coordinates=""', 'coordinates="x x"'), None, "dir/bar.urdf: <task>: duplicate coordinate names ('x', 'x', 'phi')"),
+    (_edit(r'<joint_coordinate joint="rocker_joint" name="phi"', '<joint_coordinate joint="ghost" name="phi"'), None,
+     "dir/bar.urdf: <task>/<joint_coordinate name='phi'>: unknown joint 'ghost'"),
+    (_edit(r'(<joint name="rocker_joint" type=")revolute', r"\1continuous"), None,
+     "dir/bar.urdf: <task>/<joint_coordinate joint='rocker_joint'>: a continuous joint has no scalar position; use a "
+     "revolute joint with limits"),
+    (_edit(r'scale="1"', 'scale="1 2"'), None, "dir/bar.urdf: <joint_coordinate name='phi'> scale: expected 1 finite numbers"),
+    (_edit(r"(<home>.*?</home>)", r"\1\1"), None, "dir/bar.urdf: more than one <home> element"),
+    (_edit(r'<home>\s*<joint name="crank_joint"', '<home><joint name="nojoint"'), None,
+     "dir/bar.urdf: <home>/<joint name='nojoint'>: unknown joint"),
+    (_edit(r'(<joint name="coupler_joint" type=")revolute', r"\1continuous"), None,
+     "dir/bar.urdf: <home>/<joint name='coupler_joint'>: continuous joints are not supported here"),
+]
+
+
+@pytest.mark.parametrize("text,_,words", DESCRIPTION_ERRORS, ids=[w[:60] for _, _, w in DESCRIPTION_ERRORS])
+def test_description_errors_name_the_file_and_the_element(text, _, words):
+    with pytest.raises(DescriptionError) as e:
+        parse(text, SRC)
+    assert str(e.value).startswith(words) or words in str(e.value), str(e.value)
+
+
+def test_description_defaults_and_what_is_read():
+    d = parse(_edit(r'<robot name="fourbar"', "<robot").encode(), "dir/bar.urdf")  # bytes, no name
+    assert d.name == "bar" and d.source == "dir/bar.urdf"
+    assert parse(FOURBAR, SRC).name == "fourbar"
+    jc, = d.task.joint_coordinates
+    assert (jc.name, jc.joint, jc.scale) == ("phi", "rocker_joint", 1.0)
+    text = _edit(r'<joint_coordinate joint="rocker_joint" name="phi" scale="1"/>', '<joint_coordinate joint="rocker_joint"/>')
+    jc, = parse(text, SRC).task.joint_coordinates
+    assert (jc.name, jc.scale) == ("rocker_joint", 1.0)  # name: the joint's; scale 1
+    text = _edit(r'<link1 link="coupler" rpy="0 0 0" xyz="1.0 0 0"/>', '<link1 link="coupler" rpy="0.1 0.2 0.3"/>')
+    text = _edit(r'<link2 link="rocker" rpy="0 0 0" xyz="0.8 0 0"/>', '<link2 link="world" xyz="1 2 3"/>', text)
+    c, = parse(text, SRC).closures
+    assert (c.link1.rpy, c.link1.xyz) == ((0.1, 0.2, 0.3), (0.0, 0.0, 0.0))
+    assert (c.link2.link, c.link2.rpy, c.link2.xyz) == ("world", (0.0, 0.0, 0.0), (1.0, 2.0, 3.0))
+    assert c.axis_length == 0.1  # the default
+    c, = parse(_edit(r'<loop_closure name="loop"', '<loop_closure name="loop" axis_length="0.25"'), SRC).closures
+    assert c.axis_length == 0.25
+    no_home = parse(_edit(r"<home>.*?</home>", ""), SRC)
+    assert no_home.home.joints == ()
+    home = parse(FOURBAR, SRC).home.joints
+    assert [(n, v) for n, v in home][0] == ("crank_joint", (0.3,))
+    assert parse(FOURBAR, SRC).actuated_joints == ("crank_joint",)
+
+
+def test_tree_depth_limit_is_inclusive_and_names_the_source():
+    def chain(n):
+        return "<robot>" + "".join(f'<link name="l{i}"/>' for i in range(n + 1)) + "".join(
+            f'<joint name="j{i}" type="fixed"><parent link="l{i}"/><child link="l{i + 1}"/></joint>' for i in range(n)) + "</robot>"
+    check_tree_depth(chain(MAX_TREE_DEPTH), "ok.urdf")  # exactly the limit: accepted
+    check_tree_depth(chain(MAX_TREE_DEPTH).encode(), "ok.urdf")
+    with pytest.raises(DescriptionError, match=rf"^deep.urdf: the kinematic tree is {MAX_TREE_DEPTH + 1} joints deep "
+                                               rf"\(root to link 'l{MAX_TREE_DEPTH + 1}'\); at most {MAX_TREE_DEPTH}"):
+        check_tree_depth(chain(MAX_TREE_DEPTH + 1), "deep.urdf")
+    with pytest.raises(DescriptionError, match=r"^bad.urdf: not well-formed XML"):
+        check_tree_depth("<robot>", "bad.urdf")

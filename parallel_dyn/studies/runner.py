@@ -274,7 +274,7 @@ def scheduler_address(client) -> str:
 
 def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
     """Submit `todo` and append each result as it arrives (the loop of `run_tasks`)."""
-    from dask.distributed import wait
+    from dask.distributed import KilledWorker, wait
     address = scheduler_address(client)
     lost = (f"lost the Dask scheduler at {address}; the runs finished so far are kept in {out_csv}: run the "
             f"same command again to resume")
@@ -292,9 +292,14 @@ def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
         except CancelledError:  # every future is cancelled when the client loses its scheduler
             raise StudyError(lost) from None
         for fut in done:
-            if fut.status == "cancelled":
-                raise StudyError(lost)
-            results.append(fut.result() if fut.status == "finished" else _lost_run(fut, task_of[fut.key]))
+            task = task_of[fut.key]
+            try:
+                row = fut.result() if fut.status == "finished" else _lost_run(fut.exception(), task)
+            except KilledWorker as e:  # finished, but the worker holding the result died: recomputed, died again
+                row = _lost_run(e, task)
+            except (CancelledError, OSError):  # cancelled, or not fetchable: the scheduler is gone
+                raise StudyError(lost) from None
+            results.append(row)
             if bar is not None:
                 bar.update(1)
             fut.release()
@@ -319,17 +324,16 @@ def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
                              f"workers with `dask worker {address}`, then run the same command again")
 
 
-def _lost_run(fut, task: Task) -> dict:
-    """The failed row of a run whose future ended in an error outside `_call` (its worker died, or the
+def _lost_run(e: BaseException, task: Task) -> dict:
+    """The failed row of a run whose future ended in error `e` outside `_call` (its worker died, or the
     worker could not unpickle the run function)."""
     from dask.distributed import KilledWorker
-    e = fut.exception()
     if isinstance(e, KilledWorker):
         worker = getattr(e.last_worker, "address", e.last_worker)
         reason = (f"KilledWorker: the worker process died while running it (crash or out of memory?), "
                   f"{e.allowed_failures + 1} attempt(s), last on {worker}")
     else:
-        reason = f"{type(e).__name__}: {e}"
+        reason = f"{type(e).__name__}: {(str(e).splitlines() or [''])[0]}"
     return {"status": "failed", "reason": reason, "wall_s": float("nan"), **task.args, "key": task.key}
 
 
