@@ -72,7 +72,7 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("call,words", BAD, ids=[w[:50] for _, w in BAD])
+@pytest.mark.parametrize("call,words", BAD, ids=[f"metric-{k}" for k in range(len(BAD))])
 def test_metric_input_errors_name_the_metric_and_the_argument(call, words):
     with pytest.raises(InputError) as e:
         call()
@@ -96,47 +96,47 @@ def _edit(pattern, repl, text=FOURBAR):
 
 TRANSMISSION = re.search(r"<transmission .*?</transmission>", FOURBAR, re.S)[0]
 DESCRIPTION_ERRORS = [
-    (_edit(r"<robot ", "<robox "), None, "not well-formed XML"),
-    (_edit(r"<robot [^>]*>(.*)</robot>", r"<model>\1</model>"), None,
+    (_edit(r"<robot ", "<robox "), "not well-formed XML"),
+    (_edit(r"<robot [^>]*>(.*)</robot>", r"<model>\1</model>"),
      "dir/bar.urdf: root element is <model>, expected <robot>"),
-    (_edit(r"</transmission>", "</transmission>" + TRANSMISSION), None,
+    (_edit(r"</transmission>", "</transmission>" + TRANSMISSION),
      "dir/bar.urdf: <transmission name='crank_transmission'>: duplicate transmission name"),
-    (_edit(r"</transmission>", "</transmission>" + TRANSMISSION.replace('name="crank_transmission"', 'name="t2"')), None,
+    (_edit(r"</transmission>", "</transmission>" + TRANSMISSION.replace('name="crank_transmission"', 'name="t2"')),
      "dir/bar.urdf: <transmission name='t2'>: joint 'crank_joint' is actuated twice"),
     (_edit(r'(<transmission name="crank_transmission">.*?)(<joint name="crank_joint">)', r'\1<joint name="rocker_joint"/>\2'),
-     None, "dir/bar.urdf: <transmission name='crank_transmission'>: expected exactly one <joint>, found 2"),
-    (_edit(r'(<joint name="crank_joint" type=")revolute', r"\1continuous"), None,
+     "dir/bar.urdf: <transmission name='crank_transmission'>: expected exactly one <joint>, found 2"),
+    (_edit(r'(<joint name="crank_joint" type=")revolute', r"\1continuous"),
      "dir/bar.urdf: <transmission name='crank_transmission'>: joint 'crank_joint' is 'continuous'; an actuated joint "
      "must be a revolute (with limits) or prismatic joint"),
-    (_edit(r'<loop_closure name="loop"', "<loop_closure"), None, "dir/bar.urdf: <loop_closure> without a 'name' attribute"),
-    (_edit(r"(<loop_closure .*?</loop_closure>)", r"\1\1"), None, "dir/bar.urdf: <loop_closure name='loop'>: duplicate closure name"),
-    (_edit(r'<link1 link="coupler"', '<link1 link="world"'), None,
+    (_edit(r'<loop_closure name="loop"', "<loop_closure"), "dir/bar.urdf: <loop_closure> without a 'name' attribute"),
+    (_edit(r"(<loop_closure .*?</loop_closure>)", r"\1\1"), "dir/bar.urdf: <loop_closure name='loop'>: duplicate closure name"),
+    (_edit(r'<link1 link="coupler"', '<link1 link="world"'),
      "dir/bar.urdf: <loop_closure name='loop'>: link1 must be a robot link; put 'world' in link2"),
-    (_edit(r'<link2 link="rocker"', "<link2"), None, "dir/bar.urdf: <loop_closure name='loop'>/<link2>: missing attribute 'link'"),
-    (_edit(r'(<link2 link="rocker" rpy=")[^"]*', r"\g<1>0 x 0"), None,
+    (_edit(r'<link2 link="rocker"', "<link2"), "dir/bar.urdf: <loop_closure name='loop'>/<link2>: missing attribute 'link'"),
+    (_edit(r'(<link2 link="rocker" rpy=")[^"]*', r"\g<1>0 x 0"),
      "dir/bar.urdf: <loop_closure name='loop'>/<link2> rpy: expected 3 numbers, got '0 x 0'"),
-    (_edit(r'<loop_closure name="loop"', '<loop_closure name="loop" axis_length="0"'), None,
+    (_edit(r'<loop_closure name="loop"', '<loop_closure name="loop" axis_length="0"'),
      "dir/bar.urdf: <loop_closure name='loop'>: axis_length must be > 0, got 0.0"),
-    (_edit(r'<loop_closure name="loop"', '<loop_closure name="loop" axis_length="a b"'), None,
+    (_edit(r'<loop_closure name="loop"', '<loop_closure name="loop" axis_length="a b"'),
      "dir/bar.urdf: <loop_closure name='loop'> axis_length: expected 1 numbers, got 'a b'"),
-    (_edit(r'coordinates=""', 'coordinates="x spin"'), None, "dir/bar.urdf: <task>: coordinate 'spin' is not one of"),
-    (_edit(r'coordinates=""', 'coordinates="x x"'), None, "dir/bar.urdf: <task>: duplicate coordinate names ('x', 'x', 'phi')"),
-    (_edit(r'<joint_coordinate joint="rocker_joint" name="phi"', '<joint_coordinate joint="ghost" name="phi"'), None,
+    (_edit(r'coordinates=""', 'coordinates="x spin"'), "dir/bar.urdf: <task>: coordinate 'spin' is not one of"),
+    (_edit(r'coordinates=""', 'coordinates="x x"'), "dir/bar.urdf: <task>: duplicate coordinate names ('x', 'x', 'phi')"),
+    (_edit(r'<joint_coordinate joint="rocker_joint" name="phi"', '<joint_coordinate joint="ghost" name="phi"'),
      "dir/bar.urdf: <task>/<joint_coordinate name='phi'>: unknown joint 'ghost'"),
-    (_edit(r'(<joint name="rocker_joint" type=")revolute', r"\1continuous"), None,
+    (_edit(r'(<joint name="rocker_joint" type=")revolute', r"\1continuous"),
      "dir/bar.urdf: <task>/<joint_coordinate joint='rocker_joint'>: a continuous joint has no scalar position; use a "
      "revolute joint with limits"),
-    (_edit(r'scale="1"', 'scale="1 2"'), None, "dir/bar.urdf: <joint_coordinate name='phi'> scale: expected 1 finite numbers"),
-    (_edit(r"(<home>.*?</home>)", r"\1\1"), None, "dir/bar.urdf: more than one <home> element"),
-    (_edit(r'<home>\s*<joint name="crank_joint"', '<home><joint name="nojoint"'), None,
+    (_edit(r'scale="1"', 'scale="1 2"'), "dir/bar.urdf: <joint_coordinate name='phi'> scale: expected 1 finite numbers"),
+    (_edit(r"(<home>.*?</home>)", r"\1\1"), "dir/bar.urdf: more than one <home> element"),
+    (_edit(r'<home>\s*<joint name="crank_joint"', '<home><joint name="nojoint"'),
      "dir/bar.urdf: <home>/<joint name='nojoint'>: unknown joint"),
-    (_edit(r'(<joint name="coupler_joint" type=")revolute', r"\1continuous"), None,
+    (_edit(r'(<joint name="coupler_joint" type=")revolute', r"\1continuous"),
      "dir/bar.urdf: <home>/<joint name='coupler_joint'>: continuous joints are not supported here"),
 ]
 
 
-@pytest.mark.parametrize("text,_,words", DESCRIPTION_ERRORS, ids=[w[:60] for _, _, w in DESCRIPTION_ERRORS])
-def test_description_errors_name_the_file_and_the_element(text, _, words):
+@pytest.mark.parametrize("text,words", DESCRIPTION_ERRORS, ids=[f"description-{k}" for k in range(len(DESCRIPTION_ERRORS))])
+def test_description_errors_name_the_file_and_the_element(text, words):
     with pytest.raises(DescriptionError) as e:
         parse(text, SRC)
     assert str(e.value).startswith(words) or words in str(e.value), str(e.value)
@@ -177,3 +177,29 @@ def test_tree_depth_limit_is_inclusive_and_names_the_source():
         check_tree_depth(chain(MAX_TREE_DEPTH + 1), "deep.urdf")
     with pytest.raises(DescriptionError, match=r"^bad.urdf: not well-formed XML"):
         check_tree_depth("<robot>", "bad.urdf")
+
+
+def test_description_lists_the_links_and_joints():
+    d = parse(FOURBAR, SRC)
+    assert d.links == ("base", "crank", "coupler", "rocker")
+    assert d.joints == ("crank_joint", "coupler_joint", "rocker_joint")
+
+
+def _tree(joints, links):
+    from lxml import etree
+    return etree.fromstring("<robot>" + "".join(f'<link name="{n}"/>' for n in links) + "".join(
+        f'<joint name="{p}_{c}" type="fixed"><parent link="{p}"/><child link="{c}"/></joint>' for p, c in joints)
+        + "</robot>")
+
+
+def test_tree_depth_of_odd_trees():
+    from parallel_dyn.description import tree_depth
+    assert tree_depth(_tree([], ["only"])) == (0, None)  # one link: no joint
+    # a link with two parents is followed once; the deeper branch still counts (d -> e -> f)
+    odd = _tree([("r", "d"), ("r", "a"), ("r", "b"), ("a", "c"), ("b", "c"), ("d", "e"), ("e", "f")], "rabcdef")
+    assert tree_depth(odd) == (3, "f")
+    assert tree_depth(_tree([("r", "a"), ("a", "b"), ("b", "a")], "rab")) == (2, "b")  # a cycle ends
+    from lxml import etree
+    half = etree.fromstring('<robot><link name="a"/><joint name="j" type="fixed"><parent link="a"/></joint></robot>')
+    assert tree_depth(half) == (0, None)  # a joint without <child>: left to Pinocchio's parser to refuse
+    check_tree_depth(odd, "odd.urdf")  # an lxml element is taken as it is
