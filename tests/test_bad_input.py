@@ -239,6 +239,16 @@ API_ROWS += [
 ]
 
 
+def _ectc_run(**kw):
+    from parallel_dyn.cases.gough_stewart import ectc_protocol
+    return ectc_protocol.run_one("1", 0.0, 0, 0, 0.05, **kw)
+
+
+def _perturbed_fourbar(**kw):
+    from parallel_dyn.perturbation import perturbed_parameters
+    return perturbed_parameters(pd.load("fourbar"), 0.5, 0, **kw)
+
+
 def _fourbar_at_its_dead_point():
     from test_kinematics import _fourbar_dead_point
     from parallel_dyn import kinematics as K
@@ -250,6 +260,12 @@ def _fourbar_at_its_dead_point():
 API_ROWS += [
     ("one-actuator type-I singularity", _fourbar_at_its_dead_point, pd.SingularityError,
      "fourbar: serial (type-I) singularity: condition number"),
+    ("extended-CTC run of an unknown protocol", lambda: _ectc_run(protocol="p3"), InputError,
+     "unknown protocol 'p3'; available: p1, p2"),
+    ("perturbed_parameters unknown joint", lambda: _perturbed_fourbar(points=["nope"]), InputError,
+     "points: no joint 'nope' in fourbar"),
+    ("perturbed_parameters unknown closure", lambda: _perturbed_fourbar(anchors=[("nope", 2)]), InputError,
+     "anchors: no closure 'nope' side 2 in fourbar"),
 ]
 
 
@@ -370,6 +386,8 @@ CLI_ROWS = [
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),
     ("build-urdf without a name", lambda tmp: ["build-urdf"], "give a robot NAME or --all"),
     ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
+    ("study unknown protocol", lambda tmp: STUDY[:2] + ["--protocol", "p9", "--out", str(tmp)],
+     "argument --protocol: invalid choice: 'p9'"),
 ]
 
 

@@ -23,3 +23,4 @@ experiments:
 benchmarks:
   gough-stewart-id: "parallel_dyn.cases.gough_stewart.bench:inverse_dynamics_rate"
   extended-ctc-scaling: "parallel_dyn.cases.gough_stewart.bench:extended_ctc_scaling"
+  extended-ctc-run: "parallel_dyn.cases.gough_stewart.bench:extended_ctc_run"

@@ -113,11 +113,16 @@ class ExtendedCTC(Controller):
         self._qc = np.zeros(n)
         self._vc = np.zeros(n)
         self._e = np.zeros(n)
+        # the logged signals live in these arrays (a compiled form of the law writes them in place)
+        self._sig_x_hat = np.full(6, np.nan)
+        self._sig_res = np.zeros(())
 
     def reset(self):
         self._x_hat = self._xd_hat = None
         self._res = 0.0
         self._e[:] = 0.0
+        self._sig_x_hat[:] = np.nan
+        self._sig_res[()] = 0.0
 
     def _sensed(self, key):
         ns = self.cc.n_s
@@ -143,6 +148,7 @@ class ExtendedCTC(Controller):
         x0 = np.asarray(ref.x, float) if self._x_hat is None else self._x_hat + self.dt * self._xd_hat
         m = self.model.evaluate(cc, qc, vc, x0=x0)
         self._x_hat, self._xd_hat, self._res = m.x, m.xd, float(np.sqrt(m.residual @ m.residual))
+        self._sig_x_hat[:], self._sig_res[()] = m.x, self._res
         self._e[:] = cc.wrap(qcd - qc)
         a = acd + self.Kv @ (vcd - vc) + self.Kp @ self._e
         np.dot(m.D, a, out=self._tau)
@@ -151,5 +157,4 @@ class ExtendedCTC(Controller):
         return self._tau
 
     def _signals(self):
-        x = np.full(6, np.nan) if self._x_hat is None else self._x_hat
-        return {"x_hat": x, "dkp_residual": np.array(self._res), "e_qc": self._e}
+        return {"x_hat": self._sig_x_hat, "dkp_residual": self._sig_res, "e_qc": self._e}

@@ -10,7 +10,10 @@ its Python definition (which stays the reference and the fallback; tests/test_na
 - `ClosedLoop` (simulation_loop.cpp): the whole control loop (sensors, law, plant, logs) over a
   segment of periods, for a law that has a C++ form;
 - `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
-  (laws.py binds a controller class to its law).
+  (laws.py binds a controller class to its law);
+- `Hexapod`, `HexapodCTCLaw` (hexapod_ctc.cpp): a 6-UPS hexapod's leg kinematics, redundant direct
+  kinematics and control-coordinate dynamic model, and the extended computed-torque law on them (a
+  robot's case package binds them to its Python definitions).
 
 `simulation.simulate` uses them with `SimulationOptions.engine` "auto" (the default) or "native"
 (parallel_dyn/simulation/engines.py).
@@ -43,7 +46,7 @@ import pinocchio as pin
 
 from ..errors import NativeBuildError
 
-SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp")]
+SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp")]
 HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"

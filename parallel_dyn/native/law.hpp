@@ -16,6 +16,9 @@ class Law {
                                 const double* vd, const double* ad, const double* ff) = 0;
   // Whether compute uses ff; a law that needs it cannot run on a reference without one.
   virtual bool needs_feedforward() const { return false; }
+  // Called before compute with the period's index k and the plant's full state (q, v) at its start,
+  // for a law that reads exact sensors beyond the actuated ones, or its own per-period reference.
+  virtual void observe(long /*k*/, const double* /*q*/, const double* /*v*/) {}
 };
 
 }  // namespace parallel_dyn

@@ -5,7 +5,8 @@
 // terms) and semi-implicit Euler, for every substep. The same operations in the same order as the
 // Python loop (v+ = v + h a, q+ = integrate(q, h v+), tau = tau_a - (Fv v + Fc tanh(v/vs))).
 // ClosedLoop: the whole loop around it (sensors, a Law from laws.cpp, logs, divergence test) for
-// segments of control periods.
+// segments of control periods. With set_projection, each period ends with the state moved onto the
+// closure manifold (simulation/plant.py project_state, minimal-norm corrections).
 //
 // Both work on the caller's objects: the pinocchio Model, Data, constraint models/datas and
 // ProximalSettings are the ones Python created (taken through Pinocchio's own boost.python
@@ -23,9 +24,12 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/constrained-dynamics.hpp>
 #include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/math.hpp>  // rpy::matrixToRpy
 
@@ -39,6 +43,49 @@ using Data = pinocchio::Data;
 using Vector = Eigen::VectorXd;
 using ConstraintModels = std::vector<pinocchio::RigidConstraintModel>;
 using ConstraintDatas = std::vector<pinocchio::RigidConstraintData>;
+using Matrix = Eigen::MatrixXd;
+
+// Closure residual r (nc) and Jacobian J = dr/dv (nc x nv) at q of spherical closures (CONTACT_3D):
+// r = R_1^T (p_2 - p_1), anchor 2's position minus anchor 1's in anchor 1's frame (closure.py's
+// convention); J = R_1^T (J_2(p_2) - J_1(p_1) + [p_2 - p_1]x J_1,ang), J_k(p) the world-aligned linear
+// Jacobian of the point p on joint k's body. Uses d's joint placements and Jacobians.
+void closure_residual_jacobian(const Model& m, Data& d, const ConstraintModels& cms, const Vector& q, Vector& r,
+                               Matrix& J, Matrix& Jk) {
+  pinocchio::computeJointJacobians(m, d, q);
+  const Eigen::Index nc = 3 * static_cast<Eigen::Index>(cms.size());
+  r.resize(nc);
+  J.setZero(nc, m.nv);
+  Jk.resize(6, m.nv);
+  for (size_t k = 0; k < cms.size(); ++k) {
+    const auto& cm = cms[k];
+    if (cm.type != pinocchio::CONTACT_3D) throw std::invalid_argument("projection: only spherical closures (3-D)");
+    const pinocchio::SE3 oM1 = d.oMi[cm.joint1_id] * cm.joint1_placement;
+    const Eigen::Vector3d p1 = oM1.translation(), p2 = d.oMi[cm.joint2_id].act(cm.joint2_placement.translation());
+    const Eigen::Vector3d dp = p2 - p1;
+    const Eigen::Matrix3d R1t = oM1.rotation().transpose();
+    r.segment<3>(3 * k) = R1t * dp;
+    auto rows = J.middleRows<3>(3 * k);
+    Jk.setZero();
+    pinocchio::getJointJacobian(m, d, cm.joint2_id, pinocchio::LOCAL_WORLD_ALIGNED, Jk);
+    rows = R1t * (Jk.topRows<3>() - pinocchio::skew(Eigen::Vector3d(p2 - d.oMi[cm.joint2_id].translation())) *
+                                      Jk.bottomRows<3>());
+    Jk.setZero();
+    pinocchio::getJointJacobian(m, d, cm.joint1_id, pinocchio::LOCAL_WORLD_ALIGNED, Jk);
+    rows -= R1t * (Jk.topRows<3>() - pinocchio::skew(Eigen::Vector3d(p1 - d.oMi[cm.joint1_id].translation())) *
+                                       Jk.bottomRows<3>());
+    rows += R1t * pinocchio::skew(dp) * Jk.bottomRows<3>();
+  }
+}
+
+// x = J^+ b, the minimal-norm solution (J of full row rank: J^T (J J^T)^-1 b; otherwise by a complete
+// orthogonal decomposition with lstsq's relative threshold 1e-10).
+Vector min_norm_solve(const Matrix& J, const Vector& b) {
+  Eigen::LLT<Matrix> llt(J * J.transpose());
+  if (llt.info() == Eigen::Success) return J.transpose() * llt.solve(b);
+  Eigen::CompleteOrthogonalDecomposition<Matrix> cod(J);
+  cod.setThreshold(1e-10);
+  return cod.solve(b);
+}
 
 class PlantStepper {
  public:
@@ -92,6 +139,28 @@ class PlantStepper {
     vs_ = v_smooth;
   }
 
+  // End every period by moving (q, v) to the nearest closure-consistent state: `iterations`
+  // minimal-norm position corrections, then v -= J^+ J v (simulation/plant.py project_state); 0: off.
+  void set_projection(int iterations) {
+    if (iterations < 0) throw std::invalid_argument("projection iterations must be >= 0");
+    if (iterations > 0 && !proj_data_) proj_data_.reset(new Data(m_));
+    project_iterations_ = iterations;
+  }
+
+  // The closure residual and Jacobian at q, as the projection computes them (for tests).
+  bp::tuple closure_residual_jacobian_at(bp::object q_in, bp::object r_out, bp::object J_out) {
+    Input qi(q_in, m_.nq, "q");
+    Vector q = *qi, r;
+    Matrix J, Jk;
+    if (!proj_data_) proj_data_.reset(new Data(m_));
+    closure_residual_jacobian(m_, *proj_data_, cms_, q, r, J, Jk);
+    Buffer rb(r_out, r.size(), "r", true), Jb(J_out, J.size(), "J", true);
+    rb.map() = r;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(Jb.map().data(), J.rows(),
+                                                                                       J.cols()) = J;
+    return bp::make_tuple(r.size(), J.cols());
+  }
+
   // One control period: tau_a held over `substeps` integration steps of h. Records the task frame's
   // placement at the period's start when `record`. Returns false when v is non-finite or
   // |v|_inf > v_max at the end (the state is left as computed, for the caller's message).
@@ -130,12 +199,24 @@ class PlantStepper {
       pinocchio::integrate(m_, qk_, h_ * vk_, qn_);
       qk_.swap(qn_);
     }
-    q = qk_;
-    v = vk_;
     // |v|_inf <= |v|_2: one dot product clears the common case; NaN fails the comparison
     const double vv = vk_.squaredNorm();
-    if (vv <= v_max_ * v_max_) return true;
-    return vk_.allFinite() && vk_.cwiseAbs().maxCoeff() <= v_max_;
+    const bool ok = vv <= v_max_ * v_max_ || (vk_.allFinite() && vk_.cwiseAbs().maxCoeff() <= v_max_);
+    if (ok && project_iterations_ > 0) project();
+    q = qk_;
+    v = vk_;
+    return ok;
+  }
+
+  // project_state on (qk_, vk_)
+  void project() {
+    for (int it = 0; it < project_iterations_; ++it) {
+      closure_residual_jacobian(m_, *proj_data_, cms_, qk_, pr_, pJ_, pJk_);
+      pinocchio::integrate(m_, qk_, -min_norm_solve(pJ_, pr_), qn_);
+      qk_.swap(qn_);
+    }
+    closure_residual_jacobian(m_, *proj_data_, cms_, qk_, pr_, pJ_, pJk_);
+    vk_ -= min_norm_solve(pJ_, pJ_ * vk_);
   }
 
   Eigen::Index nq() const { return m_.nq; }
@@ -174,6 +255,10 @@ class PlantStepper {
   Vector limit_, fv_, fc_;
   double vs_ = 1.0;
   Vector qk_, qn_, vk_, tau_full_, tau_;
+  int project_iterations_ = 0;
+  std::unique_ptr<Data> proj_data_;  // the projection's own kinematics (d_ holds the last substep's)
+  Vector pr_;
+  Matrix pJ_, pJk_;
 };
 
 // A 2-D float64 array (rows x cols, C order), held; None means "not given" (no rows).
@@ -277,6 +362,7 @@ class ClosedLoop {
         vm = va_;
       qm_prev = qm_;
       // --- law (zero-order hold over the period)
+      law_.observe(k, q.data(), v.data());
       const double* tau = law_.compute(t[k], qm_.data(), vm.data(), ref_qa_.row(k), ref_va_.row(k),
                                        ref_aa_.row(k), tau_ff_.given() ? tau_ff_.row(k) : nullptr);
       // --- log (state at the start of the period)
@@ -355,6 +441,10 @@ void export_plant_stepper() {
       .def("set_torque_limit", &PlantStepper::set_torque_limit, bp::arg("limit"))
       .def("set_friction", &PlantStepper::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
       .def("step", &PlantStepper::step, (bp::arg("tau_a"), bp::arg("record") = false))
+      .def("set_projection", &PlantStepper::set_projection, bp::arg("iterations"),
+           "End every period on the closure manifold (iterations position corrections; 0: off).")
+      .def("closure_residual_jacobian", &PlantStepper::closure_residual_jacobian_at,
+           (bp::arg("q"), "r_out", "J_out"), "The projection's closure residual and Jacobian (row-major J) at q.")
       .def("bare_step_seconds", &PlantStepper::bare_step_seconds, bp::arg("repeat"),
            "Mean wall time [s] of constraintDynamics + integrate called from C++ at the current state.");
   bp::class_<ClosedLoop, boost::noncopyable>(

@@ -24,6 +24,9 @@ def add_arguments(parser):
     from .ectc_protocol import DT_CONTROL
     parser.add_argument("--duration", type=float, default=3.5,
                         help=f"simulated seconds per run (finite, >= {2 * DT_CONTROL:g}: two control periods)")
+    from .ectc_protocol import PROTOCOL, PROTOCOLS
+    parser.add_argument("--protocol", default=PROTOCOL, choices=PROTOCOLS,
+                        help=f"simulation protocol (default {PROTOCOL}; p1: the committed results/extended-ctc)")
     parser.add_argument("--json", action="store_true")
 
 
@@ -33,9 +36,10 @@ def main(args, progress_bar=None):
     if args.workers is not None and args.scheduler:
         raise ValueError("give --workers or --scheduler, not both")
     levels, configs = st.parse_list(args.levels, "levels"), st.parse_list(args.configs, "configs")
-    st.make_tasks(args.runs, levels, configs, args.seed, args.duration)  # refuse bad arguments before Dask starts
+    protocol = getattr(args, "protocol", None)
+    st.make_tasks(args.runs, levels, configs, args.seed, args.duration, protocol)  # refuse bad arguments before Dask starts
     summary = st.run_study(args.runs, levels, configs, args.workers, args.scheduler, args.out, args.seed,
-                           args.duration, progress=not args.json)
+                           args.duration, progress=not args.json, protocol=protocol)
     n_runs = args.runs * len(levels) * len(configs)
     if summary["n_failed"] == n_runs:
         raise StudyError(f"all {n_runs} runs failed (they are retried on the next run of this command); first: "
@@ -68,15 +72,17 @@ def section(ctx: Context) -> Section:
     duration = ctx.duration or 3.5  # s, the helix of eq. 67
     fresh = st.run_study(runs=runs, levels=levels, out=ctx.out_dir, duration=duration, progress=ctx.progress is not None)
     studies = [("this report's run", fresh, ctx.out_dir / "fig10_11_iae.png")]
-    committed = registry.results_dir() / "extended-ctc" / "runs.csv"
-    if not ctx.full and committed.exists():
-        full = st.summarize_csv(committed)
+    for folder, protocol in (("extended-ctc", "p1"), ("extended-ctc-p2", "p2")):  # the committed studies
+        committed = registry.results_dir() / folder / "runs.csv"
+        if ctx.full or not committed.exists():
+            continue
+        full = st.summarize_csv(committed, protocol=protocol)
         if full["rows"]:
-            png = ctx.out_dir / "fig10_11_iae_committed.png"
+            png = ctx.out_dir / f"fig10_11_iae_committed_{protocol}.png"
             st.plot(full, png)
             size = 350 * len(full["levels"]) * len(full["configs"])
-            studies.insert(0, (f"committed full-size study ({full['rows']} of {size} runs, results/extended-ctc)",
-                               full, png))
+            studies.insert(0, (f"committed full-size study, protocol {protocol} ({full['rows']} of {size} runs, "
+                               f"results/{folder})", full, png))
     parts = [ctx.para(
         "Extended computed-torque control (eq. 66) of the Gough-Stewart platform along the helix of eq. 67, with "
         "the sensor configurations of Table 2 (1 = actuated joints only, classical CTC). Plant: friction of eq. 68, "

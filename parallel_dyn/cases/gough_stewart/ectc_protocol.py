@@ -2,11 +2,30 @@
 
     run_one("4", level=0.5, run=17, seed=0) -> {"status": "ok", "iae_pos": ..., "iae_ori": ..., ...}
 
+Protocol versions (`PROTOCOLS`; run keys carry the version, `PROTOCOL` is the current one):
+- p2 (current): the plant's parameters are `plant_p2`: exactly the parameters spec 02 §10 and Table 1
+  name, drawn uniformly in [-level, +level] x their bound: the base joint points a_i and the platform
+  joint points d_i (each coordinate, up to 0.1 mm), the legs' centre-of-mass distances l_ci1 (cylinder,
+  from a_i) and l_ci2 (rod, from the S joint) (up to 0.1 mm), the masses m_p, m_i1, m_i2 (up to 0.01 kg)
+  and the inertias I_p, I_i1, I_i2 (one factor each, isotropic as in Table 1, up to 10 %). Nothing
+  else moves: the U-joint axes still intersect at a_i, the S joint stays on the rod axis (the leg-length
+  reading is the base-to-S distance), the payload and friction are as below. Every control period runs
+  compiled (`ectc_compiled`: law, DKP, maps, eq-65 model, plant substeps, projection), which changes
+  the rounding of p1's Python operations; without the compiled module the same run goes through the
+  Python loop (same numbers to rounding: 1e-12 relative on the IAE, measured). constraintDynamics
+  stops its proximal iterations at the simulator's default `dynamics.PROXIMAL` (relative accuracy
+  1e-6: one iteration fewer than p1's `PROXIMAL_P1`, the IAE equal to 1e-13 relative, 15-20 % less
+  wall time).
+- p1: `perturbation.perturbed`: every body's mass and inertia, every joint placement (also the zero
+  θ-φ-l offsets and the platform's free-flyer placement) and both anchors of every closure, each
+  coordinate up to 0.1 mm; the CoM distances unperturbed. Python law and projection (results/extended-ctc,
+  reproduced by `run_one(..., protocol="p1")`).
+
 Protocol (spec 02 §10):
-- Plant: `perturbation.perturbed(load("gough_stewart"), level, plant_seed(seed, level, run))` (uniform
-  draws up to level x (0.1 mm, 0.01 kg, 10 % inertia)), plus the payload m_c = 1 kg, I_c = 0.06 I3 at the
-  TCP from t = 0, plus the friction of eq 68 (plant only): viscous 0.83 N s/m, Coulomb 0.42 N on the six
-  legs; 0.09 N m s/rad, 0.05 N m on the 12 U-joint angles (tanh-smoothed sign, v_smooth = 1e-3).
+- Plant: the perturbed robot (above; plant seed `plant_seed(seed, level, run)`), plus the payload
+  m_c = 1 kg, I_c = 0.06 I3 at the TCP from t = 0, plus the friction of eq 68 (plant only): viscous
+  0.83 N s/m, Coulomb 0.42 N on the six legs; 0.09 N m s/rad, 0.05 N m on the 12 U-joint angles
+  (tanh-smoothed sign, v_smooth = 1e-3).
 - Controller: `extended_ctc` with the sensor configuration, 5 ms control period (zero-order hold), gains
   from 5 % overshoot / 0.05 s peak time, nominal model = the unperturbed robot WITH the payload (the
   identified model of the loaded robot) and without friction. Exact (noise-free) sensors.
@@ -23,8 +42,10 @@ Protocol (spec 02 §10):
 - Integration: the simulator's semi-implicit Euler, `SUBSTEPS` = 40 steps per 5 ms period (h = 0.125 ms),
   closure drift corrected by Baumgarte (Kp, Kd) = `BAUMGARTE` = (1e6 s^-2, 2000 s^-1) (critically damped,
   h * 1000 rad/s = 0.125). Measured on 3.5 s runs (configs 1 and 4, levels 0 and 1): the scheme is first
-  order; halving h (80 substeps) changes the position IAE by 0.75 % and the orientation IAE by 0.2 %, and
-  the largest closure gap is 9e-6 m (1.8e-5 m at 20 substeps). The simulator's default Baumgarte
+  order; halving h (80 substeps) changes the position IAE by 0.75 % and the orientation IAE by 0.2 % (p1,
+  as measured then), by 2.0-2.7 % and 0.2-0.35 % (p2, measured again: the level-0 plant is p1's, so the
+  0.75 % did not hold there either); the same h for every configuration. The largest closure gap is
+  9e-6 m (1.8e-5 m at 20 substeps). The simulator's default Baumgarte
   (1e4, 200) leaves a 5e-5 m gap at 40 substeps: half the 0.1 mm parameter perturbation, and it makes
   the sensed joints of the plant inconsistent by that much even at level 0, hence the stiffer setting
   (its IAE limit for h -> 0 is the same), plus a projection of (q, v) onto the closure manifold after
@@ -43,9 +64,10 @@ import numpy as np
 import pinocchio as pin
 
 from . import control_coordinates as ccm
-from ... import controllers as ctl, kinematics, metrics, simulation as S, trajectories
+from ... import controllers as ctl, kinematics, metrics, native, simulation as S, trajectories
+from ...dynamics import PROXIMAL
 from ...errors import InputError, ParallelDynError
-from ...perturbation import perturbed
+from ...perturbation import perturbed, perturbed_parameters
 from ...robot import load
 from .trajectories import HELIX_CENTER_X, helix
 
@@ -53,7 +75,8 @@ DT_CONTROL = 5e-3  # s, spec 02 §10
 SUBSTEPS = 40  # integration steps per control period (h = 0.125 ms), see the module docstring
 # Bump when anything that changes a run's numbers changes (plant, controller, integration): study
 # keys include it, so a resumed study never mixes runs of two protocols.
-PROTOCOL = "p1"
+PROTOCOL = "p2"
+PROTOCOLS = ("p1", "p2")
 BAUMGARTE = (1e6, 2000.0)  # closure-drift correction (Kp [1/s^2], Kd [1/s]), see the module docstring
 # constraintDynamics' proximal settings of protocol p1 (the simulator's default PROXIMAL stops one
 # iteration earlier on this robot, which moves the last digits of a run)
@@ -136,11 +159,29 @@ def check_duration(duration):
                          f"periods), got {duration}")
 
 
+def plant_p2(level: float, seed: int):
+    """Protocol p2's plant: the Table 1 robot with a_i, d_i, l_ci1, l_ci2 (up to level x 0.1 mm), the
+    masses (level x 0.01 kg) and the inertias (level x 10 %) perturbed, nothing else (module docstring)."""
+    legs = range(1, 7)
+    return perturbed_parameters(load("gough_stewart"), level, seed, points=[f"leg{i}_theta" for i in legs],
+                                anchors=[(f"leg{i}_S", 2) for i in legs],
+                                com_distances=[f"leg{i}_{b}" for i in legs for b in ("phi", "l")])
+
+
+def _check_protocol(protocol):
+    if protocol not in PROTOCOLS:
+        raise InputError(f"unknown protocol {protocol!r}; available: {', '.join(PROTOCOLS)}")
+    return protocol
+
+
 def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, substeps=SUBSTEPS,
-          controller_params=None, payload_in_model=True):
+          controller_params=None, payload_in_model=True, protocol=PROTOCOL):
     """(plant, controller, reference, options) of one run, without running it."""
     cc, level = _check_args(config, level, run, duration)
-    plant = perturbed(load("gough_stewart"), level, seed=plant_seed(seed, level, run))
+    if _check_protocol(protocol) == "p1":
+        plant = perturbed(load("gough_stewart"), level, seed=plant_seed(seed, level, run))
+    else:
+        plant = plant_p2(level, plant_seed(seed, level, run))
     model = ccm.ControlCoordinateModel(_nominal_robot(bool(payload_in_model)))
     params = {**(controller_params or {}), "config": cc.name}
     controller = ctl.create("extended_ctc", params, n_act=6, dt=DT_CONTROL, model=model)
@@ -151,13 +192,14 @@ def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, subst
         dt_control=DT_CONTROL, substeps=int(substeps), friction=friction,
         payload=_payload(),
         extra_sensors=(lambda q, v: ccm.sensed(q, v, cc)) if cc.n_s else None,
-        baumgarte=BAUMGARTE, proximal=PROXIMAL_P1, project=True, log_state=False)
+        baumgarte=BAUMGARTE, proximal=PROXIMAL_P1 if protocol == "p1" else PROXIMAL, project=True, log_state=False)
     return plant, controller, ref, options
 
 
 def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.5,
             center_x: float = HELIX_CENTER_X, substeps: int = SUBSTEPS, controller_params=None,
-            return_log: bool = False, payload_in_model: bool = True) -> dict:
+            return_log: bool = False, payload_in_model: bool = True, protocol: str = PROTOCOL,
+            engine: str = "auto") -> dict:
     """One simulation of the spec 02 §10 protocol (see the module docstring).
 
     config: "1".."4" (Table 2); level: fraction 0..1 of the maximum parameter errors; run: repetition
@@ -166,15 +208,23 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
     "plant_seed", "sim_wall_s", ...} or, when the simulation diverges or a solver fails,
     {"status": "failed", "reason": ...}. Bad arguments (unknown config, level outside [0, 1], ...) raise
     UnknownNameError / InputError. controller_params: extra `extended_ctc` parameters (Kp, Kv; default the
-    5 % / 0.05 s gains). return_log=True adds the SimulationLog under "log"."""
+    5 % / 0.05 s gains). return_log=True adds the SimulationLog under "log". protocol: "p2" (default) or
+    "p1" (see the module docstring); engine (p2): "auto" (compiled when available), "native" (compiled
+    or NativeBuildError) or "python" (the Python loop, the definition)."""
     cc, level = _check_args(config, level, run, duration)
+    _check_protocol(protocol)
+    if engine not in ("auto", "native", "python"):
+        raise InputError(f"engine must be 'auto', 'native' or 'python', got {engine!r}")
+    from . import ectc_compiled
+    compiled = protocol == "p2" and engine != "python" and (engine == "native" or native.available())
     base = {"config": cc.name, "level": level, "run": int(run), "seed": int(seed),
-            "plant_seed": plant_seed(seed, level, run), "duration": float(duration), "center_x": float(center_x)}
+            "plant_seed": plant_seed(seed, level, run), "duration": float(duration), "center_x": float(center_x),
+            "protocol": protocol, "engine": "compiled" if compiled else "python"}
     t0 = time.perf_counter()
     try:
         plant, controller, ref, options = build(cc.name, level, run, seed, duration, center_x, substeps,
-                                                controller_params, payload_in_model)
-        log = S.simulate(plant, controller, ref, options)
+                                                controller_params, payload_in_model, protocol)
+        log = (ectc_compiled.simulate if compiled else S.simulate)(plant, controller, ref, options)
         e = kinematics.task_error(plant, log["x"], log["x_ref"])
         if not np.isfinite(e).all():
             raise ParallelDynError("non-finite task error")

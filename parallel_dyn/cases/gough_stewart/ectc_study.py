@@ -18,9 +18,9 @@ FIELDS = ["key", "config", "level", "run", "seed", "duration", "status", "reason
           "iae_ori", "iae_ori_norm", "wall_s"]
 
 
-def _run(config, level, run, seed, duration):
+def _run(config, level, run, seed, duration, protocol):
     from .ectc_protocol import run_one  # imported on the worker
-    return run_one(config, level / 100.0, run, seed, duration=duration)
+    return run_one(config, level / 100.0, run, seed, duration=duration, protocol=protocol)
 
 
 def parse_list(text, what):
@@ -30,9 +30,10 @@ def parse_list(text, what):
     return items
 
 
-def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[Task]:
+def make_tasks(runs: int, levels, configs, seed: int, duration: float, protocol: str | None = None) -> list[Task]:
     """One task per (configuration, level, run), run-major; all configurations of a (level, run) share
-    the plant draw (common random numbers), so configurations are compared on the same plants."""
+    the plant draw (common random numbers), so configurations are compared on the same plants.
+    protocol: "p1" or "p2" (default: the current `ectc_protocol.PROTOCOL`), the keys' prefix."""
     if int(runs) < 1:
         raise InputError(f"--runs must be >= 1, got {runs}")
     lv = []
@@ -47,15 +48,18 @@ def make_tasks(runs: int, levels, configs, seed: int, duration: float) -> list[T
     for c in configs:
         if str(c) not in CONFIGS:
             raise InputError(f"--configs: unknown sensor configuration {c!r}; available: {', '.join(CONFIGS)}")
-    from .ectc_protocol import PROTOCOL, check_duration
+    from .ectc_protocol import PROTOCOL, PROTOCOLS, check_duration
+    protocol = PROTOCOL if protocol is None else str(protocol)
+    if protocol not in PROTOCOLS:
+        raise InputError(f"--protocol: unknown protocol {protocol!r}; available: {', '.join(PROTOCOLS)}")
     try:
         check_duration(duration)
     except InputError as e:
         raise InputError(f"--{e}") from None
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InputError(f"--seed must be an integer >= 0, got {seed!r}")
-    return [Task(f"{PROTOCOL}-c{c}-l{v:g}-r{r}-s{int(seed)}-d{float(duration):g}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
-                                       "duration": float(duration)})
+    return [Task(f"{protocol}-c{c}-l{v:g}-r{r}-s{int(seed)}-d{float(duration):g}", {"config": str(c), "level": v, "run": r, "seed": int(seed),
+                                       "duration": float(duration), "protocol": protocol})
             for r in range(int(runs)) for v in lv for c in configs]  # run-major: a partial study covers every level
 
 
@@ -86,17 +90,22 @@ def summarize(rows: dict, levels, configs, source="runs") -> dict:
     return out
 
 
-def summarize_csv(path, runs=None, levels=(0, 25, 50, 75, 100), configs=CONFIGS, seed=0, duration=3.5) -> dict:
-    """`summarize` of the finished runs of this protocol, seed and duration in a study's runs.csv (all
+def summarize_csv(path, runs=None, levels=(0, 25, 50, 75, 100), configs=CONFIGS, seed=0, duration=3.5,
+                  protocol=None) -> dict:
+    """`summarize` of the finished runs of one protocol, seed and duration in a study's runs.csv (all
     of them, or the first `runs` run indices), read only, without running anything; "rows" is how
-    many runs it found."""
+    many runs it found, "protocol" which protocol (default: the current one if the file holds it,
+    else the latest it holds)."""
     from .ectc_protocol import PROTOCOL
     from ...studies.runner import read_rows
     rows = read_rows(Path(path), FIELDS)
-    rows = {k: r for k, r in rows.items() if k.startswith(f"{PROTOCOL}-") and int(r["seed"]) == int(seed)
+    if protocol is None:
+        found = {k.split("-", 1)[0] for k in rows}
+        protocol = PROTOCOL if PROTOCOL in found or not found else max(found)
+    rows = {k: r for k, r in rows.items() if k.startswith(f"{protocol}-") and int(r["seed"]) == int(seed)
             and float(r["duration"]) == float(duration) and (runs is None or int(r["run"]) < int(runs))}
     out = summarize(rows, levels, configs, path)
-    out["seed"], out["duration_s"], out["rows"] = int(seed), float(duration), len(rows)
+    out["seed"], out["duration_s"], out["rows"], out["protocol"] = int(seed), float(duration), len(rows), protocol
     return out
 
 
@@ -120,8 +129,8 @@ def trends(summary) -> dict:
 
 
 def run_study(runs=350, levels=(0, 25, 50, 75, 100), configs=CONFIGS, workers=None, scheduler=None,
-              out="out/extended-ctc", seed=0, duration=3.5, progress=True) -> dict:
-    tasks = make_tasks(runs, levels, configs, seed, duration)
+              out="out/extended-ctc", seed=0, duration=3.5, progress=True, protocol=None) -> dict:
+    tasks = make_tasks(runs, levels, configs, seed, duration, protocol)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with claim(out / "runs.csv"):  # before the cluster starts: a second study on `out` is refused at once
@@ -137,6 +146,7 @@ def run_study(runs=350, levels=(0, 25, 50, 75, 100), configs=CONFIGS, workers=No
     mine = {k: r for k, r in rows.items() if k in keys}
     summary = summarize(mine, levels, configs, out / "runs.csv")
     summary["runs"], summary["seed"], summary["duration_s"] = int(runs), int(seed), float(duration)
+    summary["protocol"] = tasks[0].key.split("-", 1)[0]
     failed = [r for r in mine.values() if r["status"] != "ok"]
     summary["n_failed"] = len(failed)
     summary["first_failure"] = f"run {failed[0]['key']}: {failed[0]['reason']}" if failed else None
@@ -174,3 +184,25 @@ def plot(summary, path):
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def comparison_table(a, b, labels=("p1", "p2")) -> str:
+    """Markdown table of two summaries' mean position and orientation IAE per configuration and level
+    (b relative to a) and their trends (`trends`): how a protocol change moved the study."""
+    lv = a["levels"]
+    head = "| config | quantity | " + " | ".join(f"{v:g} %" for v in lv) + " | growth 0 → 100 % |"
+    lines = [head, "|" + "---|" * (len(lv) + 3)]
+    ta, tb = trends(a), trends(b)
+    for c in a["configs"]:
+        for k, unit in (("iae_pos", "pos [1e-3 m s]"), ("iae_ori", "ori [1e-3 rad s]")):
+            ma, mb = np.array(a["configs"][c][k]) * 1e3, np.array(b["configs"][c][k]) * 1e3
+            cells = " | ".join(f"{x:.3f} → {y:.3f} ({(y / x - 1) * 100:+.1f} %)" for x, y in zip(ma, mb))
+            g = lambda m: f"{(m[-1] / m[0] - 1) * 100:.1f} %"  # noqa: E731
+            lines.append(f"| {c} | {unit} {labels[0]} → {labels[1]} | {cells} | {g(ma)} → {g(mb)} |")
+    lines.append("")
+    for key in ("rises_with_level", "below_config1", "lower_growth_than_1"):
+        lines.append(f"- {key}: {labels[0]} {ta.get(key)}, {labels[1]} {tb.get(key)}")
+    if "c2_vs_c3" in ta:
+        lines.append(f"- c2_vs_c3 (max |IAE2 - IAE3| / IAE1): {labels[0]} {ta['c2_vs_c3']:.4f}, "
+                     f"{labels[1]} {tb['c2_vs_c3']:.4f}")
+    return "\n".join(lines)

@@ -1,0 +1,150 @@
+"""Protocol p2 of the extended-CTC study: its plant perturbation (only what spec 02 §10 names) and its
+compiled period (parallel_dyn/native/hexapod_ctc.cpp, the projection of simulation_loop.cpp), each
+piece against its Python definition, whole runs against the Python loop."""
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import parallel_dyn as pd
+from parallel_dyn import closure, native
+from parallel_dyn.cases.gough_stewart import control_coordinates as CC, ectc_compiled as EC, ectc_protocol as P
+from parallel_dyn.errors import InputError
+
+pytestmark = pytest.mark.skipif(not native.available(), reason="parallel_dyn.native unavailable")
+
+
+@pytest.fixture(scope="module")
+def nominal():
+    return pd.load("gough_stewart")
+
+
+@pytest.fixture(scope="module")
+def plant():
+    return P.plant_p2(1.0, P.plant_seed(0, 1.0, 3))
+
+
+@pytest.fixture(scope="module")
+def model():
+    return CC.ControlCoordinateModel(P._nominal_robot(True))
+
+
+# --- the p2 plant -----------------------------------------------------------------------------------------
+def test_p2_moves_exactly_the_book_parameters(nominal, plant):
+    """a_i, d_i, l_ci1, l_ci2 within 0.1 mm, masses within 0.01 kg, inertias within 10 % (isotropic),
+    every one of them moved; nothing else (the plant is still the book's U-P-S kinematics)."""
+    g0, g1 = CC.geometry(nominal), CC.geometry(plant)  # raises if an offset or the S joint moved off the axis
+    for k in ("a", "d"):
+        delta = np.abs(g1[k] - g0[k])
+        assert delta.max() <= 1e-4 and (delta > 0).all(), k
+    m0, m1 = nominal.model, plant.model
+    for j in range(1, m0.njoints):
+        Y0, Y1 = m0.inertias[j], m1.inertias[j]
+        name = m0.names[j]
+        if Y0.mass == 0:
+            assert Y1.mass == 0 and np.allclose(Y1.lever, 0) and np.allclose(Y1.inertia, 0), name
+            continue
+        assert 0 < abs(Y1.mass - Y0.mass) <= 0.01, name
+        f = Y1.inertia / Y0.inertia[0, 0]
+        assert np.allclose(f, f[0, 0] * np.eye(3), atol=1e-15) and 0 < abs(f[0, 0] - 1) <= 0.1, name
+        n0, n1 = np.linalg.norm(Y0.lever), np.linalg.norm(Y1.lever)
+        if name.endswith(("_phi", "_l")):  # the legs' CoM distances, along the leg
+            assert 0 < abs(n1 - n0) <= 1e-4 and np.allclose(Y1.lever / n1, Y0.lever / n0, atol=1e-15), name
+        else:  # the platform: CoM at the TCP
+            assert n1 == n0 == 0, name
+        if not name.endswith("_theta"):
+            assert m1.jointPlacements[j] == m0.jointPlacements[j], name
+    for c0, c1 in zip(nominal.rigid_constraint_models, plant.rigid_constraint_models):
+        assert c1.joint1_placement == c0.joint1_placement  # the S joint stays at the rod's end
+    same = P.plant_p2(1.0, P.plant_seed(0, 1.0, 3))
+    assert np.array_equal(CC.geometry(same)["d"], g1["d"])
+    level0 = P.plant_p2(0.0, 123)
+    assert all(level0.model.inertias[j] == m0.inertias[j] and level0.model.jointPlacements[j] == m0.jointPlacements[j]
+               for j in range(m0.njoints))
+
+
+# --- the compiled pieces against control_coordinates ----------------------------------------------------
+@pytest.mark.parametrize("name", ["1", "2", "4"])
+def test_compiled_kinematics_and_model_equal_the_python_ones(model, name):
+    cc = CC.configuration(name)
+    h = EC.hexapod(model, cc)
+    rng = np.random.default_rng(int(name))
+    ref = P.helix_reference(-1.5, 0.5)
+    for k in (3, 57):
+        x, xd, xdd = ref.x[k], ref.xd[k] + rng.normal(0, 0.05, 6), ref.xdd[k]
+        q, Jq, Jqd = np.zeros(18), np.zeros((18, 6)), np.zeros((18, 6))
+        h.legs(x, xd, q, Jq, Jqd)
+        lm = CC.leg_maps(x, xd, model.p)
+        np.testing.assert_allclose(q, lm.q, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(Jq, lm.J_q, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(Jqd, lm.J_q_dot, rtol=0, atol=1e-12)
+        out = [np.zeros(cc.n_c) for _ in range(3)]
+        h.reference(x, xd, xdd, *out)
+        for a, b in zip(out, CC.reference(cc, x, xd, xdd, model.p)):
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+        # an inconsistent measurement (1e-4 rad / m off): the DKP is a least-squares fit
+        qc = lm.q[cc.book_idx] + rng.normal(0, 1e-4, cc.n_c)
+        qdc = lm.J_q[cc.book_idx] @ xd + rng.normal(0, 1e-3, cc.n_c)
+        x0 = x + 1e-3
+        xo, F = np.zeros(6), np.zeros(cc.n_c)
+        its = h.dkp(qc, x0, xo, F)
+        py = CC.redundant_dkp(cc, qc, x0, model.p)
+        np.testing.assert_allclose(xo, py.x, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(F, py.residual, rtol=0, atol=1e-12)
+        assert its >= 2
+        o = {"D": np.zeros((6, cc.n_c)), "c": np.zeros(6), "g": np.zeros(6), "x": np.zeros(6), "xd": np.zeros(6),
+             "residual": np.zeros(cc.n_c)}
+        h.evaluate(qc, qdc, x0, o)
+        m = model.evaluate(cc, qc, qdc, x0=x0)
+        for key, ref_val in (("D", m.D), ("c", m.c), ("g", m.g), ("x", m.x), ("xd", m.xd), ("residual", m.residual)):
+            np.testing.assert_allclose(o[key], ref_val, rtol=1e-10, atol=1e-12, err_msg=key)
+
+
+def test_compiled_closure_jacobian_is_the_closure_definition(plant):
+    """The projection's residual equals closure.residual; its Jacobian equals finite differences of it
+    (off the manifold too) and closure.residual_and_jacobian's on the manifold."""
+    from parallel_dyn.dynamics import ForwardDynamicsSettings
+    from parallel_dyn.simulation import engines
+    from parallel_dyn.simulation.plant import Plant
+    rd = plant.create_data()
+    q = pd.kinematics.complete_configuration(plant, rd, P.helix_reference(-1.5, 0.5).qa[10])
+    pl = Plant(plant, ForwardDynamicsSettings())
+    step = engines.CompiledPlantStep(native.load(), pl, pd.simulation.SimulationOptions(), q.copy(),
+                                     np.zeros(plant.nv), 1e-4, None)
+    rng = np.random.default_rng(0)
+    for off in (0.0, 1e-3):
+        qq = pin.integrate(plant.model, q, off * rng.normal(size=plant.nv))
+        r, J = np.zeros(plant.nc), np.zeros((plant.nc, plant.nv))
+        step.handle.closure_residual_jacobian(qq, r, J)
+        r_py, J_py = closure.residual_and_jacobian(plant, rd, qq)
+        np.testing.assert_allclose(r, r_py, rtol=0, atol=1e-14)
+        eps = 1e-7
+        J_fd = np.column_stack([(closure.residual(plant, rd, pin.integrate(plant.model, qq, eps * e))
+                                 - closure.residual(plant, rd, pin.integrate(plant.model, qq, -eps * e))) / (2 * eps)
+                                for e in np.eye(plant.nv)])
+        np.testing.assert_allclose(J, J_fd, rtol=0, atol=1e-7)
+        if off == 0.0:
+            np.testing.assert_allclose(J, J_py, rtol=0, atol=1e-10)
+
+
+# --- whole runs -----------------------------------------------------------------------------------------
+@pytest.mark.parametrize("name", ["1", "3"])
+def test_compiled_run_equals_the_python_loop(name):
+    """p2 at 100 %: the compiled loop (law, DKP, model, substeps, projection) against simulation.simulate
+    with the Python law and projection: the same trajectory to rounding."""
+    a = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="native", return_log=True)
+    b = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="python", return_log=True)
+    assert a["status"] == b["status"] == "ok" and (a["engine"], b["engine"]) == ("compiled", "python")
+    assert a["log"].metadata["engine"] == "native-loop"
+    for k in ("iae_pos", "iae_ori", "iae_qa"):
+        assert a[k] == pytest.approx(b[k], rel=1e-9), k
+    for s in ("x", "qa", "tau", "ctrl_x_hat", "ctrl_e_qc", "ctrl_dkp_residual"):
+        np.testing.assert_allclose(a["log"][s], b["log"][s], rtol=0, atol=1e-9, err_msg=s)
+    assert np.abs(a["log"]["closure_residual"]).max() < 1e-12  # projected every period
+
+
+def test_p1_and_p2_differ_and_p1_is_kept():
+    a, b = (P.run_one("4", 1.0, 0, 0, duration=0.05, protocol=p) for p in ("p1", "p2"))
+    assert a["protocol"] == "p1" and a["engine"] == "python" and b["protocol"] == "p2"
+    assert a["iae_pos"] != b["iae_pos"]
+    with pytest.raises(InputError, match="unknown protocol 'p3'"):
+        P.run_one("4", 1.0, 0, 0, duration=0.05, protocol="p3")
