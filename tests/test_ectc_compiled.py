@@ -129,10 +129,10 @@ def test_compiled_closure_jacobian_is_the_closure_definition(plant):
 # --- whole runs -----------------------------------------------------------------------------------------
 @pytest.mark.parametrize("name", ["1", "3"])
 def test_compiled_run_equals_the_python_loop(name):
-    """p2 at 100 %: the compiled loop (law, DKP, model, substeps, projection) against simulation.simulate
-    with the Python law and projection: the same trajectory to rounding."""
-    a = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="native", return_log=True)
-    b = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="python", return_log=True)
+    """p2 at 100 % on the closed-chain plant: the compiled loop (law, DKP, model, substeps, projection)
+    against simulation.simulate with the Python law and projection: the same trajectory to rounding."""
+    a = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="native", plant_model="closed-chain", return_log=True)
+    b = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="python", plant_model="closed-chain", return_log=True)
     assert a["status"] == b["status"] == "ok" and (a["engine"], b["engine"]) == ("compiled", "python")
     assert a["log"].metadata["engine"] == "native-loop"
     for k in ("iae_pos", "iae_ori", "iae_qa"):
@@ -148,3 +148,47 @@ def test_p1_and_p2_differ_and_p1_is_kept():
     assert a["iae_pos"] != b["iae_pos"]
     with pytest.raises(InputError, match="unknown protocol 'p3'"):
         P.run_one("4", 1.0, 0, 0, duration=0.05, protocol="p3")
+
+
+# --- the reduced-coordinate plant ------------------------------------------------------------------------
+def test_reduced_plant_accelerations_equal_constraint_dynamics(plant):
+    """HexapodPlant's tree accelerations (platform pose as the state, legs by IK, closure forces
+    eliminated by W^T) against pin.constraintDynamics on the same model (payload and friction in both)
+    at random consistent states: equal to 1e-9."""
+    from parallel_dyn import simulation as S
+    from parallel_dyn.dynamics import ForwardDynamicsSettings
+    o = S.SimulationOptions(friction=S.Friction.for_robot(plant, actuated=P.FRICTION_ACTUATED,
+                                                          passive=P.FRICTION_PASSIVE, passive_joints=P.U_JOINTS))
+    pl = S.plant.Plant(plant, ForwardDynamicsSettings(0.0, 0.0, 1e-8, 1e-14, 1e-14, 50))
+    pl.add_payload(P._payload())
+    cm = CC.ControlCoordinateModel(plant)
+    cc = CC.configuration("4")
+    rng = np.random.default_rng(7)
+    x0 = np.array([-1.5, 0.0, 1.2, 0.0, 0.0, 0.0])
+    st = cm.evaluate_motion(cc, x0, np.zeros(6))
+    step = EC.ReducedPlantStep(native.load(), pl, o, st.q.copy(), st.v.copy(), 1e-4, None)
+    worst = 0.0
+    for _ in range(200):
+        x = x0 + rng.uniform(-1, 1, 6) * [0.4, 0.4, 0.2, 0.2, 0.2, 0.2]
+        xd = rng.normal(0, 1, 6) * [0.5, 0.5, 0.3, 1.0, 1.0, 1.0]
+        m = cm.evaluate_motion(cc, x, xd)
+        tau = rng.uniform(-30, 30, 6)
+        a = np.zeros(plant.nv)
+        step.handle.tree_acceleration(m.q, m.v, tau, a)
+        tau_full = np.zeros(plant.nv)
+        tau_full[plant.idx_va] = tau
+        a_cd = pin.constraintDynamics(pl.model, pl.data, m.q, m.v, tau_full - o.friction(m.v), pl.constraint_models,
+                                      pl.constraint_datas, pl.prox)
+        worst = max(worst, np.abs(a - a_cd).max() / max(1.0, np.abs(a_cd).max()))
+    assert worst < 1e-9, worst
+
+
+def test_reduced_plant_run_stays_on_the_closure_and_near_the_closed_chain_run():
+    """A run on the reduced plant: closure residual at round-off without projection, and the IAE of the
+    constraintDynamics plant to within the integration scheme's difference (both first order, h = 0.125 ms)."""
+    a = P.run_one("4", 1.0, 1, 0, duration=0.3, engine="native", plant_model="reduced", return_log=True)
+    b = P.run_one("4", 1.0, 1, 0, duration=0.3, engine="native", plant_model="closed-chain")
+    assert a["status"] == b["status"] == "ok"
+    assert np.abs(a["log"]["closure_residual"]).max() < 1e-12
+    for k in ("iae_pos", "iae_ori"):
+        assert a[k] == pytest.approx(b[k], rel=0.03), k

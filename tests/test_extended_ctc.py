@@ -143,9 +143,9 @@ def test_runs_are_deterministic_and_share_the_plant_across_configurations():
 
 def test_halving_the_integration_step_changes_the_iae_little():
     """The substep choice: h = 0.125 ms vs 0.0625 ms changes the IAE by under 3 % on a short run
-    (protocol p2, config 4, 100 %, 0.3 s: 2.65 % position, 0.06 % orientation; measured on 3.5 s runs of
-    configs 1 and 4 at levels 0 and 100 %: 2.0-2.7 % position, 0.2-0.35 % orientation; first-order
-    convergence, the same h for every configuration)."""
+    (protocol p2, its reduced plant, config 4, 100 %, 0.3 s: 2.47 % position, 0.16 % orientation; 3.5 s
+    runs: 1.6-2.3 % position, 0.3-0.4 % orientation; the closed-chain plant: 2.0-2.7 % and 0.2-0.35 %;
+    first-order convergence, the same h for every configuration)."""
     a = study.run_one("4", 1.0, 0, 0, duration=0.3, substeps=study.SUBSTEPS)
     b = study.run_one("4", 1.0, 0, 0, duration=0.3, substeps=2 * study.SUBSTEPS)
     for k in ("iae_pos", "iae_ori"):

@@ -47,7 +47,7 @@ import pinocchio as pin
 from ..errors import NativeBuildError
 
 SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp")]
-HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp")]
+HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"
 TARGET = "pinocchio::pinocchio_default"  # the CMake target of the library the module links

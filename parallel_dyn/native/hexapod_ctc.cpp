@@ -29,6 +29,9 @@
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/math.hpp>  // rpy::matrixToRpy
+
+#include "stepper.hpp"
 
 namespace parallel_dyn {
 namespace {
@@ -130,6 +133,42 @@ class Hexapod {
 
   Eigen::Index nc() const { return nc_; }
   const std::vector<int>& idx() const { return idx_; }
+  const Model& model() const { return m_; }
+
+  // The tree state of the platform motion (x, xd) with every leg joint from IK (legs(x, xd, s) done):
+  // q (nq), W (nv x 6) with v = W xd, and a0 = W_dot xd (nv), so that a = W xdd + a0.
+  void tree_motion(const double* x, const double* xd, const Legs& s, Vector& q, Matrix& W, Vector& a0) const {
+    q.setZero(m_.nq);
+    for (int k = 0; k < 18; ++k) q[iq_[k]] = s.q[k];
+    q.segment<3>(iq_f_) = Vec3(x[0], x[1], x[2]);
+    q.segment<4>(iq_f_ + 3) = Eigen::Quaterniond(s.R).coeffs();
+    W.setZero(m_.nv, 6);
+    a0.setZero(m_.nv);
+    const Eigen::Map<const Vec6> xdv(xd);
+    for (int k = 0; k < 18; ++k) {
+      W.row(iv_[k]) = s.Jq.row(k);
+      a0[iv_[k]] = s.Jqd.row(k).dot(xdv);
+    }
+    W.block<3, 3>(iv_f_, 0) = s.R.transpose();
+    W.block<3, 3>(iv_f_ + 3, 3) = s.R.transpose() * s.E;
+    const Vec3 vlin = s.R.transpose() * xdv.head<3>();
+    const Vec3 wb = s.R.transpose() * (s.E * xdv.tail<3>());
+    a0.segment<3>(iv_f_) = -wb.cross(vlin);
+    a0.segment<3>(iv_f_ + 3) = s.R.transpose() * (Edot_of(x + 3, xd + 3) * xdv.tail<3>());
+  }
+
+  // The platform pose x and rate xd of a tree state (q, v): position, R -> roll-pitch-yaw, and
+  // xd = [R v_lin; E^-1 R v_ang] (v of the free flyer: local twist).
+  void platform_motion(const double* q, const double* v, double* x, double* xd) const {
+    const Eigen::Quaterniond quat(q[iq_f_ + 6], q[iq_f_ + 3], q[iq_f_ + 4], q[iq_f_ + 5]);
+    const Mat3 R = quat.normalized().toRotationMatrix();
+    const Vec3 rpy = pinocchio::rpy::matrixToRpy(R);
+    for (int i = 0; i < 3; ++i) x[i] = q[iq_f_ + i], x[3 + i] = rpy[i];
+    const Vec3 pd = R * Vec3(v[iv_f_], v[iv_f_ + 1], v[iv_f_ + 2]);
+    const Vec3 w = R * Vec3(v[iv_f_ + 3], v[iv_f_ + 4], v[iv_f_ + 5]);
+    const Vec3 psid = E_of(x + 3).partialPivLu().solve(w);
+    for (int i = 0; i < 3; ++i) xd[i] = pd[i], xd[3 + i] = psid[i];
+  }
 
   // IK, J_q (and with xd, J_q_dot) at pose x.
   void legs(const double* x, const double* xd, Legs& s) const {
@@ -481,6 +520,139 @@ class HexapodCTCLaw : public Law {
   Vec6 x_est_ = Vec6::Zero(), xd_est_ = Vec6::Zero();
 };
 
+
+// The hexapod as a plant in reduced coordinates: the platform pose x (6) is the state; the legs
+// follow from IK exactly (no closure drift, no projection). With the tree velocity v = W(x) xd and
+// a = W xdd + W_dot xd, the closure forces drop out of W^T (M a + b - tau) = 0, so
+//     (W^T M W) xdd = W^T (S^T sat(tau_a) - tau_friction(v) - b(q, v) - M W_dot xd),
+// M = crba, b = nonLinearEffects of the plant's own Model (held by the caller: a payload edited into
+// it is seen), integrated by semi-implicit Euler on (x, xd). Exact for a hexapod that the book's
+// U-P-S kinematics represents (the Hexapod's geometry a, d); tests compare its tree accelerations with
+// constraintDynamics.
+class HexapodPlant : public Stepper {
+ public:
+  HexapodPlant(bp::object hexapod, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
+               bp::list actuated_v, double h, int substeps, double v_max)
+      : hex_obj_(hexapod), h_(bp::extract<Hexapod&>(hexapod)()), m_(h_.model()), d_(m_),
+        q_(q, m_.nq, "q", true), v_(v, m_.nv, "v", true), n_act_(bp::len(actuated_v)),
+        tau_applied_(tau_applied, n_act_, "tau_applied", true), frame_pose_(frame_pose, 12, "frame_pose", true),
+        hstep_(h), substeps_(substeps), v_max_(v_max), tau_full_(Vector::Zero(m_.nv)) {
+    if (h_.nc() != 18) throw std::invalid_argument("HexapodPlant: the Hexapod must have all 18 joints as q_c");
+    if (substeps < 1 || !(h > 0)) throw std::invalid_argument("HexapodPlant: substeps >= 1 and h > 0");
+    for (Eigen::Index k = 0; k < n_act_; ++k) {
+      const int i = bp::extract<int>(actuated_v[k]);
+      if (i < 0 || i >= m_.nv) throw std::invalid_argument("actuated velocity index out of range");
+      idx_va_.push_back(i);
+    }
+    h_.platform_motion(q_.map().data(), v_.map().data(), x_.data(), xd_.data());
+  }
+
+  void set_torque_limit(bp::object limit) {
+    limit_.resize(0);
+    if (bp::len(limit) == 0) return;
+    Buffer b(limit, n_act_, "torque_limit", false);
+    limit_ = b.map();
+  }
+
+  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
+    fv_.resize(0);
+    fc_.resize(0);
+    if (bp::len(viscous) == 0) return;
+    if (!(v_smooth > 0)) throw std::invalid_argument("friction v_smooth must be > 0");
+    Buffer a(viscous, m_.nv, "friction viscous", false), b(coulomb, m_.nv, "friction coulomb", false);
+    fv_ = a.map();
+    fc_ = b.map();
+    vs_ = v_smooth;
+  }
+
+  // xdd at (x, xd) under the tree efforts tau_full (nv) before friction; q, v, W, a0 as computed.
+  void platform_acceleration(const Vec6& x, const Vec6& xd, const Vector& tau_full, Vec6& xdd) {
+    h_.legs(x.data(), xd.data(), legs_);
+    h_.tree_motion(x.data(), xd.data(), legs_, qt_, W_, a0_);
+    vt_ = W_ * xd;
+    tau_ = tau_full;
+    if (fv_.size())
+      tau_ -= fv_.cwiseProduct(vt_) + fc_.cwiseProduct((vt_ / vs_).unaryExpr([](double z) { return std::tanh(z); }));
+    pinocchio::crba(m_, d_, qt_, pinocchio::Convention::LOCAL);
+    d_.M.triangularView<Eigen::StrictlyLower>() = d_.M.transpose();
+    const Vector& b = pinocchio::nonLinearEffects(m_, d_, qt_, vt_);
+    MW_ = d_.M * W_;
+    const Eigen::Matrix<double, 6, 6> A = W_.transpose() * MW_;
+    tau_ -= b;
+    tau_ -= d_.M * a0_;
+    xdd = A.ldlt().solve(W_.transpose() * tau_);
+  }
+
+  bool advance(const double* tau_a, bool record) override {
+    Map tau_applied = tau_applied_.map();
+    for (Eigen::Index k = 0; k < n_act_; ++k) {
+      double t = tau_a[k];
+      if (limit_.size()) t = std::min(std::max(t, -limit_[k]), limit_[k]);
+      tau_applied[k] = t;
+      tau_full_[idx_va_[k]] = t;
+    }
+    Vec6 xdd;
+    for (int s = 0; s < substeps_; ++s) {
+      platform_acceleration(x_, xd_, tau_full_, xdd);
+      if (record && s == 0) {
+        Map pose = frame_pose_.map();
+        pose.head<3>() = x_.head<3>();
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) pose[3 + 3 * r + c] = legs_.R(r, c);
+      }
+      xd_ += hstep_ * xdd;
+      x_ += hstep_ * xd_;
+    }
+    h_.legs(x_.data(), xd_.data(), legs_);
+    h_.tree_motion(x_.data(), xd_.data(), legs_, qt_, W_, a0_);
+    Map q = q_.map(), v = v_.map();
+    q = qt_;
+    v = W_ * xd_;
+    const double vv = v.squaredNorm();
+    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
+  }
+
+  // The tree acceleration a (nv) = W xdd + W_dot xd at the platform motion of the tree state (q, v)
+  // under actuator efforts tau_a (friction included, no saturation), for the tests.
+  void tree_acceleration(bp::object q_in, bp::object v_in, bp::object tau_in, bp::object a_out) {
+    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, n_act_, "tau_a");
+    Buffer a(a_out, m_.nv, "a", true);
+    Vec6 x, xd, xdd;
+    h_.platform_motion((*q).data(), (*v).data(), x.data(), xd.data());
+    Vector tf = Vector::Zero(m_.nv);
+    for (Eigen::Index k = 0; k < n_act_; ++k) tf[idx_va_[k]] = tau[k];
+    platform_acceleration(x, xd, tf, xdd);
+    a.map() = W_ * xdd + a0_;
+  }
+
+  Eigen::Index nq() const override { return m_.nq; }
+  Eigen::Index nv() const override { return m_.nv; }
+  Eigen::Index n_act() const override { return n_act_; }
+  Map q() override { return q_.map(); }
+  Map v() override { return v_.map(); }
+  Map tau_applied() override { return tau_applied_.map(); }
+  Map frame_pose() override { return frame_pose_.map(); }
+
+ private:
+  bp::object hex_obj_;
+  Hexapod& h_;
+  const Model& m_;
+  Data d_;
+  Buffer q_, v_;
+  Eigen::Index n_act_;
+  Buffer tau_applied_, frame_pose_;
+  double hstep_;
+  int substeps_;
+  double v_max_;
+  std::vector<int> idx_va_;
+  Vector limit_, fv_, fc_;
+  double vs_ = 1.0;
+  Vector tau_full_, tau_, qt_, vt_, a0_;
+  Matrix W_, MW_;
+  Legs legs_;
+  Vec6 x_ = Vec6::Zero(), xd_ = Vec6::Zero();
+};
+
 }  // namespace
 
 void export_hexapod_ctc() {
@@ -497,6 +669,13 @@ void export_hexapod_ctc() {
       "HexapodCTCLaw", "The extended CTC law of a 6-UPS hexapod for the compiled loop (see hexapod_ctc.cpp).",
       bp::init<bp::object, bp::dict, bp::list, bp::list, double>(
           (bp::arg("hexapod"), "arrays", "sensed_q", "sensed_v", "dt")));
+  bp::class_<HexapodPlant, bp::bases<Stepper>, boost::noncopyable>(
+      "HexapodPlant", "A 6-UPS hexapod plant in reduced (platform) coordinates (see hexapod_ctc.cpp).",
+      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, double>(
+          (bp::arg("hexapod"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "v_max")))
+      .def("set_torque_limit", &HexapodPlant::set_torque_limit, bp::arg("limit"))
+      .def("set_friction", &HexapodPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
+      .def("tree_acceleration", &HexapodPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"));
 }
 
 }  // namespace parallel_dyn

@@ -34,6 +34,7 @@
 #include <pinocchio/math.hpp>  // rpy::matrixToRpy
 
 #include "law.hpp"
+#include "stepper.hpp"
 
 namespace parallel_dyn {
 namespace {
@@ -87,7 +88,7 @@ Vector min_norm_solve(const Matrix& J, const Vector& b) {
   return cod.solve(b);
 }
 
-class PlantStepper {
+class PlantStepper : public Stepper {
  public:
   // q (nq), v (nv): the state, updated in place by step(). tau_applied (n_act): the saturated
   // torque of the last step. frame_pose (12): translation then row-major rotation of frame
@@ -170,7 +171,7 @@ class PlantStepper {
   }
 
   // step() on n_act values.
-  bool advance(const double* tau_a, bool record) {
+  bool advance(const double* tau_a, bool record) override {
     Map tau_applied = tau_applied_.map();
     for (Eigen::Index k = 0; k < n_act_; ++k) {
       double t = tau_a[k];
@@ -219,13 +220,13 @@ class PlantStepper {
     vk_ -= min_norm_solve(pJ_, pJ_ * vk_);
   }
 
-  Eigen::Index nq() const { return m_.nq; }
-  Eigen::Index nv() const { return m_.nv; }
-  Eigen::Index n_act() const { return n_act_; }
-  Map q() { return q_.map(); }
-  Map v() { return v_.map(); }
-  Map tau_applied() { return tau_applied_.map(); }
-  Map frame_pose() { return frame_pose_.map(); }
+  Eigen::Index nq() const override { return m_.nq; }
+  Eigen::Index nv() const override { return m_.nv; }
+  Eigen::Index n_act() const override { return n_act_; }
+  Map q() override { return q_.map(); }
+  Map v() override { return v_.map(); }
+  Map tau_applied() override { return tau_applied_.map(); }
+  Map frame_pose() override { return frame_pose_.map(); }
   // (Pinocchio's own time for one bare step: constraintDynamics + integrate, measured in C++)
   double bare_step_seconds(int repeat) {
     Vector q = q_.map(), v = v_.map(), tau = Vector::Zero(m_.nv), qn(m_.nq);
@@ -284,7 +285,7 @@ class ClosedLoop {
  public:
   // a: arrays by name (see parallel_dyn.simulation.engines.CompiledLoop), s: scalars.
   ClosedLoop(bp::object stepper, bp::object law, bp::dict a, bp::dict s)
-      : stepper_obj_(stepper), law_obj_(law), p_(bp::extract<PlantStepper&>(stepper)()),
+      : stepper_obj_(stepper), law_obj_(law), p_(bp::extract<Stepper&>(stepper)()),
         law_(bp::extract<Law&>(law)()), n_(p_.n_act()),
         t_(a["t"], bp::len(a["t"]), "t", false), ref_qa_(a["ref_qa"], n_, "ref_qa", false),
         ref_va_(a["ref_va"], n_, "ref_va", false), ref_aa_(a["ref_aa"], n_, "ref_aa", false),
@@ -409,7 +410,7 @@ class ClosedLoop {
   struct Pick { int out, src; };
   struct Scaled { int out, src; double scale; };
   bp::object stepper_obj_, law_obj_;  // keep the referents alive
-  PlantStepper& p_;
+  Stepper& p_;
   Law& law_;
   Eigen::Index n_;
   Buffer t_;
@@ -431,7 +432,8 @@ class ClosedLoop {
 }  // namespace
 
 void export_plant_stepper() {
-  bp::class_<PlantStepper, boost::noncopyable>(
+  bp::class_<Stepper, boost::noncopyable>("Stepper", "A plant the compiled loop steps (see stepper.hpp).", bp::no_init);
+  bp::class_<PlantStepper, bp::bases<Stepper>, boost::noncopyable>(
       "PlantStepper",
       "One control period of the closed-chain plant (see parallel_dyn.native).",
       bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::object, bp::object,

@@ -61,28 +61,29 @@ def study_scaling(runs: int = 4, workers=(1, 2)) -> dict:
 
 
 def extended_ctc_run(timings: dict, options) -> dict:
-    """`study_run_time()`: one extended-CTC study run under each protocol, and the full study's
-    extrapolated wall time on 2 cores, with its summary line."""
+    """`study_run_time()`: one extended-CTC study run under each protocol (p2 on both plants), and the
+    full study's extrapolated wall time on 2 cores, with its summary line."""
     r = study_run_time()
-    r["summary"] = (f"extended-CTC study run (config 4, 100 %, 3.5 s): p1 {r['p1_s']:.3f} s, p2 {r['p2_s']:.3f} s "
-                    f"({r['speedup']:.1f} x); 7000 runs on 2 cores: p1 {r['study_p1_min']:.0f} min, "
-                    f"p2 {r['study_p2_min']:.0f} min")
+    r["summary"] = (f"extended-CTC study run (config 4, 100 %, 3.5 s): p1 {r['p1_s']:.3f} s, p2 closed-chain plant "
+                    f"{r['p2_closed_chain_s']:.3f} s, p2 {r['p2_s']:.3f} s ({r['speedup']:.1f} x); 7000 runs on 2 "
+                    f"cores: p1 {r['study_p1_min']:.0f} min, p2 {r['study_p2_min']:.0f} min")
     return r
 
 
 def study_run_time(config: str = "4", level: float = 1.0, repeat: int = 2) -> dict:
-    """Wall time [s] of one 3.5 s run of the extended-CTC protocol under p1 (Python law and projection)
-    and p2 (every period compiled), best of `repeat` (p2) and 1 (p1), and 7000 such runs on 2 workers
-    [min] (perfect scaling assumed: the runs are independent)."""
+    """Wall time [s] of one 3.5 s run of the extended-CTC protocol under p1 (Python law and projection),
+    p2 on the closed-chain plant and p2 (its reduced plant), best of `repeat` (1 for p1), and 7000 such
+    runs on 2 workers [min] (perfect scaling assumed: the runs are independent)."""
     from .ectc_protocol import run_one
+
+    def best(n, **kw):
+        out = float("inf")
+        for _ in range(n):
+            t0 = time.perf_counter()
+            run_one(config, level, 0, 0, **kw)
+            out = min(out, time.perf_counter() - t0)
+        return out
     run_one(config, level, 0, 0, duration=0.05)  # warm-up: caches, the compiled module
-    t0 = time.perf_counter()
-    run_one(config, level, 0, 0, protocol="p1")
-    p1 = time.perf_counter() - t0
-    p2 = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        run_one(config, level, 0, 0, protocol="p2")
-        p2 = min(p2, time.perf_counter() - t0)
-    return {"p1_s": p1, "p2_s": p2, "speedup": p1 / p2, "study_p1_min": 7000 * p1 / 2 / 60,
-            "study_p2_min": 7000 * p2 / 2 / 60}
+    p1, p2cc, p2 = best(1, protocol="p1"), best(repeat, plant_model="closed-chain"), best(repeat)
+    return {"p1_s": p1, "p2_closed_chain_s": p2cc, "p2_s": p2, "speedup": p1 / p2,
+            "study_p1_min": 7000 * p1 / 2 / 60, "study_p2_min": 7000 * p2 / 2 / 60}

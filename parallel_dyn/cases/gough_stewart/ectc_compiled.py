@@ -1,6 +1,8 @@
 """Protocol p2's run with every control period compiled: the extended-CTC law (reference in control
-coordinates, redundant DKP, maps, eq-65 model; parallel_dyn/native/hexapod_ctc.cpp), the plant's
-substeps and the closure projection after each period (simulation_loop.cpp), in one C++ loop.
+coordinates, redundant DKP, maps, eq-65 model; parallel_dyn/native/hexapod_ctc.cpp) and the plant's
+substeps, in one C++ loop. The plant is either the closed-chain one (constraintDynamics, with the
+closure projection after each period: simulation_loop.cpp) or, with reduced=True, the same dynamics
+in reduced coordinates (`ReducedPlantStep`, hexapod_ctc.cpp HexapodPlant), protocol p2's.
 
     log = simulate(plant, controller, ref, options)   # as simulation.simulate, the same log
 
@@ -60,12 +62,39 @@ def compiled_law(controller, ref, mod=None):
                              [int(i) for i in cc.sensed_idx_v], float(controller.dt))
 
 
-def simulate(plant, controller, ref, options: SimulationOptions) -> SimulationLog:
+class ReducedPlantStep:
+    """The C++ `HexapodPlant` (reduced coordinates: the platform pose is the state, the legs follow by
+    IK) on a run's plant, with the `handle`, `q`, `v` that `engines.CompiledLoop` uses."""
+
+    def __init__(self, mod, plant: Plant, o: SimulationOptions, q, v, h: float, limit):
+        robot = plant.robot
+        self.q, self.v = q, v
+        self.tau_applied, self.frame_pose = np.zeros(robot.n_act), np.zeros(12)
+        layout = ccm.pin_layout(None)  # (every Gough-Stewart plant has the nominal robot's joint layout)
+        all18 = ccm.configuration("4")  # q_c = q: all 18 joints
+        self.hexapod = mod.Hexapod(plant.model, *(np.ascontiguousarray(ccm.geometry(robot)[k], float).ravel()
+                                                  for k in ("a", "d")),
+                                   [int(i) for i in layout[0]], [int(i) for i in layout[1]], int(layout[2]),
+                                   int(layout[3]), [int(i) for i in all18.book_idx], "plant")
+        self.handle = mod.HexapodPlant(self.hexapod, q, v, self.tau_applied, self.frame_pose,
+                                       [int(i) for i in robot.idx_va], h, o.substeps, o.v_max)
+        self.handle.set_torque_limit(np.zeros(0) if limit is None else np.ascontiguousarray(limit, float))
+        f = o.friction
+        if f is None:
+            self.handle.set_friction(np.zeros(0), np.zeros(0), 1.0)
+        else:
+            self.handle.set_friction(np.ascontiguousarray(f.viscous, float), np.ascontiguousarray(f.coulomb, float),
+                                     float(f.v_smooth))
+
+
+def simulate(plant, controller, ref, options: SimulationOptions, reduced: bool = False) -> SimulationLog:
     """`simulation.simulate(plant, controller, ref, options)` for an `extended_ctc` controller on this
     robot, every period in C++ (see the module docstring). Takes the options the compiled loop honours
     (simulation/engines.py WHOLE_LOOP; extra_sensors must be the `ccm.sensed` of the controller's
     configuration or None, and `project` is done in C++). Raises SimulationDiverged, or the DKP's
-    ClosureError / SingularityError, as the Python loop does."""
+    ClosureError / SingularityError, as the Python loop does. reduced=True: the plant in reduced
+    coordinates (`ReducedPlantStep`: exact closures by IK, so no Baumgarte term and no projection)
+    instead of constraintDynamics."""
     o = options
     check_options(o)
     if controller.name != "extended_ctc" or not isinstance(controller.model, ccm.ControlCoordinateModel):
@@ -87,8 +116,11 @@ def simulate(plant, controller, ref, options: SimulationOptions) -> SimulationLo
     L = allocate_signals(plant, n_log, o.log_state)
     vm = v[plant.idx_va].copy()
     qm_prev = encoders.measure(q[plant.idx_qa] - vm * o.dt_control)
-    step = engines.CompiledPlantStep(mod, plant_, o, q, v, o.dt_control / o.substeps, limit)
-    step.handle.set_projection(PROJECTION_ITERATIONS if o.project else 0)
+    if reduced:
+        step = ReducedPlantStep(mod, plant_, o, q, v, o.dt_control / o.substeps, limit)
+    else:
+        step = engines.CompiledPlantStep(mod, plant_, o, q, v, o.dt_control / o.substeps, limit)
+        step.handle.set_projection(PROJECTION_ITERATIONS if o.project else 0)
     controller.reset()
     law = compiled_law(controller, ref, mod)
     loop = engines.CompiledLoop(step, law, plant, L, controller, t_ref, ref.qa, ref.va, ref.aa, None,

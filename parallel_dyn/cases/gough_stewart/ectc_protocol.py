@@ -10,12 +10,17 @@ Protocol versions (`PROTOCOLS`; run keys carry the version, `PROTOCOL` is the cu
   and the inertias I_p, I_i1, I_i2 (one factor each, isotropic as in Table 1, up to 10 %). Nothing
   else moves: the U-joint axes still intersect at a_i, the S joint stays on the rod axis (the leg-length
   reading is the base-to-S distance), the payload and friction are as below. Every control period runs
-  compiled (`ectc_compiled`: law, DKP, maps, eq-65 model, plant substeps, projection), which changes
-  the rounding of p1's Python operations; without the compiled module the same run goes through the
-  Python loop (same numbers to rounding: 1e-12 relative on the IAE, measured). constraintDynamics
-  stops its proximal iterations at the simulator's default `dynamics.PROXIMAL` (relative accuracy
-  1e-6: one iteration fewer than p1's `PROXIMAL_P1`, the IAE equal to 1e-13 relative, 15-20 % less
-  wall time).
+  compiled (`ectc_compiled`: law, DKP, maps, eq-65 model, plant substeps). The plant (`PLANT_MODEL`)
+  is the same dynamics in reduced coordinates ("reduced": the platform pose and its rate are the
+  state, the legs follow by the closed-form IK of the plant's own a_i, d_i, the closure forces drop out
+  of W^T (M a + b - tau) = 0; its tree accelerations equal constraintDynamics' to 1e-9), so the
+  closures hold exactly without Baumgarte terms or projection; semi-implicit Euler on (x, xd) at the
+  same h. It needs the compiled module. `plant_model="closed-chain"` runs p2 on p1's plant formulation
+  (constraintDynamics with `BAUMGARTE`, the simulator's default proximal settings `dynamics.PROXIMAL`
+  (the IAE equal to p1's `PROXIMAL_P1` to 1e-13, one iteration fewer) and the projection, compiled
+  too): its compiled and Python loops agree to 1e-12 relative on the IAE, and it differs from the
+  reduced plant by the two integration schemes, -0.7 to +0.8 % on the position IAE, 0.1-0.2 % on the
+  orientation IAE (3.5 s runs), less than halving h moves either.
 - p1: `perturbation.perturbed`: every body's mass and inertia, every joint placement (also the zero
   θ-φ-l offsets and the platform's free-flyer placement) and both anchors of every closure, each
   coordinate up to 0.1 mm; the CoM distances unperturbed. Python law and projection (results/extended-ctc,
@@ -39,12 +44,14 @@ Protocol (spec 02 §10):
   and Table 1 point to the offset lost in extraction; the literal x = 0 centre is `center_x=0`) over
   3.5 s (the time axes of Figs 12-13; the chapter gives no duration). The plant starts on the reference
   (its own closure solved for the reference leg lengths, with the reference leg velocities).
-- Integration: the simulator's semi-implicit Euler, `SUBSTEPS` = 40 steps per 5 ms period (h = 0.125 ms),
+- Integration (of the closed-chain plant; p2's reduced plant: semi-implicit Euler on the pose at the
+  same h): the simulator's semi-implicit Euler, `SUBSTEPS` = 40 steps per 5 ms period (h = 0.125 ms),
   closure drift corrected by Baumgarte (Kp, Kd) = `BAUMGARTE` = (1e6 s^-2, 2000 s^-1) (critically damped,
   h * 1000 rad/s = 0.125). Measured on 3.5 s runs (configs 1 and 4, levels 0 and 1): the scheme is first
   order; halving h (80 substeps) changes the position IAE by 0.75 % and the orientation IAE by 0.2 % (p1,
-  as measured then), by 2.0-2.7 % and 0.2-0.35 % (p2, measured again: the level-0 plant is p1's, so the
-  0.75 % did not hold there either); the same h for every configuration. The largest closure gap is
+  as measured then), by 2.0-2.7 % and 0.2-0.35 % (measured again on the closed-chain plant at p2: the
+  level-0 plant is p1's, so the 0.75 % did not hold there either), by 1.6-2.3 % and 0.3-0.4 % (p2's
+  reduced plant); the same h for every configuration. The largest closure gap is
   9e-6 m (1.8e-5 m at 20 substeps). The simulator's default Baumgarte
   (1e4, 200) leaves a 5e-5 m gap at 40 substeps: half the 0.1 mm parameter perturbation, and it makes
   the sensed joints of the plant inconsistent by that much even at level 0, hence the stiffer setting
@@ -66,7 +73,7 @@ import pinocchio as pin
 from . import control_coordinates as ccm
 from ... import controllers as ctl, kinematics, metrics, native, simulation as S, trajectories
 from ...dynamics import PROXIMAL
-from ...errors import InputError, ParallelDynError
+from ...errors import InputError, NativeBuildError, ParallelDynError
 from ...perturbation import perturbed, perturbed_parameters
 from ...robot import load
 from .trajectories import HELIX_CENTER_X, helix
@@ -77,6 +84,7 @@ SUBSTEPS = 40  # integration steps per control period (h = 0.125 ms), see the mo
 # keys include it, so a resumed study never mixes runs of two protocols.
 PROTOCOL = "p2"
 PROTOCOLS = ("p1", "p2")
+PLANT_MODEL = {"p1": "closed-chain", "p2": "reduced"}  # the plant's formulation (run_one's plant_model)
 BAUMGARTE = (1e6, 2000.0)  # closure-drift correction (Kp [1/s^2], Kd [1/s]), see the module docstring
 # constraintDynamics' proximal settings of protocol p1 (the simulator's default PROXIMAL stops one
 # iteration earlier on this robot, which moves the last digits of a run)
@@ -199,7 +207,7 @@ def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, subst
 def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.5,
             center_x: float = HELIX_CENTER_X, substeps: int = SUBSTEPS, controller_params=None,
             return_log: bool = False, payload_in_model: bool = True, protocol: str = PROTOCOL,
-            engine: str = "auto") -> dict:
+            engine: str = "auto", plant_model: str | None = None) -> dict:
     """One simulation of the spec 02 §10 protocol (see the module docstring).
 
     config: "1".."4" (Table 2); level: fraction 0..1 of the maximum parameter errors; run: repetition
@@ -210,21 +218,33 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
     UnknownNameError / InputError. controller_params: extra `extended_ctc` parameters (Kp, Kv; default the
     5 % / 0.05 s gains). return_log=True adds the SimulationLog under "log". protocol: "p2" (default) or
     "p1" (see the module docstring); engine (p2): "auto" (compiled when available), "native" (compiled
-    or NativeBuildError) or "python" (the Python loop, the definition)."""
+    or NativeBuildError) or "python" (the Python loop, the definition). plant_model: "closed-chain"
+    (constraintDynamics with Baumgarte and projection) or "reduced" (the platform pose as the state, the
+    legs by IK: compiled only); default `PLANT_MODEL[protocol]`."""
     cc, level = _check_args(config, level, run, duration)
     _check_protocol(protocol)
     if engine not in ("auto", "native", "python"):
         raise InputError(f"engine must be 'auto', 'native' or 'python', got {engine!r}")
+    plant_model = PLANT_MODEL[protocol] if plant_model is None else plant_model
+    compiled_only = plant_model == "reduced" and (engine == "python" or protocol == "p1")
+    if plant_model not in ("closed-chain", "reduced") or compiled_only:
+        raise InputError(f"plant_model must be 'closed-chain' or 'reduced' (compiled p2 only), got "
+                         f"{plant_model!r} with engine {engine!r}")
     from . import ectc_compiled
     compiled = protocol == "p2" and engine != "python" and (engine == "native" or native.available())
     base = {"config": cc.name, "level": level, "run": int(run), "seed": int(seed),
             "plant_seed": plant_seed(seed, level, run), "duration": float(duration), "center_x": float(center_x),
-            "protocol": protocol, "engine": "compiled" if compiled else "python"}
+            "protocol": protocol, "engine": "compiled" if compiled else "python", "plant_model": plant_model}
     t0 = time.perf_counter()
     try:
         plant, controller, ref, options = build(cc.name, level, run, seed, duration, center_x, substeps,
                                                 controller_params, payload_in_model, protocol)
-        log = (ectc_compiled.simulate if compiled else S.simulate)(plant, controller, ref, options)
+        if compiled:
+            log = ectc_compiled.simulate(plant, controller, ref, options, reduced=plant_model == "reduced")
+        elif plant_model == "reduced":
+            raise NativeBuildError(f"the reduced plant runs compiled only: {native.unavailable_reason()}")
+        else:
+            log = S.simulate(plant, controller, ref, options)
         e = kinematics.task_error(plant, log["x"], log["x_ref"])
         if not np.isfinite(e).all():
             raise ParallelDynError("non-finite task error")
