@@ -534,45 +534,26 @@ class HexapodPlant : public Stepper {
   HexapodPlant(bp::object hexapod, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, double v_max)
       : hex_obj_(hexapod), h_(bp::extract<Hexapod&>(hexapod)()), m_(h_.model()), d_(m_),
-        q_(q, m_.nq, "q", true), v_(v, m_.nv, "v", true), n_act_(bp::len(actuated_v)),
-        tau_applied_(tau_applied, n_act_, "tau_applied", true), frame_pose_(frame_pose, 12, "frame_pose", true),
-        hstep_(h), substeps_(substeps), v_max_(v_max), tau_full_(Vector::Zero(m_.nv)) {
+        q_(q, m_.nq, "q", true), v_(v, m_.nv, "v", true), efforts_(actuated_v, m_.nv),
+        tau_applied_(tau_applied, efforts_.n_act(), "tau_applied", true), frame_pose_(frame_pose, 12, "frame_pose", true),
+        hstep_(h), substeps_(substeps), v_max_(v_max) {
     if (h_.nc() != 18) throw std::invalid_argument("HexapodPlant: the Hexapod must have all 18 joints as q_c");
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("HexapodPlant: substeps >= 1 and h > 0");
-    for (Eigen::Index k = 0; k < n_act_; ++k) {
-      const int i = bp::extract<int>(actuated_v[k]);
-      if (i < 0 || i >= m_.nv) throw std::invalid_argument("actuated velocity index out of range");
-      idx_va_.push_back(i);
-    }
     h_.platform_motion(q_.map().data(), v_.map().data(), x_.data(), xd_.data());
   }
 
-  void set_torque_limit(bp::object limit) {
-    limit_.resize(0);
-    if (bp::len(limit) == 0) return;
-    Buffer b(limit, n_act_, "torque_limit", false);
-    limit_ = b.map();
-  }
-
+  // Saturation and friction (stepper.hpp JointEfforts)
+  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
   void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
-    fv_.resize(0);
-    fc_.resize(0);
-    if (bp::len(viscous) == 0) return;
-    if (!(v_smooth > 0)) throw std::invalid_argument("friction v_smooth must be > 0");
-    Buffer a(viscous, m_.nv, "friction viscous", false), b(coulomb, m_.nv, "friction coulomb", false);
-    fv_ = a.map();
-    fc_ = b.map();
-    vs_ = v_smooth;
+    efforts_.set_friction(viscous, coulomb, v_smooth);
   }
 
-  // xdd at (x, xd) under the tree efforts tau_full (nv) before friction; q, v, W, a0 as computed.
-  void platform_acceleration(const Vec6& x, const Vec6& xd, const Vector& tau_full, Vec6& xdd) {
+  // xdd at (x, xd) under the held efforts (friction included); q, v, W, a0 as computed.
+  void platform_acceleration(const Vec6& x, const Vec6& xd, Vec6& xdd) {
     h_.legs(x.data(), xd.data(), legs_);
     h_.tree_motion(x.data(), xd.data(), legs_, qt_, W_, a0_);
     vt_ = W_ * xd;
-    tau_ = tau_full;
-    if (fv_.size())
-      tau_ -= fv_.cwiseProduct(vt_) + fc_.cwiseProduct((vt_ / vs_).unaryExpr([](double z) { return std::tanh(z); }));
+    efforts_.at(vt_, tau_);
     pinocchio::crba(m_, d_, qt_, pinocchio::Convention::LOCAL);
     d_.M.triangularView<Eigen::StrictlyLower>() = d_.M.transpose();
     const Vector& b = pinocchio::nonLinearEffects(m_, d_, qt_, vt_);
@@ -584,16 +565,10 @@ class HexapodPlant : public Stepper {
   }
 
   bool advance(const double* tau_a, bool record) override {
-    Map tau_applied = tau_applied_.map();
-    for (Eigen::Index k = 0; k < n_act_; ++k) {
-      double t = tau_a[k];
-      if (limit_.size()) t = std::min(std::max(t, -limit_[k]), limit_[k]);
-      tau_applied[k] = t;
-      tau_full_[idx_va_[k]] = t;
-    }
+    efforts_.hold(tau_a, tau_applied_.map());
     Vec6 xdd;
     for (int s = 0; s < substeps_; ++s) {
-      platform_acceleration(x_, xd_, tau_full_, xdd);
+      platform_acceleration(x_, xd_, xdd);
       if (record && s == 0) {
         Map pose = frame_pose_.map();
         pose.head<3>() = x_.head<3>();
@@ -613,21 +588,20 @@ class HexapodPlant : public Stepper {
   }
 
   // The tree acceleration a (nv) = W xdd + W_dot xd at the platform motion of the tree state (q, v)
-  // under actuator efforts tau_a (friction included, no saturation), for the tests.
+  // under actuator efforts tau_a (saturated, friction included; they stay held), for the tests.
   void tree_acceleration(bp::object q_in, bp::object v_in, bp::object tau_in, bp::object a_out) {
-    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, n_act_, "tau_a");
+    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, efforts_.n_act(), "tau_a");
     Buffer a(a_out, m_.nv, "a", true);
     Vec6 x, xd, xdd;
     h_.platform_motion((*q).data(), (*v).data(), x.data(), xd.data());
-    Vector tf = Vector::Zero(m_.nv);
-    for (Eigen::Index k = 0; k < n_act_; ++k) tf[idx_va_[k]] = tau[k];
-    platform_acceleration(x, xd, tf, xdd);
+    efforts_.hold((*tau).data(), tau_applied_.map());
+    platform_acceleration(x, xd, xdd);
     a.map() = W_ * xdd + a0_;
   }
 
   Eigen::Index nq() const override { return m_.nq; }
   Eigen::Index nv() const override { return m_.nv; }
-  Eigen::Index n_act() const override { return n_act_; }
+  Eigen::Index n_act() const override { return efforts_.n_act(); }
   Map q() override { return q_.map(); }
   Map v() override { return v_.map(); }
   Map tau_applied() override { return tau_applied_.map(); }
@@ -639,15 +613,12 @@ class HexapodPlant : public Stepper {
   const Model& m_;
   Data d_;
   Buffer q_, v_;
-  Eigen::Index n_act_;
+  JointEfforts efforts_;
   Buffer tau_applied_, frame_pose_;
   double hstep_;
   int substeps_;
   double v_max_;
-  std::vector<int> idx_va_;
-  Vector limit_, fv_, fc_;
-  double vs_ = 1.0;
-  Vector tau_full_, tau_, qt_, vt_, a0_;
+  Vector tau_, qt_, vt_, a0_;
   Matrix W_, MW_;
   Legs legs_;
   Vec6 x_ = Vec6::Zero(), xd_ = Vec6::Zero();

@@ -104,40 +104,21 @@ class PlantStepper : public Stepper {
         n_act_(bp::len(actuated_v)), tau_applied_(tau_applied, n_act_, "tau_applied", true),
         frame_pose_(frame_pose, 12, "frame_pose", true),
         h_(h), substeps_(substeps), frame_id_(frame_id), v_max_(v_max),
-        qk_(m_.nq), qn_(m_.nq), vk_(m_.nv), tau_full_(Vector::Zero(m_.nv)), tau_(m_.nv) {
+        efforts_(actuated_v, m_.nv), qk_(m_.nq), qn_(m_.nq), vk_(m_.nv), tau_(m_.nv) {
     if (substeps < 1) throw std::invalid_argument("substeps must be >= 1");
     if (!(h > 0)) throw std::invalid_argument("h must be > 0");
     if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
       throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
     if (cms_.size() != cds_.size())
       throw std::invalid_argument("constraint models and datas differ in number");
-    for (Eigen::Index k = 0; k < n_act_; ++k) {
-      const int i = bp::extract<int>(actuated_v[k]);
-      if (i < 0 || i >= m_.nv) throw std::invalid_argument("actuated velocity index out of range");
-      idx_va_.push_back(i);
-    }
     // constraintDynamics reads the sizes that this sets up in d; uninitialized, it reads garbage
     pinocchio::initConstraintDynamics(m_, d_, cms_, cds_);
   }
 
-  // Saturation |tau_a| <= limit (n_act); call with an empty array for none.
-  void set_torque_limit(bp::object limit) {
-    limit_.resize(0);
-    if (bp::len(limit) == 0) return;
-    Buffer b(limit, n_act_, "torque_limit", false);
-    limit_ = b.map();
-  }
-
-  // Friction tau_f = viscous v + coulomb tanh(v / v_smooth), (nv,) each; empty arrays for none.
+  // Saturation and friction (stepper.hpp JointEfforts)
+  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
   void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
-    fv_.resize(0);
-    fc_.resize(0);
-    if (bp::len(viscous) == 0) return;
-    if (!(v_smooth > 0)) throw std::invalid_argument("friction v_smooth must be > 0");
-    Buffer a(viscous, m_.nv, "friction viscous", false), b(coulomb, m_.nv, "friction coulomb", false);
-    fv_ = a.map();
-    fc_ = b.map();
-    vs_ = v_smooth;
+    efforts_.set_friction(viscous, coulomb, v_smooth);
   }
 
   // End every period by moving (q, v) to the nearest closure-consistent state: `iterations`
@@ -172,22 +153,12 @@ class PlantStepper : public Stepper {
 
   // step() on n_act values.
   bool advance(const double* tau_a, bool record) override {
-    Map tau_applied = tau_applied_.map();
-    for (Eigen::Index k = 0; k < n_act_; ++k) {
-      double t = tau_a[k];
-      if (limit_.size()) t = std::min(std::max(t, -limit_[k]), limit_[k]);
-      tau_applied[k] = t;
-      tau_full_[idx_va_[k]] = t;
-    }
+    efforts_.hold(tau_a, tau_applied_.map());
     Map q = q_.map(), v = v_.map();
     qk_ = q;
     vk_ = v;
     for (int s = 0; s < substeps_; ++s) {
-      if (fv_.size())
-        tau_ = tau_full_ - (fv_.cwiseProduct(vk_) + fc_.cwiseProduct((vk_ / vs_).unaryExpr(
-                                                        [](double x) { return std::tanh(x); })));
-      else
-        tau_ = tau_full_;
+      efforts_.at(vk_, tau_);
       const Vector& a = pinocchio::constraintDynamics(m_, d_, qk_, vk_, tau_, cms_, cds_, prox_);
       if (record && s == 0) {  // constraintDynamics left the placements of qk in d
         const pinocchio::SE3& M = pinocchio::updateFramePlacement(m_, d_, frame_id_);
@@ -252,10 +223,8 @@ class PlantStepper : public Stepper {
   int substeps_;
   int frame_id_;
   double v_max_;
-  std::vector<int> idx_va_;
-  Vector limit_, fv_, fc_;
-  double vs_ = 1.0;
-  Vector qk_, qn_, vk_, tau_full_, tau_;
+  JointEfforts efforts_;
+  Vector qk_, qn_, vk_, tau_;
   int project_iterations_ = 0;
   std::unique_ptr<Data> proj_data_;  // the projection's own kinematics (d_ holds the last substep's)
   Vector pr_;

@@ -1,6 +1,14 @@
 // A plant that the compiled closed loop (simulation_loop.cpp ClosedLoop) steps one control period at
-// a time: the closed-chain PlantStepper (constraintDynamics), or a reduced-coordinate plant.
+// a time: the closed-chain PlantStepper (constraintDynamics), or a reduced-coordinate plant; and the
+// actuator saturation and joint friction both apply.
 #pragma once
+
+#include "buffers.hpp"  // first: it includes Python.h
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -20,6 +28,65 @@ class Stepper {
   virtual Eigen::Map<Eigen::VectorXd> frame_pose() = 0;
   // One control period with tau_a (n_act) held; false when the state diverged.
   virtual bool advance(const double* tau_a, bool record) = 0;
+};
+
+// The efforts on the tree: saturated actuator efforts at the actuated velocity indices, minus the
+// joint friction tau_f = viscous v + coulomb tanh(v / v_smooth) (simulation/options.py Friction).
+class JointEfforts {
+ public:
+  JointEfforts(const bp::list& actuated_v, Eigen::Index nv) : nv_(nv), tau_full_(Eigen::VectorXd::Zero(nv)) {
+    for (long k = 0; k < bp::len(actuated_v); ++k) {
+      const int i = bp::extract<int>(actuated_v[k]);
+      if (i < 0 || i >= nv) throw std::invalid_argument("actuated velocity index out of range");
+      idx_va_.push_back(i);
+    }
+  }
+
+  Eigen::Index n_act() const { return static_cast<Eigen::Index>(idx_va_.size()); }
+
+  // Saturation |tau_a| <= limit (n_act); call with an empty array for none.
+  void set_torque_limit(bp::object limit) {
+    limit_.resize(0);
+    if (bp::len(limit) == 0) return;
+    Buffer b(limit, n_act(), "torque_limit", false);
+    limit_ = b.map();
+  }
+
+  // Friction coefficients (nv,) each; empty arrays for none.
+  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
+    fv_.resize(0);
+    fc_.resize(0);
+    if (bp::len(viscous) == 0) return;
+    if (!(v_smooth > 0)) throw std::invalid_argument("friction v_smooth must be > 0");
+    Buffer a(viscous, nv_, "friction viscous", false), b(coulomb, nv_, "friction coulomb", false);
+    fv_ = a.map();
+    fc_ = b.map();
+    vs_ = v_smooth;
+  }
+
+  // Hold tau_a (n_act) saturated: written to tau_applied and into the tree efforts.
+  void hold(const double* tau_a, Map tau_applied) {
+    for (Eigen::Index k = 0; k < n_act(); ++k) {
+      double t = tau_a[k];
+      if (limit_.size()) t = std::min(std::max(t, -limit_[k]), limit_[k]);
+      tau_applied[k] = t;
+      tau_full_[idx_va_[k]] = t;
+    }
+  }
+
+  // tau = the held tree efforts minus the friction at v (nv).
+  void at(const Eigen::VectorXd& v, Eigen::VectorXd& tau) const {
+    if (fv_.size())
+      tau = tau_full_ - (fv_.cwiseProduct(v) + fc_.cwiseProduct((v / vs_).unaryExpr([](double x) { return std::tanh(x); })));
+    else
+      tau = tau_full_;
+  }
+
+ private:
+  Eigen::Index nv_;
+  std::vector<int> idx_va_;
+  Eigen::VectorXd limit_, fv_, fc_, tau_full_;
+  double vs_ = 1.0;
 };
 
 }  // namespace parallel_dyn

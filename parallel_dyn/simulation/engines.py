@@ -97,6 +97,17 @@ def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
     return law, None
 
 
+def set_efforts(handle, o: SimulationOptions, limit):
+    """Give a compiled plant `handle` the torque limit (n_act,) or None and `o.friction`."""
+    handle.set_torque_limit(np.zeros(0) if limit is None else np.ascontiguousarray(limit, float))
+    f = o.friction
+    if f is None:
+        handle.set_friction(np.zeros(0), np.zeros(0), 1.0)
+    else:
+        handle.set_friction(np.ascontiguousarray(f.viscous, float), np.ascontiguousarray(f.coulomb, float),
+                            float(f.v_smooth))
+
+
 class CompiledPlantStep:
     """The compiled plant step (parallel_dyn.native PlantStepper) on a run's plant, with
     `PythonPlantStep`'s interface: step(tau_a, x_out, t) -> ok, q, v (updated in place), set_state,
@@ -110,13 +121,7 @@ class CompiledPlantStep:
                                        plant.prox, q, v, self.tau_applied, self.frame_pose,
                                        [int(i) for i in robot.idx_va], h, o.substeps, int(robot.task_frame_id),
                                        o.v_max)
-        self.handle.set_torque_limit(np.zeros(0) if limit is None else np.ascontiguousarray(limit, float))
-        f = o.friction
-        if f is None:
-            self.handle.set_friction(np.zeros(0), np.zeros(0), 1.0)
-        else:
-            self.handle.set_friction(np.ascontiguousarray(f.viscous, float), np.ascontiguousarray(f.coulomb, float),
-                                     float(f.v_smooth))
+        set_efforts(self.handle, o, limit)
         self.substeps, self.h, self._t = o.substeps, h, 0.0
         reader = kinematics.task_reader(robot)
         self._from_pose, self._from_joints = reader.from_pose, reader.from_joints

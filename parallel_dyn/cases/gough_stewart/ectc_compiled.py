@@ -78,13 +78,7 @@ class ReducedPlantStep:
                                    int(layout[3]), [int(i) for i in all18.book_idx], "plant")
         self.handle = mod.HexapodPlant(self.hexapod, q, v, self.tau_applied, self.frame_pose,
                                        [int(i) for i in robot.idx_va], h, o.substeps, o.v_max)
-        self.handle.set_torque_limit(np.zeros(0) if limit is None else np.ascontiguousarray(limit, float))
-        f = o.friction
-        if f is None:
-            self.handle.set_friction(np.zeros(0), np.zeros(0), 1.0)
-        else:
-            self.handle.set_friction(np.ascontiguousarray(f.viscous, float), np.ascontiguousarray(f.coulomb, float),
-                                     float(f.v_smooth))
+        engines.set_efforts(self.handle, o, limit)
 
 
 def simulate(plant, controller, ref, options: SimulationOptions, reduced: bool = False) -> SimulationLog:
