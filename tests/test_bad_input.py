@@ -266,6 +266,10 @@ API_ROWS += [
      "points: no joint 'nope' in fourbar"),
     ("perturbed_parameters unknown closure", lambda: _perturbed_fourbar(anchors=[("nope", 2)]), InputError,
      "anchors: no closure 'nope' side 2 in fourbar"),
+    ("extended-CTC reduced plant on the Python engine", lambda: _ectc_run(engine="python", plant_model="reduced"),
+     InputError, "plant_model must be 'closed-chain' or 'reduced' (compiled p2 only), got 'reduced' with engine 'python'"),
+    ("extended-CTC unknown engine", lambda: _ectc_run(engine="gpu"), InputError,
+     "engine must be 'auto', 'native' or 'python', got 'gpu'"),
 ]
 
 
