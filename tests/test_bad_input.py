@@ -268,6 +268,16 @@ API_ROWS += [
 ]
 
 
+def _ectc_run(**kw):
+    from parallel_dyn.cases.gough_stewart import ectc_protocol
+    return ectc_protocol.run_one("1", 0.0, 0, 0, 0.05, **kw)
+
+
+def _perturbed_fourbar(**kw):
+    from parallel_dyn.perturbation import perturbed_parameters
+    return perturbed_parameters(pd.load("fourbar"), 0.5, 0, **kw)
+
+
 def _fourbar_at_its_dead_point():
     from test_kinematics import _fourbar_dead_point
     from parallel_dyn import kinematics as K
@@ -396,6 +406,16 @@ API_ROWS += [
         None, law="pid"), InputError, "walk.simulate: law 'pid'; use 'leg_ctc' or 'strut_pd'"),
     ("walk nan dt", lambda: __import__("parallel_dyn.cases.centaurob.walk", fromlist=["simulate"]).simulate(
         None, dt=float("nan")), InputError, "walk.simulate: dt = nan must be a positive number of seconds"),
+    ("extended-CTC run of an unknown protocol", lambda: _ectc_run(protocol="p3"), InputError,
+     "unknown protocol 'p3'; available: p1, p2"),
+    ("perturbed_parameters unknown joint", lambda: _perturbed_fourbar(points=["nope"]), InputError,
+     "points: no joint 'nope' in fourbar"),
+    ("perturbed_parameters unknown closure", lambda: _perturbed_fourbar(anchors=[("nope", 2)]), InputError,
+     "anchors: no closure 'nope' side 2 in fourbar"),
+    ("extended-CTC reduced plant on the Python engine", lambda: _ectc_run(engine="python", plant_model="reduced"),
+     InputError, "plant_model must be 'closed-chain' or 'reduced' (compiled p2 only), got 'reduced' with engine 'python'"),
+    ("extended-CTC unknown engine", lambda: _ectc_run(engine="gpu"), InputError,
+     "engine must be 'auto', 'native' or 'python', got 'gpu'"),
 ]
 
 
@@ -575,6 +595,8 @@ CLI_ROWS += [
     ("wide-open-smc unknown controller", lambda tmp: ["reproduce", "wide-open-smc", "--controllers", "pd,nope",
                                                        "--out", str(tmp)], "--controllers: unknown ['nope']"),
     ("centaurob cycles 0", lambda tmp: ["reproduce", "centaurob-stairs", "--cycles", "0"], "--cycles 0: must be a positive integer"),
+    ("study unknown protocol", lambda tmp: STUDY[:2] + ["--protocol", "p9", "--out", str(tmp)],
+     "argument --protocol: invalid choice: 'p9'"),
 ]
 
 

@@ -27,3 +27,4 @@ benchmarks:
   batch-inverse-dynamics: "parallel_dyn.cases.gough_stewart.bench:batch_inverse_dynamics"
   inverse-dynamics-growth: "parallel_dyn.cases.gough_stewart.bench:inverse_dynamics_growth"
   study-runs-scaling: "parallel_dyn.cases.gough_stewart.bench:study_runs_scaling"
+  extended-ctc-run: "parallel_dyn.cases.gough_stewart.bench:extended_ctc_run"
