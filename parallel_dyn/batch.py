@@ -224,8 +224,7 @@ def _check_closed_form_limits(robot, s, qa, q, general_at):
         _check_limits(robot, s, q[:, idx], idx, general_at)
         return
     _check_limits(robot, s, qa, robot.idx_qa, general_at)
-    reader_joints = [(iq, scale, robot.n_task - len(robot.task_joint_indices) + k)
-                     for k, (iq, _, scale) in enumerate(robot.task_joint_indices)]
+    reader_joints = [(iq, scale, row) for iq, _, scale, row in robot.task_joint_indices]
     if reader_joints:  # joints read as task coordinates (e.g. a screw): their values follow from x
         idx = np.array([iq for iq, _, _ in reader_joints], int)
         vals = np.column_stack([s.x[:, col] / scale for _, scale, col in reader_joints])
