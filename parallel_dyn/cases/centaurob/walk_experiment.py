@@ -4,8 +4,8 @@ with the constrained dynamics (`walk`). Per terrain: completed (a plan exists an
 tracks it within `walk.MAX_ERROR_MM`), the steps, and from the simulation the minimum stability margin
 of the CoG, the peak strut force, the strut length range and the strut tracking error; the planner's
 reason when it refuses a plan. `parallel-dyn reproduce centaurob-stairs [--json] [--cycles N]` runs
-it alone (about 4 min for two cycles on a loaded 2-core machine); a report section with the margin and
-strut-force plots and a meshcat animation.
+it alone (3.3 min of CPU for two cycles; 9.4 min wall on a 2-core machine at load ~13); a report
+section with the margin, strut-force and tracking plots and a meshcat animation.
 """
 from __future__ import annotations
 
