@@ -22,6 +22,7 @@ def test_time_weighted_metrics_off_zero():
     assert M.rmsc(x, s_unit="rad", t=T5) == pytest.approx(np.sqrt(4 * 17 / 3), rel=1e-14)
     assert M.rmsc_translation(x, t=T5) == pytest.approx(np.sqrt(3 * 17 / 3), rel=1e-14)
     ce = M.control_effort(T5, e)
+    assert ce.integral_sq.shape == ce.rms.shape == (1,)  # one actuator: per-actuator arrays of one
     assert ce.duration == 3.0 and ce.total == pytest.approx(17.0) and ce.rms_total == pytest.approx(np.sqrt(17 / 3))
     assert M.iae(T5, -e).sum == pytest.approx(0.5 * 1 + 1.5 * 2 + 1 * 3)
 
@@ -130,6 +131,8 @@ DESCRIPTION_ERRORS = [
     (_edit(r"(<home>.*?</home>)", r"\1\1"), "dir/bar.urdf: more than one <home> element"),
     (_edit(r'<home>\s*<joint name="crank_joint"', '<home><joint name="nojoint"'),
      "dir/bar.urdf: <home>/<joint name='nojoint'>: unknown joint"),
+    (_edit(r'<home>\s*<joint name="crank_joint" value="0.3"/>', '<home><joint name="crank_joint" value="x"/>'),
+     "dir/bar.urdf: <home>/<joint name='crank_joint'> value: expected 1 numbers, got 'x'"),
     (_edit(r'(<joint name="coupler_joint" type=")revolute', r"\1continuous"),
      "dir/bar.urdf: <home>/<joint name='coupler_joint'>: continuous joints are not supported here"),
 ]
