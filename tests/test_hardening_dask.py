@@ -118,9 +118,9 @@ def test_a_scheduler_without_workers_times_out_naming_it(tmp_path, threads2):
     t0 = time.monotonic()
     try:
         with pytest.raises(StudyError, match=rf"the Dask scheduler at {cluster.scheduler_address} has had no "
-                                             rf"worker for 1.5 s \(3 runs waiting; the finished ones are kept in "
+                                             rf"worker for 1 s \(3 runs waiting; the finished ones are kept in "
                                              rf".*runs.csv\); start workers with `dask worker "):
-            run_tasks(counted_run, tasks(5, log), path, FIELDS, client, progress=False, worker_timeout=1.5)
+            run_tasks(counted_run, tasks(5, log), path, FIELDS, client, progress=False, worker_timeout=1.0)
     finally:
         client.close()
         cluster.close()

@@ -44,7 +44,7 @@ class StudyError(ParallelDynError, RuntimeError):
 
 
 WORKER_TIMEOUT = 60.0  # [s] how long a study waits for a scheduler that has no worker before giving up
-POLL = 1.0  # [s] how often the client looks at the cluster while no run finishes
+POLL = 0.5  # [s] how often the client looks at the cluster while no run finishes
 
 
 @dataclass(frozen=True)
