@@ -398,6 +398,23 @@ def build_parser():
     return p
 
 
+def _stop_local_clusters():
+    """After Ctrl-C: stop the study's local Dask cluster here, quietly. Left to Dask's own exit hook, a
+    cluster interrupted while starting (or slow to close on a loaded machine) prints a traceback."""
+    spec = sys.modules.get("distributed.deploy.spec")
+    if spec is None:
+        return
+    import atexit
+    import contextlib
+    import multiprocessing
+    atexit.unregister(spec.close_clusters)
+    for cluster in list(getattr(spec.SpecCluster, "_instances", ())):
+        with contextlib.suppress(BaseException):
+            cluster.close(timeout=5)
+    for child in multiprocessing.active_children():  # workers the interrupted close left behind
+        child.terminate()
+
+
 def main(argv=None):
     from .errors import ParallelDynError
     args = build_parser().parse_args(argv)
@@ -405,6 +422,7 @@ def main(argv=None):
         args.func(args)
         sys.stdout.flush()  # a closed pipe shows here, not at exit
     except KeyboardInterrupt:
+        _stop_local_clusters()
         print(f"parallel-dyn {args.command}: interrupted", file=sys.stderr)
         return 130  # 128 + SIGINT, as a shell reports it
     except BrokenPipeError:  # `parallel-dyn robots --json | head`: the reader has gone, nothing to report
