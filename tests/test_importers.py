@@ -3,6 +3,7 @@ anchors, ball joints in the tree, unlimited joints, idle internal DOFs, assembly
 warnings. The peer models are read from PARALLEL_DYN_PEER_MODELS (default /work/shared/peer-models),
 never copied into the repository; the tests that need them skip, saying so, when the folder is absent."""
 import os
+import re
 import warnings
 from pathlib import Path
 
@@ -21,9 +22,9 @@ EPR = PEER / "example-parallel-robots"
 needs_peer = pytest.mark.skipif(not EPR.is_dir(), reason=f"peer models not found at {EPR} "
                                 "(set PARALLEL_DYN_PEER_MODELS to the folder holding example-parallel-robots/)")
 EPR_MODELS = sorted(p.name for p in EPR.iterdir() if (p / "robot.yaml").is_file()) if EPR.is_dir() else []
-# As published, kangaroo_like's loops do not close: residual >= 0.029 m even for the anchor points alone
-# (scipy's least_squares from q = 0 and random starts too); the yaml skips its closedloop1 pair.
-NOT_YET = {"kangaroo_like": "its 11 loops do not close (residual >= 0.029 m from every start tried)"}
+# As published, kangaroo_like cannot close: five of its welds cannot close even alone (two proven from the
+# URDF's numbers in test_kangaroo_loops_cannot_close_as_published), so its import is refused naming them.
+CANNOT_CLOSE = {"kangaroo_like": ["loop2_", "loop7_", "loop8_", "loop9_", "loop10_"]}
 # disney_like: free_universal4's axis misses the ankle ball's centre by 0.3 mm (CAD rounding), so the spin of
 # universal_2 between them is not exactly idle and moves the foot (3e-4 per unit speed): locked on import
 LOCK = {"disney_like": ["free_universal4"]}
@@ -40,18 +41,31 @@ def imported():
     """{name: Robot} of every example-parallel-robots model, imported once."""
     out = {}
     for n in EPR_MODELS:
-        if n not in NOT_YET:
+        if n not in CANNOT_CLOSE:
             r = import_epr(EPR / n / "robot.urdf", EPR / n / "robot.yaml", lock=LOCK.get(n, ()))
             out[n] = _load(r.urdf_text, n)
     return out
 
 
+@pytest.fixture(scope="session")
+def refusals():
+    """{name: the import's error message} of the models that cannot close."""
+    out = {}
+    for n in CANNOT_CLOSE:
+        with pytest.raises(pd.DescriptionError, match="loops cannot close even alone") as e:
+            import_epr(EPR / n / "robot.urdf", EPR / n / "robot.yaml")
+        out[n] = str(e.value)
+    return out
+
+
 @needs_peer
 @pytest.mark.parametrize("name", EPR_MODELS)
-def test_epr_model_loads_solves_and_simulates(imported, name):
+def test_epr_model_loads_solves_and_simulates(imported, refusals, name):
     """Closure solve, FK o IK, FD(ID) = identity and a short simulation conserving energy, per model."""
-    if name in NOT_YET:
-        pytest.xfail(NOT_YET[name])
+    if name in CANNOT_CLOSE:  # refused, naming each loop that cannot close even alone
+        named = re.findall(r"'(loop\d+_)\w*' \(weld: its frames stay", refusals[name])
+        assert named == CANNOT_CLOSE[name], refusals[name]
+        return
     r = imported[name]
     rd = r.create_data()
     q = closure.solve_closure(r, rd, r.q_home)  # <home> is assembled: the passive joints stay
@@ -77,6 +91,59 @@ def test_epr_model_loads_solves_and_simulates(imported, name):
     E1 = D.mechanical_energy(r, rd, Q[-1], V[-1])
     assert np.linalg.norm(closure.residual(r, rd, Q[-1])) < 1e-6
     assert abs(E1 - E0) < 1e-4 * max(1.0, abs(E0), D.mechanical_energy(r, rd, Q[-1], 0 * V[-1]) - E0 + 1)
+
+
+def _off_plane_gap(m, d, loop, hinge, spin, slide, ball):
+    """kangaroo_like's actuator loops (2: an ankle motor, 8: the knee motor): the motor body turns about the
+    rod's own slide line (`spin`, then `slide` along it), the rod end is welded to a ball (`ball`: three
+    revolutes at one point) and the only other joint of the loop is a `hinge`. Checks that structure and
+    returns n.(c - C): c the point of the slide line the ball's centre must reach, C the ball's centre, n
+    the hinge axis. Each joint of the loop keeps n.c and n.C (the line is perpendicular to n and turns
+    about n or not at all; C turns about n or not at all), so a nonzero value means the loop never closes."""
+    pin.framesForwardKinematics(m, d, pin.neutral(m))
+    J = {k: m.getJointId(n) for k, n in dict(hinge=hinge, spin=spin, slide=slide, ball=ball).items()}
+    b1, b2 = J["ball"] + 1, J["ball"] + 2  # the ball's other two revolutes, at its centre
+    assert m.parents[b1] == J["ball"] and m.parents[b2] == b1
+    assert np.linalg.norm(m.jointPlacements[b1].translation) + np.linalg.norm(m.jointPlacements[b2].translation) == 0
+    fa, fb = m.getFrameId(f"closedloop{loop}_A"), m.getFrameId(f"closedloop{loop}_B")
+    ends = {m.frames[fa].parentJoint, m.frames[fb].parentJoint}
+    assert ends == {J["slide"], b2} and m.parents[J["slide"]] == J["spin"]
+
+    def up(j):
+        out = []
+        while j:
+            out.append(j)
+            j = m.parents[j]
+        return out
+    chains = [up(j) for j in ends]
+    loop_joints = set(chains[0]) ^ set(chains[1])  # the joints between the common body and each frame
+    assert loop_joints == {J["hinge"], J["spin"], J["slide"], J["ball"], b1, b2}
+    assert {m.joints[J[k]].shortname() for k in ("hinge", "spin")} == {"JointModelRZ"}
+    assert m.joints[J["slide"]].shortname() == "JointModelPZ"
+    n = d.oMi[J["hinge"]].rotation[:, 2]
+    o, a = d.oMi[J["spin"]].translation, d.oMi[J["spin"]].rotation[:, 2]
+    assert abs(n @ a) < 1e-12 and np.linalg.norm(np.cross(a, d.oMi[J["slide"]].rotation[:, 2])) < 1e-12
+    assert m.frames[fa].parentJoint == J["slide"]  # A on the rod, B on the ball's last body
+    c = (d.oMf[fa] * m.frames[fb].placement.inverse()).translation  # where the weld puts the ball's centre
+    assert np.linalg.norm(np.cross(c - o, a)) < 1e-12  # c on the slide line
+    return float(n @ (c - d.oMi[J["ball"]].translation))
+
+
+@needs_peer
+def test_kangaroo_loops_cannot_close_as_published(refusals):
+    """The proof that kangaroo_like as published does not assemble, from its URDF's own numbers: loop 2
+    (ankle motor 1) and loop 8 (knee motor) each keep a fixed offset along their hinge axis between the
+    rod's end and the ball it is welded to, 5.25 mm and 0.5 mm: no joint values close them. The import's
+    refusal (a second, numerical formulation) reports the same gaps for those loops."""
+    m = pin.buildModelFromUrdf(str(EPR / "kangaroo_like" / "robot.urdf"))
+    d = m.createData()
+    g2 = _off_plane_gap(m, d, 2, "hip_transmission_2", "frame_motor_foot2", "motor_ankle1", "part_9_cylinder_5_rev0")
+    g8 = _off_plane_gap(m, d, 8, "upper_knee", "frame_motor_knee", "motor_knee", "part_1_cylinder_6_rev0")
+    assert abs(g2) == pytest.approx(5.25e-3, abs=1e-10) and abs(g8) == pytest.approx(5.0e-4, abs=1e-10)  # CAD digits
+    msg = refusals["kangaroo_like"]
+    for k, g in ((2, g2), (8, g8)):
+        mm = float(re.search(rf"'loop{k}_\w*' \(weld: its frames stay ([0-9.]+) mm", msg).group(1))
+        assert mm == pytest.approx(abs(g) * 1e3, rel=2e-3)  # the closest the solver finds, rotations traded in
 
 
 @needs_peer
@@ -105,7 +172,6 @@ def test_fivebar_dummy_spheres_warned_and_spin_idle():
 def test_ball_joints_match_three_revolutes():
     """The same robot with its three-revolute balls merged into spherical joints and without: the same
     forward kinematics (two formulations of the same mechanism)."""
-    import re
     text = import_epr(EPR / "talos_like" / "robot.urdf", EPR / "talos_like" / "robot.yaml").urdf_text
     text = re.sub(r'<joint name="ball_[^"]*" value="[^"]*"/>', "", text)  # both start at zero rotation
     ball = _load(text, "ball")

@@ -90,7 +90,8 @@ def finish(root, source: str, task_frames, coordinates, result: ImportResult, q_
     try:
         q = closure.assemble(probe, rd, q0)
     except ClosureError as e:
-        raise DescriptionError(f"{source}: cannot assemble the imported robot from q = 0: {e}") from None
+        raise DescriptionError(f"{source}: cannot assemble the imported robot from q = 0: "
+                               f"{lone_loops(probe, rd, q0) or e}") from None
     if coordinates is None:
         coordinates = choose_coordinates(probe, rd, q)
         result.notes.append(f"task coordinates chosen for {probe.n_act} actuators (best conditioned at home): "
@@ -106,6 +107,45 @@ def finish(root, source: str, task_frames, coordinates, result: ImportResult, q_
         result.notes.append(f"idle internal DOF (carries no effort; the velocity map leaves it at rest): {idle}")
     result.urdf_text = text(root) if out is None else relative_meshes(text(root), Path(out).parent)
     return result
+
+
+def lone_loops(robot, rd, q0, starts=6) -> str:
+    """Which closures cannot close even on their own (each alone, every joint free, from q0 and `starts`
+    seeded restarts): what the geometry of a model refuses, whatever the other loops do. '' when each
+    closes alone (then the loops conflict, or the solver missed the assembly)."""
+    rng = np.random.default_rng(0)  # seeded: the same message every time
+
+    def closest(rows):
+        """The smallest residual of `rows` found, and the closure's whole residual there."""
+        def fun(x):
+            r, J = closure.residual_and_jacobian(robot, rd, x)
+            return r[rows], J[rows]
+        best = None
+        for k in range(starts + 1):
+            qs = q0 if k == 0 else pin.integrate(robot.model, q0, rng.uniform(-np.pi, np.pi, robot.nv))
+            q, nr, _ = closure.solve_least_squares(robot, rd, qs, fun, np.arange(robot.nv), max_iter=100)
+            if best is None or nr < best[0]:
+                best = nr, q
+            if nr <= 1e-10:
+                break
+        return best
+
+    bad = []
+    for c in robot.closures:
+        rows = np.arange(c.rows.start, c.rows.stop)
+        nr, q = closest(rows)
+        if nr <= 1e-10:
+            continue
+        r = closure.residual(robot, rd, q)[rows]
+        gap = f"{np.linalg.norm(r[:3]) * 1e3:.4g} mm" + (f" / {np.linalg.norm(r[3:]):.2g} rad" if len(r) == 6 else "")
+        meet = len(rows) == 6 and closest(rows[:3])[0] <= 1e-10
+        bad.append(f"{c.spec.name!r} ({c.spec.type}: its frames stay {gap} apart"
+                   f"{'; its anchor points alone do meet' if meet else ''})")
+    if not bad:
+        return ""
+    return (f"{len(bad)} of {len(robot.closures)} loops cannot close even alone, with every joint free (from q = 0 "
+            f"and {starts} seeded starts): {'; '.join(bad)}. The geometry as published does not close there: check "
+            f"those loops' joint axes and offsets")
 
 
 def _set_home(root, robot, q):
