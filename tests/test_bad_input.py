@@ -464,6 +464,10 @@ CLI_ROWS += [
      "cannot reach the Dask scheduler at 'nonsense'"),
     ("study, scheduler address of an unknown scheme", lambda tmp: [*STUDY[:-2], "--scheduler", "bogus://x", "--out", str(tmp)],
      "unknown address scheme 'bogus'"),
+    ("import epr, a loop that cannot close", lambda tmp: ["import", "epr", *map(str, _epr(tmp, type_="6d")), "--out",
+                                                          str(tmp / "o.urdf"), "--task", "coupler"],
+     "1 of 1 loops cannot close even alone, with every joint free (from q = 0 and 6 seeded starts): "
+     "'loop1_coupler_rocker' (weld: its frames stay 700 mm"),
 ]
 
 
