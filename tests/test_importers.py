@@ -144,6 +144,29 @@ def test_kangaroo_loops_cannot_close_as_published(refusals):
     for k, g in ((2, g2), (8, g8)):
         mm = float(re.search(rf"'loop{k}_\w*' \(weld: its frames stay ([0-9.]+) mm", msg).group(1))
         assert mm == pytest.approx(abs(g) * 1e3, rel=2e-3)  # the closest the solver finds, rotations traded in
+    # Not CAD rounding alone: with loop 8's ball moved onto the plane the loop closes, but its one motion
+    # left is the rod's idle spin: the knee and its motor are locked (the motor body needs a pivot across)
+    from scipy.linalg import null_space
+    from scipy.optimize import least_squares
+    text = (EPR / "kangaroo_like" / "robot.urdf").read_text()
+    i = text.index('<joint name="part_1_cylinder_6_rev0"')
+    text = text[:i] + text[i:].replace("-0.072000000000000036193", f"{-0.072 + abs(g8)!r}", 1)
+    m = pin.buildModelFromXML(text)
+    d = m.createData()
+    fa, fb = m.getFrameId("closedloop8_A"), m.getFrameId("closedloop8_B")
+
+    def weld(q):
+        pin.framesForwardKinematics(m, d, q)
+        return pin.log6(d.oMf[fa].inverse() * d.oMf[fb]).vector
+    q = least_squares(weld, np.zeros(m.nq), xtol=1e-15, ftol=1e-15, gtol=1e-15).x
+    assert np.linalg.norm(weld(q)) < 1e-9
+    pin.computeJointJacobians(m, d, q)
+    names = ["upper_knee", "motor_knee", "frame_motor_knee", "part_1_cylinder_6_rev0", "part_1_cylinder_6_rev1",
+             "part_1_cylinder_6_rev2"]
+    J = (d.oMf[fa].inverse() * d.oMf[fb]).action @ pin.getFrameJacobian(m, d, fb, pin.LOCAL) \
+        - pin.getFrameJacobian(m, d, fa, pin.LOCAL)  # the relative twist of B in A's frame
+    N = null_space(J[:, [m.joints[m.getJointId(n)].idx_v for n in names]])
+    assert N.shape[1] == 1 and np.abs(N[:2, 0]).max() < 1e-8  # upper_knee and motor_knee cannot move
 
 
 @needs_peer
