@@ -597,6 +597,10 @@ CLI_ROWS += [
     ("centaurob cycles 0", lambda tmp: ["reproduce", "centaurob-stairs", "--cycles", "0"], "--cycles 0: must be a positive integer"),
     ("study unknown protocol", lambda tmp: STUDY[:2] + ["--protocol", "p9", "--out", str(tmp)],
      "argument --protocol: invalid choice: 'p9'"),
+    ("import epr, a loop that cannot close", lambda tmp: ["import", "epr", *map(str, _epr(tmp, type_="6d")), "--out",
+                                                          str(tmp / "o.urdf"), "--task", "coupler"],
+     "1 of 1 loops cannot close even alone, with every joint free (from q = 0 and 6 seeded starts): "
+     "'loop1_coupler_rocker' (weld: its frames stay 700 mm"),
 ]
 
 
