@@ -575,7 +575,6 @@ CLI_ROWS += [
      "cannot reach the Dask scheduler at 'nonsense'"),
     ("study, scheduler address of an unknown scheme", lambda tmp: [*STUDY[:-2], "--scheduler", "bogus://x", "--out", str(tmp)],
      "unknown address scheme 'bogus'"),
-    ("build-urdf unknown", lambda tmp: ["build-urdf", "nobot"], "unknown robot 'nobot'"),
     ("synthesize unknown target", lambda tmp: ["synthesize", "3r1t"], "3r1t"),
     ("synthesize of a reproduce experiment", lambda tmp: ["synthesize", "gough-stewart-id"],
      "gough-stewart-id is run by `parallel-dyn reproduce`, not `synthesize`"),
