@@ -4,7 +4,6 @@ A CLI row asserts exit code 2, one line on stderr, no traceback, and the words o
 row asserts the ParallelDynError subclass and the words. Rows that need a process of their own
 (signals, pipes, two studies at once) are at the end.
 """
-import os
 import re
 import shutil
 import signal

@@ -179,7 +179,7 @@ def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str 
     out = {k: [] for k in ("t", "q", "l", "l_ref", "f", "cog", "margin")}
     rec = r.create_data()
     touchdown = []
-    seg_k, view, rd = -1, None, None
+    seg_k, view, view_stance, rd = -1, None, (), None
     diverged = None
     for step in range(n + 1):
         t = step * dt
