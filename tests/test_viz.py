@@ -180,5 +180,8 @@ def test_report_extended_ctc_section_short(tmp_path):
 
 
 def test_report_unknown_experiment(tmp_path):
-    with pytest.raises(UnknownNameError, match="available: gough-stewart-id, extended-ctc, macro-mini, veloce-l1"):
+    from parallel_dyn import registry
+    names = [n.replace("_", "-") for n in registry.experiments()]
+    assert {"gough-stewart-id", "extended-ctc", "veloce-l1", "wide-open-smc", "centaurob-stairs"} <= set(names)
+    with pytest.raises(UnknownNameError, match="unknown experiment 'nope'; available: " + ", ".join(names) + "$"):
         report.reproduce_all(tmp_path, experiments=["nope"], progress=False)
