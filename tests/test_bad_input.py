@@ -664,7 +664,7 @@ def _stderr_reader(p):
 
 def test_ctrl_c_of_simulate_saves_the_partial_log(tmp_path):
     p = subprocess.Popen(CLI + ["simulate", "fourbar", "--controller", "computed_torque", "--trajectory", "sine",
-                                "--duration", "10", "--engine", "python", "--param", "Kp=100", "--param", "Kd=20",
+                                "--duration", "100", "--engine", "python", "--param", "Kp=100", "--param", "Kd=20",
                                 "--out", "run.txt"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
     err = _stderr_reader(p)
@@ -677,14 +677,16 @@ def test_ctrl_c_of_simulate_saves_the_partial_log(tmp_path):
     assert lines[-1] == "parallel-dyn simulate: interrupted"
     assert re.fullmatch(r"parallel-dyn simulate: interrupted at t = [\d.]+ s; the partial log is in run.txt", lines[-2])
     log = S.load_log(tmp_path / "run.txt")
-    assert log.metadata["interrupted"] and 1000 <= log.metadata["periods_done"] < 10_000
+    assert log.metadata["interrupted"] and 1000 <= log.metadata["periods_done"] < 100_000
     assert len(log.t) == log.metadata["periods_done"] and np.isfinite(log["qa"]).all()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.txt"]
 
 
 def test_ctrl_c_of_a_study_is_one_line(tmp_path):
-    p = subprocess.Popen(CLI + STUDY[:2] + ["--runs", "1", "--levels", "0", "--configs", "1,2,3,4", "--workers", "1",
-                                            "--duration", "3.5", "--out", str(tmp_path)],
+    # protocol p1 (about 1.5 s a run in Python): the study is still running when Ctrl-C comes (p2 would
+    # have finished its four runs)
+    p = subprocess.Popen(CLI + STUDY[:2] + ["--runs", "3", "--levels", "0", "--configs", "1,2,3,4", "--workers", "1",
+                                            "--duration", "3.5", "--protocol", "p1", "--out", str(tmp_path)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lock = tmp_path / "runs.csv.lock"
     _wait_for(p, lambda: lock.exists() and lock.read_text().strip(), "the study's claim")
