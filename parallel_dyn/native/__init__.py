@@ -159,6 +159,30 @@ def compile_command(cxx: str, out: Path) -> list[str]:
             f"-Wl,-rpath,{p / 'lib'}"]
 
 
+def _compile(cmd: list[str], tmp: Path) -> str:
+    """Run `compile_command`'s `cmd` as one compile per source, as many at once as there are cores (each
+    takes about a minute and up to 3 GB), then the link; returns the compilers' warnings. Raises
+    NativeBuildError with the failing compiler's output."""
+    from concurrent.futures import ThreadPoolExecutor
+    sources = [str(p) for p in SOURCES]
+    i = cmd.index(sources[0])
+    flags, link = cmd[:i], cmd[i + len(sources):]  # link: -o OUT, the libraries, the rpath
+    objects = [str(tmp / f"{Path(src).stem}.o") for src in sources]
+
+    def run(c):
+        return subprocess.run(c, capture_output=True, text=True)
+
+    with ThreadPoolExecutor(max_workers=max(1, min(len(sources), os.cpu_count() or 1))) as pool:
+        runs = list(pool.map(run, [[*flags, "-c", src, "-o", obj] for src, obj in zip(sources, objects)]))
+    for r in runs:
+        if r.returncode != 0:
+            raise NativeBuildError(f"parallel_dyn.native: compiling {SOURCE_DIR} failed:\n{r.stderr[-4000:]}")
+    linked = run([*flags, *objects, *link])
+    if linked.returncode != 0:
+        raise NativeBuildError(f"parallel_dyn.native: linking {SOURCE_DIR} failed:\n{linked.stderr[-4000:]}")
+    return "".join(r.stderr for r in runs + [linked])
+
+
 @functools.lru_cache(maxsize=None)
 def _key(cmd: tuple[str, ...]) -> str:
     """Hash of what the module's binary depends on: sources, compiler command, Python, and the
@@ -206,13 +230,11 @@ def build(verbose: bool = False) -> Path:
                   file=sys.stderr)
         with tempfile.TemporaryDirectory(dir=d) as tmp:
             out = Path(tmp) / target.name
-            r = subprocess.run(compile_command(cxx, out), capture_output=True, text=True)
-            if r.returncode != 0:
-                raise NativeBuildError(f"parallel_dyn.native: compiling {SOURCE_DIR} failed:\n{r.stderr[-4000:]}")
-            if r.stderr.strip():  # warnings: kept beside the module, shown when asked
-                target.with_suffix(".log").write_text(r.stderr)
+            warnings = _compile(compile_command(cxx, out), Path(tmp))
+            if warnings.strip():  # kept beside the module, shown when asked
+                target.with_suffix(".log").write_text(warnings)
                 if verbose:
-                    print(r.stderr, file=sys.stderr)
+                    print(warnings, file=sys.stderr)
             _record(out, target)  # the record first: a module that is visible always has one
             os.replace(out, target)
     return target
