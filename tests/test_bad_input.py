@@ -639,6 +639,12 @@ def test_log_and_figure_go_exactly_where_asked(tmp_path, capsys):
 CLI = [sys.executable, "-m", "parallel_dyn.cli"]
 
 
+def default_sigint():
+    """A child's SIGINT back to its default (a shell's background job inherits it ignored, and Python
+    then never raises KeyboardInterrupt): the Ctrl-C tests hold wherever the suite is started from."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _wait_for(p, cond, what, timeout=120):
     t0 = time.time()
     while not cond():
@@ -666,7 +672,7 @@ def test_ctrl_c_of_simulate_saves_the_partial_log(tmp_path):
     p = subprocess.Popen(CLI + ["simulate", "fourbar", "--controller", "computed_torque", "--trajectory", "sine",
                                 "--duration", "100", "--engine", "python", "--param", "Kp=100", "--param", "Kd=20",
                                 "--out", "run.txt"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
+                         text=True, preexec_fn=default_sigint)
     err = _stderr_reader(p)
     _wait_for(p, lambda: "1.00k/" in "".join(err), "1000 periods simulated")  # the progress bar
     p.send_signal(signal.SIGINT)
@@ -687,7 +693,7 @@ def test_ctrl_c_of_a_study_is_one_line(tmp_path):
     # have finished its four runs)
     p = subprocess.Popen(CLI + STUDY[:2] + ["--runs", "3", "--levels", "0", "--configs", "1,2,3,4", "--workers", "1",
                                             "--duration", "3.5", "--protocol", "p1", "--out", str(tmp_path)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
     lock = tmp_path / "runs.csv.lock"
     _wait_for(p, lambda: lock.exists() and lock.read_text().strip(), "the study's claim")
     time.sleep(3)  # the cluster is up, runs under way

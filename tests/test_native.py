@@ -259,7 +259,9 @@ def test_compiled_loop_answers_ctrl_c():
         "print('start', flush=True)\n"
         "S.simulate(r, ctl.create('pd', None, 4, 1e-4), ref, S.SimulationOptions(log_state=False), q0=q)\n"
         "print('finished', flush=True)\n")
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # (not ignored as in a
+    # shell's background job, where Python would never raise KeyboardInterrupt)
     assert p.stdout.readline().strip() == "start"
     time.sleep(1.5)  # setup done, inside the C++ loop
     t0 = time.perf_counter()
