@@ -101,6 +101,9 @@ def test_a_run_that_kills_its_worker_is_a_failed_row_retried_on_resume(tmp_path)
         assert any(r["status"] == "ok" for r in first.values())  # the study went on
         fixed.touch()
         n_before = len(executions(log))
+        # a resume is a new command with a fresh cluster: restart the workers (and wait for them) rather than
+        # race the nanny still replacing the dead one, whose queued runs would be KilledWorker again
+        client.restart()
         second = run_tasks(counted_run, tasks(4, log, die_unless=str(fixed)), path, FIELDS, client, progress=False)
     finally:
         client.close()
