@@ -136,7 +136,10 @@ def test_a_damaged_module_is_rebuilt(tmp_path, built, monkeypatch, capsys):
         compiled.append(out)
         return subprocess.CompletedProcess(cmd, 0, "", "")
     monkeypatch.setattr(native.subprocess, "run", fake_compiler)
-    assert native.build() == target and len(compiled) == 1
+    assert native.build() == target
+    linked = [out for out in compiled if out.endswith(built.name)]
+    assert len(linked) == 1, compiled  # one build: its compiles, then one link
     assert "is damaged" in capsys.readouterr().err and native.damage(target) is None
     assert target.read_bytes() == built.read_bytes()
-    assert native.build() == target and len(compiled) == 1  # verified: not rebuilt again
+    calls = len(compiled)
+    assert native.build() == target and len(compiled) == calls  # verified: not rebuilt again

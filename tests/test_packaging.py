@@ -4,6 +4,7 @@ import json
 import os
 import subprocess
 import sys
+import sysconfig
 import zipfile
 from pathlib import Path
 
@@ -24,8 +25,17 @@ def installed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("wheel")
     _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", tmp / "dist", REPO], cwd=tmp)
     wheel = next((tmp / "dist").glob("parallel_dyn-*.whl"))
-    _run([sys.executable, "-m", "venv", tmp / "venv"], cwd=tmp)
-    _run([tmp / "venv" / "bin" / "pip", "install", "-q", wheel], cwd=tmp)
+    _run([sys.executable, "-m", "venv", "--without-pip", tmp / "venv"], cwd=tmp)
+    python = tmp / "venv" / "bin" / "python"
+    site = Path(_run([python, "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"], cwd=tmp).strip())
+    # The dependencies (and pip) come from this test's environment: installing pin and the rest again takes
+    # most of a minute, and the suite's own install already proves pyproject's list. They are appended
+    # after the new venv's own site-packages, so the wheel's copy of parallel_dyn is found first.
+    (site / "zz_test_dependencies.pth").write_text(f"import site; site.addsitedir({sysconfig.get_path('purelib')!r})\n")
+    # run by the new venv's python, so the console script points at it; --ignore-installed leaves this
+    # environment's editable install alone
+    _run([python, "-m", "pip", "install", "-q", "--no-deps", "--ignore-installed", "--prefix", tmp / "venv", wheel],
+         cwd=tmp)
     return tmp / "venv" / "bin", wheel
 
 
