@@ -1,6 +1,8 @@
 """Robot parameter files: a robot folder's params.yaml, each entry {value, unit, source[, placeholder]}."""
 from __future__ import annotations
 
+import copy
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -25,10 +27,20 @@ def load_params(name: str, with_meta: bool = False) -> dict:
     return read_params(entry.params_file, with_meta)
 
 
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser when PyYAML has it: same documents
+
+
+@functools.lru_cache(maxsize=256)
+def _parsed(text: str):
+    """The parsed YAML document `text`: a robot's files are parsed once per process (a study run loads
+    its robot, hence its params, every time); keyed by the text itself, so an edit is always seen."""
+    return yaml.load(text, Loader=_LOADER)
+
+
 def read_yaml_mapping(path, what: str) -> dict:
     """The YAML mapping in file `path` (empty file: {}); DescriptionError naming the file otherwise."""
     try:
-        raw = yaml.safe_load(Path(path).read_text()) or {}
+        raw = copy.deepcopy(_parsed(Path(path).read_text())) or {}
     except yaml.YAMLError as e:
         raise DescriptionError(f"{path}: not valid YAML: {e}") from None
     if not isinstance(raw, dict):

@@ -120,3 +120,20 @@ def test_analytic_defaults_agree_with_the_parameter_files():
         assert gs.TABLE1[k_book] == g[k_file], k_book
     for k_book, k_file in (("I_p", "I_p"), ("I_1", "I_i1"), ("I_2", "I_i2")):
         np.testing.assert_array_equal(gs.TABLE1[k_book] * np.eye(3), g[k_file])
+
+
+def test_a_parameter_file_is_read_again_when_it_changes(tmp_path):
+    """params are parsed once per process (a study loads its robot every run), yet an edit is seen, and
+    a caller's change to what it got does not leak into the next read."""
+    import os
+
+    from parallel_dyn.params import read_params
+    f = tmp_path / "params.yaml"
+    f.write_text("m: {value: 1.5, unit: kg, source: test}\nr: {value: [1, 2], unit: m, source: test}\n")
+    a = read_params(f, with_meta=True)
+    a["m"]["value"] = 99.0
+    assert read_params(f) == {"m": 1.5, "r": pytest.approx([1.0, 2.0])}
+    st = f.stat()
+    f.write_text("m: {value: 2.5, unit: kg, source: test}\nr: {value: [1, 2], unit: m, source: test}\n")
+    os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))  # the same size and time stamp: still a different file
+    assert read_params(f)["m"] == 2.5

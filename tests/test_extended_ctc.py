@@ -164,23 +164,28 @@ def test_bad_arguments_raise_and_divergence_is_reported():
     assert r["status"] == "failed" and "SimulationDiverged" in r["reason"]
 
 
-@pytest.mark.parametrize("key", ["p1-c1-l0-r0-s0-d3.5", "p1-c3-l50-r7-s0-d3.5"])
+@pytest.mark.parametrize("key", ["p1-c1-l0-r0-s0-d3.5", "p1-c3-l50-r7-s0-d3.5",
+                                 "p2-c2-l75-r120-s0-d3.5", "p2-c4-l100-r349-s0-d3.5"])
 def test_committed_study_runs_are_reproduced(key):
-    """Two rows of the committed full-size study (results/extended-ctc/runs.csv), run again by
-    today's code (the compiled plant step included). On the machine that computed them the IAEs are
-    equal to the last bit. Another CPU makes OpenBLAS choose other kernels, whose rounding differs in
-    the last digits: on an AMD EPYC (AVX2) 3.5e-14 and 2.9e-13 relative for these rows, and forcing
-    OPENBLAS_CORETYPE=Haswell, Sandybridge or Prescott gives yet other last digits. 1e-12 relative
-    allows that rounding and nothing more."""
+    """Rows of the committed full-size studies (results/extended-ctc/runs.csv for p1, the compiled p2's
+    in results/extended-ctc-p2, run 120 of its first session and 349 of its resumed one), run again
+    by today's code. On the machine that computed them the IAEs are equal to the last bit. Another CPU
+    makes OpenBLAS choose other kernels, whose rounding differs in the last digits: on an AMD EPYC
+    (AVX2) 3.5e-14 and 2.9e-13 relative for the p1 rows, and forcing OPENBLAS_CORETYPE=Haswell,
+    Sandybridge or Prescott gives yet other last digits. 1e-12 relative allows that rounding and
+    nothing more."""
     import csv
 
-    from parallel_dyn import registry
-    path = registry.results_dir() / "extended-ctc" / "runs.csv"
+    from parallel_dyn import native, registry
+    protocol = key.split("-")[0]
+    path = registry.results_dir() / {"p1": "extended-ctc", "p2": "extended-ctc-p2"}[protocol] / "runs.csv"
     if not path.exists():
         pytest.skip(f"{path} is not in this checkout")
+    if protocol == "p2" and not native.available():
+        pytest.skip(f"p2's plant runs compiled only: {native.unavailable_reason()}")
     row = next(r for r in csv.DictReader(path.open()) if r["key"] == key)
     out = study.run_one(row["config"], float(row["level"]) / 100, int(row["run"]), int(row["seed"]),
-                        float(row["duration"]), protocol="p1")
+                        float(row["duration"]), protocol=protocol)
     assert out["status"] == "ok"
     for k in ("iae_pos", "iae_pos_norm", "iae_ori", "iae_ori_norm"):
         assert out[k] == pytest.approx(float(row[k]), rel=1e-12, abs=0), k
