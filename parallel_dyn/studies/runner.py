@@ -45,6 +45,7 @@ class StudyError(ParallelDynError, RuntimeError):
 
 WORKER_TIMEOUT = 60.0  # [s] how long a study waits for a scheduler that has no worker before giving up
 POLL = 0.5  # [s] how often the client looks at the cluster while no run finishes
+ARRIVAL_POLL = 0.02  # [s] how often it looks for finished runs (the workers never wait for it)
 
 
 @dataclass(frozen=True)
@@ -274,7 +275,7 @@ def scheduler_address(client) -> str:
 
 def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
     """Submit `todo` and append each result as it arrives (the loop of `run_tasks`)."""
-    from dask.distributed import KilledWorker, wait
+    from dask.distributed import KilledWorker, as_completed
     address = scheduler_address(client)
     lost = (f"lost the Dask scheduler at {address}; the runs finished so far are kept in {out_csv}: run the "
             f"same command again to resume")
@@ -283,16 +284,16 @@ def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
     except (OSError, CancelledError) as e:  # (the scheduler went away before the runs were submitted)
         raise StudyError(f"{lost} ({type(e).__name__})") from None
     task_of = {f.key: t for f, t in zip(futures, todo)}
-    pending, idle_since = set(futures), None
-    while pending:
-        try:
-            done, pending = wait(pending, timeout=POLL, return_when="FIRST_COMPLETED")
-        except TimeoutError:
-            done = set()
-        except CancelledError:  # every future is cancelled when the client loses its scheduler
-            raise StudyError(lost) from None
+    # as_completed hands over each future as it ends, at a constant cost (wait() on the pending set
+    # costs its size per call: with 7000 runs the client took 40 % of a core from the workers)
+    arrivals, idle_since, quiet_since = as_completed(futures), None, time.monotonic()
+    waiting = set(task_of)  # the keys not handed over yet
+    while not arrivals.is_empty():
+        done = arrivals.next_batch(block=False)
         for fut in done:
             task = task_of[fut.key]
+            if fut.status == "cancelled":  # as every future is when the client loses its scheduler
+                raise StudyError(lost)
             try:
                 row = fut.result() if fut.status == "finished" else _lost_run(fut.exception(), task)
             except KilledWorker as e:  # finished, but the worker holding the result died: recomputed, died again
@@ -300,12 +301,17 @@ def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
             except (CancelledError, OSError):  # cancelled, or not fetchable: the scheduler is gone
                 raise StudyError(lost) from None
             results.append(row)
+            waiting.discard(fut.key)
             if bar is not None:
                 bar.update(1)
             fut.release()
         if done:
-            idle_since = None
+            idle_since, quiet_since = None, time.monotonic()
             continue
+        time.sleep(ARRIVAL_POLL)
+        if time.monotonic() - quiet_since < POLL:
+            continue
+        quiet_since = time.monotonic()
         if client.status not in ("running", "newly-created"):
             raise StudyError(lost)
         try:
@@ -318,9 +324,9 @@ def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
             idle_since = time.monotonic()
         elif time.monotonic() - idle_since > worker_timeout:
             with contextlib.suppress(Exception):
-                client.cancel(list(pending))
+                client.cancel([f for f in futures if f.key in waiting])
             raise StudyError(f"the Dask scheduler at {address} has had no worker for {worker_timeout:g} s "
-                             f"({len(pending)} runs waiting; the finished ones are kept in {out_csv}); start "
+                             f"({len(waiting)} runs waiting; the finished ones are kept in {out_csv}); start "
                              f"workers with `dask worker {address}`, then run the same command again")
 
 
