@@ -173,6 +173,21 @@ def _limits(j):
     return tuple(out)
 
 
+def _named(root, tag: str, what: str, source: str, name_required: bool = True):
+    """(element, name, where) of each <tag> under root, in order: a missing (when required) or repeated
+    name is a DescriptionError naming `source` and the element."""
+    seen = set()
+    for el in root.findall(tag):
+        name = el.get("name")
+        where = f"{source}: <{tag} name={name!r}>"
+        if name_required and not name:
+            raise DescriptionError(f"{source}: <{tag}> without a 'name' attribute")
+        if name in seen:
+            raise DescriptionError(f"{where}: duplicate {what} name")
+        seen.add(name)
+        yield el, name, where
+
+
 def _reduction(tr, where):
     """mechanicalReduction of a transmission's actuator (1 when absent); must be finite and non-zero."""
     el = tr.find("actuator/mechanicalReduction")
@@ -274,12 +289,8 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         frames.append(FrameSpec(fname, _anchor(f, None, where, links, frame_names)))
         frame_names.add(fname)
 
-    actuated, tr_names, reductions = [], set(), []
-    for k, tr in enumerate(root.findall("transmission")):
-        where = f"{source}: <transmission name={tr.get('name')!r}>"
-        if tr.get("name") in tr_names:
-            raise DescriptionError(f"{where}: duplicate transmission name")
-        tr_names.add(tr.get("name"))
+    actuated, reductions = [], []
+    for tr, _, where in _named(root, "transmission", "transmission", source, name_required=False):
         js = tr.findall("joint")
         if len(js) != 1:
             raise DescriptionError(f"{where}: expected exactly one <joint>, found {len(js)}")
@@ -297,13 +308,7 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         reductions.append(_reduction(tr, where))
 
     closures = []
-    for el in root.findall("loop_closure"):
-        cname = el.get("name")
-        where = f"{source}: <loop_closure name={cname!r}>"
-        if not cname:
-            raise DescriptionError(f"{source}: <loop_closure> without a 'name' attribute")
-        if cname in (c.name for c in closures):
-            raise DescriptionError(f"{where}: duplicate closure name")
+    for el, cname, where in _named(root, "loop_closure", "closure", source):
         ctype = el.get("type")
         if ctype not in CLOSURE_TYPES:
             raise DescriptionError(f"{where}: type {ctype!r} is not one of {CLOSURE_TYPES}")
@@ -455,13 +460,7 @@ def _phases(root, closures, source):
     checked); the robot as loaded has the closures of its default phase (all of them without one)."""
     names = [c.name for c in closures]
     out = []
-    for el in root.findall("phase"):
-        pname = el.get("name")
-        where = f"{source}: <phase name={pname!r}>"
-        if not pname:
-            raise DescriptionError(f"{source}: <phase> without a 'name' attribute")
-        if pname in (p.name for p in out):
-            raise DescriptionError(f"{where}: duplicate phase name")
+    for el, pname, where in _named(root, "phase", "phase", source):
         listed = (el.get("closures") or "").split()
         unknown = [c for c in listed if c not in names]
         if unknown:
