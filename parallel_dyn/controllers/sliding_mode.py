@@ -30,6 +30,17 @@ class SlidingModeParams:
         as_vector(self.phi, n_act, "phi [boundary layer]", positive=True)
 
 
+def boundary_layer_gains(params, n: int):
+    """(K, phi) of sliding-mode params as (n,) vectors: K >= 0 the switching gain, phi > 0 the layer width."""
+    return as_vector(params.K, n, "K", nonneg=True), as_vector(params.phi, n, "phi", positive=True)
+
+
+def switching_term(K, s, phi):
+    """K sat(s / phi), sat clipping each entry to [-1, 1]: the boundary layer's continuous stand-in
+    for K sign(s) (units of K)."""
+    return K * np.clip(s / phi, -1.0, 1.0)
+
+
 @register
 class SlidingMode(Controller):
     """Sliding mode with boundary layer (saturation instead of sign), nominal model at the measured state."""
@@ -41,8 +52,7 @@ class SlidingMode(Controller):
     def _setup(self):
         n = self.n_act
         self.Lambda = as_matrix(self.params.Lambda, n, "Lambda", kind="pd")
-        self.K = as_vector(self.params.K, n, "K", nonneg=True)
-        self.phi = as_vector(self.params.phi, n, "phi", positive=True)
+        self.K, self.phi = boundary_layer_gains(self.params, n)
         self._s = np.zeros(n)
         self._a = np.zeros(n)
 
@@ -59,7 +69,7 @@ class SlidingMode(Controller):
         np.dot(M, self._a, out=self._tau)
         self._tau += c
         self._tau += g
-        self._tau += self.K * np.clip(self._s / self.phi, -1.0, 1.0)
+        self._tau += switching_term(self.K, self._s, self.phi)
         return self._tau
 
     def _signals(self):

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..errors import InputError
 from .base import Controller, as_matrix, as_vector, register
-from .sliding_mode import SlidingModeParams
+from .sliding_mode import SlidingModeParams, boundary_layer_gains, switching_term
 
 
 class _TaskLaw(Controller):
@@ -94,8 +94,7 @@ class TaskSlidingMode(_TaskLaw):
 
     def _setup(self):
         super()._setup()
-        self.K = as_vector(self.params.K, self.n_act, "K", nonneg=True)
-        self.phi = as_vector(self.params.phi, self.n_act, "phi", positive=True)
+        self.K, self.phi = boundary_layer_gains(self.params, self.n_act)
 
     def reset(self):
         self._s[:] = 0.0
@@ -103,7 +102,7 @@ class TaskSlidingMode(_TaskLaw):
 
     def _compute(self, t, qa, va, ref):
         Mx, J, F = self._equivalent(qa, va, ref)
-        F += self.K * np.clip(self._s / self.phi, -1.0, 1.0)
+        F += switching_term(self.K, self._s, self.phi)
         np.dot(J.T, F, out=self._tau)
         return self._tau
 
