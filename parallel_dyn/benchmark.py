@@ -135,9 +135,14 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
             try:
                 from .mjcf import mujoco_step_us
                 row["mujoco_step_us"] = mujoco_step_us(n)
-                row["ours_over_mujoco"] = row["fd_step_us"] / row["mujoco_step_us"]
+                # like for like: mj_step(m, d, nstep) runs its steps in C, so ours is the step called
+                # from C++ when the compiled module is there (the Python call adds ~1-5 us a step)
+                ours = row["bare_cpp_us"] if row["bare_cpp_us"] is not None else row["fd_step_us"]
+                row["ours_over_mujoco"] = ours / row["mujoco_step_us"]
+                row["ours_over_mujoco_from"] = "C++" if row["bare_cpp_us"] is not None else "Python"
+                row["fd_step_over_mujoco"] = row["fd_step_us"] / row["mujoco_step_us"]
             except ImportError:
-                row["mujoco_step_us"] = row["ours_over_mujoco"] = None
+                row["mujoco_step_us"] = row["ours_over_mujoco"] = row["fd_step_over_mujoco"] = None
         rows.append(row)
     options = SimpleNamespace(study_scaling=scaling_runs)
     extra = {}
@@ -155,10 +160,11 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
             ("closure_solve_us", "closure", ".0f"), ("inverse_dynamics_us", "ID", ".0f"),
             ("bare_cpp_us", "bare C++", ".1f"), ("full_step_us_python", "step (py)", ".1f"),
             ("full_step_us", "full step", ".1f"), ("ratio", "full/bare", ".2f"), ("ratio_cpp", "/bare C++", ".2f"),
-            ("mujoco_step_us", "mj_step", ".1f"), ("ours_over_mujoco", "FD/mj", ".2f")]
+            ("mujoco_step_us", "mj_step", ".1f"), ("ours_over_mujoco", "step/mj", ".2f")]
     print(f"{'robot':<18}" + "".join(f"{h:>11}" for _, h, _ in cols))
     print("(median us; full step = PD + dynamics + integration + log, compiled loop; step (py) = the same with "
-          "engine='python'; bare = constraintDynamics + integrate called from Python, bare C++ = from C++)")
+          "engine='python'; bare = constraintDynamics + integrate called from Python, bare C++ = from C++; "
+          "step/mj = bare C++ (else the Python call) over mj_step)")
     for row in sorted(rows, key=lambda r: r["nc"]):  # by number of closure rows: how cost grows with closures
         cells = "".join(f"{'-':>11}" if row.get(k) is None else f"{row[k]:>11{f}}" for k, _, f in cols)
         print(f"{row['robot']:<18}{cells}")
