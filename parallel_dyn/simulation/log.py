@@ -31,8 +31,8 @@ class SimulationLog:
     def save(self, path) -> Path:
         """Write the log to exactly `path` (an npz whatever the suffix: numpy would append .npz to a
         name, so it writes through a file object); refuses a folder. Returns the path. Uncompressed:
-        a log's floats deflate by only a quarter (80 -> 60 MB for Veloce's 8 s at 10 kHz), which took
-        2.8 s of a 6.6 s `simulate`; stored, it takes 0.1 s."""
+        a log's floats deflate by only a quarter (80 -> 60 MB for 8 s of a 4-actuator robot at 10 kHz),
+        which took 2.8 s of a 6.6 s `simulate`; stored, it takes 0.1 s."""
         path = Path(path)
         if path.is_dir():
             raise LogFileError(f"{path}: is a folder; give the log a file name (e.g. {path / 'run.npz'})")
