@@ -294,6 +294,9 @@ def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
             task = task_of[fut.key]
             if fut.status == "cancelled":  # as every future is when the client loses its scheduler
                 raise StudyError(lost)
+            if fut.status not in ("finished", "error"):  # "lost": finished on a worker that died since
+                arrivals.add(fut)  # (recomputed, or KilledWorker): it arrives again when it settles
+                continue
             try:
                 row = fut.result() if fut.status == "finished" else _lost_run(fut.exception(), task)
             except KilledWorker as e:  # finished, but the worker holding the result died: recomputed, died again
