@@ -54,7 +54,8 @@ import pinocchio as pin
 
 from ..errors import NativeBuildError
 
-SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp")]
+SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp",
+                                                  "translating_plant.cpp")]
 HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"

@@ -6,10 +6,12 @@ namespace parallel_dyn {
 void export_plant_stepper();
 void export_laws();
 void export_hexapod_ctc();
+void export_translating_plant();
 }  // namespace parallel_dyn
 
 BOOST_PYTHON_MODULE(_native) {
   parallel_dyn::export_plant_stepper();
   parallel_dyn::export_laws();
   parallel_dyn::export_hexapod_ctc();
+  parallel_dyn::export_translating_plant();
 }

@@ -56,12 +56,16 @@ class JointEfforts {
   void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
     fv_.resize(0);
     fc_.resize(0);
+    active_.clear();
     if (bp::len(viscous) == 0) return;
     if (!(v_smooth > 0)) throw std::invalid_argument("friction v_smooth must be > 0");
     Buffer a(viscous, nv_, "friction viscous", false), b(coulomb, nv_, "friction coulomb", false);
     fv_ = a.map();
     fc_ = b.map();
     vs_ = v_smooth;
+    active_.clear();
+    for (Eigen::Index i = 0; i < nv_; ++i)
+      if (fv_[i] != 0.0 || fc_[i] != 0.0) active_.push_back(i);
   }
 
   // Hold tau_a (n_act) saturated: written to tau_applied and into the tree efforts.
@@ -75,17 +79,17 @@ class JointEfforts {
   }
 
   // tau = the held tree efforts minus the friction at v (nv).
+  // (Only the joints with friction: the others' term is exactly 0, and tanh costs.)
   void at(const Eigen::VectorXd& v, Eigen::VectorXd& tau) const {
-    if (fv_.size())
-      tau = tau_full_ - (fv_.cwiseProduct(v) + fc_.cwiseProduct((v / vs_).unaryExpr([](double x) { return std::tanh(x); })));
-    else
-      tau = tau_full_;
+    tau = tau_full_;
+    for (const Eigen::Index i : active_) tau[i] -= fv_[i] * v[i] + fc_[i] * std::tanh(v[i] / vs_);
   }
 
  private:
   Eigen::Index nv_;
   std::vector<int> idx_va_;
   Eigen::VectorXd limit_, fv_, fc_, tau_full_;
+  std::vector<Eigen::Index> active_;  // the velocity indices with friction
   double vs_ = 1.0;
 };
 

@@ -33,7 +33,7 @@ PLANT_STEP = {
     "dt_control": HONOURED, "substeps": HONOURED, "torque_limit": HONOURED, "friction": HONOURED,
     "sensors": HONOURED, "extra_sensors": HONOURED, "payload": HONOURED, "baumgarte": HONOURED,
     "proximal": HONOURED, "project": HONOURED, "engine": HONOURED, "v_max": HONOURED, "seed": HONOURED,
-    "log_every": HONOURED, "log_state": HONOURED,
+    "log_every": HONOURED, "log_state": HONOURED, "plant": HONOURED,
     "disturbance": _CALLABLE_INSIDE, "task_wrench": _CALLABLE_INSIDE,
 }
 # ... under the whole compiled loop (what it refuses in addition falls back to the plant step)
@@ -70,14 +70,14 @@ def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit):
         return None, "engine='python'"
     no = refused(PLANT_STEP, o)
     if no:
-        if o.engine == "native":
+        if o.engine == "native" or o.plant == "reduced":
             raise InputError(f"engine='native' runs whole control periods in C++ and cannot honour the option "
                              f"{_fields(no)}: use engine='auto' or 'python'")
         return None, f"the compiled plant step refuses the option {_fields(no)}"
     mod = native.load()
     if mod is None:
-        if o.engine == "native":
-            raise NativeBuildError(f"engine='native' is unavailable: {native.unavailable_reason()}")
+        if o.engine == "native" or o.plant == "reduced":
+            raise NativeBuildError(f"engine='native' (plant={o.plant!r}) is unavailable: {native.unavailable_reason()}")
         return None, f"parallel_dyn.native is unavailable: {native.unavailable_reason()}"
     return CompiledPlantStep(mod, plant, o, q, v, h, limit), None
 
@@ -120,10 +120,14 @@ class CompiledPlantStep:
         robot = plant.robot
         self.q, self.v = q, v
         self.tau_applied, self.frame_pose = np.zeros(robot.n_act), np.zeros(12)
-        self.handle = mod.PlantStepper(plant.model, plant.data, plant.constraint_models, plant.constraint_datas,
-                                       plant.prox, q, v, self.tau_applied, self.frame_pose,
-                                       [int(i) for i in robot.idx_va], h, o.substeps, int(robot.task_frame_id),
-                                       o.v_max)
+        if o.plant == "reduced":
+            from .reduced import ReducedPlantStep
+            self.handle = ReducedPlantStep.handle(mod, plant, o, q, v, h, self.tau_applied, self.frame_pose)
+        else:
+            self.handle = mod.PlantStepper(plant.model, plant.data, plant.constraint_models,
+                                           plant.constraint_datas, plant.prox, q, v, self.tau_applied,
+                                           self.frame_pose, [int(i) for i in robot.idx_va], h, o.substeps,
+                                           int(robot.task_frame_id), o.v_max)
         set_efforts(self.handle, o, limit)
         self.substeps, self.h, self._t = o.substeps, h, 0.0
         reader = kinematics.task_reader(robot)

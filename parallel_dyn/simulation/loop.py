@@ -63,7 +63,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     has_xd = has_x and getattr(ref, "xd", None) is not None and getattr(ref, "xdd", None) is not None
     ref_task = (np.asarray(ref.x, float), np.asarray(ref.xd, float), np.asarray(ref.xdd, float)) if has_xd else None
     tau_ff = None if getattr(ref, "tau_ff", None) is None else np.asarray(ref.tau_ff, float)
-    extra_sensors, project = o.extra_sensors, o.project and robot.nc
+    extra_sensors, project = o.extra_sensors, o.project and robot.nc and o.plant != "reduced"  # exact closures
     compute, measure, velocity = controller.compute_trusted, encoders.measure, encoders.velocity
     has_signals = controller.has_signals()
     sig_logs = None

@@ -97,6 +97,11 @@ class SimulationOptions:
     # options each compiled engine honours or refuses: engines.py. The log's metadata "engine" says
     # which ran: python, native (plant step only) or native-loop.
     engine: str = "auto"
+    # "closed-chain": the tree with its closures (constraintDynamics with the Baumgarte terms above).
+    # "reduced": the same dynamics in the independent coordinates of a Delta-type robot, compiled
+    # (reduced.py: the closures hold exactly; baumgarte, proximal and project do not apply); a robot
+    # of another structure is refused with the joint or closure that does not fit.
+    plant: str = "closed-chain"
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0
     log_every: int = 1  # log one control step in `log_every`
@@ -144,6 +149,10 @@ def check_options(o: SimulationOptions):
         _check_payload(o.payload, bad)
     if o.engine not in ("auto", "native", "python"):
         bad(f"engine must be 'auto', 'native' or 'python', got {o.engine!r}")
+    if o.plant not in ("closed-chain", "reduced"):
+        bad(f"plant must be 'closed-chain' or 'reduced', got {o.plant!r}")
+    if o.plant == "reduced" and o.engine == "python":
+        bad("plant='reduced' is compiled only: use engine='auto' or 'native'")
 
 
 def _check_payload(p: Payload, bad):

@@ -1,0 +1,505 @@
+// A Delta-type closed chain as a plant in reduced coordinates: a platform that only translates (a
+// free-flyer part held at its orientation, further parts on prismatic joints of it) driven by revolute
+// arms through bars, each bar on a U joint at its arm (RY then RX, both through the elbow) and closed by
+// a spherical joint on the bar's -z axis at a platform part. Parallelogram forearms give such chains.
+//
+// The state is x = (p, h): the free-flyer part's position p (3, world) and the prismatic coordinates
+// h (m). Positions follow in closed form: each bar tip T = p + s + u h_part (s, u constant); the arm
+// angle solves |E(q) - T| = l (A cos q + B sin q = K, the branch nearest the arm's last angle); the U
+// angles come from the bar's direction in its elbow frame. Velocities and the drift a0 = W_dot xd come
+// from each bar's 3 x 3 tip Jacobian J (arm, u1, u2): J [qd; u1d; u2d] = Td, J [qdd; ...] = Tdd - gamma,
+// gamma the tip's acceleration at zero joint accelerations. With the tree velocity v = W(x) xd and
+// a = W xdd + a0, the closure forces drop out of W^T (M a + b - tau) = 0: A xdd = W^T tau - W^T (M a0 + b),
+// A = W^T M W. Both sides are summed body by body (Kane's form; M, b are never formed): with each
+// body's partial velocities Jw (angular) and Jv (its centre of mass), 3 x nx, and its accelerations
+// alpha0, a_c0 at xdd = 0,
+//     A = sum_b m Jv^T Jv + Jw^T I Jw,   W^T (M a0 + b) = sum_b Jv^T m (a_c0 - g) + Jw^T (I alpha0 + w x I w),
+// the bodies' inertias read from the caller's Model every step (a payload edited into it is seen), g its
+// gravity. Integrated by semi-implicit Euler on (x, xd) like the closed-chain plant (xd+ = xd + h xdd,
+// x+ = x + h xd+). The same quantities as Pinocchio's crba and rnea on the tree, in fewer operations.
+// parallel_dyn/simulation/reduced.py reads the layout off a model and checks it; tests compare the tree
+// accelerations with constraintDynamics.
+
+#include "buffers.hpp"  // first: it includes Python.h
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+
+#include "stepper.hpp"
+
+namespace parallel_dyn {
+namespace {
+
+using Model = pinocchio::Model;
+using Data = pinocchio::Data;
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using V3 = Eigen::Vector3d;
+using M3 = Eigen::Matrix3d;
+constexpr int MAX_X = 8;  // reduced coordinates at most (3 + prismatic parts): fixed-size partials
+using Partial = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, MAX_X>;  // d(velocity)/d(xd), 3 x nx
+
+std::vector<int> ints(const bp::object& l) {
+  std::vector<int> out;
+  for (long k = 0; k < bp::len(l); ++k) out.push_back(bp::extract<int>(l[k]));
+  return out;
+}
+
+M3 rows3(const double* p) {
+  M3 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = p[3 * r + c];
+  return R;
+}
+
+// The angle nearest `near` among the values `a` + 2 pi k.
+double unwrap(double a, double near) { return a + 2 * M_PI * std::round((near - a) / (2 * M_PI)); }
+
+struct Arm {
+  int joint, iq, iv;
+  V3 O, axis_local, axis;  // joint origin, axis in its frame and in the world
+  M3 R0;                   // the joint frame's orientation at q = 0
+  double q;                // angle (tree), the branch to stay on
+  M3 R;                    // orientation at q
+};
+
+struct Bar {
+  int joint, arm, iq, iv, part;  // joint: u1's (u2 is the next); part: -1 the free flyer, else a prismatic one
+  V3 e, s;                // elbow in the arm's joint frame; tip offset from p (world)
+  M3 Ru1;                 // the u1 joint's placement rotation in the arm frame
+  double l;
+  double u1, u2;
+  V3 E, T, ax1, ax2;    // elbow, tip, the U joint's axes (world)
+  M3 J;                 // tip Jacobian columns: arm, u1, u2
+  M3 Rc, Rb;            // orientations of the cross (after u1) and of the bar (after u2)
+};
+
+class TranslatingPlant : public Stepper {
+ public:
+  // layout: a dict of the indices and geometry (simulation/reduced.py Layout): ff_iq, ff_iv; part_iq,
+  // part_iv, part_axis (3 each); arm_iq, arm_iv, arm_geo (15 each); bar_arm, bar_iq, bar_iv, bar_part,
+  // bar_geo (16 each).
+  TranslatingPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
+                   bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::dict layout)
+      : model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), q_(q, m_.nq, "q", true),
+        v_(v, m_.nv, "v", true), efforts_(actuated_v, m_.nv),
+        tau_applied_(tau_applied, efforts_.n_act(), "tau_applied", true),
+        frame_pose_(frame_pose, 12, "frame_pose", true), hstep_(h), substeps_(substeps), frame_id_(frame_id),
+        v_max_(v_max), ff_iq_(bp::extract<int>(layout["ff_iq"])), ff_iv_(bp::extract<int>(layout["ff_iv"])),
+        part_iq_(ints(layout["part_iq"])), part_iv_(ints(layout["part_iv"])) {
+    const int ff_iq = ff_iq_, ff_iv = ff_iv_;
+    if (substeps < 1 || !(h > 0)) throw std::invalid_argument("TranslatingPlant: substeps >= 1 and h > 0");
+    if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
+      throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
+    if (ff_iq < 0 || ff_iq + 7 > m_.nq || ff_iv < 0 || ff_iv + 6 > m_.nv)
+      throw std::invalid_argument("TranslatingPlant: free-flyer index out of range");
+    const Eigen::Index n_part = static_cast<Eigen::Index>(part_iq_.size());
+    nx_ = 3 + n_part;
+    if (nx_ > MAX_X) throw std::invalid_argument("TranslatingPlant: at most " + std::to_string(MAX_X - 3) + " prismatic parts");
+    ff_joint_ = bp::extract<int>(layout["ff_joint"]);
+    part_joint_ = ints(layout["part_joint"]);
+    {
+      Buffer pa(layout["part_axis"], 3 * n_part, "part_axis", false), pg(layout["part_geo"], 12 * n_part, "part_geo", false);
+      for (Eigen::Index j = 0; j < n_part; ++j) {
+        part_axis_.push_back(pa.map().segment<3>(3 * j));
+        part_t_.push_back(pg.map().segment<3>(12 * j));
+        part_R_.push_back(rows3(pg.map().data() + 12 * j + 3));
+      }
+    }
+    const std::vector<int> arm_joint = ints(layout["arm_joint"]), bar_joint = ints(layout["bar_joint"]);
+    const std::vector<int> aq = ints(layout["arm_iq"]), av = ints(layout["arm_iv"]);
+    Buffer ag(layout["arm_geo"], 15 * static_cast<Eigen::Index>(aq.size()), "arm_geo", false);
+    const Map qm = q_.map();
+    for (size_t i = 0; i < aq.size(); ++i) {
+      const double* g = ag.map().data() + 15 * i;
+      Arm a;
+      a.R.setIdentity();
+      a.joint = arm_joint.at(i);
+      a.iq = aq[i];
+      a.iv = av[i];
+      a.O = V3(g[0], g[1], g[2]);
+      a.R0 = rows3(g + 3);
+      a.axis_local = V3(g[12], g[13], g[14]);
+      a.axis = a.R0 * a.axis_local;
+      a.q = qm[a.iq];
+      arms_.push_back(a);
+    }
+    const std::vector<int> ba = ints(layout["bar_arm"]), bq = ints(layout["bar_iq"]), bv = ints(layout["bar_iv"]),
+                           bpart = ints(layout["bar_part"]);
+    Buffer bg(layout["bar_geo"], 16 * static_cast<Eigen::Index>(ba.size()), "bar_geo", false);
+    std::vector<bool> first(aq.size(), true);
+    for (size_t k = 0; k < ba.size(); ++k) {
+      const double* g = bg.map().data() + 16 * k;
+      Bar b;
+      b.E = b.T = b.ax1 = b.ax2 = V3::Zero();
+      b.J.setZero();
+      b.Rc.setIdentity();
+      b.Rb.setIdentity();
+      b.joint = bar_joint.at(k);
+      b.arm = ba[k];
+      b.iq = bq[k];
+      b.iv = bv[k];
+      b.part = bpart[k];
+      if (b.arm < 0 || b.arm >= static_cast<int>(arms_.size()) || b.part < -1 || b.part >= n_part)
+        throw std::invalid_argument("TranslatingPlant: a bar's arm or part index is out of range");
+      b.e = V3(g[0], g[1], g[2]);
+      b.Ru1 = rows3(g + 3);
+      b.s = V3(g[12], g[13], g[14]);
+      b.l = g[15];
+      b.u1 = qm[b.iq];
+      b.u2 = qm[b.iq + 1];
+      if (first[b.arm]) leading_.push_back(static_cast<int>(k));  // the bar that sets its arm's angle
+      first[b.arm] = false;
+      bars_.push_back(b);
+    }
+    if (leading_.size() != arms_.size()) throw std::invalid_argument("TranslatingPlant: an arm without a bar");
+    quat_ = qm.segment<4>(ff_iq_ + 3);
+    R_p_ = Eigen::Quaterniond(quat_[3], quat_[0], quat_[1], quat_[2]).toRotationMatrix();
+    for (int j : part_joint_) check_joint(j);
+    for (const auto& a : arms_) check_joint(a.joint);
+    for (const auto& b : bars_) check_joint(b.joint + 1);
+    check_joint(ff_joint_);
+    R_parts_.push_back(R_p_);  // body orientations of the parts: the free flyer, then the prismatic ones
+    for (size_t j = 0; j < part_R_.size(); ++j) R_parts_.push_back(R_p_ * part_R_[j]);
+    frame_joint_ = static_cast<int>(m_.frames[frame_id].parentJoint);
+    W_.setZero(m_.nv, nx_);
+    A_.setZero(nx_, nx_);
+    rhs_.setZero(nx_);
+    ldlt_ = Eigen::LDLT<Matrix>(nx_);
+    a0_.setZero(m_.nv);
+    qt_ = qm;
+    x_.resize(nx_);
+    xd_.resize(nx_);
+    xdd_.setZero(nx_);
+    from_tree(qm.data(), v_.map().data(), x_, xd_);
+  }
+
+  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
+  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
+    efforts_.set_friction(viscous, coulomb, v_smooth);
+  }
+
+  bool step(bp::object tau_a, bool record) {
+    Input tau_in(tau_a, efforts_.n_act(), "tau_a");
+    return advance((*tau_in).data(), record);
+  }
+
+  // One control period from the state in the q, v arrays (the caller may have set it; the platform's
+  // orientation stays the one held).
+  bool advance(const double* tau_a, bool record) override {
+    efforts_.hold(tau_a, tau_applied_.map());
+    Map q = q_.map(), v = v_.map();
+    if (!(fresh_ && q == q_out_ && v == v_out_)) {  // a state set from outside: start from it
+      start_from(q.data());
+      from_tree(q.data(), v.data(), x_, xd_);
+      fresh_ = false;
+    }
+    bool ok = true;
+    for (int s = 0; s < substeps_ && ok; ++s) {
+      ok = acceleration(x_, xd_, xdd_, s == 0 && fresh_);
+      if (ok && record && s == 0) {
+        const pinocchio::SE3 M = frame_placement(x_);
+        Map pose = frame_pose_.map();
+        pose.head<3>() = M.translation();
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) pose[3 + 3 * r + c] = M.rotation()(r, c);
+      }
+      xd_ += hstep_ * xdd_;
+      x_ += hstep_ * xd_;
+    }
+    if (ok) ok = motion(x_, xd_);  // also the next period's first motion (fresh_)
+    fresh_ = ok;
+    if (!ok) {  // outside the arms' reach, or a non-finite state: the caller reports the divergence
+      v.setConstant(std::nan(""));
+      return false;
+    }
+    q = q_out_ = qt_;
+    v = v_out_ = vt_;
+    const double vv = v.squaredNorm();
+    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
+  }
+
+  // The tree acceleration a (nv) at the platform motion of the tree state (q, v) under actuator efforts
+  // tau_a (saturated, friction included; they stay held), for the tests. Raises outside the reach.
+  void tree_acceleration(bp::object q_in, bp::object v_in, bp::object tau_in, bp::object a_out) {
+    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, efforts_.n_act(), "tau_a");
+    Buffer a(a_out, m_.nv, "a", true);
+    Vector x(nx_), xd(nx_), xdd(nx_);
+    fresh_ = false;
+    start_from((*q).data());
+    from_tree((*q).data(), (*v).data(), x, xd);
+    efforts_.hold((*tau).data(), tau_applied_.map());
+    if (!acceleration(x, xd, xdd)) throw std::runtime_error("the platform position is outside the arms' reach");
+    a.map() = W_ * xdd + a0_;
+  }
+
+  // The tree state (q, v) of the platform motion (x, xd), the branches taken from the arms' and bars'
+  // angles in q_near (for the tests). Raises outside the reach.
+  void tree_state(bp::object x_in, bp::object xd_in, bp::object q_near, bp::object q_out, bp::object v_out) {
+    Input x(x_in, nx_, "x"), xd(xd_in, nx_, "xd"), qn(q_near, m_.nq, "q_near");
+    Buffer q(q_out, m_.nq, "q", true), v(v_out, m_.nv, "v", true);
+    fresh_ = false;
+    start_from((*qn).data());
+    if (!motion(*x, *xd)) throw std::runtime_error("the platform position is outside the arms' reach");
+    q.map() = qt_;
+    v.map() = vt_;
+  }
+
+  // Mean wall time [s] of one integration step (kinematics, the bodies' sums, the reduced solve, Euler) called
+  // from C++ at the current state with zero efforts: the plant's floor, as PlantStepper's.
+  double bare_step_seconds(int repeat) {
+    Vector x = x_, xd = xd_, xdd(nx_);
+    fresh_ = false;
+    tau_applied_.map().setZero();
+    efforts_.hold(tau_applied_.map().data(), tau_applied_.map());
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < repeat; ++i) {
+      acceleration(x, xd, xdd);
+      x = x_ + hstep_ * (xd_ + hstep_ * xdd);  // from the same state each time
+    }
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeat;
+    if (!x.allFinite()) throw std::runtime_error("bare_step_seconds: a non-finite step");
+    return t;
+  }
+
+  Eigen::Index nq() const override { return m_.nq; }
+  Eigen::Index nv() const override { return m_.nv; }
+  Eigen::Index n_act() const override { return efforts_.n_act(); }
+  Map q() override { return q_.map(); }
+  Map v() override { return v_.map(); }
+  Map tau_applied() override { return tau_applied_.map(); }
+  Map frame_pose() override { return frame_pose_.map(); }
+
+ private:
+  // The branches to stay on: the arms' and bars' angles of q.
+  void start_from(const double* q) {
+    for (auto& a : arms_) a.q = q[a.iq];
+    for (auto& b : bars_) {
+      b.u1 = q[b.iq];
+      b.u2 = q[b.iq + 1];
+    }
+  }
+
+  // x, xd of a tree state: the free flyer's position and world velocity, the prismatic coordinates.
+  void from_tree(const double* q, const double* v, Vector& x, Vector& xd) const {
+    const Eigen::Map<const V3> p(q + ff_iq_), vl(v + ff_iv_);
+    x.head<3>() = p;
+    xd.head<3>() = R_p_ * vl;  // the free flyer's linear velocity is in its own frame
+    for (size_t j = 0; j < part_iq_.size(); ++j) {
+      x[3 + j] = q[part_iq_[j]];
+      xd[3 + j] = v[part_iv_[j]];
+    }
+  }
+
+  // qt_, vt_ = W xd, W_ and a0_ at (x, xd); false outside the reach (or a non-finite x).
+  bool motion(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& xd) {
+    const V3 p = x.head<3>();
+    qt_.segment<3>(ff_iq_) = p;
+    qt_.segment<4>(ff_iq_ + 3) = quat_;
+    W_.setZero();
+    a0_.setZero();
+    W_.block<3, 3>(ff_iv_, 0) = R_p_.transpose();
+    for (size_t j = 0; j < part_iq_.size(); ++j) {
+      qt_[part_iq_[j]] = x[3 + j];
+      W_(part_iv_[j], 3 + j) = 1.0;
+    }
+    // positions: tips, arm angles (from each arm's leading bar), U angles
+    for (auto& b : bars_) b.T = p + b.s + (b.part >= 0 ? V3(part_axis_[b.part] * x[3 + b.part]) : V3::Zero());
+    for (size_t i = 0; i < arms_.size(); ++i) {
+      Arm& a = arms_[i];
+      const Bar& b = bars_[leading_[i]];
+      const V3 d = a.R0.transpose() * (b.T - a.O);
+      const V3 e_par = a.axis_local * a.axis_local.dot(b.e), e_perp = b.e - e_par, e_x = a.axis_local.cross(b.e);
+      const double A = d.dot(e_perp), B = d.dot(e_x), K = 0.5 * (b.e.squaredNorm() + d.squaredNorm() - b.l * b.l) - d.dot(e_par);
+      const double R = std::hypot(A, B);
+      if (!(std::abs(K) <= R)) return false;
+      const double phi = std::atan2(B, A), c = std::acos(K / R);
+      const double q1 = unwrap(phi + c, a.q), q2 = unwrap(phi - c, a.q);
+      a.q = std::abs(q1 - a.q) <= std::abs(q2 - a.q) ? q1 : q2;
+      a.R = a.R0 * Eigen::AngleAxisd(a.q, a.axis_local).toRotationMatrix();
+      qt_[a.iq] = a.q;
+    }
+    for (auto& b : bars_) {
+      const Arm& a = arms_[b.arm];
+      b.E = a.O + a.R * b.e;
+      const M3 F = a.R * b.Ru1;
+      const V3 u = F.transpose() * (b.T - b.E) / b.l;  // = (-s1 c2, s2, -c1 c2)
+      b.u2 = std::asin(std::max(-1.0, std::min(1.0, u.y())));
+      b.u1 = unwrap(std::atan2(-u.x(), -u.z()), b.u1);
+      qt_[b.iq] = b.u1;
+      qt_[b.iq + 1] = b.u2;
+      // (sin u1, cos u1) c2 = (-u_x, -u_z), sin u2 = u_y
+      const double c2 = std::hypot(u.x(), u.z()), s1 = -u.x() / c2, c1 = -u.z() / c2, s2 = u.y();
+      M3 RY, RX;
+      RY << c1, 0, s1, 0, 1, 0, -s1, 0, c1;
+      RX << 1, 0, 0, 0, c2, -s2, 0, s2, c2;
+      b.Rc.noalias() = F * RY;
+      b.Rb.noalias() = b.Rc * RX;
+      const V3 ax1 = F.col(1), ax2 = b.Rc.col(0);
+      b.J.col(0) = a.axis.cross(b.T - a.O);
+      b.J.col(1) = ax1.cross(b.T - b.E);
+      b.J.col(2) = ax2.cross(b.T - b.E);
+      b.ax1 = ax1;
+      b.ax2 = ax2;
+    }
+    // velocities: J [qd, u1d, u2d] = Td = G xd, G = [I3, u_part]: the rows J^-1 G of W
+    for (size_t k = 0; k < bars_.size(); ++k) {
+      Bar& b = bars_[k];
+      const Arm& a = arms_[b.arm];
+      const M3 Jinv = b.J.inverse();
+      V3 Td = xd.head<3>();
+      if (b.part >= 0) Td += part_axis_[b.part] * xd[3 + b.part];
+      const V3 rates = Jinv * Td;
+      const bool leading = leading_[b.arm] == static_cast<int>(k);
+      const int rows[3] = {a.iv, b.iv, b.iv + 1};
+      for (int r = leading ? 0 : 1; r < 3; ++r) {
+        W_.row(rows[r]).head<3>() = Jinv.row(r);
+        if (b.part >= 0) W_(rows[r], 3 + b.part) = Jinv.row(r).dot(part_axis_[b.part]);
+      }
+      // gamma: the tip's acceleration at zero joint accelerations (the bar's own rates; its arm rate
+      // equals the leading bar's to rounding)
+      const V3 w0 = a.axis * rates[0], w1 = b.ax1 * rates[1], w2 = b.ax2 * rates[2];
+      const V3 vE = w0.cross(b.E - a.O), r = b.T - b.E;
+      const V3 gamma = w0.cross(Td) + w0.cross(w1).cross(r) + w1.cross(Td - vE) + (w0 + w1).cross(w2).cross(r) +
+                       w2.cross(Td - vE);
+      const V3 acc = -(Jinv * gamma);
+      for (int r = leading ? 0 : 1; r < 3; ++r) a0_[rows[r]] = acc[r];
+    }
+    vt_ = W_ * xd;
+    return qt_.allFinite() && vt_.allFinite();
+  }
+
+  // xdd at (x, xd) under the held efforts (friction included); qt_, vt_, W_, a0_ as computed.
+  // The task frame's placement at x (world): closed form on a platform part, else by forward kinematics.
+  pinocchio::SE3 frame_placement(const Vector& x) {
+    const pinocchio::SE3& fM = m_.frames[frame_id_].placement;
+    if (frame_joint_ == ff_joint_) return pinocchio::SE3(R_p_, x.head<3>()) * fM;
+    for (size_t j = 0; j < part_joint_.size(); ++j)
+      if (frame_joint_ == part_joint_[j]) return pinocchio::SE3(R_parts_[j + 1], part_origin(x, j)) * fM;
+    pinocchio::forwardKinematics(m_, d_, qt_);
+    return pinocchio::updateFramePlacement(m_, d_, frame_id_);
+  }
+
+  // The origin (world) of prismatic part j's joint frame at x.
+  V3 part_origin(const Vector& x, size_t j) const {
+    return x.head<3>() + R_p_ * part_t_[j] + part_axis_[j] * x[3 + j];
+  }
+
+  void check_joint(int j) const {
+    if (j < 1 || j >= static_cast<int>(m_.njoints)) throw std::invalid_argument("TranslatingPlant: joint id out of range");
+  }
+
+  // One body's share of A and of W^T (M a0 + b): inertia I (its joint frame), orientation R and origin
+  // velocity partials Jo (3 x nx) with origin acceleration ao0 at xdd = 0, angular velocity w, its partials
+  // Jw and angular acceleration alpha0 at xdd = 0 (all world).
+  void add_body(const pinocchio::Inertia& I, const M3& R, const Partial& Jo, const V3& ao0, const V3& w,
+                const Partial& Jw, const V3& alpha0, const V3& g) {
+    const double m = I.mass();
+    const M3 Ic = R * I.inertia().matrix() * R.transpose();
+    const V3 r = R * I.lever();  // origin to centre of mass
+    Partial Jv = Jo;
+    for (Eigen::Index c = 0; c < nx_; ++c) Jv.col(c) -= r.cross(Jw.col(c));  // v_c = v_o + w x r
+    const V3 ac0 = ao0 + alpha0.cross(r) + w.cross(w.cross(r));
+    A_.noalias() += m * Jv.transpose() * Jv + Jw.transpose() * Ic * Jw;
+    rhs_.noalias() -= Jv.transpose() * (m * (ac0 - g)) + Jw.transpose() * (Ic * alpha0 + w.cross(Ic * w));
+  }
+
+  // fresh: the motion of (x, xd) is the one computed last (qt_, vt_, W_, a0_, the bodies' orientations).
+  bool acceleration(const Vector& x, const Vector& xd, Vector& xdd, bool fresh = false) {
+    if (!fresh && !motion(x, xd)) return false;
+    efforts_.at(vt_, tau_);
+    const V3 g = m_.gravity.linear();
+    A_.setZero();
+    rhs_.noalias() = W_.transpose() * tau_;
+    const Partial none = Partial::Zero(3, nx_);
+    const V3 zero = V3::Zero();
+    Partial Jo = none;  // the parts translate: their origins move with xd, no angular velocity
+    Jo.leftCols<3>().setIdentity();
+    add_body(m_.inertias[ff_joint_], R_parts_[0], Jo, zero, zero, none, zero, g);
+    for (size_t j = 0; j < part_joint_.size(); ++j) {
+      Partial Jp = Jo;
+      Jp.col(3 + j) = part_axis_[j];
+      add_body(m_.inertias[part_joint_[j]], R_parts_[j + 1], Jp, zero, zero, none, zero, g);
+    }
+    for (const auto& a : arms_) {
+      const Partial Jw = a.axis * W_.row(a.iv);
+      add_body(m_.inertias[a.joint], a.R, none, zero, a.axis * vt_[a.iv], Jw, a.axis * a0_[a.iv], g);
+    }
+    for (const auto& b : bars_) {
+      const Arm& a = arms_[b.arm];
+      // both U bodies turn about the elbow E, which moves with the arm
+      const V3 rE = b.E - a.O, w0 = a.axis * vt_[a.iv], w1 = b.ax1 * vt_[b.iv], w2 = b.ax2 * vt_[b.iv + 1];
+      const Partial JE = a.axis.cross(rE) * W_.row(a.iv);
+      const V3 aE0 = a.axis.cross(rE) * a0_[a.iv] + w0.cross(w0.cross(rE));
+      Partial Jw = a.axis * W_.row(a.iv) + b.ax1 * W_.row(b.iv);
+      V3 alpha0 = a.axis * a0_[a.iv] + b.ax1 * a0_[b.iv] + w0.cross(w1);
+      add_body(m_.inertias[b.joint], b.Rc, JE, aE0, w0 + w1, Jw, alpha0, g);
+      Jw += b.ax2 * W_.row(b.iv + 1);
+      alpha0 += b.ax2 * a0_[b.iv + 1] + (w0 + w1).cross(w2);
+      add_body(m_.inertias[b.joint + 1], b.Rb, JE, aE0, w0 + w1 + w2, Jw, alpha0, g);
+    }
+    ldlt_.compute(A_);
+    xdd = ldlt_.solve(rhs_);
+    return xdd.allFinite();
+  }
+
+  bp::object model_obj_;  // keeps the Model alive
+  const Model& m_;
+  Data d_;
+  Buffer q_, v_;
+  JointEfforts efforts_;
+  Buffer tau_applied_, frame_pose_;
+  double hstep_;
+  int substeps_, frame_id_;
+  double v_max_;
+  int ff_iq_, ff_iv_;
+  std::vector<int> part_iq_, part_iv_;
+  int ff_joint_ = 0, frame_joint_ = 0;
+  std::vector<int> part_joint_;
+  std::vector<V3> part_axis_, part_t_;  // world direction of motion; placement in the free flyer's frame
+  std::vector<M3> part_R_, R_parts_;    // placement rotation; the parts' orientations (free flyer first)
+  std::vector<Arm> arms_;
+  std::vector<Bar> bars_;
+  std::vector<int> leading_;
+  Eigen::Index nx_;
+  Eigen::Vector4d quat_;
+  M3 R_p_;
+  Vector x_, xd_, xdd_, qt_, vt_, a0_, tau_;
+  Vector q_out_, v_out_;  // the state last written to q, v
+  Vector rhs_;
+  Eigen::LDLT<Matrix> ldlt_;
+  bool fresh_ = false;    // qt_, vt_, W_, a0_ are the motion of (x_, xd_)
+  Matrix W_, A_;
+};
+
+}  // namespace
+
+void export_translating_plant() {
+  bp::class_<TranslatingPlant, bp::bases<Stepper>, boost::noncopyable>(
+      "TranslatingPlant",
+      "A Delta-type plant (translating platform, U-S bars on revolute arms) in reduced coordinates "
+      "(see translating_plant.cpp).",
+      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::dict>(
+          (bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max",
+           "layout")))
+      .def("set_torque_limit", &TranslatingPlant::set_torque_limit, bp::arg("limit"))
+      .def("set_friction", &TranslatingPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
+      .def("step", &TranslatingPlant::step, (bp::arg("tau_a"), bp::arg("record") = false))
+      .def("tree_acceleration", &TranslatingPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
+      .def("bare_step_seconds", &TranslatingPlant::bare_step_seconds, bp::arg("repeat"),
+           "Mean wall time [s] of one integration step called from C++ at the current state.")
+      .def("tree_state", &TranslatingPlant::tree_state, (bp::arg("x"), "xd", "q_near", "q_out", "v_out"));
+}
+
+}  // namespace parallel_dyn
