@@ -116,7 +116,7 @@ def _cmd_simulate(args):
     progress = None if args.json else _progress_bar(args.controller)
     try:
         log, summary = simulate.run(args.robot, args.controller, args.trajectory, args.duration, params,
-                                    progress=progress, engine=args.engine)
+                                    progress=progress, engine=args.engine, plant=args.plant)
     except KeyboardInterrupt as e:
         if progress is not None:
             progress.close()
@@ -320,6 +320,9 @@ def build_parser():
                                  "a folder is refused); on Ctrl-C it holds the periods run so far")
     s.add_argument("--engine", choices=("auto", "native", "python"), default="auto",
                    help="auto: compiled C++ where it applies (default); python: the Python loop")
+    s.add_argument("--plant", choices=("auto", "closed-chain", "reduced"), default="auto",
+                   help="auto: the reduced-coordinate plant where the robot fits it and the compiled engine runs "
+                        "(default); closed-chain: the tree with its closures (constraintDynamics)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_simulate)
 

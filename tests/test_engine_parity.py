@@ -69,6 +69,7 @@ VARIANTS = {
     "proximal": ("fourbar", {}, {"proximal": (1e-10, 1e-3, 1e-4, 1)}),
     "project": ("fourbar", {"baumgarte": (0.0, 0.0)}, {"project": True}),
     "engine": None,  # the engine field is what this file varies
+    "plant": None,  # the Python loop has the closed-chain plant only: tests/test_reduced_plant.py compares them
     "v_max": ("fourbar", {}, {"v_max": 1e-3}),
     "seed": ("fourbar", {"sensors": S.Sensors(noise_std=1e-4)}, {"seed": 3}),
     "log_every": ("fourbar", {}, {"log_every": 7}),

@@ -62,24 +62,50 @@ def _fields(no):
     return "; ".join(f"{f} (SimulationOptions.{f}: {why})" for f, why in no)
 
 
-def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit):
+def resolve_plant(o: SimulationOptions, robot, q) -> tuple[str, str | None, object]:
+    """(plant kind, why not 'reduced' or None, its reduced.Layout or None) for `o.plant` on `robot` at
+    its initial configuration q: "auto" is "reduced" where the robot fits and the compiled plant step
+    runs, else "closed-chain"; "reduced" raises ReducedPlantUnavailable on a robot that does not fit."""
+    from . import reduced
+    if o.plant == "closed-chain":
+        return "closed-chain", "plant='closed-chain'", None
+    if o.plant == "auto":
+        no = refused(PLANT_STEP, o)
+        why = ("engine='python'" if o.engine == "python" else
+               f"the compiled plant step refuses {_fields(no)}" if no else
+               f"parallel_dyn.native is unavailable: {native.unavailable_reason()}" if native.load() is None else None)
+        if why is not None:
+            return "closed-chain", why, None
+        try:
+            return "reduced", None, reduced.layout(robot, q)
+        except reduced.ReducedPlantUnavailable as e:
+            return "closed-chain", str(e), None
+    return "reduced", None, reduced.layout(robot, q)
+
+
+def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit, layout=None):
     """(the compiled plant step for this run, on q, v in place, None) or (None, why the Python one
     runs): engine="python"; under "auto" an option the compiled step refuses or the compiled code
-    unavailable, which under "native" raise InputError (naming the option) or NativeBuildError."""
+    unavailable, which under "native" (or with the reduced plant: `layout`, from resolve_plant) raise
+    InputError (naming the option) or NativeBuildError."""
     if o.engine == "python":
         return None, "engine='python'"
     no = refused(PLANT_STEP, o)
     if no:
-        if o.engine == "native" or o.plant == "reduced":
+        if layout is not None:
+            raise InputError(f"plant={o.plant!r}: the reduced plant runs whole control periods in C++ and cannot "
+                             f"honour the option {_fields(no)}: use plant='closed-chain'")
+        if o.engine == "native":
             raise InputError(f"engine='native' runs whole control periods in C++ and cannot honour the option "
                              f"{_fields(no)}: use engine='auto' or 'python'")
         return None, f"the compiled plant step refuses the option {_fields(no)}"
     mod = native.load()
     if mod is None:
-        if o.engine == "native" or o.plant == "reduced":
-            raise NativeBuildError(f"engine='native' (plant={o.plant!r}) is unavailable: {native.unavailable_reason()}")
+        if o.engine == "native" or layout is not None:
+            what = "engine='native'" if layout is None else f"the reduced plant (plant={o.plant!r}, compiled only)"
+            raise NativeBuildError(f"{what} is unavailable: {native.unavailable_reason()}")
         return None, f"parallel_dyn.native is unavailable: {native.unavailable_reason()}"
-    return CompiledPlantStep(mod, plant, o, q, v, h, limit), None
+    return CompiledPlantStep(mod, plant, o, q, v, h, limit, layout), None
 
 
 def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
@@ -116,13 +142,14 @@ class CompiledPlantStep:
     `PythonPlantStep`'s interface: step(tau_a, x_out, t) -> ok, q, v (updated in place), set_state,
     tau_applied, t_end."""
 
-    def __init__(self, mod, plant: Plant, o: SimulationOptions, q, v, h: float, limit):
+    def __init__(self, mod, plant: Plant, o: SimulationOptions, q, v, h: float, limit, layout=None):
+        """layout: the reduced plant's (reduced.Layout), or None for the closed-chain one."""
         robot = plant.robot
         self.q, self.v = q, v
         self.tau_applied, self.frame_pose = np.zeros(robot.n_act), np.zeros(12)
-        if o.plant == "reduced":
-            from .reduced import ReducedPlantStep
-            self.handle = ReducedPlantStep.handle(mod, plant, o, q, v, h, self.tau_applied, self.frame_pose)
+        if layout is not None:
+            from .reduced import compiled_plant
+            self.handle = compiled_plant(mod, plant, o, layout, q, v, h, self.tau_applied, self.frame_pose)
         else:
             self.handle = mod.PlantStepper(plant.model, plant.data, plant.constraint_models,
                                            plant.constraint_datas, plant.prox, q, v, self.tau_applied,

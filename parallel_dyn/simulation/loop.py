@@ -63,14 +63,16 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     has_xd = has_x and getattr(ref, "xd", None) is not None and getattr(ref, "xdd", None) is not None
     ref_task = (np.asarray(ref.x, float), np.asarray(ref.xd, float), np.asarray(ref.xdd, float)) if has_xd else None
     tau_ff = None if getattr(ref, "tau_ff", None) is None else np.asarray(ref.tau_ff, float)
-    extra_sensors, project = o.extra_sensors, o.project and robot.nc and o.plant != "reduced"  # exact closures
+    extra_sensors, project = o.extra_sensors, o.project and robot.nc
     compute, measure, velocity = controller.compute_trusted, encoders.measure, encoders.velocity
     has_signals = controller.has_signals()
     sig_logs = None
     vm = v[ia].copy()
     qm_prev = measure(q[iqa] - vm * o.dt_control)  # so the first difference sees the initial velocity
 
-    step, why = engines.plant_step(o, plant, q, v, h, limit)
+    plant_kind, plant_why, layout = engines.resolve_plant(o, robot, q)
+    project = project and plant_kind == "closed-chain"  # the reduced plant's closures hold exactly
+    step, why = engines.plant_step(o, plant, q, v, h, limit, layout)
     engine = "python" if step is None else "native"
     if step is None:
         step = PythonPlantStep(plant, o, q, v, h, limit)
@@ -143,17 +145,18 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         # Ctrl-C: hand the periods already run to the caller (it may save them), as e.partial_log
         done = loop.k_done if law is not None else max(k, 0)
         e.partial_log = _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, why or why_not_loop,
-                                     time.perf_counter() - wall0)
+                                     time.perf_counter() - wall0, (plant_kind, plant_why))
         raise
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)
     signals = finish_signals(L, sig_logs, ref_qa, ref_va, ref.x if has_x else None, log_every)
-    meta = run_metadata(robot, controller, o, wall, engine, why or why_not_loop, n_steps * o.dt_control)
+    meta = run_metadata(robot, controller, o, wall, engine, why or why_not_loop, n_steps * o.dt_control,
+                        (plant_kind, plant_why))
     return SimulationLog(t_ref[::log_every].copy(), signals, meta)
 
 
-def _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, reason, wall):
+def _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, reason, wall, plant_kind):
     """The log of the first `done` periods of an interrupted run (None if none has finished); its metadata
     says `interrupted` and how many periods ran."""
     n_rows = (done + o.log_every - 1) // o.log_every
@@ -162,7 +165,7 @@ def _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, re
     has_x = getattr(ref, "x", None) is not None
     signals = finish_signals(L, sig_logs, np.asarray(ref.qa, float), np.asarray(ref.va, float),
                              ref.x if has_x else None, o.log_every)
-    meta = run_metadata(robot, controller, o, wall, engine, reason, done * o.dt_control)
+    meta = run_metadata(robot, controller, o, wall, engine, reason, done * o.dt_control, plant_kind)
     meta["interrupted"], meta["periods_done"] = True, int(done)
     return SimulationLog(t_ref[::o.log_every][:n_rows].copy(), {n: a[:n_rows] for n, a in signals.items()}, meta)
 

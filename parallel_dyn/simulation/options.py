@@ -100,7 +100,9 @@ class SimulationOptions:
     # "closed-chain": the tree with its closures (constraintDynamics with the Baumgarte terms above).
     # "reduced": the same dynamics in the independent coordinates of a Delta-type robot, compiled
     # (reduced.py: the closures hold exactly; baumgarte, proximal and project do not apply); a robot
-    # of another structure is refused with the joint or closure that does not fit.
+    # of another structure is refused with the joint or closure that does not fit. "auto": reduced
+    # where it applies and the compiled plant step runs, else closed-chain. The log's metadata "plant"
+    # says which ran, "plant_reason" why not the reduced one.
     plant: str = "closed-chain"
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0
@@ -149,8 +151,8 @@ def check_options(o: SimulationOptions):
         _check_payload(o.payload, bad)
     if o.engine not in ("auto", "native", "python"):
         bad(f"engine must be 'auto', 'native' or 'python', got {o.engine!r}")
-    if o.plant not in ("closed-chain", "reduced"):
-        bad(f"plant must be 'closed-chain' or 'reduced', got {o.plant!r}")
+    if o.plant not in ("closed-chain", "reduced", "auto"):
+        bad(f"plant must be 'closed-chain', 'reduced' or 'auto', got {o.plant!r}")
     if o.plant == "reduced" and o.engine == "python":
         bad("plant='reduced' is compiled only: use engine='auto' or 'native'")
 

@@ -12,7 +12,7 @@ accelerations equal constraintDynamics' at every consistent state (tests/test_re
 over 1,000 random states); the trajectories differ by the integration scheme's order (h).
 
     layout(robot, q)            # -> Layout, or ReducedPlantUnavailable saying why the robot does not fit
-    ReducedPlantStep(...)       # the compiled plant step on it (SimulationOptions(plant="reduced"))
+    SimulationOptions(plant="reduced")   # simulate on it (engines.CompiledPlantStep with compiled_plant)
 """
 from __future__ import annotations
 
@@ -158,14 +158,12 @@ def _check_translation(robot, q, L: Layout):
             f"{null.shape[0]} freedoms (the reduced plant: {L.n_x}) or lets the platform rotate")
 
 
-class ReducedPlantStep:
-    """The compiled TranslatingPlant on a run's plant, with the interface of engines.CompiledPlantStep
-    (it is one: the frame pose, the task reading and the state are handled the same way)."""
-
-    @staticmethod
-    def handle(mod, plant: Plant, o: SimulationOptions, q, v, h: float, tau_applied, frame_pose):
-        robot = plant.robot
-        L = layout(robot, q)
-        d = {k: (np.ascontiguousarray(v, float) if k.endswith(("_axis", "_geo")) else v) for k, v in vars(L).items()}
-        return mod.TranslatingPlant(plant.model, q, v, tau_applied, frame_pose, [int(i) for i in robot.idx_va], h,
-                                    o.substeps, int(robot.task_frame_id), o.v_max, d)
+def compiled_plant(mod, plant: Plant, o: SimulationOptions, layout: Layout, q, v, h: float, tau_applied, frame_pose):
+    """The compiled TranslatingPlant of a run's plant (its Model, so a payload added to it is seen) on the
+    arrays q, v (the state, in place), tau_applied, frame_pose, with step h [s] (engines.CompiledPlantStep
+    holds it as its handle)."""
+    robot = plant.robot
+    d = {k: (np.ascontiguousarray(val, float) if k.endswith(("_axis", "_geo")) else val)
+         for k, val in vars(layout).items()}
+    return mod.TranslatingPlant(plant.model, q, v, tau_applied, frame_pose, [int(i) for i in robot.idx_va], h,
+                                o.substeps, int(robot.task_frame_id), o.v_max, d)

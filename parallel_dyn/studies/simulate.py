@@ -11,12 +11,12 @@ from ..robot import load
 
 def run(robot_name: str, controller: str, trajectory: str, duration: float | None = None,
         params: dict | None = None, options: S.SimulationOptions | None = None, progress=None,
-        engine: str = "auto"):
+        engine: str = "auto", plant: str = "auto"):
     """Simulate `robot_name` (the plant) tracking a named trajectory with a named controller.
 
     The controller's model is the robot's registered nominal model (default: the robot itself), the
-    control period its registered one (default 1 ms). engine: SimulationOptions.engine (when `options`
-    is not given). Returns (log, summary dict).
+    control period its registered one (default 1 ms). engine, plant: SimulationOptions.engine and .plant
+    (when `options` is not given). Returns (log, summary dict).
     """
     entry = registry.get(robot_name)
     if not entry.plant:
@@ -38,7 +38,7 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
     # integrate at <= 0.125 ms whatever the control period (the step the book robots' studies
     # validated: halving it changes their IAE/RMS by < 1 %)
     opts = options or S.SimulationOptions(dt_control=dt, substeps=max(1, int(np.ceil(dt / 1.25e-4 - 1e-9))),
-                                          engine=engine)
+                                          engine=engine, plant=plant)
     log = S.simulate(plant, c, ref, opts, progress=progress)
     return log, summary(plant, log)
 
@@ -70,4 +70,5 @@ def summary(plant, log) -> dict:
             "max_task_error": metrics.max_abs(e_x).tolist(),
             "rms_effort": metrics.control_effort(log.t, log["tau"]).rms.tolist(),
             "task_names": list(plant.task_names), "actuated_joints": list(plant.actuated_joints),
-            "real_time_factor": log.metadata["real_time_factor"], "engine": log.metadata["engine"]}
+            "real_time_factor": log.metadata["real_time_factor"], "engine": log.metadata["engine"],
+            "plant": log.metadata["plant"]}

@@ -135,6 +135,7 @@ def simulate(plant, controller, ref, options: SimulationOptions, reduced: bool =
     wall = time.perf_counter() - wall0
     signals = finish_signals(L, loop.sig_logs, np.asarray(ref.qa, float), np.asarray(ref.va, float), ref.x,
                              o.log_every)
-    meta = run_metadata(plant, controller, o, wall, "native-loop", None, n * o.dt_control)
+    meta = run_metadata(plant, controller, o, wall, "native-loop", None, n * o.dt_control,
+                        ("reduced", None) if reduced else ("closed-chain", "reduced=False"))
     meta["law"] = "compiled (parallel_dyn/native/hexapod_ctc.cpp)"
     return SimulationLog(t_ref[::o.log_every].copy(), signals, meta)

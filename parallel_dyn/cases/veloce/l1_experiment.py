@@ -15,12 +15,15 @@ def add_arguments(parser):
     parser.add_argument("--duration", type=float, help="shorter run for a quick look (default: the whole path)")
     parser.add_argument("--rotor-inertia", type=float, metavar="KG_M2",
                         help="each motor's rotor inertia, in the plant and the model alike (default: params.yaml)")
+    parser.add_argument("--plant", choices=("auto", "closed-chain", "reduced"), default="auto",
+                        help="the plant's formulation (SimulationOptions.plant; default auto: reduced coordinates "
+                             "where the compiled engine runs)")
     parser.add_argument("--json", action="store_true")
 
 
 def main(args, progress_bar=None):
     """Run both controllers, print Table 4 (or JSON); `progress_bar(label)` gives a progress callback."""
-    setup = l1_study.PlantSetup(duration=args.duration, rotor_inertia=args.rotor_inertia)
+    setup = l1_study.PlantSetup(duration=args.duration, rotor_inertia=args.rotor_inertia, plant=args.plant)
     bars = {}
     progress = None if args.json or progress_bar is None else (
         lambda name, k, n: bars.setdefault(name, progress_bar(name))(k, n))

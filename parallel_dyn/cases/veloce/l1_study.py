@@ -43,6 +43,9 @@ class PlantSetup:
     seed: int = 0
     duration: float | None = None  # default: the whole pick-and-place path
     rotor_inertia: float | None = None  # [kg m^2] per motor, plant and model alike; default: params.yaml
+    # SimulationOptions.plant: "auto" runs the reduced-coordinate plant (exact closures, the same
+    # accelerations as constraintDynamics) where the compiled engine runs, else the closed-chain one
+    plant: str = "auto"
 
 
 def plant_options(robot, setup: PlantSetup, dt):
@@ -54,7 +57,7 @@ def plant_options(robot, setup: PlantSetup, dt):
     return S.SimulationOptions(dt_control=dt, torque_limit=p["actuator_effort"], friction=friction,
                                sensors=S.Sensors(counts_per_rev=cpr, velocity="difference",
                                                  velocity_cutoff_hz=setup.velocity_cutoff_hz),
-                               payload=S.Payload(0.0, setup.payload_kg), seed=setup.seed)
+                               payload=S.Payload(0.0, setup.payload_kg), seed=setup.seed, plant=setup.plant)
 
 
 def task_errors(robot, log, x=None):
@@ -115,7 +118,7 @@ def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
         out[name] = {**tracking_errors(robot, log),
                      "as_measured": tracking_errors(robot, log, log["x_encoders"], log["qa_meas"]),
                      "max_tau_Nm": float(np.abs(log["tau"]).max()),
-                     "real_time_factor": log.metadata["real_time_factor"]}
+                     "real_time_factor": log.metadata["real_time_factor"], "plant": log.metadata["plant"]}
     out["improvement_pct"] = improvement_pct(out["l1"], out["extended_l1"])
     out["improvement_pct_as_measured"] = improvement_pct(out["l1"]["as_measured"], out["extended_l1"]["as_measured"])
     out["rotor_inertia"] = book_p["rotor_inertia"]
