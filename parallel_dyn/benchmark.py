@@ -63,6 +63,7 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
 
     return {"robot": name, "nq": r.nq, "nv": r.nv, "nc": r.nc, "aba_us": _median_us(lambda: pin.aba(r.model, rd.data, q, v, tau_full), repeat),
             "bare_cpp_us": _bare_cpp_us(r, rd, q, v, dt),
+            "reduced_cpp_us": _bare_cpp_us(r, rd, q, v, dt, plant="reduced"),
             "lcaba_us": _median_us(lcaba, repeat),
             "integrate_us": _median_us(lambda: pin.integrate(r.model, q, v * dt), repeat),
             "closure_solve_us": _median_us(solve, repeat // 4 or 1),
@@ -72,11 +73,12 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
             "rnea_us": _median_us(lambda: pin.rnea(r.model, rd.data, q, v, a), repeat)}
 
 
-def _bare_cpp_us(r, rd, q, v, dt, repeat=2000):
-    """constraintDynamics + integrate called from C++ (parallel_dyn.native) [us], None without it:
-    the floor of one step, free of Python's per-call cost (rd's forward-dynamics settings)."""
+def _bare_cpp_us(r, rd, q, v, dt, repeat=2000, plant="closed-chain"):
+    """One plant step called from C++ (parallel_dyn.native) [us], None without it: constraintDynamics +
+    integrate (rd's forward-dynamics settings), or with plant='reduced' the reduced-coordinate step (None
+    on a robot that does not fit it); the floor of one step, free of Python's per-call cost."""
     from .simulation import bare_step_seconds
-    times = [bare_step_seconds(r, q, v, dt, rd.fd_settings, repeat) for _ in range(5)]
+    times = [bare_step_seconds(r, q, v, dt, rd.fd_settings, repeat, plant) for _ in range(5)]
     return None if times[0] is None else 1e6 * min(times)
 
 
@@ -136,13 +138,19 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
                 from .mjcf import mujoco_step_us
                 row["mujoco_step_us"] = mujoco_step_us(n)
                 # like for like: mj_step(m, d, nstep) runs its steps in C, so ours is the step called
-                # from C++ when the compiled module is there (the Python call adds ~1-5 us a step)
-                ours = row["bare_cpp_us"] if row["bare_cpp_us"] is not None else row["fd_step_us"]
+                # from C++ when the compiled module is there (the Python call adds ~1-5 us a step), of
+                # the plant that `plant='auto'` runs (the reduced one where the robot fits it)
+                cpp = row["reduced_cpp_us"] if row["reduced_cpp_us"] is not None else row["bare_cpp_us"]
+                ours = cpp if cpp is not None else row["fd_step_us"]
                 row["ours_over_mujoco"] = ours / row["mujoco_step_us"]
-                row["ours_over_mujoco_from"] = "C++" if row["bare_cpp_us"] is not None else "Python"
+                row["ours_over_mujoco_from"] = ("Python" if cpp is None else
+                                                "C++, reduced plant" if row["reduced_cpp_us"] is not None else "C++")
+                row["closed_chain_over_mujoco"] = (None if row["bare_cpp_us"] is None else
+                                                   row["bare_cpp_us"] / row["mujoco_step_us"])
                 row["fd_step_over_mujoco"] = row["fd_step_us"] / row["mujoco_step_us"]
             except ImportError:
                 row["mujoco_step_us"] = row["ours_over_mujoco"] = row["fd_step_over_mujoco"] = None
+                row["closed_chain_over_mujoco"] = None
         rows.append(row)
     options = SimpleNamespace(study_scaling=scaling_runs)
     extra = {}
@@ -158,13 +166,15 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     cols = [("nc", "nc", "d"), ("rnea_us", "rnea", ".1f"), ("aba_us", "aba", ".1f"),
             ("constraintDynamics_us", "constrDyn", ".1f"), ("lcaba_us", "lcaba", ".1f"),
             ("closure_solve_us", "closure", ".0f"), ("inverse_dynamics_us", "ID", ".0f"),
-            ("bare_cpp_us", "bare C++", ".1f"), ("full_step_us_python", "step (py)", ".1f"),
+            ("bare_cpp_us", "bare C++", ".1f"), ("reduced_cpp_us", "reduced", ".1f"),
+            ("full_step_us_python", "step (py)", ".1f"),
             ("full_step_us", "full step", ".1f"), ("ratio", "full/bare", ".2f"), ("ratio_cpp", "/bare C++", ".2f"),
             ("mujoco_step_us", "mj_step", ".1f"), ("ours_over_mujoco", "step/mj", ".2f")]
     print(f"{'robot':<18}" + "".join(f"{h:>11}" for _, h, _ in cols))
     print("(median us; full step = PD + dynamics + integration + log, compiled loop; step (py) = the same with "
-          "engine='python'; bare = constraintDynamics + integrate called from Python, bare C++ = from C++; "
-          "step/mj = bare C++ (else the Python call) over mj_step)")
+          "engine='python'; bare = constraintDynamics + integrate called from Python, bare C++ = from C++, "
+          "reduced = the reduced-coordinate plant's step from C++ where the robot fits it; "
+          "step/mj = reduced, else bare C++ (else the Python call), over mj_step)")
     for row in sorted(rows, key=lambda r: r["nc"]):  # by number of closure rows: how cost grows with closures
         cells = "".join(f"{'-':>11}" if row.get(k) is None else f"{row[k]:>11{f}}" for k, _, f in cols)
         print(f"{row['robot']:<18}{cells}")

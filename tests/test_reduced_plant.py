@@ -2,6 +2,7 @@
 against the closed-chain one: the same accelerations as pin.constraintDynamics at consistent states
 (independently checked: closure residual, velocity drift, task reading), the same runs to within the
 integration scheme, refusals that name what does not fit."""
+import re
 from types import SimpleNamespace
 
 import numpy as np
@@ -39,27 +40,38 @@ def plant_handle(robot, settings=EXACT, options=None, payload=None):
 
 def random_states(robot, h, L, q0, n, rng):
     """n consistent tree states (q, v) of random platform motions around home, each checked on its own:
-    closure residual and velocity drift J_c v at round-off, and the task frame where x puts it."""
+    closure residual and velocity drift J_c v at round-off, and the platform where the reduced state puts it."""
     rd = robot.create_data()
-    x0 = np.r_[q0[L.ff_iq:L.ff_iq + 3], q0[L.part_iq]]
-    span = np.r_[0.08, 0.08, 0.05, [0.01] * len(L.part_iq)]
+    ff = robot.model.joints[L.ff_joint]
     out = []
     for _ in range(n):
-        x = x0 + rng.uniform(-1, 1, L.n_x) * span
-        xd = rng.normal(0, 1.0, L.n_x)
+        if L.kind == "translating":
+            x0 = np.r_[q0[L.ff_iq:L.ff_iq + 3], q0[L.part_iq]]
+            x = x0 + rng.uniform(-1, 1, L.n_x) * np.r_[0.08, 0.08, 0.05, [0.01] * len(L.part_iq)]
+            nu = rng.normal(0, 1.0, L.n_x)
+            M = pin.SE3(pin.Quaternion(*q0[L.ff_iq + 3:L.ff_iq + 7][[3, 0, 1, 2]]).toRotationMatrix(), x[:3])
+        else:  # the platform pose: position and a rotation of up to 0.15 rad about a random axis
+            M0 = pin.XYZQUATToSE3(q0[L.ff_iq:L.ff_iq + 7])
+            M = pin.SE3(pin.exp3(rng.uniform(-0.15, 0.15, 3)) @ M0.rotation, M0.translation + rng.uniform(-0.05, 0.05, 3))
+            x = pin.SE3ToXYZQUAT(M)
+            nu = rng.normal(0, 0.5, 6)
         q, v = np.zeros(robot.nq), np.zeros(robot.nv)
-        h.tree_state(x, xd, q0, q, v)
+        h.tree_state(x, nu, q0, q, v)
         r, J = closure.residual_and_jacobian(robot, rd, q)
         assert np.abs(r).max() < 1e-12 and np.abs(J @ v).max() < 1e-10
-        pin.framesForwardKinematics(robot.model, rd.data, q)
-        np.testing.assert_allclose(rd.data.oMf[robot.task_frame_id].translation, x[:3], atol=1e-15)
+        pin.forwardKinematics(robot.model, rd.data, q)
+        oM = rd.data.oMi[L.ff_joint]
+        np.testing.assert_allclose(oM.translation, M.translation, atol=1e-14)
+        np.testing.assert_allclose(oM.rotation, M.rotation, atol=1e-14)
         out.append((q, v))
+    assert ff.nq == 7
     return out
 
 
-@pytest.mark.parametrize("name, n", [("veloce", 1000), ("delta", 300)])
+@pytest.mark.parametrize("name, n", [("veloce", 1000), ("delta", 300), ("gough_stewart", 1000),
+                                     ("wide_open_gs_compare", 300), ("wide_open", 300)])
 def test_accelerations_equal_constraint_dynamics(name, n):
-    """Tree accelerations W xdd + W_dot xd at random consistent states and random actuator efforts, with
+    """Tree accelerations W nu_dot + W_dot nu at random consistent states and random actuator efforts, with
     friction on every joint and a payload on the platform, against pin.constraintDynamics on the same
     Model (no Baumgarte term): equal to 1e-9 relative (the issue's bound; measured about 1e-14)."""
     robot = load(name)
@@ -135,7 +147,7 @@ def run(robot, plant, duration=0.15, **opts):
     return S.simulate(robot, c, ref, o, q0=q0, v0=np.zeros(robot.nv))
 
 
-@pytest.mark.parametrize("name", ["veloce", "delta"])
+@pytest.mark.parametrize("name", ["veloce", "delta", "gough_stewart"])
 def test_run_matches_the_closed_chain_plant_and_keeps_the_closures(name):
     """A PD run with friction and a payload mid-run on both plants: the reduced one holds its closures at
     round-off (the closed chain's drift is Baumgarte-damped, 1e-7 m), and the actuated and task motions
@@ -148,9 +160,9 @@ def test_run_matches_the_closed_chain_plant_and_keeps_the_closures(name):
     assert red.metadata["engine"] == "native-loop"
     res = red["closure_residual"][np.isfinite(red["closure_residual"])]
     assert res.max() < 1e-12
-    span = np.abs(cc["qa"] - cc["qa"][0]).max()
-    assert np.abs(red["qa"] - cc["qa"]).max() < 2e-3 * span
-    assert np.abs(red["x"][:, :3] - cc["x"][:, :3]).max() < 1e-5  # m
+    for k in ("qa", "x"):  # differences of order h: 1e-4 of the motion here, against 1 if either were wrong
+        span = np.abs(cc[k] - cc[k][0]).max()
+        assert np.abs(red[k] - cc[k]).max() < 2e-3 * span, k
 
 
 def test_set_state_is_where_the_next_period_starts():
@@ -172,16 +184,18 @@ def test_set_state_is_where_the_next_period_starts():
 
 
 @pytest.mark.parametrize("name, words", [
-    ("fourbar", "free-flyer"),
-    ("gough_stewart", "is not on a U joint"),
-    ("wide_open", "does not apply"),
+    ("fourbar", "not a Delta-type chain: it needs one free-flyer joint on the world"),
+    ("centaurob", "not a U-P-S platform: it needs one free-flyer joint on the world (the platform), found 3"),
+    ("isotropic_2r2t", "not a U-P-S platform: it needs one free-flyer joint on the world (the platform), found 0"),
+    ("hexapod_panda", "are not the platform or legs"),
 ])
 def test_robots_that_do_not_fit_are_refused_with_the_reason(name, words):
+    """Each family's reason, in one line naming the robot."""
     robot = load(name)
     q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
-    with pytest.raises(reduced.ReducedPlantUnavailable, match=words) as e:
+    with pytest.raises(reduced.ReducedPlantUnavailable, match=re.escape(words)) as e:
         reduced.layout(robot, q0)
-    assert name in str(e.value)
+    assert str(e.value).startswith(f"{name}: the reduced plant does not apply: not a Delta-type chain")
     log = run(robot, "auto", duration=0.002)  # auto: the closed chain, and why
     assert log.metadata["plant"] == "closed-chain" and words in log.metadata["plant_reason"]
     with pytest.raises(InputError, match="does not apply"):

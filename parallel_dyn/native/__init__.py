@@ -55,8 +55,8 @@ import pinocchio as pin
 from ..errors import NativeBuildError
 
 SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp",
-                                                  "translating_plant.cpp")]
-HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp")]
+                                                  "translating_plant.cpp", "ups_plant.cpp")]
+HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"
 TARGET = "pinocchio::pinocchio_default"  # the CMake target of the library the module links
@@ -160,25 +160,45 @@ def compile_command(cxx: str, out: Path) -> list[str]:
             f"-Wl,-rpath,{p / 'lib'}"]
 
 
-def _compile(cmd: list[str], tmp: Path) -> str:
+def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None) -> str:
     """Run `compile_command`'s `cmd` as one compile per source, as many at once as there are cores (each
     takes about a minute and up to 3 GB), then the link; returns the compilers' warnings. Raises
-    NativeBuildError with the failing compiler's output."""
+    NativeBuildError with the failing compiler's output. objects_dir: where each source's object is kept,
+    named by a hash of the source, the headers and the flags, so that a rebuild after editing one source
+    compiles that one only (an object appears there atomically, once complete)."""
     from concurrent.futures import ThreadPoolExecutor
     sources = [str(p) for p in SOURCES]
     i = cmd.index(sources[0])
     flags, link = cmd[:i], cmd[i + len(sources):]  # link: -o OUT, the libraries, the rpath
-    objects = [str(tmp / f"{Path(src).stem}.o") for src in sources]
+    headers = b"".join(p.read_bytes() for p in HEADERS)
+
+    def object_for(src):
+        if objects_dir is None:
+            return tmp / f"{Path(src).stem}.o"
+        h = hashlib.sha256(Path(src).read_bytes() + headers + " ".join(flags).encode()).hexdigest()[:20]
+        return objects_dir / f"{Path(src).stem}-{h}.o"
+
+    objects = [object_for(src) for src in sources]
+    todo = [(src, obj) for src, obj in zip(sources, objects) if not obj.exists()]
 
     def run(c):
         return subprocess.run(c, capture_output=True, text=True)
 
-    with ThreadPoolExecutor(max_workers=max(1, min(len(sources), os.cpu_count() or 1))) as pool:
-        runs = list(pool.map(run, [[*flags, "-c", src, "-o", obj] for src, obj in zip(sources, objects)]))
+    def compile_one(item):
+        src, obj = item
+        part = tmp / f"{Path(src).stem}.o.part"
+        r = run([*flags, "-c", src, "-o", str(part)])
+        if r.returncode == 0 and obj != part:
+            obj.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(part, obj)
+        return r
+
+    with ThreadPoolExecutor(max_workers=max(1, min(len(todo) or 1, os.cpu_count() or 1))) as pool:
+        runs = list(pool.map(compile_one, todo))
     for r in runs:
         if r.returncode != 0:
             raise NativeBuildError(f"parallel_dyn.native: compiling {SOURCE_DIR} failed:\n{r.stderr[-4000:]}")
-    linked = run([*flags, *objects, *link])
+    linked = run([*flags, *map(str, objects), *link])
     if linked.returncode != 0:
         raise NativeBuildError(f"parallel_dyn.native: linking {SOURCE_DIR} failed:\n{linked.stderr[-4000:]}")
     return "".join(r.stderr for r in runs + [linked])
@@ -231,7 +251,7 @@ def build(verbose: bool = False) -> Path:
                   file=sys.stderr)
         with tempfile.TemporaryDirectory(dir=d) as tmp:
             out = Path(tmp) / target.name
-            warnings = _compile(compile_command(cxx, out), Path(tmp))
+            warnings = _compile(compile_command(cxx, out), Path(tmp), d / "objects")
             if warnings.strip():  # kept beside the module, shown when asked
                 target.with_suffix(".log").write_text(warnings)
                 if verbose:

@@ -7,6 +7,7 @@ void export_plant_stepper();
 void export_laws();
 void export_hexapod_ctc();
 void export_translating_plant();
+void export_ups_plant();
 }  // namespace parallel_dyn
 
 BOOST_PYTHON_MODULE(_native) {
@@ -14,4 +15,5 @@ BOOST_PYTHON_MODULE(_native) {
   parallel_dyn::export_laws();
   parallel_dyn::export_hexapod_ctc();
   parallel_dyn::export_translating_plant();
+  parallel_dyn::export_ups_plant();
 }

@@ -9,62 +9,20 @@
 // angles come from the bar's direction in its elbow frame. Velocities and the drift a0 = W_dot xd come
 // from each bar's 3 x 3 tip Jacobian J (arm, u1, u2): J [qd; u1d; u2d] = Td, J [qdd; ...] = Tdd - gamma,
 // gamma the tip's acceleration at zero joint accelerations. With the tree velocity v = W(x) xd and
-// a = W xdd + a0, the closure forces drop out of W^T (M a + b - tau) = 0: A xdd = W^T tau - W^T (M a0 + b),
-// A = W^T M W. Both sides are summed body by body (Kane's form; M, b are never formed): with each
-// body's partial velocities Jw (angular) and Jv (its centre of mass), 3 x nx, and its accelerations
-// alpha0, a_c0 at xdd = 0,
-//     A = sum_b m Jv^T Jv + Jw^T I Jw,   W^T (M a0 + b) = sum_b Jv^T m (a_c0 - g) + Jw^T (I alpha0 + w x I w),
-// the bodies' inertias read from the caller's Model every step (a payload edited into it is seen), g its
-// gravity. Integrated by semi-implicit Euler on (x, xd) like the closed-chain plant (xd+ = xd + h xdd,
-// x+ = x + h xd+). The same quantities as Pinocchio's crba and rnea on the tree, in fewer operations.
+// a = W xdd + a0 the reduced equations are reduced_plant.hpp's (Kane's form), X = x and nu = xd, integrated
+// by semi-implicit Euler (xd+ = xd + h xdd, x+ = x + h xd+).
 // parallel_dyn/simulation/reduced.py reads the layout off a model and checks it; tests compare the tree
 // accelerations with constraintDynamics.
 
-#include "buffers.hpp"  // first: it includes Python.h
+#include "reduced_plant.hpp"  // first: it includes Python.h
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <stdexcept>
-#include <string>
-#include <utility>
-#include <vector>
-
-#include <Eigen/Dense>
-
-#include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
-
-#include "stepper.hpp"
 
 namespace parallel_dyn {
 namespace {
 
-using Model = pinocchio::Model;
-using Data = pinocchio::Data;
-using Vector = Eigen::VectorXd;
-using Matrix = Eigen::MatrixXd;
-using V3 = Eigen::Vector3d;
-using M3 = Eigen::Matrix3d;
-constexpr int MAX_X = 8;  // reduced coordinates at most (3 + prismatic parts): fixed-size partials
-using Partial = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, MAX_X>;  // d(velocity)/d(xd), 3 x nx
-
-std::vector<int> ints(const bp::object& l) {
-  std::vector<int> out;
-  for (long k = 0; k < bp::len(l); ++k) out.push_back(bp::extract<int>(l[k]));
-  return out;
-}
-
-M3 rows3(const double* p) {
-  M3 R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = p[3 * r + c];
-  return R;
-}
-
-// The angle nearest `near` among the values `a` + 2 pi k.
-double unwrap(double a, double near) { return a + 2 * M_PI * std::round((near - a) / (2 * M_PI)); }
+using namespace reduced;
 
 struct Arm {
   int joint, iq, iv;
@@ -85,28 +43,21 @@ struct Bar {
   M3 Rc, Rb;            // orientations of the cross (after u1) and of the bar (after u2)
 };
 
-class TranslatingPlant : public Stepper {
+class TranslatingPlant : public ReducedPlant {
  public:
-  // layout: a dict of the indices and geometry (simulation/reduced.py Layout): ff_iq, ff_iv; part_iq,
-  // part_iv, part_axis (3 each); arm_iq, arm_iv, arm_geo (15 each); bar_arm, bar_iq, bar_iv, bar_part,
-  // bar_geo (16 each).
+  // layout: a dict of the indices and geometry (simulation/reduced.py TranslatingLayout): ff_joint, ff_iq,
+  // ff_iv; part_joint, part_iq, part_iv, part_axis (3 each), part_geo (12 each); arm_joint, arm_iq, arm_iv,
+  // arm_geo (15 each); bar_joint, bar_arm, bar_iq, bar_iv, bar_part, bar_geo (16 each).
   TranslatingPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                    bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::dict layout)
-      : model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), q_(q, m_.nq, "q", true),
-        v_(v, m_.nv, "v", true), efforts_(actuated_v, m_.nv),
-        tau_applied_(tau_applied, efforts_.n_act(), "tau_applied", true),
-        frame_pose_(frame_pose, 12, "frame_pose", true), hstep_(h), substeps_(substeps), frame_id_(frame_id),
-        v_max_(v_max), ff_iq_(bp::extract<int>(layout["ff_iq"])), ff_iv_(bp::extract<int>(layout["ff_iv"])),
+      : ReducedPlant(model, q, v, tau_applied, frame_pose, actuated_v, h, substeps, frame_id, v_max,
+                     3 + bp::len(layout["part_iq"]), 3 + bp::len(layout["part_iq"]), "outside the arms' reach"),
+        ff_iq_(bp::extract<int>(layout["ff_iq"])), ff_iv_(bp::extract<int>(layout["ff_iv"])),
         part_iq_(ints(layout["part_iq"])), part_iv_(ints(layout["part_iv"])) {
     const int ff_iq = ff_iq_, ff_iv = ff_iv_;
-    if (substeps < 1 || !(h > 0)) throw std::invalid_argument("TranslatingPlant: substeps >= 1 and h > 0");
-    if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
-      throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
     if (ff_iq < 0 || ff_iq + 7 > m_.nq || ff_iv < 0 || ff_iv + 6 > m_.nv)
       throw std::invalid_argument("TranslatingPlant: free-flyer index out of range");
     const Eigen::Index n_part = static_cast<Eigen::Index>(part_iq_.size());
-    nx_ = 3 + n_part;
-    if (nx_ > MAX_X) throw std::invalid_argument("TranslatingPlant: at most " + std::to_string(MAX_X - 3) + " prismatic parts");
     ff_joint_ = bp::extract<int>(layout["ff_joint"]);
     part_joint_ = ints(layout["part_joint"]);
     {
@@ -173,117 +124,13 @@ class TranslatingPlant : public Stepper {
     R_parts_.push_back(R_p_);  // body orientations of the parts: the free flyer, then the prismatic ones
     for (size_t j = 0; j < part_R_.size(); ++j) R_parts_.push_back(R_p_ * part_R_[j]);
     frame_joint_ = static_cast<int>(m_.frames[frame_id].parentJoint);
-    W_.setZero(m_.nv, nx_);
-    A_.setZero(nx_, nx_);
-    rhs_.setZero(nx_);
-    ldlt_ = Eigen::LDLT<Matrix>(nx_);
-    a0_.setZero(m_.nv);
-    qt_ = qm;
-    x_.resize(nx_);
-    xd_.resize(nx_);
-    xdd_.setZero(nx_);
-    from_tree(qm.data(), v_.map().data(), x_, xd_);
+    from_tree(qm.data(), v_.map().data(), X_, nu_);
   }
 
-  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
-  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
-    efforts_.set_friction(viscous, coulomb, v_smooth);
-  }
 
-  bool step(bp::object tau_a, bool record) {
-    Input tau_in(tau_a, efforts_.n_act(), "tau_a");
-    return advance((*tau_in).data(), record);
-  }
-
-  // One control period from the state in the q, v arrays (the caller may have set it; the platform's
-  // orientation stays the one held).
-  bool advance(const double* tau_a, bool record) override {
-    efforts_.hold(tau_a, tau_applied_.map());
-    Map q = q_.map(), v = v_.map();
-    if (!(fresh_ && q == q_out_ && v == v_out_)) {  // a state set from outside: start from it
-      start_from(q.data());
-      from_tree(q.data(), v.data(), x_, xd_);
-      fresh_ = false;
-    }
-    bool ok = true;
-    for (int s = 0; s < substeps_ && ok; ++s) {
-      ok = acceleration(x_, xd_, xdd_, s == 0 && fresh_);
-      if (ok && record && s == 0) {
-        const pinocchio::SE3 M = frame_placement(x_);
-        Map pose = frame_pose_.map();
-        pose.head<3>() = M.translation();
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) pose[3 + 3 * r + c] = M.rotation()(r, c);
-      }
-      xd_ += hstep_ * xdd_;
-      x_ += hstep_ * xd_;
-    }
-    if (ok) ok = motion(x_, xd_);  // also the next period's first motion (fresh_)
-    fresh_ = ok;
-    if (!ok) {  // outside the arms' reach, or a non-finite state: the caller reports the divergence
-      v.setConstant(std::nan(""));
-      return false;
-    }
-    q = q_out_ = qt_;
-    v = v_out_ = vt_;
-    const double vv = v.squaredNorm();
-    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
-  }
-
-  // The tree acceleration a (nv) at the platform motion of the tree state (q, v) under actuator efforts
-  // tau_a (saturated, friction included; they stay held), for the tests. Raises outside the reach.
-  void tree_acceleration(bp::object q_in, bp::object v_in, bp::object tau_in, bp::object a_out) {
-    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, efforts_.n_act(), "tau_a");
-    Buffer a(a_out, m_.nv, "a", true);
-    Vector x(nx_), xd(nx_), xdd(nx_);
-    fresh_ = false;
-    start_from((*q).data());
-    from_tree((*q).data(), (*v).data(), x, xd);
-    efforts_.hold((*tau).data(), tau_applied_.map());
-    if (!acceleration(x, xd, xdd)) throw std::runtime_error("the platform position is outside the arms' reach");
-    a.map() = W_ * xdd + a0_;
-  }
-
-  // The tree state (q, v) of the platform motion (x, xd), the branches taken from the arms' and bars'
-  // angles in q_near (for the tests). Raises outside the reach.
-  void tree_state(bp::object x_in, bp::object xd_in, bp::object q_near, bp::object q_out, bp::object v_out) {
-    Input x(x_in, nx_, "x"), xd(xd_in, nx_, "xd"), qn(q_near, m_.nq, "q_near");
-    Buffer q(q_out, m_.nq, "q", true), v(v_out, m_.nv, "v", true);
-    fresh_ = false;
-    start_from((*qn).data());
-    if (!motion(*x, *xd)) throw std::runtime_error("the platform position is outside the arms' reach");
-    q.map() = qt_;
-    v.map() = vt_;
-  }
-
-  // Mean wall time [s] of one integration step (kinematics, the bodies' sums, the reduced solve, Euler) called
-  // from C++ at the current state with zero efforts: the plant's floor, as PlantStepper's.
-  double bare_step_seconds(int repeat) {
-    Vector x = x_, xd = xd_, xdd(nx_);
-    fresh_ = false;
-    tau_applied_.map().setZero();
-    efforts_.hold(tau_applied_.map().data(), tau_applied_.map());
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < repeat; ++i) {
-      acceleration(x, xd, xdd);
-      x = x_ + hstep_ * (xd_ + hstep_ * xdd);  // from the same state each time
-    }
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeat;
-    if (!x.allFinite()) throw std::runtime_error("bare_step_seconds: a non-finite step");
-    return t;
-  }
-
-  Eigen::Index nq() const override { return m_.nq; }
-  Eigen::Index nv() const override { return m_.nv; }
-  Eigen::Index n_act() const override { return efforts_.n_act(); }
-  Map q() override { return q_.map(); }
-  Map v() override { return v_.map(); }
-  Map tau_applied() override { return tau_applied_.map(); }
-  Map frame_pose() override { return frame_pose_.map(); }
-
- private:
+ protected:
   // The branches to stay on: the arms' and bars' angles of q.
-  void start_from(const double* q) {
+  void start_from(const double* q) override {
     for (auto& a : arms_) a.q = q[a.iq];
     for (auto& b : bars_) {
       b.u1 = q[b.iq];
@@ -292,7 +139,7 @@ class TranslatingPlant : public Stepper {
   }
 
   // x, xd of a tree state: the free flyer's position and world velocity, the prismatic coordinates.
-  void from_tree(const double* q, const double* v, Vector& x, Vector& xd) const {
+  void from_tree(const double* q, const double* v, Vector& x, Vector& xd) const override {
     const Eigen::Map<const V3> p(q + ff_iq_), vl(v + ff_iv_);
     x.head<3>() = p;
     xd.head<3>() = R_p_ * vl;  // the free flyer's linear velocity is in its own frame
@@ -302,8 +149,7 @@ class TranslatingPlant : public Stepper {
     }
   }
 
-  // qt_, vt_ = W xd, W_ and a0_ at (x, xd); false outside the reach (or a non-finite x).
-  bool motion(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& xd) {
+  bool motion(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& xd) override {
     const V3 p = x.head<3>();
     qt_.segment<3>(ff_iq_) = p;
     qt_.segment<4>(ff_iq_ + 3) = quat_;
@@ -380,49 +226,8 @@ class TranslatingPlant : public Stepper {
     return qt_.allFinite() && vt_.allFinite();
   }
 
-  // xdd at (x, xd) under the held efforts (friction included); qt_, vt_, W_, a0_ as computed.
-  // The task frame's placement at x (world): closed form on a platform part, else by forward kinematics.
-  pinocchio::SE3 frame_placement(const Vector& x) {
-    const pinocchio::SE3& fM = m_.frames[frame_id_].placement;
-    if (frame_joint_ == ff_joint_) return pinocchio::SE3(R_p_, x.head<3>()) * fM;
-    for (size_t j = 0; j < part_joint_.size(); ++j)
-      if (frame_joint_ == part_joint_[j]) return pinocchio::SE3(R_parts_[j + 1], part_origin(x, j)) * fM;
-    pinocchio::forwardKinematics(m_, d_, qt_);
-    return pinocchio::updateFramePlacement(m_, d_, frame_id_);
-  }
-
-  // The origin (world) of prismatic part j's joint frame at x.
-  V3 part_origin(const Vector& x, size_t j) const {
-    return x.head<3>() + R_p_ * part_t_[j] + part_axis_[j] * x[3 + j];
-  }
-
-  void check_joint(int j) const {
-    if (j < 1 || j >= static_cast<int>(m_.njoints)) throw std::invalid_argument("TranslatingPlant: joint id out of range");
-  }
-
-  // One body's share of A and of W^T (M a0 + b): inertia I (its joint frame), orientation R and origin
-  // velocity partials Jo (3 x nx) with origin acceleration ao0 at xdd = 0, angular velocity w, its partials
-  // Jw and angular acceleration alpha0 at xdd = 0 (all world).
-  void add_body(const pinocchio::Inertia& I, const M3& R, const Partial& Jo, const V3& ao0, const V3& w,
-                const Partial& Jw, const V3& alpha0, const V3& g) {
-    const double m = I.mass();
-    const M3 Ic = R * I.inertia().matrix() * R.transpose();
-    const V3 r = R * I.lever();  // origin to centre of mass
-    Partial Jv = Jo;
-    for (Eigen::Index c = 0; c < nx_; ++c) Jv.col(c) -= r.cross(Jw.col(c));  // v_c = v_o + w x r
-    const V3 ac0 = ao0 + alpha0.cross(r) + w.cross(w.cross(r));
-    A_.noalias() += m * Jv.transpose() * Jv + Jw.transpose() * Ic * Jw;
-    rhs_.noalias() -= Jv.transpose() * (m * (ac0 - g)) + Jw.transpose() * (Ic * alpha0 + w.cross(Ic * w));
-  }
-
-  // fresh: the motion of (x, xd) is the one computed last (qt_, vt_, W_, a0_, the bodies' orientations).
-  bool acceleration(const Vector& x, const Vector& xd, Vector& xdd, bool fresh = false) {
-    if (!fresh && !motion(x, xd)) return false;
-    efforts_.at(vt_, tau_);
-    const V3 g = m_.gravity.linear();
-    A_.setZero();
-    rhs_.noalias() = W_.transpose() * tau_;
-    const Partial none = Partial::Zero(3, nx_);
+  void add_bodies(const V3& g) override {
+    const Partial none = Partial::Zero(3, n_nu_);
     const V3 zero = V3::Zero();
     Partial Jo = none;  // the parts translate: their origins move with xd, no angular velocity
     Jo.leftCols<3>().setIdentity();
@@ -449,20 +254,26 @@ class TranslatingPlant : public Stepper {
       alpha0 += b.ax2 * a0_[b.iv + 1] + (w0 + w1).cross(w2);
       add_body(m_.inertias[b.joint + 1], b.Rb, JE, aE0, w0 + w1 + w2, Jw, alpha0, g);
     }
-    ldlt_.compute(A_);
-    xdd = ldlt_.solve(rhs_);
-    return xdd.allFinite();
   }
 
-  bp::object model_obj_;  // keeps the Model alive
-  const Model& m_;
-  Data d_;
-  Buffer q_, v_;
-  JointEfforts efforts_;
-  Buffer tau_applied_, frame_pose_;
-  double hstep_;
-  int substeps_, frame_id_;
-  double v_max_;
+  void integrate(Vector& x, const Vector& xd, double h) const override { x += h * xd; }
+
+  // The task frame's placement at x (world): closed form on a platform part, else by forward kinematics.
+  pinocchio::SE3 frame_placement(const Vector& x) override {
+    const pinocchio::SE3& fM = m_.frames[frame_id_].placement;
+    if (frame_joint_ == ff_joint_) return pinocchio::SE3(R_p_, x.head<3>()) * fM;
+    for (size_t j = 0; j < part_joint_.size(); ++j)
+      if (frame_joint_ == part_joint_[j]) return pinocchio::SE3(R_parts_[j + 1], part_origin(x, j)) * fM;
+    pinocchio::forwardKinematics(m_, d_, qt_);
+    return pinocchio::updateFramePlacement(m_, d_, frame_id_);
+  }
+
+  // The origin (world) of prismatic part j's joint frame at x.
+  V3 part_origin(const Vector& x, size_t j) const {
+    return x.head<3>() + R_p_ * part_t_[j] + part_axis_[j] * x[3 + j];
+  }
+
+ private:
   int ff_iq_, ff_iv_;
   std::vector<int> part_iq_, part_iv_;
   int ff_joint_ = 0, frame_joint_ = 0;
@@ -472,15 +283,8 @@ class TranslatingPlant : public Stepper {
   std::vector<Arm> arms_;
   std::vector<Bar> bars_;
   std::vector<int> leading_;
-  Eigen::Index nx_;
   Eigen::Vector4d quat_;
   M3 R_p_;
-  Vector x_, xd_, xdd_, qt_, vt_, a0_, tau_;
-  Vector q_out_, v_out_;  // the state last written to q, v
-  Vector rhs_;
-  Eigen::LDLT<Matrix> ldlt_;
-  bool fresh_ = false;    // qt_, vt_, W_, a0_ are the motion of (x_, xd_)
-  Matrix W_, A_;
 };
 
 }  // namespace

@@ -198,15 +198,21 @@ class CompiledPlantStep:
 
 
 def bare_step_seconds(robot, q, v, h: float, settings: ForwardDynamicsSettings | None = None,
-                      repeat: int = 2000) -> float | None:
-    """`CompiledPlantStep.bare_step_seconds` for `robot` at (q, v) with step h [s] (on copies of q, v;
-    constrained-dynamics `settings`, default ForwardDynamicsSettings()); None when the compiled code is
-    unavailable."""
+                      repeat: int = 2000, plant: str = "closed-chain") -> float | None:
+    """`CompiledPlantStep.bare_step_seconds` for `robot` at the consistent state (q, v) with step h [s]
+    (on copies of q, v; constrained-dynamics `settings`, default ForwardDynamicsSettings()) of the
+    plant 'closed-chain' (constraintDynamics + integrate) or 'reduced'; None when the compiled code is
+    unavailable or the robot does not fit the reduced plant."""
+    from .reduced import ReducedPlantUnavailable, layout
     mod = native.load()
     if mod is None:
         return None
-    plant = Plant(robot, settings or ForwardDynamicsSettings())
-    step = CompiledPlantStep(mod, plant, SimulationOptions(), np.array(q, float), np.array(v, float), h, None)
+    try:
+        lay = None if plant == "closed-chain" else layout(robot, q)
+    except ReducedPlantUnavailable:
+        return None
+    p = Plant(robot, settings or ForwardDynamicsSettings())
+    step = CompiledPlantStep(mod, p, SimulationOptions(), np.array(q, float), np.array(v, float), h, None, lay)
     return step.bare_step_seconds(repeat)
 
 

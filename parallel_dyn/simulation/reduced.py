@@ -1,17 +1,22 @@
-"""The reduced-coordinate plant of a Delta-type closed chain (parallel_dyn/native/translating_plant.cpp).
+"""Reduced-coordinate plants of two families of closed chains (parallel_dyn/native/reduced_plant.hpp):
 
-A robot fits when its tree is: one free-flyer part on the world (the platform), optional prismatic parts
-on it, and revolute arms on the world, each carrying bars on U joints (RY then RX, through the elbow,
-the RX joint with no offset), every bar closed by a spherical closure at a point of its -z axis on a
-platform part, and nothing else; and when its closures hold the platform's orientation (the closed
-chain's velocities have no platform rotation). Parallelogram forearms are such bars.
+- Delta type (`TranslatingLayout`, translating_plant.cpp): one free-flyer part on the world (the
+  platform), optional prismatic parts on it, and revolute arms on the world, each carrying bars on U
+  joints (RY then RX, through the elbow, the RX joint with no offset), every bar closed by a spherical
+  closure at a point of its -z axis on a platform part; the closures must hold the platform's
+  orientation (the closed chain's velocities have no platform rotation). Parallelogram forearms are
+  such bars. State: the platform position and the prismatic coordinates.
+- U-P-S platform (`UpsLayout`, ups_plant.cpp; Gough-Stewart type): one free flyer on the world (the
+  platform) and legs of a revolute joint on the world, a second revolute joint through the same point,
+  a prismatic joint with no offset, closed by a spherical closure at a point of the prismatic axis on
+  the platform. State: the platform pose and twist.
 
-On such a robot the plant's state is the platform position and the prismatic coordinates; every other
-joint follows in closed form, so the closures hold exactly (no Baumgarte term, no projection). Its
-accelerations equal constraintDynamics' at every consistent state (tests/test_reduced_plant.py: 1e-9
-over 1,000 random states); the trajectories differ by the integration scheme's order (h).
+Nothing else may be in the tree. Every other joint follows in closed form, so the closures hold exactly
+(no Baumgarte term, no projection). The accelerations equal constraintDynamics' at every consistent
+state (tests/test_reduced_plant.py: 1e-9 over 1,000 random states); the trajectories differ by the
+integration scheme's order (h).
 
-    layout(robot, q)            # -> Layout, or ReducedPlantUnavailable saying why the robot does not fit
+    layout(robot, q)            # -> a layout, or ReducedPlantUnavailable saying why the robot fits neither
     SimulationOptions(plant="reduced")   # simulate on it (engines.CompiledPlantStep with compiled_plant)
 """
 from __future__ import annotations
@@ -37,8 +42,10 @@ class ReducedPlantUnavailable(InputError):
 
 
 @dataclass
-class Layout:
-    """The reduced plant's reading of a model: indices (q, v) and geometry, as TranslatingPlant takes them."""
+class TranslatingLayout:
+    """The Delta-type reading of a model: indices (q, v) and geometry, as TranslatingPlant takes them."""
+
+    kind = "translating"
     ff_joint: int
     ff_iq: int
     ff_iv: int
@@ -64,6 +71,23 @@ class Layout:
         return 3 + len(self.part_iq)
 
 
+@dataclass
+class UpsLayout:
+    """The U-P-S platform's reading of a model, as UpsPlant takes it."""
+
+    kind = "ups"
+    ff_joint: int
+    ff_iq: int
+    ff_iv: int
+    leg_joint: list = field(default_factory=list)  # each leg's first revolute joint (the other two follow)
+    leg_iq: list = field(default_factory=list)
+    leg_iv: list = field(default_factory=list)
+    leg_geo: list = field(default_factory=list)  # B (3), R1p (9), a1 (3), R2p (9), a2 (3), R3p (9), ap (3), s
+    leg_anchor: list = field(default_factory=list)  # the closure point on the platform (platform frame, 3)
+
+    n_x = 7  # the platform pose (position, quaternion)
+
+
 def _axis(jm) -> np.ndarray:
     short = jm.shortname()
     if short.endswith("Unaligned"):
@@ -71,23 +95,53 @@ def _axis(jm) -> np.ndarray:
     return np.array(_UNIT[short[-1]])
 
 
-def layout(robot, q: np.ndarray) -> Layout:
-    """The reduced plant's layout of `robot` at the consistent configuration q (nq,) (the platform's
-    orientation there is held). ReducedPlantUnavailable names the joint or closure that does not fit."""
+def layout(robot, q: np.ndarray):
+    """The reduced plant's layout of `robot` at the consistent configuration q (nq,): a TranslatingLayout
+    or a UpsLayout. ReducedPlantUnavailable says, for each family, the joint or closure that does not fit."""
+    reasons = []
+    for read in (translating_layout, ups_layout):
+        try:
+            return read(robot, q)
+        except ReducedPlantUnavailable as e:
+            reasons.append(str(e).split(": ", 1)[1])
+    raise ReducedPlantUnavailable(f"{robot.name}: the reduced plant does not apply: " + "; ".join(reasons))
+
+
+def _reader(robot, family: str):
+    """(model, refuse(why) raising ReducedPlantUnavailable for `family`, joint kinds, the platform's
+    free-flyer joint) for a layout reader."""
     m = robot.model
-    name = robot.name
 
     def refuse(why):
-        raise ReducedPlantUnavailable(f"{name}: the reduced plant does not apply: {why}")
+        raise ReducedPlantUnavailable(f"{robot.name}: not {family}: {why}")
 
     kinds = [m.joints[i].shortname() for i in range(m.njoints)]
     ff = [i for i in range(1, m.njoints) if kinds[i] == "JointModelFreeFlyer"]
     if len(ff) != 1 or m.parents[ff[0]] != 0:
         refuse(f"it needs one free-flyer joint on the world (the platform), found {len(ff)}")
-    ff = ff[0]
+    return m, refuse, kinds, ff[0]
+
+
+def _closure_ends(robot, k, cm, platform, refuse):
+    """(leg joint, its anchor placement, platform joint, its anchor placement) of spherical closure k."""
+    m = robot.model
+    where = f"closure {k} ({m.names[cm.joint1_id]} - {m.names[cm.joint2_id]})"
+    if cm.type != pin.ContactType.CONTACT_3D:
+        refuse(f"{where} is not spherical")
+    if cm.joint2_id in platform and cm.joint1_id not in platform:
+        return where, cm.joint1_id, cm.joint1_placement, cm.joint2_id, cm.joint2_placement
+    if cm.joint1_id in platform and cm.joint2_id not in platform:
+        return where, cm.joint2_id, cm.joint2_placement, cm.joint1_id, cm.joint1_placement
+    refuse(f"{where} does not join a leg to the platform")
+
+
+def translating_layout(robot, q: np.ndarray) -> TranslatingLayout:
+    """The Delta-type layout of `robot` at the consistent configuration q (the platform's orientation there
+    is held). ReducedPlantUnavailable names the joint or closure that does not fit."""
+    m, refuse, kinds, ff = _reader(robot, "a Delta-type chain")
     quat = np.asarray(q[m.joints[ff].idx_q + 3:m.joints[ff].idx_q + 7], float)
     R_p = pin.Quaternion(quat[3], *quat[:3]).normalized().toRotationMatrix()
-    L = Layout(ff_joint=ff, ff_iq=m.joints[ff].idx_q, ff_iv=m.joints[ff].idx_v)
+    L = TranslatingLayout(ff_joint=ff, ff_iq=m.joints[ff].idx_q, ff_iv=m.joints[ff].idx_v)
     part_index = {ff: -1}
     part_frame = {ff: (np.zeros(3), np.eye(3))}  # placement relative to the free flyer (t, R)
     for i in range(1, m.njoints):
@@ -102,15 +156,7 @@ def layout(robot, q: np.ndarray) -> Layout:
             L.part_axis.extend(R_p @ M.rotation @ _axis(m.joints[i]))
     arms, covered = {}, set(part_index)
     for k, cm in enumerate(robot.rigid_constraint_models):
-        where = f"closure {k} ({m.names[cm.joint1_id]} - {m.names[cm.joint2_id]})"
-        if cm.type != pin.ContactType.CONTACT_3D:
-            refuse(f"{where} is not spherical")
-        if cm.joint2_id in part_index and cm.joint1_id not in part_index:
-            bar, tip, part, anchor = cm.joint1_id, cm.joint1_placement, cm.joint2_id, cm.joint2_placement
-        elif cm.joint1_id in part_index and cm.joint2_id not in part_index:
-            bar, tip, part, anchor = cm.joint2_id, cm.joint2_placement, cm.joint1_id, cm.joint1_placement
-        else:
-            refuse(f"{where} does not join a bar to a platform part")
+        where, bar, tip, part, anchor = _closure_ends(robot, k, cm, part_index, refuse)
         u1 = m.parents[bar]
         arm = m.parents[u1] if u1 > 0 else 0
         if kinds[bar] != "JointModelRX" or kinds[u1] != "JointModelRY" or bar != u1 + 1:
@@ -142,28 +188,68 @@ def layout(robot, q: np.ndarray) -> Layout:
     idle = [m.names[i] for i in range(1, m.njoints) if i not in covered]
     if idle:
         refuse(f"joints {idle} are not platform parts, arms or bars")
-    _check_translation(robot, q, L)
+    null = _freedoms(robot, q)
+    if null.shape[0] != L.n_x or np.abs(null[:, L.ff_iv + 3:L.ff_iv + 6]).max() > 1e-9:
+        refuse(f"at this configuration the closed chain has {null.shape[0]} freedoms (the reduced plant: {L.n_x}) "
+               f"or lets the platform rotate")
     return L
 
 
-def _check_translation(robot, q, L: Layout):
-    """The closed chain's velocities at q have no platform rotation, and as many freedoms as x."""
+def ups_layout(robot, q: np.ndarray) -> UpsLayout:
+    """The U-P-S platform layout of `robot` (q: a consistent configuration). ReducedPlantUnavailable names
+    the joint or closure that does not fit."""
+    m, refuse, kinds, ff = _reader(robot, "a U-P-S platform")
+    L = UpsLayout(ff_joint=ff, ff_iq=m.joints[ff].idx_q, ff_iv=m.joints[ff].idx_v)
+    covered = {ff}
+    for k, cm in enumerate(robot.rigid_constraint_models):
+        where, j3, tip, _, anchor = _closure_ends(robot, k, cm, {ff}, refuse)
+        j2 = m.parents[j3]
+        j1 = m.parents[j2] if j2 > 0 else 0
+        if (kinds[j3] not in _PRISMATIC or kinds[j2] not in _REVOLUTE or kinds[j1] not in _REVOLUTE
+                or m.parents[j1] != 0 or (j2, j3) != (j1 + 1, j1 + 2)):
+            refuse(f"{where}: the leg {m.names[j3]!r} is not a prismatic joint on two revolute joints on the world")
+        if np.abs(m.jointPlacements[j2].translation).max() > TOL or np.abs(m.jointPlacements[j3].translation).max() > TOL:
+            refuse(f"{where}: the leg's second revolute or prismatic joint is offset from the first joint's centre")
+        ap = _axis(m.joints[j3])
+        t = np.array(tip.translation)
+        s = float(t @ ap)
+        if np.abs(t - s * ap).max() > TOL:
+            refuse(f"{where}: the closure point {t.tolist()} is off the prismatic axis of {m.names[j3]!r}")
+        P1, P2, P3 = m.jointPlacements[j1], m.jointPlacements[j2], m.jointPlacements[j3]
+        L.leg_joint.append(j1)
+        L.leg_iq.append(m.joints[j1].idx_q)
+        L.leg_iv.append(m.joints[j1].idx_v)
+        L.leg_geo.extend([*P1.translation, *np.array(P1.rotation).ravel(), *_axis(m.joints[j1]),
+                          *np.array(P2.rotation).ravel(), *_axis(m.joints[j2]), *np.array(P3.rotation).ravel(), *ap, s])
+        L.leg_anchor.extend(np.array(anchor.translation))
+        covered |= {j1, j2, j3}
+    idle = [m.names[i] for i in range(1, m.njoints) if i not in covered]
+    if idle:
+        refuse(f"joints {idle} are not the platform or legs")
+    for k, j in enumerate(L.leg_joint):  # the closed form takes the leg's axis from its base to the platform
+        if q[m.joints[j + 2].idx_q] + L.leg_geo[40 * k + 39] <= 0:
+            refuse(f"the leg {m.names[j + 2]!r} has no positive length at this configuration")
+    null = _freedoms(robot, q)
+    if null.shape[0] != 6:
+        refuse(f"at this configuration the closed chain has {null.shape[0]} freedoms (the platform: 6)")
+    return L
+
+
+def _freedoms(robot, q) -> np.ndarray:
+    """An orthonormal basis (rows) of the closed chain's velocities at q (the closure Jacobian's null space)."""
     _, J = closure.residual_and_jacobian(robot, robot.create_data(), q)
     _, s, vt = np.linalg.svd(J)
     rank = int((s > 1e-9 * s[0]).sum())
-    null = vt[rank:]
-    if null.shape[0] != L.n_x or np.abs(null[:, L.ff_iv + 3:L.ff_iv + 6]).max() > 1e-9:
-        raise ReducedPlantUnavailable(
-            f"{robot.name}: the reduced plant does not apply: at this configuration the closed chain has "
-            f"{null.shape[0]} freedoms (the reduced plant: {L.n_x}) or lets the platform rotate")
+    return vt[rank:]
 
 
-def compiled_plant(mod, plant: Plant, o: SimulationOptions, layout: Layout, q, v, h: float, tau_applied, frame_pose):
-    """The compiled TranslatingPlant of a run's plant (its Model, so a payload added to it is seen) on the
+def compiled_plant(mod, plant: Plant, o: SimulationOptions, layout, q, v, h: float, tau_applied, frame_pose):
+    """The compiled reduced plant (TranslatingPlant or UpsPlant, by the layout's kind) of a run's plant (its Model, so a payload added to it is seen) on the
     arrays q, v (the state, in place), tau_applied, frame_pose, with step h [s] (engines.CompiledPlantStep
     holds it as its handle)."""
     robot = plant.robot
-    d = {k: (np.ascontiguousarray(val, float) if k.endswith(("_axis", "_geo")) else val)
+    d = {k: (np.ascontiguousarray(val, float) if k.endswith(("_axis", "_geo", "_anchor")) else val)
          for k, val in vars(layout).items()}
-    return mod.TranslatingPlant(plant.model, q, v, tau_applied, frame_pose, [int(i) for i in robot.idx_va], h,
-                                o.substeps, int(robot.task_frame_id), o.v_max, d)
+    cls = {"translating": mod.TranslatingPlant, "ups": mod.UpsPlant}[layout.kind]
+    return cls(plant.model, q, v, tau_applied, frame_pose, [int(i) for i in robot.idx_va], h, o.substeps,
+               int(robot.task_frame_id), o.v_max, d)

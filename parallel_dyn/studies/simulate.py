@@ -22,25 +22,25 @@ def run(robot_name: str, controller: str, trajectory: str, duration: float | Non
     if not entry.plant:
         raise InputError(f"robot {entry.name!r} is a nominal model only (robot.yaml: plant: false): simulate the "
                          f"plant {entry.base!r}, whose controllers use it as their model")
-    plant = entry.load()
+    robot = entry.load()
     dt = entry.control_period or 1e-3
     traj = entry.trajectory(trajectory)
     duration = traj.duration if duration is None else float(duration)
     times = np.arange(control_periods(duration, dt)) * dt
-    ref = batch.actuated_reference(plant, traj, times)  # the robot's closed forms where it has them
+    ref = batch.actuated_reference(robot, traj, times)  # the robot's closed forms where it has them
     cls = ctl.get(controller)
     model = None
     if cls.needs_model:
         model = ClosedChainModel(load(entry.nominal))
         if getattr(cls, "feedforward", False):  # depends on the reference only: compute it once
             ref.tau_ff = batch.feedforward(model, ref)
-    c = ctl.create(controller, params, plant.n_act, dt, model)
+    c = ctl.create(controller, params, robot.n_act, dt, model)
     # integrate at <= 0.125 ms whatever the control period (the step the book robots' studies
     # validated: halving it changes their IAE/RMS by < 1 %)
     opts = options or S.SimulationOptions(dt_control=dt, substeps=max(1, int(np.ceil(dt / 1.25e-4 - 1e-9))),
                                           engine=engine, plant=plant)
-    log = S.simulate(plant, c, ref, opts, progress=progress)
-    return log, summary(plant, log)
+    log = S.simulate(robot, c, ref, opts, progress=progress)
+    return log, summary(robot, log)
 
 
 # The log holds every period (q, v and a dozen signals): 10^7 periods are gigabytes already.

@@ -1,0 +1,246 @@
+// A closed chain as a plant in reduced coordinates (translating_plant.cpp, ups_plant.cpp): the state is
+// the platform's position coordinates X and velocity coordinates nu; every tree joint follows in closed
+// form, so the closures hold exactly (no Baumgarte term, no projection). A subclass gives, at (X, nu),
+// the tree configuration qt, the tree velocity v = W(X) nu and the drift a0 = W_dot nu (the tree's
+// acceleration at nu_dot = 0), and adds its bodies' shares to the reduced equations. With a = W nu_dot + a0
+// the closure forces drop out of W^T (M a + b - tau) = 0:
+//     A nu_dot = W^T tau - W^T (M a0 + b),   A = W^T M W,
+// both sides summed body by body (Kane's form; M and b are never formed): with a body's partial
+// velocities Jw (angular) and Jv (of its centre of mass), 3 x n_nu, and its accelerations alpha0, a_c0
+// at nu_dot = 0,
+//     A = sum m Jv^T Jv + Jw^T I Jw,   W^T (M a0 + b) = sum Jv^T m (a_c0 - g) + Jw^T (I alpha0 + w x I w),
+// the inertias read from the caller's Model every step (a payload edited into it is seen), g its
+// gravity, tau = S^T sat(tau_a) - friction(v). Semi-implicit Euler like the closed-chain plant: nu+ =
+// nu + h nu_dot, then X moves with nu+ (the subclass's integrate). simulation/reduced.py reads a
+// robot's layout and checks that it fits; tests compare the tree accelerations with constraintDynamics.
+#pragma once
+
+#include "buffers.hpp"  // first: it includes Python.h
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <pinocchio/multibody.hpp>
+
+#include "stepper.hpp"
+
+namespace parallel_dyn {
+namespace reduced {
+
+using Model = pinocchio::Model;
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using V3 = Eigen::Vector3d;
+using M3 = Eigen::Matrix3d;
+constexpr int MAX_NU = 8;  // velocity coordinates at most: the partials below have a fixed capacity
+using Partial = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, MAX_NU>;  // d(velocity)/d(nu), 3 x n_nu
+
+inline std::vector<int> ints(const bp::object& l) {
+  std::vector<int> out;
+  for (long k = 0; k < bp::len(l); ++k) out.push_back(bp::extract<int>(l[k]));
+  return out;
+}
+
+inline M3 rows3(const double* p) {
+  M3 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = p[3 * r + c];
+  return R;
+}
+
+// The angle nearest `near` among the values `a` + 2 pi k.
+inline double unwrap(double a, double near) { return a + 2 * M_PI * std::round((near - a) / (2 * M_PI)); }
+
+class ReducedPlant : public Stepper {
+ public:
+  ReducedPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
+               bp::list actuated_v, double h, int substeps, int frame_id, double v_max, Eigen::Index n_x,
+               Eigen::Index n_nu, const char* reach)
+      : model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), q_(q, m_.nq, "q", true),
+        v_(v, m_.nv, "v", true), efforts_(actuated_v, m_.nv),
+        tau_applied_(tau_applied, efforts_.n_act(), "tau_applied", true),
+        frame_pose_(frame_pose, 12, "frame_pose", true), hstep_(h), substeps_(substeps), frame_id_(frame_id),
+        v_max_(v_max), n_x_(n_x), n_nu_(n_nu), reach_(reach) {
+    if (substeps < 1 || !(h > 0)) throw std::invalid_argument("reduced plant: substeps >= 1 and h > 0");
+    if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
+      throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
+    if (n_nu > MAX_NU) throw std::invalid_argument("reduced plant: at most " + std::to_string(MAX_NU) + " velocities");
+    W_.setZero(m_.nv, n_nu);
+    A_.setZero(n_nu, n_nu);
+    rhs_.setZero(n_nu);
+    ldlt_ = Eigen::LDLT<Matrix>(n_nu);
+    a0_.setZero(m_.nv);
+    vt_.setZero(m_.nv);
+    qt_ = q_.map();
+    X_.setZero(n_x);
+    nu_.setZero(n_nu);
+    nud_.setZero(n_nu);
+  }
+
+  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
+  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
+    efforts_.set_friction(viscous, coulomb, v_smooth);
+  }
+
+  bool step(bp::object tau_a, bool record) {
+    Input tau_in(tau_a, efforts_.n_act(), "tau_a");
+    return advance((*tau_in).data(), record);
+  }
+
+  // One control period from the state in the q, v arrays (the caller may have set it).
+  bool advance(const double* tau_a, bool record) override {
+    efforts_.hold(tau_a, tau_applied_.map());
+    Map q = q_.map(), v = v_.map();
+    if (!(fresh_ && q == q_out_ && v == v_out_)) {  // a state set from outside: start from it
+      start_from(q.data());
+      from_tree(q.data(), v.data(), X_, nu_);
+      fresh_ = false;
+    }
+    bool ok = true;
+    for (int s = 0; s < substeps_ && ok; ++s) {
+      ok = acceleration(X_, nu_, nud_, s == 0 && fresh_);
+      if (ok && record && s == 0) {
+        const pinocchio::SE3 M = frame_placement(X_);
+        Map pose = frame_pose_.map();
+        pose.head<3>() = M.translation();
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) pose[3 + 3 * r + c] = M.rotation()(r, c);
+      }
+      nu_ += hstep_ * nud_;
+      integrate(X_, nu_, hstep_);
+    }
+    if (ok) ok = motion(X_, nu_);  // also the next period's first motion (fresh_)
+    fresh_ = ok;
+    if (!ok) {  // outside the reach, or a non-finite state: the caller reports the divergence
+      v.setConstant(std::nan(""));
+      return false;
+    }
+    q = q_out_ = qt_;
+    v = v_out_ = vt_;
+    const double vv = v.squaredNorm();
+    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
+  }
+
+  // The tree acceleration a (nv) at the platform motion of the tree state (q, v) under actuator efforts
+  // tau_a (saturated, friction included; they stay held), for the tests. Raises outside the reach.
+  void tree_acceleration(bp::object q_in, bp::object v_in, bp::object tau_in, bp::object a_out) {
+    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, efforts_.n_act(), "tau_a");
+    Buffer a(a_out, m_.nv, "a", true);
+    Vector X(n_x_), nu(n_nu_), nud(n_nu_);
+    fresh_ = false;
+    start_from((*q).data());
+    from_tree((*q).data(), (*v).data(), X, nu);
+    efforts_.hold((*tau).data(), tau_applied_.map());
+    if (!acceleration(X, nu, nud)) throw std::runtime_error(std::string("the platform pose is ") + reach_);
+    a.map() = W_ * nud + a0_;
+  }
+
+  // The tree state (q, v) of the platform motion (X, nu), the branches taken from the joint angles in
+  // q_near (for the tests). Raises outside the reach.
+  void tree_state(bp::object x_in, bp::object nu_in, bp::object q_near, bp::object q_out, bp::object v_out) {
+    Input x(x_in, n_x_, "x"), nu(nu_in, n_nu_, "nu"), qn(q_near, m_.nq, "q_near");
+    Buffer q(q_out, m_.nq, "q", true), v(v_out, m_.nv, "v", true);
+    fresh_ = false;
+    start_from((*qn).data());
+    if (!motion(*x, *nu)) throw std::runtime_error(std::string("the platform pose is ") + reach_);
+    q.map() = qt_;
+    v.map() = vt_;
+  }
+
+  // Mean wall time [s] of one integration step (kinematics, the bodies' sums, the reduced solve, the
+  // update) called from C++ at the current state with zero efforts: the plant's floor.
+  double bare_step_seconds(int repeat) {
+    Vector X = X_, nu = nu_, nud(n_nu_);
+    fresh_ = false;
+    tau_applied_.map().setZero();
+    efforts_.hold(tau_applied_.map().data(), tau_applied_.map());
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < repeat; ++i) {
+      acceleration(X, nu, nud);
+      X = X_;  // from the same state each time
+      integrate(X, nu_ + hstep_ * nud, hstep_);
+    }
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeat;
+    if (!X.allFinite()) throw std::runtime_error("bare_step_seconds: a non-finite step");
+    return t;
+  }
+
+  Eigen::Index nq() const override { return m_.nq; }
+  Eigen::Index nv() const override { return m_.nv; }
+  Eigen::Index n_act() const override { return efforts_.n_act(); }
+  Map q() override { return q_.map(); }
+  Map v() override { return v_.map(); }
+  Map tau_applied() override { return tau_applied_.map(); }
+  Map frame_pose() override { return frame_pose_.map(); }
+
+ protected:
+  // The branches to stay on: the joint angles of q.
+  virtual void start_from(const double* q) = 0;
+  // X, nu of a tree state.
+  virtual void from_tree(const double* q, const double* v, Vector& X, Vector& nu) const = 0;
+  // qt_, vt_ = W_ nu, W_, a0_ (and what add_bodies needs) at (X, nu); false outside the reach.
+  virtual bool motion(const Eigen::Ref<const Vector>& X, const Eigen::Ref<const Vector>& nu) = 0;
+  // add_body for every body, at the last motion.
+  virtual void add_bodies(const V3& g) = 0;
+  // X moved for a step h [s] with the velocity nu.
+  virtual void integrate(Vector& X, const Vector& nu, double h) const = 0;
+  // The task frame's placement at X (world).
+  virtual pinocchio::SE3 frame_placement(const Vector& X) = 0;
+
+  void check_joint(int j) const {
+    if (j < 1 || j >= static_cast<int>(m_.njoints)) throw std::invalid_argument("reduced plant: joint id out of range");
+  }
+
+  // One body's share of A and of W^T (M a0 + b): inertia I (in its joint frame), orientation R, origin
+  // velocity partials Jo with origin acceleration ao0 at nu_dot = 0, angular velocity w, its partials Jw
+  // and angular acceleration alpha0 at nu_dot = 0 (all world).
+  void add_body(const pinocchio::Inertia& I, const M3& R, const Partial& Jo, const V3& ao0, const V3& w,
+                const Partial& Jw, const V3& alpha0, const V3& g) {
+    const double m = I.mass();
+    const M3 Ic = R * I.inertia().matrix() * R.transpose();
+    const V3 r = R * I.lever();  // origin to centre of mass
+    Partial Jv = Jo;
+    for (Eigen::Index c = 0; c < n_nu_; ++c) Jv.col(c) -= r.cross(Jw.col(c));  // v_c = v_o + w x r
+    const V3 ac0 = ao0 + alpha0.cross(r) + w.cross(w.cross(r));
+    A_.noalias() += m * Jv.transpose() * Jv + Jw.transpose() * Ic * Jw;
+    rhs_.noalias() -= Jv.transpose() * (m * (ac0 - g)) + Jw.transpose() * (Ic * alpha0 + w.cross(Ic * w));
+  }
+
+  // fresh: the motion of (X, nu) is the one computed last.
+  bool acceleration(const Vector& X, const Vector& nu, Vector& nud, bool fresh = false) {
+    if (!fresh && !motion(X, nu)) return false;
+    efforts_.at(vt_, tau_);
+    A_.setZero();
+    rhs_.noalias() = W_.transpose() * tau_;
+    add_bodies(m_.gravity.linear());
+    ldlt_.compute(A_);
+    nud = ldlt_.solve(rhs_);
+    return nud.allFinite();
+  }
+
+  bp::object model_obj_;  // keeps the Model alive
+  const Model& m_;
+  pinocchio::Data d_;  // forward kinematics, for a task frame off the platform
+  Buffer q_, v_;
+  JointEfforts efforts_;
+  Buffer tau_applied_, frame_pose_;
+  double hstep_;
+  int substeps_, frame_id_;
+  double v_max_;
+  Eigen::Index n_x_, n_nu_;
+  const char* reach_;  // "outside the arms' reach", ...
+  Vector X_, nu_, nud_, qt_, vt_, a0_, tau_, rhs_;
+  Matrix W_, A_;
+  Eigen::LDLT<Matrix> ldlt_;
+  Vector q_out_, v_out_;  // the state last written to q, v
+  bool fresh_ = false;    // qt_, vt_, W_, a0_ are the motion of (X_, nu_)
+};
+
+}  // namespace reduced
+}  // namespace parallel_dyn

@@ -1,0 +1,244 @@
+// A platform on U-P-S legs (a Gough-Stewart type) as a plant in reduced coordinates: the platform is a
+// free flyer on the world; each leg is a revolute joint on the world, a second revolute joint through
+// the same point B (a U joint), a prismatic joint along the leg, and a spherical closure at a point of
+// the prismatic axis on the platform.
+//
+// The state is the platform pose X = (p, quaternion) and its world twist nu = (p_dot, omega). Each leg's
+// joints follow in closed form from its platform point S = p + R c: the length |S - B|, the second
+// angle from a1 . Rot(a2, phi) a_p = a1 . d (the direction d = (S - B) / |S - B|, A cos phi + B sin phi = K,
+// the branch nearest the last angle), the first angle as the rotation about a1 taking Rot(a2, phi) a_p
+// to d. Velocities and the drift come from each leg's 3 x 3 Jacobian J (columns a1 x r, a2 x r, a_p,
+// r = S - B): J [th_d; ph_d; l_d] = S_dot = p_dot + omega x R c, J [th_dd; ...] = S_ddot - gamma, gamma the
+// leg's acceleration of S at zero joint accelerations. The free flyer's tree velocity is its twist in
+// its own frame (R^T p_dot, R^T omega), whose derivative at nu_dot = 0 is (-(R^T omega) x (R^T p_dot), 0).
+// The reduced equations are reduced_plant.hpp's (Kane's form); the pose moves as Pinocchio integrates
+// a free flyer, M+ = M exp6(h v_local).
+
+#include "reduced_plant.hpp"  // first: it includes Python.h
+
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/spatial/explog.hpp>
+
+namespace parallel_dyn {
+namespace {
+
+using namespace reduced;
+
+struct Leg {
+  int joint;       // the first revolute joint (the second and the prismatic are the next two)
+  int iq, iv;      // of the first joint (the others follow)
+  V3 B;            // the U joint's centre (world)
+  M3 R1p;          // the first joint's placement rotation (world)
+  V3 a1;           // its axis in its frame
+  M3 R2p;          // the second joint's placement rotation (in the first joint's frame)
+  V3 a2;           // its axis in its frame
+  M3 R3p;          // the prismatic joint's placement rotation (in the second joint's frame)
+  V3 ap;           // its axis in its frame
+  double s;        // the closure point's offset along the prismatic axis
+  V3 c;            // the closure point on the platform (platform frame)
+  double th = 0, ph = 0, l = 0;  // joint coordinates (the branch to stay on)
+  // at the last motion (world): joint axes, S, r = S - B, bodies' orientations, rates
+  V3 a1w = V3::Zero(), a2w = V3::Zero(), apw = V3::Zero(), S = V3::Zero(), r = V3::Zero(), w1 = V3::Zero(),
+     w2 = V3::Zero();
+  M3 Rb1 = M3::Identity(), Rb2 = M3::Identity(), Rb3 = M3::Identity(), J = M3::Identity();
+  double ld = 0;
+};
+
+class UpsPlant : public ReducedPlant {
+ public:
+  // layout: a dict (simulation/reduced.py UpsLayout): ff_joint, ff_iq, ff_iv; leg_joint, leg_iq, leg_iv
+  // (of each leg's first joint); leg_geo (40 each: B 3, R1p 9, a1 3, R2p 9, a2 3, R3p 9, ap 3, s 1; row-major
+  // rotations, B and R1p in the world); leg_anchor (3 each: c, platform frame).
+  UpsPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
+           bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::dict layout)
+      : ReducedPlant(model, q, v, tau_applied, frame_pose, actuated_v, h, substeps, frame_id, v_max, 7, 6,
+                     "outside the legs' reach"),
+        ff_joint_(bp::extract<int>(layout["ff_joint"])), ff_iq_(bp::extract<int>(layout["ff_iq"])),
+        ff_iv_(bp::extract<int>(layout["ff_iv"])) {
+    check_joint(ff_joint_);
+    if (ff_iq_ < 0 || ff_iq_ + 7 > m_.nq || ff_iv_ < 0 || ff_iv_ + 6 > m_.nv)
+      throw std::invalid_argument("UpsPlant: free-flyer index out of range");
+    const std::vector<int> lj = ints(layout["leg_joint"]), lq = ints(layout["leg_iq"]), lv = ints(layout["leg_iv"]);
+    Buffer geo(layout["leg_geo"], 40 * static_cast<Eigen::Index>(lj.size()), "leg_geo", false);
+    const Map qm = q_.map();
+    for (size_t k = 0; k < lj.size(); ++k) {
+      const double* g = geo.map().data() + 40 * k;
+      Leg L;
+      L.joint = lj[k];
+      check_joint(L.joint + 2);
+      L.iq = lq[k];
+      L.iv = lv[k];
+      L.B = V3(g[0], g[1], g[2]);
+      L.R1p = rows3(g + 3);
+      L.a1 = V3(g[12], g[13], g[14]);
+      L.R2p = rows3(g + 15);
+      L.a2 = V3(g[24], g[25], g[26]);
+      L.R3p = rows3(g + 27);
+      L.ap = V3(g[36], g[37], g[38]);
+      L.s = g[39];
+      L.c = V3::Zero();
+      legs_.push_back(L);
+    }
+    Buffer cs(layout["leg_anchor"], 3 * static_cast<Eigen::Index>(lj.size()), "leg_anchor", false);
+    for (size_t k = 0; k < legs_.size(); ++k) legs_[k].c = cs.map().segment<3>(3 * k);
+    frame_joint_ = static_cast<int>(m_.frames[frame_id].parentJoint);
+    start_from(qm.data());
+    from_tree(qm.data(), v_.map().data(), X_, nu_);
+  }
+
+ protected:
+  void start_from(const double* q) override {
+    for (auto& L : legs_) {
+      L.th = q[L.iq];
+      L.ph = q[L.iq + 1];
+      L.l = q[L.iq + 2];
+    }
+  }
+
+  void from_tree(const double* q, const double* v, Vector& X, Vector& nu) const override {
+    X = Eigen::Map<const Eigen::Matrix<double, 7, 1>>(q + ff_iq_);
+    const M3 R = rotation(X);
+    nu.head<3>() = R * Eigen::Map<const V3>(v + ff_iv_);
+    nu.tail<3>() = R * Eigen::Map<const V3>(v + ff_iv_ + 3);
+  }
+
+  static M3 rotation(const Eigen::Ref<const Vector>& X) {
+    return Eigen::Quaterniond(X[6], X[3], X[4], X[5]).normalized().toRotationMatrix();
+  }
+
+  bool motion(const Eigen::Ref<const Vector>& X, const Eigen::Ref<const Vector>& nu) override {
+    if (!X.allFinite() || !nu.allFinite()) return false;
+    R_ = rotation(X);
+    p_ = X.head<3>();
+    pd_ = nu.head<3>();
+    w_ = nu.tail<3>();
+    qt_.segment<7>(ff_iq_) = X;
+    W_.setZero();
+    a0_.setZero();
+    W_.block<3, 3>(ff_iv_, 0) = R_.transpose();
+    W_.block<3, 3>(ff_iv_ + 3, 3) = R_.transpose();
+    a0_.segment<3>(ff_iv_) = -(R_.transpose() * w_).cross(R_.transpose() * pd_);
+    for (auto& L : legs_) {
+      const V3 Rc = R_ * L.c;
+      L.S = p_ + Rc;
+      const V3 d = L.R1p.transpose() * (L.S - L.B);  // in the first joint's frame
+      const double len = d.norm();
+      if (!(len > 0)) return false;
+      const V3 dh = d / len;
+      // the second angle: a1 . Rot(a2', phi) ap1 = a1 . dh, a2' and ap1 in the first joint's frame
+      const V3 a2p = L.R2p * L.a2, ap1 = L.R2p * (L.R3p * L.ap);
+      const V3 par = a2p * a2p.dot(ap1), perp = ap1 - par, cr = a2p.cross(ap1);
+      const double A = L.a1.dot(perp), B = L.a1.dot(cr), K = L.a1.dot(dh) - L.a1.dot(par);
+      const double Rn = std::hypot(A, B);
+      if (!(std::abs(K) <= Rn)) return false;
+      const double base = std::atan2(B, A), c = std::acos(K / Rn);
+      const double p1 = unwrap(base + c, L.ph), p2 = unwrap(base - c, L.ph);
+      L.ph = std::abs(p1 - L.ph) <= std::abs(p2 - L.ph) ? p1 : p2;
+      const V3 w = std::cos(L.ph) * perp + std::sin(L.ph) * cr + par;  // Rot(a2', phi) ap1
+      // the first angle: the rotation about a1 taking w to dh
+      const double ax_w = L.a1.dot(w), ax_d = L.a1.dot(dh);
+      L.th = unwrap(std::atan2(L.a1.dot(w.cross(dh)), w.dot(dh) - ax_w * ax_d), L.th);
+      L.l = len - L.s;
+      qt_[L.iq] = L.th;
+      qt_[L.iq + 1] = L.ph;
+      qt_[L.iq + 2] = L.l;
+      L.Rb1 = L.R1p * Eigen::AngleAxisd(L.th, L.a1).toRotationMatrix();
+      L.Rb2 = L.Rb1 * L.R2p * Eigen::AngleAxisd(L.ph, L.a2).toRotationMatrix();
+      L.Rb3 = L.Rb2 * L.R3p;
+      L.a1w = L.R1p * L.a1;
+      L.a2w = L.Rb1 * a2p;
+      L.apw = L.Rb3 * L.ap;
+      L.r = L.S - L.B;
+      L.J.col(0) = L.a1w.cross(L.r);
+      L.J.col(1) = L.a2w.cross(L.r);
+      L.J.col(2) = L.apw;
+      // rows of W: J^-1 [I, -[Rc]x]; drift: J^-1 (omega x (omega x Rc) - gamma)
+      const M3 Jinv = L.J.inverse();
+      Eigen::Matrix<double, 3, 6> G;
+      G.leftCols<3>().setIdentity();
+      G.rightCols<3>() = -pinocchio::skew(Rc);
+      const Eigen::Matrix<double, 3, 6> rows = Jinv * G;
+      W_.middleRows<3>(L.iv) = rows;
+      const V3 Sd = pd_ + w_.cross(Rc);
+      const V3 rates = Jinv * Sd;
+      L.w1 = L.a1w * rates[0];
+      L.w2 = L.a2w * rates[1];
+      L.ld = rates[2];
+      const V3 Om = L.w1 + L.w2;
+      const V3 gamma = L.w1.cross(L.w2).cross(L.r) + Om.cross(Sd) + Om.cross(L.apw) * L.ld;
+      a0_.segment<3>(L.iv) = Jinv * (w_.cross(w_.cross(Rc)) - gamma);
+    }
+    vt_.noalias() = W_ * nu;
+    return qt_.allFinite() && vt_.allFinite();
+  }
+
+  void add_bodies(const V3& g) override {
+    const Partial none = Partial::Zero(3, 6);
+    const V3 zero = V3::Zero();
+    Partial Jo = none, Jw = none;  // the platform: nu = (p_dot, omega)
+    Jo.leftCols<3>().setIdentity();
+    Jw.rightCols<3>().setIdentity();
+    add_body(m_.inertias[ff_joint_], R_, Jo, zero, w_, Jw, zero, g);
+    for (const auto& L : legs_) {
+      const Partial J1 = L.a1w * W_.row(L.iv);
+      add_body(m_.inertias[L.joint], L.Rb1, none, zero, L.w1, J1, L.a1w * a0_[L.iv], g);
+      const Partial J2 = J1 + L.a2w * W_.row(L.iv + 1);
+      const V3 Om = L.w1 + L.w2;
+      const V3 alpha2 = L.a1w * a0_[L.iv] + L.a2w * a0_[L.iv + 1] + L.w1.cross(L.w2);
+      add_body(m_.inertias[L.joint + 1], L.Rb2, none, zero, Om, J2, alpha2, g);
+      // the prismatic body turns with the second; its origin B + a_p l slides along the leg
+      const V3 o = L.apw * L.l;
+      Partial Jo3 = L.apw * W_.row(L.iv + 2);
+      for (Eigen::Index c = 0; c < 6; ++c) Jo3.col(c) -= o.cross(J2.col(c));
+      const V3 ao3 = alpha2.cross(o) + Om.cross(Om.cross(o)) + 2.0 * Om.cross(L.apw) * L.ld + L.apw * a0_[L.iv + 2];
+      add_body(m_.inertias[L.joint + 2], L.Rb3, Jo3, ao3, Om, J2, alpha2, g);
+    }
+  }
+
+  // The free flyer's update: M+ = M exp6(h (R^T p_dot, R^T omega)), as pinocchio::integrate.
+  void integrate(Vector& X, const Vector& nu, double h) const override {
+    const M3 R = rotation(X);
+    const pinocchio::SE3 M(R, X.head<3>());
+    const pinocchio::SE3 Mn = M * pinocchio::exp6(pinocchio::Motion(h * (R.transpose() * nu.head<3>()),
+                                                                      h * (R.transpose() * nu.tail<3>())));
+    Eigen::Quaterniond qn(Mn.rotation());
+    const Eigen::Quaterniond q0(X[6], X[3], X[4], X[5]);
+    if (qn.dot(q0) < 0) qn.coeffs() *= -1.0;  // stay on the start's hemisphere
+    qn.normalize();
+    X.head<3>() = Mn.translation();
+    X.segment<4>(3) = qn.coeffs();  // x, y, z, w: Pinocchio's order
+  }
+
+  pinocchio::SE3 frame_placement(const Vector& X) override {
+    const pinocchio::SE3& fM = m_.frames[frame_id_].placement;
+    if (frame_joint_ == ff_joint_) return pinocchio::SE3(rotation(X), X.head<3>()) * fM;
+    pinocchio::forwardKinematics(m_, d_, qt_);
+    return pinocchio::updateFramePlacement(m_, d_, frame_id_);
+  }
+
+ private:
+  int ff_joint_, ff_iq_, ff_iv_, frame_joint_ = 0;
+  std::vector<Leg> legs_;
+  M3 R_ = M3::Identity();
+  V3 p_ = V3::Zero(), pd_ = V3::Zero(), w_ = V3::Zero();
+};
+
+}  // namespace
+
+void export_ups_plant() {
+  bp::class_<UpsPlant, bp::bases<Stepper>, boost::noncopyable>(
+      "UpsPlant", "A platform on U-P-S legs in reduced coordinates (see ups_plant.cpp).",
+      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::dict>(
+          (bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max",
+           "layout")))
+      .def("set_torque_limit", &UpsPlant::set_torque_limit, bp::arg("limit"))
+      .def("set_friction", &UpsPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
+      .def("step", &UpsPlant::step, (bp::arg("tau_a"), bp::arg("record") = false))
+      .def("tree_acceleration", &UpsPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
+      .def("bare_step_seconds", &UpsPlant::bare_step_seconds, bp::arg("repeat"),
+           "Mean wall time [s] of one integration step called from C++ at the current state.")
+      .def("tree_state", &UpsPlant::tree_state, (bp::arg("x"), "nu", "q_near", "q_out", "v_out"));
+}
+
+}  // namespace parallel_dyn
