@@ -38,6 +38,17 @@ def save_figure(fig, path):
         fig.savefig(f, format=fmt)
 
 
+def finish_figure(fig, path):
+    """Lay out `fig`, save it to exactly `path` (`save_figure`) and close it, even if saving fails; returns `path`."""
+    import matplotlib.pyplot as plt  # closing needs no backend choice (pyplot() would set Agg)
+    try:
+        fig.tight_layout()
+        save_figure(fig, path)
+    finally:
+        plt.close(fig)
+    return path
+
+
 def plot_efforts(t, tau, robot, title, path):
     """Actuator efforts [N or N m] against time [s], one curve per actuated joint; saved to exactly `path`
     (PNG unless its suffix says otherwise)."""
@@ -52,6 +63,4 @@ def plot_efforts(t, tau, robot, title, path):
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
     ax.legend(ncol=3, fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path)
-    plt.close(fig)
+    finish_figure(fig, path)

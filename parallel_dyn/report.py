@@ -7,7 +7,7 @@ Adding an experiment: declare it in its robot's robot.yaml (`experiments: {my-st
 title: ...}}`, see `registry`) and give that module
 
     def section(ctx: Context) -> Section:
-        ...                                  # write files into ctx.out_dir
+        ...                                  # write files into ctx.out_dir (figures: plots.finish_figure)
         return Section(html=ctx.table(...) + ctx.figure(png) + ctx.viewer_page(viewer, "anim.html"),
                        summary={...})        # summary: JSON-able numbers for report.json
 
@@ -244,7 +244,7 @@ def performance_section(ctx: Context) -> Section:
     for every registered plant along its first registered trajectory (closed forms where they apply,
     parallel_dyn.batch; the general path for comparison), and the study wall time against runs and
     workers from the committed `parallel-dyn bench` results (results/performance/bench.json)."""
-    from .plots import pyplot
+    from .plots import finish_figure, pyplot
     sizes = (100, 1_000, 10_000, 100_000) if ctx.full else (100, 1_000, 10_000)
     costs = {}
     for entry in registry.entries():
@@ -274,10 +274,7 @@ def performance_section(ctx: Context) -> Section:
     ax.set_title("Whole trajectories at once: cost per sample (faint: the general solver, sample by sample)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    png = ctx.out_dir / "cost_per_sample.png"
-    fig.savefig(png)
-    plt.close(fig)
+    png = finish_figure(fig, ctx.out_dir / "cost_per_sample.png")
     parts = [ctx.para("parallel_dyn.batch computes references (IK, velocity and acceleration maps) and inverse dynamics "
                       "with closure forces for a whole trajectory at once: with a robot's registered closed forms, "
                       "vectorised over the samples, where they reproduce the general solver on that robot; else with "
@@ -298,10 +295,7 @@ def performance_section(ctx: Context) -> Section:
             ax.set_title("Study wall time against runs and workers (committed bench)")
             ax.grid(True, alpha=0.3)
             ax.legend()
-            fig.tight_layout()
-            png = ctx.out_dir / "study_wall_time.png"
-            fig.savefig(png)
-            plt.close(fig)
+            png = finish_figure(fig, ctx.out_dir / "study_wall_time.png")
             parts.append(ctx.figure(png, f"From {BENCH_RESULTS} (`parallel-dyn bench --json --study-scaling R`), "
                                          "including each Dask cluster's start-up."))
             summary["study_wall_s"] = {str(w): pts for w, pts in points.items()}

@@ -279,7 +279,7 @@ def plot(results: list, path) -> None:
                           if len(results) > 1 else "")
     fig.suptitle(f"constant-orientation workspace slices: {title}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path)  # not plots.finish_figure: matplotlib's naming, `workspace --plot NAME` writes NAME.png
     plt.close(fig)
 
 

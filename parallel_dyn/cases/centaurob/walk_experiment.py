@@ -97,7 +97,7 @@ def main(args, progress_bar=None):
 def section(ctx: Context) -> Section:
     """The report's section: the table of the five terrains, the margin, strut-force and tracking
     plots of the simulated walks, a meshcat animation of the straight stairs."""
-    from ...plots import pyplot
+    from ...plots import finish_figure, pyplot
     from . import draw
 
     res = run(2, ctx.progress)
@@ -131,10 +131,7 @@ def section(ctx: Context) -> Section:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, ncol=3)
     axes[2].set_xlabel("t [s]")
-    fig.tight_layout()
-    png = ctx.out_dir / "centaurob_margin_forces.png"
-    fig.savefig(png)
-    plt.close(fig)
+    png = finish_figure(fig, ctx.out_dir / "centaurob_margin_forces.png")
     parts.append(ctx.figure(png, "Simulated walks: stability margin of the CoG, peak strut force, strut tracking error"))
     s, pl, wr = res["straight_stairs"]
     if pl is not None:

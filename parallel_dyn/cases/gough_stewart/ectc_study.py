@@ -165,7 +165,7 @@ def table(summary) -> str:
 
 
 def plot(summary, path):
-    from ...plots import pyplot
+    from ...plots import finish_figure, pyplot
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), dpi=100)
     lv = summary["levels"]
@@ -181,9 +181,7 @@ def plot(summary, path):
         ax.set_xlabel("Percentage of max. parameter error [%]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    finish_figure(fig, path)
 
 
 def comparison_table(a, b, labels=("p1", "p2")) -> str:

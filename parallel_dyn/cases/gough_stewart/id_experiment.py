@@ -21,7 +21,7 @@ GS_TOL = 0.05  # N
 def section(ctx: Context) -> Section:
     """The report's section: leg forces along both trajectories against the spec's ranges, Figs. 6-7."""
     from ... import batch, trajectories
-    from ...plots import pyplot
+    from ...plots import finish_figure, pyplot
     from ...robot import load
 
     robot = load("gough_stewart")
@@ -70,10 +70,7 @@ def section(ctx: Context) -> Section:
         ax.set_title(f"Gough-Stewart leg forces, trajectory {k_traj + 1} ({tname}) (cf. Fig. {spec['fig']})")
         ax.grid(True, alpha=0.3)
         ax.legend(ncol=4, fontsize=7, loc="upper left")
-        fig.tight_layout()
-        png = ctx.out_dir / f"fig{spec['fig']}_leg_forces_{tname}.png"
-        fig.savefig(png)
-        plt.close(fig)
+        png = finish_figure(fig, ctx.out_dir / f"fig{spec['fig']}_leg_forces_{tname}.png")
         parts.append(ctx.figure(png, f"Leg forces along trajectory {k_traj + 1}; bars at the right: the spec's "
                                      f"derived ranges; axis range as in the book's Fig. {spec['fig']}."))
         summary[tname] = {"min_N": lo.tolist(), "max_N": hi.tolist(), "t0_N": t0.tolist(),

@@ -147,7 +147,7 @@ def run(duration=2.0, mode="hexapod", setup: Setup | None = None, robot=None):
 
 def section(ctx):
     """The report's section: both modes, their metrics, a figure and the meshcat animation."""
-    from ...plots import pyplot
+    from ...plots import finish_figure, pyplot
     from ...report import Section
     from ...viz import Viewer
 
@@ -185,10 +185,7 @@ def section(ctx):
         ax.set_xlabel("t [s]")
         ax.grid(True, alpha=0.3)
         ax.legend()
-    fig.tight_layout()
-    png = ctx.out_dir / "macro_mini.png"
-    fig.savefig(png)
-    plt.close(fig)
+    png = finish_figure(fig, ctx.out_dir / "macro_mini.png")
     parts.append(ctx.figure(png, "Tool error and platform displacement in the world, both ways of compensating."))
     r = runs["hexapod"]
     with Viewer(robot) as v:

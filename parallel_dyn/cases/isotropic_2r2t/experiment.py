@@ -117,7 +117,7 @@ def step_response(name, output=2, step=0.1, duration=0.4, dt=1e-3, gains=(400.0,
 
 def section(ctx: Context) -> Section:
     """The report's section (see the module docstring)."""
-    from ...plots import pyplot
+    from ...plots import finish_figure, pyplot
     from ...viz import Viewer
 
     n_j = 1000 if ctx.full else 200
@@ -160,10 +160,7 @@ def section(ctx: Context) -> Section:
     ax.set_ylabel("cond J (σmax / σmin)")
     ax.set_title(f"Conditioning of J over each robot's workspace box ({n_c} random poses)")
     ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    png = ctx.out_dir / "cond_J.png"
-    fig.savefig(png)
-    plt.close(fig)
+    png = finish_figure(fig, ctx.out_dir / "cond_J.png")
     parts.append(ctx.table(["robot", "min cond J", "median", "max"],
                            [[k, *[f"{x:.4g}" for x in v]] for k, v in summary["cond"].items()],
                            "cond J (mixed units for Veloce, m and rad, and the Gough-Stewart, m and rad)"))
@@ -193,10 +190,7 @@ def section(ctx: Context) -> Section:
         ax.set_xlabel("t [s]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    png = ctx.out_dir / "ctc_step_alpha.png"
-    fig.savefig(png)
-    plt.close(fig)
+    png = finish_figure(fig, ctx.out_dir / "ctc_step_alpha.png")
     summary["step_other_outputs_max"] = steps
     parts.append(ctx.figure(png, "Computed-torque response to a step on alpha"))
     # meshcat: the isotropic robot along its registered sine path

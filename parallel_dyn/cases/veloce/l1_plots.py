@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...plots import pyplot
+from ...plots import finish_figure, pyplot
 
 LABELS = {"l1": "L1-AC", "extended_l1": "Extended L1-AC"}
 WINDOW = (5.0, 7.0)
@@ -36,11 +36,7 @@ def plot_all(logs: dict, out_dir) -> list[Path]:
 
     def finish(fig, axes, name):
         axes[0].legend(loc="upper right", fontsize=8)
-        fig.tight_layout()
-        p = out_dir / name
-        fig.savefig(p)
-        plt.close(fig)
-        paths.append(p)
+        paths.append(finish_figure(fig, out_dir / name))
 
     # Fig 12: Cartesian errors (desired - actual), x y z in mm, s in deg
     fig, axes = _grid(plt, "Cartesian tracking errors (cf. Fig. 12)", ["e_x [mm]", "e_y [mm]", "e_z [mm]", "e_s [deg]"])

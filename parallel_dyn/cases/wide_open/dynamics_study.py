@@ -49,7 +49,7 @@ def run(out_dir, samples=126) -> dict:
     inverse_dynamics.png into out_dir. Returns {"summary", "figure"}."""
     from pathlib import Path
 
-    from ...plots import pyplot
+    from ...plots import finish_figure, pyplot
     from ...trajectories import get
     from .smc_study import Setup, limits
 
@@ -95,11 +95,7 @@ def run(out_dir, samples=126) -> dict:
     axes[0].legend(fontsize=7, ncol=2)
     for a in axes:
         a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    png = out_dir / "inverse_dynamics.png"
-    fig.savefig(png)
-    plt.close(fig)
-    return {"summary": summary, "figure": png}
+    return {"summary": summary, "figure": finish_figure(fig, out_dir / "inverse_dynamics.png")}
 
 
 def html(ctx, result) -> str:

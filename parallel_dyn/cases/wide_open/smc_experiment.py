@@ -68,6 +68,7 @@ def main(args, progress_bar=None):
 
 
 def _figure(ctx, names, plt):
+    from ...plots import finish_figure
     from ...simulation import load_log
     fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), dpi=100, sharex=True)
     for name in names:
@@ -87,11 +88,7 @@ def _figure(ctx, names, plt):
     for a in axes:
         a.grid(True, alpha=0.3)
     fig.suptitle("Wide-Open: reduction sequence under payload, inertia and muscle-force uncertainty")
-    fig.tight_layout()
-    png = ctx.out_dir / "tracking_errors.png"
-    fig.savefig(png)
-    plt.close(fig)
-    return png
+    return finish_figure(fig, ctx.out_dir / "tracking_errors.png")
 
 
 def section(ctx: Context) -> Section:

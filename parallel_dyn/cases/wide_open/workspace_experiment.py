@@ -63,7 +63,7 @@ def singular_loci(n=121) -> dict:
 
 def section(ctx: Context) -> Section:
     from ... import workspace as W
-    from ...plots import pyplot
+    from ...plots import finish_figure, pyplot
     from ...robot import load
     from ...viz import Viewer
 
@@ -86,10 +86,7 @@ def section(ctx: Context) -> Section:
     ax.set_title("Singularity loci on z = 0.35 m, R = I (blue: reachable)", fontsize=9)
     ax.legend(fontsize=7)
     ax.set_aspect("equal")
-    fig.tight_layout()
-    png2 = ctx.out_dir / "singularity_loci.png"
-    fig.savefig(png2)
-    plt.close(fig)
+    png2 = finish_figure(fig, ctx.out_dir / "singularity_loci.png")
     sens = azimuth_sensitivity(resolution=25 if not ctx.full else 41)
     yaw2 = parallel_singular_yaw_deg()
     rows = [(r["robot"], r["volume_m3"] * 1e6, r["orientation"]["volume_rad3"],
