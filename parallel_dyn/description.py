@@ -182,7 +182,7 @@ def _named(root, tag: str, what: str, source: str, name_required: bool = True):
         where = f"{source}: <{tag} name={name!r}>"
         if name_required and not name:
             raise DescriptionError(f"{source}: <{tag}> without a 'name' attribute")
-        if name in seen:
+        if name is not None and name in seen:  # an optional name may be left out more than once
             raise DescriptionError(f"{where}: duplicate {what} name")
         seen.add(name)
         yield el, name, where
@@ -195,7 +195,7 @@ def _reduction(tr, where):
         el = tr.find("joint/mechanicalReduction")
     if el is None:
         return 1.0
-    n = _floats(el.text, 1, f"{where}/<mechanicalReduction>")[0]
+    n = _floats(el.text or "", 1, f"{where}/<mechanicalReduction>")[0]
     if n == 0:
         raise DescriptionError(f"{where}/<mechanicalReduction>: must be non-zero")
     return n
