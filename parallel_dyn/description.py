@@ -260,7 +260,7 @@ def _mimic_joints(root, source, joints) -> dict:
             raise DescriptionError(f"{where}: a {joints[jn]!r} joint cannot mimic the {joints[primary]!r} joint "
                                    f"{primary!r} (both must be revolute, or both prismatic)")
         mult = _floats(el.get("multiplier", "1"), 1, f"{where} multiplier")[0]
-        offset = _floats(el.get("offset", "0"), 1, f"{where} offset")[0]
+        offset = _floats(el.get("offset"), 1, f"{where} offset")[0]  # absent: 0 (_floats of None)
         mimic[jn] = (primary, mult, offset)
     for jn, (primary, _, _) in mimic.items():
         if primary in mimic:
@@ -290,7 +290,8 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         frame_names.add(fname)
 
     actuated, reductions = [], []
-    for tr, _, where in _named(root, "transmission", "transmission", source, name_required=False):
+    # pragma below: name_required=None is as falsy as False (no behaviour can differ)
+    for tr, _, where in _named(root, "transmission", "transmission", source, name_required=False):  # pragma: no mutate
         js = tr.findall("joint")
         if len(js) != 1:
             raise DescriptionError(f"{where}: expected exactly one <joint>, found {len(js)}")

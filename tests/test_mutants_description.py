@@ -492,8 +492,7 @@ def test_spherical_joints_in_a_tree_with_half_joints():
     """A joint without <parent> or <child> is Pinocchio's to refuse; the ball check still reads the others."""
     tree = TREE + '<link name="z"/><joint name="half" type="fixed"><child link="z"/></joint>' \
                   '<joint name="half2" type="fixed"><parent link="z"/></joint>'
-    d = parse(robot('<spherical_joint name="b" joints="s1 s2 s3"/><spherical_joint name="c" joints="j1 j2 s3x"/>'.replace(
-        '<spherical_joint name="c" joints="j1 j2 s3x"/>', ""), tree=tree))
+    d = parse(robot('<spherical_joint name="b" joints="s1 s2 s3"/>', tree=tree))
     assert d.spherical_joints == (SphericalSpec("b", ("s1", "s2", "s3")),)
     tree = TREE.replace('<parent link="b1"/>', "")  # s2 without a parent link
     refused(robot('<spherical_joint name="b" joints="s1 s2 s3"/>', tree=tree),
@@ -551,6 +550,9 @@ def test_runtime_pose_closures():
 
 def test_document_refusals():
     assert err("<robot><link>", "a.urdf").startswith("a.urdf: not well-formed XML: ")
+    # a str that declares its encoding (lxml refuses to parse such a str; it is read as UTF-8 bytes)
+    d = parse('<?xml version="1.0" encoding="utf-8"?>' + robot(head='name="caf\u00e9"'), "d.urdf")
+    assert d.name == "caf\u00e9"
     assert err(b"\x00", "b.urdf").startswith("b.urdf: not well-formed XML: ")
     assert err("<sdf><link name='a'/></sdf>", "c.urdf") == "c.urdf: root element is <sdf>, expected <robot>"
 
@@ -575,6 +577,11 @@ def test_tree_depth_of_a_cycle_ends():
         return etree.fromstring("<robot>" + "".join(f'<link name="{n}"/>' for n in links) + "".join(
             f'<joint name="{p}{c}" type="fixed"><parent link="{p}"/><child link="{c}"/></joint>' for p, c in pairs) + "</robot>")
     assert _within(2, tree_depth, tree([("r", "a"), ("a", "b"), ("b", "a")], "rab")) == (2, "b")
+    # a link with two parents is followed once; the deeper branch still counts (d -> e -> f)
+    odd = tree([("r", "d"), ("r", "a"), ("r", "b"), ("a", "c"), ("b", "c"), ("d", "e"), ("e", "f")], "rabcdef")
+    assert _within(2, tree_depth, odd) == (3, "f")
+    half = etree.fromstring('<robot><link name="a"/><joint name="j" type="fixed"><parent link="a"/></joint></robot>')
+    assert tree_depth(half) == (0, None)  # a joint without <child>: left to Pinocchio's parser to refuse
     # a diamond: c is reached twice, at depth 2 either way, and walked once
     assert _within(2, tree_depth, tree([("r", "a"), ("r", "b"), ("a", "c"), ("b", "c"), ("c", "d")], "rabcd")) == (3, "d")
 
