@@ -182,7 +182,7 @@ def _named(root, tag: str, what: str, source: str, name_required: bool = True):
         where = f"{source}: <{tag} name={name!r}>"
         if name_required and not name:
             raise DescriptionError(f"{source}: <{tag}> without a 'name' attribute")
-        if name in seen:
+        if name is not None and name in seen:  # an optional name may be left out more than once
             raise DescriptionError(f"{where}: duplicate {what} name")
         seen.add(name)
         yield el, name, where
@@ -195,7 +195,7 @@ def _reduction(tr, where):
         el = tr.find("joint/mechanicalReduction")
     if el is None:
         return 1.0
-    n = _floats(el.text, 1, f"{where}/<mechanicalReduction>")[0]
+    n = _floats(el.text or "", 1, f"{where}/<mechanicalReduction>")[0]
     if n == 0:
         raise DescriptionError(f"{where}/<mechanicalReduction>: must be non-zero")
     return n
@@ -260,7 +260,7 @@ def _mimic_joints(root, source, joints) -> dict:
             raise DescriptionError(f"{where}: a {joints[jn]!r} joint cannot mimic the {joints[primary]!r} joint "
                                    f"{primary!r} (both must be revolute, or both prismatic)")
         mult = _floats(el.get("multiplier", "1"), 1, f"{where} multiplier")[0]
-        offset = _floats(el.get("offset", "0"), 1, f"{where} offset")[0]
+        offset = _floats(el.get("offset"), 1, f"{where} offset")[0]  # absent: 0 (_floats of None)
         mimic[jn] = (primary, mult, offset)
     for jn, (primary, _, _) in mimic.items():
         if primary in mimic:
@@ -290,7 +290,8 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
         frame_names.add(fname)
 
     actuated, reductions = [], []
-    for tr, _, where in _named(root, "transmission", "transmission", source, name_required=False):
+    # pragma below: name_required=None is as falsy as False (no behaviour can differ)
+    for tr, _, where in _named(root, "transmission", "transmission", source, name_required=False):  # pragma: no mutate
         js = tr.findall("joint")
         if len(js) != 1:
             raise DescriptionError(f"{where}: expected exactly one <joint>, found {len(js)}")
