@@ -9,6 +9,9 @@ its Python definition (which stays the reference and the fallback; tests/test_na
   `constraintDynamics`, semi-implicit Euler, every substep) in one call;
 - `ClosedLoop` (simulation_loop.cpp): the whole control loop (sensors, law, plant, logs) over a
   segment of periods, for a law that has a C++ form;
+- `TranslatingPlant`, `UpsPlant` (translating_plant.cpp, ups_plant.cpp on reduced_plant.hpp): the plant
+  in reduced coordinates for Delta-type robots and U-P-S platforms (simulation/reduced.py reads which a
+  model fits; its definition is constraintDynamics, tests/test_reduced_plant.py compares them);
 - `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
   (laws.py binds a controller class to its law);
 - `Hexapod`, `HexapodCTCLaw` (hexapod_ctc.cpp): a 6-UPS hexapod's leg kinematics, redundant direct
@@ -22,7 +25,8 @@ It is compiled, once per source / Pinocchio / Python version, with the machine's
 the headers and libraries that the `pin`, `cmeel-boost` and `cmeel-eigen` wheels install, with the
 compile definitions that Pinocchio's installed CMake configuration exports (`build_configuration`), so
 it always matches the Pinocchio that Python imports. The result is cached in `$PARALLEL_DYN_CACHE`
-(default `~/.cache/parallel_dyn`); `parallel-dyn build-native` builds it ahead of time. When it cannot
+(default `~/.cache/parallel_dyn`), and so is each source's object (`objects/`, named by a hash of the
+source, the headers and the flags: a rebuild after an edit compiles the edited sources only); `parallel-dyn build-native` builds it ahead of time. When it cannot
 be built (no compiler, say: `NativeBuildError`), `available()` is False with the reason in
 `unavailable_reason()`, and the simulator falls back to Python. `PARALLEL_DYN_NATIVE=0` in the
 environment turns it off.

@@ -529,13 +529,13 @@ class HexapodCTCLaw : public Law {
 // it is seen), integrated by semi-implicit Euler on (x, xd). Exact for a hexapod that the book's
 // U-P-S kinematics represents (the Hexapod's geometry a, d); tests compare its tree accelerations with
 // constraintDynamics.
-class HexapodPlant : public Stepper {
+class HexapodPlant : public ArrayStepper {
  public:
   HexapodPlant(bp::object hexapod, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, double v_max)
-      : hex_obj_(hexapod), h_(bp::extract<Hexapod&>(hexapod)()), m_(h_.model()), d_(m_),
-        q_(q, m_.nq, "q", true), v_(v, m_.nv, "v", true), efforts_(actuated_v, m_.nv),
-        tau_applied_(tau_applied, efforts_.n_act(), "tau_applied", true), frame_pose_(frame_pose, 12, "frame_pose", true),
+      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<Hexapod&>(hexapod)().model().nq,
+                     bp::extract<Hexapod&>(hexapod)().model().nv, bp::len(actuated_v)),
+        hex_obj_(hexapod), h_(bp::extract<Hexapod&>(hexapod)()), m_(h_.model()), d_(m_), efforts_(actuated_v, m_.nv),
         hstep_(h), substeps_(substeps), v_max_(v_max) {
     if (h_.nc() != 18) throw std::invalid_argument("HexapodPlant: the Hexapod must have all 18 joints as q_c");
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("HexapodPlant: substeps >= 1 and h > 0");
@@ -599,22 +599,13 @@ class HexapodPlant : public Stepper {
     a.map() = W_ * xdd + a0_;
   }
 
-  Eigen::Index nq() const override { return m_.nq; }
-  Eigen::Index nv() const override { return m_.nv; }
-  Eigen::Index n_act() const override { return efforts_.n_act(); }
-  Map q() override { return q_.map(); }
-  Map v() override { return v_.map(); }
-  Map tau_applied() override { return tau_applied_.map(); }
-  Map frame_pose() override { return frame_pose_.map(); }
 
  private:
   bp::object hex_obj_;
   Hexapod& h_;
   const Model& m_;
   Data d_;
-  Buffer q_, v_;
   JointEfforts efforts_;
-  Buffer tau_applied_, frame_pose_;
   double hstep_;
   int substeps_;
   double v_max_;

@@ -57,15 +57,14 @@ inline M3 rows3(const double* p) {
 // The angle nearest `near` among the values `a` + 2 pi k.
 inline double unwrap(double a, double near) { return a + 2 * M_PI * std::round((near - a) / (2 * M_PI)); }
 
-class ReducedPlant : public Stepper {
+class ReducedPlant : public ArrayStepper {
  public:
   ReducedPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, int frame_id, double v_max, Eigen::Index n_x,
                Eigen::Index n_nu, const char* reach)
-      : model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), q_(q, m_.nq, "q", true),
-        v_(v, m_.nv, "v", true), efforts_(actuated_v, m_.nv),
-        tau_applied_(tau_applied, efforts_.n_act(), "tau_applied", true),
-        frame_pose_(frame_pose, 12, "frame_pose", true), hstep_(h), substeps_(substeps), frame_id_(frame_id),
+      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
+                     bp::extract<const Model&>(model)().nv, bp::len(actuated_v)),
+        model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), efforts_(actuated_v, m_.nv), hstep_(h), substeps_(substeps), frame_id_(frame_id),
         v_max_(v_max), n_x_(n_x), n_nu_(n_nu), reach_(reach) {
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("reduced plant: substeps >= 1 and h > 0");
     if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
@@ -171,13 +170,6 @@ class ReducedPlant : public Stepper {
     return t;
   }
 
-  Eigen::Index nq() const override { return m_.nq; }
-  Eigen::Index nv() const override { return m_.nv; }
-  Eigen::Index n_act() const override { return efforts_.n_act(); }
-  Map q() override { return q_.map(); }
-  Map v() override { return v_.map(); }
-  Map tau_applied() override { return tau_applied_.map(); }
-  Map frame_pose() override { return frame_pose_.map(); }
 
  protected:
   // The branches to stay on: the joint angles of q.
@@ -227,9 +219,7 @@ class ReducedPlant : public Stepper {
   bp::object model_obj_;  // keeps the Model alive
   const Model& m_;
   pinocchio::Data d_;  // forward kinematics, for a task frame off the platform
-  Buffer q_, v_;
   JointEfforts efforts_;
-  Buffer tau_applied_, frame_pose_;
   double hstep_;
   int substeps_, frame_id_;
   double v_max_;

@@ -88,7 +88,7 @@ Vector min_norm_solve(const Matrix& J, const Vector& b) {
   return cod.solve(b);
 }
 
-class PlantStepper : public Stepper {
+class PlantStepper : public ArrayStepper {
  public:
   // q (nq), v (nv): the state, updated in place by step(). tau_applied (n_act): the saturated
   // torque of the last step. frame_pose (12): translation then row-major rotation of frame
@@ -96,13 +96,12 @@ class PlantStepper : public Stepper {
   PlantStepper(bp::object model, bp::object data, bp::object cms, bp::object cds, bp::object prox,
                bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, int frame_id, double v_max)
-      : model_obj_(model), data_obj_(data), cms_obj_(cms), cds_obj_(cds), prox_obj_(prox),
+      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
+                     bp::extract<const Model&>(model)().nv, bp::len(actuated_v)),
+        model_obj_(model), data_obj_(data), cms_obj_(cms), cds_obj_(cds), prox_obj_(prox),
         m_(bp::extract<const Model&>(model)()), d_(bp::extract<Data&>(data)()),
         cms_(bp::extract<const ConstraintModels&>(cms)()), cds_(bp::extract<ConstraintDatas&>(cds)()),
         prox_(bp::extract<pinocchio::ProximalSettings&>(prox)()),
-        q_(q, m_.nq, "q", true), v_(v, m_.nv, "v", true),
-        n_act_(bp::len(actuated_v)), tau_applied_(tau_applied, n_act_, "tau_applied", true),
-        frame_pose_(frame_pose, 12, "frame_pose", true),
         h_(h), substeps_(substeps), frame_id_(frame_id), v_max_(v_max),
         efforts_(actuated_v, m_.nv), qk_(m_.nq), qn_(m_.nq), vk_(m_.nv), tau_(m_.nv) {
     if (substeps < 1) throw std::invalid_argument("substeps must be >= 1");
@@ -191,13 +190,6 @@ class PlantStepper : public Stepper {
     vk_ -= min_norm_solve(pJ_, pJ_ * vk_);
   }
 
-  Eigen::Index nq() const override { return m_.nq; }
-  Eigen::Index nv() const override { return m_.nv; }
-  Eigen::Index n_act() const override { return n_act_; }
-  Map q() override { return q_.map(); }
-  Map v() override { return v_.map(); }
-  Map tau_applied() override { return tau_applied_.map(); }
-  Map frame_pose() override { return frame_pose_.map(); }
   // (Pinocchio's own time for one bare step: constraintDynamics + integrate, measured in C++)
   double bare_step_seconds(int repeat) {
     Vector q = q_.map(), v = v_.map(), tau = Vector::Zero(m_.nv), qn(m_.nq);
@@ -216,9 +208,6 @@ class PlantStepper : public Stepper {
   const ConstraintModels& cms_;
   ConstraintDatas& cds_;
   pinocchio::ProximalSettings& prox_;
-  Buffer q_, v_;
-  Eigen::Index n_act_;
-  Buffer tau_applied_, frame_pose_;
   double h_;
   int substeps_;
   int frame_id_;

@@ -30,6 +30,27 @@ class Stepper {
   virtual bool advance(const double* tau_a, bool record) = 0;
 };
 
+// A Stepper on the caller's state arrays (float64 numpy arrays, written in place): q (nq), v (nv),
+// tau_applied (n_act), frame_pose (12), and the accessors on them.
+class ArrayStepper : public Stepper {
+ public:
+  ArrayStepper(bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose, Eigen::Index nq,
+               Eigen::Index nv, Eigen::Index n_act)
+      : q_(q, nq, "q", true), v_(v, nv, "v", true), tau_applied_(tau_applied, n_act, "tau_applied", true),
+        frame_pose_(frame_pose, 12, "frame_pose", true), nq_(nq), nv_(nv), n_act_(n_act) {}
+  Eigen::Index nq() const override { return nq_; }
+  Eigen::Index nv() const override { return nv_; }
+  Eigen::Index n_act() const override { return n_act_; }
+  Eigen::Map<Eigen::VectorXd> q() override { return q_.map(); }
+  Eigen::Map<Eigen::VectorXd> v() override { return v_.map(); }
+  Eigen::Map<Eigen::VectorXd> tau_applied() override { return tau_applied_.map(); }
+  Eigen::Map<Eigen::VectorXd> frame_pose() override { return frame_pose_.map(); }
+
+ protected:
+  Buffer q_, v_, tau_applied_, frame_pose_;
+  Eigen::Index nq_, nv_, n_act_;
+};
+
 // The efforts on the tree: saturated actuator efforts at the actuated velocity indices, minus the
 // joint friction tau_f = viscous v + coulomb tanh(v / v_smooth) (simulation/options.py Friction).
 class JointEfforts {
