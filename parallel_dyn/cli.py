@@ -394,7 +394,8 @@ def build_parser():
     s.add_argument("robot")
     s.add_argument("--compare", metavar="ROBOT", help="a second robot, on the same search box")
     s.add_argument("--resolution", type=_whole, help="grid points per axis (default 41 with a closed-form check, else 7)")
-    s.add_argument("--plot", help="figure file of the slices (format from the suffix)")
+    s.add_argument("--plot", help="figure file of the slices, written under exactly this name (format from the "
+                                  "suffix: .png, .pdf, .svg; PNG without one); a folder is refused")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_workspace)
 

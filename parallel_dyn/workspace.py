@@ -252,8 +252,9 @@ def public(result: dict) -> dict:
 
 def plot(results: list, path) -> None:
     """Constant-orientation slices of one or two robots' workspaces (dexterity in colour; a second
-    robot's boundary as a contour) into the figure file `path`."""
-    from .plots import pyplot
+    robot's boundary as a contour) into the figure file `path`, written under exactly that name (format
+    from its suffix, PNG without one)."""
+    from .plots import finish_figure, pyplot
     plt = pyplot()
     a = results[0]
     slices = a["_grids"]["slices"]
@@ -278,9 +279,7 @@ def plot(results: list, path) -> None:
     title = a["robot"] + (" (colour) vs " + ", ".join(r["robot"] for r in results[1:]) + " (red boundary)"
                           if len(results) > 1 else "")
     fig.suptitle(f"constant-orientation workspace slices: {title}", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path)  # not plots.finish_figure: matplotlib's naming, `workspace --plot NAME` writes NAME.png
-    plt.close(fig)
+    finish_figure(fig, path)
 
 
 def boundary_points(result: dict) -> np.ndarray:

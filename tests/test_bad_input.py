@@ -633,6 +633,8 @@ def test_log_and_figure_go_exactly_where_asked(tmp_path, capsys):
     assert (tmp_path / "plot").read_bytes()[:4] == b"\x89PNG" and not (tmp_path / "plot.png").exists()
     assert main(ID + ["--samples", "3", "--csv", str(tmp_path / "f.csv"), "--plot", str(tmp_path / "new" / "p.svg")]) == 0
     assert (tmp_path / "new" / "p.svg").read_text().lstrip().startswith("<?xml")
+    assert main(["workspace", "wide_open", "--resolution", "6", "--plot", str(tmp_path / "slices")]) == 0
+    assert (tmp_path / "slices").read_bytes()[:4] == b"\x89PNG" and not (tmp_path / "slices.png").exists()
 
 
 # --- rows that need a process of their own -------------------------------------------------------------------
