@@ -77,12 +77,10 @@ def _root(text, source):
         raise DescriptionError(f"{source}: not well-formed XML: {e}") from None
 
 
-def _numbers(text, n, where, default=None):
-    """n finite floats from an attribute's text (None: `default`, if any)."""
+def _numbers(text, n, where):
+    """n finite floats from an attribute's text (an absent attribute, None, is an error)."""
     if text is None:
-        if default is None:
-            raise DescriptionError(f"{where}: missing")
-        return np.array(default, float)
+        raise DescriptionError(f"{where}: missing")
     try:
         vals = np.array([float(v) for v in text.split()])
     except ValueError:
@@ -97,8 +95,9 @@ def _numbers(text, n, where, default=None):
 def _check_origin(el, where):
     o = el.find("origin")
     if o is not None:
-        _numbers(o.get("xyz"), 3, f"{where}/<origin> xyz", (0, 0, 0))
-        _numbers(o.get("rpy"), 3, f"{where}/<origin> rpy", (0, 0, 0))
+        for k in ("xyz", "rpy"):
+            if o.get(k) is not None:  # absent: 0 0 0
+                _numbers(o.get(k), 3, f"{where}/<origin> {k}")
 
 
 def _check_inertial(inertial, where):
@@ -110,10 +109,11 @@ def _check_inertial(inertial, where):
     if mass < 0:
         raise DescriptionError(f"{where}: negative mass {mass:g} kg")
     i_el = inertial.find("inertia")
-    vals = dict(zip(INERTIA_KEYS, (0.0,) * 6))
+    vals = dict.fromkeys(INERTIA_KEYS, 0.0)  # an absent <inertia> or moment is 0
     if i_el is not None:
         for k in INERTIA_KEYS:
-            vals[k] = float(_numbers(i_el.get(k), 1, f"{where}/<inertia> {k}", (0.0,))[0])
+            if i_el.get(k) is not None:
+                vals[k] = float(_numbers(i_el.get(k), 1, f"{where}/<inertia> {k}")[0])
     I = np.array([[vals["ixx"], vals["ixy"], vals["ixz"]],
                   [vals["ixy"], vals["iyy"], vals["iyz"]],
                   [vals["ixz"], vals["iyz"], vals["izz"]]])
@@ -152,9 +152,11 @@ def _check_joint(joint, where):
     if jtype not in MOVING_JOINTS:
         return
     axis_el = joint.find("axis")
-    axis = _numbers(axis_el.get("xyz") if axis_el is not None else None, 3, f"{where}/<axis> xyz", (1, 0, 0))
-    if np.linalg.norm(axis) < 1e-12:
-        raise DescriptionError(f"{where}: joint axis is zero ({axis_el.get('xyz')!r}); give a direction")
+    xyz = axis_el.get("xyz") if axis_el is not None else None
+    if xyz is not None:  # absent: URDF's default axis 1 0 0
+        axis = _numbers(xyz, 3, f"{where}/<axis> xyz")
+        if np.linalg.norm(axis) < 1e-12:
+            raise DescriptionError(f"{where}: joint axis is zero ({xyz!r}); give a direction")
     lim = joint.find("limit")
     if lim is None:
         return

@@ -128,6 +128,13 @@ def test_the_default_source_and_malformed_xml():
     assert str(e.value).startswith("<string>: not well-formed XML: ")
 
 
+def test_a_file_with_an_xml_declaration_is_read():
+    """URDF files usually begin with <?xml ... encoding="UTF-8"?>; lxml refuses that in a str, not in bytes."""
+    head = '<?xml version="1.0" encoding="UTF-8"?>\n'
+    assert refused(head + urdf(link(inertial(mass="-1")))) == "m.urdf: <link name='a'>: negative mass -1 kg"
+    accepted(head + urdf(link(inertial())))
+
+
 def test_bytes_and_an_lxml_root_are_read_like_text():
     bad = urdf(link(inertial(mass="-1")))
     assert refused(bad.encode()) == "m.urdf: <link name='a'>: negative mass -1 kg"
@@ -150,6 +157,8 @@ GOOD = [
     LINK_A + '<link name="b"/>' + joint(),  # no axis: URDF's default 1 0 0
     LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="0 0 0.5"/>'),  # not a unit vector: fine
     LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="0 1e-9 0"/>'),
+    LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="1e-12 0 0"/>'),  # tiny but not zero (< 1e-12 is)
+    LINK_A + '<link name="b"/>' + joint("prismatic", '<axis/>'),  # no xyz: 1 0 0
     LINK_A + '<link name="b"/>' + joint(inner='<limit lower="-1" upper="1" effort="0" velocity="0"/>'),
     LINK_A + '<link name="b"/>' + joint(inner='<limit lower="0.5" upper="0.5"/>'),  # equal bounds
     LINK_A + '<link name="b"/>' + joint(inner='<limit lower="2"/>'),  # one bound only
@@ -174,6 +183,12 @@ def test_inertia_shape_and_finiteness():
     I[1, 1] = -np.inf
     assert P.inertia_problem(I, 0.0).startswith("inertia must be a finite 3x3 matrix")
     assert P.inertia_problem(np.eye(3).tolist(), 1.0) is None  # nested lists are read as a matrix
+    # integers are read as floats [kg m^2], and named so
+    assert P.inertia_problem([[1, 1, 0], [0, 1, 0], [0, 0, 1]], 1) == (
+        "inertia is not symmetric: [[1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]")
+    assert P.inertia_problem([[0, 0, 0], [0, 0, 0], [0, 0, 1]], 0) == (
+        "mass 0 with a non-zero inertia [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]] kg m^2 "
+        "(a massless body has no inertia)")
 
 
 def test_symmetry_within_the_relative_tolerance():
@@ -181,6 +196,8 @@ def test_symmetry_within_the_relative_tolerance():
     I[0, 1] = 0.1
     assert P.inertia_problem(I, 1.0) == "inertia is not symmetric: [[1.0, 0.1, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]"
     I[0, 1] = 0.5e-9  # printed decimals: within 1e-9 x the largest entry
+    assert P.inertia_problem(I, 1.0) is None
+    I[0, 1] = 1e-9  # exactly the tolerance: still rounding
     assert P.inertia_problem(I, 1.0) is None
     I[0, 1] = 2e-9
     assert P.inertia_problem(I, 1.0).startswith("inertia is not symmetric")
@@ -210,6 +227,10 @@ def test_positive_semi_definite_within_the_tolerance():
         "inertia is not positive semi-definite (principal moments [-1.0, 2.0, 2.0] kg m^2)")
     assert P.inertia_problem(np.diag([1.0, 1.0, -0.5e-9]), 1.0) is None  # rounding of a flat plate
     assert P.inertia_problem(np.diag([1.0, 1.0, -2e-9]), 1.0).startswith("inertia is not positive semi-definite")
+    assert P.inertia_problem(np.diag([1.0, 1.0, -1e-9]), 1.0) is None  # exactly the tolerance, 1e-9 x 1
+    # the tolerance scales with the largest entry: -1e-9 is rounding next to moments of 4 (tolerance 4e-9)
+    assert P.inertia_problem(np.diag([4.0, 4.0, -1e-9]), 1.0) is None
+    assert P.inertia_problem(np.diag([0.25, 0.25, -1e-9]), 1.0).startswith("inertia is not positive semi-definite")
     # off-diagonal terms: eigenvalues 1 +- 2 = -1, 3 (and 1)
     I = np.array([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
     assert P.inertia_problem(I, 1.0).startswith("inertia is not positive semi-definite (principal moments [-1.0")
@@ -224,6 +245,9 @@ def test_triangle_inequality_within_the_tolerance():
     assert P.inertia_problem(np.diag([1.0, 1.0, 2.0 + 1e-9]), 1.0) is None  # rounding (2e-9 allowed at scale 2)
     assert P.inertia_problem(np.diag([1.0, 1.0, 2.0 + 1e-8]), 1.0).startswith("inertia breaks the triangle")
     assert P.inertia_problem(np.diag([2.0, 3.0, 4.0]), 1.0) is None
+    b = 1.0 - 1e-9  # 1 = 0 + b + 1e-9 x 1 exactly in floating point: at the tolerance, accepted
+    assert 0.0 + b + 1e-9 == 1.0
+    assert P.inertia_problem(np.diag([0.0, b, 1.0]), 1.0) is None
     # a uniform rod, m l^2 / 12 about two axes, zero about its own: fine
     assert P.inertia_problem(np.diag([1 / 12, 1 / 12, 0.0]), 1.0) is None
 
@@ -248,12 +272,13 @@ def test_dummy_frames_are_not_counted():
 
 
 def test_outlier_warning_names_file_links_masses_and_median():
-    links = (link(inertial(mass="1e-7", inertia=None), "f") + link(inertial(mass="1"), "a")
+    links = (link(inertial(mass="1e-7", inertia=None), "f") + link(inertial(mass="1e-6", inertia=None), "g")
+             + link(inertial(mass="1"), "a")
              + link(inertial(mass="2"), "b") + link(inertial(mass="3000"), "heavy") + '<link name="none"/>')
     with pytest.warns(P.PhysicsWarning) as rec:
         P.check_urdf(urdf(links), "w.urdf")
     assert len(rec) == 1
-    # median of the counted masses 1, 2, 3000 (the 1e-7 kg frame is left out): 2 kg
+    # median of the counted masses 1, 2, 3000 (the frames of 1e-7 and 1e-6 kg are left out): 2 kg
     assert str(rec[0].message) == ("w.urdf: implausible link mass(es) 'heavy' 3000 kg (more than 1000 x the median "
                                    "link mass 2 kg): they dominate the dynamics; check the description")
 
