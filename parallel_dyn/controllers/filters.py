@@ -101,6 +101,8 @@ class LowPassFilter:
 
     def dc_gain(self) -> float:
         """Discrete DC gain Cd (I - Ad)^-1 Bd + Dd (equals C(0) for an exact ZOH discretisation)."""
+        if self.den.size == 1:  # a pure gain: its idle state (Ad = 1, Bd = Cd = 0) makes I - Ad singular
+            return self.Dd
         return float(self.Cd @ np.linalg.solve(np.eye(self.order) - self.Ad, self.Bd) + self.Dd)
 
     def continuous_poles(self) -> np.ndarray:
