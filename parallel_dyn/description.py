@@ -182,7 +182,7 @@ def _named(root, tag: str, what: str, source: str, name_required: bool = True):
         where = f"{source}: <{tag} name={name!r}>"
         if name_required and not name:
             raise DescriptionError(f"{source}: <{tag}> without a 'name' attribute")
-        if name in seen:
+        if name and name in seen:  # unnamed elements (allowed when not name_required) are not duplicates
             raise DescriptionError(f"{where}: duplicate {what} name")
         seen.add(name)
         yield el, name, where
