@@ -201,3 +201,63 @@ def test_proj_update_box_clips_per_component():
     th = np.array([1.0, 0.0])  # eps 0.5 on the bound: f = 1, the outward component stops
     F.proj_update(th, np.array([3.0, 1.0]), 0.1, 1.0, eps=0.5, kind="box")
     np.testing.assert_allclose(th, [1.0, 0.1], rtol=1e-14)
+
+
+def test_integer_coefficients_are_read_as_floats():
+    with pytest.raises(InputError) as e:
+        F.LowPassFilter([1], [0, 0], n=1, dt=DT)
+    assert str(e.value) == "filter: invalid transfer function num=[1.0], den=[]"
+    with pytest.raises(InputError) as e:
+        F.LowPassFilter([0], [1, 2], n=1, dt=DT)
+    assert str(e.value) == "filter: invalid transfer function num=[], den=[1.0, 2.0]"
+    f = F.LowPassFilter([4], [1, 4], n=1, dt=DT)
+    assert f.num.dtype == f.den.dtype == np.float64
+    assert f.num.tolist() == [4.0] and f.den.tolist() == [1.0, 4.0]
+
+
+def test_proj_box_default_eps_is_a_tenth():
+    th = np.array([np.sqrt(1.05 / 1.1), 0.5])  # tmax 1, eps 0.1: f = [0.5, < 0]
+    np.testing.assert_allclose(F.proj_box(th, np.array([2.0, 2.0]), 1.0), [1.0, 2.0], rtol=1e-12)
+
+
+def test_proj_box_with_zero_updates_is_quiet():
+    """A zero update component (an estimate at rest) is left at zero, without a floating-point warning."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = F.proj_box(np.array([1.0, 0.0, -1.0]), np.array([0.0, 0.0, 0.0]), 1.0)
+    assert out.tolist() == [0.0, 0.0, 0.0]
+
+
+def test_a_numerator_ending_in_zero_is_kept():
+    """s / (s + 1), a high-pass filter: only leading zeros are trimmed; a unit step gives exp(-t)."""
+    f = F.LowPassFilter([1.0, 0.0], [1.0, 1.0], n=1, dt=DT)
+    assert f.num.tolist() == [1.0, 0.0] and f.dc_gain() == pytest.approx(0.0, abs=1e-12)
+    for k in range(20):
+        np.testing.assert_allclose(f.step(np.array([1.0])), [np.exp(-k * DT)], rtol=1e-12)
+
+
+def test_proj_removes_a_small_outward_part_too():
+    th = np.array([2.0, 0.0])  # on the bound (tmax 2, eps 0.5: f = 1); theta . y = 0.2
+    np.testing.assert_allclose(F.proj(th, np.array([0.1, 1.0]), 2.0, 0.5), [0.0, 1.0], atol=1e-15)
+
+
+def test_proj_update_default_eps_is_a_tenth():
+    r = np.sqrt(1.05 / 1.1)  # tmax 1, eps 0.1: f = 0.5, Proj([0, r], [1, 2]) = [1, 1] (see test_proj_default_eps)
+    th = np.array([0.0, r])
+    F.proj_update(th, np.array([1.0, 2.0]), 0.01, 1.0)
+    step = np.array([0.01, r + 0.01])
+    np.testing.assert_allclose(th, step / max(1.0, np.linalg.norm(step)), rtol=1e-12)
+    th = np.array([r])  # box: f = 0.5, Proj = 2 * (1 - 0.5) = 1
+    F.proj_update(th, np.array([2.0]), 0.01, 1.0, kind="box")
+    np.testing.assert_allclose(th, [r + 0.01], rtol=1e-12)
+
+
+def test_proj_update_passes_eps_on():
+    r = np.sqrt(5 / 6)  # tmax 1, eps 0.5: f = (1.5 * 5/6 - 1) / 0.5 = 0.5 (with eps 0.1, f < 0)
+    th = np.array([0.0, r])
+    F.proj_update(th, np.array([1.0, 2.0]), 0.01, 1.0, eps=0.5)  # Proj = [1, 2 - 0.5 * 2] = [1, 1]
+    np.testing.assert_allclose(th, [0.01, r + 0.01], rtol=1e-12)
+    th = np.array([r])
+    F.proj_update(th, np.array([2.0]), 0.01, 1.0, eps=0.5, kind="box")  # Proj = 2 * (1 - 0.5)
+    np.testing.assert_allclose(th, [r + 0.01], rtol=1e-12)

@@ -18,7 +18,7 @@ def zoh_state_space(num, den, dt):
     checks they are bitwise equal) with scipy.linalg.expm only, whose import costs a fraction of
     scipy.signal's (about 1 s of CPU at every command's start here)."""
     from scipy.linalg import expm
-    num, den = np.asarray(num, float) / den[0], np.asarray(den, float) / den[0]
+    num, den = np.divide(num, den[0]), np.divide(den, den[0])  # float arrays, den monic
     K = len(den)
     num = np.concatenate([np.zeros(K - len(num)), num])
     D = np.array([[num[0]]])
