@@ -201,7 +201,17 @@ def test_tree_depth_of_odd_trees():
     # a link with two parents is followed once; the deeper branch still counts (d -> e -> f)
     odd = _tree([("r", "d"), ("r", "a"), ("r", "b"), ("a", "c"), ("b", "c"), ("d", "e"), ("e", "f")], "rabcdef")
     assert tree_depth(odd) == (3, "f")
-    assert tree_depth(_tree([("r", "a"), ("a", "b"), ("b", "a")], "rab")) == (2, "b")  # a cycle ends
+    import signal
+
+    def hang(*_):
+        raise TimeoutError("tree_depth did not return within 5 s: it follows the cycle forever")
+    signal.signal(signal.SIGALRM, hang)
+    signal.setitimer(signal.ITIMER_REAL, 5.0)
+    try:
+        assert tree_depth(_tree([("r", "a"), ("a", "b"), ("b", "a")], "rab")) == (2, "b")  # a cycle ends
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
     from lxml import etree
     half = etree.fromstring('<robot><link name="a"/><joint name="j" type="fixed"><parent link="a"/></joint></robot>')
     assert tree_depth(half) == (0, None)  # a joint without <child>: left to Pinocchio's parser to refuse
