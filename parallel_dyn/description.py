@@ -260,7 +260,7 @@ def _mimic_joints(root, source, joints) -> dict:
             raise DescriptionError(f"{where}: a {joints[jn]!r} joint cannot mimic the {joints[primary]!r} joint "
                                    f"{primary!r} (both must be revolute, or both prismatic)")
         mult = _floats(el.get("multiplier", "1"), 1, f"{where} multiplier")[0]
-        offset = _floats(el.get("offset", "0"), 1, f"{where} offset")[0]
+        offset = _floats(el.get("offset"), 1, f"{where} offset")[0]  # absent: 0
         mimic[jn] = (primary, mult, offset)
     for jn, (primary, _, _) in mimic.items():
         if primary in mimic:

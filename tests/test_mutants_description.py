@@ -448,3 +448,19 @@ def test_tree_depth_message():
         check_tree_depth(chain)
     assert str(e.value) == (f"<string>: the kinematic tree is {n} joints deep (root to link 'l{n}'); at most "
                             f"{MAX_TREE_DEPTH} are accepted (Pinocchio's URDF parser overflows the stack at a few thousand)")
+
+
+def test_a_joint_without_parent_or_child_is_left_to_pinocchio():
+    """The description reads what it needs; a joint missing its <parent> or <child> is refused by Pinocchio's
+    parser when the model is built, not with an AttributeError here."""
+    half = ('<joint name="j5" type="fixed"><parent link="d"/></joint>'
+            '<joint name="j6" type="fixed"><child link="d"/></joint>')
+    d = parse(robot(half), SRC)
+    assert d.joints == ("j1", "j2", "j3", "j4", "j5", "j6")
+
+
+def test_an_empty_independent_mimic_declares_nothing():
+    assert parse(robot("<independent_mimic/>"), SRC).mimic == ()
+    tree = TREE.replace('<axis xyz="0 1 0"/>', '<axis xyz="0 1 0"/><mimic joint="j1"/>')
+    assert refused(robot(closure() + "<independent_mimic/>", tree=tree)).startswith(
+        "dir/toy.urdf: joint(s) ['j2'] have a <mimic>")
