@@ -38,7 +38,7 @@ def _signal(e, name, n=None, min_n=None):
     return a
 
 
-def _time(t, N, name="t"):
+def _time(t, N, name):
     a = np.asarray(t, dtype=float)
     if a.ndim != 1 or a.shape[0] != N:
         raise InputError(f"{name}: expected a vector of {N} instants (one per sample), got shape {a.shape}")

@@ -99,3 +99,12 @@ def test_control_effort():
 def test_bad_input_raises_input_error(call):
     with pytest.raises(InputError):
         call()
+
+
+def test_integer_instants_do_not_wrap_around():
+    """Timestamps as small integers (a tick counter): -100 to 100 is 200 ticks, not an int8 wrap-around."""
+    t = np.array([-100, 0, 100], dtype=np.int8)
+    ce = M.control_effort(t, [1.0, 1.0, 1.0])
+    assert ce.duration == 200.0 and ce.total == pytest.approx(200.0)
+    assert M.iae(t, [2.0, 2.0, 2.0]).sum == pytest.approx(400.0)
+    assert M.rms([1.0, 3.0, 3.0], t=t) == pytest.approx(np.sqrt((100 * (1 + 9) / 2 + 100 * 9) / 200))
