@@ -18,7 +18,7 @@ def zoh_state_space(num, den, dt):
     checks they are bitwise equal) with scipy.linalg.expm only, whose import costs a fraction of
     scipy.signal's (about 1 s of CPU at every command's start here)."""
     from scipy.linalg import expm
-    num, den = np.asarray(num, float) / den[0], np.asarray(den, float) / den[0]
+    num, den = np.divide(num, den[0]), np.divide(den, den[0])  # float arrays, den monic
     K = len(den)
     num = np.concatenate([np.zeros(K - len(num)), num])
     D = np.array([[num[0]]])
@@ -101,6 +101,8 @@ class LowPassFilter:
 
     def dc_gain(self) -> float:
         """Discrete DC gain Cd (I - Ad)^-1 Bd + Dd (equals C(0) for an exact ZOH discretisation)."""
+        if self.den.size == 1:  # a pure gain: its idle state (Ad = 1, Bd = Cd = 0) makes I - Ad singular
+            return self.Dd
         return float(self.Cd @ np.linalg.solve(np.eye(self.order) - self.Ad, self.Bd) + self.Dd)
 
     def continuous_poles(self) -> np.ndarray:
