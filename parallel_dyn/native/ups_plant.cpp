@@ -1,4 +1,4 @@
-// A platform on U-P-S legs (a Gough-Stewart type) as a plant in reduced coordinates: the platform is a
+// A platform on U-P-S legs (a hexapod, for one) as a plant in reduced coordinates: the platform is a
 // free flyer on the world; each leg is a revolute joint on the world, a second revolute joint through
 // the same point B (a U joint), a prismatic joint along the leg, and a spherical closure at a point of
 // the prismatic axis on the platform.

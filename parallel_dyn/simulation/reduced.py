@@ -6,7 +6,7 @@
   closure at a point of its -z axis on a platform part; the closures must hold the platform's
   orientation (the closed chain's velocities have no platform rotation). Parallelogram forearms are
   such bars. State: the platform position and the prismatic coordinates.
-- U-P-S platform (`UpsLayout`, ups_plant.cpp; Gough-Stewart type): one free flyer on the world (the
+- U-P-S platform (`UpsLayout`, ups_plant.cpp; hexapods): one free flyer on the world (the
   platform) and legs of a revolute joint on the world, a second revolute joint through the same point,
   a prismatic joint with no offset, closed by a spherical closure at a point of the prismatic axis on
   the platform. State: the platform pose and twist.
