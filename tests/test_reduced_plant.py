@@ -53,8 +53,8 @@ def random_states(robot, h, L, q0, n, rng):
         else:  # the platform pose: position and a rotation of up to 0.15 rad about a random axis
             M0 = pin.XYZQUATToSE3(q0[L.ff_iq:L.ff_iq + 7])
             M = pin.SE3(pin.exp3(rng.uniform(-0.15, 0.15, 3)) @ M0.rotation, M0.translation + rng.uniform(-0.05, 0.05, 3))
-            x = pin.SE3ToXYZQUAT(M)
-            nu = rng.normal(0, 0.5, 6)
+            x = np.r_[pin.SE3ToXYZQUAT(M), q0[L.free_iq] + rng.uniform(-0.3, 0.3, len(L.free_iq))]  # and an arm's
+            nu = rng.normal(0, 0.5, 6 + len(L.free_iq))
         q, v = np.zeros(robot.nq), np.zeros(robot.nv)
         h.tree_state(x, nu, q0, q, v)
         r, J = closure.residual_and_jacobian(robot, rd, q)
@@ -69,7 +69,7 @@ def random_states(robot, h, L, q0, n, rng):
 
 
 @pytest.mark.parametrize("name, n", [("veloce", 1000), ("delta", 300), ("gough_stewart", 1000),
-                                     ("wide_open_gs_compare", 300), ("wide_open", 300)])
+                                     ("wide_open_gs_compare", 300), ("wide_open", 300), ("hexapod_panda", 300)])
 def test_accelerations_equal_constraint_dynamics(name, n):
     """Tree accelerations W nu_dot + W_dot nu at random consistent states and random actuator efforts, with
     friction on every joint and a payload on the platform, against pin.constraintDynamics on the same
@@ -187,7 +187,7 @@ def test_set_state_is_where_the_next_period_starts():
     ("fourbar", "not a Delta-type chain: it needs one free-flyer joint on the world"),
     ("centaurob", "not a U-P-S platform: it needs one free-flyer joint on the world (the platform), found 3"),
     ("isotropic_2r2t", "not a U-P-S platform: it needs one free-flyer joint on the world (the platform), found 0"),
-    ("hexapod_panda", "are not the platform or legs"),
+    ("uncoupled_2r2t", "not a Delta-type chain: it needs one free-flyer joint on the world (the platform), found 0"),
 ])
 def test_robots_that_do_not_fit_are_refused_with_the_reason(name, words):
     """Each family's reason, in one line naming the robot."""
@@ -234,6 +234,16 @@ def test_a_state_out_of_reach_is_a_divergence_not_a_nan_state():
     x = q0[L.ff_iq:L.ff_iq + 3] - [0, 0, 5.0]
     with pytest.raises(RuntimeError, match="outside the arms' reach"):
         h.tree_state(x, np.zeros(L.n_x), q0, np.zeros(robot.nq), np.zeros(robot.nv))
+
+
+def test_a_serial_arm_on_the_platform_is_in_the_coordinates():
+    """The hexapod carrying a Panda: its 9 arm joints are coordinates beside the platform's 6 (15 = the
+    closed chain's freedoms), the legs' 18 follow."""
+    robot = load("hexapod_panda")
+    q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
+    L = reduced.layout(robot, q0)
+    assert L.kind == "ups" and len(L.leg_joint) == 6 and len(L.free_iq) == 9 and L.n_x == 16
+    assert [robot.model.names[j] for j in L.free_joints][-2:] == ["panda_finger_joint1", "panda_finger_joint2"]
 
 
 def test_layout_reads_the_model():

@@ -10,7 +10,9 @@
 // at nu_dot = 0,
 //     A = sum m Jv^T Jv + Jw^T I Jw,   W^T (M a0 + b) = sum Jv^T m (a_c0 - g) + Jw^T (I alpha0 + w x I w),
 // the inertias read from the caller's Model every step (a payload edited into it is seen), g its
-// gravity, tau = S^T sat(tau_a) - friction(v). Semi-implicit Euler like the closed-chain plant: nu+ =
+// gravity, tau = S^T sat(tau_a) - friction(v). A plant whose coordinates include joints that no closure
+// constrains (a serial arm on the platform: their W rows are the identity, a0 = 0 there) takes both
+// sides from Pinocchio instead (tree_dynamics: A = W^T crba W, W^T (M a0 + b) = W^T rnea(q, v, a0)). Semi-implicit Euler like the closed-chain plant: nu+ =
 // nu + h nu_dot, then X moves with nu+ (the subclass's integrate). simulation/reduced.py reads a
 // robot's layout and checks that it fits; tests compare the tree accelerations with constraintDynamics.
 #pragma once
@@ -27,6 +29,8 @@
 #include <Eigen/Dense>
 
 #include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
 
 #include "stepper.hpp"
 
@@ -61,15 +65,16 @@ class ReducedPlant : public ArrayStepper {
  public:
   ReducedPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, int frame_id, double v_max, Eigen::Index n_x,
-               Eigen::Index n_nu, const char* reach)
+               Eigen::Index n_nu, const char* reach, bool tree_dynamics = false)
       : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
                      bp::extract<const Model&>(model)().nv, bp::len(actuated_v)),
         model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), efforts_(actuated_v, m_.nv), hstep_(h), substeps_(substeps), frame_id_(frame_id),
-        v_max_(v_max), n_x_(n_x), n_nu_(n_nu), reach_(reach) {
+        v_max_(v_max), n_x_(n_x), n_nu_(n_nu), reach_(reach), tree_dynamics_(tree_dynamics) {
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("reduced plant: substeps >= 1 and h > 0");
     if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
       throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
-    if (n_nu > MAX_NU) throw std::invalid_argument("reduced plant: at most " + std::to_string(MAX_NU) + " velocities");
+    if (n_nu > MAX_NU && !tree_dynamics)
+      throw std::invalid_argument("reduced plant: at most " + std::to_string(MAX_NU) + " velocities in Kane's form");
     W_.setZero(m_.nv, n_nu);
     A_.setZero(n_nu, n_nu);
     rhs_.setZero(n_nu);
@@ -178,8 +183,10 @@ class ReducedPlant : public ArrayStepper {
   virtual void from_tree(const double* q, const double* v, Vector& X, Vector& nu) const = 0;
   // qt_, vt_ = W_ nu, W_, a0_ (and what add_bodies needs) at (X, nu); false outside the reach.
   virtual bool motion(const Eigen::Ref<const Vector>& X, const Eigen::Ref<const Vector>& nu) = 0;
-  // add_body for every body, at the last motion.
+  // add_body for every body, at the last motion (not called with tree_dynamics).
   virtual void add_bodies(const V3& g) = 0;
+  // A_ = W^T M W from crba's upper triangle in d_.M, knowing W's sparsity (with tree_dynamics).
+  virtual void tree_inertia() { throw std::logic_error("reduced plant: tree_dynamics without tree_inertia"); }
   // X moved for a step h [s] with the velocity nu.
   virtual void integrate(Vector& X, const Vector& nu, double h) const = 0;
   // The task frame's placement at X (world).
@@ -208,9 +215,16 @@ class ReducedPlant : public ArrayStepper {
   bool acceleration(const Vector& X, const Vector& nu, Vector& nud, bool fresh = false) {
     if (!fresh && !motion(X, nu)) return false;
     efforts_.at(vt_, tau_);
-    A_.setZero();
-    rhs_.noalias() = W_.transpose() * tau_;
-    add_bodies(m_.gravity.linear());
+    if (tree_dynamics_) {
+      tau_ -= pinocchio::rnea(m_, d_, qt_, vt_, a0_);  // M a0 + b
+      pinocchio::crba(m_, d_, qt_, pinocchio::Convention::LOCAL);  // the upper triangle
+      tree_inertia();
+      rhs_.noalias() = W_.transpose() * tau_;
+    } else {
+      A_.setZero();
+      rhs_.noalias() = W_.transpose() * tau_;
+      add_bodies(m_.gravity.linear());
+    }
     ldlt_.compute(A_);
     nud = ldlt_.solve(rhs_);
     return nud.allFinite();
@@ -225,6 +239,7 @@ class ReducedPlant : public ArrayStepper {
   double v_max_;
   Eigen::Index n_x_, n_nu_;
   const char* reach_;  // "outside the arms' reach", ...
+  bool tree_dynamics_;  // A and the right-hand side from crba and rnea instead of Kane's sums
   Vector X_, nu_, nud_, qt_, vt_, a0_, tau_, rhs_;
   Matrix W_, A_;
   Eigen::LDLT<Matrix> ldlt_;

@@ -11,8 +11,10 @@
 // r = S - B): J [th_d; ph_d; l_d] = S_dot = p_dot + omega x R c, J [th_dd; ...] = S_ddot - gamma, gamma the
 // leg's acceleration of S at zero joint accelerations. The free flyer's tree velocity is its twist in
 // its own frame (R^T p_dot, R^T omega), whose derivative at nu_dot = 0 is (-(R^T omega) x (R^T p_dot), 0).
-// The reduced equations are reduced_plant.hpp's (Kane's form); the pose moves as Pinocchio integrates
-// a free flyer, M+ = M exp6(h v_local).
+// Joints on the platform that no closure constrains (a serial arm: revolute or prismatic) are further
+// coordinates of X and nu, integrated like the tree's (q+ = q + h v+). The reduced equations are
+// reduced_plant.hpp's (Kane's form; with such joints, from crba and rnea); the pose moves as Pinocchio
+// integrates a free flyer, M+ = M exp6(h v_local).
 
 #include "reduced_plant.hpp"  // first: it includes Python.h
 
@@ -49,13 +51,18 @@ class UpsPlant : public ReducedPlant {
  public:
   // layout: a dict (simulation/reduced.py UpsLayout): ff_joint, ff_iq, ff_iv; leg_joint, leg_iq, leg_iv
   // (of each leg's first joint); leg_geo (40 each: B 3, R1p 9, a1 3, R2p 9, a2 3, R3p 9, ap 3, s 1; row-major
-  // rotations, B and R1p in the world); leg_anchor (3 each: c, platform frame).
+  // rotations, B and R1p in the world); leg_anchor (3 each: c, platform frame); free_iq, free_iv (the
+  // unconstrained 1-DOF joints: X[7 + k], nu[6 + k]).
   UpsPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
            bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::dict layout)
-      : ReducedPlant(model, q, v, tau_applied, frame_pose, actuated_v, h, substeps, frame_id, v_max, 7, 6,
-                     "outside the legs' reach"),
+      : ReducedPlant(model, q, v, tau_applied, frame_pose, actuated_v, h, substeps, frame_id, v_max,
+                     7 + bp::len(layout["free_iq"]), 6 + bp::len(layout["free_iq"]), "outside the legs' reach",
+                     bp::len(layout["free_iq"]) > 0),
         ff_joint_(bp::extract<int>(layout["ff_joint"])), ff_iq_(bp::extract<int>(layout["ff_iq"])),
-        ff_iv_(bp::extract<int>(layout["ff_iv"])) {
+        ff_iv_(bp::extract<int>(layout["ff_iv"])), free_iq_(ints(layout["free_iq"])), free_iv_(ints(layout["free_iv"])) {
+    for (size_t k = 0; k < free_iq_.size(); ++k)
+      if (free_iq_[k] < 0 || free_iq_[k] >= m_.nq || free_iv_.at(k) < 0 || free_iv_[k] >= m_.nv)
+        throw std::invalid_argument("UpsPlant: a free joint's index is out of range");
     check_joint(ff_joint_);
     if (ff_iq_ < 0 || ff_iq_ + 7 > m_.nq || ff_iv_ < 0 || ff_iv_ + 6 > m_.nv)
       throw std::invalid_argument("UpsPlant: free-flyer index out of range");
@@ -83,6 +90,12 @@ class UpsPlant : public ReducedPlant {
     Buffer cs(layout["leg_anchor"], 3 * static_cast<Eigen::Index>(lj.size()), "leg_anchor", false);
     for (size_t k = 0; k < legs_.size(); ++k) legs_[k].c = cs.map().segment<3>(3 * k);
     frame_joint_ = static_cast<int>(m_.frames[frame_id].parentJoint);
+    bool blocks = d_.nvSubtree[ff_joint_] == 6 + static_cast<int>(free_iv_.size());
+    for (size_t k = 0; k < free_iv_.size(); ++k) blocks = blocks && free_iv_[k] == ff_iv_ + 6 + static_cast<int>(k);
+    for (const auto& L : legs_) blocks = blocks && d_.nvSubtree[L.joint] == 3;
+    if (!blocks)
+      throw std::invalid_argument("UpsPlant: the platform's subtree must be the platform and its free joints, each "
+                                  "leg's its three joints");
     start_from(qm.data());
     from_tree(qm.data(), v_.map().data(), X_, nu_);
   }
@@ -97,13 +110,17 @@ class UpsPlant : public ReducedPlant {
   }
 
   void from_tree(const double* q, const double* v, Vector& X, Vector& nu) const override {
-    X = Eigen::Map<const Eigen::Matrix<double, 7, 1>>(q + ff_iq_);
+    X.head<7>() = Eigen::Map<const Eigen::Matrix<double, 7, 1>>(q + ff_iq_);
     const M3 R = rotation(X);
     nu.head<3>() = R * Eigen::Map<const V3>(v + ff_iv_);
-    nu.tail<3>() = R * Eigen::Map<const V3>(v + ff_iv_ + 3);
+    nu.segment<3>(3) = R * Eigen::Map<const V3>(v + ff_iv_ + 3);
+    for (size_t k = 0; k < free_iq_.size(); ++k) {
+      X[7 + k] = q[free_iq_[k]];
+      nu[6 + k] = v[free_iv_[k]];
+    }
   }
 
-  static M3 rotation(const Eigen::Ref<const Vector>& X) {
+  static M3 rotation(const Eigen::Ref<const Vector>& X) {  // of the pose X.head<7>()
     return Eigen::Quaterniond(X[6], X[3], X[4], X[5]).normalized().toRotationMatrix();
   }
 
@@ -112,12 +129,14 @@ class UpsPlant : public ReducedPlant {
     R_ = rotation(X);
     p_ = X.head<3>();
     pd_ = nu.head<3>();
-    w_ = nu.tail<3>();
-    qt_.segment<7>(ff_iq_) = X;
+    w_ = nu.segment<3>(3);
+    qt_.segment<7>(ff_iq_) = X.head<7>();
+    for (size_t k = 0; k < free_iq_.size(); ++k) qt_[free_iq_[k]] = X[7 + k];
     W_.setZero();
     a0_.setZero();
     W_.block<3, 3>(ff_iv_, 0) = R_.transpose();
     W_.block<3, 3>(ff_iv_ + 3, 3) = R_.transpose();
+    for (size_t k = 0; k < free_iq_.size(); ++k) W_(free_iv_[k], 6 + k) = 1.0;
     a0_.segment<3>(ff_iv_) = -(R_.transpose() * w_).cross(R_.transpose() * pd_);
     for (auto& L : legs_) {
       const V3 Rc = R_ * L.c;
@@ -158,8 +177,7 @@ class UpsPlant : public ReducedPlant {
       Eigen::Matrix<double, 3, 6> G;
       G.leftCols<3>().setIdentity();
       G.rightCols<3>() = -pinocchio::skew(Rc);
-      const Eigen::Matrix<double, 3, 6> rows = Jinv * G;
-      W_.middleRows<3>(L.iv) = rows;
+      W_.block<3, 6>(L.iv, 0) = Jinv * G;
       const V3 Sd = pd_ + w_.cross(Rc);
       const V3 rates = Jinv * Sd;
       L.w1 = L.a1w * rates[0];
@@ -171,6 +189,29 @@ class UpsPlant : public ReducedPlant {
     }
     vt_.noalias() = W_ * nu;
     return qt_.allFinite() && vt_.allFinite();
+  }
+
+  // A = W^T M W knowing W: M is block diagonal over the legs and the platform's subtree; a leg's rows
+  // see the twist only, the platform's are diag(R^T, R^T), the free joints' (after it) the identity.
+  void tree_inertia() override {
+    A_.setZero();
+    for (const auto& L : legs_) {
+      Eigen::Matrix3d Mb = d_.M.block<3, 3>(L.iv, L.iv);
+      Mb.triangularView<Eigen::StrictlyLower>() = Mb.transpose();
+      const Eigen::Matrix<double, 3, 6> Wl = W_.block<3, 6>(L.iv, 0);
+      A_.topLeftCorner<6, 6>().noalias() += Wl.transpose() * Mb * Wl;
+    }
+    const Eigen::Index n_f = static_cast<Eigen::Index>(free_iq_.size());
+    auto M = d_.M.block(ff_iv_, ff_iv_, 6 + n_f, 6 + n_f);
+    M.triangularView<Eigen::StrictlyLower>() = M.transpose();
+    Eigen::Matrix<double, 6, 6> Wp = Eigen::Matrix<double, 6, 6>::Zero();
+    Wp.topLeftCorner<3, 3>() = R_.transpose();
+    Wp.bottomRightCorner<3, 3>() = R_.transpose();
+    const Eigen::Matrix<double, 6, 6> Mpp = M.topLeftCorner<6, 6>();
+    A_.topLeftCorner<6, 6>().noalias() += Wp.transpose() * Mpp * Wp;
+    A_.bottomLeftCorner(n_f, 6).noalias() = M.bottomLeftCorner(n_f, 6) * Wp;
+    A_.topRightCorner(6, n_f) = A_.bottomLeftCorner(n_f, 6).transpose();
+    A_.bottomRightCorner(n_f, n_f) = M.bottomRightCorner(n_f, n_f);
   }
 
   void add_bodies(const V3& g) override {
@@ -201,13 +242,14 @@ class UpsPlant : public ReducedPlant {
     const M3 R = rotation(X);
     const pinocchio::SE3 M(R, X.head<3>());
     const pinocchio::SE3 Mn = M * pinocchio::exp6(pinocchio::Motion(h * (R.transpose() * nu.head<3>()),
-                                                                      h * (R.transpose() * nu.tail<3>())));
+                                                                      h * (R.transpose() * nu.segment<3>(3))));
     Eigen::Quaterniond qn(Mn.rotation());
     const Eigen::Quaterniond q0(X[6], X[3], X[4], X[5]);
     if (qn.dot(q0) < 0) qn.coeffs() *= -1.0;  // stay on the start's hemisphere
     qn.normalize();
     X.head<3>() = Mn.translation();
     X.segment<4>(3) = qn.coeffs();  // x, y, z, w: Pinocchio's order
+    for (size_t k = 0; k < free_iq_.size(); ++k) X[7 + k] += h * nu[6 + k];
   }
 
   pinocchio::SE3 frame_placement(const Vector& X) override {
@@ -219,6 +261,7 @@ class UpsPlant : public ReducedPlant {
 
  private:
   int ff_joint_, ff_iq_, ff_iv_, frame_joint_ = 0;
+  std::vector<int> free_iq_, free_iv_;
   std::vector<Leg> legs_;
   M3 R_ = M3::Identity();
   V3 p_ = V3::Zero(), pd_ = V3::Zero(), w_ = V3::Zero();

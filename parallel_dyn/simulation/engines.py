@@ -63,7 +63,7 @@ def _fields(no):
 
 
 def resolve_plant(o: SimulationOptions, robot, q) -> tuple[str, str | None, object]:
-    """(plant kind, why not 'reduced' or None, its reduced.Layout or None) for `o.plant` on `robot` at
+    """(plant kind, why not 'reduced' or None, its reduced.layout or None) for `o.plant` on `robot` at
     its initial configuration q: "auto" is "reduced" where the robot fits and the compiled plant step
     runs, else "closed-chain"; "reduced" raises ReducedPlantUnavailable on a robot that does not fit."""
     from . import reduced
@@ -143,7 +143,7 @@ class CompiledPlantStep:
     tau_applied, t_end."""
 
     def __init__(self, mod, plant: Plant, o: SimulationOptions, q, v, h: float, limit, layout=None):
-        """layout: the reduced plant's (reduced.Layout), or None for the closed-chain one."""
+        """layout: the reduced plant's (reduced.layout's), or None for the closed-chain plant."""
         robot = plant.robot
         self.q, self.v = q, v
         self.tau_applied, self.frame_pose = np.zeros(robot.n_act), np.zeros(12)

@@ -9,7 +9,9 @@
 - U-P-S platform (`UpsLayout`, ups_plant.cpp; hexapods): one free flyer on the world (the
   platform) and legs of a revolute joint on the world, a second revolute joint through the same point,
   a prismatic joint with no offset, closed by a spherical closure at a point of the prismatic axis on
-  the platform. State: the platform pose and twist.
+  the platform, and optionally revolute or prismatic joints on the platform that no closure constrains
+  (a serial arm: further coordinates; the reduced equations then come from crba and rnea). State: the
+  platform pose and twist (and the arm's joints).
 
 Nothing else may be in the tree. Every other joint follows in closed form, so the closures hold exactly
 (no Baumgarte term, no projection). The accelerations equal constraintDynamics' at every consistent
@@ -84,8 +86,14 @@ class UpsLayout:
     leg_iv: list = field(default_factory=list)
     leg_geo: list = field(default_factory=list)  # B (3), R1p (9), a1 (3), R2p (9), a2 (3), R3p (9), ap (3), s
     leg_anchor: list = field(default_factory=list)  # the closure point on the platform (platform frame, 3)
+    free_joints: list = field(default_factory=list)  # joints on the platform no closure constrains (a serial arm)
+    free_iq: list = field(default_factory=list)
+    free_iv: list = field(default_factory=list)
 
-    n_x = 7  # the platform pose (position, quaternion)
+    @property
+    def n_x(self) -> int:
+        """The reduced coordinates: the platform pose (position, quaternion) and the free joints."""
+        return 7 + len(self.free_iq)
 
 
 def _axis(jm) -> np.ndarray:
@@ -223,15 +231,23 @@ def ups_layout(robot, q: np.ndarray) -> UpsLayout:
                           *np.array(P2.rotation).ravel(), *_axis(m.joints[j2]), *np.array(P3.rotation).ravel(), *ap, s])
         L.leg_anchor.extend(np.array(anchor.translation))
         covered |= {j1, j2, j3}
+    for i in range(1, m.njoints):  # joints on the platform's side that no closure constrains: a serial arm
+        if i not in covered and (m.parents[i] == ff or m.parents[i] in L.free_joints) and \
+                (kinds[i] in _REVOLUTE or kinds[i] in _PRISMATIC):
+            L.free_joints.append(i)
+            L.free_iq.append(m.joints[i].idx_q)
+            L.free_iv.append(m.joints[i].idx_v)
+    covered |= set(L.free_joints)
     idle = [m.names[i] for i in range(1, m.njoints) if i not in covered]
     if idle:
-        refuse(f"joints {idle} are not the platform or legs")
+        refuse(f"joints {idle} are not the platform, legs or 1-DOF joints carried by the platform")
     for k, j in enumerate(L.leg_joint):  # the closed form takes the leg's axis from its base to the platform
         if q[m.joints[j + 2].idx_q] + L.leg_geo[40 * k + 39] <= 0:
             refuse(f"the leg {m.names[j + 2]!r} has no positive length at this configuration")
     null = _freedoms(robot, q)
-    if null.shape[0] != 6:
-        refuse(f"at this configuration the closed chain has {null.shape[0]} freedoms (the platform: 6)")
+    if null.shape[0] != 6 + len(L.free_iq):
+        refuse(f"at this configuration the closed chain has {null.shape[0]} freedoms (the platform and the "
+               f"joints it carries: {6 + len(L.free_iq)})")
     return L
 
 
