@@ -12,9 +12,10 @@
 // the inertias read from the caller's Model every step (a payload edited into it is seen), g its
 // gravity, tau = S^T sat(tau_a) - friction(v). A plant whose coordinates include joints that no closure
 // constrains (a serial arm on the platform: their W rows are the identity, a0 = 0 there) takes both
-// sides from Pinocchio instead (tree_dynamics: A = W^T crba W, W^T (M a0 + b) = W^T rnea(q, v, a0)). Semi-implicit Euler like the closed-chain plant: nu+ =
-// nu + h nu_dot, then X moves with nu+ (the subclass's integrate). simulation/reduced.py reads a
-// robot's layout and checks that it fits; tests compare the tree accelerations with constraintDynamics.
+// sides from Pinocchio instead (tree_dynamics: A = W^T crba W, W^T (M a0 + b) = W^T rnea(q, v, a0)).
+// Semi-implicit Euler like the closed-chain plant: nu+ = nu + h nu_dot, then X moves with nu+ (the
+// subclass's integrate). simulation/reduced.py reads a robot's layout and checks that it fits; tests
+// compare the tree accelerations with constraintDynamics.
 #pragma once
 
 #include "buffers.hpp"  // first: it includes Python.h
