@@ -13,6 +13,7 @@ from parallel_dyn import DescriptionError
 from parallel_dyn import physics_checks as P
 
 LINK_A = '<link name="a"/>'
+AB = LINK_A + '<link name="b"/>'  # two links for a joint between them
 
 
 def urdf(body):
@@ -73,33 +74,33 @@ BAD = [
     (link(inertial(mass="0")), "m.urdf: <link name='a'>: mass 0 with a non-zero inertia "
      "[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] kg m^2 (a massless body has no inertia)"),
     # joints (the second link exists so that the joint is a normal one)
-    (LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="0 0 0"/>'),
+    (AB + joint(inner='<axis xyz="0 0 0"/>'),
      "m.urdf: <joint name='j'>: joint axis is zero ('0 0 0'); give a direction"),
-    (LINK_A + '<link name="b"/>' + joint("prismatic", '<axis xyz="0 0 0"/>'),
+    (AB + joint("prismatic", '<axis xyz="0 0 0"/>'),
      "m.urdf: <joint name='j'>: joint axis is zero ('0 0 0'); give a direction"),
-    (LINK_A + '<link name="b"/>' + joint("continuous", '<axis xyz="0 1e-13 0"/>'),
+    (AB + joint("continuous", '<axis xyz="0 1e-13 0"/>'),
      "m.urdf: <joint name='j'>: joint axis is zero ('0 1e-13 0'); give a direction"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="0 1"/>'),
+    (AB + joint(inner='<axis xyz="0 1"/>'),
      "m.urdf: <joint name='j'>/<axis> xyz: expected 3 number(s), got '0 1'"),
-    (LINK_A + '<link name="b"/>' + joint("fixed", '<origin xyz="0 inf 0"/>'),
+    (AB + joint("fixed", '<origin xyz="0 inf 0"/>'),
      "m.urdf: <joint name='j'>/<origin> xyz: expected finite number(s), got '0 inf 0'"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<origin rpy="0 0"/>'),
+    (AB + joint(inner='<origin rpy="0 0"/>'),
      "m.urdf: <joint name='j'>/<origin> rpy: expected 3 number(s), got '0 0'"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<limit lower="a" upper="1"/>'),
+    (AB + joint(inner='<limit lower="a" upper="1"/>'),
      "m.urdf: <joint name='j'>/<limit> lower: expected 1 number(s), got 'a'"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<limit lower="0" upper="nan"/>'),
+    (AB + joint(inner='<limit lower="0" upper="nan"/>'),
      "m.urdf: <joint name='j'>/<limit> upper: expected finite number(s), got 'nan'"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<limit effort="-1" velocity="1"/>'),
+    (AB + joint(inner='<limit effort="-1" velocity="1"/>'),
      "m.urdf: <joint name='j'>/<limit>: effort must be >= 0, got -1"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<limit effort="1" velocity="-2.5"/>'),
+    (AB + joint(inner='<limit effort="1" velocity="-2.5"/>'),
      "m.urdf: <joint name='j'>/<limit>: velocity must be >= 0, got -2.5"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<limit effort="x"/>'),
+    (AB + joint(inner='<limit effort="x"/>'),
      "m.urdf: <joint name='j'>/<limit> effort: expected 1 number(s), got 'x'"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<limit velocity="1 2"/>'),
+    (AB + joint(inner='<limit velocity="1 2"/>'),
      "m.urdf: <joint name='j'>/<limit> velocity: expected 1 number(s), got '1 2'"),
-    (LINK_A + '<link name="b"/>' + joint(inner='<limit lower="1" upper="-0.5"/>'),
+    (AB + joint(inner='<limit lower="1" upper="-0.5"/>'),
      "m.urdf: <joint name='j'>/<limit>: lower 1 > upper -0.5 (inverted limits)"),
-    (LINK_A + '<link name="b"/>' + joint("prismatic", '<limit lower="0.2" upper="0.1"/>'),
+    (AB + joint("prismatic", '<limit lower="0.2" upper="0.1"/>'),
      "m.urdf: <joint name='j'>/<limit>: lower 0.2 > upper 0.1 (inverted limits)"),
 ]
 
@@ -152,18 +153,18 @@ GOOD = [
     link(inertial(origin='<origin rpy="0.1 0 0"/>')),
     link('<visual><origin/></visual><collision><origin xyz="1 2 3" rpy="0 0 1"/></collision>'),
     link('<visual/>'),
-    LINK_A + '<link name="b"/>' + joint("fixed", '<axis xyz="0 0 0"/><limit lower="1" upper="0" effort="-1"/>'),
-    LINK_A + '<link name="b"/>' + joint("floating", '<axis xyz="0 0 0"/>'),
-    LINK_A + '<link name="b"/>' + joint(),  # no axis: URDF's default 1 0 0
-    LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="0 0 0.5"/>'),  # not a unit vector: fine
-    LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="0 1e-9 0"/>'),
-    LINK_A + '<link name="b"/>' + joint(inner='<axis xyz="1e-12 0 0"/>'),  # tiny but not zero (< 1e-12 is)
-    LINK_A + '<link name="b"/>' + joint("prismatic", '<axis/>'),  # no xyz: 1 0 0
-    LINK_A + '<link name="b"/>' + joint(inner='<limit lower="-1" upper="1" effort="0" velocity="0"/>'),
-    LINK_A + '<link name="b"/>' + joint(inner='<limit lower="0.5" upper="0.5"/>'),  # equal bounds
-    LINK_A + '<link name="b"/>' + joint(inner='<limit lower="2"/>'),  # one bound only
-    LINK_A + '<link name="b"/>' + joint(inner='<limit upper="-2"/>'),
-    LINK_A + '<link name="b"/>' + joint("continuous", '<limit lower="1" upper="-1"/>'),  # continuous: ignored
+    AB + joint("fixed", '<axis xyz="0 0 0"/><limit lower="1" upper="0" effort="-1"/>'),
+    AB + joint("floating", '<axis xyz="0 0 0"/>'),
+    AB + joint(),  # no axis: URDF's default 1 0 0
+    AB + joint(inner='<axis xyz="0 0 0.5"/>'),  # not a unit vector: fine
+    AB + joint(inner='<axis xyz="0 1e-9 0"/>'),
+    AB + joint(inner='<axis xyz="1e-12 0 0"/>'),  # tiny but not zero (< 1e-12 is)
+    AB + joint("prismatic", '<axis/>'),  # no xyz: 1 0 0
+    AB + joint(inner='<limit lower="-1" upper="1" effort="0" velocity="0"/>'),
+    AB + joint(inner='<limit lower="0.5" upper="0.5"/>'),  # equal bounds
+    AB + joint(inner='<limit lower="2"/>'),  # one bound only
+    AB + joint(inner='<limit upper="-2"/>'),
+    AB + joint("continuous", '<limit lower="1" upper="-1"/>'),  # continuous: ignored
 ]
 
 

@@ -42,7 +42,6 @@ def random_states(robot, h, L, q0, n, rng):
     """n consistent tree states (q, v) of random platform motions around home, each checked on its own:
     closure residual and velocity drift J_c v at round-off, and the platform where the reduced state puts it."""
     rd = robot.create_data()
-    ff = robot.model.joints[L.ff_joint]
     out = []
     for _ in range(n):
         if L.kind == "translating":
@@ -64,7 +63,6 @@ def random_states(robot, h, L, q0, n, rng):
         np.testing.assert_allclose(oM.translation, M.translation, atol=1e-14)
         np.testing.assert_allclose(oM.rotation, M.rotation, atol=1e-14)
         out.append((q, v))
-    assert ff.nq == 7
     return out
 
 

@@ -248,5 +248,22 @@ class ReducedPlant : public ArrayStepper {
   bool fresh_ = false;    // qt_, vt_, W_, a0_ are the motion of (X_, nu_)
 };
 
+// The Python class of a ReducedPlant subclass T (its constructor: the base's arguments and a layout dict).
+template <class T>
+void export_reduced_plant(const char* name, const char* doc) {
+  bp::class_<T, bp::bases<Stepper>, boost::noncopyable>(
+      name, doc,
+      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::dict>(
+          (bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max",
+           "layout")))
+      .def("set_torque_limit", &T::set_torque_limit, bp::arg("limit"))
+      .def("set_friction", &T::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
+      .def("step", &T::step, (bp::arg("tau_a"), bp::arg("record") = false))
+      .def("tree_acceleration", &T::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
+      .def("bare_step_seconds", &T::bare_step_seconds, bp::arg("repeat"),
+           "Mean wall time [s] of one integration step called from C++ at the current state.")
+      .def("tree_state", &T::tree_state, (bp::arg("x"), "nu", "q_near", "q_out", "v_out"));
+}
+
 }  // namespace reduced
 }  // namespace parallel_dyn

@@ -54,8 +54,7 @@ class TranslatingPlant : public ReducedPlant {
                      3 + bp::len(layout["part_iq"]), 3 + bp::len(layout["part_iq"]), "outside the arms' reach"),
         ff_iq_(bp::extract<int>(layout["ff_iq"])), ff_iv_(bp::extract<int>(layout["ff_iv"])),
         part_iq_(ints(layout["part_iq"])), part_iv_(ints(layout["part_iv"])) {
-    const int ff_iq = ff_iq_, ff_iv = ff_iv_;
-    if (ff_iq < 0 || ff_iq + 7 > m_.nq || ff_iv < 0 || ff_iv + 6 > m_.nv)
+    if (ff_iq_ < 0 || ff_iq_ + 7 > m_.nq || ff_iv_ < 0 || ff_iv_ + 6 > m_.nv)
       throw std::invalid_argument("TranslatingPlant: free-flyer index out of range");
     const Eigen::Index n_part = static_cast<Eigen::Index>(part_iq_.size());
     ff_joint_ = bp::extract<int>(layout["ff_joint"]);
@@ -290,20 +289,10 @@ class TranslatingPlant : public ReducedPlant {
 }  // namespace
 
 void export_translating_plant() {
-  bp::class_<TranslatingPlant, bp::bases<Stepper>, boost::noncopyable>(
+  reduced::export_reduced_plant<TranslatingPlant>(
       "TranslatingPlant",
       "A Delta-type plant (translating platform, U-S bars on revolute arms) in reduced coordinates "
-      "(see translating_plant.cpp).",
-      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::dict>(
-          (bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max",
-           "layout")))
-      .def("set_torque_limit", &TranslatingPlant::set_torque_limit, bp::arg("limit"))
-      .def("set_friction", &TranslatingPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
-      .def("step", &TranslatingPlant::step, (bp::arg("tau_a"), bp::arg("record") = false))
-      .def("tree_acceleration", &TranslatingPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
-      .def("bare_step_seconds", &TranslatingPlant::bare_step_seconds, bp::arg("repeat"),
-           "Mean wall time [s] of one integration step called from C++ at the current state.")
-      .def("tree_state", &TranslatingPlant::tree_state, (bp::arg("x"), "xd", "q_near", "q_out", "v_out"));
+      "(see translating_plant.cpp).");
 }
 
 }  // namespace parallel_dyn

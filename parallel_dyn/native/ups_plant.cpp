@@ -270,18 +270,8 @@ class UpsPlant : public ReducedPlant {
 }  // namespace
 
 void export_ups_plant() {
-  bp::class_<UpsPlant, bp::bases<Stepper>, boost::noncopyable>(
-      "UpsPlant", "A platform on U-P-S legs in reduced coordinates (see ups_plant.cpp).",
-      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::dict>(
-          (bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max",
-           "layout")))
-      .def("set_torque_limit", &UpsPlant::set_torque_limit, bp::arg("limit"))
-      .def("set_friction", &UpsPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
-      .def("step", &UpsPlant::step, (bp::arg("tau_a"), bp::arg("record") = false))
-      .def("tree_acceleration", &UpsPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
-      .def("bare_step_seconds", &UpsPlant::bare_step_seconds, bp::arg("repeat"),
-           "Mean wall time [s] of one integration step called from C++ at the current state.")
-      .def("tree_state", &UpsPlant::tree_state, (bp::arg("x"), "nu", "q_near", "q_out", "v_out"));
+  reduced::export_reduced_plant<UpsPlant>(
+      "UpsPlant", "A platform on U-P-S legs in reduced coordinates (see ups_plant.cpp).");
 }
 
 }  // namespace parallel_dyn

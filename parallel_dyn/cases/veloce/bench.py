@@ -52,11 +52,10 @@ def rtf(duration: float = 1.0, bare_calls_us: float | None = None, bare_closed_c
             out["engine"], out["plant"] = log.metadata["engine"], log.metadata["plant"]
     for suffix in ("", "_closed_chain", "_python"):
         out["step_us" + suffix] = 1e6 * dt / out["rtf" + suffix]
-    rd = robot.create_data()
-    q0 = closure.solve_closure(robot, rd, robot.q_home)
     bare_cc = bare_closed_chain_us or benchmark.bare_step_us(benchmark.core_timings("veloce"))
     bare = bare_calls_us if out["plant"] == "reduced" else bare_cc
     if bare is None:  # one step of the plant that ran, from C++
+        q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
         bare = 1e6 * S.bare_step_seconds(robot, q0, np.zeros(robot.nv), dt, plant=out["plant"])
     out["bare_calls_us"], out["bare_closed_chain_us"] = bare, bare_cc
     out["ratio"] = out["step_us"] / bare
