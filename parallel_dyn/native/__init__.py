@@ -9,9 +9,10 @@ its Python definition (which stays the reference and the fallback; tests/test_na
   `constraintDynamics`, semi-implicit Euler, every substep) in one call;
 - `ClosedLoop` (simulation_loop.cpp): the whole control loop (sensors, law, plant, logs) over a
   segment of periods, for a law that has a C++ form;
-- `TranslatingPlant`, `UpsPlant` (translating_plant.cpp, ups_plant.cpp on reduced_plant.hpp): the plant
-  in reduced coordinates for Delta-type robots and U-P-S platforms (simulation/reduced.py reads which a
-  model fits; its definition is constraintDynamics, tests/test_reduced_plant.py compares them);
+- `TranslatingPlant`, `UpsPlant`, `SerialLegPlant` (translating_plant.cpp, ups_plant.cpp,
+  serial_leg_plant.cpp on reduced_plant.hpp): the plant in reduced coordinates for Delta-type robots,
+  U-P-S platforms and bodies on serial legs (simulation/reduced.py reads which a model fits; its
+  definition is constraintDynamics, tests/test_reduced_plant.py compares them);
 - `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
   (laws.py binds a controller class to its law);
 - `Hexapod`, `HexapodCTCLaw` (hexapod_ctc.cpp): a 6-UPS hexapod's leg kinematics, redundant direct
@@ -59,7 +60,7 @@ import pinocchio as pin
 from ..errors import NativeBuildError
 
 SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp",
-                                                  "translating_plant.cpp", "ups_plant.cpp")]
+                                                  "translating_plant.cpp", "ups_plant.cpp", "serial_leg_plant.cpp")]
 HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"

@@ -32,6 +32,7 @@
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/spatial/explog.hpp>
 
 #include "stepper.hpp"
 
@@ -43,7 +44,7 @@ using Vector = Eigen::VectorXd;
 using Matrix = Eigen::MatrixXd;
 using V3 = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
-constexpr int MAX_NU = 8;  // velocity coordinates at most: the partials below have a fixed capacity
+constexpr int MAX_NU = 12;  // velocity coordinates at most: the partials below have a fixed capacity
 using Partial = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, MAX_NU>;  // d(velocity)/d(nu), 3 x n_nu
 
 inline std::vector<int> ints(const bp::object& l) {
@@ -61,6 +62,28 @@ inline M3 rows3(const double* p) {
 
 // The angle nearest `near` among the values `a` + 2 pi k.
 inline double unwrap(double a, double near) { return a + 2 * M_PI * std::round((near - a) / (2 * M_PI)); }
+
+// The rotation of a free flyer's configuration x = (p, quaternion x y z w), normalised.
+inline M3 free_flyer_rotation(const double* x) {
+  return Eigen::Quaterniond(x[6], x[3], x[4], x[5]).normalized().toRotationMatrix();
+}
+
+// A free flyer's configuration x (7) moved for h [s] with world velocity p_dot and angular velocity omega,
+// as pinocchio::integrate moves it: M+ = M exp6(h (R^T p_dot, R^T omega)), the quaternion kept on x's
+// hemisphere.
+inline void integrate_free_flyer(double* x, const V3& p_dot, const V3& omega, double h) {
+  const M3 R = free_flyer_rotation(x);
+  const pinocchio::SE3 Mn = pinocchio::SE3(R, Eigen::Map<const V3>(x)) *
+                            pinocchio::exp6(pinocchio::Motion(h * (R.transpose() * p_dot), h * (R.transpose() * omega)));
+  Eigen::Quaterniond qn(Mn.rotation());
+  const Eigen::Quaterniond q0(x[6], x[3], x[4], x[5]);
+  if (qn.dot(q0) < 0) qn.coeffs() *= -1.0;
+  qn.normalize();
+  Eigen::Map<V3> p(x);
+  Eigen::Map<Eigen::Vector4d> quaternion(x + 3);
+  p = Mn.translation();
+  quaternion = qn.coeffs();  // x, y, z, w: Pinocchio's order
+}
 
 class ReducedPlant : public ArrayStepper {
  public:

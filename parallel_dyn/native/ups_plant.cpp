@@ -20,7 +20,6 @@
 
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
-#include <pinocchio/spatial/explog.hpp>
 
 namespace parallel_dyn {
 namespace {
@@ -120,9 +119,7 @@ class UpsPlant : public ReducedPlant {
     }
   }
 
-  static M3 rotation(const Eigen::Ref<const Vector>& X) {  // of the pose X.head<7>()
-    return Eigen::Quaterniond(X[6], X[3], X[4], X[5]).normalized().toRotationMatrix();
-  }
+  static M3 rotation(const Eigen::Ref<const Vector>& X) { return free_flyer_rotation(X.data()); }
 
   bool motion(const Eigen::Ref<const Vector>& X, const Eigen::Ref<const Vector>& nu) override {
     if (!X.allFinite() || !nu.allFinite()) return false;
@@ -237,18 +234,8 @@ class UpsPlant : public ReducedPlant {
     }
   }
 
-  // The free flyer's update: M+ = M exp6(h (R^T p_dot, R^T omega)), as pinocchio::integrate.
   void integrate(Vector& X, const Vector& nu, double h) const override {
-    const M3 R = rotation(X);
-    const pinocchio::SE3 M(R, X.head<3>());
-    const pinocchio::SE3 Mn = M * pinocchio::exp6(pinocchio::Motion(h * (R.transpose() * nu.head<3>()),
-                                                                      h * (R.transpose() * nu.segment<3>(3))));
-    Eigen::Quaterniond qn(Mn.rotation());
-    const Eigen::Quaterniond q0(X[6], X[3], X[4], X[5]);
-    if (qn.dot(q0) < 0) qn.coeffs() *= -1.0;  // stay on the start's hemisphere
-    qn.normalize();
-    X.head<3>() = Mn.translation();
-    X.segment<4>(3) = qn.coeffs();  // x, y, z, w: Pinocchio's order
+    integrate_free_flyer(X.data(), nu.head<3>(), nu.segment<3>(3), h);
     for (size_t k = 0; k < free_iq_.size(); ++k) X[7 + k] += h * nu[6 + k];
   }
 
