@@ -222,17 +222,25 @@ class ReducedPlant : public ArrayStepper {
 
   // One body's share of A and of W^T (M a0 + b): inertia I (in its joint frame), orientation R, origin
   // velocity partials Jo with origin acceleration ao0 at nu_dot = 0, angular velocity w, its partials Jw
-  // and angular acceleration alpha0 at nu_dot = 0 (all world).
+  // and angular acceleration alpha0 at nu_dot = 0 (all world). Only the n partials' columns from lo may
+  // be non-zero (the others are skipped).
   void add_body(const pinocchio::Inertia& I, const M3& R, const Partial& Jo, const V3& ao0, const V3& w,
-                const Partial& Jw, const V3& alpha0, const V3& g) {
+                const Partial& Jw, const V3& alpha0, const V3& g, Eigen::Index lo = 0, Eigen::Index n = -1) {
+    if (n < 0) n = n_nu_;
     const double m = I.mass();
     const M3 Ic = R * I.inertia().matrix() * R.transpose();
     const V3 r = R * I.lever();  // origin to centre of mass
-    Partial Jv = Jo;
-    for (Eigen::Index c = 0; c < n_nu_; ++c) Jv.col(c) -= r.cross(Jw.col(c));  // v_c = v_o + w x r
+    // G = [Jv; Jw] (Jv of the centre of mass: v_c = v_o + w x r), H = [m Jv; Ic Jw]: A += G^T H
+    Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, MAX_NU> G(6, n), H(6, n);
+    G.bottomRows<3>() = Jw.middleCols(lo, n);
+    for (Eigen::Index c = 0; c < n; ++c) G.col(c).head<3>() = Jo.col(lo + c) - r.cross(Jw.col(lo + c));
+    H.topRows<3>() = m * G.topRows<3>();
+    H.bottomRows<3>().noalias() = Ic * G.bottomRows<3>();
     const V3 ac0 = ao0 + alpha0.cross(r) + w.cross(w.cross(r));
-    A_.noalias() += m * Jv.transpose() * Jv + Jw.transpose() * Ic * Jw;
-    rhs_.noalias() -= Jv.transpose() * (m * (ac0 - g)) + Jw.transpose() * (Ic * alpha0 + w.cross(Ic * w));
+    Eigen::Matrix<double, 6, 1> f;
+    f << m * (ac0 - g), Ic * alpha0 + w.cross(Ic * w);
+    A_.block(lo, lo, n, n) += G.transpose().lazyProduct(H);
+    rhs_.segment(lo, n).noalias() -= G.transpose() * f;
   }
 
   // fresh: the motion of (X, nu) is the one computed last.

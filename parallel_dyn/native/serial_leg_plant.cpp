@@ -21,6 +21,7 @@
 
 #include "reduced_plant.hpp"  // first: it includes Python.h
 
+#include <limits>
 #include <map>
 
 namespace parallel_dyn {
@@ -41,7 +42,20 @@ struct Body {  // a joint's body at the last motion (world frame)
   M3 R = M3::Identity();
   V3 o = V3::Zero(), w = V3::Zero(), vo = V3::Zero(), alpha0 = V3::Zero(), ao0 = V3::Zero();
   Partial Jw, Jo;
+  Eigen::Index lo = 0, hi = 0;  // the partials' columns that may be non-zero: [lo, hi)
 };
+
+// [lo, hi) grown to cover [lo2, hi2) (an empty range: hi <= lo).
+inline void cover(Eigen::Index& lo, Eigen::Index& hi, Eigen::Index lo2, Eigen::Index hi2) {
+  if (hi2 <= lo2) return;
+  if (hi <= lo) {
+    lo = lo2;
+    hi = hi2;
+  } else {
+    lo = std::min(lo, lo2);
+    hi = std::max(hi, hi2);
+  }
+}
 
 struct Joint {
   int id, kind, iq, iv, col;  // col: a driver's first nu index, -1 for a following leg's joint
@@ -60,8 +74,10 @@ struct Leg {
   int target;                   // the joint whose body it closes on (0: the world)
   pinocchio::SE3 leaf, anchor;  // the closure frames in the last joint's and the target's frames
   V3 p = V3::Zero();            // the closure point (world), at the last motion
-  LegJacobian J;
-  Eigen::LDLT<LegJacobian> normal;  // of J^T J
+  LegJacobian J, pinv;              // pinv = (J^T J)^-1 J^T, at the solution
+  Eigen::LLT<LegJacobian> normal;   // of J^T J
+  bool chord = false;               // pinv is from a nearby configuration (the last step's)
+  Eigen::Index lo = 0, hi = 0;      // the columns of nu its joints' rates depend on
 };
 
 class SerialLegPlant : public ReducedPlant {
@@ -128,6 +144,7 @@ class SerialLegPlant : public ReducedPlant {
   static pinocchio::SE3 placement(const double* g) { return pinocchio::SE3(rows3(g + 3), V3(g[0], g[1], g[2])); }
 
   void start_from(const double* q) override {
+    for (auto& L : legs_) L.chord = false;
     for (auto& J : joints_) {
       if (J.kind >= REVOLUTE) J.q = q[J.iq];
       if (J.kind == WELDED) quat_[J.id] = Eigen::Quaterniond(q[J.iq + 6], q[J.iq + 3], q[J.iq + 4], q[J.iq + 5]);
@@ -166,7 +183,7 @@ class SerialLegPlant : public ReducedPlant {
     J.r = B.o - P.o;
   }
 
-  // Its velocities, partials (J.qd, J.W set) and accelerations at nu_dot = 0 (J.qdd0 set).
+  // Its velocities and partials (J.qd, J.W set).
   void move(const Joint& J) {
     const Body& P = body_[m_.parents[J.id]];
     Body& B = body_[J.id];
@@ -174,16 +191,25 @@ class SerialLegPlant : public ReducedPlant {
     B.Jw = P.Jw;
     B.vo = P.vo + P.w.cross(J.r);
     B.Jo = P.Jo;
-    for (Eigen::Index c = 0; c < n_nu_; ++c) B.Jo.col(c) -= J.r.cross(P.Jw.col(c));
-    B.alpha0 = P.alpha0;
-    B.ao0 = P.ao0 + P.alpha0.cross(J.r) + P.w.cross(P.w.cross(J.r));
+    for (Eigen::Index c = P.lo; c < P.hi; ++c) B.Jo.col(c) -= J.r.cross(P.Jw.col(c));
     if (J.kind == REVOLUTE) {
       B.w += J.aw * J.qd;
       B.Jw.noalias() += J.aw * J.W;
-      B.alpha0 += P.w.cross(J.aw) * J.qd + J.aw * J.qdd0;
     } else {
       B.vo += J.aw * J.qd;
       B.Jo.noalias() += J.aw * J.W;
+    }
+  }
+
+  // Its accelerations at nu_dot = 0 (J.qdd0 set).
+  void accelerate(const Joint& J) {
+    const Body& P = body_[m_.parents[J.id]];
+    Body& B = body_[J.id];
+    B.alpha0 = P.alpha0;
+    B.ao0 = P.ao0 + P.alpha0.cross(J.r) + P.w.cross(P.w.cross(J.r));
+    if (J.kind == REVOLUTE) {
+      B.alpha0 += P.w.cross(J.aw) * J.qd + J.aw * J.qdd0;
+    } else {
       B.ao0 += 2.0 * P.w.cross(J.aw) * J.qd + J.aw * J.qdd0;
     }
   }
@@ -197,7 +223,9 @@ class SerialLegPlant : public ReducedPlant {
     B.Jw = T.Jw;
     B.vo = T.vo + T.w.cross(r);
     B.Jo = T.Jo;
-    for (Eigen::Index c = 0; c < n_nu_; ++c) B.Jo.col(c) -= r.cross(T.Jw.col(c));
+    for (Eigen::Index c = T.lo; c < T.hi; ++c) B.Jo.col(c) -= r.cross(T.Jw.col(c));
+    B.lo = T.lo;
+    B.hi = T.hi;
     B.alpha0 = T.alpha0;
     B.ao0 = T.ao0 + T.alpha0.cross(r) + T.w.cross(T.w.cross(r));
   }
@@ -206,7 +234,8 @@ class SerialLegPlant : public ReducedPlant {
   // nu_dot = 0, as body B carries it.
   void point(const Body& B, const V3& p, LegRhs& partials, LegVector& acc, int rows) const {
     const V3 r = p - B.o;
-    for (Eigen::Index c = 0; c < n_nu_; ++c) partials.col(c).head<3>() = B.Jo.col(c) - r.cross(B.Jw.col(c));
+    partials.setZero();
+    for (Eigen::Index c = B.lo; c < B.hi; ++c) partials.col(c).head<3>() = B.Jo.col(c) - r.cross(B.Jw.col(c));
     acc.head<3>() = B.ao0 + B.alpha0.cross(r) + B.w.cross(B.w.cross(r));
     if (rows == 6) {
       partials.bottomRows<3>() = B.Jw;
@@ -214,38 +243,60 @@ class SerialLegPlant : public ReducedPlant {
     }
   }
 
-  // The leg's joints from its closure: Gauss-Newton from their last values; false if it does not converge
-  // or the leg is singular there. Leaves L.J, L.normal, L.p at the solution.
+  // The leg's joints from its closure: Gauss-Newton from their last values, the first steps with the
+  // last solution's pseudo-inverse (a chord step: no factorisation) while it contracts; false if it does
+  // not converge or the leg is singular there. Leaves L.J, L.pinv, L.p at the solution.
   bool solve(Leg& L) {
     const Body& T = body_[L.target];
     const pinocchio::SE3 goal = pinocchio::SE3(T.R, T.o) * L.anchor;
     const double tol = TOL * (1.0 + goal.translation().norm());
-    L.J.resize(L.rows, L.n);
     LegVector res(L.rows);
+    double last = std::numeric_limits<double>::infinity();
     for (int it = 0;; ++it) {
       for (int k = 0; k < L.n; ++k) place(joints_[L.first + k]);
       const Body& E = body_[joints_[L.first + L.n - 1].id];
       L.p = E.o + E.R * L.leaf.translation();
       res.head<3>() = goal.translation() - L.p;
-      if (L.rows == 6) res.tail<3>() = pinocchio::log3(goal.rotation() * (E.R * L.leaf.rotation()).transpose());
-      for (int k = 0; k < L.n; ++k) {
-        const Joint& J = joints_[L.first + k];
-        if (J.kind == REVOLUTE) {
-          L.J.col(k).head<3>() = J.aw.cross(L.p - body_[J.id].o);
-          if (L.rows == 6) L.J.col(k).tail<3>() = J.aw;
-        } else {
-          L.J.col(k).head<3>() = J.aw;
-          if (L.rows == 6) L.J.col(k).tail<3>().setZero();
-        }
+      if (L.rows == 6) {  // sin(angle) axis of the rotation left to go: zero with it, its Jacobian I there
+        const M3 E_left = goal.rotation() * (E.R * L.leaf.rotation()).transpose();
+        res.tail<3>() = 0.5 * V3(E_left(2, 1) - E_left(1, 2), E_left(0, 2) - E_left(2, 0), E_left(1, 0) - E_left(0, 1));
       }
+      const double e = res.cwiseAbs().maxCoeff();
+      if (!(e < std::numeric_limits<double>::infinity()) || it > MAX_ITERATIONS) return false;
+      const bool done = e <= tol;
+      if (!done && L.chord && it < 4 && e < 1e-3 * last) {  // the chord step still contracts
+        last = e;
+        const LegVector dq = L.pinv * res;
+        for (int k = 0; k < L.n; ++k) joints_[L.first + k].q += dq[k];
+        continue;
+      }
+      last = e;
+      jacobian(L);
       L.normal.compute(L.J.transpose() * L.J);
-      const auto D = L.normal.vectorD();
-      if (!res.allFinite() || L.normal.info() != Eigen::Success || !(D.minCoeff() > 1e-12 * D.maxCoeff()))
-        return false;
-      if (res.cwiseAbs().maxCoeff() <= tol) return true;
-      if (it == MAX_ITERATIONS) return false;
+      const auto D = L.normal.matrixLLT().diagonal();
+      if (L.normal.info() != Eigen::Success || !(D.minCoeff() > 1e-6 * D.maxCoeff())) return false;  // singular
+      if (done) {
+        L.pinv = L.normal.solve(L.J.transpose());
+        L.chord = true;
+        return true;
+      }
       const LegVector dq = L.normal.solve(L.J.transpose() * res);
       for (int k = 0; k < L.n; ++k) joints_[L.first + k].q += dq[k];
+    }
+  }
+
+  // The leg's world Jacobian at its closure point L.p (3 or 6 rows: linear, then angular).
+  void jacobian(Leg& L) const {
+    L.J.resize(L.rows, L.n);
+    for (int k = 0; k < L.n; ++k) {
+      const Joint& J = joints_[L.first + k];
+      if (J.kind == REVOLUTE) {
+        L.J.col(k).head<3>() = J.aw.cross(L.p - body_[J.id].o);
+        if (L.rows == 6) L.J.col(k).tail<3>() = J.aw;
+      } else {
+        L.J.col(k).head<3>() = J.aw;
+        if (L.rows == 6) L.J.col(k).tail<3>().setZero();
+      }
     }
   }
 
@@ -266,6 +317,8 @@ class SerialLegPlant : public ReducedPlant {
         B.Jw.middleCols<3>(J.col + 3).setIdentity();
         B.alpha0.setZero();
         B.ao0.setZero();
+        B.lo = J.col;
+        B.hi = J.col + 6;
         qt_.segment<7>(J.iq) = X.segment<7>(J.xo);
       } else if (J.kind == WELDED) {
         carry(B, body_[0], J.weld);
@@ -278,7 +331,11 @@ class SerialLegPlant : public ReducedPlant {
         J.qd = nu[J.col];
         J.W = Row::Unit(n_nu_, J.col);
         place(J);
+        B.lo = body_[m_.parents[J.id]].lo;
+        B.hi = body_[m_.parents[J.id]].hi;
+        cover(B.lo, B.hi, J.col, J.col + 1);
         move(J);
+        accelerate(J);
       }
       if (J.kind <= WELDED) tree_rows(J, B);
     }
@@ -286,27 +343,36 @@ class SerialLegPlant : public ReducedPlant {
       if (!solve(L)) return false;
       // rates: J qd = (target point's motion) - (the leaf point's, the leg rigid on its base)
       const Body& base = body_[m_.parents[joints_[L.first].id]];
+      L.lo = base.lo;
+      L.hi = base.hi;
+      cover(L.lo, L.hi, body_[L.target].lo, body_[L.target].hi);
       LegRhs Pt(L.rows, n_nu_), Pb(L.rows, n_nu_);
       LegVector at(L.rows), ab(L.rows);
       point(body_[L.target], L.p, Pt, at, L.rows);
       point(base, L.p, Pb, ab, L.rows);
-      const LegRhs Wl = L.normal.solve(L.J.transpose() * (Pt - Pb));
+      const LegRhs Wl = L.pinv * (Pt - Pb);
       for (int k = 0; k < L.n; ++k) {
         Joint& J = joints_[L.first + k];
+        Body& B = body_[J.id];
+        B.lo = L.lo;
+        B.hi = L.hi;
         J.W = Wl.row(k);
         J.qd = J.W.dot(nu);
         J.qdd0 = 0;
         move(J);
+        accelerate(J);
       }
       // the drift: the same with accelerations, the leaf point's at zero leg accelerations
       const Body& E = body_[joints_[L.first + L.n - 1].id];
-      LegRhs unused(L.rows, n_nu_);
-      point(E, L.p, unused, ab, L.rows);
-      const LegVector qdd0 = L.normal.solve(L.J.transpose() * (at - ab));
+      LegVector ae(L.rows);
+      const V3 r = L.p - E.o;
+      ae.head<3>() = E.ao0 + E.alpha0.cross(r) + E.w.cross(E.w.cross(r));
+      if (L.rows == 6) ae.tail<3>() = E.alpha0;
+      const LegVector qdd0 = L.pinv * (at - ae);
       for (int k = 0; k < L.n; ++k) {
         Joint& J = joints_[L.first + k];
         J.qdd0 = qdd0[k];
-        move(J);
+        accelerate(J);
       }
     }
     for (const auto& J : joints_) {
@@ -334,7 +400,7 @@ class SerialLegPlant : public ReducedPlant {
       const pinocchio::Inertia& I = m_.inertias[J.id];
       if (I.mass() == 0.0 && I.inertia().data().isZero(0.0)) continue;  // a massless link (a U joint's cross)
       const Body& B = body_[J.id];
-      add_body(I, B.R, B.Jo, B.ao0, B.w, B.Jw, B.alpha0, g);
+      if (B.hi > B.lo) add_body(I, B.R, B.Jo, B.ao0, B.w, B.Jw, B.alpha0, g, B.lo, B.hi - B.lo);
     }
   }
 
