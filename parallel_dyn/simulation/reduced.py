@@ -1,4 +1,4 @@
-"""Reduced-coordinate plants of two families of closed chains (parallel_dyn/native/reduced_plant.hpp):
+"""Reduced-coordinate plants of three families of closed chains (parallel_dyn/native/reduced_plant.hpp):
 
 - Delta type (`TranslatingLayout`, translating_plant.cpp): one free-flyer part on the world (the
   platform), optional prismatic parts on it, and revolute arms on the world, each carrying bars on U
@@ -12,8 +12,15 @@
   the platform, and optionally revolute or prismatic joints on the platform that no closure constrains
   (a serial arm: further coordinates; the reduced equations then come from crba and rnea). State: the
   platform pose and twist (and the arm's joints).
+- Bodies on serial legs (`SerialLegLayout`, serial_leg_plant.cpp; Cartesian-leg mechanisms, a biped on
+  hexapod legs): free flyers on the world, each driving or welded to the world by a 6-D closure, and
+  chains of revolute and prismatic joints (legs) from the world or a free flyer; a leg whose last body
+  one 3-D or 6-D closure joins to the world, a free flyer or a driving leg follows it (by Gauss-Newton
+  on the leg's own Jacobian, to 1e-13), the other legs drive. State: the driving free flyers' poses and
+  twists and the driving legs' joints. The drivers must parametrise the closed chain's motion at the
+  start (checked), and a following leg must not become singular (a step there is a divergence).
 
-Nothing else may be in the tree. Every other joint follows in closed form, so the closures hold exactly
+The first family that fits is taken (the closed forms first). Nothing else may be in the tree. Every other joint follows in closed form, so the closures hold exactly
 (no Baumgarte term, no projection). The accelerations equal constraintDynamics' at every consistent
 state (tests/test_reduced_plant.py: 1e-9 over 1,000 random states); the trajectories differ by the
 integration scheme's order (h).
@@ -129,8 +136,9 @@ def _axis(jm) -> np.ndarray:
 
 
 def layout(robot, q: np.ndarray):
-    """The reduced plant's layout of `robot` at the consistent configuration q (nq,): a TranslatingLayout
-    or a UpsLayout. ReducedPlantUnavailable says, for each family, the joint or closure that does not fit."""
+    """The reduced plant's layout of `robot` at the consistent configuration q (nq,): a TranslatingLayout,
+    UpsLayout or SerialLegLayout. ReducedPlantUnavailable says, for each family, the joint or closure that
+    does not fit."""
     reasons = []
     for read in (translating_layout, ups_layout, serial_leg_layout):
         try:
@@ -403,9 +411,9 @@ def _freedoms(robot, q) -> np.ndarray:
 
 
 def compiled_plant(mod, plant: Plant, o: SimulationOptions, layout, q, v, h: float, tau_applied, frame_pose):
-    """The compiled reduced plant (TranslatingPlant or UpsPlant, by the layout's kind) of a run's plant (its Model, so a payload added to it is seen) on the
-    arrays q, v (the state, in place), tau_applied, frame_pose, with step h [s] (engines.CompiledPlantStep
-    holds it as its handle)."""
+    """The compiled reduced plant (TranslatingPlant, UpsPlant or SerialLegPlant, by the layout's kind) of a
+    run's plant (its Model, so a payload added to it is seen) on the arrays q, v (the state, in place),
+    tau_applied, frame_pose, with step h [s] (engines.CompiledPlantStep holds it as its handle)."""
     robot = plant.robot
     floats = ("_axis", "_geo", "_anchor", "_leaf", "weld", "axis")
     d = {k: (np.ascontiguousarray(val, float) if k.endswith(floats) else val) for k, val in vars(layout).items()}
