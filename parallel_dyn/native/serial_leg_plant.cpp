@@ -5,7 +5,8 @@
 //   - legs: chains of revolute and prismatic joints from the world or a free flyer. A driving leg's joints
 //     are state; every other leg ends in one closure (3-D or 6-D) on the world, a free flyer or a driving
 //     leg's body, and its joints follow from the closure by Gauss-Newton on the leg's own small Jacobian
-//     (warm-started from the last step, converged to 1e-13 m and rad: the closures hold at round-off).
+//     (started a step ahead, the first steps with the last solution's pseudo-inverse while they contract,
+//     converged to 1e-13 m and rad: the closures hold at round-off).
 // State: X = the drivers' configurations (7 per free flyer, 1 per joint), nu = their velocities (a free
 // flyer's: world p_dot and omega, 6). Every body's orientation R, origin o, angular velocity w, origin
 // velocity, their partials Jw, Jo with respect to nu, and its accelerations at nu_dot = 0 (alpha0, ao0)
@@ -74,16 +75,16 @@ struct Leg {
   int target;                   // the joint whose body it closes on (0: the world)
   pinocchio::SE3 leaf, anchor;  // the closure frames in the last joint's and the target's frames
   V3 p = V3::Zero();            // the closure point (world), at the last motion
-  LegJacobian J, pinv;              // pinv = (J^T J)^-1 J^T, at the solution
-  Eigen::LLT<LegJacobian> normal;   // of J^T J
-  bool chord = false;               // pinv is from a nearby configuration (the last step's)
-  Eigen::Index lo = 0, hi = 0;      // the columns of nu its joints' rates depend on
+  LegJacobian J, pinv;          // pinv = (J^T J)^-1 J^T, at the solution
+  Eigen::LLT<LegJacobian> normal;  // of J^T J
+  bool chord = false;           // pinv is from a nearby configuration (the last step's)
+  Eigen::Index lo = 0, hi = 0;  // the columns of nu its joints' rates depend on
 };
 
 class SerialLegPlant : public ReducedPlant {
  public:
-  // layout: a dict (simulation/reduced.py SerialLegLayout): joint, kind, col (per entry, drivers first,
-  // then welded free flyers, then the following legs' joints leg by leg); axis (3 per entry); weld
+  // layout: a dict (simulation/reduced.py SerialLegLayout): joint, kind, col (per entry, parents first:
+  // welded free flyers, the drivers, then the following legs' joints leg by leg); axis (3 per entry); weld
   // (12 per entry: t, R row-major; the welded body's world placement); leg_first, leg_n, leg_rows,
   // leg_target (per leg); leg_leaf, leg_anchor (12 per leg: t, R row-major); n_x, n_nu.
   SerialLegPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,

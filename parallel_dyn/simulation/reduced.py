@@ -105,8 +105,8 @@ class UpsLayout:
 
 @dataclass
 class SerialLegLayout:
-    """The serial-leg reading of a model, as SerialLegPlant takes it: per entry (drivers first, then welded
-    free flyers, then each following leg's joints from its base) the joint, its kind (0 a free flyer that
+    """The serial-leg reading of a model, as SerialLegPlant takes it: per entry (parents first: welded free
+    flyers, the drivers, then each following leg's joints from its base) the joint, its kind (0 a free flyer that
     drives, 1 one welded to the world, 2 revolute, 3 prismatic), its first velocity coordinate in nu (-1:
     it follows), its axis and a welded body's world placement; per following leg its entries, closure rows
     (3 or 6), the joint it closes on and the closure frames."""
@@ -360,18 +360,18 @@ def serial_leg_layout(robot, q: np.ndarray) -> SerialLegLayout:
         L.axis.extend(axis)
         L.weld.extend(_se3(weld) if weld is not None else [0.0] * 12)
 
+    for f, k in welded.items():  # first: a driving leg may stand on a welded body
+        cm = robot.rigid_constraint_models[k]
+        # oMf jMc = oMworld wMc: the free flyer's placement is the world anchor times its anchor's inverse
+        fM, wM = (cm.joint1_placement, cm.joint2_placement) if cm.joint1_id == f else (cm.joint2_placement,
+                                                                                        cm.joint1_placement)
+        entry(f, 1, -1, weld=wM * fM.inverse())
     for j in sorted([f for f in free if f not in welded] + [j for c in driving_legs for j in c]):
         kind = 0 if j in free else 2 if kinds[j] in _REVOLUTE else 3
         entry(j, kind, L.n_nu, _axis(m.joints[j]) if kind else (0.0, 0.0, 0.0))
         L.drivers.append((j, m.joints[j].idx_q, m.joints[j].nq))
         L.n_x += m.joints[j].nq
         L.n_nu += m.joints[j].nv
-    for f, k in welded.items():
-        cm = robot.rigid_constraint_models[k]
-        # oMf jMc = oMworld wMc: the free flyer's placement is the world anchor times its anchor's inverse
-        fM, wM = (cm.joint1_placement, cm.joint2_placement) if cm.joint1_id == f else (cm.joint2_placement,
-                                                                                        cm.joint1_placement)
-        entry(f, 1, -1, weld=wM * fM.inverse())
     for leg, (k, leaf, target) in closing.items():
         cm = robot.rigid_constraint_models[k]
         where = f"closure {k} ({m.names[cm.joint1_id]} - {m.names[cm.joint2_id]})"
