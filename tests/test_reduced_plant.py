@@ -1,6 +1,7 @@
 """The reduced-coordinate plants (simulation/reduced.py; native/translating_plant.cpp, ups_plant.cpp,
-serial_leg_plant.cpp: Delta-type robots, U-P-S platforms, bodies on serial legs) against the closed-chain one: the same accelerations as pin.constraintDynamics at consistent states
-(independently checked: closure residual, velocity drift, task reading), the same runs to within the
+serial_leg_plant.cpp: Delta-type robots, U-P-S platforms, bodies on serial legs) against the
+closed-chain one: the same accelerations as pin.constraintDynamics at consistent states (independently
+checked: closure residual, velocity drift, task reading), the same runs to within the
 integration scheme, refusals that name what does not fit."""
 import re
 from types import SimpleNamespace
@@ -242,8 +243,9 @@ def test_serial_leg_refusals_name_what_does_not_fit(name, keep, words):
     """A welded foot set free, a leg closed twice, a leg whose closure is missing from the constraint
     models (its joints then drive, 9 velocities against the closed chain's 4 freedoms): each refused,
     naming the closure or the count."""
-    robot = _with_closures(load(name), keep)
-    q0 = closure.solve_closure(load(name), load(name).create_data(), load(name).q_home)
+    robot = load(name)
+    q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
+    robot = _with_closures(robot, keep)
     with pytest.raises(reduced.ReducedPlantUnavailable, match=re.escape(words)):
         reduced.layout(robot, q0)
 
@@ -260,9 +262,9 @@ def test_serial_leg_layout_reads_the_model():
     assert [names[j] for j, k in zip(L.joint, L.kinds) if k == 1] == ["footA_free"]
     assert L.leg_n == [3] * 12 and L.leg_rows == [3] * 12
     assert sorted({names[t] for t in L.leg_target}) == ["footA_free", "footB_free"]
-    L2 = reduced.layout(load("isotropic_2r2t"), closure.solve_closure(load("isotropic_2r2t"),
-                                                                       load("isotropic_2r2t").create_data(),
-                                                                       load("isotropic_2r2t").q_home))
+    robot = load("isotropic_2r2t")
+    L2 = reduced.layout(robot, closure.solve_closure(robot, robot.create_data(), robot.q_home))
+    assert [robot.model.names[j] for j, *_ in L2.drivers] == ["l1_px", "l1_py", "l1_rx", "l1_ry"]
     assert L2.n_nu == 4 and L2.leg_n == [4, 5, 5] and L2.leg_rows == [6, 6, 6]
 
 

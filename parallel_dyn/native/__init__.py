@@ -60,8 +60,10 @@ import pinocchio as pin
 from ..errors import NativeBuildError
 
 SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp",
-                                                  "translating_plant.cpp", "ups_plant.cpp", "serial_leg_plant.cpp")]
-HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp")]
+                                                  "translating_plant.cpp", "ups_plant.cpp", "serial_leg_plant.cpp",
+                                                  "joint_inertia.cpp")]
+HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp",
+                                                  "joint_inertia.hpp")]
 SOURCE_DIR = Path(__file__).parent
 MODULE = "_native"
 TARGET = "pinocchio::pinocchio_default"  # the CMake target of the library the module links

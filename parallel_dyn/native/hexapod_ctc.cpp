@@ -27,10 +27,10 @@
 #include <Eigen/Dense>
 
 #include <pinocchio/multibody.hpp>
-#include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/math.hpp>  // rpy::matrixToRpy
 
+#include "joint_inertia.hpp"
 #include "stepper.hpp"
 
 namespace parallel_dyn {
@@ -367,7 +367,7 @@ class Hexapod {
     const Mat3 Ed = Edot_of(x + 3, xd + 3);
     a0.segment<3>(iv_f_) = s.R.transpose() * xdd0.head<3>() - wb.cross(vlin);
     a0.segment<3>(iv_f_ + 3) = s.R.transpose() * (s.E * xdd0.tail<3>() + Ed * xdv.tail<3>());
-    pinocchio::crba(m_, data_, q, pinocchio::Convention::LOCAL);
+    joint_inertia_upper(m_, data_, q);
     data_.M.triangularView<Eigen::StrictlyLower>() = data_.M.transpose();  // crba fills the upper triangle
     const Vector grav = pinocchio::computeGeneralizedGravity(m_, data_, q);
     const Vector b = pinocchio::nonLinearEffects(m_, data_, q, v);
@@ -554,7 +554,7 @@ class HexapodPlant : public ArrayStepper {
     h_.tree_motion(x.data(), xd.data(), legs_, qt_, W_, a0_);
     vt_ = W_ * xd;
     efforts_.at(vt_, tau_);
-    pinocchio::crba(m_, d_, qt_, pinocchio::Convention::LOCAL);
+    joint_inertia_upper(m_, d_, qt_);
     d_.M.triangularView<Eigen::StrictlyLower>() = d_.M.transpose();
     const Vector& b = pinocchio::nonLinearEffects(m_, d_, qt_, vt_);
     MW_ = d_.M * W_;

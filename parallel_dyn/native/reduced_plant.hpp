@@ -1,9 +1,10 @@
-// A closed chain as a plant in reduced coordinates (translating_plant.cpp, ups_plant.cpp): the state is
-// the platform's position coordinates X and velocity coordinates nu; every tree joint follows in closed
-// form, so the closures hold exactly (no Baumgarte term, no projection). A subclass gives, at (X, nu),
-// the tree configuration qt, the tree velocity v = W(X) nu and the drift a0 = W_dot nu (the tree's
-// acceleration at nu_dot = 0), and adds its bodies' shares to the reduced equations. With a = W nu_dot + a0
-// the closure forces drop out of W^T (M a + b - tau) = 0:
+// A closed chain as a plant in reduced coordinates (translating_plant.cpp, ups_plant.cpp,
+// serial_leg_plant.cpp): the state is the independent position coordinates X and velocity coordinates
+// nu; every other tree joint follows from them (in closed form, or by Gauss-Newton converged to
+// round-off), so the closures hold exactly (no Baumgarte term, no projection). A subclass gives, at
+// (X, nu), the tree configuration qt, the tree velocity v = W(X) nu and the drift a0 = W_dot nu (the
+// tree's acceleration at nu_dot = 0), and adds its bodies' shares to the reduced equations. With
+// a = W nu_dot + a0 the closure forces drop out of W^T (M a + b - tau) = 0:
 //     A nu_dot = W^T tau - W^T (M a0 + b),   A = W^T M W,
 // both sides summed body by body (Kane's form; M and b are never formed): with a body's partial
 // velocities Jw (angular) and Jv (of its centre of mass), 3 x n_nu, and its accelerations alpha0, a_c0
@@ -30,10 +31,10 @@
 #include <Eigen/Dense>
 
 #include <pinocchio/multibody.hpp>
-#include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/spatial/explog.hpp>
 
+#include "joint_inertia.hpp"
 #include "stepper.hpp"
 
 namespace parallel_dyn {
@@ -249,7 +250,7 @@ class ReducedPlant : public ArrayStepper {
     efforts_.at(vt_, tau_);
     if (tree_dynamics_) {
       tau_ -= pinocchio::rnea(m_, d_, qt_, vt_, a0_);  // M a0 + b
-      pinocchio::crba(m_, d_, qt_, pinocchio::Convention::LOCAL);  // the upper triangle
+      joint_inertia_upper(m_, d_, qt_);
       tree_inertia();
       rhs_.noalias() = W_.transpose() * tau_;
     } else {
