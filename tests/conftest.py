@@ -17,8 +17,8 @@ def random_poses(name, n, seed=0):
 
 @pytest.fixture(scope="session", autouse=True)
 def native_plant_step():
-    """Compile the C++ plant step once, before the first simulation needs it (about a minute on a
-    fresh machine; tests/test_native.py fails, with the reason, if it cannot be built)."""
+    """Compile the C++ plant step once, before the first simulation needs it (about 3 minutes on a
+    fresh 2-core machine; tests/test_native.py fails, with the reason, if it cannot be built)."""
     from parallel_dyn import native
     native.available()
 

@@ -169,7 +169,7 @@ def compile_command(cxx: str, out: Path) -> list[str]:
 
 def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None) -> str:
     """Run `compile_command`'s `cmd` as one compile per source, as many at once as there are cores (each
-    takes about a minute and up to 3 GB), then the link; returns the compilers' warnings. Raises
+    takes up to 2.5 minutes and 3 GB), then the link; returns the compilers' warnings. Raises
     NativeBuildError with the failing compiler's output. objects_dir: where each source's object is kept,
     named by a hash of the source, the headers and the flags, so that a rebuild after editing one source
     compiles that one only (an object appears there atomically, once complete)."""
@@ -230,7 +230,7 @@ def _key(cmd: tuple[str, ...]) -> str:
 
 def build(verbose: bool = False) -> Path:
     """Compile the extension unless the cache has it; returns its path. Safe to call from several
-    processes at once (a file lock; the file appears atomically). Takes about a minute, 3 GB of RAM.
+    processes at once (a file lock; the file appears atomically). Takes about 3 minutes on 2 cores, 3 GB of RAM.
     Raises NativeBuildError (the compiler's output in the message). Compiler warnings, if any, are
     kept next to the module (`.log`) and printed with verbose."""
     cxx = _compiler()
@@ -254,8 +254,8 @@ def build(verbose: bool = False) -> Path:
             print(f"parallel_dyn.native: {problem}; rebuilding it", file=sys.stderr)
             target.unlink()
         if verbose:
-            print(f"parallel_dyn.native: compiling {', '.join(p.name for p in SOURCES)} (once; about a minute)",
-                  file=sys.stderr)
+            print(f"parallel_dyn.native: compiling {', '.join(p.name for p in SOURCES)} "
+                  "(once; about 3 minutes on 2 cores)", file=sys.stderr)
         with tempfile.TemporaryDirectory(dir=d) as tmp:
             out = Path(tmp) / target.name
             warnings = _compile(compile_command(cxx, out), Path(tmp), d / "objects")
