@@ -231,17 +231,21 @@ class SerialLegPlant : public ReducedPlant {
     B.ao0 = T.ao0 + T.alpha0.cross(r) + T.w.cross(T.w.cross(r));
   }
 
-  // A point's velocity partials (3 linear; then 3 angular: the body's) and its classical acceleration at
-  // nu_dot = 0, as body B carries it.
-  void point(const Body& B, const V3& p, LegRhs& partials, LegVector& acc, int rows) const {
+  // A point p's velocity partials as body B carries it (3 linear rows; with rows == 6, then B's 3 angular).
+  void point_partials(const Body& B, const V3& p, LegRhs& partials, int rows) const {
     const V3 r = p - B.o;
     partials.setZero();
     for (Eigen::Index c = B.lo; c < B.hi; ++c) partials.col(c).head<3>() = B.Jo.col(c) - r.cross(B.Jw.col(c));
+    if (rows == 6) partials.bottomRows<3>() = B.Jw;
+  }
+
+  // Its classical acceleration at nu_dot = 0 (then B's angular one, with rows == 6).
+  LegVector point_acceleration(const Body& B, const V3& p, int rows) const {
+    const V3 r = p - B.o;
+    LegVector acc(rows);
     acc.head<3>() = B.ao0 + B.alpha0.cross(r) + B.w.cross(B.w.cross(r));
-    if (rows == 6) {
-      partials.bottomRows<3>() = B.Jw;
-      acc.tail<3>() = B.alpha0;
-    }
+    if (rows == 6) acc.tail<3>() = B.alpha0;
+    return acc;
   }
 
   // The leg's joints from its closure: Gauss-Newton from their last values, the first steps with the
@@ -348,9 +352,8 @@ class SerialLegPlant : public ReducedPlant {
       L.hi = base.hi;
       cover(L.lo, L.hi, body_[L.target].lo, body_[L.target].hi);
       LegRhs Pt(L.rows, n_nu_), Pb(L.rows, n_nu_);
-      LegVector at(L.rows), ab(L.rows);
-      point(body_[L.target], L.p, Pt, at, L.rows);
-      point(base, L.p, Pb, ab, L.rows);
+      point_partials(body_[L.target], L.p, Pt, L.rows);
+      point_partials(base, L.p, Pb, L.rows);
       const LegRhs Wl = L.pinv * (Pt - Pb);
       for (int k = 0; k < L.n; ++k) {
         Joint& J = joints_[L.first + k];
@@ -364,12 +367,8 @@ class SerialLegPlant : public ReducedPlant {
         accelerate(J);
       }
       // the drift: the same with accelerations, the leaf point's at zero leg accelerations
-      const Body& E = body_[joints_[L.first + L.n - 1].id];
-      LegVector ae(L.rows);
-      const V3 r = L.p - E.o;
-      ae.head<3>() = E.ao0 + E.alpha0.cross(r) + E.w.cross(E.w.cross(r));
-      if (L.rows == 6) ae.tail<3>() = E.alpha0;
-      const LegVector qdd0 = L.pinv * (at - ae);
+      const LegVector qdd0 = L.pinv * (point_acceleration(body_[L.target], L.p, L.rows) -
+                                       point_acceleration(body_[joints_[L.first + L.n - 1].id], L.p, L.rows));
       for (int k = 0; k < L.n; ++k) {
         Joint& J = joints_[L.first + k];
         J.qdd0 = qdd0[k];

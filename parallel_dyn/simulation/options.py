@@ -98,10 +98,10 @@ class SimulationOptions:
     # which ran: python, native (plant step only) or native-loop.
     engine: str = "auto"
     # "closed-chain": the tree with its closures (constraintDynamics with the Baumgarte terms above).
-    # "reduced": the same dynamics in the independent coordinates of a Delta-type robot or a platform
-    # on U-P-S legs, compiled
-    # (reduced.py: the closures hold exactly; baumgarte, proximal and project do not apply); a robot
-    # of another structure is refused with the joint or closure that does not fit. "auto": reduced
+    # "reduced": the same dynamics in the independent coordinates of a Delta-type robot, a platform
+    # on U-P-S legs or bodies on serial legs, compiled (reduced.py: the closures hold exactly;
+    # baumgarte, proximal and project do not apply); a robot of another structure is refused with
+    # the joint or closure that does not fit. "auto": reduced
     # where it applies and the compiled plant step runs, else closed-chain. The log's metadata "plant"
     # says which ran, "plant_reason" why not the reduced one.
     plant: str = "closed-chain"

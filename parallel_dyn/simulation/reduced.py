@@ -148,15 +148,20 @@ def layout(robot, q: np.ndarray):
     raise ReducedPlantUnavailable(f"{robot.name}: the reduced plant does not apply: " + "; ".join(reasons))
 
 
+def _refuser(robot, family: str):
+    """refuse(why), raising ReducedPlantUnavailable for `family`, and the model's joint kinds."""
+    def refuse(why):
+        raise ReducedPlantUnavailable(f"{robot.name}: not {family}: {why}")
+
+    m = robot.model
+    return refuse, [m.joints[i].shortname() for i in range(m.njoints)]
+
+
 def _reader(robot, family: str):
     """(model, refuse(why) raising ReducedPlantUnavailable for `family`, joint kinds, the platform's
     free-flyer joint) for a layout reader."""
     m = robot.model
-
-    def refuse(why):
-        raise ReducedPlantUnavailable(f"{robot.name}: not {family}: {why}")
-
-    kinds = [m.joints[i].shortname() for i in range(m.njoints)]
+    refuse, kinds = _refuser(robot, family)
     ff = [i for i in range(1, m.njoints) if kinds[i] == "JointModelFreeFlyer"]
     if len(ff) != 1 or m.parents[ff[0]] != 0:
         refuse(f"it needs one free-flyer joint on the world (the platform), found {len(ff)}")
@@ -284,6 +289,13 @@ def ups_layout(robot, q: np.ndarray) -> UpsLayout:
     return L
 
 
+def _anchors(cm, j):
+    """(the closure frame on joint j's body, the one on the other end's) of constraint model cm."""
+    if cm.joint1_id == j:
+        return cm.joint1_placement, cm.joint2_placement
+    return cm.joint2_placement, cm.joint1_placement
+
+
 def _se3(M) -> list:
     return [*M.translation, *np.array(M.rotation).ravel()]
 
@@ -294,12 +306,7 @@ def serial_leg_layout(robot, q: np.ndarray) -> SerialLegLayout:
     the world or a free flyer, a leg closed by one 3-D or 6-D closure following it, the others driving.
     ReducedPlantUnavailable names the joint or closure that does not fit."""
     m = robot.model
-    family = "a body on serial legs"
-
-    def refuse(why):
-        raise ReducedPlantUnavailable(f"{robot.name}: not {family}: {why}")
-
-    kinds = [m.joints[i].shortname() for i in range(m.njoints)]
+    refuse, kinds = _refuser(robot, "a body on serial legs")
     children = {i: [] for i in range(m.njoints)}
     for i in range(1, m.njoints):
         children[m.parents[i]].append(i)
@@ -362,9 +369,8 @@ def serial_leg_layout(robot, q: np.ndarray) -> SerialLegLayout:
 
     for f, k in welded.items():  # first: a driving leg may stand on a welded body
         cm = robot.rigid_constraint_models[k]
-        # oMf jMc = oMworld wMc: the free flyer's placement is the world anchor times its anchor's inverse
-        fM, wM = (cm.joint1_placement, cm.joint2_placement) if cm.joint1_id == f else (cm.joint2_placement,
-                                                                                        cm.joint1_placement)
+        # oMf fMc = oMworld wMc: the free flyer's placement is the world anchor times its anchor's inverse
+        fM, wM = _anchors(cm, f)
         entry(f, 1, -1, weld=wM * fM.inverse())
     for j in sorted([f for f in free if f not in welded] + [j for c in driving_legs for j in c]):
         kind = 0 if j in free else 2 if kinds[j] in _REVOLUTE else 3
@@ -381,8 +387,7 @@ def serial_leg_layout(robot, q: np.ndarray) -> SerialLegLayout:
         chain = legs[leg]
         if len(chain) > rows:
             refuse(f"{where}: the leg ending in {m.names[leaf]!r} has {len(chain)} joints for {rows} closure rows")
-        leafM, targetM = (cm.joint1_placement, cm.joint2_placement) if cm.joint1_id == leaf else \
-            (cm.joint2_placement, cm.joint1_placement)
+        leafM, targetM = _anchors(cm, leaf)
         L.leg_first.append(len(L.joint))
         L.leg_n.append(len(chain))
         L.leg_rows.append(rows)
