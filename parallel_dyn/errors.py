@@ -24,6 +24,10 @@ class LogFileError(ParallelDynError, ValueError):
     """A file that is not a readable simulation log (truncated, no metadata, not an npz); names the file."""
 
 
+class ReducedPlantUnavailable(InputError):
+    """The robot's structure is not one a reduced plant represents (the message says where)."""
+
+
 class ClosureError(ParallelDynError, RuntimeError):
     """The loop-closure equations could not be solved (names the worst loop and its residual)."""
 

@@ -209,16 +209,16 @@ def test_set_state_is_where_the_next_period_starts():
                 "neither is closed elsewhere (which one drives?)"),
 ])
 def test_robots_that_do_not_fit_are_refused_with_the_reason(name, words):
-    """Each family's reason, in one line naming the robot."""
+    """Each specialised family's reason, in one line naming the robot; auto and "reduced" then run the
+    generic family (tests/test_generic_plant.py), which every robot fits."""
     robot = load(name)
     q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
     with pytest.raises(reduced.ReducedPlantUnavailable, match=re.escape(words)) as e:
         reduced.layout(robot, q0)
     assert str(e.value).startswith(f"{name}: the reduced plant does not apply: not a Delta-type chain")
-    log = run(robot, "auto", duration=0.002)  # auto: the closed chain, and why
-    assert log.metadata["plant"] == "closed-chain" and words in log.metadata["plant_reason"]
-    with pytest.raises(InputError, match="does not apply"):
-        run(robot, "reduced", duration=0.002)
+    for plant in ("auto", "reduced"):
+        log = run(robot, plant, duration=0.002)
+        assert log.metadata["plant"] == "reduced" and log.metadata["plant_family"] == "generic"
 
 
 def _with_closures(robot, keep):

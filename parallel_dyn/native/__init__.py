@@ -60,7 +60,7 @@ import pinocchio as pin
 from ..errors import NativeBuildError
 
 SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp",
-                                                  "translating_plant.cpp", "ups_plant.cpp", "serial_leg_plant.cpp",
+                                                  "translating_plant.cpp", "ups_plant.cpp", "serial_leg_plant.cpp", "generic_plant.cpp",
                                                   "joint_inertia.cpp")]
 HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp",
                                                   "joint_inertia.hpp")]

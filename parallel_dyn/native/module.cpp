@@ -9,6 +9,7 @@ void export_hexapod_ctc();
 void export_translating_plant();
 void export_ups_plant();
 void export_serial_leg_plant();
+void export_generic_plant();
 }  // namespace parallel_dyn
 
 BOOST_PYTHON_MODULE(_native) {
@@ -18,4 +19,5 @@ BOOST_PYTHON_MODULE(_native) {
   parallel_dyn::export_translating_plant();
   parallel_dyn::export_ups_plant();
   parallel_dyn::export_serial_leg_plant();
+  parallel_dyn::export_generic_plant();
 }

@@ -19,9 +19,10 @@ import pinocchio as pin
 
 from .. import closure, kinematics, native
 from ..dynamics import ForwardDynamicsSettings
-from ..errors import InputError, NativeBuildError
+from ..errors import InputError, NativeBuildError, ReducedPlantUnavailable
 from ..native import laws
 from .options import Friction, SimulationOptions
+from . import plants
 from .plant import Plant
 
 HONOURED = "honoured"
@@ -63,10 +64,10 @@ def _fields(no):
 
 
 def resolve_plant(o: SimulationOptions, robot, q) -> tuple[str, str | None, object]:
-    """(plant kind, why not 'reduced' or None, its reduced.layout or None) for `o.plant` on `robot` at
-    its initial configuration q: "auto" is "reduced" where the robot fits and the compiled plant step
-    runs, else "closed-chain"; "reduced" raises ReducedPlantUnavailable on a robot that does not fit."""
-    from . import reduced
+    """(plant kind, why not 'reduced' or None, its plants.layout or None) for `o.plant` on `robot` at
+    its initial configuration q: "auto" is "reduced" (the first registered family that fits; the generic
+    one fits every robot) where the compiled plant step runs, else "closed-chain"; "reduced" raises
+    ReducedPlantUnavailable on a robot that no family fits."""
     if o.plant == "closed-chain":
         return "closed-chain", "plant='closed-chain'", None
     if o.plant == "auto":
@@ -77,10 +78,10 @@ def resolve_plant(o: SimulationOptions, robot, q) -> tuple[str, str | None, obje
         if why is not None:
             return "closed-chain", why, None
         try:
-            return "reduced", None, reduced.layout(robot, q)
-        except reduced.ReducedPlantUnavailable as e:
+            return "reduced", None, plants.layout(robot, q)
+        except ReducedPlantUnavailable as e:
             return "closed-chain", str(e), None
-    return "reduced", None, reduced.layout(robot, q)
+    return "reduced", None, plants.layout(robot, q)
 
 
 def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit, layout=None):
@@ -143,13 +144,12 @@ class CompiledPlantStep:
     tau_applied, t_end."""
 
     def __init__(self, mod, plant: Plant, o: SimulationOptions, q, v, h: float, limit, layout=None):
-        """layout: the reduced plant's (reduced.layout's), or None for the closed-chain plant."""
+        """layout: the reduced plant's (plants.layout's), or None for the closed-chain plant."""
         robot = plant.robot
         self.q, self.v = q, v
         self.tau_applied, self.frame_pose = np.zeros(robot.n_act), np.zeros(12)
         if layout is not None:
-            from .reduced import compiled_plant
-            self.handle = compiled_plant(mod, plant, o, layout, q, v, h, self.tau_applied, self.frame_pose)
+            self.handle = plants.compiled_plant(mod, plant, o, layout, q, v, h, self.tau_applied, self.frame_pose)
         else:
             self.handle = mod.PlantStepper(plant.model, plant.data, plant.constraint_models,
                                            plant.constraint_datas, plant.prox, q, v, self.tau_applied,
@@ -201,14 +201,14 @@ def bare_step_seconds(robot, q, v, h: float, settings: ForwardDynamicsSettings |
                       repeat: int = 2000, plant: str = "closed-chain") -> float | None:
     """`CompiledPlantStep.bare_step_seconds` for `robot` at the consistent state (q, v) with step h [s]
     (on copies of q, v; constrained-dynamics `settings`, default ForwardDynamicsSettings()) of the
-    plant 'closed-chain' (constraintDynamics + integrate) or 'reduced'; None when the compiled code is
-    unavailable or the robot does not fit the reduced plant."""
-    from .reduced import ReducedPlantUnavailable, layout
+    plant 'closed-chain' (constraintDynamics + integrate), 'reduced' (the first family that fits) or a
+    family's name; None when the compiled code is unavailable or the robot does not fit that plant."""
     mod = native.load()
     if mod is None:
         return None
     try:
-        lay = None if plant == "closed-chain" else layout(robot, q)
+        lay = (None if plant == "closed-chain" else
+               plants.layout(robot, q, only=None if plant == "reduced" else plant))
     except ReducedPlantUnavailable:
         return None
     p = Plant(robot, settings or ForwardDynamicsSettings())

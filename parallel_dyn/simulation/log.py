@@ -89,7 +89,8 @@ def run_metadata(plant, controller, o, wall: float, engine: str, engine_reason: 
                  duration: float, plant_kind: tuple = ("closed-chain", None)) -> dict:
     """A run's metadata (JSON-ready): robot, controller and parameters, options (callables by name),
     seed, versions, wall time [s], engine and why it is not the whole compiled loop (None when it is),
-    the plant that ran and why not the reduced one (`plant_kind`, engines.resolve_plant), real-time
+    the plant that ran, why not the reduced one and the reduced plant's family (`plant_kind`:
+    engines.resolve_plant's kind and reason, the layout's family or None), real-time
     factor, joint and task names."""
     meta = {"robot": plant.name, "controller": controller.name, "controller_params": controller.params,
             "options": {k: v for k, v in dataclasses.asdict(o).items()
@@ -98,6 +99,7 @@ def run_metadata(plant, controller, o, wall: float, engine: str, engine_reason: 
             "task_wrench": _jsonable(o.task_wrench) if o.task_wrench else None,
             "seed": o.seed, "versions": versions(), "wall_time_s": wall, "engine": engine,
             "engine_reason": engine_reason, "plant": plant_kind[0], "plant_reason": plant_kind[1],
+            "plant_family": plant_kind[2] if len(plant_kind) > 2 else None,
             "real_time_factor": duration / wall if wall > 0 else float("inf"),
             "actuated_joints": list(plant.actuated_joints), "task_names": list(plant.task_names)}
     return json.loads(json.dumps(meta, default=_jsonable))

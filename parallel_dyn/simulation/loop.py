@@ -71,6 +71,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     qm_prev = measure(q[iqa] - vm * o.dt_control)  # so the first difference sees the initial velocity
 
     plant_kind, plant_why, layout = engines.resolve_plant(o, robot, q)
+    family = None if layout is None else layout.kind
     project = project and plant_kind == "closed-chain"  # the reduced plant's closures hold exactly
     step, why = engines.plant_step(o, plant, q, v, h, limit, layout)
     engine = "python" if step is None else "native"
@@ -145,14 +146,14 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         # Ctrl-C: hand the periods already run to the caller (it may save them), as e.partial_log
         done = loop.k_done if law is not None else max(k, 0)
         e.partial_log = _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, why or why_not_loop,
-                                     time.perf_counter() - wall0, (plant_kind, plant_why))
+                                     time.perf_counter() - wall0, (plant_kind, plant_why, family))
         raise
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)
     signals = finish_signals(L, sig_logs, ref_qa, ref_va, ref.x if has_x else None, log_every)
     meta = run_metadata(robot, controller, o, wall, engine, why or why_not_loop, n_steps * o.dt_control,
-                        (plant_kind, plant_why))
+                        (plant_kind, plant_why, family))
     return SimulationLog(t_ref[::log_every].copy(), signals, meta)
 
 

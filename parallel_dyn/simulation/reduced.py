@@ -36,7 +36,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import closure
-from ..errors import InputError
+from ..errors import ReducedPlantUnavailable
 from .options import SimulationOptions
 from .plant import Plant
 
@@ -44,10 +44,6 @@ _REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevolute
 _PRISMATIC = {"JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned"}
 _UNIT = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 TOL = 1e-12  # a placement offset or rotation this close to zero counts as none [m, -]
-
-
-class ReducedPlantUnavailable(InputError):
-    """The robot's structure is not one the reduced plant represents (the message says where)."""
 
 
 @dataclass

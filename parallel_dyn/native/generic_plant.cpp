@@ -1,0 +1,705 @@
+// The generic exact reduced plant: any kinematic tree whose loops are closed by holonomic closures
+// (3-D points and 6-D welds, Pinocchio's RigidConstraintModel pairs), in reduced coordinates.
+//
+// State: the whole tree configuration q (nq) and the independent velocities nu = v[ind] (n_i = nv - rank J_c).
+// The velocity columns split into dependent ones (dep, one per independent closure row) and independent
+// ones (ind), chosen by a column-pivoted Gram-Schmidt on the closure Jacobian J_c (world frame) that takes
+// the dependent columns among those that the fewest closures share first (a leg's own joints before the
+// platform's: each leg then follows its own closure), passive before actuated, each with a residual norm
+// >= ACCEPT of its own norm. The rows kept are the dependent columns' pivots (redundant rows dropped: the
+// closure manifold has constant rank). The dependent Jacobian J_d = J_c[rows, dep] is permuted to block
+// triangular form (a matching, then Tarjan's strongly connected components on the structural pattern:
+// the supports of each closure's two joints), so each leg's joints are solved from a 3 x 3 or 6 x 6 block
+// of their own. The partition is chosen again when a block's conditioning (min/max |U_kk| of its LU) falls
+// below 1/10 of its value when chosen (a leg's singularity, a four-bar's turning point), nu then re-read from v.
+//
+// Each step (semi-implicit Euler, as every plant here):
+//   nu+ = nu + h nu_dot;  q+ = q (+) h W(q) nu+;  then Newton on the closure rows over the dependent
+//   columns (the last factorisation first, a fresh one when it stalls) until |r|_inf <= tol (1e-12 m
+//   and rad);  v+ = W(q+) nu+.
+// W = [I on ind; -J_d^-1 J_i on dep] (nv x n_i); the drift a0 = W_dot nu (ind: 0, dep: -J_d^-1 J_c_dot v)
+// comes from the bias accelerations of rnea(q, v, 0); with a = W nu_dot + a0 the closure forces drop
+// out of W^T (M a + b - tau) = 0:
+//   (W^T M W) nu_dot = W^T (tau - b - M a0),
+// M from crba's upper triangle (its products follow the tree's sparsity: row k has entries in
+// [k, k + nvSubtree_fromRow[k]) only), b = rnea(q, v, 0). No Baumgarte term, no projection: the closure
+// holds at round-off. Its accelerations equal constraintDynamics' at every consistent state
+// (tests/test_generic_plant.py).
+#include "buffers.hpp"  // first: it includes Python.h
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/joint-configuration.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/spatial/explog.hpp>
+
+#include "joint_inertia.hpp"
+#include "stepper.hpp"
+
+namespace parallel_dyn {
+namespace {
+
+using Model = pinocchio::Model;
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using V3 = Eigen::Vector3d;
+using M3 = Eigen::Matrix3d;
+
+constexpr double ACCEPT = 0.1;    // a dependent column's residual norm, relative to its own, to be taken first
+constexpr double RANK_TOL = 1e-9;  // relative singular-value threshold of the closure Jacobian's rank
+constexpr double DEGRADE = 0.1;    // re-partition when a block's conditioning falls below this fraction of its first
+
+// One closure as the plant takes it (a Python object: pin.RigidConstraintModel's kind and pairs).
+struct Closure {
+  int rows = 3;  // 3: a point; 6: a weld
+  int joint1 = 0, joint2 = 0;
+  pinocchio::SE3 placement1 = pinocchio::SE3::Identity(), placement2 = pinocchio::SE3::Identity();
+  Closure() = default;
+  Closure(int rows_, int j1, const pinocchio::SE3& M1, int j2, const pinocchio::SE3& M2)
+      : rows(rows_), joint1(j1), joint2(j2), placement1(M1), placement2(M2) {
+    if (rows != 3 && rows != 6) throw std::invalid_argument("Closure: rows must be 3 (point) or 6 (weld)");
+  }
+};
+
+struct ClosureIndex {  // a closure's rows and the velocity columns its two ends move with
+  Closure c;
+  int row0 = 0;
+  std::vector<int> cols1, cols2, cols;  // supports of joint1, joint2, their union (sorted)
+};
+
+// LU with partial pivoting of a small dense block, in place (Eigen's dynamic-size kernels cost more than
+// the arithmetic of a 3 x 3 leg block); `conditioning` is min |U_kk| / max |U_kk|, a cheap proxy of rcond.
+struct SmallLU {
+  RowMatrix lu;
+  std::vector<int> perm;
+  double conditioning = 0.0;
+
+  bool compute() {
+    const auto n = lu.rows();
+    perm.resize(static_cast<std::size_t>(n));
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      Eigen::Index p = k;
+      for (Eigen::Index i = k + 1; i < n; ++i)
+        if (std::abs(lu(i, k)) > std::abs(lu(p, k))) p = i;
+      perm[static_cast<std::size_t>(k)] = static_cast<int>(p);
+      if (p != k) lu.row(p).swap(lu.row(k));
+      const double piv = lu(k, k);
+      lo = std::min(lo, std::abs(piv));
+      hi = std::max(hi, std::abs(piv));
+      if (!(piv != 0.0)) {
+        conditioning = 0.0;
+        return false;
+      }
+      for (Eigen::Index i = k + 1; i < n; ++i) {
+        const double f = (lu(i, k) /= piv);
+        if (f != 0.0) lu.row(i).tail(n - k - 1) -= f * lu.row(k).tail(n - k - 1);
+      }
+    }
+    conditioning = n ? lo / hi : 1.0;
+    return std::isfinite(conditioning);
+  }
+
+  // B x = b in place on the rows of b (nb x any, row-major or a vector).
+  template <class R>
+  void solve(R& b) const {
+    const auto n = lu.rows();
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (perm[static_cast<std::size_t>(k)] != k) b.row(k).swap(b.row(perm[static_cast<std::size_t>(k)]));
+    for (Eigen::Index i = 1; i < n; ++i)
+      for (Eigen::Index k = 0; k < i; ++k)
+        if (lu(i, k) != 0.0) b.row(i) -= lu(i, k) * b.row(k);
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+      for (Eigen::Index k = i + 1; k < n; ++k)
+        if (lu(i, k) != 0.0) b.row(i) -= lu(i, k) * b.row(k);
+      b.row(i) /= lu(i, i);
+    }
+  }
+};
+
+// One diagonal block of J_d's block-triangular form: solved after the blocks its rows' `up` columns belong to.
+struct Block {
+  std::vector<int> rows, cols, up;  // closure rows, its dependent columns, earlier blocks' dependent columns
+  SmallLU lu;
+  RowMatrix rhs;
+  Vector rhs1;
+  double conditioning0 = 1.0;
+};
+
+std::vector<int> support_columns(const Model& m, int joint) {
+  std::vector<int> out;
+  if (joint <= 0) return out;
+  for (const auto j : m.supports[static_cast<std::size_t>(joint)]) {
+    if (j == 0) continue;
+    for (int k = 0; k < m.joints[j].nv(); ++k) out.push_back(m.joints[j].idx_v() + k);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class GenericPlant : public ArrayStepper {
+ public:
+  GenericPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
+               bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::list closures,
+               bp::list priority, double tol)
+      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
+                     bp::extract<const Model&>(model)().nv, bp::len(actuated_v)),
+        model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), efforts_(actuated_v, m_.nv),
+        h_(h), substeps_(substeps), frame_id_(frame_id), v_max_(v_max), tol_(tol) {
+    if (substeps < 1 || !(h > 0)) throw std::invalid_argument("generic plant: substeps >= 1 and h > 0");
+    if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
+      throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
+    if (!(tol > 0)) throw std::invalid_argument("generic plant: tol > 0");
+    int row = 0;
+    for (long k = 0; k < bp::len(closures); ++k) {
+      ClosureIndex ci;
+      ci.c = bp::extract<const Closure&>(closures[k]);
+      for (int j : {ci.c.joint1, ci.c.joint2})
+        if (j < 0 || j >= static_cast<int>(m_.njoints))
+          throw std::invalid_argument("closure " + std::to_string(k) + ": joint id " + std::to_string(j) + " out of range");
+      ci.row0 = row;
+      row += ci.c.rows;
+      ci.cols1 = support_columns(m_, ci.c.joint1);
+      ci.cols2 = support_columns(m_, ci.c.joint2);
+      std::set_union(ci.cols1.begin(), ci.cols1.end(), ci.cols2.begin(), ci.cols2.end(), std::back_inserter(ci.cols));
+      closures_.push_back(ci);
+    }
+    n_rows_ = row;
+    if (bp::len(priority) != m_.nv) throw std::invalid_argument("generic plant: priority needs one entry per velocity");
+    for (long k = 0; k < bp::len(priority); ++k) priority_.push_back(bp::extract<int>(priority[k]));
+    structural_.assign(static_cast<std::size_t>(n_rows_), std::vector<char>(static_cast<std::size_t>(m_.nv), 0));
+    for (const auto& ci : closures_)
+      for (int r = 0; r < ci.c.rows; ++r)
+        for (int c : ci.cols) structural_[ci.row0 + r][c] = 1;
+    J_.setZero(n_rows_, m_.nv);
+    r_.setZero(n_rows_);
+    gamma_.setZero(n_rows_);
+    vt_.setZero(m_.nv);
+    a0_.setZero(m_.nv);
+    tau_.setZero(m_.nv);
+    b_.setZero(m_.nv);
+    dq_.setZero(m_.nv);
+    zero_.setZero(m_.nv);
+    qt_ = q_.map();
+    qnext_ = qt_;
+  }
+
+  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
+  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
+    efforts_.set_friction(viscous, coulomb, v_smooth);
+  }
+
+  bool step(bp::object tau_a, bool record) {
+    Input tau_in(tau_a, efforts_.n_act(), "tau_a");
+    return advance((*tau_in).data(), record);
+  }
+
+  // One control period from the state in the q, v arrays (the caller may have set it).
+  bool advance(const double* tau_a, bool record) override {
+    efforts_.hold(tau_a, tau_applied_.map());
+    Map q = q_.map(), v = v_.map();
+    bool ok = true;
+    if (!(fresh_ && q == q_out_ && v == v_out_)) ok = start(q, v);  // a state set from outside
+    for (int s = 0; s < substeps_ && ok; ++s) {
+      ok = accelerate();
+      if (ok && record && s == 0) record_pose();
+      if (ok) ok = integrate();
+    }
+    fresh_ = ok;
+    if (!ok) {  // a non-finite state, a closure that no longer solves: the caller reports the divergence
+      q = qt_;
+      v.setConstant(std::nan(""));
+      return false;
+    }
+    q = q_out_ = qt_;
+    v = v_out_ = vt_;
+    const double vv = v.squaredNorm();
+    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
+  }
+
+  // The tree acceleration a (nv) at the consistent state (q, v) under actuator efforts tau_a (saturated,
+  // friction included; they stay held), for the tests. Raises where the closure does not solve.
+  void tree_acceleration(bp::object q_in, bp::object v_in, bp::object tau_in, bp::object a_out) {
+    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, efforts_.n_act(), "tau_a");
+    Buffer a(a_out, m_.nv, "a", true);
+    fresh_ = false;
+    efforts_.hold((*tau).data(), tau_applied_.map());
+    if (!start(*q, *v) || !accelerate()) throw std::runtime_error("generic plant: " + why_);
+    a.map() = W_ * nud_ + a0_;
+  }
+
+  // Mean wall time [s] of one integration step (acceleration, update, Newton, the next motion) called
+  // from C++ with zero efforts, each from the current state: the plant's floor.
+  double bare_step_seconds(int repeat) {
+    Map q = q_.map(), v = v_.map();
+    fresh_ = false;
+    tau_applied_.map().setZero();
+    efforts_.hold(tau_applied_.map().data(), tau_applied_.map());
+    if (!start(q, v)) throw std::runtime_error("bare_step_seconds: " + why_);
+    const Vector q0 = qt_, nu0 = nu_;
+    const auto t0 = std::chrono::steady_clock::now();
+    bool ok = true;
+    for (int i = 0; i < repeat && ok; ++i) {
+      qt_ = q0;
+      nu_ = nu0;
+      ok = accelerate() && integrate();
+    }
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeat;
+    fresh_ = false;
+    if (!ok) throw std::runtime_error("bare_step_seconds: " + why_);
+    return t;
+  }
+
+  // The independent velocity indices (the state's nu) and how often the partition was chosen.
+  bp::list independent() const {
+    bp::list out;
+    for (int c : ind_) out.append(c);
+    return out;
+  }
+  int partitions() const { return partitions_; }  // since the state was last set
+  bp::list block_sizes() const {
+    bp::list out;
+    for (const auto& B : blocks_) out.append(B.cols.size());
+    return out;
+  }
+  double max_residual() const { return r_.size() ? r_.cwiseAbs().maxCoeff() : 0.0; }
+  std::string failure() const { return why_; }
+
+ private:
+  // --- kinematics ---------------------------------------------------------------------------------
+  // r_ (n_rows, world: p2 - p1 [m]; a weld's R1 log3(R1^T R2) [rad]) at the placements in d_.oMi.
+  void residual() {
+    for (const auto& ci : closures_) {
+      const pinocchio::SE3 M1 = d_.oMi[ci.c.joint1] * ci.c.placement1, M2 = d_.oMi[ci.c.joint2] * ci.c.placement2;
+      r_.segment<3>(ci.row0) = M2.translation() - M1.translation();
+      if (ci.c.rows == 6)
+        r_.segment<3>(ci.row0 + 3) = M1.rotation() * pinocchio::log3(M1.rotation().transpose() * M2.rotation());
+    }
+  }
+
+  // J_ (n_rows x nv) = d r / d v at the placements in d_.oMi: point velocities v - p x w and angular
+  // velocities w of the world Jacobian's columns (computeJointJacobians from oMi).
+  void jacobian() {
+    pinocchio::computeJointJacobians(m_, d_);
+    for (const auto& ci : closures_) {
+      for (int c : ci.cols) J_.block(ci.row0, c, ci.c.rows, 1).setZero();
+      const V3 p1 = (d_.oMi[ci.c.joint1] * ci.c.placement1).translation();
+      const V3 p2 = (d_.oMi[ci.c.joint2] * ci.c.placement2).translation();
+      for (int side = 0; side < 2; ++side) {
+        const double s = side ? 1.0 : -1.0;
+        const V3& p = side ? p2 : p1;
+        for (int c : side ? ci.cols2 : ci.cols1) {
+          const V3 lin = d_.J.col(c).head<3>(), ang = d_.J.col(c).tail<3>();
+          J_.block<3, 1>(ci.row0, c) += s * (lin - p.cross(ang));
+          if (ci.c.rows == 6) J_.block<3, 1>(ci.row0 + 3, c) += s * ang;
+        }
+      }
+    }
+  }
+
+  // gamma_ = J_c_dot v (world) from the bias accelerations of rnea(q, v, 0) (a_gf less gravity).
+  void drift() {
+    const pinocchio::Motion g(m_.gravity.linear(), V3::Zero());
+    auto end = [&](int joint, const pinocchio::SE3& P, V3& acc, V3& alpha) {
+      if (joint == 0) {
+        acc.setZero();
+        alpha.setZero();
+        return;
+      }
+      const pinocchio::SE3& oMi = d_.oMi[joint];
+      const pinocchio::Motion& vl = d_.v[joint];
+      const pinocchio::Motion al = d_.a_gf[joint] + oMi.actInv(g);
+      const V3 w = vl.angular(), r = P.translation();
+      const V3 a_local = al.linear() + w.cross(vl.linear()) + al.angular().cross(r) + w.cross(w.cross(r));
+      acc = oMi.rotation() * a_local;
+      alpha = oMi.rotation() * al.angular();
+    };
+    for (const auto& ci : closures_) {
+      V3 a1, a2, al1, al2;
+      end(ci.c.joint1, ci.c.placement1, a1, al1);
+      end(ci.c.joint2, ci.c.placement2, a2, al2);
+      gamma_.segment<3>(ci.row0) = a2 - a1;
+      if (ci.c.rows == 6) gamma_.segment<3>(ci.row0 + 3) = al2 - al1;
+    }
+  }
+
+  // --- the partition --------------------------------------------------------------------------------
+  // Choose dep, ind, the rows and the blocks at the Jacobian in J_; false (why_) when J_c has no full
+  // set of dependent columns (its rank changed).
+  bool choose_partition() {
+    const Eigen::Index nv = m_.nv;
+    if (rank_ < 0) {
+      if (n_rows_ == 0) {
+        rank_ = 0;
+      } else {
+        Eigen::JacobiSVD<Matrix> svd(J_);
+        const Vector& s = svd.singularValues();
+        rank_ = 0;
+        for (Eigen::Index k = 0; k < s.size(); ++k)
+          if (s[k] > RANK_TOL * s[0]) ++rank_;
+      }
+    }
+    Matrix R = J_;
+    const Vector n0 = J_.colwise().norm();
+    const double scale = n0.size() ? n0.maxCoeff() : 0.0;
+    std::vector<char> taken(static_cast<std::size_t>(nv), 0);
+    dep_.clear();
+    for (int k = 0; k < rank_; ++k) {
+      int best = -1;
+      double best_res = 0.0;
+      for (Eigen::Index c = 0; c < nv; ++c) {  // the lowest priority class, then the largest residual
+        if (taken[c] || !(n0[c] > 1e-12 * scale)) continue;
+        const double res = R.col(c).norm();
+        if (res < ACCEPT * n0[c]) continue;
+        if (best < 0 || priority_[c] < priority_[best] || (priority_[c] == priority_[best] && res > best_res)) {
+          best = static_cast<int>(c);
+          best_res = res;
+        }
+      }
+      if (best < 0) {  // none well apart from those taken: the most independent one
+        double best_rel = 0.0;
+        for (Eigen::Index c = 0; c < nv; ++c) {
+          if (taken[c] || !(n0[c] > 1e-12 * scale)) continue;
+          const double res = R.col(c).norm();
+          if (res > RANK_TOL * scale && res / n0[c] > best_rel) {
+            best = static_cast<int>(c);
+            best_rel = res / n0[c];
+          }
+        }
+      }
+      if (best < 0) {
+        why_ = "the closure Jacobian lost rank (" + std::to_string(k) + " of " + std::to_string(rank_) +
+               " independent rows): a singular configuration";
+        return false;
+      }
+      taken[best] = 1;
+      dep_.push_back(best);
+      const Vector u = R.col(best) / R.col(best).norm();
+      for (Eigen::Index c = 0; c < nv; ++c)
+        if (!taken[c]) R.col(c) -= u * u.dot(R.col(c));
+    }
+    ind_.clear();
+    for (Eigen::Index c = 0; c < nv; ++c)
+      if (!taken[c]) ind_.push_back(static_cast<int>(c));
+    // the rows: the pivots of J_c[:, dep]^T
+    std::vector<int> rows;
+    if (rank_ > 0) {
+      Matrix Jd(n_rows_, rank_);
+      for (int k = 0; k < rank_; ++k) Jd.col(k) = J_.col(dep_[k]);
+      Eigen::ColPivHouseholderQR<Matrix> qr(Jd.transpose());
+      for (int k = 0; k < rank_; ++k) rows.push_back(static_cast<int>(qr.colsPermutation().indices()[k]));
+    }
+    if (!blocks_from(rows)) return false;
+    W_.setZero(nv, static_cast<Eigen::Index>(ind_.size()));
+    for (std::size_t k = 0; k < ind_.size(); ++k) W_(ind_[k], static_cast<Eigen::Index>(k)) = 1.0;
+    nu_.resize(static_cast<Eigen::Index>(ind_.size()));
+    nud_.setZero(static_cast<Eigen::Index>(ind_.size()));
+    ++partitions_;
+    if (!factor()) return false;
+    for (auto& B : blocks_) B.conditioning0 = B.lu.conditioning;
+    return true;
+  }
+
+  // The blocks of J_d = J_c[rows, dep]: a matching of rows to columns on the structural pattern, then
+  // the strongly connected components of "column c needs column c'" (Tarjan's order: needed ones first).
+  bool blocks_from(const std::vector<int>& rows) {
+    const int n = rank_;
+    std::vector<int> col_of_row(static_cast<std::size_t>(n), -1), row_of_col(static_cast<std::size_t>(n), -1);
+    std::function<bool(int, std::vector<char>&)> augment = [&](int i, std::vector<char>& seen) {
+      for (int k = 0; k < n; ++k) {
+        if (!structural_[rows[i]][dep_[k]] || seen[k]) continue;
+        seen[k] = 1;
+        if (row_of_col[k] < 0 || augment(row_of_col[k], seen)) {
+          row_of_col[k] = i;
+          col_of_row[i] = k;
+          return true;
+        }
+      }
+      return false;
+    };
+    for (int i = 0; i < n; ++i) {
+      std::vector<char> seen(static_cast<std::size_t>(n), 0);
+      if (!augment(i, seen)) {  // an invertible J_d has a perfect structural matching
+        why_ = "the dependent closure Jacobian is structurally singular";
+        return false;
+      }
+    }
+    std::vector<int> index(static_cast<std::size_t>(n), -1), low(static_cast<std::size_t>(n), 0), stack;
+    std::vector<char> on(static_cast<std::size_t>(n), 0);
+    int counter = 0;
+    blocks_.clear();
+    std::function<void(int)> visit = [&](int k) {
+      index[k] = low[k] = counter++;
+      stack.push_back(k);
+      on[k] = 1;
+      const int i = row_of_col[k];
+      for (int k2 = 0; k2 < n; ++k2) {
+        if (k2 == k || !structural_[rows[i]][dep_[k2]]) continue;
+        if (index[k2] < 0) {
+          visit(k2);
+          low[k] = std::min(low[k], low[k2]);
+        } else if (on[k2]) {
+          low[k] = std::min(low[k], index[k2]);
+        }
+      }
+      if (low[k] == index[k]) {
+        Block B;
+        int k2;
+        do {
+          k2 = stack.back();
+          stack.pop_back();
+          on[k2] = 0;
+          B.cols.push_back(dep_[k2]);
+          B.rows.push_back(rows[row_of_col[k2]]);
+        } while (k2 != k);
+        blocks_.push_back(std::move(B));
+      }
+    };
+    for (int k = 0; k < n; ++k)
+      if (index[k] < 0) visit(k);
+    std::vector<char> is_dep(static_cast<std::size_t>(m_.nv), 0);
+    for (int c : dep_) is_dep[c] = 1;
+    for (auto& B : blocks_) {
+      std::vector<char> mine(static_cast<std::size_t>(m_.nv), 0);
+      for (int c : B.cols) mine[c] = 1;
+      for (Eigen::Index c = 0; c < m_.nv; ++c) {
+        if (!is_dep[c] || mine[c]) continue;
+        for (int r : B.rows)
+          if (structural_[r][c]) {
+            B.up.push_back(static_cast<int>(c));
+            break;
+          }
+      }
+      const auto nb = static_cast<Eigen::Index>(B.cols.size());
+      B.lu.lu.resize(nb, nb);
+      B.rhs.resize(nb, static_cast<Eigen::Index>(ind_.size()));
+      B.rhs1.resize(nb);
+    }
+    return true;
+  }
+
+  // LU of every block at J_; false when one is singular.
+  bool factor() {
+    min_conditioning_ratio_ = std::numeric_limits<double>::infinity();
+    for (auto& B : blocks_) {
+      const auto nb = static_cast<Eigen::Index>(B.cols.size());
+      for (Eigen::Index i = 0; i < nb; ++i)
+        for (Eigen::Index k = 0; k < nb; ++k) B.lu.lu(i, k) = J_(B.rows[i], B.cols[k]);
+      if (!B.lu.compute() || !(B.lu.conditioning > 1e-13)) {
+        why_ = "a dependent block of the closure Jacobian is singular";
+        return false;
+      }
+      min_conditioning_ratio_ = std::min(min_conditioning_ratio_, B.lu.conditioning / B.conditioning0);
+    }
+    return true;
+  }
+
+  // x[dep] = -J_d^-1 (y[rows] + J_c[rows, earlier dep] x[earlier dep]), block by block in order;
+  // x (nv) keeps its ind entries (zero), y (n_rows).
+  void solve_dependent(Vector& x, const Vector& y) {
+    for (auto& B : blocks_) {
+      const auto nb = static_cast<Eigen::Index>(B.cols.size());
+      for (Eigen::Index i = 0; i < nb; ++i) {
+        const int r = B.rows[i];
+        double acc = y[r];
+        for (int c : B.up) acc += J_(r, c) * x[c];
+        B.rhs1[i] = acc;
+      }
+      B.lu.solve(B.rhs1);
+      for (Eigen::Index k = 0; k < nb; ++k) x[B.cols[k]] = -B.rhs1[k];
+    }
+  }
+
+  // W_[dep] = -J_d^-1 (J_c[rows, ind] + J_c[rows, earlier dep] W_[earlier dep]); W_[ind] = I.
+  void velocity_map() {
+    const auto ni = static_cast<Eigen::Index>(ind_.size());
+    for (auto& B : blocks_) {
+      const auto nb = static_cast<Eigen::Index>(B.cols.size());
+      for (Eigen::Index i = 0; i < nb; ++i) {
+        const int r = B.rows[i];
+        for (Eigen::Index k = 0; k < ni; ++k) B.rhs(i, k) = J_(r, ind_[static_cast<std::size_t>(k)]);
+        for (int c : B.up) B.rhs.row(i) += J_(r, c) * W_.row(c);
+      }
+      B.lu.solve(B.rhs);
+      for (Eigen::Index k = 0; k < nb; ++k) W_.row(B.cols[k]) = -B.rhs.row(k);
+    }
+  }
+
+  // --- the motion ---------------------------------------------------------------------------------
+  // Newton on the closure over the dependent columns from qt_ (oMi of the solution left in d_).
+  bool settle() {
+    for (int it = 0; it < 30; ++it) {
+      pinocchio::forwardKinematics(m_, d_, qt_);
+      residual();
+      const double err = r_.size() ? r_.cwiseAbs().maxCoeff() : 0.0;
+      if (!(err == err)) break;
+      if (err <= tol_) return true;
+      if (it >= 3) {  // the last factorisation no longer contracts fast: a fresh one
+        jacobian();
+        if (!factor()) return false;
+      }
+      dq_.setZero();
+      solve_dependent(dq_, r_);
+      pinocchio::integrate(m_, qt_, dq_, qnext_);
+      qt_.swap(qnext_);
+    }
+    why_ = "the closure does not solve here (Newton on the dependent joints failed): outside the reach, or singular";
+    return false;
+  }
+
+  // At the solved qt_ (oMi in d_): J_c, the blocks (chosen again when degraded), W, v = W nu, b, a0.
+  bool motion() {
+    jacobian();
+    if (!factor()) {  // stepped onto a singularity of the partition unwarned: nu from the predictor's v
+      if (!choose_partition()) return false;
+      for (std::size_t k = 0; k < ind_.size(); ++k) nu_[static_cast<Eigen::Index>(k)] = vt_[ind_[k]];
+    } else if (min_conditioning_ratio_ < DEGRADE) {
+      const Vector v_now = W_ * nu_;  // the current partition still holds: read the velocity first
+      if (!choose_partition()) return false;
+      for (std::size_t k = 0; k < ind_.size(); ++k) nu_[static_cast<Eigen::Index>(k)] = v_now[ind_[k]];
+    }
+    velocity_map();
+    vt_.noalias() = W_ * nu_;
+    pinocchio::rnea(m_, d_, qt_, vt_, zero_);
+    b_ = d_.tau;
+    drift();
+    a0_.setZero();
+    solve_dependent(a0_, gamma_);
+    if (!(vt_.allFinite() && a0_.allFinite())) {
+      why_ = "a non-finite velocity or drift";
+      return false;
+    }
+    return true;
+  }
+
+  // nud_ at the current motion: (W^T M W) nud = W^T (tau - b - M a0).
+  bool accelerate() {
+    efforts_.at(vt_, tau_);
+    joint_inertia_upper(m_, d_, qt_);
+    const Eigen::Index nv = m_.nv, ni = W_.cols();
+    MW_.setZero(nv, ni);
+    Ma0_.setZero(nv);
+    for (Eigen::Index k = 0; k < nv; ++k) {
+      const Eigen::Index end = k + d_.nvSubtree_fromRow[static_cast<std::size_t>(k)];
+      MW_.row(k) += d_.M(k, k) * W_.row(k);
+      Ma0_[k] += d_.M(k, k) * a0_[k];
+      for (Eigen::Index c = k + 1; c < end; ++c) {
+        const double mkc = d_.M(k, c);
+        MW_.row(k) += mkc * W_.row(c);
+        MW_.row(c) += mkc * W_.row(k);
+        Ma0_[k] += mkc * a0_[c];
+        Ma0_[c] += mkc * a0_[k];
+      }
+    }
+    A_.noalias() = W_.transpose() * MW_;
+    tau_ -= b_ + Ma0_;
+    rhs_.noalias() = W_.transpose() * tau_;
+    llt_.compute(A_);
+    nud_ = llt_.solve(rhs_);
+    if (llt_.info() != Eigen::Success || !nud_.allFinite()) {
+      why_ = "the reduced mass matrix W^T M W is not positive definite (a massless freedom)";
+      return false;
+    }
+    return true;
+  }
+
+  // nu += h nud, q moves with W nu, the closure solved again, the motion there.
+  bool integrate() {
+    nu_ += h_ * nud_;
+    vt_.noalias() = W_ * nu_;
+    dq_.noalias() = h_ * vt_;
+    pinocchio::integrate(m_, qt_, dq_, qnext_);
+    qt_.swap(qnext_);
+    return settle() && motion();
+  }
+
+  // From the tree state (q, v): solve the closure, choose the partition, nu = v[ind], the motion.
+  template <class Q, class V>
+  bool start(const Q& q, const V& v) {
+    qt_ = q;
+    pinocchio::forwardKinematics(m_, d_, qt_);
+    jacobian();
+    rank_ = -1;
+    if (!choose_partition()) return false;
+    if (!settle()) return false;
+    jacobian();
+    if (!choose_partition()) return false;
+    partitions_ = 1;
+    for (std::size_t k = 0; k < ind_.size(); ++k) nu_[static_cast<Eigen::Index>(k)] = v[ind_[k]];
+    return motion();
+  }
+
+  void record_pose() {
+    const auto& f = m_.frames[static_cast<std::size_t>(frame_id_)];  // oMi: settle's, at qt_ (rnea, crba keep it)
+    const pinocchio::SE3 M = d_.oMi[f.parentJoint] * f.placement;
+    Map pose = frame_pose_.map();
+    pose.head<3>() = M.translation();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) pose[3 + 3 * r + c] = M.rotation()(r, c);
+  }
+
+  bp::object model_obj_;  // keeps the Model alive
+  const Model& m_;
+  pinocchio::Data d_;
+  JointEfforts efforts_;
+  double h_;
+  int substeps_, frame_id_;
+  double v_max_, tol_;
+  std::vector<ClosureIndex> closures_;
+  int n_rows_ = 0, rank_ = -1, partitions_ = 0;
+  std::vector<int> priority_, dep_, ind_;
+  std::vector<std::vector<char>> structural_;
+  std::vector<Block> blocks_;
+  double min_conditioning_ratio_ = 1.0;
+  Matrix J_, A_;
+  RowMatrix W_, MW_;
+  Vector r_, gamma_, zero_, qt_, qnext_, vt_, nu_, nud_, a0_, tau_, b_, Ma0_, rhs_, dq_;
+  Eigen::LLT<Matrix> llt_;
+  Vector q_out_, v_out_;  // the state last written to q, v
+  bool fresh_ = false;    // the motion members are those of (qt_, nu_)
+  std::string why_;
+};
+
+}  // namespace
+
+void export_generic_plant() {
+  bp::class_<Closure>("Closure",
+                      "One holonomic closure: rows 3 (the two frames' origins coincide) or 6 (the frames coincide), "
+                      "joint ids and the frames' placements in their joints.",
+                      bp::init<int, int, pinocchio::SE3, int, pinocchio::SE3>(
+                          (bp::arg("rows"), "joint1", "placement1", "joint2", "placement2")))
+      .def_readonly("rows", &Closure::rows)
+      .def_readonly("joint1", &Closure::joint1)
+      .def_readonly("joint2", &Closure::joint2);
+  bp::class_<GenericPlant, bp::bases<Stepper>, boost::noncopyable>(
+      "GenericPlant", "Any tree with holonomic closures in reduced coordinates (see generic_plant.cpp).",
+      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::list,
+               bp::list, double>((bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps",
+                                  "frame_id", "v_max", "closures", "priority", "tol")))
+      .def("set_torque_limit", &GenericPlant::set_torque_limit, bp::arg("limit"))
+      .def("set_friction", &GenericPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
+      .def("step", &GenericPlant::step, (bp::arg("tau_a"), bp::arg("record") = false))
+      .def("tree_acceleration", &GenericPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
+      .def("bare_step_seconds", &GenericPlant::bare_step_seconds, bp::arg("repeat"),
+           "Mean wall time [s] of one integration step called from C++ at the current state.")
+      .def("independent", &GenericPlant::independent, "The independent velocity indices of the current partition.")
+      .def("partitions", &GenericPlant::partitions, "How many partitions the run has used since its state was set.")
+      .def("block_sizes", &GenericPlant::block_sizes, "The sizes of J_d's diagonal blocks, in solving order.")
+      .def("max_residual", &GenericPlant::max_residual, "max |r| of the closure at the last Newton solve [m, rad].")
+      .def("failure", &GenericPlant::failure, "Why the last step failed ('' when none did).");
+}
+
+}  // namespace parallel_dyn

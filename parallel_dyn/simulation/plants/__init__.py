@@ -1,0 +1,90 @@
+"""Plant families: the reduced-coordinate plants a robot can run on, tried in the order registered.
+
+A family is a `Family` record: its name, `fits(robot, q)` (the layout its compiled plant takes, or
+ReducedPlantUnavailable saying which joint or closure does not fit) and `compiled(mod, plant, options,
+layout, q, v, h, tau_applied, frame_pose)` (the C++ plant, a `Stepper` of parallel_dyn.native, on the
+run's arrays). `register(family)` adds one; a layout's `kind` names the family that made it.
+
+The specialised families (simulation/reduced.py: Delta type, U-P-S platforms, bodies on serial legs)
+come first, and the generic one (generic.py: any tree with holonomic closures) last: every robot fits
+it, so `plant="auto"` always has an exact plant when the compiled module is there.
+
+    layout(robot, q)                 # the first family's layout that fits
+    compiled_plant(mod, plant, o, layout, q, v, h, tau_applied, frame_pose)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from ...errors import InputError, ReducedPlantUnavailable
+from .. import reduced
+from . import generic
+
+
+@dataclass(frozen=True)
+class Family:
+    """One plant family: `fits(robot, q) -> layout` (raises ReducedPlantUnavailable) and
+    `compiled(mod, plant, o, layout, q, v, h, tau_applied, frame_pose) -> handle`."""
+
+    name: str
+    fits: Callable
+    compiled: Callable
+    doc: str = ""
+
+
+_FAMILIES: dict[str, Family] = {}
+
+
+def register(family: Family, *, last: bool = False) -> Family:
+    """Add `family` (replacing one of the same name, in its place), tried before the generic family
+    unless `last`."""
+    global _FAMILIES
+    items = [(n, f) for n, f in _FAMILIES.items() if n != family.name]
+    if last or not items or items[-1][0] != "generic":
+        items.append((family.name, family))
+    else:
+        items.insert(len(items) - 1, (family.name, family))
+    _FAMILIES = dict(items)
+    return family
+
+
+def families() -> tuple[Family, ...]:
+    """The registered families, in the order they are tried."""
+    return tuple(_FAMILIES.values())
+
+
+def get(name: str) -> Family:
+    """The family called `name`; InputError lists the registered ones."""
+    try:
+        return _FAMILIES[name]
+    except KeyError:
+        raise InputError(f"unknown plant family {name!r}; registered: {', '.join(_FAMILIES)}") from None
+
+
+def layout(robot, q, only: str | None = None):
+    """The layout of the first registered family (or of family `only`) that fits `robot` at the consistent
+    configuration q; ReducedPlantUnavailable gives each family's reason otherwise."""
+    reasons = []
+    for fam in ([get(only)] if only else families()):
+        try:
+            return fam.fits(robot, q)
+        except ReducedPlantUnavailable as e:
+            reasons.append(str(e).split(": ", 1)[-1])
+    raise ReducedPlantUnavailable(f"{robot.name}: no reduced plant applies: " + "; ".join(reasons))
+
+
+def compiled_plant(mod, plant, o, layout, q, v, h: float, tau_applied, frame_pose):
+    """The compiled plant of `layout`'s family on a run's `plant` and arrays (see Family.compiled)."""
+    return get(layout.kind).compiled(mod, plant, o, layout, q, v, h, tau_applied, frame_pose)
+
+
+def _register_builtin():
+    for name, read, doc in (("translating", reduced.translating_layout, "Delta-type robots"),
+                            ("ups", reduced.ups_layout, "platforms on U-P-S legs"),
+                            ("serial_legs", reduced.serial_leg_layout, "bodies on serial legs")):
+        register(Family(name, read, reduced.compiled_plant, doc))
+    register(Family(generic.NAME, generic.fits, generic.compiled, "any tree with holonomic closures"), last=True)
+
+
+_register_builtin()

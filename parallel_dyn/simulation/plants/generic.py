@@ -1,0 +1,71 @@
+"""The generic exact reduced plant (parallel_dyn/native/generic_plant.cpp): any tree whose loops are closed
+by holonomic closures (3-D points, 6-D welds; a revolute closure is two points), in reduced coordinates.
+
+The state is the tree configuration and the independent velocities; the dependent joints follow by
+Newton on the closure to `TOL` every step (no Baumgarte term), their velocities from the passive map,
+and the reduced equations come from crba and rnea projected on the independent velocities. Which
+velocities are independent is chosen in C++ by a column-pivoted Gram-Schmidt on the closure Jacobian,
+by `priority`: a joint that fewer closures share is taken as dependent first (a leg's own joints
+before the platform's, so each leg follows its own closure in a block of its own), a passive one
+before an actuated one; chosen again where that choice's conditioning degrades (a four-bar's turning
+point, a leg near its singularity), so underactuated robots and idle spins work too.
+
+    layout = fits(robot, q)        # a GenericLayout (every robot with closures fits)
+    compiled(mod, plant, options, layout, q, v, h, tau_applied, frame_pose)   # the C++ plant
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+NAME = "generic"
+TOL = 1e-12  # the closure residual every step ends with [m, rad]
+
+
+@dataclass(frozen=True)
+class GenericLayout:
+    """What GenericPlant takes: each closure as (rows 3 or 6, joint1, placement1, joint2, placement2) and
+    each velocity's priority to be taken as dependent (lower first)."""
+
+    kind = NAME
+    closures: tuple
+    priority: tuple
+
+
+def priority(robot) -> np.ndarray:
+    """Per velocity index: 2 x (how many closures move with it) + 1 if actuated (lower: dependent first)."""
+    m = robot.model
+    count = np.zeros(m.nv, int)
+    for cm in robot.rigid_constraint_models:
+        cols = set()
+        for j in (cm.joint1_id, cm.joint2_id):
+            for s in m.supports[j]:
+                if s:
+                    cols.update(range(m.joints[s].idx_v, m.joints[s].idx_v + m.joints[s].nv))
+        count[sorted(cols)] += 1
+    out = 2 * count
+    out[robot.idx_va] += 1
+    return out
+
+
+def fits(robot, q=None, priority_of=None) -> GenericLayout:
+    """The generic layout of `robot` (every robot fits; q is not needed: the partition is chosen at run
+    time); `priority_of` (nv,) replaces `priority(robot)`."""
+    closures = tuple((6 if cm.type == pin.ContactType.CONTACT_6D else 3, int(cm.joint1_id),
+                      pin.SE3(cm.joint1_placement), int(cm.joint2_id), pin.SE3(cm.joint2_placement))
+                     for cm in robot.rigid_constraint_models)
+    pri = priority(robot) if priority_of is None else np.asarray(priority_of, int)
+    if pri.shape != (robot.nv,):
+        raise ValueError(f"{robot.name}: priority_of needs {robot.nv} entries (one per velocity), got {pri.shape}")
+    return GenericLayout(closures, tuple(int(p) for p in pri))
+
+
+def compiled(mod, plant, o, layout: GenericLayout, q, v, h: float, tau_applied, frame_pose):
+    """The compiled GenericPlant of a run's `plant` (its Model: a payload added to it is seen) on the arrays
+    q, v (the state, in place), tau_applied, frame_pose, with step h [s] and `o`'s substeps and v_max."""
+    robot = plant.robot
+    closures = [mod.Closure(*c) for c in layout.closures]
+    return mod.GenericPlant(plant.model, q, v, tau_applied, frame_pose, [int(i) for i in robot.idx_va], h,
+                            o.substeps, int(robot.task_frame_id), o.v_max, closures, list(layout.priority), TOL)

@@ -1,0 +1,199 @@
+"""The generic exact reduced plant (simulation/plants/generic.py, native/generic_plant.cpp) against
+independent references: the tree accelerations of pin.constraintDynamics (no Baumgarte term) at 1,000
+consistent states of every registered robot and of the peer models (each state's consistency checked on
+its own: closure residual, J_c v), the closure residual over a 10 s run through a four-bar's turning
+points (the partition chosen again there), and a free run's energy drift, first order in h."""
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from parallel_dyn import closure, load, native, registry, simulation as S
+from parallel_dyn.dynamics import ForwardDynamicsSettings
+from parallel_dyn.physics_checks import PhysicsWarning
+from parallel_dyn.simulation import plants
+from parallel_dyn.simulation.plants import generic
+
+EXACT = ForwardDynamicsSettings(0.0, 0.0, 1e-8, 1e-14, 1e-14, 50)  # no Baumgarte term, converged proximal
+DT = 1e-4
+PEER = Path(os.environ.get("PARALLEL_DYN_PEER_MODELS", "/work/shared/peer-models"))
+EPR = PEER / "example-parallel-robots"
+CASSIE = PEER / "mujoco_menagerie" / "agility_cassie" / "cassie.xml"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def built():
+    assert native.available(), native.unavailable_reason()
+
+
+def handle(robot, q, v, settings=EXACT, priority=None):
+    """A GenericPlant on copies of (q, v) and the Plant whose constraintDynamics is the reference."""
+    pl = S.plant.Plant(robot, settings)
+    q, v = np.array(q, float), np.array(v, float)
+    o = S.SimulationOptions()
+    h = generic.compiled(native.load(), pl, o, generic.fits(robot, priority_of=priority), q, v, DT,
+                         np.zeros(robot.n_act), np.zeros(12))
+    S.engines.set_efforts(h, o, None)
+    return h, pl, q, v
+
+
+def null_space(robot, rd, q):
+    _, J = closure.residual_and_jacobian(robot, rd, q)
+    if J.shape[0] == 0:
+        return np.eye(robot.nv)
+    _, s, vt = np.linalg.svd(J)
+    return vt[int((s > 1e-9 * s[0]).sum()):].T
+
+
+def consistent_states(robot, n, rng, segments=20):
+    """n consistent (q, v): from home moved along the closure manifold (solved by closure.solve_closure), a
+    random velocity in J_c's null space, then steps of the generic plant under random efforts; each
+    state's residual and J_c v checked with closure.py (not the plant's own numbers)."""
+    rd = robot.create_data()
+    q_home = closure.solve_closure(robot, rd, robot.q_home)
+    out = []
+    per = -(-n // segments)
+    while len(out) < n:
+        N = null_space(robot, rd, q_home)
+        q0 = closure.solve_closure(robot, rd, pin.integrate(robot.model, q_home, N @ rng.uniform(-0.03, 0.03, N.shape[1])),
+                                   fixed_v=[])
+        N = null_space(robot, rd, q0)
+        h, _, q, v = handle(robot, q0, N @ rng.normal(0, 0.3, N.shape[1]))
+        for _ in range(per):
+            if not h.step(rng.normal(0, 2.0, robot.n_act), False):
+                break
+            r, J = closure.residual_and_jacobian(robot, rd, q)
+            assert np.abs(r).max() < 1e-11, (robot.name, np.abs(r).max())
+            assert np.abs(J @ v).max() < 1e-9 * max(1.0, np.abs(v).max()), robot.name
+            out.append((q.copy(), v.copy()))
+    return out[:n]
+
+
+def check_accelerations(robot, n, seed=0):
+    """The generic plant's tree acceleration equals constraintDynamics' (relative 1e-9) at n states, under
+    random efforts, viscous and Coulomb friction on every joint."""
+    rng = np.random.default_rng(seed)
+    states = consistent_states(robot, n, rng)
+    h, pl, _, _ = handle(robot, states[0][0], states[0][1])
+    fv, fc = rng.uniform(0, 0.5, robot.nv), rng.uniform(0, 0.3, robot.nv)
+    h.set_friction(fv, fc, 0.01)
+    worst = 0.0
+    for q, v in states:
+        tau = rng.normal(0, 5.0, robot.n_act)
+        a = np.zeros(robot.nv)
+        h.tree_acceleration(q, v, tau, a)
+        tf = np.zeros(robot.nv)
+        tf[robot.idx_va] = tau
+        tf -= fv * v + fc * np.tanh(v / 0.01)
+        ref = pin.constraintDynamics(pl.model, pl.data, q, v, tf, pl.constraint_models, pl.constraint_datas, pl.prox)
+        worst = max(worst, np.abs(a - ref).max() / max(1.0, np.abs(ref).max()))
+    assert worst < 1e-9, (robot.name, worst)
+    return worst
+
+
+@pytest.mark.parametrize("name", registry.names())
+def test_accelerations_equal_constraint_dynamics(name):
+    robot = load(name)
+    if name == "veloce_simplified":  # massless forearms: a nominal model, not a plant (singular tree inertia)
+        pytest.skip("massless bodies: no plant")
+    check_accelerations(robot, 1000)
+
+
+def _peer_robots():
+    out = []
+    if EPR.is_dir():
+        out += [p.name for p in sorted(EPR.iterdir()) if (p / "robot.yaml").is_file() and p.name != "kangaroo_like"]
+    if CASSIE.is_file():
+        out.append("cassie")
+    return out
+
+
+@pytest.mark.parametrize("name", _peer_robots())
+def test_peer_models_accelerations_equal_constraint_dynamics(name):
+    from parallel_dyn.importers.epr import import_epr
+    from parallel_dyn.importers.mjcf import import_mjcf
+    from parallel_dyn.robot import robot_from_text
+    lock = {"disney_like": ["free_universal4"]}.get(name, ())
+    res = import_mjcf(CASSIE) if name == "cassie" else import_epr(EPR / name / "robot.urdf", EPR / name / "robot.yaml",
+                                                                  lock=lock)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicsWarning)
+        robot = robot_from_text(res.urdf_text, name)
+    check_accelerations(robot, 300)
+
+
+def test_every_robot_fits_the_generic_family_last():
+    """The generic family is tried last and takes a robot no specialised family fits (the four-bar)."""
+    assert plants.families()[-1].name == "generic"
+    robot = load("fourbar")
+    q = closure.solve_closure(robot, robot.create_data(), robot.q_home)
+    assert plants.layout(robot, q).kind == "generic"
+    assert plants.layout(load("gough_stewart"), load("gough_stewart").q_home).kind == "ups"
+
+
+def _fourbar_turning(speed):
+    """The four-bar with its crank turning fully (started at `speed` rad/s, no friction, no effort)."""
+    robot = load("fourbar")
+    rd = robot.create_data()
+    q0 = closure.solve_closure(robot, rd, robot.q_home)
+    N = null_space(robot, rd, q0)
+    v0 = N[:, 0] * speed / N[0, 0]  # the crank at `speed`
+    return robot, rd, q0, v0
+
+
+def _energy(robot, pl, q, v):
+    return pin.computeKineticEnergy(pl.model, pl.data, q, v) + pin.computePotentialEnergy(pl.model, pl.data, q)
+
+
+def test_closure_holds_over_10_s_through_turning_points():
+    """10 s of a four-bar whose crank turns fully, started with the rocker as the independent coordinate
+    (the crank taken as dependent first): near the rocker's first turning point (crank and coupler in
+    line) that partition degrades, so the plant chooses another (the rocker then dependent); the motion
+    goes on through every turning point with the closure residual at round-off."""
+    robot, rd, q0, v0 = _fourbar_turning(30.0)
+    h, _, q, v = handle(robot, q0, v0, priority=[0, 1, 5])
+    zero = np.zeros(robot.n_act)
+    assert h.step(zero, False) and list(h.independent()) == [2]  # the rocker
+    worst, crank0 = 0.0, q[robot.idx_qa[0]]
+    for k in range(100_000):
+        assert h.step(zero, False), h.failure()
+        if k % 50 == 0:
+            worst = max(worst, np.abs(closure.residual(robot, rd, q)).max())
+    assert worst < 1e-12, worst
+    assert abs(q[robot.idx_qa[0]] - crank0) > 4 * np.pi  # it turned fully, more than twice
+    assert h.partitions() >= 2 and 2 not in list(h.independent())
+
+
+def test_energy_drift_is_first_order_in_h():
+    """A conservative free run (gravity only): the energy drift after 1 s halves, within 25 %, when h halves."""
+    robot, rd, q0, v0 = _fourbar_turning(6.0)
+    drifts = []
+    for dt in (4e-4, 2e-4, 1e-4):
+        pl = S.plant.Plant(robot, EXACT)
+        q, v = q0.copy(), v0.copy()
+        o = S.SimulationOptions()
+        h = generic.compiled(native.load(), pl, o, generic.fits(robot), q, v, dt, np.zeros(robot.n_act), np.zeros(12))
+        S.engines.set_efforts(h, o, None)
+        e0 = _energy(robot, pl, q, v)
+        for _ in range(int(round(1.0 / dt))):
+            assert h.step(np.zeros(robot.n_act), False)
+        drifts.append(abs(_energy(robot, pl, q, v) - e0))
+    r1, r2 = drifts[0] / drifts[1], drifts[1] / drifts[2]
+    assert 1.5 < r1 < 2.5 and 1.5 < r2 < 2.5, drifts
+
+
+def test_a_step_that_cannot_close_is_a_divergence_not_a_wrong_branch():
+    """Driven far past its reach (huge effort on the four-bar's crank with a tiny step count), the plant
+    reports a failed step with a reason instead of returning a state off the closure."""
+    robot, rd, q0, v0 = _fourbar_turning(0.0)
+    h, _, q, v = handle(robot, q0, v0)
+    ok = True
+    for _ in range(2000):
+        ok = h.step(np.array([1e7]), False)
+        if not ok:
+            break
+        assert np.abs(closure.residual(robot, rd, q)).max() < 1e-11
+    assert not ok  # v beyond v_max or the closure failing: either way reported
