@@ -9,7 +9,11 @@ import numpy as np
 import pinocchio as pin
 
 from . import closure, dynamics, kinematics, registry
-from .robot import load, robots
+from .robot import Robot, load, robots
+
+
+def _robot(robot) -> Robot:
+    return robot if isinstance(robot, Robot) else load(robot)
 
 
 def _median_us(fn, repeat, number=None):
@@ -31,9 +35,11 @@ def per_sample_us(fn, n: int, repeat: int = 1) -> tuple[float, float]:
     return 1e6 * wall / n, 1e6 * cpu / n
 
 
-def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
-    """Median wall times [us] for one robot at its home configuration."""
-    r = load(name)
+def core_timings(robot, repeat: int = 200, seed: int = 0) -> dict:
+    """Median wall times [us] for one robot (a Robot, or a registered name) at its home configuration; the
+    plant steps from C++: the closed chain, the generic reduced plant, and the family `plant="auto"` runs."""
+    r = _robot(robot)
+    name = r.name
     rd = r.create_data()
     rng = np.random.default_rng(seed)
     q = closure.solve_closure(r, rd, r.q_home)
@@ -64,6 +70,8 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
     return {"robot": name, "nq": r.nq, "nv": r.nv, "nc": r.nc, "aba_us": _median_us(lambda: pin.aba(r.model, rd.data, q, v, tau_full), repeat),
             "bare_cpp_us": _bare_cpp_us(r, rd, q, v, dt),
             "reduced_cpp_us": _bare_cpp_us(r, rd, q, v, dt, plant="reduced"),
+            "generic_cpp_us": _bare_cpp_us(r, rd, q, v, dt, plant="generic"),
+            "family": _family(r, q),
             "lcaba_us": _median_us(lcaba, repeat),
             "integrate_us": _median_us(lambda: pin.integrate(r.model, q, v * dt), repeat),
             "closure_solve_us": _median_us(solve, repeat // 4 or 1),
@@ -75,11 +83,21 @@ def core_timings(name: str, repeat: int = 200, seed: int = 0) -> dict:
 
 def _bare_cpp_us(r, rd, q, v, dt, repeat=2000, plant="closed-chain"):
     """One plant step called from C++ (parallel_dyn.native) [us], None without it: constraintDynamics +
-    integrate (rd's forward-dynamics settings), or with plant='reduced' the reduced-coordinate step (None
-    on a robot that does not fit it); the floor of one step, free of Python's per-call cost."""
+    integrate (rd's forward-dynamics settings), with plant='reduced' the reduced-coordinate step of the
+    first family that fits, or a family's own (plant='generic'); the floor of one step, free of Python's
+    per-call cost (the best of 8 repetitions: a shared machine's noise only adds)."""
     from .simulation import bare_step_seconds
-    times = [bare_step_seconds(r, q, v, dt, rd.fd_settings, repeat, plant) for _ in range(5)]
+    times = [bare_step_seconds(r, q, v, dt, rd.fd_settings, repeat, plant) for _ in range(8)]
     return None if times[0] is None else 1e6 * min(times)
+
+
+def _family(r, q) -> str | None:
+    """The reduced plant's family that plant='auto' runs on `r` (None: none fits)."""
+    from .simulation import plants
+    try:
+        return plants.layout(r, q).kind
+    except plants.ReducedPlantUnavailable:
+        return None
 
 
 def bare_step_us(timings: dict) -> float:
@@ -87,25 +105,26 @@ def bare_step_us(timings: dict) -> float:
     return timings["constraintDynamics_us"] + timings["integrate_us"]
 
 
-def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repeat: int = 5,
-                      bare_calls_us: float | None = None, engine: str = "auto") -> dict:
+def full_step_timings(robot, controller: str = "pd", steps: int = 1000, repeat: int = 5,
+                      bare_calls_us: float | None = None, engine: str = "auto", plant: str = "closed-chain") -> dict:
     """One full simulation step (controller + constrained dynamics + integration + logging) against
     the bare Pinocchio calls it makes (constraintDynamics + integrate), both medians measured in this
-    process (bare_calls_us: already measured by `core_timings`). engine: SimulationOptions.engine."""
+    process (bare_calls_us: already measured by `core_timings`). engine, plant: SimulationOptions'."""
     from . import controllers as ctl, simulation as S
-    r = load(name)
+    r = _robot(robot)
+    name = r.name
     rd = r.create_data()
     q = closure.solve_closure(r, rd, r.q_home)
     dt = 1e-4
     z = np.zeros((steps, r.n_act))
     ref = SimpleNamespace(t=np.arange(steps) * dt, qa=np.tile(q[r.idx_qa], (steps, 1)), va=z, aa=z.copy())
     c = ctl.create(controller, None, r.n_act, dt)
-    opts = S.SimulationOptions(dt_control=dt, log_state=False, engine=engine)
+    opts = S.SimulationOptions(dt_control=dt, log_state=False, engine=engine, plant=plant)
     per_step = []
     for _ in range(repeat):
         log = S.simulate(r, c, ref, opts, q0=q, v0=np.zeros(r.nv))
         per_step.append(1e6 * log.metadata["wall_time_s"] / steps)
-    bare = bare_calls_us or bare_step_us(core_timings(name))
+    bare = bare_calls_us or bare_step_us(core_timings(r))
     step_us = float(np.median(per_step))
     return {"robot": name, "controller": controller, "full_step_us": step_us, "bare_calls_us": bare,
             "ratio": step_us / bare, "engine": log.metadata["engine"]}
@@ -113,48 +132,62 @@ def full_step_timings(name: str, controller: str = "pd", steps: int = 1000, repe
 
 def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     """`parallel-dyn bench`: the per-robot table (bare Pinocchio calls, closure solve, inverse
-    dynamics, full step and its ratio to the bare calls, MuJoCo), then each benched robot's registered
-    benchmarks (robot.yaml `benchmarks`: fn(timings, options) -> dict with a 'summary' line, or None
-    to skip; options.study_scaling = scaling_runs, the runs per configuration of a study-scaling
-    measurement, 0 = none)."""
+    dynamics, full step and its ratio to the bare calls, the plant steps from C++: closed chain, generic
+    reduced plant and the family auto runs, and MuJoCo's step of the robot's own export), then each
+    benched registered robot's benchmarks (robot.yaml `benchmarks`: fn(timings, options) -> dict with a
+    'summary' line, or None to skip; options.study_scaling = scaling_runs, the runs per configuration
+    of a study-scaling measurement, 0 = none). names: registered names or Robots (a robot file's)."""
     import sys
 
     from tqdm import tqdm
 
-    from .errors import InputError
+    from .errors import InputError, SimulationDiverged
     names = names or robots()
     rows = []
+    registered = set(registry.names())
     for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
+        n = _robot(n)
         row = core_timings(n)
+        row["registered"] = n.name in registered
         try:
             py = full_step_timings(n, bare_calls_us=bare_step_us(row), engine="python")
             row.update(full_step_timings(n, bare_calls_us=bare_step_us(row)))
             row.update(full_step_us_python=py["full_step_us"], ratio_python=py["ratio"],
                        ratio_cpp=None if row["bare_cpp_us"] is None else row["full_step_us"] / row["bare_cpp_us"])
-        except InputError:  # a nominal-only model (singular tree mass matrix) is not simulated
-            row.update(full_step_us=None, ratio=None, full_step_us_python=None, ratio_python=None, ratio_cpp=None)
+        except (InputError, SimulationDiverged) as e:  # a nominal-only model (singular tree mass matrix), or
+            # default PD gains that do not hold an imported robot: no full step
+            row.update(full_step_us=None, ratio=None, full_step_us_python=None, ratio_python=None, ratio_cpp=None,
+                       full_step_skipped=str(e))
         if mujoco:
             try:
                 from .mjcf import mujoco_step_us
                 row["mujoco_step_us"] = mujoco_step_us(n)
                 # like for like: mj_step(m, d, nstep) runs its steps in C, so ours is the step called
                 # from C++ when the compiled module is there (the Python call adds ~1-5 us a step), of
-                # the plant that `plant='auto'` runs (the reduced one where the robot fits it)
+                # the plant that `plant='auto'` runs (the reduced one of the first family that fits)
                 cpp = row["reduced_cpp_us"] if row["reduced_cpp_us"] is not None else row["bare_cpp_us"]
                 ours = cpp if cpp is not None else row["fd_step_us"]
                 row["ours_over_mujoco"] = ours / row["mujoco_step_us"]
                 row["ours_over_mujoco_from"] = ("Python" if cpp is None else
-                                                "C++, reduced plant" if row["reduced_cpp_us"] is not None else "C++")
+                                                f"C++, {row['family']} plant" if row["reduced_cpp_us"] is not None
+                                                else "C++")
                 row["closed_chain_over_mujoco"] = (None if row["bare_cpp_us"] is None else
                                                    row["bare_cpp_us"] / row["mujoco_step_us"])
+                row["generic_over_mujoco"] = (None if row["generic_cpp_us"] is None else
+                                              row["generic_cpp_us"] / row["mujoco_step_us"])
                 row["fd_step_over_mujoco"] = row["fd_step_us"] / row["mujoco_step_us"]
             except ImportError:
                 row["mujoco_step_us"] = row["ours_over_mujoco"] = row["fd_step_over_mujoco"] = None
-                row["closed_chain_over_mujoco"] = None
+                row["closed_chain_over_mujoco"] = row["generic_over_mujoco"] = None
+        # a specialised family earns its place where it beats the generic plant by >= 1.5 x (same run)
+        row["family_speedup"] = (row["generic_cpp_us"] / row["reduced_cpp_us"]
+                                 if row["family"] not in (None, "generic") and row["generic_cpp_us"] else None)
         rows.append(row)
     options = SimpleNamespace(study_scaling=scaling_runs)
     extra = {}
     for row in rows:
+        if not row["registered"]:
+            continue
         for key, fn in registry.get(row["robot"]).benchmarks().items():
             result = fn(row, options)
             if result is not None:
@@ -166,18 +199,21 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     cols = [("nc", "nc", "d"), ("rnea_us", "rnea", ".1f"), ("aba_us", "aba", ".1f"),
             ("constraintDynamics_us", "constrDyn", ".1f"), ("lcaba_us", "lcaba", ".1f"),
             ("closure_solve_us", "closure", ".0f"), ("inverse_dynamics_us", "ID", ".0f"),
-            ("bare_cpp_us", "bare C++", ".1f"), ("reduced_cpp_us", "reduced", ".1f"),
+            ("bare_cpp_us", "bare C++", ".1f"), ("generic_cpp_us", "generic", ".1f"),
+            ("reduced_cpp_us", "auto", ".1f"), ("family_speedup", "gen/fam", ".2f"),
             ("full_step_us_python", "step (py)", ".1f"),
             ("full_step_us", "full step", ".1f"), ("ratio", "full/bare", ".2f"), ("ratio_cpp", "/bare C++", ".2f"),
-            ("mujoco_step_us", "mj_step", ".1f"), ("ours_over_mujoco", "step/mj", ".2f")]
+            ("mujoco_step_us", "mj_step", ".1f"), ("generic_over_mujoco", "gen/mj", ".2f"),
+            ("ours_over_mujoco", "auto/mj", ".2f")]
     print(f"{'robot':<18}" + "".join(f"{h:>11}" for _, h, _ in cols))
     print("(median us; full step = PD + dynamics + integration + log, compiled loop; step (py) = the same with "
           "engine='python'; bare = constraintDynamics + integrate called from Python, bare C++ = from C++, "
-          "reduced = the reduced-coordinate plant's step from C++ where the robot fits it; "
-          "step/mj = reduced, else bare C++ (else the Python call), over mj_step)")
+          "generic = the generic reduced plant's step from C++, auto = the step of the family plant='auto' "
+          "runs (gen/fam: how much faster than the generic one); auto/mj = auto's step, else bare C++ "
+          "(else the Python call), over mj_step of the robot's own MJCF export)")
     for row in sorted(rows, key=lambda r: r["nc"]):  # by number of closure rows: how cost grows with closures
         cells = "".join(f"{'-':>11}" if row.get(k) is None else f"{row[k]:>11{f}}" for k, _, f in cols)
-        print(f"{row['robot']:<18}{cells}")
+        print(f"{row['robot'][:18]:<18}{cells}")
     for result in extra.values():
         print(result["summary"])
     return rows, extra

@@ -211,11 +211,17 @@ def _cmd_export_mjcf(args):
 def _cmd_bench(args):
     from . import registry
     from .benchmark import run_bench
-    for name in args.robot or ():
-        registry.get(name)  # an unknown name before the progress bar starts
+    from pathlib import Path
+
+    from .robot import load, load_urdf
+    # names resolved here, before the progress bar starts: an unknown name or a bad file fails first
+    robots = [load(name) for name in args.robot or ()]
+    for f in args.urdf or ():
+        robots.append(load_urdf(f))
+        robots[-1].name = Path(f).stem  # the table's row: the file (an export's <robot name> is often generic)
     if args.study_scaling < 0:
         raise ValueError(f"--study-scaling must be >= 0 runs, got {args.study_scaling}")
-    run_bench(args.robot or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling)
+    run_bench(robots or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling)
 
 
 def _cmd_build_native(args):
@@ -359,6 +365,9 @@ def build_parser():
     s = sub.add_parser("bench", help="benchmark table: bare Pinocchio calls, closure solve, ID, full step and its "
                                      "ratio to the bare calls, MuJoCo step, and each robot's registered benchmarks")
     s.add_argument("--robot", action="append", help="only this robot (repeatable; default: all)")
+    s.add_argument("--urdf", action="append", metavar="FILE",
+                   help="a robot file (a URDF with parallel_dyn's extension elements, e.g. written by "
+                        "`parallel-dyn import`; repeatable), benched beside the --robot ones")
     s.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo step timing")
     s.add_argument("--study-scaling", type=int, default=0, metavar="RUNS",
                    help="also time the extended-CTC study runner on 1 and 2 workers (4 x RUNS runs each)")

@@ -456,18 +456,18 @@ def load_mujoco(robot: Robot, **kwargs):
 
 
 # --- timing ------------------------------------------------------------------------------------------
-def mujoco_step_us(name: str, repeat: int = 200, steps: int = 100, **kwargs) -> float:
+def mujoco_step_us(robot, repeat: int = 200, steps: int = 100, **kwargs) -> float:
     """Median wall time [us] of one `mj_step` of the exported robot, from its home configuration at rest
     with the gravity-compensating actuator torques (so the state stays near home while timing).
 
     Each of `repeat` samples resets the state and times `steps` consecutive steps in one call
-    (`mj_step(m, d, nstep)`: no Python overhead per step)."""
+    (`mj_step(m, d, nstep)`: no Python overhead per step). robot: a Robot or a registered name."""
     import time
 
     import mujoco
 
     from . import closure, dynamics
-    robot = load(name)
+    robot = robot if isinstance(robot, Robot) else load(robot)
     rd = robot.create_data()
     q = closure.solve_closure(robot, rd, robot.q_home)
     tau = dynamics.inverse_dynamics(robot, rd, q, np.zeros(robot.nv), np.zeros(robot.nv)).tau_a

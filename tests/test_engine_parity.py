@@ -98,7 +98,7 @@ def options(robot, kwargs, engine):
     """SimulationOptions from the variant's kwargs (a RobotFriction made for the robot)."""
     kw = {k: v(robot) if isinstance(v, RobotFriction) else v for k, v in kwargs.items()}
     kw.setdefault("dt_control", DT)
-    return S.SimulationOptions(engine=engine, **kw)
+    return S.SimulationOptions(engine=engine, **{"plant": "closed-chain", **kw})  # the engines' parity: one plant
 
 
 def run(name, kwargs, engine, law=PD, tau_ff=False):

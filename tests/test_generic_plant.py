@@ -91,6 +91,15 @@ def check_accelerations(robot, n, seed=0):
         ref = pin.constraintDynamics(pl.model, pl.data, q, v, tf, pl.constraint_models, pl.constraint_datas, pl.prox)
         worst = max(worst, np.abs(a - ref).max() / max(1.0, np.abs(ref).max()))
     assert worst < 1e-9, (robot.name, worst)
+    if h.kane():  # the second formulation (crba and rnea projected) gives the same accelerations
+        for q, v in states[:: max(1, n // 20)]:
+            tau = rng.normal(0, 5.0, robot.n_act)
+            a_kane, a_tree = np.zeros(robot.nv), np.zeros(robot.nv)
+            h.tree_acceleration(q, v, tau, a_kane)
+            h.set_kane(False)
+            h.tree_acceleration(q, v, tau, a_tree)
+            h.set_kane(True)
+            assert np.abs(a_kane - a_tree).max() < 1e-10 * max(1.0, np.abs(a_tree).max()), robot.name
     return worst
 
 
@@ -197,3 +206,32 @@ def test_a_step_that_cannot_close_is_a_divergence_not_a_wrong_branch():
             break
         assert np.abs(closure.residual(robot, rd, q)).max() < 1e-11
     assert not ok  # v beyond v_max or the closure failing: either way reported
+
+
+def test_friction_work_balance_through_the_loop():
+    """simulate() on the generic plant (the four-bar's default): from rest at the task angle 1.95 rad, with
+    viscous and Coulomb friction on every joint, the energy lost equals the friction work integrated from
+    the logged velocities (the formula written out here); without friction the energy is kept to the
+    scheme's order (first order in h: the drift halves with h, test_energy_drift_is_first_order_in_h)."""
+    from types import SimpleNamespace
+    from parallel_dyn import controllers as ctl, dynamics as D, kinematics as K
+    r = load("fourbar")
+    rd = r.create_data()
+    qa, q = K.inverse_kinematics(r, rd, [1.95])
+    n, dt = 4000, 1e-4
+    z = np.zeros((n, 1))
+    ref = SimpleNamespace(t=np.arange(n) * dt, qa=np.tile(qa, (n, 1)), va=z, aa=z.copy(), q=np.tile(q, (n, 1)))
+    fv, fc, vs = np.full(3, 0.01), np.array([0.1, 0.08, 0.08]), 3.0
+    for friction in (None, S.Friction(fv.copy(), fc.copy(), vs)):
+        log = S.simulate(r, ctl.create("pd", {"Kp": 0.0, "Kd": 0.0}, 1, dt), ref,
+                         S.SimulationOptions(dt_control=dt, friction=friction))
+        assert log.metadata["plant"] == "reduced" and log.metadata["plant_family"] == "generic"
+        E = np.array([D.mechanical_energy(r, rd, qk, vk) for qk, vk in zip(log["q"], log["v"])])
+        assert np.abs(log["v"]).max() > 5.0  # it swung
+        if friction is None:
+            assert np.abs(E - E[0]).max() < 1e-2, np.abs(E - E[0]).max()
+        else:
+            power = np.einsum("ij,ij->i", log["v"], fv * log["v"] + fc * np.tanh(log["v"] / vs))
+            work = np.sum(0.5 * (power[1:] + power[:-1])) * dt
+            assert work > 0.5
+            assert abs((E[0] - E[-1]) - work) < 5e-3 * work, (E[0] - E[-1], work)

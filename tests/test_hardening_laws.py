@@ -81,8 +81,9 @@ def test_free_swing_energy_balance_with_and_without_friction(fourbar, engine):
     rd = r.create_data()
     for friction in (None, fr):
         zero = ctl.create("pd", {"Kp": 0.0, "Kd": 0.0}, 1, DT)
-        log = S.simulate(r, zero, ref, S.SimulationOptions(dt_control=DT, friction=friction, engine=engine))
-        assert log.metadata["engine"] == {"python": "python"}.get(engine, "native-loop")
+        log = S.simulate(r, zero, ref, S.SimulationOptions(dt_control=DT, friction=friction, engine=engine,
+                                                           plant="closed-chain"))  # (the generic plant's own
+        assert log.metadata["engine"] == {"python": "python"}.get(engine, "native-loop")  # test_generic_plant)
         E = np.array([D.mechanical_energy(r, rd, q, v) for q, v in zip(log["q"], log["v"])])
         assert np.abs(log["v"]).max() > 5.0  # it swung
         if friction is None:

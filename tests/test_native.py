@@ -36,6 +36,7 @@ def run_both(robot, ref, q0, compiled="native", controller="pd", **opts):
     for engine in ("python", compiled):
         c = ctl.create(controller, None, robot.n_act, DT)
         o = S.SimulationOptions(dt_control=DT, engine="python" if engine == "python" else "native",
+                                plant="closed-chain",  # the engines compared on one plant
                                 **({**opts, **PYTHON_LOOP} if engine == "native" else opts))
         logs[engine] = S.simulate(robot, c, ref, o, q0=q0, v0=np.zeros(robot.nv))
         assert logs[engine].metadata["engine"] == engine
@@ -102,7 +103,8 @@ def test_native_divergence_raises_with_time_and_quantity(per_period):
     for engine in ("python", "native"):
         wild = ctl.create("pd", {"Kp": 1e9, "Kd": 0.0}, 1, DT)
         with pytest.raises(SimulationDiverged, match=r"fourbar with pd: (\|v\| = .* > v_max = 1000|non-finite state) at t = ") as e:
-            S.simulate(r, wild, ref, S.SimulationOptions(engine=engine, **(PYTHON_LOOP if per_period else {})), q0=q0)
+            S.simulate(r, wild, ref, S.SimulationOptions(engine=engine, plant="closed-chain",
+                                                         **(PYTHON_LOOP if per_period else {})), q0=q0)
         msgs.append(str(e.value))
     assert msgs[0] == msgs[1]
 
@@ -202,7 +204,7 @@ def test_compiled_l1_law_matches_the_python_law(name, params):
     ref.tau_ff = np.zeros_like(ref.qa) + [0.1, -0.2, 0.3, 0.0]  # a precomputed feed-forward, as a study's
     opts = S.SimulationOptions(dt_control=DT, torque_limit=20.0, friction=S.Friction.for_robot(robot, (0.05, 0.15)),
                                sensors=S.Sensors(counts_per_rev=2 ** 16, velocity="difference"),
-                               payload=S.Payload(0.0, 0.25))
+                               payload=S.Payload(0.0, 0.25), plant="closed-chain")
     logs = {}
     for engine in ("native-loop", "native", "python"):
         c = ctl.create(name, params, 4, DT, UNUSED_MODEL)

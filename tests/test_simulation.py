@@ -148,8 +148,9 @@ def test_projection_keeps_the_loops_closed():
     r = pd.load("delta")
     ref = hold_reference(r, [0.0, 0.0, -0.6], 0.2, dt=1e-3)
     zero = ctl.create("pd", {"Kp": 0.0, "Kd": 0.0}, 3, 1e-3)
-    free = S.simulate(r, zero, ref, S.SimulationOptions(dt_control=1e-3, substeps=2, baumgarte=(0.0, 0.0)))
-    proj = S.simulate(r, zero, ref, S.SimulationOptions(dt_control=1e-3, substeps=2, baumgarte=(0.0, 0.0), project=True))
+    cc = {"dt_control": 1e-3, "substeps": 2, "baumgarte": (0.0, 0.0), "plant": "closed-chain"}  # (the reduced plant
+    free = S.simulate(r, zero, ref, S.SimulationOptions(**cc))                            # has no drift to correct)
+    proj = S.simulate(r, zero, ref, S.SimulationOptions(**cc, project=True))
     assert free["closure_residual"].max() > 1e-6  # the falling Delta drifts off its loops without correction
     assert proj["closure_residual"].max() < 1e-12
 

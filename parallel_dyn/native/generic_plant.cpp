@@ -195,6 +195,22 @@ class GenericPlant : public ArrayStepper {
     zero_.setZero(m_.nv);
     qt_ = q_.map();
     qnext_ = qt_;
+    static const std::vector<std::string> fixed_subspace = {
+        "JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned", "JointModelRUBX",
+        "JointModelRUBY", "JointModelRUBZ", "JointModelRevoluteUnboundedUnaligned", "JointModelPX", "JointModelPY",
+        "JointModelPZ", "JointModelPrismaticUnaligned", "JointModelFreeFlyer", "JointModelSpherical",
+        "JointModelTranslation"};
+    const auto nj = static_cast<std::size_t>(m_.njoints);
+    for (std::size_t i = 1; i < nj; ++i)
+      if (std::find(fixed_subspace.begin(), fixed_subspace.end(), m_.joints[i].shortname()) == fixed_subspace.end())
+        kane_ = false;
+    kane_possible_ = kane_;
+    Vw_.assign(nj, pinocchio::Motion::Zero());
+    Aw_.assign(nj, pinocchio::Motion::Zero());
+    dA_.assign(nj, Eigen::Matrix<double, 6, 1>::Zero());
+    P_.resize(nj);
+    inertia_factor_.assign(nj, M3::Zero());
+    inertia_seen_.assign(nj, Eigen::Matrix<double, 6, 1>::Constant(std::nan("")));  // (NaN: never equal)
   }
 
   void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
@@ -277,6 +293,13 @@ class GenericPlant : public ArrayStepper {
   }
   double max_residual() const { return r_.size() ? r_.cwiseAbs().maxCoeff() : 0.0; }
   std::string failure() const { return why_; }
+  // Kane's sums (the default where every joint's subspace is fixed in its body) or crba and rnea.
+  void set_kane(bool on) {
+    if (on && !kane_possible_) throw std::invalid_argument("generic plant: a joint's motion subspace moves in its body");
+    kane_ = on;
+    fresh_ = false;
+  }
+  bool kane() const { return kane_; }
 
  private:
   // --- kinematics ---------------------------------------------------------------------------------
@@ -310,6 +333,19 @@ class GenericPlant : public ArrayStepper {
     }
   }
 
+  // gamma_ from the two ends' classical point accelerations and angular accelerations (world):
+  // end(joint, placement, acc, alpha).
+  template <class End>
+  void stack_drift(const End& end) {
+    for (const auto& ci : closures_) {
+      V3 a1, a2, al1, al2;
+      end(ci.c.joint1, ci.c.placement1, a1, al1);
+      end(ci.c.joint2, ci.c.placement2, a2, al2);
+      gamma_.segment<3>(ci.row0) = a2 - a1;
+      if (ci.c.rows == 6) gamma_.segment<3>(ci.row0 + 3) = al2 - al1;
+    }
+  }
+
   // gamma_ = J_c_dot v (world) from the bias accelerations of rnea(q, v, 0) (a_gf less gravity).
   void drift() {
     const pinocchio::Motion g(m_.gravity.linear(), V3::Zero());
@@ -327,13 +363,7 @@ class GenericPlant : public ArrayStepper {
       acc = oMi.rotation() * a_local;
       alpha = oMi.rotation() * al.angular();
     };
-    for (const auto& ci : closures_) {
-      V3 a1, a2, al1, al2;
-      end(ci.c.joint1, ci.c.placement1, a1, al1);
-      end(ci.c.joint2, ci.c.placement2, a2, al2);
-      gamma_.segment<3>(ci.row0) = a2 - a1;
-      if (ci.c.rows == 6) gamma_.segment<3>(ci.row0 + 3) = al2 - al1;
-    }
+    stack_drift(end);
   }
 
   // --- the partition --------------------------------------------------------------------------------
@@ -573,9 +603,14 @@ class GenericPlant : public ArrayStepper {
     }
     velocity_map();
     vt_.noalias() = W_ * nu_;
-    pinocchio::rnea(m_, d_, qt_, vt_, zero_);
-    b_ = d_.tau;
-    drift();
+    if (kane_) {
+      bias_world();
+      drift_world();
+    } else {
+      pinocchio::rnea(m_, d_, qt_, vt_, zero_);
+      b_ = d_.tau;
+      drift();
+    }
     a0_.setZero();
     solve_dependent(a0_, gamma_);
     if (!(vt_.allFinite() && a0_.allFinite())) {
@@ -588,6 +623,123 @@ class GenericPlant : public ArrayStepper {
   // nud_ at the current motion: (W^T M W) nud = W^T (tau - b - M a0).
   bool accelerate() {
     efforts_.at(vt_, tau_);
+    if (kane_) {
+      kane_sums();
+    } else {
+      tree_sums();
+    }
+    llt_.compute(A_);
+    nud_ = llt_.solve(rhs_);
+    if (llt_.info() != Eigen::Success || !nud_.allFinite()) {
+      why_ = "the reduced mass matrix W^T M W is not positive definite (a massless freedom)";
+      return false;
+    }
+    return true;
+  }
+
+  // Every joint's world spatial velocity Vw_ and bias acceleration Aw_ at nu_dot = 0 (gravity as the
+  // world's acceleration -g, as rnea's a_gf), from the world motion subspaces in d_.J: V_i = V_p + S_i v_i,
+  // A_i = A_p + V_i x S_i v_i (S_i is fixed in body i: the joint kinds of kane_).
+  void bias_world() {
+    Vw_[0].setZero();
+    Aw_[0] = -m_.gravity;
+    for (pinocchio::JointIndex i = 1; i < static_cast<pinocchio::JointIndex>(m_.njoints); ++i) {
+      const int iv = m_.joints[i].idx_v(), n = m_.joints[i].nv();
+      const pinocchio::Motion vJ(d_.J.middleCols(iv, n) * vt_.segment(iv, n));
+      Vw_[i] = Vw_[m_.parents[i]] + vJ;
+      Aw_[i] = Aw_[m_.parents[i]] + Vw_[i].cross(vJ);
+    }
+  }
+
+  // gamma_ from Vw_, Aw_: classical point accelerations a_o + alpha x p + w x v_p, angular alpha (world).
+  void drift_world() {
+    auto end = [&](int joint, const pinocchio::SE3& P, V3& acc, V3& alpha) {
+      if (joint == 0) {
+        acc.setZero();
+        alpha.setZero();
+        return;
+      }
+      const V3 p = (d_.oMi[joint] * P).translation();
+      const pinocchio::Motion& V = Vw_[joint];
+      const pinocchio::Motion A = Aw_[joint] - Aw_[0];  // gravity out
+      const V3 w = V.angular();
+      acc = A.linear() + A.angular().cross(p) + w.cross(V.linear() + w.cross(p));
+      alpha = A.angular();
+    };
+    stack_drift(end);
+  }
+
+  // Kane's sums over the bodies with mass, in the world frame: partial twists P_i = P_p + S_i W_i (6 x n_i),
+  // accelerations at nu_dot = 0 A_i + dA_i (dA_i = dA_p + S_i a0_i). At the centre of mass c the partial
+  // velocities are Jv = P_lin - c x P_ang, and with the rotational inertia Ic = (R L)(R L)^T (L from the
+  // body frame's eigen-decomposition, cached while the inertia is unchanged) the body's share of
+  // A_ = sum m Jv^T Jv + Jw^T Ic Jw is G_b^T G_b, G_b = [sqrt(m) Jv; (R L)^T Jw]: A_ = G^T G with G
+  // stacked over the bodies (one symmetric rank-k product), and
+  //   rhs_ = W^T tau - sum Jv^T m a_c + Jw^T (Ic alpha + w x Ic w)   (= W^T (tau - rnea(q, v, a0))).
+  // A joint's armature adds arm W_c^T W_c and arm a0_c W_c^T. The inertias are read every step (a payload
+  // edited in is seen).
+  void kane_sums() {
+    const Eigen::Index ni = W_.cols();
+    rhs_.noalias() = W_.transpose() * tau_;
+    dA_[0].setZero();
+    P_[0].setZero(6, ni);
+    G_.resize(6 * static_cast<Eigen::Index>(m_.njoints), ni);
+    Eigen::Index rows = 0;
+    for (pinocchio::JointIndex i = 1; i < static_cast<pinocchio::JointIndex>(m_.njoints); ++i) {
+      const int iv = m_.joints[i].idx_v(), n = m_.joints[i].nv();
+      const auto S = d_.J.middleCols(iv, n);
+      const auto parent = m_.parents[i];
+      dA_[i] = dA_[parent] + S * a0_.segment(iv, n);
+      P_[i] = P_[parent];
+      if (n == 1)
+        P_[i].noalias() += S.col(0) * W_.row(iv);
+      else
+        P_[i].noalias() += S * W_.middleRows(iv, n);
+      const pinocchio::Inertia& Y = m_.inertias[i];
+      if (Y.mass() == 0.0 && Y.inertia().data().isZero(0)) continue;  // a massless link (a U joint's cross)
+      const M3& R = d_.oMi[i].rotation();
+      const V3 c = d_.oMi[i].translation() + R * Y.lever();
+      if (!(inertia_seen_[i] == Y.inertia().data())) {  // the body frame's factor of its rotational inertia
+        Eigen::SelfAdjointEigenSolver<M3> eig;
+        eig.compute(Y.inertia().matrix());  // (the iterative solver: computeDirect loses digits on a thin rod)
+        inertia_factor_[i] = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+        inertia_seen_[i] = Y.inertia().data();
+      }
+      const M3 RL = R * inertia_factor_[i];
+      const M3 Ic = RL * RL.transpose();
+      const double mass = Y.mass(), root = std::sqrt(std::max(mass, 0.0));
+      auto Gv = G_.middleRows(rows, 3);
+      auto Gw = G_.middleRows(rows + 3, 3);
+      const auto Plin = P_[i].topRows<3>();
+      const auto Pang = P_[i].bottomRows<3>();
+      const M3 rcx = root * pinocchio::skew(c);
+      Gv.noalias() = root * Plin;
+      Gv.noalias() -= rcx * Pang;  // sqrt(m) (P_lin - c x P_ang)
+      Gw.noalias() = RL.transpose() * Pang;
+      rows += 6;
+      const pinocchio::Motion& V = Vw_[i];
+      const Eigen::Matrix<double, 6, 1> acc = Aw_[i].toVector() + dA_[i];  // gravity in: a_gf
+      const V3 w = V.angular(), alpha = acc.tail<3>();
+      const V3 a_c = acc.head<3>() + alpha.cross(c) + w.cross(V.linear() - c.cross(w));
+      const V3 torque = Ic * alpha + w.cross(Ic * w);
+      const V3 f = mass * a_c;
+      // Jv^T f + Jw^T torque = Plin^T f + Pang^T (torque + c x f)
+      rhs_.noalias() -= Plin.transpose() * f;
+      rhs_.noalias() -= Pang.transpose() * (torque + c.cross(f));
+    }
+    A_.setZero(ni, ni);
+    A_.selfadjointView<Eigen::Lower>().rankUpdate(G_.topRows(rows).transpose());
+    for (Eigen::Index c = 0; c < m_.nv; ++c) {  // rotor inertias (armature), as crba and rnea add them
+      const double arm = m_.armature[c];
+      if (arm == 0.0) continue;
+      A_.selfadjointView<Eigen::Lower>().rankUpdate(W_.row(c).transpose(), arm);
+      rhs_.noalias() -= (arm * a0_[c]) * W_.row(c).transpose();
+    }
+    A_.triangularView<Eigen::StrictlyUpper>() = A_.transpose();
+  }
+
+  // The same from crba's upper triangle and rnea (joint kinds whose motion subspace moves in their body).
+  void tree_sums() {
     joint_inertia_upper(m_, d_, qt_);
     const Eigen::Index nv = m_.nv, ni = W_.cols();
     MW_.setZero(nv, ni);
@@ -607,13 +759,6 @@ class GenericPlant : public ArrayStepper {
     A_.noalias() = W_.transpose() * MW_;
     tau_ -= b_ + Ma0_;
     rhs_.noalias() = W_.transpose() * tau_;
-    llt_.compute(A_);
-    nud_ = llt_.solve(rhs_);
-    if (llt_.info() != Eigen::Success || !nud_.allFinite()) {
-      why_ = "the reduced mass matrix W^T M W is not positive definite (a massless freedom)";
-      return false;
-    }
-    return true;
   }
 
   // nu += h nud, q moves with W nu, the closure solved again, the motion there.
@@ -668,6 +813,14 @@ class GenericPlant : public ArrayStepper {
   RowMatrix W_, MW_;
   Vector r_, gamma_, zero_, qt_, qnext_, vt_, nu_, nud_, a0_, tau_, b_, Ma0_, rhs_, dq_;
   Eigen::LLT<Matrix> llt_;
+  bool kane_ = true;  // every joint's motion subspace fixed in its body: Kane's sums, else crba and rnea
+  bool kane_possible_ = true;
+  std::vector<pinocchio::Motion> Vw_, Aw_;
+  std::vector<Eigen::Matrix<double, 6, 1>> dA_;
+  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> P_;
+  Matrix G_;  // the bodies' [sqrt(m) Jv; (R L)^T Jw] stacked (6 rows a body)
+  std::vector<M3> inertia_factor_;  // per body: L with L L^T its rotational inertia (body frame)
+  std::vector<Eigen::Matrix<double, 6, 1>> inertia_seen_;  // the inertia L was computed from
   Vector q_out_, v_out_;  // the state last written to q, v
   bool fresh_ = false;    // the motion members are those of (qt_, nu_)
   std::string why_;
@@ -699,7 +852,10 @@ void export_generic_plant() {
       .def("partitions", &GenericPlant::partitions, "How many partitions the run has used since its state was set.")
       .def("block_sizes", &GenericPlant::block_sizes, "The sizes of J_d's diagonal blocks, in solving order.")
       .def("max_residual", &GenericPlant::max_residual, "max |r| of the closure at the last Newton solve [m, rad].")
-      .def("failure", &GenericPlant::failure, "Why the last step failed ('' when none did).");
+      .def("failure", &GenericPlant::failure, "Why the last step failed ('' when none did).")
+      .def("set_kane", &GenericPlant::set_kane, bp::arg("on"),
+           "Reduced equations from Kane's sums in the world frame (default) or from crba and rnea.")
+      .def("kane", &GenericPlant::kane);
 }
 
 }  // namespace parallel_dyn

@@ -97,14 +97,15 @@ class SimulationOptions:
     # options each compiled engine honours or refuses: engines.py. The log's metadata "engine" says
     # which ran: python, native (plant step only) or native-loop.
     engine: str = "auto"
-    # "closed-chain": the tree with its closures (constraintDynamics with the Baumgarte terms above).
-    # "reduced": the same dynamics in the independent coordinates of a Delta-type robot, a platform
-    # on U-P-S legs or bodies on serial legs, compiled (reduced.py: the closures hold exactly;
-    # baumgarte, proximal and project do not apply); a robot of another structure is refused with
-    # the joint or closure that does not fit. "auto": reduced
-    # where it applies and the compiled plant step runs, else closed-chain. The log's metadata "plant"
-    # says which ran, "plant_reason" why not the reduced one.
-    plant: str = "closed-chain"
+    # "auto" (the default): the exact reduced plant of the first registered family that fits
+    # (simulation/plants: Delta type, U-P-S platforms, bodies on serial legs, then the generic family,
+    # which every robot fits), compiled; the closures hold exactly (baumgarte, proximal and project do
+    # not apply). It runs the closed chain only where the compiled plant step cannot run (engine
+    # "python", a Python callable inside the period, no compiled module). "reduced": the same, refused
+    # instead of falling back. "closed-chain": the tree with its closures (constraintDynamics with the
+    # Baumgarte terms above), the reference plant. The log's metadata "plant" says which ran,
+    # "plant_family" the reduced plant's family, "plant_reason" why not the reduced one.
+    plant: str = "auto"
     v_max: float = 1e3  # |v| beyond this [rad/s or m/s] is divergence
     seed: int = 0
     log_every: int = 1  # log one control step in `log_every`

@@ -200,7 +200,8 @@ def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, subst
         dt_control=DT_CONTROL, substeps=int(substeps), friction=friction,
         payload=_payload(),
         extra_sensors=(lambda q, v: ccm.sensed(q, v, cc)) if cc.n_s else None,
-        baumgarte=BAUMGARTE, proximal=PROXIMAL_P1 if protocol == "p1" else PROXIMAL, project=True, log_state=False)
+        baumgarte=BAUMGARTE, proximal=PROXIMAL_P1 if protocol == "p1" else PROXIMAL, project=True, log_state=False,
+        plant="closed-chain")  # the Python loop's formulation; the compiled one's is run_one's plant_model
     return plant, controller, ref, options
 
 
