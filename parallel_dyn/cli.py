@@ -209,7 +209,6 @@ def _cmd_export_mjcf(args):
 
 
 def _cmd_bench(args):
-    from . import registry
     from .benchmark import run_bench
     from pathlib import Path
 

@@ -235,3 +235,24 @@ def test_friction_work_balance_through_the_loop():
             work = np.sum(0.5 * (power[1:] + power[:-1])) * dt
             assert work > 0.5
             assert abs((E[0] - E[-1]) - work) < 5e-3 * work, (E[0] - E[-1], work)
+
+
+def test_a_singular_leg_is_a_divergence_that_names_its_closure():
+    """CENTAUROB's hip placed so that leg A1's U joint sits on its foot anchor (zero length: the leg's joints
+    cannot follow its closure): the step fails, v is NaN, and the reason names leg A1's closure."""
+    robot = load("centaurob")
+    rd = robot.create_data()
+    q0 = closure.solve_closure(robot, rd, robot.q_home)
+    pin.forwardKinematics(robot.model, rd.data, q0)
+    m = robot.model
+    a1 = m.getJointId("A1_ux")
+    cm = next(c for c in robot.rigid_constraint_models if c.joint1_id == a1 + 2)
+    hip = pin.SE3(rd.data.oMi[m.getJointId("hip_free")])
+    hip.translation = rd.data.oMi[cm.joint2_id].act(cm.joint2_placement.translation) - \
+        hip.rotation @ m.jointPlacements[a1].translation
+    q = q0.copy()
+    q[m.joints[m.getJointId("hip_free")].idx_q:][:7] = pin.SE3ToXYZQUAT(hip)
+    h, _, _, v = handle(robot, q, np.zeros(robot.nv))
+    assert not h.step(np.zeros(robot.n_act), False)
+    assert np.isnan(v).all()
+    assert cm.name and f"'{cm.name}'" in h.failure(), h.failure()

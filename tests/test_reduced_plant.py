@@ -1,5 +1,5 @@
 """The reduced-coordinate plants (simulation/reduced.py; native/translating_plant.cpp, ups_plant.cpp,
-serial_leg_plant.cpp: Delta-type robots, U-P-S platforms, bodies on serial legs) against the
+the specialised families: Delta-type robots, U-P-S platforms) against the
 closed-chain one: the same accelerations as pin.constraintDynamics at consistent states (independently
 checked: closure residual, velocity drift, task reading), the same runs to within the
 integration scheme, refusals that name what does not fit."""
@@ -45,19 +45,7 @@ def random_states(robot, h, L, q0, n, rng):
     rd = robot.create_data()
     out = []
     for _ in range(n):
-        if L.kind == "serial_legs":  # each driving free flyer's pose as below, each driving joint by 0.05
-            x, xo, poses = np.zeros(L.n_x), 0, {}
-            for j, iq, nq in L.drivers:
-                if nq == 7:
-                    M0 = pin.XYZQUATToSE3(q0[iq:iq + 7])
-                    poses[j] = pin.SE3(pin.exp3(rng.uniform(-0.1, 0.1, 3)) @ M0.rotation,
-                                       M0.translation + rng.uniform(-0.03, 0.03, 3))
-                    x[xo:xo + 7] = pin.SE3ToXYZQUAT(poses[j])
-                else:
-                    x[xo] = q0[iq] + rng.uniform(-0.05, 0.05)
-                xo += nq
-            nu = rng.normal(0, 0.5, L.n_nu)
-        elif L.kind == "translating":
+        if L.kind == "translating":
             x0 = np.r_[q0[L.ff_iq:L.ff_iq + 3], q0[L.part_iq]]
             x = x0 + rng.uniform(-1, 1, L.n_x) * np.r_[0.08, 0.08, 0.05, [0.01] * len(L.part_iq)]
             nu = rng.normal(0, 1.0, L.n_x)
@@ -72,23 +60,15 @@ def random_states(robot, h, L, q0, n, rng):
         r, J = closure.residual_and_jacobian(robot, rd, q)
         assert np.abs(r).max() < 1e-12 and np.abs(J @ v).max() < 1e-10
         pin.forwardKinematics(robot.model, rd.data, q)
-        if L.kind == "serial_legs":  # the drivers where the state puts them
-            for (j, iq, nq), xo in zip(L.drivers, np.cumsum([0] + [n for *_, n in L.drivers])):
-                if nq == 1:
-                    assert q[iq] == x[xo]
-                else:
-                    np.testing.assert_allclose(rd.data.oMi[j].homogeneous, poses[j].homogeneous, atol=1e-14)
-        else:
-            oM = rd.data.oMi[L.ff_joint]
-            np.testing.assert_allclose(oM.translation, M.translation, atol=1e-14)
-            np.testing.assert_allclose(oM.rotation, M.rotation, atol=1e-14)
+        oM = rd.data.oMi[L.ff_joint]
+        np.testing.assert_allclose(oM.translation, M.translation, atol=1e-14)
+        np.testing.assert_allclose(oM.rotation, M.rotation, atol=1e-14)
         out.append((q, v))
     return out
 
 
 @pytest.mark.parametrize("name, n", [("veloce", 1000), ("delta", 300), ("gough_stewart", 1000),
-                                     ("wide_open_gs_compare", 300), ("wide_open", 300), ("hexapod_panda", 300),
-                                     ("isotropic_2r2t", 1000), ("uncoupled_2r2t", 300), ("centaurob", 300)])
+                                     ("wide_open_gs_compare", 300), ("wide_open", 300), ("hexapod_panda", 300)])
 def test_accelerations_equal_constraint_dynamics(name, n):
     """Tree accelerations W nu_dot + W_dot nu at random consistent states and random actuator efforts, with
     friction on every joint and a payload on the platform, against pin.constraintDynamics on the same
@@ -205,8 +185,6 @@ def test_set_state_is_where_the_next_period_starts():
 @pytest.mark.parametrize("name, words", [
     ("fourbar", "not a Delta-type chain: it needs one free-flyer joint on the world"),
     ("fourbar", "not a U-P-S platform: it needs one free-flyer joint on the world (the platform), found 0"),
-    ("fourbar", "not a body on serial legs: closure 0 (coupler_joint - rocker_joint) joins the ends of two legs and "
-                "neither is closed elsewhere (which one drives?)"),
 ])
 def test_robots_that_do_not_fit_are_refused_with_the_reason(name, words):
     """Each specialised family's reason, in one line naming the robot; auto and "reduced" then run the
@@ -219,53 +197,6 @@ def test_robots_that_do_not_fit_are_refused_with_the_reason(name, words):
     for plant in ("auto", "reduced"):
         log = run(robot, plant, duration=0.002)
         assert log.metadata["plant"] == "reduced" and log.metadata["plant_family"] == "generic"
-
-
-def _with_closures(robot, keep):
-    """The robot with the closures keep(list of its constraint models) instead of its own."""
-    cms = pin.StdVec_RigidConstraintModel()
-    for cm in keep(list(robot.rigid_constraint_models)):
-        cms.append(pin.RigidConstraintModel(cm))
-    robot.rigid_constraint_models = cms
-    return robot
-
-
-@pytest.mark.parametrize("name, keep, words", [
-    ("centaurob", lambda cms: cms[1:], "not a body on serial legs: it has 18 driving velocities, the plant takes at "
-                                       "most 12"),  # foot A unwelded: three free flyers drive
-    ("isotropic_2r2t", lambda cms: cms + cms[2:], "not a body on serial legs: closure 3 (l4_pz - l1_ry) closes the "
-                                                  "leg ending in 'l4_pz' a second time"),
-    ("isotropic_2r2t", lambda cms: cms[:1] + cms[2:], "not a body on serial legs: at this configuration the closed "
-                                                      "chain has 4 freedoms, which the driving joints ['l1_px', "
-                                                      "'l1_py', 'l1_rx', 'l1_ry', 'l3_rx'"),
-])
-def test_serial_leg_refusals_name_what_does_not_fit(name, keep, words):
-    """A welded foot set free, a leg closed twice, a leg whose closure is missing from the constraint
-    models (its joints then drive, 9 velocities against the closed chain's 4 freedoms): each refused,
-    naming the closure or the count."""
-    robot = load(name)
-    q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
-    robot = _with_closures(robot, keep)
-    with pytest.raises(reduced.ReducedPlantUnavailable, match=re.escape(words)):
-        reduced.layout(robot, q0)
-
-
-def test_serial_leg_layout_reads_the_model():
-    """CENTAUROB standing on foot A: foot B and the hip drive (12 velocities), foot A follows its weld,
-    the twelve U-P legs on the hip follow their spherical closures on the feet."""
-    robot = load("centaurob")
-    q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
-    L = reduced.layout(robot, q0)
-    names = robot.model.names
-    assert L.kind == "serial_legs" and (L.n_x, L.n_nu) == (14, 12)
-    assert [names[j] for j, *_ in L.drivers] == ["footB_free", "hip_free"]
-    assert [names[j] for j, k in zip(L.joint, L.kinds) if k == 1] == ["footA_free"]
-    assert L.leg_n == [3] * 12 and L.leg_rows == [3] * 12
-    assert sorted({names[t] for t in L.leg_target}) == ["footA_free", "footB_free"]
-    robot = load("isotropic_2r2t")
-    L2 = reduced.layout(robot, closure.solve_closure(robot, robot.create_data(), robot.q_home))
-    assert [robot.model.names[j] for j, *_ in L2.drivers] == ["l1_px", "l1_py", "l1_rx", "l1_ry"]
-    assert L2.n_nu == 4 and L2.leg_n == [4, 5, 5] and L2.leg_rows == [6, 6, 6]
 
 
 def test_options_are_checked():
@@ -300,31 +231,6 @@ def test_a_state_out_of_reach_is_a_divergence_not_a_nan_state():
     x = q0[L.ff_iq:L.ff_iq + 3] - [0, 0, 5.0]
     with pytest.raises(RuntimeError, match="outside the arms' reach"):
         h.tree_state(x, np.zeros(L.n_x), q0, np.zeros(robot.nq), np.zeros(robot.nv))
-
-
-def test_a_singular_leg_is_refused_not_followed():
-    """CENTAUROB's hip placed so that leg A1's U joint sits on its foot anchor (zero length: the leg's
-    Jacobian loses rank): tree_state raises naming it, and a step from there is a divergence."""
-    robot = load("centaurob")
-    h, pl, L, q0 = plant_handle(robot)
-    rd = robot.create_data()
-    pin.forwardKinematics(robot.model, rd.data, q0)
-    m = robot.model
-    a1 = m.getJointId("A1_ux")
-    cm = next(c for c in robot.rigid_constraint_models if c.joint1_id == a1 + 2)
-    anchor = rd.data.oMi[cm.joint2_id].act(cm.joint2_placement.translation)
-    hip = pin.SE3(rd.data.oMi[m.getJointId("hip_free")])
-    hip.translation = anchor - hip.rotation @ m.jointPlacements[a1].translation
-    x = np.r_[q0[m.joints[m.getJointId("footB_free")].idx_q:][:7], pin.SE3ToXYZQUAT(hip)]
-    with pytest.raises(RuntimeError, match="outside the legs' reach, or a leg is singular"):
-        h.tree_state(x, np.zeros(12), q0, np.zeros(robot.nq), np.zeros(robot.nv))
-    q = q0.copy()
-    q[m.joints[m.getJointId("hip_free")].idx_q:][:7] = x[7:]
-    step = S.engines.CompiledPlantStep(native.load(), pl, S.SimulationOptions(), q0.copy(), np.zeros(robot.nv), DT,
-                                       None, L)
-    step.set_state(q, np.zeros(robot.nv))
-    assert not step.step(np.zeros(robot.n_act), None, 0.0)
-    assert np.isnan(step.v).all()
 
 
 def test_a_serial_arm_on_the_platform_is_in_the_coordinates():

@@ -9,10 +9,12 @@ its Python definition (which stays the reference and the fallback; tests/test_na
   `constraintDynamics`, semi-implicit Euler, every substep) in one call;
 - `ClosedLoop` (simulation_loop.cpp): the whole control loop (sensors, law, plant, logs) over a
   segment of periods, for a law that has a C++ form;
-- `TranslatingPlant`, `UpsPlant`, `SerialLegPlant` (translating_plant.cpp, ups_plant.cpp,
-  serial_leg_plant.cpp on reduced_plant.hpp): the plant in reduced coordinates for Delta-type robots,
-  U-P-S platforms and bodies on serial legs (simulation/reduced.py reads which a model fits; its
-  definition is constraintDynamics, tests/test_reduced_plant.py compares them);
+- `GenericPlant` (generic_plant.cpp): any tree with holonomic closures in reduced coordinates (the
+  independent velocities by a pivoted Gram-Schmidt on the closure Jacobian, the dependent joints by
+  Newton, Kane's sums); `TranslatingPlant`, `UpsPlant` (translating_plant.cpp, ups_plant.cpp on
+  reduced_plant.hpp): faster closed forms of the same for Delta-type robots and U-P-S platforms
+  (simulation/plants registers the families, reduced.py reads which a model fits; their definition is
+  constraintDynamics, tests/test_generic_plant.py and test_reduced_plant.py compare them);
 - `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
   (laws.py binds a controller class to its law);
 - `Hexapod`, `HexapodCTCLaw` (hexapod_ctc.cpp): a 6-UPS hexapod's leg kinematics, redundant direct
@@ -60,7 +62,7 @@ import pinocchio as pin
 from ..errors import NativeBuildError
 
 SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp",
-                                                  "translating_plant.cpp", "ups_plant.cpp", "serial_leg_plant.cpp", "generic_plant.cpp",
+                                                  "translating_plant.cpp", "ups_plant.cpp", "generic_plant.cpp",
                                                   "joint_inertia.cpp")]
 HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp",
                                                   "joint_inertia.hpp")]

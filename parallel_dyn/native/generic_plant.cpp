@@ -67,9 +67,10 @@ struct Closure {
   int rows = 3;  // 3: a point; 6: a weld
   int joint1 = 0, joint2 = 0;
   pinocchio::SE3 placement1 = pinocchio::SE3::Identity(), placement2 = pinocchio::SE3::Identity();
+  std::string name;  // in messages
   Closure() = default;
-  Closure(int rows_, int j1, const pinocchio::SE3& M1, int j2, const pinocchio::SE3& M2)
-      : rows(rows_), joint1(j1), joint2(j2), placement1(M1), placement2(M2) {
+  Closure(int rows_, int j1, const pinocchio::SE3& M1, int j2, const pinocchio::SE3& M2, const std::string& name_)
+      : rows(rows_), joint1(j1), joint2(j2), placement1(M1), placement2(M2), name(name_) {
     if (rows != 3 && rows != 6) throw std::invalid_argument("Closure: rows must be 3 (point) or 6 (weld)");
   }
 };
@@ -529,7 +530,9 @@ class GenericPlant : public ArrayStepper {
       for (Eigen::Index i = 0; i < nb; ++i)
         for (Eigen::Index k = 0; k < nb; ++k) B.lu.lu(i, k) = J_(B.rows[i], B.cols[k]);
       if (!B.lu.compute() || !(B.lu.conditioning > 1e-13)) {
-        why_ = "a dependent block of the closure Jacobian is singular";
+        why_ = "the joints that follow closures " + closure_names(B.rows) +
+               " are at a singularity (their block of the closure Jacobian is singular): a leg at its "
+               "singularity, or a pose outside the reach";
         return false;
       }
       min_conditioning_ratio_ = std::min(min_conditioning_ratio_, B.lu.conditioning / B.conditioning0);
@@ -586,8 +589,25 @@ class GenericPlant : public ArrayStepper {
       pinocchio::integrate(m_, qt_, dq_, qnext_);
       qt_.swap(qnext_);
     }
-    why_ = "the closure does not solve here (Newton on the dependent joints failed): outside the reach, or singular";
+    Eigen::Index worst = 0;
+    if (r_.size()) r_.cwiseAbs().maxCoeff(&worst);
+    why_ = "the closure does not solve here (Newton on the dependent joints failed; worst closure " +
+           closure_names({static_cast<int>(worst)}) + ", residual " + std::to_string(r_.cwiseAbs().maxCoeff()) +
+           "): outside the reach, or singular";
     return false;
+  }
+
+  // The names of the closures that rows belong to ('a', 'b').
+  std::string closure_names(const std::vector<int>& rows) const {
+    std::vector<std::string> names;
+    for (int r : rows)
+      for (const auto& ci : closures_)
+        if (r >= ci.row0 && r < ci.row0 + ci.c.rows &&
+            std::find(names.begin(), names.end(), ci.c.name) == names.end())
+          names.push_back(ci.c.name);
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
+    return out;
   }
 
   // At the solved qt_ (oMi in d_): J_c, the blocks (chosen again when degraded), W, v = W nu, b, a0.
@@ -832,8 +852,9 @@ void export_generic_plant() {
   bp::class_<Closure>("Closure",
                       "One holonomic closure: rows 3 (the two frames' origins coincide) or 6 (the frames coincide), "
                       "joint ids and the frames' placements in their joints.",
-                      bp::init<int, int, pinocchio::SE3, int, pinocchio::SE3>(
-                          (bp::arg("rows"), "joint1", "placement1", "joint2", "placement2")))
+                      bp::init<int, int, pinocchio::SE3, int, pinocchio::SE3, std::string>(
+                          (bp::arg("rows"), "joint1", "placement1", "joint2", "placement2", "name")))
+      .def_readonly("name", &Closure::name)
       .def_readonly("rows", &Closure::rows)
       .def_readonly("joint1", &Closure::joint1)
       .def_readonly("joint2", &Closure::joint2);

@@ -8,7 +8,6 @@ void export_laws();
 void export_hexapod_ctc();
 void export_translating_plant();
 void export_ups_plant();
-void export_serial_leg_plant();
 void export_generic_plant();
 }  // namespace parallel_dyn
 
@@ -18,6 +17,5 @@ BOOST_PYTHON_MODULE(_native) {
   parallel_dyn::export_hexapod_ctc();
   parallel_dyn::export_translating_plant();
   parallel_dyn::export_ups_plant();
-  parallel_dyn::export_serial_leg_plant();
   parallel_dyn::export_generic_plant();
 }

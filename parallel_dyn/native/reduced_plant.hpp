@@ -1,5 +1,5 @@
-// A closed chain as a plant in reduced coordinates (translating_plant.cpp, ups_plant.cpp,
-// serial_leg_plant.cpp): the state is the independent position coordinates X and velocity coordinates
+// A closed chain as a plant in reduced coordinates, the specialised families (translating_plant.cpp,
+// ups_plant.cpp; generic_plant.cpp is the general one): the state is the independent position coordinates X and velocity coordinates
 // nu; every other tree joint follows from them (in closed form, or by Gauss-Newton converged to
 // round-off), so the closures hold exactly (no Baumgarte term, no projection). A subclass gives, at
 // (X, nu), the tree configuration qt, the tree velocity v = W(X) nu and the drift a0 = W_dot nu (the

@@ -98,7 +98,7 @@ class SimulationOptions:
     # which ran: python, native (plant step only) or native-loop.
     engine: str = "auto"
     # "auto" (the default): the exact reduced plant of the first registered family that fits
-    # (simulation/plants: Delta type, U-P-S platforms, bodies on serial legs, then the generic family,
+    # (simulation/plants: Delta type, U-P-S platforms, then the generic family,
     # which every robot fits), compiled; the closures hold exactly (baumgarte, proximal and project do
     # not apply). It runs the closed chain only where the compiled plant step cannot run (engine
     # "python", a Python callable inside the period, no compiled module). "reduced": the same, refused

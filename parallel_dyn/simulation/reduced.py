@@ -1,4 +1,5 @@
-"""Reduced-coordinate plants of three families of closed chains (parallel_dyn/native/reduced_plant.hpp):
+"""The specialised reduced-coordinate plants, two families of closed chains with closed forms
+(parallel_dyn/native/reduced_plant.hpp), registered in simulation/plants before the generic family:
 
 - Delta type (`TranslatingLayout`, translating_plant.cpp): one free-flyer part on the world (the
   platform), optional prismatic parts on it, and revolute arms on the world, each carrying bars on U
@@ -12,20 +13,14 @@
   the platform, and optionally revolute or prismatic joints on the platform that no closure constrains
   (a serial arm: further coordinates; the reduced equations then come from crba and rnea). State: the
   platform pose and twist (and the arm's joints).
-- Bodies on serial legs (`SerialLegLayout`, serial_leg_plant.cpp; Cartesian-leg mechanisms, a biped on
-  hexapod legs): free flyers on the world, each driving or welded to the world by a 6-D closure, and
-  chains of revolute and prismatic joints (legs) from the world or a free flyer; a leg whose last body
-  one 3-D or 6-D closure joins to the world, a free flyer or a driving leg follows it (by Gauss-Newton
-  on the leg's own Jacobian, to 1e-13), the other legs drive. State: the driving free flyers' poses and
-  twists and the driving legs' joints. The drivers must parametrise the closed chain's motion at the
-  start (checked), and a following leg must not become singular (a step there is a divergence).
 
-The first family that fits is taken (the closed forms first). Nothing else may be in the tree. Every other joint follows in closed form, so the closures hold exactly
+Nothing else may be in the tree. Every other joint follows in closed form, so the closures hold exactly
 (no Baumgarte term, no projection). The accelerations equal constraintDynamics' at every consistent
 state (tests/test_reduced_plant.py: 1e-9 over 1,000 random states); the trajectories differ by the
 integration scheme's order (h).
 
     layout(robot, q)            # -> a layout, or ReducedPlantUnavailable saying why the robot fits neither
+                                # (simulation.plants.layout: these, then the generic family)
     SimulationOptions(plant="reduced")   # simulate on it (engines.CompiledPlantStep with compiled_plant)
 """
 from __future__ import annotations
@@ -99,31 +94,6 @@ class UpsLayout:
         return 7 + len(self.free_iq)
 
 
-@dataclass
-class SerialLegLayout:
-    """The serial-leg reading of a model, as SerialLegPlant takes it: per entry (parents first: welded free
-    flyers, the drivers, then each following leg's joints from its base) the joint, its kind (0 a free flyer that
-    drives, 1 one welded to the world, 2 revolute, 3 prismatic), its first velocity coordinate in nu (-1:
-    it follows), its axis and a welded body's world placement; per following leg its entries, closure rows
-    (3 or 6), the joint it closes on and the closure frames."""
-
-    kind = "serial_legs"
-    joint: list = field(default_factory=list)
-    kinds: list = field(default_factory=list)
-    col: list = field(default_factory=list)
-    axis: list = field(default_factory=list)  # 3 per entry (zeros for a free flyer)
-    weld: list = field(default_factory=list)  # 12 per entry: t, R row-major (a welded free flyer's; else zeros)
-    leg_first: list = field(default_factory=list)
-    leg_n: list = field(default_factory=list)
-    leg_rows: list = field(default_factory=list)
-    leg_target: list = field(default_factory=list)
-    leg_leaf: list = field(default_factory=list)  # 12 per leg: the closure frame in the leg's last joint frame
-    leg_anchor: list = field(default_factory=list)  # 12 per leg: the closure frame in the target's frame
-    drivers: list = field(default_factory=list)  # (joint, iq, nq) of each driver, in X's order
-    n_x: int = 0
-    n_nu: int = 0
-
-
 def _axis(jm) -> np.ndarray:
     short = jm.shortname()
     if short.endswith("Unaligned"):
@@ -132,11 +102,10 @@ def _axis(jm) -> np.ndarray:
 
 
 def layout(robot, q: np.ndarray):
-    """The reduced plant's layout of `robot` at the consistent configuration q (nq,): a TranslatingLayout,
-    UpsLayout or SerialLegLayout. ReducedPlantUnavailable says, for each family, the joint or closure that
-    does not fit."""
+    """The specialised layout of `robot` at the consistent configuration q (nq,): a TranslatingLayout or
+    an UpsLayout. ReducedPlantUnavailable says, for each family, the joint or closure that does not fit."""
     reasons = []
-    for read in (translating_layout, ups_layout, serial_leg_layout):
+    for read in (translating_layout, ups_layout):
         try:
             return read(robot, q)
         except ReducedPlantUnavailable as e:
@@ -285,124 +254,6 @@ def ups_layout(robot, q: np.ndarray) -> UpsLayout:
     return L
 
 
-def _anchors(cm, j):
-    """(the closure frame on joint j's body, the one on the other end's) of constraint model cm."""
-    if cm.joint1_id == j:
-        return cm.joint1_placement, cm.joint2_placement
-    return cm.joint2_placement, cm.joint1_placement
-
-
-def _se3(M) -> list:
-    return [*M.translation, *np.array(M.rotation).ravel()]
-
-
-def serial_leg_layout(robot, q: np.ndarray) -> SerialLegLayout:
-    """The serial-leg layout of `robot` (q: a consistent configuration): free flyers on the world, each
-    driving or welded to the world by a 6-D closure; chains of revolute and prismatic joints (legs) from
-    the world or a free flyer, a leg closed by one 3-D or 6-D closure following it, the others driving.
-    ReducedPlantUnavailable names the joint or closure that does not fit."""
-    m = robot.model
-    refuse, kinds = _refuser(robot, "a body on serial legs")
-    children = {i: [] for i in range(m.njoints)}
-    for i in range(1, m.njoints):
-        children[m.parents[i]].append(i)
-    free = [i for i in range(1, m.njoints) if kinds[i] == "JointModelFreeFlyer"]
-    legs = []  # joint chains, each from its base (the world or a free flyer) to its leaf
-    for i in range(1, m.njoints):
-        if kinds[i] == "JointModelFreeFlyer":
-            if m.parents[i] != 0:
-                refuse(f"the free flyer {m.names[i]!r} is not on the world")
-            continue
-        if kinds[i] not in _REVOLUTE and kinds[i] not in _PRISMATIC:
-            refuse(f"the joint {m.names[i]!r} ({kinds[i]}) is neither revolute, prismatic nor a free flyer")
-        if len(children[i]) > 1:
-            refuse(f"the joint {m.names[i]!r} carries {len(children[i])} joints (a branching leg)")
-        if m.parents[i] == 0 or m.parents[i] in free:
-            chain = [i]
-            while children[chain[-1]]:
-                chain.append(children[chain[-1]][0])
-            legs.append(chain)
-    leaf_leg = {chain[-1]: k for k, chain in enumerate(legs)}
-    leg_of = {j: k for k, chain in enumerate(legs) for j in chain}
-    welded, closing = {}, {}  # free flyer -> closure; leg -> (closure, leaf end, target end)
-    ends = [(cm.joint1_id, cm.joint2_id) for cm in robot.rigid_constraint_models]
-    uses = {}
-    for e in ends:
-        for j in e:
-            uses[j] = uses.get(j, 0) + 1
-    for k, cm in enumerate(robot.rigid_constraint_models):
-        where = f"closure {k} ({m.names[cm.joint1_id]} - {m.names[cm.joint2_id]})"
-        if cm.type not in (pin.ContactType.CONTACT_3D, pin.ContactType.CONTACT_6D):
-            refuse(f"{where} is neither 3-D nor 6-D")
-        j1, j2 = ends[k]
-        if cm.type == pin.ContactType.CONTACT_6D and {j1, j2} & set(free) and 0 in (j1, j2):
-            f = j1 if j2 == 0 else j2
-            if f in welded:
-                refuse(f"{where} welds {m.names[f]!r} a second time")
-            welded[f] = k
-            continue
-        leaves = [j for j in (j1, j2) if j in leaf_leg]
-        if len(leaves) == 2:  # two legs' ends: the one closed nowhere else follows, the hub drives
-            leaves = sorted(leaves, key=lambda j: uses[j])
-            if uses[leaves[0]] == uses[leaves[1]]:
-                refuse(f"{where} joins the ends of two legs and neither is closed elsewhere (which one drives?)")
-        if not leaves:
-            refuse(f"{where} joins no leg's last joint")
-        leaf = leaves[0]
-        leg = leaf_leg[leaf]
-        if leg in closing:
-            refuse(f"{where} closes the leg ending in {m.names[leaf]!r} a second time")
-        closing[leg] = (k, leaf, j2 if leaf == j1 else j1)
-    L = SerialLegLayout()
-    driving_legs = [c for k, c in enumerate(legs) if k not in closing]
-
-    def entry(j, kind, col, axis=(0.0, 0.0, 0.0), weld=None):
-        L.joint.append(j)
-        L.kinds.append(kind)
-        L.col.append(col)
-        L.axis.extend(axis)
-        L.weld.extend(_se3(weld) if weld is not None else [0.0] * 12)
-
-    for f, k in welded.items():  # first: a driving leg may stand on a welded body
-        cm = robot.rigid_constraint_models[k]
-        # oMf fMc = oMworld wMc: the free flyer's placement is the world anchor times its anchor's inverse
-        fM, wM = _anchors(cm, f)
-        entry(f, 1, -1, weld=wM * fM.inverse())
-    for j in sorted([f for f in free if f not in welded] + [j for c in driving_legs for j in c]):
-        kind = 0 if j in free else 2 if kinds[j] in _REVOLUTE else 3
-        entry(j, kind, L.n_nu, _axis(m.joints[j]) if kind else (0.0, 0.0, 0.0))
-        L.drivers.append((j, m.joints[j].idx_q, m.joints[j].nq))
-        L.n_x += m.joints[j].nq
-        L.n_nu += m.joints[j].nv
-    for leg, (k, leaf, target) in closing.items():
-        cm = robot.rigid_constraint_models[k]
-        where = f"closure {k} ({m.names[cm.joint1_id]} - {m.names[cm.joint2_id]})"
-        if target in leg_of and leg_of[target] in closing:
-            refuse(f"{where} closes on {m.names[target]!r}, a joint of a leg that itself follows a closure")
-        rows = 6 if cm.type == pin.ContactType.CONTACT_6D else 3
-        chain = legs[leg]
-        if len(chain) > rows:
-            refuse(f"{where}: the leg ending in {m.names[leaf]!r} has {len(chain)} joints for {rows} closure rows")
-        leafM, targetM = _anchors(cm, leaf)
-        L.leg_first.append(len(L.joint))
-        L.leg_n.append(len(chain))
-        L.leg_rows.append(rows)
-        L.leg_target.append(target)
-        L.leg_leaf.extend(_se3(leafM))
-        L.leg_anchor.extend(_se3(targetM))
-        for j in chain:
-            entry(j, 2 if kinds[j] in _REVOLUTE else 3, -1, _axis(m.joints[j]))
-    if L.n_nu > 12:
-        refuse(f"it has {L.n_nu} driving velocities, the plant takes at most 12")
-    null = _freedoms(robot, q)
-    cols = [iv for j, _, _ in L.drivers for iv in range(m.joints[j].idx_v, m.joints[j].idx_v + m.joints[j].nv)]
-    if null.shape[0] != L.n_nu or (L.n_nu and np.linalg.matrix_rank(null[:, cols], 1e-9) != L.n_nu):
-        names = [m.names[j] for j, _, _ in L.drivers]
-        refuse(f"at this configuration the closed chain has {null.shape[0]} freedoms, which the driving "
-               f"joints {names} ({L.n_nu} velocities) do not parametrise")
-    return L
-
-
 def _freedoms(robot, q) -> np.ndarray:
     """An orthonormal basis (rows) of the closed chain's velocities at q (the closure Jacobian's null space)."""
     _, J = closure.residual_and_jacobian(robot, robot.create_data(), q)
@@ -412,14 +263,12 @@ def _freedoms(robot, q) -> np.ndarray:
 
 
 def compiled_plant(mod, plant: Plant, o: SimulationOptions, layout, q, v, h: float, tau_applied, frame_pose):
-    """The compiled reduced plant (TranslatingPlant, UpsPlant or SerialLegPlant, by the layout's kind) of a
+    """The compiled reduced plant (TranslatingPlant or UpsPlant, by the layout's kind) of a
     run's plant (its Model, so a payload added to it is seen) on the arrays q, v (the state, in place),
     tau_applied, frame_pose, with step h [s] (engines.CompiledPlantStep holds it as its handle)."""
     robot = plant.robot
     floats = ("_axis", "_geo", "_anchor", "_leaf", "weld", "axis")
     d = {k: (np.ascontiguousarray(val, float) if k.endswith(floats) else val) for k, val in vars(layout).items()}
-    if layout.kind == "serial_legs":
-        d["kind"] = d.pop("kinds")
-    cls = {"translating": mod.TranslatingPlant, "ups": mod.UpsPlant, "serial_legs": mod.SerialLegPlant}[layout.kind]
+    cls = {"translating": mod.TranslatingPlant, "ups": mod.UpsPlant}[layout.kind]
     return cls(plant.model, q, v, tau_applied, frame_pose, [int(i) for i in robot.idx_va], h, o.substeps,
                int(robot.task_frame_id), o.v_max, d)

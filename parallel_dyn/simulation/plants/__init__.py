@@ -5,8 +5,7 @@ ReducedPlantUnavailable saying which joint or closure does not fit) and `compile
 layout, q, v, h, tau_applied, frame_pose)` (the C++ plant, a `Stepper` of parallel_dyn.native, on the
 run's arrays). `register(family)` adds one; a layout's `kind` names the family that made it.
 
-The specialised families (simulation/reduced.py: Delta type, U-P-S platforms, bodies on serial legs)
-come first, and the generic one (generic.py: any tree with holonomic closures) last: every robot fits
+The specialised families (simulation/reduced.py: Delta type, U-P-S platforms) come first, and the generic one (generic.py: any tree with holonomic closures) last: every robot fits
 it, so `plant="auto"` always has an exact plant when the compiled module is there.
 
     layout(robot, q)                 # the first family's layout that fits
@@ -81,8 +80,7 @@ def compiled_plant(mod, plant, o, layout, q, v, h: float, tau_applied, frame_pos
 
 def _register_builtin():
     for name, read, doc in (("translating", reduced.translating_layout, "Delta-type robots"),
-                            ("ups", reduced.ups_layout, "platforms on U-P-S legs"),
-                            ("serial_legs", reduced.serial_leg_layout, "bodies on serial legs")):
+                            ("ups", reduced.ups_layout, "platforms on U-P-S legs")):
         register(Family(name, read, reduced.compiled_plant, doc))
     register(Family(generic.NAME, generic.fits, generic.compiled, "any tree with holonomic closures"), last=True)
 

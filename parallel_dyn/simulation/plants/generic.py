@@ -21,12 +21,12 @@ import numpy as np
 import pinocchio as pin
 
 NAME = "generic"
-TOL = 1e-12  # the closure residual every step ends with [m, rad]
+TOL = 1e-13  # the closure residual every step ends below (max over the rows, world frame) [m, rad]
 
 
 @dataclass(frozen=True)
 class GenericLayout:
-    """What GenericPlant takes: each closure as (rows 3 or 6, joint1, placement1, joint2, placement2) and
+    """What GenericPlant takes: each closure as (rows 3 or 6, joint1, placement1, joint2, placement2, name) and
     each velocity's priority to be taken as dependent (lower first)."""
 
     kind = NAME
@@ -54,7 +54,7 @@ def fits(robot, q=None, priority_of=None) -> GenericLayout:
     """The generic layout of `robot` (every robot fits; q is not needed: the partition is chosen at run
     time); `priority_of` (nv,) replaces `priority(robot)`."""
     closures = tuple((6 if cm.type == pin.ContactType.CONTACT_6D else 3, int(cm.joint1_id),
-                      pin.SE3(cm.joint1_placement), int(cm.joint2_id), pin.SE3(cm.joint2_placement))
+                      pin.SE3(cm.joint1_placement), int(cm.joint2_id), pin.SE3(cm.joint2_placement), str(cm.name))
                      for cm in robot.rigid_constraint_models)
     pri = priority(robot) if priority_of is None else np.asarray(priority_of, int)
     if pri.shape != (robot.nv,):
