@@ -91,6 +91,24 @@ def _bare_cpp_us(r, rd, q, v, dt, repeat=2000, plant="closed-chain"):
     return None if times[0] is None else 1e6 * min(times)
 
 
+def _against_mujoco(r, mj_time, rounds: int = 8) -> dict:
+    """mj_step and our plant steps from C++ [us] (closed chain, generic, the family auto runs), timed in
+    `rounds` interleaved rounds, each the best of its rounds: a shared machine's slow spells (seen here:
+    the same step 1.5-2 x slower for seconds) then hit every column of a row alike, so the ratios hold."""
+    from .simulation import bare_step_seconds
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home)
+    v = np.zeros(r.nv)
+    plants = {"bare_cpp_us": "closed-chain", "generic_cpp_us": "generic", "reduced_cpp_us": "reduced"}
+    best = dict.fromkeys([*plants, "mujoco_step_us"], float("inf"))
+    for _ in range(rounds):
+        best["mujoco_step_us"] = min(best["mujoco_step_us"], mj_time(25, 100))
+        for key, plant in plants.items():
+            t = bare_step_seconds(r, q, v, 1e-4, dynamics.ForwardDynamicsSettings(100.0, 20.0), 1000, plant)
+            best[key] = None if t is None else min(best[key] or float("inf"), 1e6 * t)
+    return best
+
+
 def _family(r, q) -> str | None:
     """The reduced plant's family that plant='auto' runs on `r` (None: none fits)."""
     from .simulation import plants
@@ -160,8 +178,8 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
                        full_step_skipped=str(e))
         if mujoco:
             try:
-                from .mjcf import mujoco_step_us
-                row["mujoco_step_us"] = mujoco_step_us(n)
+                from .mjcf import mujoco_stepper
+                row.update(_against_mujoco(n, mujoco_stepper(n)))
                 # like for like: mj_step(m, d, nstep) runs its steps in C, so ours is the step called
                 # from C++ when the compiled module is there (the Python call adds ~1-5 us a step), of
                 # the plant that `plant='auto'` runs (the reduced one of the first family that fits)

@@ -462,6 +462,13 @@ def mujoco_step_us(robot, repeat: int = 200, steps: int = 100, **kwargs) -> floa
 
     Each of `repeat` samples resets the state and times `steps` consecutive steps in one call
     (`mj_step(m, d, nstep)`: no Python overhead per step). robot: a Robot or a registered name."""
+    return mujoco_stepper(robot, **kwargs)(repeat, steps, np.median)
+
+
+def mujoco_stepper(robot, **kwargs):
+    """`time(repeat, steps, reduce=min) -> us`: one `mj_step` of the exported robot [us], as
+    `mujoco_step_us` measures it, the export built once (so that it can be timed in rounds interleaved
+    with another plant's: a shared machine's slow spells then hit both)."""
     import time
 
     import mujoco
@@ -473,12 +480,16 @@ def mujoco_step_us(robot, repeat: int = 200, steps: int = 100, **kwargs) -> floa
     tau = dynamics.inverse_dynamics(robot, rd, q, np.zeros(robot.nv), np.zeros(robot.nv)).tau_a
     mj, d = load_mujoco(robot, **kwargs)
     qpos = qpos_from_pin(robot, q, mj)
-    times = []
-    for _ in range(repeat):
-        mujoco.mj_resetData(mj, d)
-        d.qpos[:], d.ctrl[:] = qpos, tau
-        mujoco.mj_forward(mj, d)
-        t0 = time.perf_counter()
-        mujoco.mj_step(mj, d, steps)
-        times.append(time.perf_counter() - t0)
-    return 1e6 * float(np.median(times)) / steps
+
+    def timed(repeat: int, steps: int, reduce=min) -> float:
+        times = []
+        for _ in range(repeat):
+            mujoco.mj_resetData(mj, d)
+            d.qpos[:], d.ctrl[:] = qpos, tau
+            mujoco.mj_forward(mj, d)
+            t0 = time.perf_counter()
+            mujoco.mj_step(mj, d, steps)
+            times.append(time.perf_counter() - t0)
+        return 1e6 * float(reduce(times)) / steps
+
+    return timed
