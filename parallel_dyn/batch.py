@@ -18,7 +18,6 @@ general solver raises there, prefixed by its instant ("at t = 0.25 s: ..."), whi
 """
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -105,20 +104,15 @@ class TrajectoryDynamics(ActuatedReference):
 
 
 # --- closed forms: lookup and probe ---------------------------------------------------------------------
-_STATUS = weakref.WeakKeyDictionary()  # Robot -> {kind: (method or None, reason)}
-
-
 def closed_form_status(robot) -> dict:
     """{kind: 'closed form' | 'general: <reason>'} for each kind of KINDS on this robot (probing once)."""
-    return {k: ("closed form" if _closed_form(robot, k) is not None else f"general: {_STATUS[robot][k][1]}")
-            for k in KINDS}
+    return {k: ("closed form" if _closed_form(robot, k) is not None else
+                f"general: {robot.derived['closed_form_status'][k][1]}") for k in KINDS}
 
 
 def _closed_form(robot, kind):
     """The robot's closed-form `kind` if it reproduces the general solver at the probe state, else None."""
-    status = _STATUS.get(robot)
-    if status is None:
-        status = _STATUS[robot] = {}
+    status = robot.derived.setdefault("closed_form_status", {})  # {kind: (method or None, reason)}
     if kind not in status:
         status[kind] = _probe(robot, kind)
     return status[kind][0]

@@ -7,7 +7,6 @@ roll-pitch-yaw with R = Rz(yaw) Ry(pitch) Rx(roll) [rad]; joint coordinates are 
 from __future__ import annotations
 
 import warnings
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -444,22 +443,20 @@ def _consistent_solve(robot, A, b, q, what):
 
 
 # --- singularities -----------------------------------------------------------------------------------
-_JACOBIAN_SCALE = weakref.WeakKeyDictionary()  # Robot -> sigma_max of its actuated Jacobian at home
-
-
 def jacobian_scale(robot: Robot) -> float:
     """The largest singular value of the actuated Jacobian J (xdot = J qdot_a) at the robot's home
     configuration, closure solved [m/rad, rad/rad, ...]: the scale a small singular value is compared
     with (computed once per robot; 0 when home cannot be closed or is itself singular)."""
-    if robot not in _JACOBIAN_SCALE:
+    derived = robot.derived
+    if "jacobian_scale" not in derived:
         rd = robot.create_data()
         try:
             q = closure.solve_closure(robot, rd, robot.q_home)
             scale = float(np.linalg.svd(actuated_jacobian(robot, rd, q), compute_uv=False)[0])
         except (ClosureError, SingularityError):
             scale = 0.0
-        _JACOBIAN_SCALE[robot] = scale
-    return _JACOBIAN_SCALE[robot]
+        derived["jacobian_scale"] = scale
+    return derived["jacobian_scale"]
 
 
 def actuated_conditioning(robot: Robot, J) -> float:
@@ -542,25 +539,23 @@ class IdleDof:
                 f"{np.round(self.point, 4).tolist()} m (joints {', '.join(self.joints)})")
 
 
-_IDLE = weakref.WeakKeyDictionary()  # Robot -> its idle DOFs at home
-
-
 def idle_dofs(robot: Robot) -> tuple:
     """The robot's idle internal DOFs (IdleDof), found once at its home configuration assembled
     (`closure.assemble`). They carry no actuator effort: the velocity map and the acceleration offset give
     them no momentum (N^T M G = 0), inverse dynamics the acceleration for which they need no effort, the
     simulator integrates them."""
-    if robot not in _IDLE:
-        _IDLE[robot] = ()  # while computing (passive_map asks)
+    derived = robot.derived
+    if "idle_dofs" not in derived:
+        derived["idle_dofs"] = ()  # while computing (passive_map asks)
         if robot.nc == 0:
             return ()
         rd = robot.create_data()
         try:
             q = closure.assemble(robot, rd, robot.q_home)
-            _IDLE[robot] = describe_idle(robot, rd, q, idle_basis(robot, rd, q))
+            derived["idle_dofs"] = describe_idle(robot, rd, q, idle_basis(robot, rd, q))
         except (ClosureError, SingularityError):
-            _IDLE[robot] = ()
-    return _IDLE[robot]
+            derived["idle_dofs"] = ()
+    return derived["idle_dofs"]
 
 
 def _without_idle_momentum(robot, rd, q, Jc, X):

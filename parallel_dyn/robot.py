@@ -63,6 +63,9 @@ class Robot:
     task_names : tuple[str]
     reduction : float array       mechanicalReduction of each actuated joint (motor / joint position)
     nc : int                      number of closure rows
+    derived : dict                facts derived from the robot, each computed once on first use by the module
+                                  that owns it (kinematics: Jacobian scale, idle DOFs; batch: closed-form
+                                  status); emptied when the closures are rebuilt
     """
 
     def __init__(self, description: Description, urdf_text: str, urdf_path: Path | None = None,
@@ -144,6 +147,7 @@ class Robot:
         """(Re)build the Pinocchio constraint models from the description; `perturb_anchor(SE3) -> SE3`
         edits every anchor placement (used to perturb the geometry)."""
         m = self.model
+        self.derived = {}  # the closures change: so do the facts derived from them
         self.constraint_models = pin.StdVec_ConstraintModel()
         self.rigid_constraint_models = pin.StdVec_RigidConstraintModel()
         self.closures = []

@@ -91,3 +91,22 @@ def test_layers_import_only_downwards():
                 if any(m == f or m.startswith(f + ".") for f in forbidden):
                     bad.append(f"{path.relative_to(PACKAGE.parent)} imports {m}")
     assert not bad, "\n".join(bad)
+
+
+def test_facts_derived_from_a_robot_live_on_the_robot():
+    """No core module keeps a module-level table keyed by Robot (a WeakKeyDictionary, or a dict named
+    like one): what is derived from a robot (Jacobian scale, idle DOFs, closed-form status) is in
+    `Robot.derived`, emptied when its closures are rebuilt (a phase view, a perturbed copy)."""
+    offenders = []
+    for path in _core_files():
+        tree = ast.parse(path.read_text())
+        for node in tree.body:  # module level only
+            if isinstance(node, (ast.Assign, ast.AnnAssign)) and "WeakKeyDictionary" in ast.unparse(node.value or ast.Constant(None)):
+                offenders.append(f"{path.relative_to(PACKAGE.parent)}:{node.lineno}: {ast.unparse(node)}")
+    assert not offenders, "module-level tables keyed by objects:\n" + "\n".join(offenders)
+    robot = pd.load("fourbar")
+    from parallel_dyn import kinematics
+    kinematics.jacobian_scale(robot)
+    assert "jacobian_scale" in robot.derived
+    robot.rebuild_closures()
+    assert robot.derived == {}

@@ -19,7 +19,8 @@ from parallel_dyn.simulation.plants import generic
 
 EXACT = ForwardDynamicsSettings(0.0, 0.0, 1e-8, 1e-14, 1e-14, 50)  # no Baumgarte term, converged proximal
 DT = 1e-4
-PEER = Path(os.environ.get("PARALLEL_DYN_PEER_MODELS", "/work/shared/peer-models"))
+_BESIDE = Path(__file__).resolve().parents[2] / "shared" / "peer-models"  # shared/ beside the checkout (CI's copy)
+PEER = Path(os.environ.get("PARALLEL_DYN_PEER_MODELS", _BESIDE if _BESIDE.is_dir() else "/work/shared/peer-models"))
 EPR = PEER / "example-parallel-robots"
 CASSIE = PEER / "mujoco_menagerie" / "agility_cassie" / "cassie.xml"
 
