@@ -132,7 +132,7 @@ def test_peer_models_accelerations_equal_constraint_dynamics(name):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PhysicsWarning)
         robot = robot_from_text(res.urdf_text, name)
-    check_accelerations(robot, 300)
+    check_accelerations(robot, 1000)
 
 
 def test_every_robot_fits_the_generic_family_last():

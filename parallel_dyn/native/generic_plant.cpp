@@ -140,6 +140,39 @@ struct Block {
   double conditioning0 = 1.0;
 };
 
+// A = V diag(d) V^T for a symmetric 3 x 3 A, by cyclic Jacobi rotations (accurate to round-off whatever
+// its conditioning: a thin rod's inertia; Eigen's solvers cost this file seconds of compile time).
+inline void symmetric_eigen3(M3 A, M3& V, V3& d) {
+  V.setIdentity();
+  for (int sweep = 0; sweep < 60; ++sweep) {
+    const double off = A(0, 1) * A(0, 1) + A(0, 2) * A(0, 2) + A(1, 2) * A(1, 2);
+    if (!(off > 1e-36 * A.squaredNorm())) break;
+    for (int p = 0; p < 2; ++p)
+      for (int r = p + 1; r < 3; ++r) {
+        if (A(p, r) == 0.0) continue;
+        const double theta = (A(r, r) - A(p, p)) / (2.0 * A(p, r));
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (int k = 0; k < 3; ++k) {  // A <- A G, then G^T A, V <- V G (G the rotation in the (p, r) plane)
+          const double akp = A(k, p), akr = A(k, r);
+          A(k, p) = c * akp - s * akr;
+          A(k, r) = s * akp + c * akr;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double apk = A(p, k), ark = A(r, k);
+          A(p, k) = c * apk - s * ark;
+          A(r, k) = s * apk + c * ark;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double vkp = V(k, p), vkr = V(k, r);
+          V(k, p) = c * vkp - s * vkr;
+          V(k, r) = s * vkp + c * vkr;
+        }
+      }
+  }
+  d = A.diagonal();
+}
+
 std::vector<int> support_columns(const Model& m, int joint) {
   std::vector<int> out;
   if (joint <= 0) return out;
@@ -368,70 +401,81 @@ class GenericPlant : public ArrayStepper {
   }
 
   // --- the partition --------------------------------------------------------------------------------
-  // Choose dep, ind, the rows and the blocks at the Jacobian in J_; false (why_) when J_c has no full
-  // set of dependent columns (its rank changed).
-  bool choose_partition() {
-    const Eigen::Index nv = m_.nv;
-    if (rank_ < 0) {
-      if (n_rows_ == 0) {
-        rank_ = 0;
-      } else {
-        Eigen::JacobiSVD<Matrix> svd(J_);
-        const Vector& s = svd.singularValues();
-        rank_ = 0;
-        for (Eigen::Index k = 0; k < s.size(); ++k)
-          if (s[k] > RANK_TOL * s[0]) ++rank_;
-      }
-    }
-    Matrix R = J_;
-    const Vector n0 = J_.colwise().norm();
+  // Column pivoting by modified Gram-Schmidt on M's columns: `count` pivots (count < 0: as many as M's
+  // rank, until no column left has a residual above RANK_TOL of the largest column norm). With
+  // `priority`, the next pivot is the lowest priority class, then the largest residual, among the columns
+  // whose residual is >= ACCEPT of their own norm (else the most independent one); without, the largest
+  // residual. Fewer than `count` pivots: M lost rank.
+  static std::vector<int> pivots(const Matrix& M, int count, const std::vector<int>* priority) {
+    const Eigen::Index n = M.cols();
+    Matrix R = M;
+    const Vector n0 = M.colwise().norm();
     const double scale = n0.size() ? n0.maxCoeff() : 0.0;
-    std::vector<char> taken(static_cast<std::size_t>(nv), 0);
-    dep_.clear();
-    for (int k = 0; k < rank_; ++k) {
+    std::vector<char> taken(static_cast<std::size_t>(n), 0);
+    std::vector<int> out;
+    while (count < 0 || static_cast<int>(out.size()) < count) {
       int best = -1;
       double best_res = 0.0;
-      for (Eigen::Index c = 0; c < nv; ++c) {  // the lowest priority class, then the largest residual
-        if (taken[c] || !(n0[c] > 1e-12 * scale)) continue;
-        const double res = R.col(c).norm();
-        if (res < ACCEPT * n0[c]) continue;
-        if (best < 0 || priority_[c] < priority_[best] || (priority_[c] == priority_[best] && res > best_res)) {
-          best = static_cast<int>(c);
-          best_res = res;
-        }
-      }
-      if (best < 0) {  // none well apart from those taken: the most independent one
-        double best_rel = 0.0;
-        for (Eigen::Index c = 0; c < nv; ++c) {
+      if (priority != nullptr) {
+        for (Eigen::Index c = 0; c < n; ++c) {
           if (taken[c] || !(n0[c] > 1e-12 * scale)) continue;
           const double res = R.col(c).norm();
-          if (res > RANK_TOL * scale && res / n0[c] > best_rel) {
+          if (res < ACCEPT * n0[c] || !(res > RANK_TOL * scale)) continue;
+          const int pc = (*priority)[c];
+          if (best < 0 || pc < (*priority)[best] || (pc == (*priority)[best] && res > best_res)) {
             best = static_cast<int>(c);
-            best_rel = res / n0[c];
+            best_res = res;
           }
         }
       }
-      if (best < 0) {
-        why_ = "the closure Jacobian lost rank (" + std::to_string(k) + " of " + std::to_string(rank_) +
-               " independent rows): a singular configuration";
-        return false;
+      if (best < 0) {  // none well apart from those taken (or no priority): the most independent one
+        double best_key = 0.0;
+        for (Eigen::Index c = 0; c < n; ++c) {
+          if (taken[c] || !(n0[c] > 1e-12 * scale)) continue;
+          const double res = R.col(c).norm();
+          const double key = priority != nullptr ? res / n0[c] : res;
+          if (res > RANK_TOL * scale && key > best_key) {
+            best = static_cast<int>(c);
+            best_key = key;
+          }
+        }
       }
+      if (best < 0) break;
       taken[best] = 1;
-      dep_.push_back(best);
+      out.push_back(best);
       const Vector u = R.col(best) / R.col(best).norm();
-      for (Eigen::Index c = 0; c < nv; ++c)
+      for (Eigen::Index c = 0; c < n; ++c)
         if (!taken[c]) R.col(c) -= u * u.dot(R.col(c));
     }
+    return out;
+  }
+
+  // Choose dep, ind, the rows and the blocks at the Jacobian in J_ (the rank is found the first time and
+  // then held: a holonomic closure keeps it); false (why_) when J_c has no full set of dependent columns.
+  bool choose_partition() {
+    const Eigen::Index nv = m_.nv;
+    dep_ = pivots(J_, rank_, &priority_);
+    if (rank_ < 0) rank_ = static_cast<int>(dep_.size());
+    if (static_cast<int>(dep_.size()) < rank_) {
+      why_ = "the closure Jacobian lost rank (" + std::to_string(dep_.size()) + " of " + std::to_string(rank_) +
+             " independent rows): a singular configuration";
+      return false;
+    }
+    std::vector<char> taken(static_cast<std::size_t>(nv), 0);
+    for (int c : dep_) taken[c] = 1;
     ind_.clear();
     for (Eigen::Index c = 0; c < nv; ++c)
       if (!taken[c]) ind_.push_back(static_cast<int>(c));
     // the rows: the pivots of J_c[:, dep]^T
     std::vector<int> rows;
     if (rank_ > 0) {
-      Matrix Jd(n_rows_, rank_);
-      for (int k = 0; k < rank_; ++k) Jd.col(k) = J_.col(dep_[k]);
-      Eigen::ColPivHouseholderQR<Matrix> qr(Jd.transpose());
-      for (int k = 0; k < rank_; ++k) rows.push_back(static_cast<int>(qr.colsPermutation().indices()[k]));
+      Matrix JdT(rank_, n_rows_);
+      for (int k = 0; k < rank_; ++k) JdT.row(k) = J_.col(dep_[k]).transpose();
+      rows = pivots(JdT, rank_, nullptr);
+      if (static_cast<int>(rows.size()) < rank_) {
+        why_ = "the dependent closure Jacobian is singular";
+        return false;
+      }
     }
     if (!blocks_from(rows)) return false;
     W_.setZero(nv, static_cast<Eigen::Index>(ind_.size()));
@@ -696,14 +740,14 @@ class GenericPlant : public ArrayStepper {
   // A_ = sum m Jv^T Jv + Jw^T Ic Jw is G_b^T G_b, G_b = [sqrt(m) Jv; (R L)^T Jw]: A_ = G^T G with G
   // stacked over the bodies (one symmetric rank-k product), and
   //   rhs_ = W^T tau - sum Jv^T m a_c + Jw^T (Ic alpha + w x Ic w)   (= W^T (tau - rnea(q, v, a0))).
-  // A joint's armature adds arm W_c^T W_c and arm a0_c W_c^T. The inertias are read every step (a payload
-  // edited in is seen).
+  // A joint's armature adds a row sqrt(arm) W_c to G and arm a0_c W_c^T to the sum. The inertias are read
+  // every step (a payload edited in is seen).
   void kane_sums() {
     const Eigen::Index ni = W_.cols();
     rhs_.noalias() = W_.transpose() * tau_;
     dA_[0].setZero();
     P_[0].setZero(6, ni);
-    G_.resize(6 * static_cast<Eigen::Index>(m_.njoints), ni);
+    G_.resize(6 * static_cast<Eigen::Index>(m_.njoints) + m_.nv, ni);  // 6 rows a body, one an armature
     Eigen::Index rows = 0;
     for (pinocchio::JointIndex i = 1; i < static_cast<pinocchio::JointIndex>(m_.njoints); ++i) {
       const int iv = m_.joints[i].idx_v(), n = m_.joints[i].nv();
@@ -720,9 +764,10 @@ class GenericPlant : public ArrayStepper {
       const M3& R = d_.oMi[i].rotation();
       const V3 c = d_.oMi[i].translation() + R * Y.lever();
       if (!(inertia_seen_[i] == Y.inertia().data())) {  // the body frame's factor of its rotational inertia
-        Eigen::SelfAdjointEigenSolver<M3> eig;
-        eig.compute(Y.inertia().matrix());  // (the iterative solver: computeDirect loses digits on a thin rod)
-        inertia_factor_[i] = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+        M3 V;
+        V3 d;
+        symmetric_eigen3(Y.inertia().matrix(), V, d);
+        inertia_factor_[i] = V * d.cwiseMax(0.0).cwiseSqrt().asDiagonal();
         inertia_seen_[i] = Y.inertia().data();
       }
       const M3 RL = R * inertia_factor_[i];
@@ -747,14 +792,16 @@ class GenericPlant : public ArrayStepper {
       rhs_.noalias() -= Plin.transpose() * f;
       rhs_.noalias() -= Pang.transpose() * (torque + c.cross(f));
     }
-    A_.setZero(ni, ni);
-    A_.selfadjointView<Eigen::Lower>().rankUpdate(G_.topRows(rows).transpose());
-    for (Eigen::Index c = 0; c < m_.nv; ++c) {  // rotor inertias (armature), as crba and rnea add them
+    bool armature = false;
+    for (Eigen::Index c = 0; c < m_.nv; ++c) {  // rotor inertias, as crba and rnea add them: rows sqrt(arm) W_c
       const double arm = m_.armature[c];
       if (arm == 0.0) continue;
-      A_.selfadjointView<Eigen::Lower>().rankUpdate(W_.row(c).transpose(), arm);
-      rhs_.noalias() -= (arm * a0_[c]) * W_.row(c).transpose();
+      G_.row(rows++) = std::sqrt(arm) * W_.row(c);
+      armature = true;
     }
+    if (armature) rhs_.noalias() -= W_.transpose() * m_.armature.cwiseProduct(a0_);
+    A_.setZero(ni, ni);
+    A_.selfadjointView<Eigen::Lower>().rankUpdate(G_.topRows(rows).transpose());
     A_.triangularView<Eigen::StrictlyUpper>() = A_.transpose();
   }
 

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from .. import native
 from ..errors import InputError, ParallelDynError
 
 
@@ -232,11 +233,20 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
     if workers is not None and int(workers) < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
     n = int(workers or os.cpu_count() or 1)
+    # The compiled module built here first, once: every local worker would otherwise find it missing on its
+    # first run and build it in turn (under the build's lock), minutes into the study.
+    native.load()
     # Dask's own logs only when critical: a run's failure is recorded in its row (and runs.failures.csv),
     # and on Ctrl-C the workers' heartbeats to the stopped scheduler would each print a traceback.
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.CRITICAL)
-    return Client(cluster)
+    client = Client(cluster)
+    client.run(_load_native)  # each worker imports it before its first run, all at once
+    return client
+
+
+def _load_native():
+    native.load()
 
 
 def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, progress: bool = True,
