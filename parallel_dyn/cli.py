@@ -209,9 +209,9 @@ def _cmd_export_mjcf(args):
 
 
 def _cmd_bench(args):
-    from .benchmark import run_bench
     from pathlib import Path
 
+    from .benchmark import run_bench
     from .robot import load, load_urdf
     # names resolved here, before the progress bar starts: an unknown name or a bad file fails first
     robots = [load(name) for name in args.robot or ()]

@@ -3,7 +3,8 @@ by holonomic closures (3-D points, 6-D welds; a revolute closure is two points),
 
 The state is the tree configuration and the independent velocities; the dependent joints follow by
 Newton on the closure to `TOL` every step (no Baumgarte term), their velocities from the passive map,
-and the reduced equations come from crba and rnea projected on the independent velocities. Which
+and the reduced equations W^T M W nu_dot = W^T (tau - b - M a0) from Kane's sums in the world frame (crba
+and rnea projected on the independent velocities are the second formulation: `set_kane(False)`). Which
 velocities are independent is chosen in C++ by a column-pivoted Gram-Schmidt on the closure Jacobian,
 by `priority`: a joint that fewer closures share is taken as dependent first (a leg's own joints
 before the platform's, so each leg follows its own closure in a block of its own), a passive one
