@@ -58,3 +58,17 @@ def test_build_native_and_bench_run(capsys):
     assert row["robot"] == "fourbar" and row["engine"] == "native-loop"
     for k in ("constraintDynamics_us", "bare_cpp_us", "full_step_us", "full_step_us_python", "ratio", "ratio_cpp"):
         assert row[k] > 0, k
+
+
+def test_bench_takes_a_robot_file(tmp_path, capsys):
+    """`bench --urdf FILE` benches a robot file (here the four-bar's built URDF under another name): its row
+    is named after the file, runs on the generic plant (no specialised family fits a four-bar) and has the
+    generic plant's step; a registered robot beside it keeps its registered benchmarks."""
+    import json
+    from parallel_dyn import registry
+    f = tmp_path / "my_linkage.urdf"
+    f.write_text((registry.urdf_dir() / "fourbar.urdf").read_text())
+    assert main(["bench", "--urdf", str(f), "--no-mujoco", "--json"]) == 0
+    row = json.loads(capsys.readouterr().out)["robots"][0]
+    assert row["robot"] == "my_linkage" and not row["registered"]
+    assert row["family"] == "generic" and row["generic_cpp_us"] > 0 and row["family_speedup"] is None
