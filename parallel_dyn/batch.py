@@ -23,7 +23,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .errors import InputError, ParallelDynError, UnknownNameError
+from .errors import InputError, ParallelDynError
 from .trajectories import ActuatedReference, _times
 
 PROBE_RTOL = 1e-7  # closed form vs general solver at the probe state, relative to max(1, |value|)
@@ -119,11 +119,7 @@ def _closed_form(robot, kind):
 
 
 def _solver(robot):
-    from . import registry
-    try:
-        factory = registry.get(robot.name).closed_form("batch")
-    except UnknownNameError:
-        return None, "not a registered robot"
+    factory = robot.closed_form("batch")  # the registry gave the robot its entry's (a robot file: none)
     if factory is None:
         return None, "no registered closed form"
     solver = factory(robot)

@@ -205,6 +205,7 @@ class RobotEntry:
                 self, xacro_args={**self.xacro_args, **{k: str(v) for k, v in xacro_args.items()}})
             robot = robot_from_text(build_entry(entry), str(self.xacro), gravity=self.gravity)
         robot.name = self.name
+        robot.closed_form = self.closed_form  # resolved here, once: the core asks the robot, not the registry
         return robot
 
     # --- what the entry declares ---

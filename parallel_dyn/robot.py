@@ -42,6 +42,11 @@ class Closure:
     n_models: int  # number of Pinocchio constraint models used (2 for a revolute closure)
 
 
+def no_closed_form(kind: str):
+    """A robot's closed-form solver `kind` when nothing registered one: None."""
+    return None
+
+
 class Robot:
     """A closed-chain robot.
 
@@ -63,6 +68,8 @@ class Robot:
     task_names : tuple[str]
     reduction : float array       mechanicalReduction of each actuated joint (motor / joint position)
     nc : int                      number of closure rows
+    closed_form : kind -> factory or None   the registered closed-form solvers (`RobotEntry.closed_form`, given
+                                  by the registry when it loads the robot; a robot file has none)
     derived : dict                facts derived from the robot, each computed once on first use by the module
                                   that owns it (kinematics: Jacobian scale, idle DOFs; batch: closed-form
                                   status); emptied when the closures are rebuilt
@@ -99,6 +106,7 @@ class Robot:
             j, M = self._anchor_placement(fs.anchor)
             m.addFrame(pin.Frame(fs.name, j, self._frame_index(fs.anchor.link), M, pin.FrameType.OP_FRAME), False)
 
+        self.closed_form = no_closed_form  # the registry's loader gives a registered robot its entry's
         self.actuated_joints = description.actuated_joints
         jids = [self._joint_id(j) for j in self.actuated_joints]
         self.idx_qa = np.array([m.joints[j].idx_q for j in jids], dtype=int)
@@ -193,7 +201,7 @@ class Robot:
         """An independent robot built from the same description (its model can be edited). Edits made
         to this robot's model (a payload, a perturbation) are not carried over."""
         r = Robot(self.description, self.urdf_text, self.urdf_path, self.gravity)
-        r.name = self.name
+        r.name, r.closed_form = self.name, self.closed_form
         return r
 
     def create_data(self) -> "RobotData":
