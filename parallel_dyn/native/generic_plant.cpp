@@ -15,14 +15,16 @@
 //
 // Each step (semi-implicit Euler, as every plant here):
 //   nu+ = nu + h nu_dot;  q+ = q (+) h W(q) nu+;  then Newton on the closure rows over the dependent
-//   columns (the last factorisation first, a fresh one when it stalls) until |r|_inf <= tol (1e-12 m
-//   and rad);  v+ = W(q+) nu+.
+//   columns (the last factorisation first, a fresh one after 3 iterations) until |r|_inf <= tol (the
+//   caller's, 1e-13 m and rad);  v+ = W(q+) nu+.
 // W = [I on ind; -J_d^-1 J_i on dep] (nv x n_i); the drift a0 = W_dot nu (ind: 0, dep: -J_d^-1 J_c_dot v)
-// comes from the bias accelerations of rnea(q, v, 0); with a = W nu_dot + a0 the closure forces drop
+// comes from the bodies' bias accelerations at nu_dot = 0; with a = W nu_dot + a0 the closure forces drop
 // out of W^T (M a + b - tau) = 0:
 //   (W^T M W) nu_dot = W^T (tau - b - M a0),
-// M from crba's upper triangle (its products follow the tree's sparsity: row k has entries in
-// [k, k + nvSubtree_fromRow[k]) only), b = rnea(q, v, 0). No Baumgarte term, no projection: the closure
+// summed body by body in the world frame (Kane's form, kane_sums: M and b never formed), or, as the
+// second formulation (set_kane(false), and for joints whose motion subspace moves in their body), from
+// crba's upper triangle (its products follow the tree's sparsity: row k has entries in
+// [k, k + nvSubtree_fromRow[k]) only) and b = rnea(q, v, 0). No Baumgarte term, no projection: the closure
 // holds at round-off. Its accelerations equal constraintDynamics' at every consistent state
 // (tests/test_generic_plant.py).
 #include "buffers.hpp"  // first: it includes Python.h
@@ -59,7 +61,7 @@ using V3 = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
 
 constexpr double ACCEPT = 0.1;    // a dependent column's residual norm, relative to its own, to be taken first
-constexpr double RANK_TOL = 1e-9;  // relative singular-value threshold of the closure Jacobian's rank
+constexpr double RANK_TOL = 1e-9;  // a pivot's residual, relative to the largest column norm, that still counts to the rank
 constexpr double DEGRADE = 0.1;    // re-partition when a block's conditioning falls below this fraction of its first
 
 // One closure as the plant takes it (a Python object: pin.RigidConstraintModel's kind and pairs).
@@ -274,6 +276,7 @@ class GenericPlant : public ArrayStepper {
       v.setConstant(std::nan(""));
       return false;
     }
+    why_.clear();  // (a recovered re-partition may have left a reason)
     q = q_out_ = qt_;
     v = v_out_ = vt_;
     const double vv = v.squaredNorm();
