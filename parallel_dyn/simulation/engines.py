@@ -59,7 +59,8 @@ def refused(table: dict, o: SimulationOptions) -> list[tuple[str, str]]:
     return out
 
 
-def _fields(no):
+def describe_refused(no) -> str:
+    """The (field, reason) pairs of `refused` as one phrase for a message."""
     return "; ".join(f"{f} (SimulationOptions.{f}: {why})" for f, why in no)
 
 
@@ -73,7 +74,7 @@ def resolve_plant(o: SimulationOptions, robot, q) -> tuple[str, str | None, obje
     if o.plant == "auto":
         no = refused(PLANT_STEP, o)
         why = ("engine='python'" if o.engine == "python" else
-               f"the compiled plant step refuses {_fields(no)}" if no else
+               f"the compiled plant step refuses {describe_refused(no)}" if no else
                f"parallel_dyn.native is unavailable: {native.unavailable_reason()}" if native.load() is None else None)
         if why is not None:
             return "closed-chain", why, None
@@ -95,11 +96,11 @@ def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit, layout
     if no:
         if layout is not None:
             raise InputError(f"plant={o.plant!r}: the reduced plant runs whole control periods in C++ and cannot "
-                             f"honour the option {_fields(no)}: use plant='closed-chain'")
+                             f"honour the option {describe_refused(no)}: use plant='closed-chain'")
         if o.engine == "native":
             raise InputError(f"engine='native' runs whole control periods in C++ and cannot honour the option "
-                             f"{_fields(no)}: use engine='auto' or 'python'")
-        return None, f"the compiled plant step refuses the option {_fields(no)}"
+                             f"{describe_refused(no)}: use engine='auto' or 'python'")
+        return None, f"the compiled plant step refuses the option {describe_refused(no)}"
     mod = native.load()
     if mod is None:
         if o.engine == "native" or layout is not None:
@@ -118,7 +119,7 @@ def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
         return None, "several task frames: the compiled loop logs one frame's pose"
     no = refused(WHOLE_LOOP, o)
     if no:
-        return None, f"the compiled loop refuses the option {_fields(no)}"
+        return None, f"the compiled loop refuses the option {describe_refused(no)}"
     law = laws.compiled_law(controller, native.load())
     if law is None:
         return None, f"{type(controller).__name__} ({controller.name}) has no compiled law"

@@ -55,9 +55,10 @@ def compiled_law(controller, ref, mod=None):
     mod = mod or module()
     cc = controller.cc
     f = lambda a: np.ascontiguousarray(a, float)  # noqa: E731
+    live = controller.signals(copy=False)  # the controller's own buffers (public: its logged signals, output)
     arrays = {"Kp": f(controller.Kp), "Kv": f(controller.Kv), "ref_x": f(ref.x), "ref_xd": f(ref.xd),
-              "ref_xdd": f(ref.xdd), "x_hat": controller._sig_x_hat, "dkp_residual": controller._sig_res,
-              "e_qc": controller._e, "tau": controller._tau}
+              "ref_xdd": f(ref.xdd), "x_hat": live["x_hat"], "dkp_residual": live["dkp_residual"],
+              "e_qc": live["e_qc"], "tau": controller.output}
     return mod.HexapodCTCLaw(hexapod(controller.model, cc, mod), arrays, [int(i) for i in cc.sensed_idx_q],
                              [int(i) for i in cc.sensed_idx_v], float(controller.dt))
 
@@ -96,7 +97,7 @@ def simulate(plant, controller, ref, options: SimulationOptions, reduced: bool =
                          f"got {controller.name}")
     no = [(k, why) for k, why in engines.refused(engines.WHOLE_LOOP, o) if k not in ("extra_sensors", "project")]
     if no:
-        raise InputError(f"the compiled extended-CTC loop cannot honour {engines._fields(no)}")
+        raise InputError(f"the compiled extended-CTC loop cannot honour {engines.describe_refused(no)}")
     mod = module()
     t_ref = np.asarray(ref.t, float)
     n = len(t_ref)
