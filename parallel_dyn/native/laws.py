@@ -2,8 +2,10 @@
 
 A compiled law is the same sequence of operations as the controller's Python `_compute`, on the same
 state: it reads the gains from the controller and updates the controller's numpy arrays in place, so
-`signals()`, `reset()` and logging work unchanged. The table is keyed by exact class: a subclass
-computes something else (pd_gravity adds a term to pd) and runs its Python law.
+`signals()`, `reset()` and logging work unchanged. `register(controller class, make)` adds one (a case
+package registers its own the same way); `make(mod, controller)` builds the law from the controller's
+public parameters and buffers (`signals(copy=False)`, `output`). The table is keyed by exact class: a
+subclass computes something else (pd_gravity adds a term to pd) and runs its Python law.
 """
 from __future__ import annotations
 
@@ -31,7 +33,19 @@ def _l1(mod, c: L1Adaptive):
                      c.dt, c.feedforward)
 
 
-COMPILED_LAWS = {PD: _pd, L1Adaptive: _l1, ExtendedL1: _l1}
+COMPILED_LAWS: dict = {}  # controller class -> make(mod, controller) -> mod.Law
+
+
+def register(controller_cls: type, make):
+    """Register `make(mod, controller) -> mod.Law`, the C++ form of `controller_cls`'s law (that class
+    exactly); returns `make`."""
+    COMPILED_LAWS[controller_cls] = make
+    return make
+
+
+register(PD, _pd)
+register(L1Adaptive, _l1)
+register(ExtendedL1, _l1)
 
 
 def has_compiled_form(controller) -> bool:

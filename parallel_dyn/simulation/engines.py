@@ -3,7 +3,7 @@
 - "python": the loop of loop.py with `PythonPlantStep`, the definition;
 - "native": the same loop with the plant's control period compiled (`CompiledPlantStep`);
 - "native-loop": the whole loop compiled (`CompiledLoop`: sensors, law, plant, logs), for a controller
-  whose law has a C++ form (parallel_dyn.native.laws.COMPILED_LAWS).
+  whose law has a C++ form (registered in parallel_dyn.native.laws: laws.register).
 
 The tables below list every option field and what each compiled engine does with it: HONOURED (the same
 numbers as the Python loop: bitwise, or to rounding where libm's tanh or the summation order of a matrix
