@@ -757,11 +757,10 @@ class GenericPlant : public ArrayStepper {
       const auto S = d_.J.middleCols(iv, n);
       const auto parent = m_.parents[i];
       dA_[i] = dA_[parent] + S * a0_.segment(iv, n);
-      P_[i] = P_[parent];
       if (n == 1)
-        P_[i].noalias() += S.col(0) * W_.row(iv);
+        P_[i].noalias() = P_[parent] + S.col(0) * W_.row(iv);
       else
-        P_[i].noalias() += S * W_.middleRows(iv, n);
+        P_[i].noalias() = P_[parent] + S * W_.middleRows(iv, n);
       const pinocchio::Inertia& Y = m_.inertias[i];
       if (Y.mass() == 0.0 && Y.inertia().data().isZero(0)) continue;  // a massless link (a U joint's cross)
       const M3& R = d_.oMi[i].rotation();
@@ -790,10 +789,10 @@ class GenericPlant : public ArrayStepper {
       const V3 w = V.angular(), alpha = acc.tail<3>();
       const V3 a_c = acc.head<3>() + alpha.cross(c) + w.cross(V.linear() - c.cross(w));
       const V3 torque = Ic * alpha + w.cross(Ic * w);
-      const V3 f = mass * a_c;
-      // Jv^T f + Jw^T torque = Plin^T f + Pang^T (torque + c x f)
-      rhs_.noalias() -= Plin.transpose() * f;
-      rhs_.noalias() -= Pang.transpose() * (torque + c.cross(f));
+      Eigen::Matrix<double, 6, 1> wrench;  // Jv^T f + Jw^T torque = P^T [f; torque + c x f]
+      wrench.head<3>() = mass * a_c;
+      wrench.tail<3>() = torque + c.cross(wrench.head<3>());
+      rhs_.noalias() -= P_[i].transpose() * wrench;
     }
     bool armature = false;
     for (Eigen::Index c = 0; c < m_.nv; ++c) {  // rotor inertias, as crba and rnea add them: rows sqrt(arm) W_c
@@ -803,9 +802,11 @@ class GenericPlant : public ArrayStepper {
       armature = true;
     }
     if (armature) rhs_.noalias() -= W_.transpose() * m_.armature.cwiseProduct(a0_);
-    A_.setZero(ni, ni);
-    A_.selfadjointView<Eigen::Lower>().rankUpdate(G_.topRows(rows).transpose());
-    A_.triangularView<Eigen::StrictlyUpper>() = A_.transpose();
+    // A_ = G^T G by columns' dot products: for the few columns of nu they beat the blocked product's packing
+    A_.resize(ni, ni);
+    const auto Gt = G_.topRows(rows);
+    for (Eigen::Index a = 0; a < ni; ++a)
+      for (Eigen::Index b = 0; b <= a; ++b) A_(a, b) = A_(b, a) = Gt.col(a).dot(Gt.col(b));
   }
 
   // The same from crba's upper triangle and rnea (joint kinds whose motion subspace moves in their body).
