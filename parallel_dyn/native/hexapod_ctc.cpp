@@ -529,23 +529,16 @@ class HexapodCTCLaw : public Law {
 // it is seen), integrated by semi-implicit Euler on (x, xd). Exact for a hexapod that the book's
 // U-P-S kinematics represents (the Hexapod's geometry a, d); tests compare its tree accelerations with
 // constraintDynamics.
-class HexapodPlant : public ArrayStepper {
+class HexapodPlant : public EffortStepper {
  public:
   HexapodPlant(bp::object hexapod, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, double v_max)
-      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<Hexapod&>(hexapod)().model().nq,
-                     bp::extract<Hexapod&>(hexapod)().model().nv, bp::len(actuated_v)),
-        hex_obj_(hexapod), h_(bp::extract<Hexapod&>(hexapod)()), m_(h_.model()), d_(m_), efforts_(actuated_v, m_.nv),
-        hstep_(h), substeps_(substeps), v_max_(v_max) {
+      : EffortStepper(q, v, tau_applied, frame_pose, bp::extract<Hexapod&>(hexapod)().model().nq,
+                      bp::extract<Hexapod&>(hexapod)().model().nv, actuated_v),
+        hex_obj_(hexapod), h_(bp::extract<Hexapod&>(hexapod)()), m_(h_.model()), d_(m_), hstep_(h), substeps_(substeps), v_max_(v_max) {
     if (h_.nc() != 18) throw std::invalid_argument("HexapodPlant: the Hexapod must have all 18 joints as q_c");
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("HexapodPlant: substeps >= 1 and h > 0");
     h_.platform_motion(q_.map().data(), v_.map().data(), x_.data(), xd_.data());
-  }
-
-  // Saturation and friction (stepper.hpp JointEfforts)
-  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
-  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
-    efforts_.set_friction(viscous, coulomb, v_smooth);
   }
 
   // xdd at (x, xd) under the held efforts (friction included); q, v, W, a0 as computed.
@@ -583,8 +576,7 @@ class HexapodPlant : public ArrayStepper {
     Map q = q_.map(), v = v_.map();
     q = qt_;
     v = W_ * xd_;
-    const double vv = v.squaredNorm();
-    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
+    return within_speed(v, v_max_);
   }
 
   // The tree acceleration a (nv) = W xdd + W_dot xd at the platform motion of the tree state (q, v)
@@ -605,7 +597,6 @@ class HexapodPlant : public ArrayStepper {
   Hexapod& h_;
   const Model& m_;
   Data d_;
-  JointEfforts efforts_;
   double hstep_;
   int substeps_;
   double v_max_;
@@ -631,12 +622,10 @@ void export_hexapod_ctc() {
       "HexapodCTCLaw", "The extended CTC law of a 6-UPS hexapod for the compiled loop (see hexapod_ctc.cpp).",
       bp::init<bp::object, bp::dict, bp::list, bp::list, double>(
           (bp::arg("hexapod"), "arrays", "sensed_q", "sensed_v", "dt")));
-  bp::class_<HexapodPlant, bp::bases<Stepper>, boost::noncopyable>(
+  bp::class_<HexapodPlant, bp::bases<EffortStepper>, boost::noncopyable>(
       "HexapodPlant", "A 6-UPS hexapod plant in reduced (platform) coordinates (see hexapod_ctc.cpp).",
       bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, double>(
           (bp::arg("hexapod"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "v_max")))
-      .def("set_torque_limit", &HexapodPlant::set_torque_limit, bp::arg("limit"))
-      .def("set_friction", &HexapodPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
       .def("tree_acceleration", &HexapodPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"));
 }
 

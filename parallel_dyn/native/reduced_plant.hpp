@@ -86,14 +86,14 @@ inline void integrate_free_flyer(double* x, const V3& p_dot, const V3& omega, do
   quaternion = qn.coeffs();  // x, y, z, w: Pinocchio's order
 }
 
-class ReducedPlant : public ArrayStepper {
+class ReducedPlant : public EffortStepper {
  public:
   ReducedPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, int frame_id, double v_max, Eigen::Index n_x,
                Eigen::Index n_nu, const char* reach, bool tree_dynamics = false)
-      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
-                     bp::extract<const Model&>(model)().nv, bp::len(actuated_v)),
-        model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), efforts_(actuated_v, m_.nv), hstep_(h), substeps_(substeps), frame_id_(frame_id),
+      : EffortStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
+                      bp::extract<const Model&>(model)().nv, actuated_v),
+        model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), hstep_(h), substeps_(substeps), frame_id_(frame_id),
         v_max_(v_max), n_x_(n_x), n_nu_(n_nu), reach_(reach), tree_dynamics_(tree_dynamics) {
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("reduced plant: substeps >= 1 and h > 0");
     if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
@@ -110,16 +110,6 @@ class ReducedPlant : public ArrayStepper {
     X_.setZero(n_x);
     nu_.setZero(n_nu);
     nud_.setZero(n_nu);
-  }
-
-  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
-  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
-    efforts_.set_friction(viscous, coulomb, v_smooth);
-  }
-
-  bool step(bp::object tau_a, bool record) {
-    Input tau_in(tau_a, efforts_.n_act(), "tau_a");
-    return advance((*tau_in).data(), record);
   }
 
   // One control period from the state in the q, v arrays (the caller may have set it).
@@ -152,8 +142,7 @@ class ReducedPlant : public ArrayStepper {
     }
     q = q_out_ = qt_;
     v = v_out_ = vt_;
-    const double vv = v.squaredNorm();
-    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
+    return within_speed(v, v_max_);
   }
 
   // The tree acceleration a (nv) at the platform motion of the tree state (q, v) under actuator efforts
@@ -266,7 +255,6 @@ class ReducedPlant : public ArrayStepper {
   bp::object model_obj_;  // keeps the Model alive
   const Model& m_;
   pinocchio::Data d_;  // forward kinematics, for a task frame off the platform
-  JointEfforts efforts_;
   double hstep_;
   int substeps_, frame_id_;
   double v_max_;
@@ -283,14 +271,11 @@ class ReducedPlant : public ArrayStepper {
 // The Python class of a ReducedPlant subclass T (its constructor: the base's arguments and a layout dict).
 template <class T>
 void export_reduced_plant(const char* name, const char* doc) {
-  bp::class_<T, bp::bases<Stepper>, boost::noncopyable>(
+  bp::class_<T, bp::bases<EffortStepper>, boost::noncopyable>(
       name, doc,
       bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::dict>(
           (bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max",
            "layout")))
-      .def("set_torque_limit", &T::set_torque_limit, bp::arg("limit"))
-      .def("set_friction", &T::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
-      .def("step", &T::step, (bp::arg("tau_a"), bp::arg("record") = false))
       .def("tree_acceleration", &T::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
       .def("bare_step_seconds", &T::bare_step_seconds, bp::arg("repeat"),
            "Mean wall time [s] of one integration step called from C++ at the current state.")

@@ -88,7 +88,7 @@ Vector min_norm_solve(const Matrix& J, const Vector& b) {
   return cod.solve(b);
 }
 
-class PlantStepper : public ArrayStepper {
+class PlantStepper : public EffortStepper {
  public:
   // q (nq), v (nv): the state, updated in place by step(). tau_applied (n_act): the saturated
   // torque of the last step. frame_pose (12): translation then row-major rotation of frame
@@ -96,14 +96,14 @@ class PlantStepper : public ArrayStepper {
   PlantStepper(bp::object model, bp::object data, bp::object cms, bp::object cds, bp::object prox,
                bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, int frame_id, double v_max)
-      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
-                     bp::extract<const Model&>(model)().nv, bp::len(actuated_v)),
+      : EffortStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
+                      bp::extract<const Model&>(model)().nv, actuated_v),
         model_obj_(model), data_obj_(data), cms_obj_(cms), cds_obj_(cds), prox_obj_(prox),
         m_(bp::extract<const Model&>(model)()), d_(bp::extract<Data&>(data)()),
         cms_(bp::extract<const ConstraintModels&>(cms)()), cds_(bp::extract<ConstraintDatas&>(cds)()),
         prox_(bp::extract<pinocchio::ProximalSettings&>(prox)()),
         h_(h), substeps_(substeps), frame_id_(frame_id), v_max_(v_max),
-        efforts_(actuated_v, m_.nv), qk_(m_.nq), qn_(m_.nq), vk_(m_.nv), tau_(m_.nv) {
+        qk_(m_.nq), qn_(m_.nq), vk_(m_.nv), tau_(m_.nv) {
     if (substeps < 1) throw std::invalid_argument("substeps must be >= 1");
     if (!(h > 0)) throw std::invalid_argument("h must be > 0");
     if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
@@ -112,12 +112,6 @@ class PlantStepper : public ArrayStepper {
       throw std::invalid_argument("constraint models and datas differ in number");
     // constraintDynamics reads the sizes that this sets up in d; uninitialized, it reads garbage
     pinocchio::initConstraintDynamics(m_, d_, cms_, cds_);
-  }
-
-  // Saturation and friction (stepper.hpp JointEfforts)
-  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
-  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
-    efforts_.set_friction(viscous, coulomb, v_smooth);
   }
 
   // End every period by moving (q, v) to the nearest closure-consistent state: `iterations`
@@ -142,15 +136,9 @@ class PlantStepper : public ArrayStepper {
     return bp::make_tuple(r.size(), J.cols());
   }
 
-  // One control period: tau_a held over `substeps` integration steps of h. Records the task frame's
-  // placement at the period's start when `record`. Returns false when v is non-finite or
-  // |v|_inf > v_max at the end (the state is left as computed, for the caller's message).
-  bool step(bp::object tau_a, bool record) {
-    Input tau_in(tau_a, n_act_, "tau_a");
-    return advance((*tau_in).data(), record);
-  }
-
-  // step() on n_act values.
+  // One control period (EffortStepper::step): tau_a held over `substeps` integration steps of h; false
+  // when v is non-finite or |v|_inf > v_max at the end (the state is left as computed, for the caller's
+  // message).
   bool advance(const double* tau_a, bool record) override {
     efforts_.hold(tau_a, tau_applied_.map());
     Map q = q_.map(), v = v_.map();
@@ -170,9 +158,7 @@ class PlantStepper : public ArrayStepper {
       pinocchio::integrate(m_, qk_, h_ * vk_, qn_);
       qk_.swap(qn_);
     }
-    // |v|_inf <= |v|_2: one dot product clears the common case; NaN fails the comparison
-    const double vv = vk_.squaredNorm();
-    const bool ok = vv <= v_max_ * v_max_ || (vk_.allFinite() && vk_.cwiseAbs().maxCoeff() <= v_max_);
+    const bool ok = within_speed(vk_, v_max_);
     if (ok && project_iterations_ > 0) project();
     q = qk_;
     v = vk_;
@@ -212,7 +198,6 @@ class PlantStepper : public ArrayStepper {
   int substeps_;
   int frame_id_;
   double v_max_;
-  JointEfforts efforts_;
   Vector qk_, qn_, vk_, tau_;
   int project_iterations_ = 0;
   std::unique_ptr<Data> proj_data_;  // the projection's own kinematics (d_ holds the last substep's)
@@ -391,16 +376,18 @@ class ClosedLoop {
 
 void export_plant_stepper() {
   bp::class_<Stepper, boost::noncopyable>("Stepper", "A plant the compiled loop steps (see stepper.hpp).", bp::no_init);
-  bp::class_<PlantStepper, bp::bases<Stepper>, boost::noncopyable>(
+  bp::class_<EffortStepper, bp::bases<Stepper>, boost::noncopyable>(
+      "EffortStepper", "A plant with saturated actuator efforts and joint friction (see stepper.hpp).", bp::no_init)
+      .def("set_torque_limit", &EffortStepper::set_torque_limit, bp::arg("limit"))
+      .def("set_friction", &EffortStepper::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
+      .def("step", &EffortStepper::step, (bp::arg("tau_a"), bp::arg("record") = false));
+  bp::class_<PlantStepper, bp::bases<EffortStepper>, boost::noncopyable>(
       "PlantStepper",
       "One control period of the closed-chain plant (see parallel_dyn.native).",
       bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::object, bp::object,
                bp::object, bp::object, bp::list, double, int, int, double>(
           (bp::arg("model"), "data", "constraint_models", "constraint_datas", "prox", "q", "v",
            "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max")))
-      .def("set_torque_limit", &PlantStepper::set_torque_limit, bp::arg("limit"))
-      .def("set_friction", &PlantStepper::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
-      .def("step", &PlantStepper::step, (bp::arg("tau_a"), bp::arg("record") = false))
       .def("set_projection", &PlantStepper::set_projection, bp::arg("iterations"),
            "End every period on the closure manifold (iterations position corrections; 0: off).")
       .def("closure_residual_jacobian", &PlantStepper::closure_residual_jacobian_at,

@@ -114,4 +114,34 @@ class JointEfforts {
   double vs_ = 1.0;
 };
 
+// |v|_inf <= v_max, false for a non-finite v (|v|_inf <= |v|_2: one dot product clears the common case;
+// NaN fails both comparisons): the plants' divergence test at the end of a period.
+inline bool within_speed(const Eigen::Ref<const Eigen::VectorXd>& v, double v_max) {
+  return v.squaredNorm() <= v_max * v_max || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max);
+}
+
+// An ArrayStepper whose efforts are JointEfforts (saturation, friction), with their setters and
+// step(tau_a, record): every plant here (its Python class derives from EffortStepper's).
+class EffortStepper : public ArrayStepper {
+ public:
+  EffortStepper(bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose, Eigen::Index nq,
+                Eigen::Index nv, const bp::list& actuated_v)
+      : ArrayStepper(q, v, tau_applied, frame_pose, nq, nv, bp::len(actuated_v)), efforts_(actuated_v, nv) {}
+
+  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
+  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
+    efforts_.set_friction(viscous, coulomb, v_smooth);
+  }
+
+  // One control period: tau_a (n_act) held over the substeps; records the task frame's placement at
+  // the period's start when `record`. False when the state diverged (non-finite, or beyond v_max).
+  bool step(bp::object tau_a, bool record) {
+    Input tau_in(tau_a, n_act_, "tau_a");
+    return advance((*tau_in).data(), record);
+  }
+
+ protected:
+  JointEfforts efforts_;
+};
+
 }  // namespace parallel_dyn
