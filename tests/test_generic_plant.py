@@ -257,3 +257,43 @@ def test_a_singular_leg_is_a_divergence_that_names_its_closure():
     assert not h.step(np.zeros(robot.n_act), False)
     assert np.isnan(v).all()
     assert cm.name and f"'{cm.name}'" in h.failure(), h.failure()
+
+
+def test_armature_and_a_payload_edited_into_the_model_are_seen():
+    """The plant reads the Model's inertias and armature every step: rotor inertias on every joint and a
+    payload added after the plant was built change its accelerations exactly as they change
+    constraintDynamics' (a sum that left either out would be off by the change itself)."""
+    robot = load("gough_stewart")
+    rng = np.random.default_rng(4)
+    q, v = consistent_states(robot, 1, rng)[0]
+    h, pl, _, _ = handle(robot, q, v)
+    tau = rng.normal(0, 20.0, robot.n_act)
+    tf = np.zeros(robot.nv)
+    tf[robot.idx_va] = tau
+    before, after = np.zeros(robot.nv), np.zeros(robot.nv)
+    h.tree_acceleration(q, v, tau, before)
+    pl.model.armature[:] = rng.uniform(0.01, 0.2, robot.nv)
+    pl.add_payload(S.Payload(0.0, 3.0, np.diag([0.02, 0.03, 0.05]), np.array([0.05, -0.02, 0.1])))
+    h.tree_acceleration(q, v, tau, after)
+    ref = pin.constraintDynamics(pl.model, pl.data, q, v, tf, pl.constraint_models, pl.constraint_datas, pl.prox)
+    assert np.abs(after - before).max() > 1e-2 * np.abs(ref).max()  # the edit matters
+    np.testing.assert_allclose(after, ref, rtol=0, atol=1e-9 * max(1.0, np.abs(ref).max()))
+
+
+def test_the_velocity_carries_over_a_new_partition():
+    """A free four-bar run started in poor coordinates (the rocker, test_closure_holds_over_10_s_through_
+    turning_points) changes them early, with the velocity read at the new configuration: its energy then
+    drifts as the run started in good ones does (first order in h), instead of losing a tenth of it while
+    the old coordinates degrade or at the switch (6.8 J of 20.7 J over 2 s before both were fixed)."""
+    drift = {}
+    for start in ("rocker", "default"):
+        robot, rd, q0, v0 = _fourbar_turning(30.0)
+        h, pl, q, v = handle(robot, q0, v0, priority=[0, 1, 5] if start == "rocker" else None)
+        zero = np.zeros(robot.n_act)
+        e0 = _energy(robot, pl, q, v)
+        for _ in range(20_000):  # 2 s: through the change of coordinates and several turning points
+            assert h.step(zero, False), h.failure()
+        drift[start] = abs(_energy(robot, pl, q, v) - e0)
+        if start == "rocker":
+            assert h.partitions() >= 2
+    assert drift["rocker"] < 1.2 * drift["default"], drift

@@ -11,7 +11,8 @@
 // triangular form (a matching, then Tarjan's strongly connected components on the structural pattern:
 // the supports of each closure's two joints), so each leg's joints are solved from a 3 x 3 or 6 x 6 block
 // of their own. The partition is chosen again when a block's conditioning (min/max |U_kk| of its LU) falls
-// below 1/10 of its value when chosen (a leg's singularity, a four-bar's turning point), nu then re-read from v.
+// below half its value when chosen (a leg's singularity, a four-bar's turning point; integrating in degrading coordinates
+// loses energy), nu then re-read from v at that configuration.
 //
 // Each step (semi-implicit Euler, as every plant here):
 //   nu+ = nu + h nu_dot;  q+ = q (+) h W(q) nu+;  then Newton on the closure rows over the dependent
@@ -62,7 +63,7 @@ using M3 = Eigen::Matrix3d;
 
 constexpr double ACCEPT = 0.1;    // a dependent column's residual norm, relative to its own, to be taken first
 constexpr double RANK_TOL = 1e-9;  // a pivot's residual, relative to the largest column norm, that still counts to the rank
-constexpr double DEGRADE = 0.1;    // re-partition when a block's conditioning falls below this fraction of its first
+constexpr double DEGRADE = 0.5;    // re-partition when a block's conditioning falls below this fraction of its first
 
 // One closure as the plant takes it (a Python object: pin.RigidConstraintModel's kind and pairs).
 struct Closure {
@@ -186,15 +187,14 @@ std::vector<int> support_columns(const Model& m, int joint) {
   return out;
 }
 
-class GenericPlant : public ArrayStepper {
+class GenericPlant : public EffortStepper {
  public:
   GenericPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::list closures,
                bp::list priority, double tol)
-      : ArrayStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
-                     bp::extract<const Model&>(model)().nv, bp::len(actuated_v)),
-        model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), efforts_(actuated_v, m_.nv),
-        h_(h), substeps_(substeps), frame_id_(frame_id), v_max_(v_max), tol_(tol) {
+      : EffortStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
+                      bp::extract<const Model&>(model)().nv, actuated_v),
+        model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), h_(h), substeps_(substeps), frame_id_(frame_id), v_max_(v_max), tol_(tol) {
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("generic plant: substeps >= 1 and h > 0");
     if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
       throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
@@ -249,16 +249,6 @@ class GenericPlant : public ArrayStepper {
     inertia_seen_.assign(nj, Eigen::Matrix<double, 6, 1>::Constant(std::nan("")));  // (NaN: never equal)
   }
 
-  void set_torque_limit(bp::object limit) { efforts_.set_torque_limit(limit); }
-  void set_friction(bp::object viscous, bp::object coulomb, double v_smooth) {
-    efforts_.set_friction(viscous, coulomb, v_smooth);
-  }
-
-  bool step(bp::object tau_a, bool record) {
-    Input tau_in(tau_a, efforts_.n_act(), "tau_a");
-    return advance((*tau_in).data(), record);
-  }
-
   // One control period from the state in the q, v arrays (the caller may have set it).
   bool advance(const double* tau_a, bool record) override {
     efforts_.hold(tau_a, tau_applied_.map());
@@ -279,8 +269,7 @@ class GenericPlant : public ArrayStepper {
     why_.clear();  // (a recovered re-partition may have left a reason)
     q = q_out_ = qt_;
     v = v_out_ = vt_;
-    const double vv = v.squaredNorm();
-    return vv <= v_max_ * v_max_ || (v.allFinite() && v.cwiseAbs().maxCoeff() <= v_max_);
+    return within_speed(v, v_max_);
   }
 
   // The tree acceleration a (nv) at the consistent state (q, v) under actuator efforts tau_a (saturated,
@@ -664,7 +653,8 @@ class GenericPlant : public ArrayStepper {
       if (!choose_partition()) return false;
       for (std::size_t k = 0; k < ind_.size(); ++k) nu_[static_cast<Eigen::Index>(k)] = vt_[ind_[k]];
     } else if (min_conditioning_ratio_ < DEGRADE) {
-      const Vector v_now = W_ * nu_;  // the current partition still holds: read the velocity first
+      velocity_map();  // the current partition still holds here: read the velocity with its W at this q
+      const Vector v_now = W_ * nu_;
       if (!choose_partition()) return false;
       for (std::size_t k = 0; k < ind_.size(); ++k) nu_[static_cast<Eigen::Index>(k)] = v_now[ind_[k]];
     }
@@ -870,7 +860,6 @@ class GenericPlant : public ArrayStepper {
   bp::object model_obj_;  // keeps the Model alive
   const Model& m_;
   pinocchio::Data d_;
-  JointEfforts efforts_;
   double h_;
   int substeps_, frame_id_;
   double v_max_, tol_;
@@ -909,14 +898,11 @@ void export_generic_plant() {
       .def_readonly("rows", &Closure::rows)
       .def_readonly("joint1", &Closure::joint1)
       .def_readonly("joint2", &Closure::joint2);
-  bp::class_<GenericPlant, bp::bases<Stepper>, boost::noncopyable>(
+  bp::class_<GenericPlant, bp::bases<EffortStepper>, boost::noncopyable>(
       "GenericPlant", "Any tree with holonomic closures in reduced coordinates (see generic_plant.cpp).",
       bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::list,
                bp::list, double>((bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps",
                                   "frame_id", "v_max", "closures", "priority", "tol")))
-      .def("set_torque_limit", &GenericPlant::set_torque_limit, bp::arg("limit"))
-      .def("set_friction", &GenericPlant::set_friction, (bp::arg("viscous"), "coulomb", "v_smooth"))
-      .def("step", &GenericPlant::step, (bp::arg("tau_a"), bp::arg("record") = false))
       .def("tree_acceleration", &GenericPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))
       .def("bare_step_seconds", &GenericPlant::bare_step_seconds, bp::arg("repeat"),
            "Mean wall time [s] of one integration step called from C++ at the current state.")
