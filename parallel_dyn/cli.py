@@ -224,9 +224,12 @@ def _cmd_bench(args):
 
 
 def _cmd_build_native(args):
-    from . import native
-    path = native.build(verbose=True)
-    print(f"native plant step: {path}")
+    import importlib
+    from . import native, registry
+    for case in sorted({e.case for e in registry.entries() if e.case}):  # they register their extensions
+        importlib.import_module(case)
+    for ext, path in zip((native.CORE, *native.extensions()), native.build_all(verbose=True)):
+        print(f"native module {ext.name}: {path}")
 
 
 MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: ~1 ms each by the general solver: minutes already

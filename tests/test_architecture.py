@@ -25,14 +25,17 @@ def _case_robot_names():
     return words  # e.g. {'veloce', 'simplified', 'gough', 'stewart', 'gough_stewart', ...} minus generic words below
 
 
-GENERIC_WORDS = {"simplified", "wide", "open", "isotropic", "uncoupled", "hexapod"}  # plain English parts of robot names
+# English words that are parts of robot names and name no robot alone ("hexapod" is not one: it names the
+# platforms the case robots are, and the core's generic code says "U-P-S platform" or "platform on legs")
+GENERIC_WORDS = {"simplified", "wide", "open", "isotropic", "uncoupled"}
 
 
 def test_core_modules_name_no_case_robot():
     """Outside parallel_dyn/cases/ no module names a book robot, in code, strings, comments or
     docstrings (a robot is data + its case package; the core finds it through the registry)."""
     words = _case_robot_names() - GENERIC_WORDS
-    assert {"veloce", "gough", "stewart", "wide_open", "wide-open"} <= words  # "2r2t" stays forbidden
+    assert {"veloce", "gough", "stewart", "wide_open", "wide-open", "hexapod"} <= words  # "2r2t" stays forbidden
+    assert _core_files((".cpp",)) and _core_files((".hpp",))  # the C++ is read too
     pattern = re.compile(r"\b(" + "|".join(map(re.escape, sorted(words))) + r"|tsai)", re.IGNORECASE)
     offenders = []
     for path in _core_files((".py", ".cpp", ".hpp")):

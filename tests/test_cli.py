@@ -48,11 +48,13 @@ def test_bad_input_gives_one_line_and_exit_2(tmp_path, monkeypatch, capsys, argv
 
 
 def test_build_native_and_bench_run(capsys):
-    """`build-native` reports the cached module; `bench --json` on one robot gives the table's
+    """`build-native` reports the cached modules (the core's and the registered robots' case packages');
+    `bench --json` on one robot gives the table's
     quantities, timed on the compiled loop and the Python one (the numbers are measured, not checked)."""
     import json
     assert main(["build-native"]) == 0
-    assert "native plant step: " in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "native module _native: " in out and "native module _gough_stewart: " in out  # a case's extension too
     assert main(["bench", "--robot", "fourbar", "--no-mujoco", "--json"]) == 0
     row = json.loads(capsys.readouterr().out)["robots"][0]
     assert row["robot"] == "fourbar" and row["engine"] == "native-loop"

@@ -1,13 +1,14 @@
 """Protocol p2 of the extended-CTC study: its plant perturbation (only what spec 02 §10 names) and its
-compiled period (parallel_dyn/native/hexapod_ctc.cpp, the projection of simulation_loop.cpp), each
-piece against its Python definition, whole runs against the Python loop."""
+compiled period (the case's extension, parallel_dyn/cases/gough_stewart/book_model.cpp, registered as the
+extended CTC's compiled law by ectc_native.py; the projection of simulation_loop.cpp), each piece against
+its Python definition, whole runs through simulation.simulate against the Python loop."""
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import parallel_dyn as pd
 from parallel_dyn import closure, native
-from parallel_dyn.cases.gough_stewart import control_coordinates as CC, ectc_compiled as EC, ectc_protocol as P
+from parallel_dyn.cases.gough_stewart import control_coordinates as CC, ectc_native as EN, ectc_protocol as P
 from parallel_dyn.errors import InputError
 
 pytestmark = pytest.mark.skipif(not native.available(), reason="parallel_dyn.native unavailable")
@@ -66,7 +67,7 @@ def test_p2_moves_exactly_the_book_parameters(nominal, plant):
 @pytest.mark.parametrize("name", ["1", "2", "4"])
 def test_compiled_kinematics_and_model_equal_the_python_ones(model, name):
     cc = CC.configuration(name)
-    h = EC.hexapod(model, cc)
+    h = EN.hexapod(model, cc)
     rng = np.random.default_rng(int(name))
     ref = P.helix_reference(-1.5, 0.5)
     for k in (3, 57):
@@ -134,12 +135,32 @@ def test_compiled_run_equals_the_python_loop(name):
     a = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="native", plant_model="closed-chain", return_log=True)
     b = P.run_one(name, 1.0, 2, 0, duration=0.1, engine="python", plant_model="closed-chain", return_log=True)
     assert a["status"] == b["status"] == "ok" and (a["engine"], b["engine"]) == ("compiled", "python")
-    assert a["log"].metadata["engine"] == "native-loop"
+    assert (a["log"].metadata["engine"], b["log"].metadata["engine"]) == ("native-loop", "native")
+    assert "python_law" in b["log"].metadata["engine_reason"]  # the Python law on the compiled plant step
     for k in ("iae_pos", "iae_ori", "iae_qa"):
         assert a[k] == pytest.approx(b[k], rel=1e-9), k
     for s in ("x", "qa", "tau", "ctrl_x_hat", "ctrl_e_qc", "ctrl_dkp_residual"):
         np.testing.assert_allclose(a["log"][s], b["log"][s], rtol=0, atol=1e-9, err_msg=s)
     assert np.abs(a["log"]["closure_residual"]).max() < 1e-12  # projected every period
+
+
+def test_simulate_picks_the_registered_law_and_falls_back_to_the_python_one_with_the_reason():
+    """simulation.simulate on p2's reduced plant: with SensedJoints as the extra sensors the whole loop runs
+    the case's compiled law; with another callable reading the same joints the law declines (it cannot
+    know what a callable reads) and the Python extended_ctc runs on the same compiled plant step: the
+    same trajectory to rounding."""
+    import dataclasses
+    from parallel_dyn import simulation as S
+    plant, controller, ref, o = P.build("3", 1.0, 2, 0, duration=0.1)
+    o = dataclasses.replace(o, engine="native", plant="reduced", python_law=False)
+    a = S.simulate(plant, controller, ref, o)
+    cc = controller.cc
+    b = S.simulate(plant, controller, ref, dataclasses.replace(o, extra_sensors=lambda q, v: CC.sensed(q, v, cc)))
+    assert (a.metadata["engine"], b.metadata["engine"]) == ("native-loop", "native")
+    assert "extra_sensors must be control_coordinates.SensedJoints" in b.metadata["engine_reason"]
+    assert a.metadata["plant_family"] == b.metadata["plant_family"] == "ups"
+    for s in ("x", "qa", "tau", "ctrl_x_hat", "ctrl_e_qc", "ctrl_dkp_residual"):
+        np.testing.assert_allclose(a[s], b[s], rtol=0, atol=1e-9, err_msg=s)
 
 
 def test_p1_and_p2_differ_and_p1_is_kept():
@@ -152,11 +173,13 @@ def test_p1_and_p2_differ_and_p1_is_kept():
 
 # --- the reduced-coordinate plant ------------------------------------------------------------------------
 def test_reduced_plant_accelerations_equal_constraint_dynamics(plant):
-    """HexapodPlant's tree accelerations (platform pose as the state, legs by IK, closure forces
-    eliminated by W^T) against pin.constraintDynamics on the same model (payload and friction in both)
-    at random consistent states: equal to 1e-9."""
+    """p2's plant, the registered reduced plant that plant='reduced' picks on it (the U-P-S family: the
+    platform pose as the state, the legs in closed form, closure forces eliminated by W^T), against
+    pin.constraintDynamics on the same model (payload and friction in both) at random consistent
+    states: its tree accelerations equal to 1e-9."""
     from parallel_dyn import simulation as S
     from parallel_dyn.dynamics import ForwardDynamicsSettings
+    from parallel_dyn.simulation import engines, plants
     o = S.SimulationOptions(friction=S.Friction.for_robot(plant, actuated=P.FRICTION_ACTUATED,
                                                           passive=P.FRICTION_PASSIVE, passive_joints=P.U_JOINTS))
     pl = S.plant.Plant(plant, ForwardDynamicsSettings(0.0, 0.0, 1e-8, 1e-14, 1e-14, 50))
@@ -166,7 +189,9 @@ def test_reduced_plant_accelerations_equal_constraint_dynamics(plant):
     rng = np.random.default_rng(7)
     x0 = np.array([-1.5, 0.0, 1.2, 0.0, 0.0, 0.0])
     st = cm.evaluate_motion(cc, x0, np.zeros(6))
-    step = EC.ReducedPlantStep(native.load(), pl, o, st.q.copy(), st.v.copy(), 1e-4, None)
+    layout = plants.layout(plant, st.q)
+    assert layout.kind == "ups"
+    step = engines.CompiledPlantStep(native.load(), pl, o, st.q.copy(), st.v.copy(), 1e-4, None, layout)
     worst = 0.0
     for _ in range(200):
         x = x0 + rng.uniform(-1, 1, 6) * [0.4, 0.4, 0.2, 0.2, 0.2, 0.2]
@@ -189,6 +214,7 @@ def test_reduced_plant_run_stays_on_the_closure_and_near_the_closed_chain_run():
     a = P.run_one("4", 1.0, 1, 0, duration=0.3, engine="native", plant_model="reduced", return_log=True)
     b = P.run_one("4", 1.0, 1, 0, duration=0.3, engine="native", plant_model="closed-chain")
     assert a["status"] == b["status"] == "ok"
+    assert (a["log"].metadata["engine"], a["log"].metadata["plant_family"]) == ("native-loop", "ups")
     assert np.abs(a["log"]["closure_residual"]).max() < 1e-12
     for k in ("iae_pos", "iae_ori"):
         assert a[k] == pytest.approx(b[k], rel=0.03), k

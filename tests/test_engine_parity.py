@@ -69,6 +69,7 @@ VARIANTS = {
     "proximal": ("fourbar", {}, {"proximal": (1e-10, 1e-3, 1e-4, 1)}),
     "project": ("fourbar", {"baumgarte": (0.0, 0.0)}, {"project": True}),
     "engine": None,  # the engine field is what this file varies
+    "python_law": ("fourbar", {}, {"python_law": True}),
     "plant": None,  # the Python loop has the closed-chain plant only: tests/test_reduced_plant.py compares them
     "v_max": ("fourbar", {}, {"v_max": 1e-3}),
     "seed": ("fourbar", {"sensors": S.Sensors(noise_std=1e-4)}, {"seed": 3}),
@@ -91,7 +92,7 @@ VARIANTS = {
     "Payload.inertia": ("fourbar", {"payload": pay()}, {"payload": pay(inertia=0.5 * np.eye(3))}),
     "Payload.com": ("fourbar", {"payload": pay()}, {"payload": pay(com=np.array([0.0, 0.0, 0.3]))}),
 }
-NO_EFFECT_ON_PD = {"extra_sensors"}  # the PD law ignores the extra sensors it is given
+NO_EFFECT_ON_PD = {"extra_sensors", "python_law"}  # the PD law ignores the extra sensors; its two forms agree
 
 
 def options(robot, kwargs, engine):
@@ -196,11 +197,12 @@ def test_another_friction_law_is_refused():
     assert run("fourbar", kwargs, "auto").metadata["engine"] == "python"
 
 
-@pytest.mark.parametrize("cls", list(laws.COMPILED_LAWS), ids=lambda c: c.name)
+@pytest.mark.parametrize("cls", [e.controller for e in laws.registered() if e.extension is None and e.model is None],
+                         ids=lambda c: c.name)
 def test_each_compiled_law_equals_its_python_law(cls):
-    """The whole compiled loop against the Python loop for every law with a C++ form (registered under
-    its name); a law that needs a precomputed feed-forward falls back to the compiled plant step
-    without one, with the Python law."""
+    """The whole compiled loop against the Python loop for every core law with a C++ form (registered
+    under its name; a case's law, for its own model, is compared in its case's tests); a law that needs a
+    precomputed feed-forward falls back to the compiled plant step without one, with the Python law."""
     assert ctl.get(cls.name) is cls
     opts = {"sensors": S.Sensors(counts_per_rev=4096, velocity="difference", noise_std=1e-5), "substeps": 2}
     needs_ff = laws.compiled_law(cls(None, 1, DT, ZERO_MODEL), native.load()).needs_feedforward

@@ -328,3 +328,67 @@ def test_a_failed_build_raises_its_own_error_and_the_simulator_falls_back(tmp_pa
     assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "python"
     with pytest.raises(NativeBuildError, match="engine='native' is unavailable: parallel_dyn.native: compiling"):
         S.simulate(r, c, ref, S.SimulationOptions(engine="native"), q0=q0)
+
+
+# --- extensions: a package's own C++ -------------------------------------------------------------------
+def test_an_extension_is_registered_once_and_bad_registrations_are_refused(tmp_path):
+    src, other = tmp_path / "x.cpp", tmp_path / "y.cpp"
+    src.write_text("// x\n")
+    other.write_text("// y\n")
+    with pytest.raises(InputError, match="must be an identifier starting with '_'"):
+        native.register_extension("x", [src])
+    with pytest.raises(InputError, match="must be an identifier starting with '_' other than '_native'"):
+        native.register_extension("_native", [src])
+    with pytest.raises(InputError, match="missing source or header files .*none.cpp"):
+        native.register_extension("_x_missing", [tmp_path / "none.cpp"])
+    with pytest.raises(InputError, match="no core source 'none.cpp'"):
+        native.source("none.cpp")
+    try:
+        e = native.register_extension("_x_test", [src])
+        assert native.register_extension("_x_test", [str(src)]) == e and e in native.extensions()
+        with pytest.raises(InputError, match="'_x_test' is already registered with other files"):
+            native.register_extension("_x_test", [src, other])
+    finally:
+        native._EXTENSIONS.pop("_x_test", None)
+
+
+def test_an_edited_source_or_header_never_finds_the_stale_module(tmp_path, monkeypatch):
+    """The cache path hashes the extension's sources and headers and the core headers (the file name
+    is the module's: one per version of its inputs)."""
+    src, hdr, core_hdr = tmp_path / "x.cpp", tmp_path / "x.hpp", tmp_path / "core.hpp"
+    for f in (src, hdr, core_hdr):
+        f.write_text("// one\n")
+    ext = native.Extension("_x_key", (src,), (hdr,))
+    paths = [native._target(ext, "c++")]
+    for f in (src, hdr):
+        f.write_text(f.read_text() + "// two\n")
+        native._key.cache_clear()
+        paths.append(native._target(ext, "c++"))
+    monkeypatch.setattr(native, "HEADERS", native.HEADERS + [core_hdr])
+    native._key.cache_clear()
+    paths.append(native._target(ext, "c++"))
+    native._key.cache_clear()
+    assert len(set(paths)) == 4 and all(p.name.startswith("_x_key-") for p in paths)
+    assert native._target(native.CORE, "c++").name.startswith("_native-")
+
+
+def test_a_case_registers_its_compiled_law_whatever_is_imported_first():
+    """A fresh process that imports only the case's model finds the extended CTC's compiled law and its
+    extension (registered by the case package's __init__), builds nothing until the law is asked for,
+    and a controller on another model class has no compiled law."""
+    import subprocess
+    import sys
+    code = ("from parallel_dyn import controllers as ctl, native\n"
+            "from parallel_dyn.native import laws\n"
+            "from parallel_dyn.cases.gough_stewart.control_coordinates import ControlCoordinateModel, configuration\n"
+            "c = ctl.create('extended_ctc', {'config': '4'}, n_act=6, dt=5e-3, model=ControlCoordinateModel())\n"
+            "class Other:  # another control-coordinate model: the Python law only\n"
+            "    configuration = staticmethod(configuration)\n"
+            "    reference = evaluate = dynamics = staticmethod(lambda *a, **k: None)\n"
+            "o = ctl.create('extended_ctc', {'config': '4'}, n_act=6, dt=5e-3, model=Other())\n"
+            "assert native._ext_modules == {} and native._module is None  # nothing loaded yet\n"
+            "print(laws.has_compiled_form(c), laws.has_compiled_form(o), [e.name for e in native.extensions()], "
+            "laws.entry(c).honours)\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split("\n")[-2] == "True False ['_gough_stewart'] ('extra_sensors', 'project')"

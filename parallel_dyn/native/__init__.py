@@ -17,12 +17,24 @@ its Python definition (which stays the reference and the fallback; tests/test_na
   constraintDynamics, tests/test_generic_plant.py and test_reduced_plant.py compare them);
 - `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
   (laws.py binds a controller class to its law);
-- `Hexapod`, `HexapodCTCLaw` (hexapod_ctc.cpp): a 6-UPS hexapod's leg kinematics, redundant direct
-  kinematics and control-coordinate dynamic model, and the extended computed-torque law on them (a
-  robot's case package binds them to its Python definitions).
-
 `simulation.simulate` uses them with `SimulationOptions.engine` "auto" (the default) or "native"
 (parallel_dyn/simulation/engines.py).
+
+**Extensions: a package's own C++.** The core module holds generic parts only. A package with C++ of
+its own (a case's compiled law or plant) registers it as a separate extension module, built by the
+same machinery into the same cache:
+
+    EXT = native.register_extension("_mine", [Path(__file__).with_name("mine.cpp"), native.source("joint_inertia.cpp")])
+    mod = EXT.load()            # built on first use (or None, the reason in EXT.unavailable_reason())
+
+Its sources define `BOOST_PYTHON_MODULE(_mine)`, include the core headers by name (`#include "law.hpp"`)
+and derive from the core's bound classes (`Law`, `EffortStepper`): the core module is loaded first and
+boost.python's class registry is shared, so the compiled loop takes the extension's objects. Nothing
+depends on the order in which Python modules are imported: an extension is built and loaded when the
+code that registered it asks for it (`EXT.load()`, e.g. from its law's constructor), and `parallel-dyn
+build-native` builds the core and every extension that the registered robots' case packages register.
+Each extension's cache key hashes its sources, its headers and the core headers, so an edited source
+never loads a stale module.
 
 It is compiled, once per source / Pinocchio / Python version, with the machine's C++ compiler against
 the headers and libraries that the `pin`, `cmeel-boost` and `cmeel-eigen` wheels install, with the
@@ -55,25 +67,24 @@ import subprocess
 import sys
 import sysconfig
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import pinocchio as pin
 
-from ..errors import NativeBuildError
+from ..errors import InputError, NativeBuildError
 
-SOURCES = [Path(__file__).with_name(f) for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "hexapod_ctc.cpp",
-                                                  "translating_plant.cpp", "ups_plant.cpp", "generic_plant.cpp",
-                                                  "joint_inertia.cpp")]
-HEADERS = [Path(__file__).with_name(f) for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp",
-                                                  "joint_inertia.hpp")]
 SOURCE_DIR = Path(__file__).parent
+SOURCES = [SOURCE_DIR / f for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "translating_plant.cpp",
+                                    "ups_plant.cpp", "generic_plant.cpp", "joint_inertia.cpp")]
+HEADERS = [SOURCE_DIR / f for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp", "joint_inertia.hpp")]
 MODULE = "_native"
 TARGET = "pinocchio::pinocchio_default"  # the CMake target of the library the module links
 # Our own flags. The compile definitions and include directories come from Pinocchio's installed CMake
 # configuration (`build_configuration`): the Model/Data layout depends on them. No -march: Eigen's
 # alignment must stay that of the wheel (16 bytes), or the Model we are handed would be read with the
 # wrong layout. Warnings are on for our sources; third-party headers come in as -isystem (silent).
-FLAGS = ["-O3", "-std=c++17", "-shared", "-fPIC", "-DNDEBUG", "-Wall", "-Wextra"]
+FLAGS = ["-O3", "-std=c++17", "-shared", "-fPIC", "-DNDEBUG", "-Wall", "-Wextra", f"-iquote{SOURCE_DIR}"]
 
 _module = None
 _failure: str | None = None  # why the module is unavailable, once that is known
@@ -158,28 +169,90 @@ def build_configuration() -> dict[str, list[str]]:
             "include_dirs": dedupe(_interface(props, TARGET, "INTERFACE_INCLUDE_DIRECTORIES"))}
 
 
-def compile_command(cxx: str, out: Path) -> list[str]:
-    """The compiler command that builds the module into `out` with compiler `cxx`."""
+@dataclass(frozen=True)
+class Extension:
+    """A compiled module: its Python name (`BOOST_PYTHON_MODULE(name)` in one of its sources), its sources
+    and the headers they include besides the core's (`HEADERS`, always part of its key). `CORE` is the
+    core module; a package's own is made by `register_extension`."""
+
+    name: str
+    sources: tuple
+    headers: tuple = ()
+
+    def load(self, build_if_missing: bool = True, verbose: bool = True):
+        """The loaded module (built first if needed and allowed), or None: see `unavailable_reason()`."""
+        return load(build_if_missing, verbose, self)
+
+    def build(self, verbose: bool = False) -> Path:
+        """Compile it unless the cache has it; its path (see `build`)."""
+        return build(verbose, self)
+
+    def unavailable_reason(self) -> str | None:
+        """Why `load` returned None, or None."""
+        return _failure if self is CORE else _ext_failures.get(self.name)
+
+
+CORE = Extension(MODULE, tuple(SOURCES), ())
+_EXTENSIONS: dict[str, Extension] = {}
+_ext_modules: dict[str, object] = {}  # name -> the loaded extension module
+_ext_failures: dict[str, str] = {}  # name -> why it is unavailable
+
+
+def source(name: str) -> Path:
+    """A core source file an extension compiles too (e.g. "joint_inertia.cpp"): one module's symbols are
+    not visible to another's."""
+    path = SOURCE_DIR / name
+    if not path.is_file():
+        raise InputError(f"parallel_dyn.native.source: no core source {name!r} in {SOURCE_DIR}")
+    return path
+
+
+def register_extension(name: str, sources, headers=()) -> Extension:
+    """Register the extension module `name` (a Python identifier starting with "_", not the core's) built
+    from `sources` (paths; one defines BOOST_PYTHON_MODULE(name)) with `headers` in its key; returns it.
+    Registering the same name again with the same files returns the same extension."""
+    ext = Extension(str(name), tuple(Path(x) for x in sources), tuple(Path(x) for x in headers))
+    if not (ext.name.startswith("_") and ext.name.isidentifier()) or ext.name == MODULE:
+        raise InputError(f"native.register_extension: name {name!r} must be an identifier starting with '_' "
+                         f"other than {MODULE!r}")
+    missing = [str(f) for f in ext.sources + ext.headers if not f.is_file()]
+    if not ext.sources or missing:
+        raise InputError(f"native.register_extension({name!r}): missing source or header files {missing or '(none given)'}")
+    old = _EXTENSIONS.get(ext.name)
+    if old is not None and old != ext:
+        raise InputError(f"native.register_extension: {name!r} is already registered with other files "
+                         f"({', '.join(str(f) for f in old.sources)})")
+    _EXTENSIONS[ext.name] = ext
+    return ext
+
+
+def extensions() -> tuple[Extension, ...]:
+    """The registered extensions (those of the packages imported so far), in registration order."""
+    return tuple(_EXTENSIONS.values())
+
+
+def compile_command(cxx: str, out: Path, ext: Extension = CORE) -> list[str]:
+    """The compiler command that builds `ext` (default the core module) into `out` with compiler `cxx`."""
     p = prefix()
     py_lib = f"boost_python{sys.version_info.major}{sys.version_info.minor}"
     cfg = build_configuration()
     system = [*cfg["include_dirs"], sysconfig.get_paths()["include"]]
     return [cxx, *FLAGS, *(f"-D{d}" for d in cfg["defines"]), *(f"-isystem{d}" for d in system),
-            *map(str, SOURCES), "-o", str(out), f"-L{p / 'lib'}", "-lpinocchio_default", f"-l{py_lib}",
+            *map(str, ext.sources), "-o", str(out), f"-L{p / 'lib'}", "-lpinocchio_default", f"-l{py_lib}",
             f"-Wl,-rpath,{p / 'lib'}"]
 
 
-def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None) -> str:
+def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None, ext: Extension = CORE) -> str:
     """Run `compile_command`'s `cmd` as one compile per source, as many at once as there are cores (each
     takes up to 2.5 minutes and 3 GB), then the link; returns the compilers' warnings. Raises
     NativeBuildError with the failing compiler's output. objects_dir: where each source's object is kept,
     named by a hash of the source, the headers and the flags, so that a rebuild after editing one source
     compiles that one only (an object appears there atomically, once complete)."""
     from concurrent.futures import ThreadPoolExecutor
-    sources = [str(p) for p in SOURCES]
+    sources = [str(p) for p in ext.sources]
     i = cmd.index(sources[0])
     flags, link = cmd[:i], cmd[i + len(sources):]  # link: -o OUT, the libraries, the rpath
-    headers = b"".join(p.read_bytes() for p in HEADERS)
+    headers = b"".join(p.read_bytes() for p in HEADERS + list(ext.headers))
 
     def object_for(src):
         if objects_dir is None:
@@ -204,22 +277,25 @@ def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None) -> str:
 
     with ThreadPoolExecutor(max_workers=max(1, min(len(todo) or 1, os.cpu_count() or 1))) as pool:
         runs = list(pool.map(compile_one, todo))
+    where = Path(sources[0]).parent
     for r in runs:
         if r.returncode != 0:
-            raise NativeBuildError(f"parallel_dyn.native: compiling {SOURCE_DIR} failed:\n{r.stderr[-4000:]}")
+            raise NativeBuildError(f"parallel_dyn.native: compiling {where} ({ext.name}) failed:\n{r.stderr[-4000:]}")
     linked = run([*flags, *map(str, objects), *link])
     if linked.returncode != 0:
-        raise NativeBuildError(f"parallel_dyn.native: linking {SOURCE_DIR} failed:\n{linked.stderr[-4000:]}")
+        raise NativeBuildError(f"parallel_dyn.native: linking {where} ({ext.name}) failed:\n{linked.stderr[-4000:]}")
     return "".join(r.stderr for r in runs + [linked])
 
 
 @functools.lru_cache(maxsize=None)
-def _key(cmd: tuple[str, ...]) -> str:
-    """Hash of what the module's binary depends on: sources, compiler command, Python, and the
-    versions of the wheels it is compiled and linked against (computed once per process)."""
+def _key(cmd: tuple[str, ...], ext: Extension = CORE) -> str:
+    """Hash of what `ext`'s binary depends on: its sources and headers, the core headers, the compiler
+    command, Python, and the versions of the wheels it is compiled and linked against (computed once per
+    process)."""
     from importlib import metadata
-    h = hashlib.sha256(b"".join(p.read_bytes() for p in SOURCES + HEADERS))
-    sources = set(map(str, SOURCES))
+    files = list(ext.sources) + HEADERS + list(ext.headers)
+    h = hashlib.sha256(b"".join(p.read_bytes() for p in files))
+    sources = set(map(str, ext.sources))
     versions = []
     for dist in ("libpinocchio", "cmeel-boost", "cmeel-eigen", "coal"):
         try:
@@ -230,24 +306,28 @@ def _key(cmd: tuple[str, ...]) -> str:
     return h.hexdigest()[:16]
 
 
-def build(verbose: bool = False) -> Path:
-    """Compile the extension unless the cache has it; returns its path. Safe to call from several
-    processes at once (a file lock; the file appears atomically). Takes about 3 minutes on 2 cores, 3 GB of RAM.
-    Raises NativeBuildError (the compiler's output in the message). Compiler warnings, if any, are
-    kept next to the module (`.log`) and printed with verbose."""
+def _target(ext: Extension, cxx: str) -> Path:
+    """The cache path of `ext`'s module built with `cxx`."""
+    key = _key(tuple(compile_command(cxx, Path("x"), ext)), ext)
+    return cache_dir() / f"{ext.name}-{key}{importlib.machinery.EXTENSION_SUFFIXES[0]}"
+
+
+def build(verbose: bool = False, ext: Extension = CORE) -> Path:
+    """Compile the extension `ext` (default: the core module) unless the cache has it; returns its path.
+    Safe to call from several processes at once (a file lock; the file appears atomically). The core
+    takes about 3 minutes on 2 cores, 3 GB of RAM. Raises NativeBuildError (the compiler's output in the
+    message). Compiler warnings, if any, are kept next to the module (`.log`) and printed with verbose."""
     cxx = _compiler()
     if not (prefix() / "include" / "eigen3" / "Eigen").is_dir():
         raise NativeBuildError("parallel_dyn.native: Eigen headers missing from the cmeel prefix "
                                "(install the `cmeel-eigen` wheel)")
     d = cache_dir()
     d.mkdir(parents=True, exist_ok=True)
-    suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
-    key = _key(tuple(compile_command(cxx, Path("x"))))
-    target = d / f"{MODULE}-{key}{suffix}"
+    target = _target(ext, cxx)
     if target.exists() and damage(target) is None:
         return target
     import fcntl  # (POSIX; the pin wheels this builds against are Linux/macOS)
-    with open(d / f".{key}.lock", "w") as lock:
+    with open(d / f".{target.stem}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # another process may be building it
         problem = damage(target) if target.exists() else None
         if target.exists() and problem is None:
@@ -256,11 +336,11 @@ def build(verbose: bool = False) -> Path:
             print(f"parallel_dyn.native: {problem}; rebuilding it", file=sys.stderr)
             target.unlink()
         if verbose:
-            print(f"parallel_dyn.native: compiling {', '.join(p.name for p in SOURCES)} "
-                  "(once; about 3 minutes on 2 cores)", file=sys.stderr)
+            print(f"parallel_dyn.native: compiling {', '.join(p.name for p in ext.sources)} into {ext.name} "
+                  "(once per version of them)", file=sys.stderr)
         with tempfile.TemporaryDirectory(dir=d) as tmp:
             out = Path(tmp) / target.name
-            warnings = _compile(compile_command(cxx, out), Path(tmp), d / "objects")
+            warnings = _compile(compile_command(cxx, out, ext), Path(tmp), d / "objects", ext)
             if warnings.strip():  # kept beside the module, shown when asked
                 target.with_suffix(".log").write_text(warnings)
                 if verbose:
@@ -268,6 +348,11 @@ def build(verbose: bool = False) -> Path:
             _record(out, target)  # the record first: a module that is visible always has one
             os.replace(out, target)
     return target
+
+
+def build_all(verbose: bool = False) -> list[Path]:
+    """Build the core module and every registered extension; their paths."""
+    return [build(verbose, e) for e in (CORE, *extensions())]
 
 
 # --- verification of a cached module ------------------------------------------------------------------
@@ -348,44 +433,61 @@ def damage(module: Path) -> str | None:
     return None
 
 
-def load(build_if_missing: bool = True, verbose: bool = True):
-    """The compiled module, building it first if needed (or, with build_if_missing=False, only when it
-    is already in the cache); None when unavailable, with the reason in `unavailable_reason()`. A
-    failed build or import is not retried in this process."""
+def load(build_if_missing: bool = True, verbose: bool = True, ext: Extension = CORE):
+    """The compiled module `ext` (default: the core one), building it first if needed (or, with
+    build_if_missing=False, only when it is already in the cache); None when unavailable, with the reason
+    in `unavailable_reason()` (`ext.unavailable_reason()`). An extension loads the core module first (its
+    classes derive from the core's). A failed build or import is not retried in this process."""
     global _module, _failure
-    if _module is not None or _failure is not None:
-        return _module
+    core = ext is CORE
+    done = _module if core else _ext_modules.get(ext.name)
+    failed = _failure if core else _ext_failures.get(ext.name)
+    if done is not None or failed is not None:
+        return done
     if os.environ.get("PARALLEL_DYN_NATIVE", "1") == "0":
-        _failure = "disabled by PARALLEL_DYN_NATIVE=0"
-        return None
-    try:
-        path = build(verbose=verbose) if build_if_missing else _cached_path()
-        if path is None:
-            return None
-        spec = importlib.util.spec_from_file_location(MODULE, path)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        _module, _failure = mod, None
-    except (NativeBuildError, OSError, ImportError) as e:
-        _failure = str(e)
-    return _module
+        failed = "disabled by PARALLEL_DYN_NATIVE=0"
+    elif not core and load(build_if_missing, verbose) is None:
+        failed = f"the core module is unavailable: {_failure}"
+    else:
+        try:
+            path = build(verbose=verbose, ext=ext) if build_if_missing else _cached_path(ext)
+            if path is None:
+                return None
+            spec = importlib.util.spec_from_file_location(ext.name, path)
+            done = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(done)
+        except (NativeBuildError, OSError, ImportError) as e:
+            done, failed = None, str(e)
+    if core:
+        _module, _failure = done, failed
+    elif done is not None:
+        _ext_modules[ext.name] = done
+    else:
+        _ext_failures[ext.name] = failed
+    return done
 
 
-def _cached_path() -> Path | None:
-    global _failure
+def _cached_path(ext: Extension = CORE) -> Path | None:
     try:
-        key = _key(tuple(compile_command(_compiler(), Path("x"))))
+        path = _target(ext, _compiler())
     except NativeBuildError as e:
-        _failure = str(e)
+        _set_failure(ext, str(e))
         return None
-    path = cache_dir() / f"{MODULE}-{key}{importlib.machinery.EXTENSION_SUFFIXES[0]}"
     if not path.exists():
         return None
     problem = damage(path)
     if problem is not None:  # not imported: a truncated library kills the process (SIGBUS)
-        _failure = f"{problem}; `parallel-dyn build-native` rebuilds it"
+        _set_failure(ext, f"{problem}; `parallel-dyn build-native` rebuilds it")
         return None
     return path
+
+
+def _set_failure(ext: Extension, why: str) -> None:
+    global _failure
+    if ext is CORE:
+        _failure = why
+    else:
+        _ext_failures[ext.name] = why
 
 
 def available(build_if_missing: bool = True) -> bool:

@@ -5,7 +5,6 @@
 namespace parallel_dyn {
 void export_plant_stepper();
 void export_laws();
-void export_hexapod_ctc();
 void export_translating_plant();
 void export_ups_plant();
 void export_generic_plant();
@@ -14,7 +13,6 @@ void export_generic_plant();
 BOOST_PYTHON_MODULE(_native) {
   parallel_dyn::export_plant_stepper();
   parallel_dyn::export_laws();
-  parallel_dyn::export_hexapod_ctc();
   parallel_dyn::export_translating_plant();
   parallel_dyn::export_ups_plant();
   parallel_dyn::export_generic_plant();

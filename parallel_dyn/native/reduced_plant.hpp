@@ -15,7 +15,8 @@
 // constrains (a serial arm on the platform: their W rows are the identity, a0 = 0 there) takes both
 // sides from Pinocchio instead (tree_dynamics: A = W^T crba W, W^T (M a0 + b) = W^T rnea(q, v, a0)).
 // Semi-implicit Euler like the closed-chain plant: nu+ = nu + h nu_dot, then X moves with nu+ (the
-// subclass's integrate). simulation/reduced.py reads a robot's layout and checks that it fits; tests
+// subclass's integrate). simulation/reduced.py reads a robot's layout, checks that it fits and hands it
+// over as the family's typed layout (a bound struct, T::Layout); tests
 // compare the tree accelerations with constraintDynamics.
 #pragma once
 
@@ -51,6 +52,29 @@ using Partial = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, MAX_NU>;  // d(ve
 inline std::vector<int> ints(const bp::object& l) {
   std::vector<int> out;
   for (long k = 0; k < bp::len(l); ++k) out.push_back(bp::extract<int>(l[k]));
+  return out;
+}
+
+// Exactly n numbers of a sequence (a list, a numpy array), copied; `what` names it in the error.
+inline std::vector<double> doubles(const bp::object& l, size_t n, const char* what) {
+  const size_t len = static_cast<size_t>(bp::len(l));
+  if (len != n)
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) + " numbers, got " +
+                                std::to_string(len));
+  std::vector<double> out(n);
+  for (size_t k = 0; k < n; ++k) out[k] = bp::extract<double>(l[k]);
+  return out;
+}
+
+// The elements of a list of bound structs T, copied; `what` names it in the error.
+template <class T>
+std::vector<T> items(const bp::list& l, const char* what) {
+  std::vector<T> out;
+  for (long k = 0; k < bp::len(l); ++k) {
+    bp::extract<const T&> e(l[k]);
+    if (!e.check()) throw std::invalid_argument(std::string(what) + ": item " + std::to_string(k) + " has the wrong type");
+    out.push_back(e());
+  }
   return out;
 }
 
@@ -268,12 +292,14 @@ class ReducedPlant : public EffortStepper {
   bool fresh_ = false;    // qt_, vt_, W_, a0_ are the motion of (X_, nu_)
 };
 
-// The Python class of a ReducedPlant subclass T (its constructor: the base's arguments and a layout dict).
+// The Python class of a ReducedPlant subclass T (its constructor: the base's arguments and its typed
+// layout, T::Layout).
 template <class T>
 void export_reduced_plant(const char* name, const char* doc) {
   bp::class_<T, bp::bases<EffortStepper>, boost::noncopyable>(
       name, doc,
-      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double, bp::dict>(
+      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, int, double,
+               const typename T::Layout&>(
           (bp::arg("model"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "frame_id", "v_max",
            "layout")))
       .def("tree_acceleration", &T::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"))

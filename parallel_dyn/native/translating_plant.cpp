@@ -43,41 +43,63 @@ struct Bar {
   M3 Rc, Rb;            // orientations of the cross (after u1) and of the bar (after u2)
 };
 
+// The typed layout (simulation/reduced.py TranslatingLayout, one struct per part, arm and bar).
+struct PartLayout {  // a prismatic part on the platform
+  int joint, iq, iv;
+  std::vector<double> axis, geo;  // world direction of its motion (3); placement in the free flyer: t, R row-major (12)
+  PartLayout(int j, int q, int v, const bp::object& a, const bp::object& g)
+      : joint(j), iq(q), iv(v), axis(doubles(a, 3, "TranslatingPart.axis")), geo(doubles(g, 12, "TranslatingPart.geo")) {}
+};
+struct ArmLayout {  // a revolute arm on the world
+  int joint, iq, iv;
+  std::vector<double> geo;  // O (3), R0 row-major (9), axis in the joint frame (3)
+  ArmLayout(int j, int q, int v, const bp::object& g) : joint(j), iq(q), iv(v), geo(doubles(g, 15, "TranslatingArm.geo")) {}
+};
+struct BarLayout {  // a bar on a U joint of an arm, closed on a platform part
+  int joint, arm, iq, iv, part;  // the U joint's first joint; the arm's index; part -1: the free flyer
+  std::vector<double> geo;       // elbow e (3), R_u1 row-major (9), tip offset s (3, world), l
+  BarLayout(int j, int a, int q, int v, int p, const bp::object& g)
+      : joint(j), arm(a), iq(q), iv(v), part(p), geo(doubles(g, 16, "TranslatingBar.geo")) {}
+};
+struct TranslatingLayout {
+  int ff_joint, ff_iq, ff_iv;
+  std::vector<PartLayout> parts;
+  std::vector<ArmLayout> arms;
+  std::vector<BarLayout> bars;
+  TranslatingLayout(int j, int q, int v, const bp::list& p, const bp::list& a, const bp::list& b)
+      : ff_joint(j), ff_iq(q), ff_iv(v), parts(items<PartLayout>(p, "TranslatingLayout.parts")),
+        arms(items<ArmLayout>(a, "TranslatingLayout.arms")), bars(items<BarLayout>(b, "TranslatingLayout.bars")) {}
+};
+
 class TranslatingPlant : public ReducedPlant {
  public:
-  // layout: a dict of the indices and geometry (simulation/reduced.py TranslatingLayout): ff_joint, ff_iq,
-  // ff_iv; part_joint, part_iq, part_iv, part_axis (3 each), part_geo (12 each); arm_joint, arm_iq, arm_iv,
-  // arm_geo (15 each); bar_joint, bar_arm, bar_iq, bar_iv, bar_part, bar_geo (16 each).
+  using Layout = TranslatingLayout;
   TranslatingPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
-                   bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::dict layout)
+                   bp::list actuated_v, double h, int substeps, int frame_id, double v_max, const Layout& layout)
       : ReducedPlant(model, q, v, tau_applied, frame_pose, actuated_v, h, substeps, frame_id, v_max,
-                     3 + bp::len(layout["part_iq"]), 3 + bp::len(layout["part_iq"]), "outside the arms' reach"),
-        ff_iq_(bp::extract<int>(layout["ff_iq"])), ff_iv_(bp::extract<int>(layout["ff_iv"])),
-        part_iq_(ints(layout["part_iq"])), part_iv_(ints(layout["part_iv"])) {
+                     3 + static_cast<Eigen::Index>(layout.parts.size()),
+                     3 + static_cast<Eigen::Index>(layout.parts.size()), "outside the arms' reach"),
+        ff_iq_(layout.ff_iq), ff_iv_(layout.ff_iv) {
     if (ff_iq_ < 0 || ff_iq_ + 7 > m_.nq || ff_iv_ < 0 || ff_iv_ + 6 > m_.nv)
       throw std::invalid_argument("TranslatingPlant: free-flyer index out of range");
-    const Eigen::Index n_part = static_cast<Eigen::Index>(part_iq_.size());
-    ff_joint_ = bp::extract<int>(layout["ff_joint"]);
-    part_joint_ = ints(layout["part_joint"]);
-    {
-      Buffer pa(layout["part_axis"], 3 * n_part, "part_axis", false), pg(layout["part_geo"], 12 * n_part, "part_geo", false);
-      for (Eigen::Index j = 0; j < n_part; ++j) {
-        part_axis_.push_back(pa.map().segment<3>(3 * j));
-        part_t_.push_back(pg.map().segment<3>(12 * j));
-        part_R_.push_back(rows3(pg.map().data() + 12 * j + 3));
-      }
+    const Eigen::Index n_part = static_cast<Eigen::Index>(layout.parts.size());
+    ff_joint_ = layout.ff_joint;
+    for (const PartLayout& p : layout.parts) {
+      part_joint_.push_back(p.joint);
+      part_iq_.push_back(p.iq);
+      part_iv_.push_back(p.iv);
+      part_axis_.push_back(V3(p.axis[0], p.axis[1], p.axis[2]));
+      part_t_.push_back(V3(p.geo[0], p.geo[1], p.geo[2]));
+      part_R_.push_back(rows3(p.geo.data() + 3));
     }
-    const std::vector<int> arm_joint = ints(layout["arm_joint"]), bar_joint = ints(layout["bar_joint"]);
-    const std::vector<int> aq = ints(layout["arm_iq"]), av = ints(layout["arm_iv"]);
-    Buffer ag(layout["arm_geo"], 15 * static_cast<Eigen::Index>(aq.size()), "arm_geo", false);
     const Map qm = q_.map();
-    for (size_t i = 0; i < aq.size(); ++i) {
-      const double* g = ag.map().data() + 15 * i;
+    for (const ArmLayout& al : layout.arms) {
+      const double* g = al.geo.data();
       Arm a;
       a.R.setIdentity();
-      a.joint = arm_joint.at(i);
-      a.iq = aq[i];
-      a.iv = av[i];
+      a.joint = al.joint;
+      a.iq = al.iq;
+      a.iv = al.iv;
       a.O = V3(g[0], g[1], g[2]);
       a.R0 = rows3(g + 3);
       a.axis_local = V3(g[12], g[13], g[14]);
@@ -85,22 +107,20 @@ class TranslatingPlant : public ReducedPlant {
       a.q = qm[a.iq];
       arms_.push_back(a);
     }
-    const std::vector<int> ba = ints(layout["bar_arm"]), bq = ints(layout["bar_iq"]), bv = ints(layout["bar_iv"]),
-                           bpart = ints(layout["bar_part"]);
-    Buffer bg(layout["bar_geo"], 16 * static_cast<Eigen::Index>(ba.size()), "bar_geo", false);
-    std::vector<bool> first(aq.size(), true);
-    for (size_t k = 0; k < ba.size(); ++k) {
-      const double* g = bg.map().data() + 16 * k;
+    std::vector<bool> first(layout.arms.size(), true);
+    for (size_t k = 0; k < layout.bars.size(); ++k) {
+      const BarLayout& bl = layout.bars[k];
+      const double* g = bl.geo.data();
       Bar b;
       b.E = b.T = b.ax1 = b.ax2 = V3::Zero();
       b.J.setZero();
       b.Rc.setIdentity();
       b.Rb.setIdentity();
-      b.joint = bar_joint.at(k);
-      b.arm = ba[k];
-      b.iq = bq[k];
-      b.iv = bv[k];
-      b.part = bpart[k];
+      b.joint = bl.joint;
+      b.arm = bl.arm;
+      b.iq = bl.iq;
+      b.iv = bl.iv;
+      b.part = bl.part;
       if (b.arm < 0 || b.arm >= static_cast<int>(arms_.size()) || b.part < -1 || b.part >= n_part)
         throw std::invalid_argument("TranslatingPlant: a bar's arm or part index is out of range");
       b.e = V3(g[0], g[1], g[2]);
@@ -289,6 +309,19 @@ class TranslatingPlant : public ReducedPlant {
 }  // namespace
 
 void export_translating_plant() {
+  bp::class_<PartLayout>("TranslatingPart", "A prismatic part on the platform (simulation/reduced.py TranslatingLayout).",
+                         bp::init<int, int, int, bp::object, bp::object>((bp::arg("joint"), "iq", "iv", "axis", "geo")))
+      .def_readonly("joint", &PartLayout::joint);
+  bp::class_<ArmLayout>("TranslatingArm", "A revolute arm on the world (simulation/reduced.py TranslatingLayout).",
+                        bp::init<int, int, int, bp::object>((bp::arg("joint"), "iq", "iv", "geo")))
+      .def_readonly("joint", &ArmLayout::joint);
+  bp::class_<BarLayout>("TranslatingBar", "A bar on an arm's U joint (simulation/reduced.py TranslatingLayout).",
+                        bp::init<int, int, int, int, int, bp::object>((bp::arg("joint"), "arm", "iq", "iv", "part", "geo")))
+      .def_readonly("joint", &BarLayout::joint);
+  bp::class_<TranslatingLayout>("TranslatingLayout", "TranslatingPlant's layout: the free flyer, parts, arms and bars.",
+                                bp::init<int, int, int, bp::list, bp::list, bp::list>(
+                                    (bp::arg("ff_joint"), "ff_iq", "ff_iv", "parts", "arms", "bars")))
+      .def_readonly("ff_joint", &TranslatingLayout::ff_joint);
   reduced::export_reduced_plant<TranslatingPlant>(
       "TranslatingPlant",
       "A Delta-type plant (translating platform, U-S bars on revolute arms) in reduced coordinates "

@@ -1,4 +1,4 @@
-// A platform on U-P-S legs (a hexapod, for one) as a plant in reduced coordinates: the platform is a
+// A platform on U-P-S legs (six of them, for one) as a plant in reduced coordinates: the platform is a
 // free flyer on the world; each leg is a revolute joint on the world, a second revolute joint through
 // the same point B (a U joint), a prismatic joint along the leg, and a spherical closure at a point of
 // the prismatic axis on the platform.
@@ -46,35 +46,49 @@ struct Leg {
   double ld = 0;
 };
 
+// The typed layout (simulation/reduced.py UpsLayout): one struct per leg.
+struct LegLayout {
+  int joint, iq, iv;  // of the leg's first joint (the other two follow)
+  std::vector<double> geo, anchor;  // B 3, R1p 9, a1 3, R2p 9, a2 3, R3p 9, ap 3, s 1 (row-major rotations, B and
+                                    // R1p in the world); the closure point c on the platform (platform frame, 3)
+  LegLayout(int j, int q, int v, const bp::object& g, const bp::object& c)
+      : joint(j), iq(q), iv(v), geo(doubles(g, 40, "UpsLeg.geo")), anchor(doubles(c, 3, "UpsLeg.anchor")) {}
+};
+struct UpsLayout {
+  int ff_joint, ff_iq, ff_iv;
+  std::vector<LegLayout> legs;
+  std::vector<int> free_iq, free_iv;  // the unconstrained 1-DOF joints: X[7 + k], nu[6 + k]
+  UpsLayout(int j, int q, int v, const bp::list& l, const bp::list& fq, const bp::list& fv)
+      : ff_joint(j), ff_iq(q), ff_iv(v), legs(items<LegLayout>(l, "UpsLayout.legs")), free_iq(ints(fq)), free_iv(ints(fv)) {
+    if (free_iq.size() != free_iv.size()) throw std::invalid_argument("UpsLayout: free_iq and free_iv differ in length");
+  }
+};
+
 class UpsPlant : public ReducedPlant {
  public:
-  // layout: a dict (simulation/reduced.py UpsLayout): ff_joint, ff_iq, ff_iv; leg_joint, leg_iq, leg_iv
-  // (of each leg's first joint); leg_geo (40 each: B 3, R1p 9, a1 3, R2p 9, a2 3, R3p 9, ap 3, s 1; row-major
-  // rotations, B and R1p in the world); leg_anchor (3 each: c, platform frame); free_iq, free_iv (the
-  // unconstrained 1-DOF joints: X[7 + k], nu[6 + k]).
+  using Layout = UpsLayout;
   UpsPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
-           bp::list actuated_v, double h, int substeps, int frame_id, double v_max, bp::dict layout)
+           bp::list actuated_v, double h, int substeps, int frame_id, double v_max, const Layout& layout)
       : ReducedPlant(model, q, v, tau_applied, frame_pose, actuated_v, h, substeps, frame_id, v_max,
-                     7 + bp::len(layout["free_iq"]), 6 + bp::len(layout["free_iq"]), "outside the legs' reach",
-                     bp::len(layout["free_iq"]) > 0),
-        ff_joint_(bp::extract<int>(layout["ff_joint"])), ff_iq_(bp::extract<int>(layout["ff_iq"])),
-        ff_iv_(bp::extract<int>(layout["ff_iv"])), free_iq_(ints(layout["free_iq"])), free_iv_(ints(layout["free_iv"])) {
+                     7 + static_cast<Eigen::Index>(layout.free_iq.size()),
+                     6 + static_cast<Eigen::Index>(layout.free_iq.size()), "outside the legs' reach",
+                     !layout.free_iq.empty()),
+        ff_joint_(layout.ff_joint), ff_iq_(layout.ff_iq), ff_iv_(layout.ff_iv), free_iq_(layout.free_iq),
+        free_iv_(layout.free_iv) {
     for (size_t k = 0; k < free_iq_.size(); ++k)
       if (free_iq_[k] < 0 || free_iq_[k] >= m_.nq || free_iv_.at(k) < 0 || free_iv_[k] >= m_.nv)
         throw std::invalid_argument("UpsPlant: a free joint's index is out of range");
     check_joint(ff_joint_);
     if (ff_iq_ < 0 || ff_iq_ + 7 > m_.nq || ff_iv_ < 0 || ff_iv_ + 6 > m_.nv)
       throw std::invalid_argument("UpsPlant: free-flyer index out of range");
-    const std::vector<int> lj = ints(layout["leg_joint"]), lq = ints(layout["leg_iq"]), lv = ints(layout["leg_iv"]);
-    Buffer geo(layout["leg_geo"], 40 * static_cast<Eigen::Index>(lj.size()), "leg_geo", false);
     const Map qm = q_.map();
-    for (size_t k = 0; k < lj.size(); ++k) {
-      const double* g = geo.map().data() + 40 * k;
+    for (const LegLayout& ll : layout.legs) {
+      const double* g = ll.geo.data();
       Leg L;
-      L.joint = lj[k];
+      L.joint = ll.joint;
       check_joint(L.joint + 2);
-      L.iq = lq[k];
-      L.iv = lv[k];
+      L.iq = ll.iq;
+      L.iv = ll.iv;
       L.B = V3(g[0], g[1], g[2]);
       L.R1p = rows3(g + 3);
       L.a1 = V3(g[12], g[13], g[14]);
@@ -83,11 +97,9 @@ class UpsPlant : public ReducedPlant {
       L.R3p = rows3(g + 27);
       L.ap = V3(g[36], g[37], g[38]);
       L.s = g[39];
-      L.c = V3::Zero();
+      L.c = V3(ll.anchor[0], ll.anchor[1], ll.anchor[2]);
       legs_.push_back(L);
     }
-    Buffer cs(layout["leg_anchor"], 3 * static_cast<Eigen::Index>(lj.size()), "leg_anchor", false);
-    for (size_t k = 0; k < legs_.size(); ++k) legs_[k].c = cs.map().segment<3>(3 * k);
     frame_joint_ = static_cast<int>(m_.frames[frame_id].parentJoint);
     bool blocks = d_.nvSubtree[ff_joint_] == 6 + static_cast<int>(free_iv_.size());
     for (size_t k = 0; k < free_iv_.size(); ++k) blocks = blocks && free_iv_[k] == ff_iv_ + 6 + static_cast<int>(k);
@@ -257,6 +269,13 @@ class UpsPlant : public ReducedPlant {
 }  // namespace
 
 void export_ups_plant() {
+  bp::class_<LegLayout>("UpsLeg", "One U-P-S leg of UpsPlant's layout (simulation/reduced.py UpsLayout).",
+                        bp::init<int, int, int, bp::object, bp::object>((bp::arg("joint"), "iq", "iv", "geo", "anchor")))
+      .def_readonly("joint", &LegLayout::joint);
+  bp::class_<UpsLayout>("UpsLayout", "UpsPlant's layout: the platform's free flyer, the legs, the free joints.",
+                        bp::init<int, int, int, bp::list, bp::list, bp::list>(
+                            (bp::arg("ff_joint"), "ff_iq", "ff_iv", "legs", "free_iq", "free_iv")))
+      .def_readonly("ff_joint", &UpsLayout::ff_joint);
   reduced::export_reduced_plant<UpsPlant>(
       "UpsPlant", "A platform on U-P-S legs in reduced coordinates (see ups_plant.cpp).");
 }

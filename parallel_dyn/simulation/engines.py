@@ -19,13 +19,15 @@ import pinocchio as pin
 
 from .. import closure, kinematics, native
 from ..dynamics import ForwardDynamicsSettings
-from ..errors import InputError, NativeBuildError, ReducedPlantUnavailable
+from ..errors import (ClosureError, InputError, NativeBuildError, ParallelDynError, ReducedPlantUnavailable,
+                      SingularityError)
 from ..native import laws
 from .options import Friction, SimulationOptions
 from . import plants
 from .plant import Plant
 
 HONOURED = "honoured"
+PROJECTION_ITERATIONS = 2  # the compiled closure projection's Newton iterations, as plant.project_state
 _CALLABLE_INSIDE = "a Python callable inside the control period"
 
 # SimulationOptions fields under the compiled plant step. friction: the `Friction` law itself (a
@@ -34,20 +36,22 @@ PLANT_STEP = {
     "dt_control": HONOURED, "substeps": HONOURED, "torque_limit": HONOURED, "friction": HONOURED,
     "sensors": HONOURED, "extra_sensors": HONOURED, "payload": HONOURED, "baumgarte": HONOURED,
     "proximal": HONOURED, "project": HONOURED, "engine": HONOURED, "v_max": HONOURED, "seed": HONOURED,
-    "log_every": HONOURED, "log_state": HONOURED, "plant": HONOURED,
+    "log_every": HONOURED, "log_state": HONOURED, "plant": HONOURED, "python_law": HONOURED,
     "disturbance": _CALLABLE_INSIDE, "task_wrench": _CALLABLE_INSIDE,
 }
 # ... under the whole compiled loop (what it refuses in addition falls back to the plant step)
 WHOLE_LOOP = {**PLANT_STEP, "extra_sensors": "a Python callable every control period",
-              "project": "the closure projection, Python between periods"}
+              "project": "the closure projection, Python between periods",
+              "python_law": "the controller's Python law, asked for"}
 # The parts' fields, honoured by both compiled engines (the noise is drawn from the run's stream in
 # the same order; a payload is added between compiled segments).
 SENSORS = dict.fromkeys(("counts_per_rev", "counts_per_m", "velocity", "velocity_cutoff_hz", "noise_std"), HONOURED)
 FRICTION = dict.fromkeys(("viscous", "coulomb", "v_smooth"), HONOURED)
 PAYLOAD = dict.fromkeys(("time", "mass", "inertia", "com"), HONOURED)
-# Controllers: the whole loop runs exactly the classes of laws.COMPILED_LAWS (pd, l1, extended_l1; the
-# feed-forward law only on a reference with a precomputed tau_ff); every other law runs in Python
-# (under the compiled plant step).
+# Controllers: the whole loop runs exactly the laws registered in parallel_dyn.native.laws (pd, l1,
+# extended_l1; the feed-forward law only on a reference with a precomputed tau_ff; a case package's, such
+# as its extended CTC, which may lift the extra_sensors / project refusals it reproduces in C++); every
+# other law runs in Python (under the compiled plant step).
 
 
 def refused(table: dict, o: SimulationOptions) -> list[tuple[str, str]]:
@@ -110,21 +114,31 @@ def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit, layout
     return CompiledPlantStep(mod, plant, o, q, v, h, limit, layout), None
 
 
-def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool):
+def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool, robot=None, ref=None):
     """(the controller's C++ law, None) when the whole loop can run compiled (call after
-    controller.reset()), else (None, why not)."""
+    controller.reset()), else (None, why not). robot, ref: the run's plant and reference, which a law
+    registered with them needs (native/laws.py `Run`)."""
     if not isinstance(step, CompiledPlantStep):
         return None, "the plant step runs in Python"
     if step._several is not None:
         return None, "several task frames: the compiled loop logs one frame's pose"
-    no = refused(WHOLE_LOOP, o)
+    e = laws.entry(controller)
+    honours = () if e is None else e.honours
+    no = [(f, why) for f, why in refused(WHOLE_LOOP, o) if f not in honours]
     if no:
         return None, f"the compiled loop refuses the option {describe_refused(no)}"
-    law = laws.compiled_law(controller, native.load())
-    if law is None:
+    if e is None:
         return None, f"{type(controller).__name__} ({controller.name}) has no compiled law"
+    try:
+        law = laws.compiled_law(controller, run=laws.Run(robot, ref, o))
+    except laws.Unsupported as exc:
+        return None, f"{controller.name}'s compiled law: {exc}"
+    if law is None:
+        return None, f"{controller.name}'s compiled law is unavailable: {e.unavailable_reason()}"
     if law.needs_feedforward and not has_tau_ff:
         return None, f"{controller.name}'s compiled law needs the reference's precomputed tau_ff"
+    if "project" in honours and hasattr(step.handle, "set_projection"):  # the closed chain's, in C++
+        step.handle.set_projection(PROJECTION_ITERATIONS if o.project else 0)
     return law, None
 
 
@@ -217,6 +231,9 @@ def bare_step_seconds(robot, q, v, h: float, settings: ForwardDynamicsSettings |
     return step.bare_step_seconds(repeat)
 
 
+_LAW_ERRORS = {"ClosureError": ClosureError, "SingularityError": SingularityError}
+
+
 class CompiledLoop:
     """The compiled closed loop (parallel_dyn.native ClosedLoop) bound to a run's arrays: the same
     sensors, law, plant and logs as the loop of loop.py, over segments of periods (`run(k0, k1)` ->
@@ -268,7 +285,13 @@ class CompiledLoop:
                 plant.add_payload(payload)
                 payload_done = True
             self.k_done = k0
-            bad = self.run(k0, k1)
+            try:
+                bad = self.run(k0, k1)
+            except RuntimeError as e:  # a C++ law's failure, "ClosureError: ..." (the class to raise first)
+                if type(e) is not RuntimeError:
+                    raise
+                kind, _, msg = str(e).partition(": ")
+                raise _LAW_ERRORS.get(kind, ParallelDynError)(msg or str(e)) from None
             if bad >= 0:
                 return bad
         return -1

@@ -78,7 +78,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     if step is None:
         step = PythonPlantStep(plant, o, q, v, h, limit)
     controller.reset()  # a controller object can be reused: every run starts from its initial state
-    law, why_not_loop = engines.whole_loop_law(o, controller, step, tau_ff is not None)
+    law, why_not_loop = engines.whole_loop_law(o, controller, step, tau_ff is not None, robot, ref)
     if law is not None:
         engine = "native-loop"
         loop = engines.CompiledLoop(step, law, robot, L, controller, t_ref, ref_qa, ref_va, ref_aa, tau_ff,

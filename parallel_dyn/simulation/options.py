@@ -97,6 +97,10 @@ class SimulationOptions:
     # options each compiled engine honours or refuses: engines.py. The log's metadata "engine" says
     # which ran: python, native (plant step only) or native-loop.
     engine: str = "auto"
+    # True: the controller's Python law even where a compiled one is registered (native/laws.py): the
+    # plant step may still be compiled. A protocol defined by its Python law (and its reproductions)
+    # sets it; the compiled law equals it to rounding, not bitwise.
+    python_law: bool = False
     # "auto" (the default): the exact reduced plant of the first registered family that fits
     # (simulation/plants: Delta type, U-P-S platforms, then the generic family,
     # which every robot fits), compiled; the closures hold exactly (baumgarte, proximal and project do

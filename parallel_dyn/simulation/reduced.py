@@ -7,7 +7,7 @@
   closure at a point of its -z axis on a platform part; the closures must hold the platform's
   orientation (the closed chain's velocities have no platform rotation). Parallelogram forearms are
   such bars. State: the platform position and the prismatic coordinates.
-- U-P-S platform (`UpsLayout`, ups_plant.cpp; hexapods): one free flyer on the world (the
+- U-P-S platform (`UpsLayout`, ups_plant.cpp; six-legged platforms): one free flyer on the world (the
   platform) and legs of a revolute joint on the world, a second revolute joint through the same point,
   a prismatic joint with no offset, closed by a spherical closure at a point of the prismatic axis on
   the platform, and optionally revolute or prismatic joints on the platform that no closure constrains
@@ -265,10 +265,30 @@ def _freedoms(robot, q) -> np.ndarray:
 def compiled_plant(mod, plant: Plant, o: SimulationOptions, layout, q, v, h: float, tau_applied, frame_pose):
     """The compiled reduced plant (TranslatingPlant or UpsPlant, by the layout's kind) of a
     run's plant (its Model, so a payload added to it is seen) on the arrays q, v (the state, in place),
-    tau_applied, frame_pose, with step h [s] (engines.CompiledPlantStep holds it as its handle)."""
+    tau_applied, frame_pose, with step h [s] (engines.CompiledPlantStep holds it as its handle). The layout
+    crosses the binding as the family's typed struct (`typed_layout`)."""
     robot = plant.robot
-    floats = ("_axis", "_geo", "_anchor", "_leaf", "weld", "axis")
-    d = {k: (np.ascontiguousarray(val, float) if k.endswith(floats) else val) for k, val in vars(layout).items()}
     cls = {"translating": mod.TranslatingPlant, "ups": mod.UpsPlant}[layout.kind]
     return cls(plant.model, q, v, tau_applied, frame_pose, [int(i) for i in robot.idx_va], h, o.substeps,
-               int(robot.task_frame_id), o.v_max, d)
+               int(robot.task_frame_id), o.v_max, typed_layout(mod, layout))
+
+
+def typed_layout(mod, layout):
+    """`layout` as the compiled module's struct: mod.TranslatingLayout (its TranslatingPart, TranslatingArm,
+    TranslatingBar) or mod.UpsLayout (its UpsLeg)."""
+    def chunk(xs, n, k):  # the k-th n numbers of a flat geometry list
+        return [float(x) for x in xs[n * k:n * (k + 1)]]
+
+    ints = lambda xs: [int(i) for i in xs]  # noqa: E731
+    L = layout
+    if L.kind == "translating":
+        parts = [mod.TranslatingPart(int(j), int(iq), int(iv), chunk(L.part_axis, 3, k), chunk(L.part_geo, 12, k))
+                 for k, (j, iq, iv) in enumerate(zip(L.part_joint, L.part_iq, L.part_iv))]
+        arms = [mod.TranslatingArm(int(j), int(iq), int(iv), chunk(L.arm_geo, 15, k))
+                for k, (j, iq, iv) in enumerate(zip(L.arm_joint, L.arm_iq, L.arm_iv))]
+        bars = [mod.TranslatingBar(int(j), int(a), int(iq), int(iv), int(p), chunk(L.bar_geo, 16, k))
+                for k, (j, a, iq, iv, p) in enumerate(zip(L.bar_joint, L.bar_arm, L.bar_iq, L.bar_iv, L.bar_part))]
+        return mod.TranslatingLayout(int(L.ff_joint), int(L.ff_iq), int(L.ff_iv), parts, arms, bars)
+    legs = [mod.UpsLeg(int(j), int(iq), int(iv), chunk(L.leg_geo, 40, k), chunk(L.leg_anchor, 3, k))
+            for k, (j, iq, iv) in enumerate(zip(L.leg_joint, L.leg_iq, L.leg_iv))]
+    return mod.UpsLayout(int(L.ff_joint), int(L.ff_iq), int(L.ff_iv), legs, ints(L.free_iq), ints(L.free_iv))

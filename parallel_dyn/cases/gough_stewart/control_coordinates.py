@@ -163,9 +163,21 @@ def sensed(plant_q, plant_v, cc: ControlCoordinates) -> dict:
     """The extra measurements of configuration `cc` from a full Pinocchio state of the plant:
     {"qs": sensed passive positions (n_s,) [rad], "vs": their velocities (n_s,) [rad/s]}, in the order of
     cc.sensed_book_idx. This is what `Measurement.extra` must hold for the extended CTC
-    (`SimulationOptions(extra_sensors=lambda q, v: sensed(q, v, cc))`)."""
+    (`SimulationOptions(extra_sensors=SensedJoints(cc))`)."""
     return {"qs": np.asarray(plant_q, float)[cc.sensed_idx_q].copy(),
             "vs": np.asarray(plant_v, float)[cc.sensed_idx_v].copy()}
+
+
+@dataclass(frozen=True)
+class SensedJoints:
+    """`SimulationOptions.extra_sensors` of configuration `cc`: `sensed(q, v, cc)` of the plant's state. The
+    compiled extended-CTC law (ectc_native.py) reads the same joints of the plant's state in C++, so it
+    runs in place of a run whose extra sensors are these (and of no other callable)."""
+
+    cc: ControlCoordinates
+
+    def __call__(self, plant_q, plant_v) -> dict:
+        return sensed(plant_q, plant_v, self.cc)
 
 
 def book_state(plant_q, plant_v=None, robot=None):

@@ -10,7 +10,8 @@ Protocol versions (`PROTOCOLS`; run keys carry the version, `PROTOCOL` is the cu
   and the inertias I_p, I_i1, I_i2 (one factor each, isotropic as in Table 1, up to 10 %). Nothing
   else moves: the U-joint axes still intersect at a_i, the S joint stays on the rod axis (the leg-length
   reading is the base-to-S distance), the payload and friction are as below. Every control period runs
-  compiled (`ectc_compiled`: law, DKP, maps, eq-65 model, plant substeps). The plant (`PLANT_MODEL`)
+  compiled (`simulation.simulate` with the law `ectc_native` registers: law, DKP, maps, eq-65 model,
+  plant substeps). The plant (`PLANT_MODEL`)
   is the same dynamics in reduced coordinates ("reduced": the platform pose and its rate are the
   state, the legs follow by the closed-form IK of the plant's own a_i, d_i, the closure forces drop out
   of W^T (M a + b - tau) = 0; its tree accelerations equal constraintDynamics' to 1e-9), so the
@@ -64,14 +65,15 @@ Protocol (spec 02 §10):
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import time
 
 import numpy as np
 import pinocchio as pin
 
-from . import control_coordinates as ccm
-from ... import controllers as ctl, kinematics, metrics, native, simulation as S, trajectories
+from . import control_coordinates as ccm, ectc_native
+from ... import controllers as ctl, kinematics, metrics, simulation as S, trajectories
 from ...dynamics import PROXIMAL
 from ...errors import InputError, NativeBuildError, ParallelDynError
 from ...perturbation import perturbed, perturbed_parameters
@@ -199,10 +201,10 @@ def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, subst
     options = S.SimulationOptions(
         dt_control=DT_CONTROL, substeps=int(substeps), friction=friction,
         payload=_payload(),
-        extra_sensors=(lambda q, v: ccm.sensed(q, v, cc)) if cc.n_s else None,
+        extra_sensors=ccm.SensedJoints(cc) if cc.n_s else None,
         baumgarte=BAUMGARTE, proximal=PROXIMAL_P1 if protocol == "p1" else PROXIMAL, project=True, log_state=False,
-        plant="closed-chain")  # the Python loop's formulation; the compiled one's is run_one's plant_model
-    return plant, controller, ref, options
+        plant="closed-chain", python_law=True)  # p1's: the Python law (on the compiled plant step); run_one's
+    return plant, controller, ref, options          # compiled p2 sets plant_model's plant and the compiled law
 
 
 def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.5,
@@ -231,8 +233,7 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
     if plant_model not in ("closed-chain", "reduced") or compiled_only:
         raise InputError(f"plant_model must be 'closed-chain' or 'reduced' (compiled p2 only), got "
                          f"{plant_model!r} with engine {engine!r}")
-    from . import ectc_compiled
-    compiled = protocol == "p2" and engine != "python" and (engine == "native" or native.available())
+    compiled = protocol == "p2" and engine != "python" and (engine == "native" or ectc_native.LAW.module() is not None)
     base = {"config": cc.name, "level": level, "run": int(run), "seed": int(seed),
             "plant_seed": plant_seed(seed, level, run), "duration": float(duration), "center_x": float(center_x),
             "protocol": protocol, "engine": "compiled" if compiled else "python", "plant_model": plant_model}
@@ -240,12 +241,14 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
     try:
         plant, controller, ref, options = build(cc.name, level, run, seed, duration, center_x, substeps,
                                                 controller_params, payload_in_model, protocol)
-        if compiled:
-            log = ectc_compiled.simulate(plant, controller, ref, options, reduced=plant_model == "reduced")
+        if compiled:  # the whole loop in C++: the registered law (ectc_native) on the plant_model's plant
+            options = dataclasses.replace(options, engine="native", python_law=False,
+                                          plant="reduced" if plant_model == "reduced" else "closed-chain")
         elif plant_model == "reduced":
-            raise NativeBuildError(f"the reduced plant runs compiled only: {native.unavailable_reason()}")
-        else:
-            log = S.simulate(plant, controller, ref, options)
+            raise NativeBuildError(f"the reduced plant runs compiled only: {ectc_native.EXTENSION.unavailable_reason()}")
+        log = S.simulate(plant, controller, ref, options)
+        if compiled and log.metadata["engine"] != "native-loop":
+            raise NativeBuildError(f"p2's compiled loop did not run: {log.metadata['engine_reason']}")
         e = kinematics.task_error(plant, log["x"], log["x_ref"])
         if not np.isfinite(e).all():
             raise ParallelDynError("non-finite task error")

@@ -1,6 +1,7 @@
-// Extended computed-torque control of a 6-UPS hexapod in control coordinates, in C++: the per-period
-// work of the Python definitions (the robot's case package: control_coordinates.py, and
-// parallel_dyn/controllers/extended_ctc.py), the same equations in the same order:
+// The Gough-Stewart book model in C++, this case package's extension module `_gough_stewart` (built by
+// parallel_dyn.native from ectc_native.py's registration): extended computed-torque control of the 6-UPS
+// platform in control coordinates, the per-period work of the Python definitions (control_coordinates.py
+// and parallel_dyn/controllers/extended_ctc.py), the same equations in the same order:
 //
 // - leg kinematics: IK (l, theta, phi of each leg from the platform pose x = [p; alpha, beta, gamma],
 //   R = Rz(gamma) Ry(beta) Rx(alpha)), J_q (qd = J_q xd) and its time derivative;
@@ -15,7 +16,7 @@
 // equations for the pseudo-inverse of a full-column-rank J_qc), so results equal numpy's to rounding.
 // Failures throw std::runtime_error whose message starts with the Python error class to raise
 // ("ClosureError: ...", "SingularityError: ...").
-#include "buffers.hpp"  // first: it includes Python.h
+#include "buffers.hpp"  // first: it includes Python.h (the core headers: parallel_dyn/native, -iquote)
 #include "law.hpp"
 
 #include <cmath>
@@ -28,10 +29,8 @@
 
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
-#include <pinocchio/math.hpp>  // rpy::matrixToRpy
 
 #include "joint_inertia.hpp"
-#include "stepper.hpp"
 
 namespace parallel_dyn {
 namespace {
@@ -133,42 +132,6 @@ class Hexapod {
 
   Eigen::Index nc() const { return nc_; }
   const std::vector<int>& idx() const { return idx_; }
-  const Model& model() const { return m_; }
-
-  // The tree state of the platform motion (x, xd) with every leg joint from IK (legs(x, xd, s) done):
-  // q (nq), W (nv x 6) with v = W xd, and a0 = W_dot xd (nv), so that a = W xdd + a0.
-  void tree_motion(const double* x, const double* xd, const Legs& s, Vector& q, Matrix& W, Vector& a0) const {
-    q.setZero(m_.nq);
-    for (int k = 0; k < 18; ++k) q[iq_[k]] = s.q[k];
-    q.segment<3>(iq_f_) = Vec3(x[0], x[1], x[2]);
-    q.segment<4>(iq_f_ + 3) = Eigen::Quaterniond(s.R).coeffs();
-    W.setZero(m_.nv, 6);
-    a0.setZero(m_.nv);
-    const Eigen::Map<const Vec6> xdv(xd);
-    for (int k = 0; k < 18; ++k) {
-      W.row(iv_[k]) = s.Jq.row(k);
-      a0[iv_[k]] = s.Jqd.row(k).dot(xdv);
-    }
-    W.block<3, 3>(iv_f_, 0) = s.R.transpose();
-    W.block<3, 3>(iv_f_ + 3, 3) = s.R.transpose() * s.E;
-    const Vec3 vlin = s.R.transpose() * xdv.head<3>();
-    const Vec3 wb = s.R.transpose() * (s.E * xdv.tail<3>());
-    a0.segment<3>(iv_f_) = -wb.cross(vlin);
-    a0.segment<3>(iv_f_ + 3) = s.R.transpose() * (Edot_of(x + 3, xd + 3) * xdv.tail<3>());
-  }
-
-  // The platform pose x and rate xd of a tree state (q, v): position, R -> roll-pitch-yaw, and
-  // xd = [R v_lin; E^-1 R v_ang] (v of the free flyer: local twist).
-  void platform_motion(const double* q, const double* v, double* x, double* xd) const {
-    const Eigen::Quaterniond quat(q[iq_f_ + 6], q[iq_f_ + 3], q[iq_f_ + 4], q[iq_f_ + 5]);
-    const Mat3 R = quat.normalized().toRotationMatrix();
-    const Vec3 rpy = pinocchio::rpy::matrixToRpy(R);
-    for (int i = 0; i < 3; ++i) x[i] = q[iq_f_ + i], x[3 + i] = rpy[i];
-    const Vec3 pd = R * Vec3(v[iv_f_], v[iv_f_ + 1], v[iv_f_ + 2]);
-    const Vec3 w = R * Vec3(v[iv_f_ + 3], v[iv_f_ + 4], v[iv_f_ + 5]);
-    const Vec3 psid = E_of(x + 3).partialPivLu().solve(w);
-    for (int i = 0; i < 3; ++i) xd[i] = pd[i], xd[3 + i] = psid[i];
-  }
 
   // IK, J_q (and with xd, J_q_dot) at pose x.
   void legs(const double* x, const double* xd, Legs& s) const {
@@ -521,96 +484,11 @@ class HexapodCTCLaw : public Law {
 };
 
 
-// The hexapod as a plant in reduced coordinates: the platform pose x (6) is the state; the legs
-// follow from IK exactly (no closure drift, no projection). With the tree velocity v = W(x) xd and
-// a = W xdd + W_dot xd, the closure forces drop out of W^T (M a + b - tau) = 0, so
-//     (W^T M W) xdd = W^T (S^T sat(tau_a) - tau_friction(v) - b(q, v) - M W_dot xd),
-// M = crba, b = nonLinearEffects of the plant's own Model (held by the caller: a payload edited into
-// it is seen), integrated by semi-implicit Euler on (x, xd). Exact for a hexapod that the book's
-// U-P-S kinematics represents (the Hexapod's geometry a, d); tests compare its tree accelerations with
-// constraintDynamics.
-class HexapodPlant : public EffortStepper {
- public:
-  HexapodPlant(bp::object hexapod, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
-               bp::list actuated_v, double h, int substeps, double v_max)
-      : EffortStepper(q, v, tau_applied, frame_pose, bp::extract<Hexapod&>(hexapod)().model().nq,
-                      bp::extract<Hexapod&>(hexapod)().model().nv, actuated_v),
-        hex_obj_(hexapod), h_(bp::extract<Hexapod&>(hexapod)()), m_(h_.model()), d_(m_), hstep_(h), substeps_(substeps), v_max_(v_max) {
-    if (h_.nc() != 18) throw std::invalid_argument("HexapodPlant: the Hexapod must have all 18 joints as q_c");
-    if (substeps < 1 || !(h > 0)) throw std::invalid_argument("HexapodPlant: substeps >= 1 and h > 0");
-    h_.platform_motion(q_.map().data(), v_.map().data(), x_.data(), xd_.data());
-  }
-
-  // xdd at (x, xd) under the held efforts (friction included); q, v, W, a0 as computed.
-  void platform_acceleration(const Vec6& x, const Vec6& xd, Vec6& xdd) {
-    h_.legs(x.data(), xd.data(), legs_);
-    h_.tree_motion(x.data(), xd.data(), legs_, qt_, W_, a0_);
-    vt_ = W_ * xd;
-    efforts_.at(vt_, tau_);
-    joint_inertia_upper(m_, d_, qt_);
-    d_.M.triangularView<Eigen::StrictlyLower>() = d_.M.transpose();
-    const Vector& b = pinocchio::nonLinearEffects(m_, d_, qt_, vt_);
-    MW_ = d_.M * W_;
-    const Eigen::Matrix<double, 6, 6> A = W_.transpose() * MW_;
-    tau_ -= b;
-    tau_ -= d_.M * a0_;
-    xdd = A.ldlt().solve(W_.transpose() * tau_);
-  }
-
-  bool advance(const double* tau_a, bool record) override {
-    efforts_.hold(tau_a, tau_applied_.map());
-    Vec6 xdd;
-    for (int s = 0; s < substeps_; ++s) {
-      platform_acceleration(x_, xd_, xdd);
-      if (record && s == 0) {
-        Map pose = frame_pose_.map();
-        pose.head<3>() = x_.head<3>();
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) pose[3 + 3 * r + c] = legs_.R(r, c);
-      }
-      xd_ += hstep_ * xdd;
-      x_ += hstep_ * xd_;
-    }
-    h_.legs(x_.data(), xd_.data(), legs_);
-    h_.tree_motion(x_.data(), xd_.data(), legs_, qt_, W_, a0_);
-    Map q = q_.map(), v = v_.map();
-    q = qt_;
-    v = W_ * xd_;
-    return within_speed(v, v_max_);
-  }
-
-  // The tree acceleration a (nv) = W xdd + W_dot xd at the platform motion of the tree state (q, v)
-  // under actuator efforts tau_a (saturated, friction included; they stay held), for the tests.
-  void tree_acceleration(bp::object q_in, bp::object v_in, bp::object tau_in, bp::object a_out) {
-    Input q(q_in, m_.nq, "q"), v(v_in, m_.nv, "v"), tau(tau_in, efforts_.n_act(), "tau_a");
-    Buffer a(a_out, m_.nv, "a", true);
-    Vec6 x, xd, xdd;
-    h_.platform_motion((*q).data(), (*v).data(), x.data(), xd.data());
-    efforts_.hold((*tau).data(), tau_applied_.map());
-    platform_acceleration(x, xd, xdd);
-    a.map() = W_ * xdd + a0_;
-  }
-
-
- private:
-  bp::object hex_obj_;
-  Hexapod& h_;
-  const Model& m_;
-  Data d_;
-  double hstep_;
-  int substeps_;
-  double v_max_;
-  Vector tau_, qt_, vt_, a0_;
-  Matrix W_, MW_;
-  Legs legs_;
-  Vec6 x_ = Vec6::Zero(), xd_ = Vec6::Zero();
-};
-
 }  // namespace
 
-void export_hexapod_ctc() {
+void export_book_model() {
   bp::class_<Hexapod, boost::noncopyable>(
-      "Hexapod", "6-UPS leg kinematics, redundant DKP and the control-coordinate model (see hexapod_ctc.cpp).",
+      "Hexapod", "6-UPS leg kinematics, redundant DKP and the control-coordinate model (see book_model.cpp).",
       bp::init<bp::object, bp::object, bp::object, bp::list, bp::list, int, int, bp::list, std::string>(
           (bp::arg("model"), "a", "d", "iq", "iv", "iq_f", "iv_f", "idx", "name")))
       .def("legs", &py_legs, (bp::arg("x"), "xd", "q_out", "Jq_out", "Jqd_out"))
@@ -619,14 +497,13 @@ void export_hexapod_ctc() {
       .def("evaluate", &py_evaluate, (bp::arg("qc"), "qdc", "x0", "out"),
            "D, c, g, x, xd, residual into the arrays of `out`; returns the DKP iterations.");
   bp::class_<HexapodCTCLaw, bp::bases<Law>, boost::noncopyable>(
-      "HexapodCTCLaw", "The extended CTC law of a 6-UPS hexapod for the compiled loop (see hexapod_ctc.cpp).",
+      "HexapodCTCLaw", "The extended CTC law of a 6-UPS hexapod for the compiled loop (see book_model.cpp).",
       bp::init<bp::object, bp::dict, bp::list, bp::list, double>(
           (bp::arg("hexapod"), "arrays", "sensed_q", "sensed_v", "dt")));
-  bp::class_<HexapodPlant, bp::bases<EffortStepper>, boost::noncopyable>(
-      "HexapodPlant", "A 6-UPS hexapod plant in reduced (platform) coordinates (see hexapod_ctc.cpp).",
-      bp::init<bp::object, bp::object, bp::object, bp::object, bp::object, bp::list, double, int, double>(
-          (bp::arg("hexapod"), "q", "v", "tau_applied", "frame_pose", "actuated_v", "h", "substeps", "v_max")))
-      .def("tree_acceleration", &HexapodPlant::tree_acceleration, (bp::arg("q"), "v", "tau_a", "a_out"));
 }
 
 }  // namespace parallel_dyn
+
+// The Law base is the core module's class (loaded first; boost.python's registry is shared), so the
+// compiled loop takes this module's laws.
+BOOST_PYTHON_MODULE(_gough_stewart) { parallel_dyn::export_book_model(); }
