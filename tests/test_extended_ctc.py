@@ -164,28 +164,52 @@ def test_bad_arguments_raise_and_divergence_is_reported():
     assert r["status"] == "failed" and "SimulationDiverged" in r["reason"]
 
 
-@pytest.mark.parametrize("key", ["p1-c1-l0-r0-s0-d3.5", "p1-c3-l50-r7-s0-d3.5",
-                                 "p2-c2-l75-r120-s0-d3.5", "p2-c4-l100-r349-s0-d3.5"])
-def test_committed_study_runs_are_reproduced(key):
-    """Rows of the committed full-size studies (results/extended-ctc/runs.csv for p1, the compiled p2's
-    in results/extended-ctc-p2, run 120 of its first session and 349 of its resumed one), run again
-    by today's code. On the machine that computed them the IAEs are equal to the last bit. Another CPU
-    makes OpenBLAS choose other kernels, whose rounding differs in the last digits: on an AMD EPYC
-    (AVX2) 3.5e-14 and 2.9e-13 relative for the p1 rows, and forcing OPENBLAS_CORETYPE=Haswell,
-    Sandybridge or Prescott gives yet other last digits. 1e-12 relative allows that rounding and
-    nothing more."""
+def _committed_row(folder, file, key):
     import csv
 
     from parallel_dyn import native, registry
-    protocol = key.split("-")[0]
-    path = registry.results_dir() / {"p1": "extended-ctc", "p2": "extended-ctc-p2"}[protocol] / "runs.csv"
+    path = registry.results_dir() / folder / file
     if not path.exists():
         pytest.skip(f"{path} is not in this checkout")
-    if protocol == "p2" and not native.available():
-        pytest.skip(f"p2's plant runs compiled only: {native.unavailable_reason()}")
+    if key.startswith("p2") and not native.available():
+        pytest.skip(f"p2 runs compiled only: {native.unavailable_reason()}")
     row = next(r for r in csv.DictReader(path.open()) if r["key"] == key)
-    out = study.run_one(row["config"], float(row["level"]) / 100, int(row["run"]), int(row["seed"]),
-                        float(row["duration"]), protocol=protocol)
+    return row, (row["config"], float(row["level"]) / 100, int(row["run"]), int(row["seed"]), float(row["duration"]))
+
+
+IAES = ("iae_pos", "iae_pos_norm", "iae_ori", "iae_ori_norm")
+
+
+@pytest.mark.parametrize("folder, file, key, plant_model", [
+    ("extended-ctc", "runs.csv", "p1-c1-l0-r0-s0-d3.5", None), ("extended-ctc", "runs.csv", "p1-c3-l50-r7-s0-d3.5", None),
+    ("extended-ctc-p2", "closed_chain_plant_runs.csv", "p2-c2-l25-r0-s0-d3.5", "closed-chain"),
+    ("extended-ctc-p2", "closed_chain_plant_runs.csv", "p2-c1-l0-r15-s0-d3.5", "closed-chain")])
+def test_committed_study_runs_are_reproduced(folder, file, key, plant_model):
+    """Rows of the committed studies run again by today's code: p1's (results/extended-ctc/runs.csv, the
+    Python law) and p2's on the closed-chain plant (results/extended-ctc-p2/closed_chain_plant_runs.csv, the
+    compiled law through simulation.simulate). On the machine that computed them the IAEs are equal to
+    the last bit. Another CPU makes OpenBLAS choose other kernels, whose rounding differs in the last
+    digits: on an AMD EPYC (AVX2) 3.5e-14 and 2.9e-13 relative for the p1 rows, and forcing
+    OPENBLAS_CORETYPE=Haswell, Sandybridge or Prescott gives yet other last digits. 1e-12 relative allows
+    that rounding and nothing more."""
+    row, args = _committed_row(folder, file, key)
+    out = study.run_one(*args, protocol=key.split("-")[0], plant_model=plant_model)
     assert out["status"] == "ok"
-    for k in ("iae_pos", "iae_pos_norm", "iae_ori", "iae_ori_norm"):
+    for k in IAES:
         assert out[k] == pytest.approx(float(row[k]), rel=1e-12, abs=0), k
+
+
+@pytest.mark.parametrize("key", ["p2-c2-l75-r120-s0-d3.5", "p2-c4-l100-r349-s0-d3.5"])
+def test_committed_p2_runs_move_less_than_the_integration_scheme_spread(key):
+    """results/extended-ctc-p2/runs.csv was computed on p2's former reduced plant (the book's coordinates:
+    semi-implicit Euler on the roll-pitch-yaw pose), today's is the registered U-P-S plant (on the
+    quaternion pose and the world twist): both exact, so the runs may differ by the integration schemes
+    only. The change must be well inside that scheme's own first-order spread, what halving h changes
+    (measured on 5 committed rows: the position IAEs moved +0.2 to +1.0 %, a fifth to a third of
+    halving h's -2.5 to -4.3 %; the orientation IAEs 0.03 % at most, a tenth of 0.3-0.5 %)."""
+    row, args = _committed_row("extended-ctc-p2", "runs.csv", key)
+    a = study.run_one(*args, return_log=True)
+    b = study.run_one(*args, substeps=2 * study.SUBSTEPS)
+    assert a["status"] == b["status"] == "ok" and a["log"].metadata["plant_family"] == "ups"
+    for k in IAES:
+        assert abs(a[k] / float(row[k]) - 1) < 0.5 * abs(b[k] / a[k] - 1), k

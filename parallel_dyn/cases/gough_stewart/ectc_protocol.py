@@ -12,20 +12,24 @@ Protocol versions (`PROTOCOLS`; run keys carry the version, `PROTOCOL` is the cu
   reading is the base-to-S distance), the payload and friction are as below. Every control period runs
   compiled (`simulation.simulate` with the law `ectc_native` registers: law, DKP, maps, eq-65 model,
   plant substeps). The plant (`PLANT_MODEL`)
-  is the same dynamics in reduced coordinates ("reduced": the platform pose and its rate are the
-  state, the legs follow by the closed-form IK of the plant's own a_i, d_i, the closure forces drop out
-  of W^T (M a + b - tau) = 0; its tree accelerations equal constraintDynamics' to 1e-9), so the
-  closures hold exactly without Baumgarte terms or projection; semi-implicit Euler on (x, xd) at the
-  same h. It needs the compiled module. `plant_model="closed-chain"` runs p2 on p1's plant formulation
-  (constraintDynamics with `BAUMGARTE`, the simulator's default proximal settings `dynamics.PROXIMAL`
-  (the IAE equal to p1's `PROXIMAL_P1` to 1e-13, one iteration fewer) and the projection, compiled
-  too): its compiled and Python loops agree to 1e-12 relative on the IAE, and it differs from the
-  reduced plant by the two integration schemes, -0.7 to +0.8 % on the position IAE, 0.1-0.2 % on the
-  orientation IAE (3.5 s runs), less than halving h moves either.
+  is the same dynamics in reduced coordinates ("reduced": the registered U-P-S plant family that
+  `plant="reduced"` picks, the platform pose and twist the state, the legs in closed form from the
+  plant's own a_i, d_i, the closure forces dropping out of W^T (M a + b - tau) = 0; its tree accelerations
+  equal constraintDynamics' to 1e-9), so the closures hold exactly without Baumgarte terms or
+  projection; semi-implicit Euler at the same h. It needs the compiled module. The committed p2 rows
+  were computed on the case's former book-coordinate plant (semi-implicit Euler on the roll-pitch-yaw
+  pose); today's moves them by the schemes' difference, +0.1 to +1.0 % on the position IAE and 0.03 %
+  on the orientation IAE, a fifth to a third of what halving h changes. `plant_model="closed-chain"`
+  runs p2 on p1's plant formulation (constraintDynamics with `BAUMGARTE`, the simulator's default
+  proximal settings `dynamics.PROXIMAL` (the IAE equal to p1's `PROXIMAL_P1` to 1e-13, one iteration
+  fewer) and the projection, compiled too): its compiled and Python loops agree to 1e-12 relative on the
+  IAE, and it differed from the book-coordinate reduced plant by the two integration schemes, -0.7 to
+  +0.8 % on the position IAE, 0.1-0.2 % on the orientation IAE (3.5 s runs), less than halving h moves
+  either.
 - p1: `perturbation.perturbed`: every body's mass and inertia, every joint placement (also the zero
   θ-φ-l offsets and the platform's free-flyer placement) and both anchors of every closure, each
-  coordinate up to 0.1 mm; the CoM distances unperturbed. Python law and projection (results/extended-ctc,
-  reproduced by `run_one(..., protocol="p1")`).
+  coordinate up to 0.1 mm; the CoM distances unperturbed. Python law (`SimulationOptions.python_law`)
+  and projection (results/extended-ctc, reproduced by `run_one(..., protocol="p1")`).
 
 Protocol (spec 02 §10):
 - Plant: the perturbed robot (above; plant seed `plant_seed(seed, level, run)`), plus the payload
