@@ -252,3 +252,34 @@ def test_layout_reads_the_model():
     assert np.allclose(np.reshape(L.bar_geo, (8, 16))[:, 15], 0.53)
     assert sorted(L.bar_part) == [-1] * 4 + [0] * 4
     np.testing.assert_allclose(L.part_axis, [0, 0, 1], atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["delta", "gough_stewart"])
+def test_the_layout_crosses_as_a_typed_struct_and_a_wrong_one_is_refused(name):
+    """The plant takes its family's bound struct (reduced.typed_layout), not a dict; a struct with a
+    wrong-sized geometry, or an item of another type, is refused naming the field."""
+    mod = native.load()
+    r = load(name)
+    q0 = closure.solve_closure(r, r.create_data(), r.q_home)
+    L = reduced.layout(r, q0)
+    typed = reduced.typed_layout(mod, L)
+    assert type(typed).__name__ == {"translating": "TranslatingLayout", "ups": "UpsLayout"}[L.kind]
+    assert typed.ff_joint == L.ff_joint
+    pl = S.plant.Plant(r, EXACT)
+    args = (pl.model, q0.copy(), np.zeros(r.nv), np.zeros(r.n_act), np.zeros(12), [int(i) for i in r.idx_va], DT, 1,
+            int(r.task_frame_id), 1e3)
+    cls = {"translating": mod.TranslatingPlant, "ups": mod.UpsPlant}[L.kind]
+    with pytest.raises(TypeError):  # (Boost.Python.ArgumentError: no dict overload)
+        cls(*args, {k: v for k, v in vars(L).items()})
+    if L.kind == "ups":
+        with pytest.raises(ValueError, match="UpsLeg.geo: expected 40 numbers, got 39"):
+            mod.UpsLeg(1, 0, 0, [0.0] * 39, [0.0] * 3)
+        with pytest.raises(ValueError, match="UpsLayout.legs: item 0 has the wrong type"):
+            mod.UpsLayout(L.ff_joint, L.ff_iq, L.ff_iv, [1], [], [])
+    else:
+        with pytest.raises(ValueError, match="TranslatingBar.geo: expected 16 numbers, got 15"):
+            mod.TranslatingBar(1, 0, 0, 0, -1, [0.0] * 15)
+        with pytest.raises(ValueError, match="TranslatingLayout.arms: item 0 has the wrong type"):
+            mod.TranslatingLayout(L.ff_joint, L.ff_iq, L.ff_iv, [], ["arm"], [])
+    h = cls(*args, typed)
+    assert h.step(np.zeros(r.n_act), False)
