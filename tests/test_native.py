@@ -392,3 +392,25 @@ def test_a_case_registers_its_compiled_law_whatever_is_imported_first():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert r.stdout.split("\n")[-2] == "True False ['_gough_stewart'] ('extra_sensors', 'project')"
+
+
+def test_a_compiled_laws_failure_raises_the_error_class_its_message_names():
+    """C++ laws throw std::runtime_error("ClosureError: ...") (Python sees RuntimeError): the loop raises
+    that class with the rest of the message; any other RuntimeError passes unchanged."""
+    from parallel_dyn.errors import ClosureError, SingularityError
+    from parallel_dyn.simulation import engines
+    loop = engines.CompiledLoop.__new__(engines.CompiledLoop)  # only run_all's segmenting is used here
+
+    def failing(message):
+        def run(k0, k1):
+            raise RuntimeError(message)
+        return run
+    for message, cls in (("ClosureError: DKP did not converge", ClosureError),
+                         ("SingularityError: leg 3 vertical", SingularityError)):
+        loop.run = failing(message)
+        with pytest.raises(cls, match=f"^{message.split(': ', 1)[1]}$"):
+            loop.run_all(np.arange(5) * DT, None, None, None)
+    loop.run = failing("GenericPlant: Newton failed")
+    with pytest.raises(RuntimeError, match="^GenericPlant: Newton failed$") as info:
+        loop.run_all(np.arange(5) * DT, None, None, None)
+    assert type(info.value) is RuntimeError

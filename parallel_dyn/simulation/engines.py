@@ -19,8 +19,7 @@ import pinocchio as pin
 
 from .. import closure, kinematics, native
 from ..dynamics import ForwardDynamicsSettings
-from ..errors import (ClosureError, InputError, NativeBuildError, ParallelDynError, ReducedPlantUnavailable,
-                      SingularityError)
+from ..errors import ClosureError, InputError, NativeBuildError, ReducedPlantUnavailable, SingularityError
 from ..native import laws
 from .options import Friction, SimulationOptions
 from . import plants
@@ -288,10 +287,10 @@ class CompiledLoop:
             try:
                 bad = self.run(k0, k1)
             except RuntimeError as e:  # a C++ law's failure, "ClosureError: ..." (the class to raise first)
-                if type(e) is not RuntimeError:
-                    raise
                 kind, _, msg = str(e).partition(": ")
-                raise _LAW_ERRORS.get(kind, ParallelDynError)(msg or str(e)) from None
+                if type(e) is not RuntimeError or kind not in _LAW_ERRORS:
+                    raise
+                raise _LAW_ERRORS[kind](msg) from None
             if bad >= 0:
                 return bad
         return -1
