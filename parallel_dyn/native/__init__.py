@@ -16,7 +16,10 @@ its Python definition (which stays the reference and the fallback; tests/test_na
   (simulation/plants registers the families, reduced.py reads which a model fits; their definition is
   constraintDynamics, tests/test_generic_plant.py and test_reduced_plant.py compare them);
 - `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
-  (laws.py binds a controller class to its law);
+  (laws.py is the registry of compiled laws: controller class, model class, module, constructor);
+- typed layouts (`Closure`, `TranslatingLayout`, `UpsLayout` and their parts): what each plant family
+  reads of a model, as bound structs.
+
 `simulation.simulate` uses them with `SimulationOptions.engine` "auto" (the default) or "native"
 (parallel_dyn/simulation/engines.py).
 
@@ -31,8 +34,10 @@ Its sources define `BOOST_PYTHON_MODULE(_mine)`, include the core headers by nam
 and derive from the core's bound classes (`Law`, `EffortStepper`): the core module is loaded first and
 boost.python's class registry is shared, so the compiled loop takes the extension's objects. Nothing
 depends on the order in which Python modules are imported: an extension is built and loaded when the
-code that registered it asks for it (`EXT.load()`, e.g. from its law's constructor), and `parallel-dyn
-build-native` builds the core and every extension that the registered robots' case packages register.
+code that registered it asks for it (`EXT.load()`, e.g. when the engine builds its law), the case
+package registers it when imported (its `__init__`, so a controller on its model finds its law), and
+`parallel-dyn build-native` builds the core and every extension the registered robots' case packages
+register (docs/architecture.md, "C++ of a package's own").
 Each extension's cache key hashes its sources, its headers and the core headers, so an edited source
 never loads a stale module.
 
