@@ -3,7 +3,10 @@ different) robot description, in the `NominalModel` protocol of `controllers.bas
 """
 from __future__ import annotations
 
+import copy
+
 import numpy as np
+import pinocchio as pin
 
 from . import dynamics, kinematics
 from .robot import Robot
@@ -16,6 +19,17 @@ class ClosedChainModel:
     def __init__(self, robot: Robot):
         self.robot = robot
         self.rd = robot.create_data()
+        self._g0 = None  # the robot's own gravity, once a base acceleration has been set
+
+    def set_base_acceleration(self, a):
+        """From now on, gravity g0 - a: the model seen from a ground translating with acceleration a (3,)
+        [m/s^2], world frame (zeros: the fixed base). Edits a private copy of the robot's model."""
+        if self._g0 is None:  # the caller's robot keeps its gravity
+            r = copy.copy(self.robot)
+            r.model = pin.Model(self.robot.model)
+            rd, self.robot, self.rd, self._g0 = self.rd, r, r.create_data(), r.model.gravity.linear.copy()
+            self.rd.q_warm = rd.q_warm
+        self.robot.model.gravity.linear = self._g0 - np.asarray(a, float)
 
     def dynamics(self, qa, va):
         r, rd = self.robot, self.rd

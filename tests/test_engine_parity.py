@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from parallel_dyn import closure, controllers as ctl, load, native, simulation as S
+from parallel_dyn import closure, controllers as ctl, load, load_urdf, native, simulation as S
 from parallel_dyn.controllers.pd import PD
 from parallel_dyn.errors import InputError, SimulationDiverged
 from parallel_dyn.native import laws
@@ -54,7 +54,25 @@ def pay(**kw):
     return dataclasses.replace(S.Payload(time=0.003, mass=0.5, inertia=1e-3 * np.eye(3)), **kw)
 
 
-# field -> (robot name, options of the context, the field's non-default value(s) on top of them)
+_PHASED = []
+
+
+def phased_fourbar():
+    """The four-bar with two phases: its loop closed (the default) and open."""
+    if not _PHASED:
+        import tempfile
+        from pathlib import Path
+        from parallel_dyn.registry import urdf_dir
+        text = (urdf_dir() / "fourbar.urdf").read_text().replace(
+            "</robot>", '<phase name="closed" closures="loop" default="true"/><phase name="open" closures=""/></robot>')
+        path = Path(tempfile.mkdtemp()) / "fourbar_phases.urdf"
+        path.write_text(text)
+        _PHASED.append(load_urdf(path))
+    return _PHASED[0]
+
+
+# field -> (robot name or a function returning the robot, options of the context, the field's
+# non-default value(s) on top of them)
 VARIANTS = {
     "dt_control": ("fourbar", {}, {"dt_control": 2e-4}),
     "substeps": ("fourbar", {}, {"substeps": 3}),
@@ -90,6 +108,8 @@ VARIANTS = {
     "Payload.mass": ("fourbar", {"payload": pay()}, {"payload": pay(mass=2.0)}),
     "Payload.inertia": ("fourbar", {"payload": pay()}, {"payload": pay(inertia=0.5 * np.eye(3))}),
     "Payload.com": ("fourbar", {"payload": pay()}, {"payload": pay(com=np.array([0.0, 0.0, 0.3]))}),
+    "base_acceleration": ("fourbar", {}, {"base_acceleration": lambda t: np.array([1.0, 0.0, -2.0 * t])}),
+    "phases": (phased_fourbar, {}, {"phases": (S.PhaseSwitch(0.003, "open"),)}),
 }
 NO_EFFECT_ON_PD = {"extra_sensors"}  # the PD law ignores the extra sensors it is given
 
@@ -103,7 +123,7 @@ def options(robot, kwargs, engine):
 
 def run(name, kwargs, engine, law=PD, tau_ff=False):
     """The log (or the divergence message) of a short run of `law` on robot `name`."""
-    r = load(name)
+    r = name() if callable(name) else load(name)
     o = options(r, kwargs, engine)
     q0, ref = wobble(r, dt=o.dt_control)
     if tau_ff:

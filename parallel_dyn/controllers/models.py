@@ -19,6 +19,8 @@ class NominalModel(Protocol):
     """The controller's (possibly wrong) model of the actuated dynamics tau = M(q) qdd + c + g.
 
     dynamics(qa, va) -> (M (n,n), c (n,) = C(q, qd) qd, g (n,)), all in actuated coordinates.
+    Optional: set_base_acceleration(a), a (3,) [m/s^2] world frame: use gravity g0 - a from now on (the
+    simulator calls it every period of a moving-base run; `nominal.ClosedChainModel` has it).
     """
 
     def dynamics(self, qa: np.ndarray, va: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...

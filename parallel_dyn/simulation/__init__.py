@@ -10,5 +10,5 @@ loop.py (the loop, the definition), engines.py (the compiled engines and what th
 from .engines import bare_step_seconds  # noqa: F401
 from .log import SimulationLog, load_log, versions  # noqa: F401
 from .loop import simulate  # noqa: F401
-from .options import Friction, Payload, Sensors, SimulationOptions, check_options  # noqa: F401
+from .options import Friction, Payload, PhaseSwitch, Sensors, SimulationOptions, check_options  # noqa: F401
 from .plant import add_payload, project_state  # noqa: F401

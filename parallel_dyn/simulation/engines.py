@@ -36,10 +36,13 @@ PLANT_STEP = {
     "proximal": HONOURED, "project": HONOURED, "engine": HONOURED, "v_max": HONOURED, "seed": HONOURED,
     "log_every": HONOURED, "log_state": HONOURED, "plant": HONOURED,
     "disturbance": _CALLABLE_INSIDE, "task_wrench": _CALLABLE_INSIDE,
+    "base_acceleration": _CALLABLE_INSIDE + " (gravity set at every substep)",
+    "phases": HONOURED,  # a new compiled step on the new closures, between periods
 }
 # ... under the whole compiled loop (what it refuses in addition falls back to the plant step)
 WHOLE_LOOP = {**PLANT_STEP, "extra_sensors": "a Python callable every control period",
-              "project": "the closure projection, Python between periods"}
+              "project": "the closure projection, Python between periods",
+              "phases": "the plant rebuilt on other closures, Python between periods"}
 # The parts' fields, honoured by both compiled engines (the noise is drawn from the run's stream in
 # the same order; a payload is added between compiled segments).
 SENSORS = dict.fromkeys(("counts_per_rev", "counts_per_m", "velocity", "velocity_cutoff_hz", "noise_std"), HONOURED)
@@ -52,11 +55,16 @@ PAYLOAD = dict.fromkeys(("time", "mass", "inertia", "com"), HONOURED)
 
 def refused(table: dict, o: SimulationOptions) -> list[tuple[str, str]]:
     """(field, reason) for every field of `o` that is set and that `table` refuses."""
-    out = [(f, why) for f, why in table.items() if why != HONOURED and getattr(o, f) not in (None, False)]
+    out = [(f, why) for f, why in table.items() if why != HONOURED and _is_set(getattr(o, f))]
     if table is PLANT_STEP or table is WHOLE_LOOP:
         if o.friction is not None and type(o.friction) is not Friction:
             out.append(("friction", f"{type(o.friction).__name__} is another law than the Friction it computes"))
     return out
+
+
+def _is_set(value) -> bool:
+    """Not None, False or an empty schedule (phases=())."""
+    return not (value is None or value is False or (isinstance(value, (tuple, list)) and not value))
 
 
 def describe_refused(no) -> str:

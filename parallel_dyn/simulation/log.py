@@ -94,7 +94,7 @@ def run_metadata(plant, controller, o, wall: float, engine: str, engine_reason: 
     factor, joint and task names."""
     meta = {"robot": plant.name, "controller": controller.name, "controller_params": controller.params,
             "options": {k: v for k, v in dataclasses.asdict(o).items()
-                        if k not in ("disturbance", "extra_sensors", "task_wrench")},
+                        if k not in ("disturbance", "extra_sensors", "task_wrench", "base_acceleration", "phases")},
             "disturbance": _jsonable(o.disturbance) if o.disturbance else None,
             "task_wrench": _jsonable(o.task_wrench) if o.task_wrench else None,
             "seed": o.seed, "versions": versions(), "wall_time_s": wall, "engine": engine,

@@ -18,6 +18,7 @@ from ..validate import vector
 from . import engines
 from .log import SimulationLog, allocate_signals, finish_signals, run_metadata
 from .options import SimulationOptions, check_options
+from .events import BaseMotion, PhaseSchedule
 from .plant import Plant, PythonPlantStep, project_state
 from .sensors import Encoders
 
@@ -30,15 +31,21 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     (full configurations of the reference, used as closure guesses) and tau_ff (N, n_act) [N m or N];
     one sample per control period. The plant starts on the reference (closure solved with the plant's
     own geometry) unless q0, v0 are given. `progress(k, n)` is called every 1000 control steps.
-    Raises SimulationDiverged with the time, the quantity and the last finite state.
+    A moving base (`options.base_acceleration`) sets the plant's gravity every substep and the
+    controller's model's every period; phase events (`options.phases`) rebuild the plant on another
+    set of active closures between periods (see SimulationOptions).
+    Raises SimulationDiverged with the time, the quantity and the last finite state (and the log of
+    the periods up to it as its `partial_log`).
     """
     o = options or SimulationOptions()
     check_options(o)
     t_ref = np.asarray(ref.t, float)
     n_steps = len(t_ref)
     _check_run(plant, controller, ref, o, t_ref)
-    robot, rng = plant, np.random.default_rng(o.seed)
-    plant = Plant(robot, ForwardDynamicsSettings.from_tuples(o.baumgarte, o.proximal))
+    switches = PhaseSchedule(plant, o.phases, t_ref[0], o.dt_control)
+    robot, rng = switches.initial, np.random.default_rng(o.seed)
+    settings = ForwardDynamicsSettings.from_tuples(o.baumgarte, o.proximal)
+    plant = Plant(robot, settings)
     rd = robot.create_data()
     if q0 is None:
         guess = ref.q[0] if getattr(ref, "q", None) is not None else None
@@ -63,7 +70,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
     has_xd = has_x and getattr(ref, "xd", None) is not None and getattr(ref, "xdd", None) is not None
     ref_task = (np.asarray(ref.x, float), np.asarray(ref.xd, float), np.asarray(ref.xdd, float)) if has_xd else None
     tau_ff = None if getattr(ref, "tau_ff", None) is None else np.asarray(ref.tau_ff, float)
-    extra_sensors, project = o.extra_sensors, o.project and robot.nc
+    extra_sensors, project = o.extra_sensors, o.project and (robot.nc or o.phases)
     compute, measure, velocity = controller.compute_trusted, encoders.measure, encoders.velocity
     has_signals = controller.has_signals()
     sig_logs = None
@@ -79,6 +86,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
         step = PythonPlantStep(plant, o, q, v, h, limit)
     controller.reset()  # a controller object can be reused: every run starts from its initial state
     law, why_not_loop = engines.whole_loop_law(o, controller, step, tau_ff is not None)
+    base = BaseMotion(o.base_acceleration, controller, t_ref[0])
     if law is not None:
         engine = "native-loop"
         loop = engines.CompiledLoop(step, law, robot, L, controller, t_ref, ref_qa, ref_va, ref_aa, tau_ff,
@@ -93,6 +101,7 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             python_periods = range(0)
             bad = loop.run_all(t_ref, plant, o.payload, progress)
             if bad >= 0:
+                k = bad
                 _diverged(robot, controller, v, t_ref[bad] + o.substeps * h, o.v_max, log_qa[bad // log_every])
             loop.closure_residuals(robot, rd)
 
@@ -104,6 +113,13 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
             if not payload_done and t >= o.payload.time:
                 plant.add_payload(o.payload)
                 payload_done = True
+            if switches.due(t):  # new active closures: a new plant from the same state
+                robot, plant, step, rd = switches.switch(t, o, settings, q, v, h, limit, step,
+                                                         o.payload if payload_done else None)
+                q, v = step.q, step.v
+                plant_step = step.step
+            if base.a is not None:
+                base.set_controller_gravity(t)
             # --- sensors
             qa_true, va_true = q[iqa], v[ia]
             qm = measure(qa_true)
@@ -138,22 +154,28 @@ def simulate(plant: Robot, controller: Controller, ref, options: SimulationOptio
                 log_tau[i] = step.tau_applied
             if not ok:
                 _diverged(robot, controller, v, step.t_end, o.v_max, log_qa[k // log_every])
-            if project:
+            if project and robot.nc:
                 q, v = project_state(robot, rd, q, v)
                 step.set_state(q, v)
                 q, v = step.q, step.v
-    except KeyboardInterrupt as e:
-        # Ctrl-C: hand the periods already run to the caller (it may save them), as e.partial_log
-        done = loop.k_done if law is not None else max(k, 0)
+    except (KeyboardInterrupt, SimulationDiverged) as e:
+        # Ctrl-C: hand the periods already run to the caller (it may save them), as e.partial_log; a
+        # divergence: the periods up to the one that diverged (its start state logged)
+        done = k + 1 if isinstance(e, SimulationDiverged) else loop.k_done if law is not None else max(k, 0)
         e.partial_log = _partial_log(robot, controller, o, L, sig_logs, ref, t_ref, done, engine, why or why_not_loop,
                                      time.perf_counter() - wall0, (plant_kind, plant_why, family))
+        if e.partial_log is not None:
+            e.partial_log.metadata.update(base.metadata(), **switches.metadata())
         raise
+    finally:
+        base.finish()
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(n_steps, n_steps)
     signals = finish_signals(L, sig_logs, ref_qa, ref_va, ref.x if has_x else None, log_every)
     meta = run_metadata(robot, controller, o, wall, engine, why or why_not_loop, n_steps * o.dt_control,
                         (plant_kind, plant_why, family))
+    meta.update(base.metadata(), **switches.metadata())
     return SimulationLog(t_ref[::log_every].copy(), signals, meta)
 
 

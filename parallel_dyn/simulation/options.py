@@ -65,6 +65,22 @@ class Payload:
     com: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
+PHASE_TOL = 1e-9  # [control periods]: a period starting this close before a switch's time runs the new phase
+
+
+@dataclass
+class PhaseSwitch:
+    """From `time` [s] on, the plant's active closures are those of `phase` (a phase of the robot's
+    description, None: every described closure; `phases.with_phase`), the runtime-pose closures anchored
+    at `poses` {closure name: pinocchio.SE3 or 4x4, world frame [m]}. The switch happens at the start
+    of the first control period at or after `time` (to 1e-9 of a period); a switch at or before the
+    reference's first time sets the run's initial closures."""
+
+    time: float
+    phase: str | None = None
+    poses: dict = field(default_factory=dict)
+
+
 @dataclass
 class SimulationOptions:
     """How `simulate` runs: control period and integration, plant additions (limits, friction,
@@ -110,6 +126,17 @@ class SimulationOptions:
     seed: int = 0
     log_every: int = 1  # log one control step in `log_every`
     log_state: bool = True  # also log the full plant state q (nq), v (nv)
+    # A moving base: t [s] -> the ground's linear acceleration (3,) [m/s^2], world frame, the ground
+    # translating without rotating. The robot is simulated in the ground frame, where its dynamics are
+    # the fixed robot's with gravity g - a(t): the plant's gravity is set at every substep (the compiled
+    # plant step cannot: Python runs the period), the controller's model's once per period before the
+    # law runs, through its `set_gravity(g)` when it has one (nominal.ClosedChainModel has; a model
+    # without it keeps its gravity: metadata "controller_model_gravity" says which).
+    base_acceleration: Callable | None = None
+    # Phase events: PhaseSwitch entries in increasing time; at each, the plant is rebuilt on the
+    # phase's view of the robot (state (q, v) kept; the reduced plant re-laid out); the controller is
+    # not told (a law that depends on the phase reads its own schedule).
+    phases: tuple = ()
 
 
 def check_options(o: SimulationOptions):
@@ -157,6 +184,21 @@ def check_options(o: SimulationOptions):
         bad(f"plant must be 'closed-chain', 'reduced' or 'auto', got {o.plant!r}")
     if o.plant == "reduced" and o.engine == "python":
         bad("plant='reduced' is compiled only: use engine='auto' or 'native'")
+    if o.base_acceleration is not None and not callable(o.base_acceleration):
+        bad(f"base_acceleration must be a function t -> (3,) [m/s^2], got {type(o.base_acceleration).__name__}")
+    _check_phases(o.phases, bad)
+
+
+def _check_phases(phases, bad):
+    last = -np.inf
+    for i, p in enumerate(phases):
+        if not isinstance(p, PhaseSwitch):
+            bad(f"phases[{i}] must be a PhaseSwitch(time, phase, poses), got {type(p).__name__}")
+        if not (np.isfinite(p.time) and p.time >= last):
+            bad(f"phases[{i}].time must be finite and not before the previous switch ({last} s), got {p.time}")
+        if not isinstance(p.poses, dict):
+            bad(f"phases[{i}].poses must be a dict {{closure name: pose}}, got {type(p.poses).__name__}")
+        last = p.time
 
 
 def _check_payload(p: Payload, bad):

@@ -53,7 +53,7 @@ def add_payload(model: pin.Model, robot: Robot, payload: Payload):
 
 class PythonPlantStep:
     """One control period of the plant in Python: saturation, friction, disturbance and task wrench,
-    `constraintDynamics` and semi-implicit Euler for every substep. The state is `q`, `v` (new arrays
+    the moving base's gravity g0 - a(t), `constraintDynamics` and semi-implicit Euler for every substep. The state is `q`, `v` (new arrays
     after each step; `set_state` replaces them); after `step`: `tau_applied` (the saturated efforts
     [N m or N]) and `t_end` [s]."""
 
@@ -71,6 +71,7 @@ class PythonPlantStep:
         self.tau_applied = None
         self.read_task = kinematics.task_reader(robot)
         self.t_end = 0.0
+        self.base, self.g0 = o.base_acceleration, plant.model.gravity.linear.copy()
 
     def step(self, tau_a, x_out, t: float) -> bool:
         """Hold tau_a over the period that starts at t [s], writing the task coordinates at its start
@@ -82,8 +83,10 @@ class PythonPlantStep:
         self.tau_applied = tau_a
         self.tau_full[self.ia] = tau_a
         q, v, h = self.q, self.v, self.h
-        friction, disturbance, task_wrench = self.friction, self.disturbance, self.task_wrench
+        friction, disturbance, task_wrench, base = self.friction, self.disturbance, self.task_wrench, self.base
         for sub in range(self.substeps):
+            if base is not None:  # in the ground frame, the ground's acceleration is a change of gravity
+                m.gravity.linear = self.g0 - np.asarray(base(t), float)
             tau = self.tau_full
             if friction is not None:
                 tau = tau - friction(v)

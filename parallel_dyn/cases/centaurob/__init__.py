@@ -5,3 +5,4 @@ Modules: `robot_model` (the robot's geometry from its params and the phase views
 (the nested-feet quasi-static gait planner), `walk` (the constrained-dynamics walking simulation),
 `walk_experiment` (`parallel-dyn reproduce centaurob-stairs`, a report section), `draw` (meshcat).
 """
+from . import walk  # noqa: F401,E402  (registers its laws leg_ctc and strut_pd with the controllers)

@@ -1,12 +1,13 @@
-"""The planned walk simulated with the constrained dynamics.
+"""The planned walk simulated with the constrained dynamics: `simulation.simulate`.
 
-Plant: the phase view of every plan segment (`Centaurob.view`: the struts' spherical closures and a
-weld of each stance foot at its planned pose), `dynamics.forward_dynamics` (Pinocchio's
-`constraintDynamics`, Baumgarte-stabilised) and semi-implicit Euler; a phase switch is a change of the
-active closures: at touchdown the swing foot is welded at its planned foothold, at lift-off its weld
-is removed. The state (q, v) runs on across the switches (one Pinocchio model for all phases).
+Plant: the closed-chain plant (Pinocchio's `constraintDynamics`, Baumgarte-stabilised, semi-implicit
+Euler) on the phase view of every plan segment (the struts' spherical closures and a weld of each
+stance foot at its planned pose), given to the simulator as its phase events (`phase_schedule`): at
+touchdown the swing foot is welded at its planned foothold, at lift-off its weld is removed. The state
+(q, v) runs on across the switches (one Pinocchio model for all phases).
 
-Control, per leg in leg space (law "leg_ctc", the default): each leg is a hexapod whose base is the
+Control, per leg in leg space (law "leg_ctc", the default; registered with the controllers, as is
+"strut_pd", when this module is imported): each leg is a hexapod whose base is the
 hip and whose platform is its foot (the core's `hexapod`: leg IK, inverse Jacobian J, statics). The
 pose error e of the foot in the hip frame (planned minus measured: position, rotation vector) and its
 rate J^-1 (ldot_ref - ldot) give the leg's task-space computed torque
@@ -23,15 +24,20 @@ equilibrium), so that it is continuous at lift-off and touchdown.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
 
-from ... import dynamics as D, hexapod
-from ...errors import InputError
+from ... import controllers, hexapod, simulation as S
+from ...controllers.base import positive_scalar
+from ...controllers.pd import PD
+from ...errors import InputError, SimulationDiverged
+from ...simulation import PhaseSwitch, SimulationOptions
+from ...simulation.options import PHASE_TOL
 from . import statics
 from .gait import Plan
-from .model import LEGS, Centaurob
+from .model import LEGS, PHASE_OF_STANCE, Centaurob, ground_closure
 
 BAUMGARTE = (400.0, 40.0)  # (Kp [1/s^2], Kd [1/s]) of the closure drift correction (welds and struts)
 N_RODS = 6  # struts per leg
@@ -97,20 +103,70 @@ def feedforward(plan: Plan, c: Centaurob) -> np.ndarray:
     return F
 
 
-class LegCTC:
-    """The per-leg task-space computed-torque law (module docstring), with the leg's inertia Lambda
-    the composite rigid-body inertia (Pinocchio) of the bodies the leg moves, about its foot's origin
-    in the hip-aligned frame: the plan's samples, updated at each sample."""
+def plan_sample(plan: Plan, t: float):
+    """(i0, i1, s): t [s] lies at the fraction s between the plan's samples i0 and i1."""
+    x = min(t / plan.params.dt, len(plan.t) - 1.0)
+    i0 = int(np.floor(x))
+    return i0, min(i0 + 1, len(plan.t) - 1), x - i0
 
-    def __init__(self, plan: Plan, c: Centaurob, omega: float, zeta: float):
-        self.c = c
-        self.kp, self.kd = omega ** 2, 2 * zeta * omega
+
+class PlanLegs:
+    """What the walking laws know of the robot and the plan (their `model`): the robot `c`, the plan, the
+    foot poses in the hip frame at the plan's samples, and the stance at a time t [s] as the simulator
+    switches it (period dt [s])."""
+
+    def __init__(self, plan: Plan, c: Centaurob, dt: float):
+        self.plan, self.c, self.tol = plan, c, PHASE_TOL * dt
+        self.starts = np.array([sg[0] for sg in plan.segments])
+        self.rel = {leg: [c.hip_pose(q).actInv(c.foot_pose(q, leg)) for q in plan.q] for leg in LEGS}
+
+    def stance(self, t: float) -> tuple:
+        """The stance legs of the segment the plant runs at t (the one begun last, to the simulator's tolerance)."""
+        k = max(int(np.searchsorted(self.starts, t + self.tol, side="right")) - 1, 0)
+        return self.plan.segments[k][2]
+
+
+def _full_configuration(law, extra):
+    if "q" not in extra:
+        raise InputError(f"controller {law.name!r} needs the plant's full configuration: "
+                         f"SimulationOptions(extra_sensors=lambda q, v: {{'q': q}})")
+    return extra["q"]
+
+
+@dataclass
+class LegCTCParams:
+    """omega [rad/s], zeta: the leg's desired pose-error dynamics e'' + 2 zeta omega e' + omega^2 e = 0."""
+
+    omega: float = 20.0
+    zeta: float = 1.0
+
+    def validate(self, n_act: int, dt: float) -> None:
+        positive_scalar(self.omega, "omega [rad/s]")
+        positive_scalar(self.zeta, "zeta")
+
+
+@controllers.register
+class LegCTC(controllers.Controller):
+    """The per-leg task-space computed-torque law (module docstring) plus the reference's feed-forward
+    (ref.tau_ff, the plan's strut forces [N]); model: a `PlanLegs`; Measurement.extra["q"]: the full
+    configuration. The leg's inertia Lambda is the composite rigid-body inertia (Pinocchio) of the
+    bodies the leg moves, about its foot's origin in the hip-aligned frame, updated at each plan sample."""
+
+    name = "leg_ctc"
+    Params = LegCTCParams
+
+    def _setup(self):
+        if not isinstance(self.model, PlanLegs):
+            raise InputError(f"controller {self.name!r}: model must be a walk.PlanLegs, got {type(self.model).__name__}")
+        self.c = c = self.model.c
+        self.kp, self.kd = self.params.omega ** 2, 2 * self.params.zeta * self.params.omega
         m = c.robot.model
         self.rd = c.robot.create_data()
         jid = lambda name: m.getJointId(name)  # noqa: E731
         self.foot_joint = {leg: jid(f"foot{leg}_free") for leg in LEGS}
         self.rods = {leg: [jid(f"{leg}{i}_l") for i in range(1, N_RODS + 1)] for leg in LEGS}
-        self.rel = {leg: [c.hip_pose(q).actInv(c.foot_pose(q, leg)) for q in plan.q] for leg in LEGS}
+
+    def reset(self):
         self.cache = {}
 
     def inertia(self, q, leg, stance):
@@ -127,10 +183,15 @@ class LegCTC:
                 Y += F.actInv(d.oMi[j]).act(m.inertias[j])
         return Y.matrix()
 
-    def __call__(self, q, l_err_rate, i0, i1, s, stance):
-        c = self.c
+    def _compute(self, t, qa, va, ref):
+        q = _full_configuration(self, self._extra)
+        c, legs = self.c, self.model
+        i0, i1, s = plan_sample(legs.plan, t)
+        stance = legs.stance(t)
+        l_err_rate = ref.va - va
         hip = c.hip_pose(q)
-        out = np.zeros(c.robot.n_act)
+        out = self._tau
+        out[:] = ref.tau_ff
         for leg in LEGS:
             swing = leg not in stance
             key = (i0, leg, swing, len(stance))
@@ -138,15 +199,53 @@ class LegCTC:
                 self.cache = {k: v for k, v in self.cache.items() if k[0] >= i0 - 1}
                 self.cache[key] = self.inertia(q, leg, stance) / (1 if swing else len(stance))
             rel = hip.actInv(c.foot_pose(q, leg))
-            R0, R1 = self.rel[leg][i0], self.rel[leg][i1]
+            R0, R1 = legs.rel[leg][i0], legs.rel[leg][i1]
             p_d = (1 - s) * R0.translation + s * R1.translation
             R_d = R0.rotation @ pin.exp3(s * pin.log3(R0.rotation.T @ R1.rotation))
             J = hexapod.inverse_jacobian(c.hip_points[leg], c.foot_points[leg], rel.translation, rel.rotation)
             idx = c.strut_index[leg]
             e = np.r_[p_d - rel.translation, pin.log3(R_d @ rel.rotation.T)]
             edot = np.linalg.solve(J, l_err_rate[idx])
-            out[idx] = hexapod.leg_forces(J, self.cache[key] @ (self.kp * e + self.kd * edot))
+            out[idx] += hexapod.leg_forces(J, self.cache[key] @ (self.kp * e + self.kd * edot))
         return out
+
+
+@controllers.register
+class StrutPD(PD):
+    """f = ref.tau_ff + Kp (l_ref - l) + Kd (ldot_ref - ldot) per strut [N]: PD plus the plan's strut forces."""
+
+    name = "strut_pd"
+
+    def _compute(self, t, qa, va, ref):
+        super()._compute(t, qa, va, ref)
+        self._tau += ref.tau_ff
+        return self._tau
+
+
+def reference(plan: Plan, c: Centaurob, dt: float, T_end: float) -> SimpleNamespace:
+    """The walk's reference at every control period k dt, k = 0..round(T_end / dt) [s]: strut lengths
+    and rates interpolated between plan samples, the feed-forward (held within a phase: a swing foot
+    takes no load before its weld is on) as tau_ff [N]."""
+    F = feedforward(plan, c)
+    seg_of = np.searchsorted([sg[0] for sg in plan.segments], plan.t + 1e-9, side="right") - 1
+    L = plan.strut_lengths
+    Ld = np.gradient(L, plan.t, axis=0)
+    t = np.arange(int(round(T_end / dt)) + 1) * dt
+    out = np.empty((3, len(t), c.robot.n_act))
+    for k, tk in enumerate(t):
+        i0, i1, s = plan_sample(plan, tk)
+        out[0, k] = (1 - s) * L[i0] + s * L[i1]
+        out[1, k] = (1 - s) * Ld[i0] + s * Ld[i1]
+        out[2, k] = F[i0] if seg_of[i1] != seg_of[i0] else (1 - s) * F[i0] + s * F[i1]
+    return SimpleNamespace(t=t, qa=out[0], va=out[1], aa=np.zeros_like(out[0]), tau_ff=out[2])
+
+
+def phase_schedule(plan: Plan) -> tuple:
+    """The plan's stance changes as the simulator's phase events: at each segment's start, its phase
+    with the stance feet welded at their planned poses."""
+    return tuple(PhaseSwitch(t0, PHASE_OF_STANCE[tuple(sorted(stance))],
+                             {ground_closure(leg): poses[leg] for leg in stance})
+                 for t0, _, stance, poses in plan.segments)
 
 
 def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str = "leg_ctc",
@@ -154,74 +253,54 @@ def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str 
              duration: float | None = None, progress=None) -> WalkResult:
     """Simulate `plan` (optionally its first `duration` seconds) at step dt [s] with the control law
     `law` ("leg_ctc": omega, zeta = the params' ctc_omega [rad/s], ctc_zeta; "strut_pd": Kp [N/m],
-    Kd [N s/m], default the params' Kp_strut, Kd_strut)."""
+    Kd [N s/m], default the params' Kp_strut, Kd_strut): `simulation.simulate` on the closed-chain
+    plant (Baumgarte `BAUMGARTE`), the plan's stance changes as its phase events, the forces
+    saturated at `strut_force_max` (its torque limit)."""
     if law not in ("leg_ctc", "strut_pd"):
         raise InputError(f"walk.simulate: law {law!r}; use 'leg_ctc' or 'strut_pd'")
     for name, val in (("dt", dt), ("duration", duration), ("record_dt", record_dt)):
         if val is not None and not (np.isfinite(val) and val > 0):
             raise InputError(f"walk.simulate: {name} = {val!r} must be a positive number of seconds")
     c = c or Centaurob()
-    p = c.p
-    Kp = p["Kp_strut"] if Kp is None else Kp
-    Kd = p["Kd_strut"] if Kd is None else Kd
-    ctc = LegCTC(plan, c, p["ctc_omega"], p["ctc_zeta"]) if law == "leg_ctc" else None
-    fmax = p["strut_force_max"]
-    r = c.robot
-    F = feedforward(plan, c)
-    seg_of = np.searchsorted([sg[0] for sg in plan.segments], plan.t + 1e-9, side="right") - 1
-    L = plan.strut_lengths
-    Ld = np.gradient(L, plan.t, axis=0)
+    p, r = c.p, c.robot
     T_end = plan.duration if duration is None else min(duration, plan.duration)
-    settings = D.ForwardDynamicsSettings(*BAUMGARTE)
-    q, v = plan.q[0].copy(), np.zeros(r.nv)
-    n = int(round(T_end / dt))
+    ref = reference(plan, c, dt, T_end)
+    legs = PlanLegs(plan, c, dt)
+    if law == "leg_ctc":
+        ctrl = controllers.create("leg_ctc", {"omega": p["ctc_omega"], "zeta": p["ctc_zeta"]}, r.n_act, dt, legs)
+    else:
+        ctrl = controllers.create("strut_pd", {"Kp": p["Kp_strut"] if Kp is None else Kp,
+                                               "Kd": p["Kd_strut"] if Kd is None else Kd}, r.n_act, dt)
+    o = SimulationOptions(dt_control=dt, torque_limit=p["strut_force_max"], baumgarte=BAUMGARTE,
+                          plant="closed-chain", extra_sensors=lambda q, v: {"q": q}, v_max=1e3,
+                          phases=phase_schedule(plan))
+    n = len(ref.t) - 1
     every = max(1, int(round(record_dt / dt)))
-    out = {k: [] for k in ("t", "q", "l", "l_ref", "f", "cog", "margin")}
-    rec = r.create_data()
-    touchdown = []
-    seg_k, view, view_stance, rd = -1, None, (), None
     diverged = None
-    for step in range(n + 1):
-        t = step * dt
-        while seg_k + 1 < len(plan.segments) and t >= plan.segments[seg_k + 1][0] - 1e-12:
-            seg_k += 1
-            _, _, stance, poses = plan.segments[seg_k]
-            new = [leg for leg in stance if view is None or leg not in view_stance]
-            for leg in new if view is not None else []:
-                touchdown.append(1e3 * float(np.linalg.norm(c.foot_pose(q, leg).translation - poses[leg].translation)))
-            view = c.view(stance, poses)
-            view_stance = stance
-            rd = view.create_data()
-            D.setup_forward_dynamics(view, rd, settings)
-        x = min(t / plan.params.dt, len(plan.t) - 1.0)
-        i0 = int(np.floor(x))
-        i1 = min(i0 + 1, len(plan.t) - 1)
-        s = x - i0
-        l_ref = (1 - s) * L[i0] + s * L[i1]
-        ld_ref = (1 - s) * Ld[i0] + s * Ld[i1]
-        # the feed-forward holds within a phase: a swing foot takes no load before its weld is on
-        f = F[i0] if seg_of[i1] != seg_of[i0] else (1 - s) * F[i0] + s * F[i1]
-        if ctc is None:
-            f = f + Kp * (l_ref - q[r.idx_qa]) + Kd * (ld_ref - v[r.idx_va])
-        else:
-            f = f + ctc(q, ld_ref - v[r.idx_va], i0, i1, s, view_stance)
-        f = np.clip(f, -fmax, fmax)
-        if step % every == 0:
-            cog = statics.centre_of_mass(r, rec, q)
-            poly = plan.polygons[min(int(round(x)), len(plan.t) - 1)]
-            for key, val in (("t", t), ("q", q.copy()), ("l", q[r.idx_qa].copy()), ("l_ref", l_ref), ("f", f),
-                             ("cog", cog), ("margin", statics.margin(poly, cog[:2]))):
-                out[key].append(val)
-            if progress:
-                progress(step, n)
-        if step == n:
-            break
-        a = D.forward_dynamics(view, rd, q, v, r.S.T @ f)
-        v = v + dt * a
-        q = pin.integrate(r.model, q, v * dt)
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))) or np.abs(v).max() > 1e3:
-            diverged = f"non-finite or exploding state at t = {t + dt:.4f} s"
-            break
-    res = WalkResult(*(np.array(out[k]) for k in ("t", "q", "l", "l_ref", "f", "cog", "margin")),
-                     touchdown_errors_mm=touchdown, diverged=diverged)
-    return res
+    try:
+        log = S.simulate(r, ctrl, ref, o, q0=plan.q[0], v0=np.zeros(r.nv),
+                         progress=None if progress is None else lambda k, _: progress(min(k, n), n))
+    except SimulationDiverged as e:
+        log, diverged = e.partial_log, str(e)
+    rows = np.arange(0, min(n + 1, len(log.t) if log is not None else 0), every)
+    return _result(plan, c, log, ref, rows, diverged, dt)
+
+
+def _result(plan, c, log, ref, rows, diverged, dt) -> WalkResult:
+    """The WalkResult of a run's log at the rows kept (touchdown errors from every period's q)."""
+    r, rec = c.robot, c.robot.create_data()
+    touchdown = []
+    if log is not None:  # at each switch after the start, the feet just set down against their footholds
+        made = log.metadata.get("phase_switches", [])[1:]
+        for (_, _, stance, poses), prev, (ts, _) in zip(plan.segments[1:], plan.segments, made):
+            q = log["q"][int(round(ts / dt))]
+            touchdown += [1e3 * float(np.linalg.norm(c.foot_pose(q, leg).translation - poses[leg].translation))
+                          for leg in stance if leg not in prev[2]]
+    Q = log["q"][rows] if log is not None else np.zeros((0, r.nq))
+    cog = np.array([statics.centre_of_mass(r, rec, q) for q in Q]).reshape(-1, 3)
+    t = ref.t[rows]
+    poly = [plan.polygons[min(int(round(min(tk / plan.params.dt, len(plan.t) - 1.0))), len(plan.t) - 1)] for tk in t]
+    margin = np.array([statics.margin(pg, cg[:2]) for pg, cg in zip(poly, cog)])
+    f = log["tau"][rows] if log is not None else np.zeros((0, r.n_act))
+    return WalkResult(t, Q, Q[:, r.idx_qa], ref.qa[rows], f, cog, margin, touchdown_errors_mm=touchdown,
+                      diverged=diverged)

@@ -7,28 +7,34 @@ hexapod moves (a deck or a vibrating floor), in two ways of sharing the redundan
 
 Model of the moving base: a translation p_b(t) of the ground. In the ground frame (non-inertial, not
 rotating) the equations of motion are those of the fixed robot with gravity g - p̈_b(t), exactly; the
-tool's target in the ground frame is its world target minus p_b(t). The plant is the closed-chain
-model (`dynamics.forward_dynamics`: Pinocchio constraintDynamics, Baumgarte (10⁴, 200)) integrated by
-semi-implicit Euler at `dt_control / substeps`; its gravity is updated every step.
+tool's target in the ground frame is its world target minus p_b(t). The run is `simulation.simulate`
+with p̈_b as its moving base (`SimulationOptions.base_acceleration`): the plant is the closed-chain
+model (Pinocchio constraintDynamics, Baumgarte (10⁴, 200); the compiled plants cannot change gravity
+inside a period, so the Python loop runs it) integrated by semi-implicit Euler at `dt_control /
+substeps`, its gravity g - p̈_b(t) set at every substep.
 
-Controller (every 1 ms): computed torque in the 15 actuated coordinates on the closed-chain actuated
-model (`dynamics.actuated_model`, gravity g - p̈_b from an accelerometer on the ground, noiseless here):
-τ_a = M (q̈_a,ref + K_d ė + K_p e) + c + g, fed back the plant's full state (q, v): a model-based
-demonstration without sensor models; the fingers are held at their home opening. The reference q_a,ref(t) is `redundancy.resolve` at 100 Hz
+Controller (every 1 ms): the registered `computed_torque` in the 15 actuated coordinates on the
+closed-chain actuated model (`nominal.ClosedChainModel`: closure solved from the measured q_a; gravity
+g - p̈_b set by the simulator every period, an accelerometer on the ground, noiseless here):
+τ_a = M (q̈_a,ref + K_d ė + K_p e) + c + g, exact encoders: a model-based demonstration without sensor
+models; the fingers are held at their home opening. The reference q_a,ref(t) is `redundancy.resolve` at 100 Hz
 (tool pose, then platform pose, then posture), interpolated by cubic splines (which give q̇, q̈ too).
 The errors are measured in the world: tool position (the plant's tool frame + p_b) against the circle.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
 
-from ... import closure, dynamics as D, kinematics as K
+from ... import closure, controllers, kinematics as K
 from ...errors import InputError, SimulationDiverged
+from ...nominal import ClosedChainModel
 from ...params import load_params
 from ...robot import load
+from ...simulation import SimulationOptions, simulate
 from . import redundancy as R
 
 NAME = "hexapod_panda"
@@ -81,63 +87,45 @@ def reference(robot, rd, s: Setup, duration, mode, q0, x0, p0):
 
 
 def run(duration=2.0, mode="hexapod", setup: Setup | None = None, robot=None):
-    """Simulate the experiment for `duration` [s]; returns a dict of time series (t, world tool error,
-    world platform displacement, actuator efforts, full q) and metrics."""
+    """Simulate the experiment for `duration` [s] (`simulation.simulate` with the ground's acceleration
+    as its moving base); returns a dict of time series (t, world tool error, world platform
+    displacement, actuator efforts, full q) and metrics."""
     s = setup or Setup()
     if mode not in MODES:
         raise InputError(f"macro-mini: mode must be one of {MODES}, got {mode!r}")
     robot = robot or load(NAME)
-    plant = ctrl = robot  # one model; its gravity is set before each use (controller, then each substep)
-    rd, rc = plant.create_data(), ctrl.create_data()
-    g0 = plant.model.gravity.linear.copy()
+    rd = robot.create_data()
     dt = float(load_params(NAME)["control_period"])
-    q = closure.solve_closure(plant, rd, plant.q_home)
-    x0, p0 = K.task_pose(plant, rd, q), R.platform_pose(plant, rd, q)
-    spline, tk, Qk = reference(plant, rd, s, duration, mode, q, x0, p0)
-    d1, d2 = spline.derivative(1), spline.derivative(2)
-    q = Qk[0].copy()
-    v = K.velocity_map(plant, rd, q) @ d1(0.0)
-    D.setup_forward_dynamics(plant, rd, D.ForwardDynamicsSettings(baumgarte_kp=1e4, baumgarte_kd=200.0))
-    Kp, Kd = s.omega_c ** 2, 2 * s.omega_c
+    q = closure.solve_closure(robot, rd, robot.q_home)
+    x0, p0 = K.task_pose(robot, rd, q), R.platform_pose(robot, rd, q)
+    spline, tk, Qk = reference(robot, rd, s, duration, mode, q, x0, p0)
     n = int(round(duration / dt))
-    out = {k: [] for k in ("t", "tool_error", "platform_world", "tau", "q")}
-    fid_p = plant.frame_id(R.PLATFORM)
-    h = dt / s.substeps
+    t = np.arange(n + 1) * dt  # one period more than the records: its start is the last sample
+    ref = SimpleNamespace(t=t, qa=spline(t), va=spline.derivative(1)(t), aa=spline.derivative(2)(t))
+    v0 = K.velocity_map(robot, rd, Qk[0]) @ ref.va[0]
+    law = controllers.create("computed_torque", {"Kp": s.omega_c ** 2, "Kd": 2 * s.omega_c}, robot.n_act, dt,
+                             ClosedChainModel(robot))
+    o = SimulationOptions(dt_control=dt, substeps=s.substeps, baumgarte=(1e4, 200.0),
+                          base_acceleration=lambda t: base_motion(s, t)[1])
     try:
-        for k in range(n + 1):
-            t = k * dt
-            pb, ab = base_motion(s, t)
-            x = K.task_pose(plant, rd, q)
-            pw = pin.updateFramePlacement(plant.model, rd.data, fid_p).translation + pb
-            out["t"].append(t)
-            out["tool_error"].append(x[:3] + pb - tool_target(s, x0, t)[:3])
-            out["platform_world"].append(pw - p0[:3])
-            out["q"].append(q.copy())
-            if k == n:
-                break
-            ctrl.model.gravity.linear = g0 - ab
-            am = D.actuated_model(ctrl, rc, q, v)
-            qa, va = q[plant.idx_qa], v[plant.idx_va]
-            tau_a = am.M @ (d2(t) + Kd * (d1(t) - va) + Kp * (spline(t) - qa)) + am.c + am.g
-            out["tau"].append(tau_a)
-            tau = plant.S.T @ tau_a
-            for j in range(s.substeps):
-                plant.model.gravity.linear = g0 - base_motion(s, t + j * h)[1]
-                a = D.forward_dynamics(plant, rd, q, v, tau)
-                v = v + h * a
-                q = pin.integrate(plant.model, q, h * v)
-            if not (np.all(np.isfinite(v)) and np.abs(v).max() < 1e3):
-                raise SimulationDiverged(f"macro-mini ({mode}): the state diverged at t = {t + dt:.4g} s "
-                                         f"(|v| max {np.abs(v).max():.3g})")
-    finally:
-        plant.model.gravity.linear = g0  # the robot may be the caller's
-    res = {k: np.array(val) for k, val in out.items()}
+        log = simulate(robot, law, ref, o, q0=Qk[0], v0=v0)
+    except SimulationDiverged as e:
+        raise SimulationDiverged(f"macro-mini ({mode}): {e}") from None
+    fid_p = robot.frame_id(R.PLATFORM)
+    res = {"t": log.t, "q": log["q"], "tau": log["tau"][:-1]}
+    pb = np.array([base_motion(s, tt)[0] for tt in log.t])
+    res["tool_error"] = log["x"][:, :3] + pb - np.array([tool_target(s, x0, tt)[:3] for tt in log.t])
+    pw = []
+    for qk in log["q"]:
+        pin.forwardKinematics(robot.model, rd.data, qk)
+        pw.append(pin.updateFramePlacement(robot.model, rd.data, fid_p).translation.copy())
+    res["platform_world"] = np.array(pw) + pb - p0[:3]
     e = np.linalg.norm(res["tool_error"], axis=1)
     res["metrics"] = {
         "mode": mode, "duration_s": duration,
         "tool_error_rms_mm": float(np.sqrt(np.mean(e ** 2)) * 1e3), "tool_error_max_mm": float(e.max() * 1e3),
         "platform_world_motion_max_mm": float(np.linalg.norm(res["platform_world"], axis=1).max() * 1e3),
-        "arm_joint_range_rad": float(np.ptp(res["q"][:, plant.idx_qa[6:13]], axis=0).max()),
+        "arm_joint_range_rad": float(np.ptp(res["q"][:, robot.idx_qa[6:13]], axis=0).max()),
         "leg_force_max_N": float(np.abs(res["tau"][:, :6]).max()),
         "arm_torque_max_Nm": float(np.abs(res["tau"][:, 6:13]).max()),
         "base_motion_max_mm": float(np.linalg.norm(s.base_amplitude) * 1e3),
