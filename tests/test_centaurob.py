@@ -207,3 +207,24 @@ def test_walk_viewer_draws_terrain_polygons_cog_and_animation(cb):
     assert sum(p.startswith(f"{node}/support/polygon") for p in paths) == len(pl.segments)
     anim = [c for c in cmds if c.get("type") == "set_animation"]
     assert len(anim) == 1
+
+
+def test_the_walking_laws_are_registered_controllers_with_checked_inputs(cb):
+    """leg_ctc and strut_pd are in the controller registry (registered by the case package); leg_ctc
+    refuses a model that is not the plan's legs and a measurement without the full configuration."""
+    from parallel_dyn import controllers as ctl
+    from parallel_dyn.cases.centaurob import walk
+    from parallel_dyn.errors import InputError
+    assert ctl.get("leg_ctc") is walk.LegCTC and ctl.get("strut_pd") is walk.StrutPD
+    with pytest.raises(InputError, match="model must be a walk.PlanLegs"):
+        ctl.create("leg_ctc", None, 12, 2e-3, None)
+    ter = T.get("flat", cb.p)
+    pl = gait.plan(ter, gait.GaitParams.from_params(cb.p, ter, cycles=1, dt=0.4), robot=cb, forces=False)
+    law = ctl.create("leg_ctc", None, 12, 2e-3, walk.PlanLegs(pl, cb, 2e-3))
+    z = np.zeros(12)
+    with pytest.raises(InputError, match=r"needs the plant's full configuration: SimulationOptions\(extra_sensors"):
+        law.compute(0.0, ctl.Measurement(pl.strut_lengths[0], z), ctl.Reference(pl.strut_lengths[0], z, z, tau_ff=z))
+    # on the plan, at rest: the law adds nothing to the feed-forward
+    f = law.compute(0.0, ctl.Measurement(pl.strut_lengths[0], z, {"q": pl.q[0]}),
+                    ctl.Reference(pl.strut_lengths[0], z, z, tau_ff=np.arange(12.0)))
+    np.testing.assert_allclose(f, np.arange(12.0), atol=1e-9)

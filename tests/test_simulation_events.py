@@ -196,3 +196,21 @@ def test_an_unknown_phase_is_refused_before_the_run(phased):
     with pytest.raises(pd.errors.UnknownNameError, match="unknown phase 'flying'"):
         S.simulate(phased, pd_law(phased), ref, S.SimulationOptions(dt_control=DT, engine="python",
                    phases=(S.PhaseSwitch(1e-3, "flying"),)), q0=q0)
+
+
+@pytest.mark.parametrize("engine", ["python", "native"])
+def test_a_diverged_run_hands_back_the_periods_before_it(phased, engine):
+    """v_max = 1e-3 rad/s is exceeded within a few periods: the error carries the log up to the period
+    that diverged, whose start state is its last row (the one the message quotes)."""
+    if engine == "native" and not native.available():
+        pytest.skip(native.unavailable_reason())
+    r = pd.load("fourbar")
+    ref = hold(r, r.q_home, 100)
+    q0 = K.complete_configuration(r, r.create_data(), ref.qa[0] + 0.05)
+    with pytest.raises(pd.errors.SimulationDiverged) as e:
+        S.simulate(r, pd_law(r), ref, S.SimulationOptions(dt_control=DT, v_max=1e-3, engine=engine), q0=q0)
+    log = e.value.partial_log
+    assert 1 <= len(log.t) < 100 and log.metadata["periods_done"] == len(log.t)
+    assert str(log["qa"][-1].tolist()) in str(e.value)
+    t_end = float(str(e.value).split("at t = ")[1].split(" s")[0])
+    assert t_end == pytest.approx(log.t[-1] + DT, rel=1e-5)

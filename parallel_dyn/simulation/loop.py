@@ -16,9 +16,9 @@ from ..errors import InputError, SimulationDiverged
 from ..robot import Robot
 from ..validate import vector
 from . import engines
+from .events import BaseMotion, PhaseSchedule
 from .log import SimulationLog, allocate_signals, finish_signals, run_metadata
 from .options import SimulationOptions, check_options
-from .events import BaseMotion, PhaseSchedule
 from .plant import Plant, PythonPlantStep, project_state
 from .sensors import Encoders
 
