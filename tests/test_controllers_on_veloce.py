@@ -43,7 +43,12 @@ GOUGH_STEWART_ONLY = {"extended_ctc"}  # needs the sensed U joints of spec 02 (t
 
 
 def test_every_controller_has_a_veloce_case():
-    assert set(CASES) == set(ctl.names()) - GOUGH_STEWART_ONLY
+    """Every law of the core's controllers/; a case package's own laws (CENTAUROB's leg_ctc, registered
+    once it is imported) are tested with their robot."""
+    import parallel_dyn.cases.centaurob  # noqa: F401  (its laws registered: they must not count here)
+    core = {n for n in ctl.names() if ctl.get(n).__module__.startswith("parallel_dyn.controllers.")}
+    assert "leg_ctc" in ctl.names() and "leg_ctc" not in core
+    assert set(CASES) == core - GOUGH_STEWART_ONLY
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
