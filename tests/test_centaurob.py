@@ -137,8 +137,10 @@ def test_passive_stance_simulation_conserves_energy(cb):
     assert np.abs(closure.residual(view, rd, Q[-1])).max() < 1e-8
 
 
-def test_walk_simulation_switches_closures_and_tracks_the_plan(cb):
-    """A fast plan (strut speed limit lifted for the test) simulated through its first touchdown."""
+@pytest.mark.parametrize("plant", ["closed-chain", "auto"])
+def test_walk_simulation_switches_closures_and_tracks_the_plan(cb, plant):
+    """A fast plan (strut speed limit lifted for the test) simulated through its first touchdown, on the
+    closed chain and on the exact reduced plant (re-laid out at each switch of the feet's welds)."""
     import copy
     from parallel_dyn.cases.centaurob import walk
     fast = copy.copy(cb)
@@ -147,8 +149,11 @@ def test_walk_simulation_switches_closures_and_tracks_the_plan(cb):
     g = gait.GaitParams.from_params(fast.p, ter, cycles=1, dt=0.05, swing_speed=0.1, hip_speed=0.1)
     pl = gait.plan(ter, g, robot=fast, forces=False)
     t_touch = pl.segments[2][0]  # end of foot B's swing
-    res = walk.simulate(pl, fast, dt=2e-3, duration=t_touch + 0.5)
+    res = walk.simulate(pl, fast, dt=2e-3, duration=t_touch + 0.5, plant=plant)
     assert res.diverged is None and len(res.touchdown_errors_mm) == 1
+    assert res.metadata["plant"] == {"auto": "reduced"}.get(plant, plant)
+    made = [p for _, p in res.metadata["phase_switches"]]
+    assert made == [p.phase for p in walk.phase_schedule(pl) if p.time <= t_touch + 0.5] and len(made) >= 3
     assert res.touchdown_errors_mm[0] < 2.0
     assert res.max_tracking_error_mm < 5.0
     # the swing foot really moved by the step, and stands where it was placed

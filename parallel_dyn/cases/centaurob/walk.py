@@ -59,6 +59,7 @@ class WalkResult:
     margin: np.ndarray
     touchdown_errors_mm: list = field(default_factory=list)
     diverged: str | None = None
+    metadata: dict = field(default_factory=dict)  # the simulator's (engine, plant, phase switches, ...)
 
     @property
     def max_tracking_error_mm(self) -> float:
@@ -250,12 +251,13 @@ def phase_schedule(plan: Plan) -> tuple:
 
 def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str = "leg_ctc",
              Kp: float | None = None, Kd: float | None = None, record_dt: float = 0.05,
-             duration: float | None = None, progress=None) -> WalkResult:
+             duration: float | None = None, progress=None, plant: str = "closed-chain") -> WalkResult:
     """Simulate `plan` (optionally its first `duration` seconds) at step dt [s] with the control law
     `law` ("leg_ctc": omega, zeta = the params' ctc_omega [rad/s], ctc_zeta; "strut_pd": Kp [N/m],
-    Kd [N s/m], default the params' Kp_strut, Kd_strut): `simulation.simulate` on the closed-chain
-    plant (Baumgarte `BAUMGARTE`), the plan's stance changes as its phase events, the forces
-    saturated at `strut_force_max` (its torque limit)."""
+    Kd [N s/m], default the params' Kp_strut, Kd_strut): `simulation.simulate` on `plant` (default the
+    closed chain with Baumgarte `BAUMGARTE`, which the committed table used; "auto": the exact reduced
+    plant), the plan's stance changes as its phase events, the forces saturated at `strut_force_max`
+    (its torque limit)."""
     if law not in ("leg_ctc", "strut_pd"):
         raise InputError(f"walk.simulate: law {law!r}; use 'leg_ctc' or 'strut_pd'")
     for name, val in (("dt", dt), ("duration", duration), ("record_dt", record_dt)):
@@ -272,7 +274,7 @@ def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str 
         ctrl = controllers.create("strut_pd", {"Kp": p["Kp_strut"] if Kp is None else Kp,
                                                "Kd": p["Kd_strut"] if Kd is None else Kd}, r.n_act, dt)
     o = SimulationOptions(dt_control=dt, torque_limit=p["strut_force_max"], baumgarte=BAUMGARTE,
-                          plant="closed-chain", extra_sensors=lambda q, v: {"q": q}, v_max=1e3,
+                          plant=plant, extra_sensors=lambda q, v: {"q": q}, v_max=1e3,
                           phases=phase_schedule(plan))
     n = len(ref.t) - 1
     every = max(1, int(round(record_dt / dt)))
@@ -303,4 +305,4 @@ def _result(plan, c, log, ref, rows, diverged, dt) -> WalkResult:
     margin = np.array([statics.margin(pg, cg[:2]) for pg, cg in zip(poly, cog)])
     f = log["tau"][rows] if log is not None else np.zeros((0, r.n_act))
     return WalkResult(t, Q, Q[:, r.idx_qa], ref.qa[rows], f, cog, margin, touchdown_errors_mm=touchdown,
-                      diverged=diverged)
+                      diverged=diverged, metadata={} if log is None else log.metadata)
