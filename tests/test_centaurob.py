@@ -137,8 +137,10 @@ def test_passive_stance_simulation_conserves_energy(cb):
     assert np.abs(closure.residual(view, rd, Q[-1])).max() < 1e-8
 
 
-def test_walk_simulation_switches_closures_and_tracks_the_plan(cb):
-    """A fast plan (strut speed limit lifted for the test) simulated through its first touchdown."""
+@pytest.mark.parametrize("plant", ["closed-chain", "auto"])
+def test_walk_simulation_switches_closures_and_tracks_the_plan(cb, plant):
+    """A fast plan (strut speed limit lifted for the test) simulated through its first touchdown, on the
+    closed chain and on the exact reduced plant (re-laid out at each switch of the feet's welds)."""
     import copy
     from parallel_dyn.cases.centaurob import walk
     fast = copy.copy(cb)
@@ -147,8 +149,11 @@ def test_walk_simulation_switches_closures_and_tracks_the_plan(cb):
     g = gait.GaitParams.from_params(fast.p, ter, cycles=1, dt=0.05, swing_speed=0.1, hip_speed=0.1)
     pl = gait.plan(ter, g, robot=fast, forces=False)
     t_touch = pl.segments[2][0]  # end of foot B's swing
-    res = walk.simulate(pl, fast, dt=2e-3, duration=t_touch + 0.5)
+    res = walk.simulate(pl, fast, dt=2e-3, duration=t_touch + 0.5, plant=plant)
     assert res.diverged is None and len(res.touchdown_errors_mm) == 1
+    assert res.metadata["plant"] == {"auto": "reduced"}.get(plant, plant)
+    made = [p for _, p in res.metadata["phase_switches"]]
+    assert made == [p.phase for p in walk.phase_schedule(pl) if p.time <= t_touch + 0.5] and len(made) >= 3
     assert res.touchdown_errors_mm[0] < 2.0
     assert res.max_tracking_error_mm < 5.0
     # the swing foot really moved by the step, and stands where it was placed
@@ -207,3 +212,24 @@ def test_walk_viewer_draws_terrain_polygons_cog_and_animation(cb):
     assert sum(p.startswith(f"{node}/support/polygon") for p in paths) == len(pl.segments)
     anim = [c for c in cmds if c.get("type") == "set_animation"]
     assert len(anim) == 1
+
+
+def test_the_walking_laws_are_registered_controllers_with_checked_inputs(cb):
+    """leg_ctc and strut_pd are in the controller registry (registered by the case package); leg_ctc
+    refuses a model that is not the plan's legs and a measurement without the full configuration."""
+    from parallel_dyn import controllers as ctl
+    from parallel_dyn.cases.centaurob import walk
+    from parallel_dyn.errors import InputError
+    assert ctl.get("leg_ctc") is walk.LegCTC and ctl.get("strut_pd") is walk.StrutPD
+    with pytest.raises(InputError, match="model must be a walk.PlanLegs"):
+        ctl.create("leg_ctc", None, 12, 2e-3, None)
+    ter = T.get("flat", cb.p)
+    pl = gait.plan(ter, gait.GaitParams.from_params(cb.p, ter, cycles=1, dt=0.4), robot=cb, forces=False)
+    law = ctl.create("leg_ctc", None, 12, 2e-3, walk.PlanLegs(pl, cb, 2e-3))
+    z = np.zeros(12)
+    with pytest.raises(InputError, match=r"needs the plant's full configuration: SimulationOptions\(extra_sensors"):
+        law.compute(0.0, ctl.Measurement(pl.strut_lengths[0], z), ctl.Reference(pl.strut_lengths[0], z, z, tau_ff=z))
+    # on the plan, at rest: the law adds nothing to the feed-forward
+    f = law.compute(0.0, ctl.Measurement(pl.strut_lengths[0], z, {"q": pl.q[0]}),
+                    ctl.Reference(pl.strut_lengths[0], z, z, tau_ff=np.arange(12.0)))
+    np.testing.assert_allclose(f, np.arange(12.0), atol=1e-9)
