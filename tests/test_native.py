@@ -246,7 +246,8 @@ def test_compiled_l1_law_steps_like_the_python_law_and_refuses_bad_input():
 
 def test_compiled_loop_answers_ctrl_c():
     """A long run in the compiled loop stops on SIGINT (KeyboardInterrupt) within a fraction of a
-    second, not at its end (~6 s here)."""
+    second, not at its end (~6 s here on the closed-chain plant; the exact reduced one would end
+    it in about as long as the test waits before sending the signal)."""
     import signal
     import subprocess
     import sys
@@ -259,7 +260,7 @@ def test_compiled_loop_answers_ctrl_c():
         "n = 300000; z = np.zeros((n, 4))\n"
         "ref = SimpleNamespace(t=np.arange(n) * 1e-4, qa=np.tile(q[r.idx_qa], (n, 1)), va=z, aa=z)\n"
         "print('start', flush=True)\n"
-        "S.simulate(r, ctl.create('pd', None, 4, 1e-4), ref, S.SimulationOptions(log_state=False), q0=q)\n"
+        "S.simulate(r, ctl.create('pd', None, 4, 1e-4), ref, S.SimulationOptions(log_state=False, plant='closed-chain'), q0=q)\n"
         "print('finished', flush=True)\n")
     p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # (not ignored as in a
