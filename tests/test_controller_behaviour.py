@@ -1,0 +1,184 @@
+"""Behaviour of every registered controller in closed loop with the simulator (issue 27, item 1):
+each test compares a run with something computed independently of the law's code (a closed-form
+error response, a Lyapunov identity, the plant's physics), so that a dropped term or a flipped sign
+in a law, or in the simulator's sensors, payload or task wrench, fails it.
+
+Plant: the four-bar (one actuator, task = rocker angle phi), the simplest registered closed chain,
+on both engines ("python": the closed-chain plant; "auto": the compiled reduced plant). The laws get
+the exact nominal model (`nominal.ClosedChainModel` of a second copy of the robot), so the designed
+error dynamics hold up to the zero-order hold (relative deviation ~ wn dt / 2).
+Error convention of the laws (spec 01 §14): e = desired - actual.
+"""
+from types import SimpleNamespace
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from scipy import linalg
+
+import parallel_dyn as pd
+from parallel_dyn import controllers as ctl, dynamics as D, kinematics as K, regressor as R
+from parallel_dyn import simulation as S, trajectories as T
+from parallel_dyn.controllers.extended_ctc import ExtendedCTCParams, ctc_gains
+from parallel_dyn.nominal import ClosedChainModel
+
+ENGINES = ["python", "auto"]
+PHI0 = 1.95  # rocker angle of the runs [rad] (the registry's fourbar workspace centre)
+
+
+@pytest.fixture(scope="module")
+def fourbar():
+    r = pd.load("fourbar")
+    rd = r.create_data()
+    qa0, q0 = K.inverse_kinematics(r, rd, [PHI0])
+    return SimpleNamespace(r=r, rd=rd, qa0=qa0, q0=q0, model=ClosedChainModel(pd.load("fourbar")))
+
+
+def joint_sine(qa0, amp, omega, duration, dt):
+    """qa = qa0 + amp sin(omega t) on the crank [rad], sampled at dt [s]."""
+    t = np.arange(int(round(duration / dt))) * dt
+    s, c = np.sin(omega * t)[:, None], np.cos(omega * t)[:, None]
+    return SimpleNamespace(t=t, qa=qa0 + amp * s, va=amp * omega * c, aa=-amp * omega ** 2 * s)
+
+
+def task_sine(fb, amp, omega, duration, dt):
+    """The rocker angle phi = PHI0 + amp sin(omega t) and its actuated reference (IK)."""
+    traj = T.sinusoid([PHI0], [amp], [omega])
+    return T.sample_actuated(fb.r, fb.r.create_data(), traj, np.arange(int(round(duration / dt))) * dt,
+                             q_guess=fb.q0)
+
+
+def start_off(fb, ref, dqa, dva=0.0):
+    """(q0, v0): the plant dqa [rad] and dva [rad/s] off the reference's first sample."""
+    q0 = K.complete_configuration(fb.r, fb.rd, ref.qa[0] + dqa, q_guess=fb.q0)
+    return q0, K.velocity_map(fb.r, fb.rd, q0) @ (ref.va[0] + dva)
+
+
+def second_order(t, wn, zeta):
+    """Free response of e'' + 2 zeta wn e' + wn^2 e = 0 from e(0) = 1, e'(0) = 0 (zeta < 1)."""
+    wd = wn * np.sqrt(1 - zeta ** 2)
+    return np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta * wn / wd * np.sin(wd * t))
+
+
+def run(fb, name, params, ref, dt, engine, q0=None, v0=None, model=None, **options):
+    c = ctl.create(name, params, 1, dt, fb.model if model is None else model)
+    return S.simulate(fb.r, c, ref, S.SimulationOptions(dt_control=dt, engine=engine, **options), q0=q0, v0=v0)
+
+
+# --- computed torque: the designed second-order error response ------------------------------------------
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_computed_torque_error_follows_the_designed_second_order_response(fourbar, engine):
+    """Moving reference (2.5 rad/s peak), start 0.02 rad off: e(t) = e(0) s(t) with the designed wn, zeta
+    within 2 % of e(0) (measured 0.65 %: the hold); without the Coriolis term 10.6 %."""
+    dt, wn, zeta = 2.5e-4, 20.0, 0.7
+    ref = joint_sine(fourbar.qa0, 0.4, 2 * np.pi, 0.3, dt)
+    q0, v0 = start_off(fourbar, ref, 0.02)
+    log = run(fourbar, "computed_torque", {"Kp": wn ** 2, "Kd": 2 * zeta * wn}, ref, dt, engine, q0, v0)
+    e = (log["qa_ref"] - log["qa"])[:, 0]
+    dev = np.abs(e - e[0] * second_order(log.t, wn, zeta)).max() / abs(e[0])
+    assert dev < 0.02, f"{engine}: deviation from the designed response {dev:.3g} of e(0)"
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_task_computed_torque_converges_from_a_pose_error_as_designed(fourbar, engine):
+    """Task-space CTC, rocker reference moving, start 0.02 rad off in phi: the task error follows the
+    designed response within 2 % of e(0) (with the error's sign flipped the loop diverges)."""
+    dt, wn, zeta = 5e-4, 20.0, 0.7
+    ref = task_sine(fourbar, 0.15, 2 * np.pi, 0.3, dt)
+    q0 = K.inverse_kinematics(fourbar.r, fourbar.rd, ref.x[0] + 0.02, q_guess=ref.q[0])[1]
+    v0 = K.velocity_map(fourbar.r, fourbar.rd, q0) @ ref.va[0]
+    log = run(fourbar, "computed_torque_task", {"Kp": wn ** 2, "Kd": 2 * zeta * wn}, ref, dt, engine, q0, v0)
+    e = (log["x_ref"] - log["x"])[:, 0]
+    assert abs(e[0] + 0.02) < 1e-9
+    dev = np.abs(e - e[0] * second_order(log.t, wn, zeta)).max() / abs(e[0])
+    assert dev < 0.02, f"{engine}: deviation from the designed response {dev:.3g} of e(0)"
+
+
+# --- Lyapunov functions --------------------------------------------------------------------------------
+
+def inertia_along(fb, log):
+    """M(qa) [kg m^2] of the exact model at each logged sample."""
+    return np.array([fb.model.dynamics(qa, va)[0][0, 0] for qa, va in zip(log["qa"], log["va"])])
+
+
+def test_slotine_li_lyapunov_function_decreases_at_the_designed_rate(fourbar):
+    """V = s M s / 2 + p_tilde' p_tilde / (2 Gamma) obeys V' = -K_D s^2 (Slotine-Li's identity): over a
+    fast run from an error, V(T) - V(0) equals -int K_D s^2 dt within 3 % (measured 0.4 %: the hold).
+    With v_r = qd - s it misses by the Coriolis power 2 s C s (measured 20 %)."""
+    r, dt, K_D, Gamma = fourbar.r, 2e-4, 0.3, 0.05
+    basis = R.identifiable_basis(r, r.create_data())
+    p_true = basis.reduce(R.parameter_vector(r)[0])
+    model = R.ClosedChainRegressorModel(r, basis, p=1.2 * R.parameter_vector(r)[0])
+    ref = joint_sine(fourbar.qa0, 0.3, 3 * np.pi, 0.3, dt)
+    q0, v0 = start_off(fourbar, ref, 0.03, 1.0)
+    log = run(fourbar, "slotine_li", {"Lambda": 10.0, "K_D": K_D, "Gamma": Gamma}, ref, dt, "auto", q0, v0,
+              model=model)
+    s, pt = log["ctrl_s"][:, 0], log["ctrl_p_hat"] - p_true
+    # p_hat is logged after its update with sample k: the estimate in force at k is the one before
+    pt = np.vstack([model.p0 - p_true, pt[:-1]])
+    V = 0.5 * inertia_along(fourbar, log) * s ** 2 + 0.5 * np.sum(pt ** 2, axis=1) / Gamma
+    dissipated = K_D * np.sum(s[:-1] ** 2) * dt
+    assert abs((V[0] - V[-1]) / dissipated - 1.0) < 0.03
+
+
+def reaching(s, phi):
+    """Index of the first sample with |s| <= phi."""
+    inside = np.flatnonzero(np.abs(s) <= phi)
+    assert inside.size, "s never reached the boundary layer"
+    return int(inside[0])
+
+
+def test_sliding_mode_reaches_the_layer_at_the_rate_the_lyapunov_argument_gives(fourbar):
+    """Joint sliding mode on the exact model: M s' = -K sat(s / phi), so outside the layer V = s^2 / 2
+    falls at every sample and s moves by -K int dt / M(q) (checked within 2 %); inside the layer |s|
+    decays at the documented rate K / (M phi) (within 5 %)."""
+    dt, K_, phi = 2e-4, 2.0, 0.05
+    ref = joint_sine(fourbar.qa0, 0.2, 2 * np.pi, 0.12, dt)
+    q0, v0 = start_off(fourbar, ref, 0.0, -1.0)  # s(0) = ed = 1 rad/s
+    log = run(fourbar, "sliding_mode", {"Lambda": 20.0, "K": K_, "phi": phi}, ref, dt, "auto", q0, v0)
+    s, M = log["ctrl_s"][:, 0], inertia_along(fourbar, log)
+    k = reaching(s, phi)
+    assert k > 10 and np.all(np.diff(s[:k] ** 2) < 0)
+    predicted = -K_ * dt * np.sum(1.0 / M[:k - 1])
+    assert abs((s[k - 1] - s[0]) / predicted - 1.0) < 0.02
+    j0, j1 = k + 5, k + 25  # inside the layer: s_j ~ exp(-K / (M phi) t)
+    rate = -np.log(abs(s[j1] / s[j0])) / (log.t[j1] - log.t[j0])
+    assert abs(rate / np.mean(K_ / (M[j0:j1] * phi)) - 1.0) < 0.05
+
+
+def task_inertia_along(fb, log):
+    return np.array([fb.model.task_dynamics(qa, va)[2][0, 0] for qa, va in zip(log["qa"], log["va"])])
+
+
+def test_task_sliding_mode_reaches_the_layer_at_the_lyapunov_rate(fourbar):
+    """Task sliding mode on the exact model: M_x s' = -K sat(s / phi) in task space, so outside the
+    layer s^2 falls at every sample and s moves by -K int dt / M_x (within 2 %)."""
+    dt, K_, phi = 2e-4, 6.0, 0.05
+    ref = task_sine(fourbar, 0.1, 2 * np.pi, 0.15, dt)
+    q0, v0 = start_off(fourbar, ref, 0.0, -1.5)
+    log = run(fourbar, "task_sliding_mode", {"Lambda": 20.0, "K": K_, "phi": phi}, ref, dt, "auto", q0, v0)
+    s, Mx = log["ctrl_s"][:, 0], task_inertia_along(fourbar, log)
+    k = reaching(s, phi)
+    assert k > 10 and np.all(np.diff(s[:k] ** 2) < 0)
+    predicted = -np.sign(s[0]) * K_ * dt * np.sum(1.0 / Mx[:k - 1])
+    assert abs((s[k - 1] - s[0]) / predicted - 1.0) < 0.02
+
+
+def test_super_twisting_lyapunov_function_decreases(fourbar):
+    """Task super-twisting on the exact model: s' = -k1 |s|^1/2 sgn s + v, v' = -k2 sgn s (v = -z).
+    Moreno & Osorio's V = zeta' P zeta, zeta = (|s|^1/2 sgn s, v), P = [[4 k2 + k1^2, -k1], [-k1, 2]] / 2
+    decreases at every sample until V < 5 % of V(0) (below, the sampled sign chatters: measured the
+    first rise at 2.7 %), and stays below it."""
+    dt, k1, k2 = 2e-4, 30.0, 2000.0
+    ref = task_sine(fourbar, 0.1, 2 * np.pi, 0.1, dt)
+    q0, v0 = start_off(fourbar, ref, 0.0, -1.0)
+    log = run(fourbar, "task_super_twisting", {"Lambda": 20.0, "k1": k1, "k2": k2}, ref, dt, "auto", q0, v0)
+    s = log["ctrl_s"][:, 0]
+    v = -(log["ctrl_z"][:, 0] - dt * k2 * np.sign(s))  # z is logged after its update with sample k
+    zeta = np.stack([np.sqrt(np.abs(s)) * np.sign(s), v])
+    P = 0.5 * np.array([[4 * k2 + k1 ** 2, -k1], [-k1, 2.0]])
+    V = np.einsum("ik,ij,jk->k", zeta, P, zeta)
+    small = np.flatnonzero(V < 0.05 * V[0])
+    assert small.size, f"V fell only to {V.min() / V[0]:.3g} V(0)"
+    assert np.all(np.diff(V[:small[0] + 1]) < 0) and V[small[0]:].max() < 0.05 * V[0]
