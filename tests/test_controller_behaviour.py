@@ -182,3 +182,78 @@ def test_super_twisting_lyapunov_function_decreases(fourbar):
     small = np.flatnonzero(V < 0.05 * V[0])
     assert small.size, f"V fell only to {V.min() / V[0]:.3g} V(0)"
     assert np.all(np.diff(V[:small[0] + 1]) < 0) and V[small[0]:].max() < 0.05 * V[0]
+
+
+# --- adaptive laws: the parameter error falls on a persistently exciting path ------------------------
+
+def multisine(qa0, duration, dt):
+    """Three sines on the crank (0.6, 1.7, 3.1 Hz; +-0.35 rad): persistently exciting for the four-bar's
+    identifiable parameters."""
+    t = np.arange(int(round(duration / dt))) * dt
+    A, w = np.array([0.15, 0.12, 0.08]), 2 * np.pi * np.array([0.6, 1.7, 3.1])
+    qa = qa0 + (A * np.sin(np.outer(t, w))).sum(1, keepdims=True)
+    va = (A * w * np.cos(np.outer(t, w))).sum(1, keepdims=True)
+    aa = -(A * w ** 2 * np.sin(np.outer(t, w))).sum(1, keepdims=True)
+    return SimpleNamespace(t=t, qa=qa, va=va, aa=aa)
+
+
+# (params, g, bound): Gamma = g p_true^2 (the scaling adaptive_base's docstring advises); the weighted
+# parameter error must end below `bound` of its start (measured: DCAL 0.44, 0.62 adapting on Y_d' e
+# instead of Y_d' s; Slotine-Li 0.39; adaptive CTC 0.49, which diverges at g = 4: M_hat indefinite)
+ADAPTIVE = {
+    "desired_compensation_adaptive": (dict(Kp=100.0, Kv=10.0, lam=10.0), 20.0, 0.5),
+    "slotine_li": (dict(Lambda=10.0, K_D=2.0), 20.0, 0.5),
+    "adaptive_computed_torque": (dict(Kp=100.0, Kd=20.0, Psi=10.0, accel="estimated"), 2.0, 0.6),
+}
+
+
+@pytest.mark.parametrize("name", sorted(ADAPTIVE))
+def test_regressor_laws_reduce_the_parameter_error_on_an_exciting_path(fourbar, name):
+    """The weighted parameter error p_tilde' Gamma^-1 p_tilde (the adaptation part of each law's
+    Lyapunov function) falls to a fraction of its start within 2 s on the multisine path."""
+    r, dt = fourbar.r, 1e-3
+    basis = R.identifiable_basis(r, r.create_data())
+    p_true = basis.reduce(R.parameter_vector(r)[0])
+    model = R.ClosedChainRegressorModel(r, basis, p=1.3 * R.parameter_vector(r)[0])
+    params, g, bound = ADAPTIVE[name]
+    gamma = g * np.maximum(p_true ** 2, 1e-6)
+    ref = multisine(fourbar.qa0, 2.0, dt)
+    log = run(fourbar, name, dict(params, Gamma=gamma), ref, dt, "auto", model=model, substeps=5)
+    pt = log["ctrl_p_hat"] - p_true
+    W = np.sum(pt ** 2 / gamma, axis=1)
+    W0 = np.sum((model.p0 - p_true) ** 2 / gamma)
+    print(f"\n{name}: weighted parameter error {W[-1] / W0:.3g} of its start")
+    assert W[-1] < bound * W0
+
+
+@pytest.mark.parametrize("bound", ["p_min", "p_max"])
+@pytest.mark.parametrize("name", sorted(ADAPTIVE))
+def test_a_one_sided_bound_alone_holds_the_estimate(name, bound):
+    """tau = p a (one parameter, a pure inertia): an error that drives p_hat across a lone p_min (or
+    p_max) leaves it on that bound."""
+    model = ctl.FunctionRegressorModel(lambda qa, va, aa: np.array([[aa[0] + 1.0]]), [1.0])
+    side = -1.0 if bound == "p_min" else 1.0  # e = qa_d - qa of this sign moves p_hat this way
+    params = dict(ADAPTIVE[name][0], Gamma=1e3, **{bound: 1.0 + 0.1 * side})
+    c = ctl.create(name, params, 1, 1e-3, model)
+    z = np.zeros(1)
+    for k in range(50):
+        c.compute(k * 1e-3, ctl.Measurement(z, z, {"aa": z}), ctl.Reference(np.full(1, side), z, z))
+    p = c.signals()["p_hat"][0]
+    assert p == pytest.approx(1.0 + 0.1 * side, abs=1e-12), f"{name}: p_hat = {p} past {bound}"
+
+
+def test_mrac_leakage_pulls_the_gains_back_at_rate_sigma(fourbar):
+    """MRAC adaptive PD with sigma = 5 /s: once the error has died (start 0.05 rad off a hold with the
+    bias d0 = the gravity torque), Kp - Kp0 and Kd - Kd0 decay as exp(-sigma t) (within 5 %)."""
+    dt, sigma = 1e-3, 5.0
+    ref = joint_sine(fourbar.qa0, 0.0, 0.0, 0.8, dt)
+    g = fourbar.model.dynamics(fourbar.qa0, np.zeros(1))[2]
+    q0, v0 = start_off(fourbar, ref, 0.05)
+    params = dict(Kp0=400.0, Kd0=16.0, d0=g, alpha=1e6, beta=1e4, delta=0.0, sigma=sigma)
+    log = run(fourbar, "mrac_adaptive_pd", params, ref, dt, "auto", q0, v0, substeps=5)
+    i, j = np.searchsorted(log.t, [0.4, 0.7])
+    assert np.abs(log["ctrl_e"][i:]).max() < 1e-3 * abs(log["ctrl_e"][0, 0])  # the error has died: only the leakage acts
+    for gain, k0 in (("Kp", 400.0), ("Kd", 16.0)):
+        x = log[f"ctrl_{gain}"][:, 0] - k0
+        assert abs(x[i]) > 0.005 * k0  # adaptation had moved it
+        assert x[j] / x[i] == pytest.approx(np.exp(-sigma * (log.t[j] - log.t[i])), rel=0.05)
