@@ -242,18 +242,18 @@ def test_a_one_sided_bound_alone_holds_the_estimate(name, bound):
     assert p == pytest.approx(1.0 + 0.1 * side, abs=1e-12), f"{name}: p_hat = {p} past {bound}"
 
 
-def test_mrac_leakage_pulls_the_gains_back_at_rate_sigma(fourbar):
-    """MRAC adaptive PD with sigma = 5 /s: once the error has died (start 0.05 rad off a hold with the
-    bias d0 = the gravity torque), Kp - Kp0 and Kd - Kd0 decay as exp(-sigma t) (within 5 %)."""
-    dt, sigma = 1e-3, 5.0
-    ref = joint_sine(fourbar.qa0, 0.0, 0.0, 0.8, dt)
-    g = fourbar.model.dynamics(fourbar.qa0, np.zeros(1))[2]
-    q0, v0 = start_off(fourbar, ref, 0.05)
-    params = dict(Kp0=400.0, Kd0=16.0, d0=g, alpha=1e6, beta=1e4, delta=0.0, sigma=sigma)
-    log = run(fourbar, "mrac_adaptive_pd", params, ref, dt, "auto", q0, v0, substeps=5)
-    i, j = np.searchsorted(log.t, [0.4, 0.7])
-    assert np.abs(log["ctrl_e"][i:]).max() < 1e-3 * abs(log["ctrl_e"][0, 0])  # the error has died: only the leakage acts
-    for gain, k0 in (("Kp", 400.0), ("Kd", 16.0)):
-        x = log[f"ctrl_{gain}"][:, 0] - k0
-        assert abs(x[i]) > 0.005 * k0  # adaptation had moved it
-        assert x[j] / x[i] == pytest.approx(np.exp(-sigma * (log.t[j] - log.t[i])), rel=0.05)
+def test_mrac_leakage_pulls_the_gains_back_at_rate_sigma():
+    """MRAC adaptive PD with sigma = 5 /s: a held error of 0.05 rad (and 0.5 rad/s) raises Kp and Kd for
+    0.1 s; once the error is zero only the leakage acts and Kp - Kp0, Kd - Kd0 decay as exp(-sigma t)
+    (within 1 %: forward Euler at 1 ms)."""
+    dt, sigma, n = 1e-3, 5.0, 2
+    c = ctl.create("mrac_adaptive_pd", dict(Kp0=100.0, Kd0=5.0, sigma=sigma), n, dt)
+    z = np.zeros(n)
+    for k in range(400):
+        e, ed = (np.full(n, 0.05), np.full(n, 0.5)) if k < 100 else (z, z)
+        c.compute(k * dt, ctl.Measurement(z, z), ctl.Reference(e, ed, z))
+        if k == 199:
+            start = {g: c.signals()[g] - k0 for g, k0 in (("Kp", 100.0), ("Kd", 5.0))}
+    for g, k0 in (("Kp", 100.0), ("Kd", 5.0)):
+        assert np.all(start[g] > 0.01 * k0)  # adaptation had raised it
+        np.testing.assert_allclose((c.signals()[g] - k0) / start[g], np.exp(-sigma * 0.2), rtol=0.01)
