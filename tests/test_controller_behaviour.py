@@ -257,3 +257,57 @@ def test_mrac_leakage_pulls_the_gains_back_at_rate_sigma():
     for g, k0 in (("Kp", 100.0), ("Kd", 5.0)):
         assert np.all(start[g] > 0.01 * k0)  # adaptation had raised it
         np.testing.assert_allclose((c.signals()[g] - k0) / start[g], np.exp(-sigma * 0.2), rtol=0.01)
+
+
+# --- extended CTC: the control-coordinate error wrapped at +-pi, the documented default gains ----------
+
+class RotorModel:
+    """A ControlCoordinateModel of a free rotor of unit inertia [kg m^2], its one control coordinate the
+    angle [rad], references straight from the task (x = the angle)."""
+
+    cc = SimpleNamespace(name="1", n_c=1, n_s=0, names=("angle",),
+                         wrap=lambda e: (np.asarray(e, float) + np.pi) % (2 * np.pi) - np.pi)
+
+    def configuration(self, name):
+        return self.cc
+
+    def dynamics(self, qa, va):
+        return np.eye(1), np.zeros(1), np.zeros(1)
+
+    def reference(self, cc, x, xd, xdd):
+        return np.array(x, float), np.array(xd, float), np.array(xdd, float)
+
+    def evaluate(self, cc, qc, qdc, x0=None):
+        return SimpleNamespace(D=np.eye(1), c=np.zeros(1), g=np.zeros(1), x=np.zeros(6), xd=np.zeros(6),
+                               residual=np.zeros(1))
+
+
+def test_extended_ctc_takes_the_short_way_across_pi_with_the_documented_overshoot_and_peak_time():
+    """Reference pi - 0.05 rad, rotor at -pi + 0.05: the wrapped error is -0.1 rad, so the rotor turns
+    0.1 rad backwards (not 2 pi - 0.1 forwards), and with the default gains (5 % overshoot, 0.05 s peak
+    time) the error overshoots zero by 5 % of e(0) at 0.05 s (within 0.5 %, 1 ms: the hold)."""
+    dt = 1e-5
+    c = ctl.create("extended_ctc", None, 1, dt, RotorModel())
+    x_ref, z = np.array([np.pi - 0.05]), np.zeros(1)
+    q, v, path = np.array([-np.pi + 0.05]), np.zeros(1), []
+    for k in range(int(0.1 / dt)):
+        a = c.compute(k * dt, ctl.Measurement(q, v), ctl.Reference(z, z, z, x_ref, z, z))  # D = 1
+        path.append(q[0])
+        q, v = q + v * dt + 0.5 * a * dt * dt, v + a * dt
+    e = RotorModel.cc.wrap(x_ref[0] - np.array(path))
+    assert e[0] == pytest.approx(-0.1) and np.ptp(path) < 0.11
+    k = int(np.argmax(e))  # the overshoot, of the sign opposite to e(0)
+    assert e[k] / -e[0] == pytest.approx(0.05, abs=0.005)
+    assert k * dt == pytest.approx(0.05, abs=1e-3)
+    gains = ctc_gains(0.05, 0.05)
+    assert (ExtendedCTCParams().Kp, ExtendedCTCParams().Kv) == (gains.Kp, gains.Kv)
+
+
+def test_the_book_robots_control_coordinates_wrap_angles_only():
+    from parallel_dyn.cases.gough_stewart import control_coordinates as cc_mod
+    cc = cc_mod.configuration("4")
+    e = np.full(cc.n_c, 2 * np.pi - 0.1)
+    w = cc.wrap(e)
+    np.testing.assert_allclose(w[cc.angle_mask], -0.1)
+    np.testing.assert_array_equal(w[~cc.angle_mask], e[~cc.angle_mask])
+    assert cc.angle_mask.any() and (~cc.angle_mask).any()
