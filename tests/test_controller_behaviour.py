@@ -311,3 +311,35 @@ def test_the_book_robots_control_coordinates_wrap_angles_only():
     np.testing.assert_allclose(w[cc.angle_mask], -0.1)
     np.testing.assert_array_equal(w[~cc.angle_mask], e[~cc.angle_mask])
     assert cc.angle_mask.any() and (~cc.angle_mask).any()
+
+
+# --- L1, PD and CTC defaults (the laws with a compiled form run it under "auto") -----------------------
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_l1_learns_the_gravity_torque_at_a_hold(fourbar, engine):
+    """Standard L1 with the Table 3 defaults holding the four-bar from 0.01 rad off: at rest
+    tau = A_m r + Gamma_ad with r -> 0, so the filtered estimate Gamma_ad must become the gravity torque
+    g(qa) of the exact model (within 1 %, measured 0.2 % at 2.5 s; it starts at 0, its estimates have
+    overshot to +3.3 N m at 0.3 s and C(s) is at 12 rad/s: a slow settling)."""
+    dt = 1e-4
+    ref = joint_sine(fourbar.qa0, 0.0, 0.0, 2.5, dt)
+    q0, v0 = start_off(fourbar, ref, 0.01)
+    log = run(fourbar, "l1", None, ref, dt, engine, q0, v0)
+    g = fourbar.model.dynamics(fourbar.qa0, np.zeros(1))[2][0]
+    assert log["ctrl_gamma_ad"][0, 0] == 0.0
+    assert log["ctrl_gamma_ad"][-1, 0] == pytest.approx(g, rel=0.01)
+    assert abs(log["qa"][-1, 0] - fourbar.qa0[0]) < 1e-5
+
+
+def test_pd_defaults_are_the_l1_feedback_and_ctc_defaults_critically_damped_at_50_rad_s():
+    """pd's documented defaults equal the Table 3 L1 feedback A_m r (its first output, Gamma_ad = 0);
+    computed_torque's give e'' + Kd e' + Kp e = 0 a double pole at -50 rad/s."""
+    rng = np.random.default_rng(0)
+    z = np.zeros(4)
+    for _ in range(5):
+        qa, va = rng.normal(size=4), rng.normal(size=4)
+        m, r = ctl.Measurement(qa, va), ctl.Reference(z, z, z)
+        np.testing.assert_allclose(ctl.create("pd", None, 4, 1e-4).compute(0.0, m, r),
+                                   ctl.create("l1", None, 4, 1e-4).compute(0.0, m, r), rtol=1e-12)
+    p = ctl.get("computed_torque").Params()
+    np.testing.assert_allclose(np.roots([1.0, p.Kd, p.Kp]), [-50.0, -50.0], atol=1e-6)
