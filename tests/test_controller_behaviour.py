@@ -343,3 +343,94 @@ def test_pd_defaults_are_the_l1_feedback_and_ctc_defaults_critically_damped_at_5
                                    ctl.create("l1", None, 4, 1e-4).compute(0.0, m, r), rtol=1e-12)
     p = ctl.get("computed_torque").Params()
     np.testing.assert_allclose(np.roots([1.0, p.Kd, p.Kp]), [-50.0, -50.0], atol=1e-6)
+
+
+# --- the simulator's sensors, payload and task wrench ----------------------------------------------------
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_the_first_differenced_velocity_is_the_initial_velocity(fourbar, engine):
+    """Encoder velocity by filtered differences, the plant started on a moving reference: the first
+    measured velocity is the true one (the difference before the first sample sees it)."""
+    dt = 1e-4
+    ref = joint_sine(fourbar.qa0, 0.2, 2 * np.pi, 0.002, dt)
+    log = run(fourbar, "pd", None, ref, dt, engine, sensors=S.Sensors(velocity="difference"))
+    assert abs(log["va"][0, 0]) > 1.0
+    assert log["va_meas"][0, 0] == pytest.approx(log["va"][0, 0], rel=1e-9)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_the_velocity_filter_lags_by_one_over_two_pi_fc(fourbar, engine):
+    """The four-bar released (zero command): the differenced velocity through the first-order filter of
+    cutoff fc [Hz] lags the true one by tau = 1 / (2 pi fc) (plus dt / 2 of the backward difference):
+    the best-fitting delay is within 10 % of it."""
+    dt, fc = 1e-3, 10.0
+    ref = joint_sine(fourbar.qa0, 0.0, 0.0, 0.25, dt)
+    log = run(fourbar, "pd", {"Kp": 0.0, "Kd": 0.0}, ref, dt, engine, v0=np.zeros(fourbar.r.nv), substeps=10,
+              sensors=S.Sensors(velocity="difference", velocity_cutoff_hz=fc))
+    t, va, vm = log.t, log["va"][:, 0], log["va_meas"][:, 0]
+    tau = 1.0 / (2 * np.pi * fc) + dt / 2
+    late = t > 5 * tau
+    delays = np.linspace(0.2 * tau, 3 * tau, 281)
+    misfit = [np.sum((vm[late] - np.interp(t[late] - d, t, va)) ** 2) for d in delays]
+    assert delays[int(np.argmin(misfit))] == pytest.approx(tau, rel=0.1)
+
+
+def offset_task_frame(offset=0.2):
+    """The four-bar with its task frame moved `offset` [m] along the rocker (+x of rocker_joint), so
+    that the task frame's placement in its joint is not the identity; the task (phi) is unchanged."""
+    r = pd.load("fourbar")
+    r.model.frames[r.task_frame_id].placement = pin.SE3(np.eye(3), np.array([offset, 0.0, 0.0]))
+    return r
+
+
+def point_jacobian(r, rd, qa, point):
+    """d p / d qa (3, n_act) of the world position p of `point` [m] given in the task frame, by central
+    differences of the assembled configuration (independent of Pinocchio's Jacobians)."""
+    def p(x):
+        q = K.complete_configuration(r, rd, x, q_guess=rd.q_warm)
+        pin.framesForwardKinematics(r.model, rd.data, q)
+        return rd.data.oMf[r.task_frame_id].act(np.asarray(point, float))
+    h = 1e-6
+    return np.stack([(p(qa + h * e) - p(qa - h * e)) / (2 * h) for e in np.eye(r.n_act)], axis=1)
+
+
+def initial_acceleration(log, dt):
+    """qdd_a(0) from the first logged samples: from rest, semi-implicit Euler (v += a h, q += h v) moves
+    q by a h^2 n (n + 1) / 2 in n steps (the change of a over 4 steps neglected)."""
+    return (log["qa"][4] - log["qa"][0]) / (10 * dt ** 2)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_payload_sits_at_its_com_in_the_task_frame(engine):
+    """A 0.5 kg point payload 0.05 m along the task frame (itself 0.2 m along the rocker), from rest with
+    zero command: qdd_a = -(M + m J'J)^-1 (g + m J' g0), J = d p / d qa of the payload's world position
+    by finite differences (within 1 %)."""
+    r, dt, m, com = offset_task_frame(), 1e-4, 0.5, np.array([0.05, 0.0, 0.0])
+    rd = r.create_data()
+    qa0, q0 = K.inverse_kinematics(r, rd, [PHI0])
+    ref = joint_sine(qa0, 0.0, 0.0, 5 * dt, dt)
+    log = S.simulate(r, ctl.create("pd", {"Kp": 0.0, "Kd": 0.0}, 1, dt), ref,
+                     S.SimulationOptions(dt_control=dt, engine=engine, payload=S.Payload(0.0, m, com=com)),
+                     q0=q0, v0=np.zeros(r.nv))
+    am = D.actuated_model(r, rd, q0, va=np.zeros(1))
+    J = point_jacobian(r, rd, qa0, com)
+    a = -np.linalg.solve(am.M + m * J.T @ J, am.g + m * J.T @ -r.model.gravity.linear)
+    np.testing.assert_allclose(initial_acceleration(log, dt), a, rtol=0.01)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_task_wrench_acts_at_the_task_frame_in_world_axes(engine):
+    """A 20 N world-x force on the task frame's origin, from rest with zero command (under "auto" the
+    Python loop runs it: a callable inside the period): qdd_a = M^-1 (J' F - g), J = d p / d qa by finite
+    differences (within 1 %)."""
+    r, dt, F = offset_task_frame(), 1e-4, np.array([20.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    rd = r.create_data()
+    qa0, q0 = K.inverse_kinematics(r, rd, [PHI0])
+    ref = joint_sine(qa0, 0.0, 0.0, 5 * dt, dt)
+    log = S.simulate(r, ctl.create("pd", {"Kp": 0.0, "Kd": 0.0}, 1, dt), ref,
+                     S.SimulationOptions(dt_control=dt, engine=engine, task_wrench=lambda t: F),
+                     q0=q0, v0=np.zeros(r.nv))
+    am = D.actuated_model(r, rd, q0, va=np.zeros(1))
+    J = point_jacobian(r, rd, qa0, np.zeros(3))
+    a = np.linalg.solve(am.M, J.T @ F[:3] - am.g)
+    np.testing.assert_allclose(initial_acceleration(log, dt), a, rtol=0.01)
