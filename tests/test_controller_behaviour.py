@@ -77,21 +77,25 @@ def test_computed_torque_error_follows_the_designed_second_order_response(fourba
     log = run(fourbar, "computed_torque", {"Kp": wn ** 2, "Kd": 2 * zeta * wn}, ref, dt, engine, q0, v0)
     e = (log["qa_ref"] - log["qa"])[:, 0]
     dev = np.abs(e - e[0] * second_order(log.t, wn, zeta)).max() / abs(e[0])
+    print(f"\n{engine}: deviation from the designed response {dev:.3g} of e(0)")
     assert dev < 0.02, f"{engine}: deviation from the designed response {dev:.3g} of e(0)"
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_task_computed_torque_converges_from_a_pose_error_as_designed(fourbar, engine):
     """Task-space CTC, rocker reference moving, start 0.02 rad off in phi: the task error follows the
-    designed response within 2 % of e(0) (with the error's sign flipped the loop diverges)."""
+    designed response within 2 % of e(0) (measured 0.44 %; from the reference's task velocity, so
+    e'(0) = 0); with the
+    error's sign flipped the loop diverges."""
     dt, wn, zeta = 5e-4, 20.0, 0.7
     ref = task_sine(fourbar, 0.15, 2 * np.pi, 0.3, dt)
     q0 = K.inverse_kinematics(fourbar.r, fourbar.rd, ref.x[0] + 0.02, q_guess=ref.q[0])[1]
-    v0 = K.velocity_map(fourbar.r, fourbar.rd, q0) @ ref.va[0]
+    v0 = K.task_to_joint_velocity(fourbar.r, fourbar.rd, q0, ref.xd[0])
     log = run(fourbar, "computed_torque_task", {"Kp": wn ** 2, "Kd": 2 * zeta * wn}, ref, dt, engine, q0, v0)
     e = (log["x_ref"] - log["x"])[:, 0]
     assert abs(e[0] + 0.02) < 1e-9
     dev = np.abs(e - e[0] * second_order(log.t, wn, zeta)).max() / abs(e[0])
+    print(f"\n{engine}: deviation from the designed response {dev:.3g} of e(0)")
     assert dev < 0.02, f"{engine}: deviation from the designed response {dev:.3g} of e(0)"
 
 
@@ -104,8 +108,8 @@ def inertia_along(fb, log):
 
 def test_slotine_li_lyapunov_function_decreases_at_the_designed_rate(fourbar):
     """V = s M s / 2 + p_tilde' p_tilde / (2 Gamma) obeys V' = -K_D s^2 (Slotine-Li's identity): over a
-    fast run from an error, V(T) - V(0) equals -int K_D s^2 dt within 3 % (measured 0.4 %: the hold).
-    With v_r = qd - s it misses by the Coriolis power 2 s C s (measured 20 %)."""
+    fast run from an error, V(T) - V(0) equals -int K_D s^2 dt within 3 % (measured 1.9 %: the hold).
+    With v_r = qd - s it misses by the Coriolis power 2 s C s (measured 17.6 %)."""
     r, dt, K_D, Gamma = fourbar.r, 2e-4, 0.3, 0.05
     basis = R.identifiable_basis(r, r.create_data())
     p_true = basis.reduce(R.parameter_vector(r)[0])
@@ -119,6 +123,7 @@ def test_slotine_li_lyapunov_function_decreases_at_the_designed_rate(fourbar):
     pt = np.vstack([model.p0 - p_true, pt[:-1]])
     V = 0.5 * inertia_along(fourbar, log) * s ** 2 + 0.5 * np.sum(pt ** 2, axis=1) / Gamma
     dissipated = K_D * np.sum(s[:-1] ** 2) * dt
+    print(f"\nslotine_li: V(0) - V(T) = {(V[0] - V[-1]) / dissipated:.4f} of int K_D s^2 dt")
     assert abs((V[0] - V[-1]) / dissipated - 1.0) < 0.03
 
 
@@ -141,27 +146,32 @@ def test_sliding_mode_reaches_the_layer_at_the_rate_the_lyapunov_argument_gives(
     k = reaching(s, phi)
     assert k > 10 and np.all(np.diff(s[:k] ** 2) < 0)
     predicted = -K_ * dt * np.sum(1.0 / M[:k - 1])
+    print(f"\nsliding_mode: reaching {(s[k - 1] - s[0]) / predicted:.4f} of the prediction")
     assert abs((s[k - 1] - s[0]) / predicted - 1.0) < 0.02
     j0, j1 = k + 5, k + 25  # inside the layer: s_j ~ exp(-K / (M phi) t)
     rate = -np.log(abs(s[j1] / s[j0])) / (log.t[j1] - log.t[j0])
+    print(f"sliding_mode: layer decay rate {rate / np.mean(K_ / (M[j0:j1] * phi)):.4f} of K / (M phi)")
     assert abs(rate / np.mean(K_ / (M[j0:j1] * phi)) - 1.0) < 0.05
 
 
-def task_inertia_along(fb, log):
-    return np.array([fb.model.task_dynamics(qa, va)[2][0, 0] for qa, va in zip(log["qa"], log["va"])])
+def task_inertia_along(fb, log, n):
+    """M_x(qa) [kg m^2] of the exact model at the first n logged samples."""
+    return np.array([fb.model.task_dynamics(qa, va)[2][0, 0] for qa, va in zip(log["qa"][:n], log["va"][:n])])
 
 
 def test_task_sliding_mode_reaches_the_layer_at_the_lyapunov_rate(fourbar):
     """Task sliding mode on the exact model: M_x s' = -K sat(s / phi) in task space, so outside the
     layer s^2 falls at every sample and s moves by -K int dt / M_x (within 2 %)."""
     dt, K_, phi = 2e-4, 6.0, 0.05
-    ref = task_sine(fourbar, 0.1, 2 * np.pi, 0.15, dt)
+    ref = task_sine(fourbar, 0.1, 2 * np.pi, 0.12, dt)
     q0, v0 = start_off(fourbar, ref, 0.0, -1.5)
     log = run(fourbar, "task_sliding_mode", {"Lambda": 20.0, "K": K_, "phi": phi}, ref, dt, "auto", q0, v0)
-    s, Mx = log["ctrl_s"][:, 0], task_inertia_along(fourbar, log)
+    s = log["ctrl_s"][:, 0]
     k = reaching(s, phi)
+    Mx = task_inertia_along(fourbar, log, k)
     assert k > 10 and np.all(np.diff(s[:k] ** 2) < 0)
     predicted = -np.sign(s[0]) * K_ * dt * np.sum(1.0 / Mx[:k - 1])
+    print(f"\ntask_sliding_mode: reaching {(s[k - 1] - s[0]) / predicted:.4f} of the prediction")
     assert abs((s[k - 1] - s[0]) / predicted - 1.0) < 0.02
 
 
