@@ -85,8 +85,7 @@ def test_computed_torque_error_follows_the_designed_second_order_response(fourba
 def test_task_computed_torque_converges_from_a_pose_error_as_designed(fourbar, engine):
     """Task-space CTC, rocker reference moving, start 0.02 rad off in phi: the task error follows the
     designed response within 2 % of e(0) (measured 0.44 %; from the reference's task velocity, so
-    e'(0) = 0); with the
-    error's sign flipped the loop diverges."""
+    e'(0) = 0); with the error's sign flipped the loop diverges."""
     dt, wn, zeta = 5e-4, 20.0, 0.7
     ref = task_sine(fourbar, 0.15, 2 * np.pi, 0.3, dt)
     q0 = K.inverse_kinematics(fourbar.r, fourbar.rd, ref.x[0] + 0.02, q_guess=ref.q[0])[1]
