@@ -117,8 +117,8 @@ class TaskModel:
 
 
 # Beyond this scale-aware condition of J (kinematics.actuated_conditioning) J^-1 and Lambda ~ J^-T M J^-1
-# are numerical noise: the same bound as check_singularity's fail_cond.
-TASK_MODEL_MAX_COND = 1e8
+# are numerical noise: kinematics.MAX_CONDITION, the one bound of every refusal.
+TASK_MODEL_MAX_COND = kinematics.MAX_CONDITION
 
 
 def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
@@ -132,8 +132,9 @@ def task_model(robot: Robot, rd: RobotData, q, v) -> TaskModel:
     J = Jx @ am.G
     cond = kinematics.actuated_conditioning(robot, J)  # scale-aware: a 1 x 1 J has condition 1
     if cond > TASK_MODEL_MAX_COND:
-        raise SingularityError(f"{robot.name}: actuated Jacobian singular (scale-aware condition {cond:.3g} > "
-                               f"{TASK_MODEL_MAX_COND:g}): no task-space model at a serial (type-I) singularity")
+        raise SingularityError(f"{robot.name}: task-space model: serial (type-I) singularity, scale-aware "
+                               f"condition number {cond:.3g} > {TASK_MODEL_MAX_COND:g} (kinematics.MAX_CONDITION) "
+                               f"at joint {kinematics.singular_joint(list(robot.actuated_joints), J)!r}")
     K = np.linalg.inv(J)  # qdot_a = K xdot
     delta = Jx @ am.a0 + kinematics.task_drift(robot, rd, q, v)  # xdd = J qdd_a + delta
     return TaskModel(K.T @ am.M @ K, K.T @ (am.c - am.M @ K @ delta), K.T @ am.g, J)

@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import closure
-from .errors import ClosureError, SingularityError, UnreachablePoseError
+from .errors import ClosureError, InputError, SingularityError, UnreachablePoseError
 from .robot import Robot, RobotData
 from .validate import vector
 
@@ -24,6 +24,17 @@ LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 class SingularityWarning(UserWarning):
     """Issued when a configuration is close to (but not at) a singularity."""
+
+
+# The condition number beyond which a map through a Jacobian's inverse is refused (SingularityError): the
+# task-space model (dynamics.task_model), IK (type I, the scale-aware condition of the actuated Jacobian,
+# `actuated_conditioning`), FK (type II, the passive closure Jacobian) and check_singularity's default.
+# The closure is solved to 1e-10 (closure.py): at 1e6 that error reaches 1e-4 of the result, a bound on
+# what a controller or a plot may trust; beyond it the inverse is numerical noise (the four-bar 5e-9 rad
+# from its dead point: 4.8e7, and task_model's inverse amplified errors 5e7-fold).
+MAX_CONDITION = 1e6
+# check_singularity warns (SingularityWarning) beyond this
+WARN_CONDITION = 1e4
 
 
 # --- task coordinates --------------------------------------------------------------------------------
@@ -194,19 +205,26 @@ def _continued_configuration(robot, rd, start, qa, n):
     return q
 
 
-def forward_kinematics(robot: Robot, rd: RobotData, qa, q_guess=None):
+def forward_kinematics(robot: Robot, rd: RobotData, qa, q_guess=None, singular="refuse"):
     """Actuated positions -> (task pose x, full configuration q): the assembly mode of q_guess, else of
-    rd.q_warm (the last solution; the robot's home for a new RobotData), see `complete_configuration`."""
+    rd.q_warm (the last solution; the robot's home for a new RobotData), see `complete_configuration`.
+    singular: "refuse" (SingularityError), "warn" or "ignore" a configuration whose passive closure
+    Jacobian (type II) has a condition number above MAX_CONDITION (`refuse_singular`)."""
     q = complete_configuration(robot, rd, qa, q_guess)
+    refuse_singular(robot, rd, q, "II", f"forward kinematics of qa = {np.round(np.asarray(qa, float), 9).tolist()}",
+                    singular)
     return task_pose(robot, rd, q), q
 
 
-def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, max_iter=80, diagnose=True):
+def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, max_iter=80, diagnose=True,
+                       singular="refuse"):
     """Task pose x -> (actuated positions qa, full configuration q), for any described robot.
 
     Solves the closure equations and x(q) = x together (damped Newton over all joints).
     Raises UnreachablePoseError naming the loop that cannot close (the leg that cannot reach); with
     diagnose=False without looking for that leg (a few solves per leg saved: for scans of many poses).
+    singular: "refuse" (SingularityError), "warn" or "ignore" a solution whose actuated Jacobian (type
+    I, scale-aware) has a condition number above MAX_CONDITION (`refuse_singular`).
     """
     x = vector(x, robot.n_task, f"task pose {list(robot.task_names)}")
     q0 = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
@@ -245,6 +263,7 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
                                        f"(||r|| = {nr:.3g}): "
                                        f"{_diagnose_unreachable(robot, rd, q_prev, fun_x, tol, max_iter)}")
     check_joint_limits(robot, q, f"pose {np.round(x, 6).tolist()}", UnreachablePoseError)
+    refuse_singular(robot, rd, q, "I", f"inverse kinematics of pose {np.round(x, 9).tolist()}", singular)
     rd.q_warm = q.copy()
     return q[robot.idx_qa].copy(), q
 
@@ -469,6 +488,64 @@ def actuated_conditioning(robot: Robot, J) -> float:
     return top / float(sv[-1]) if sv[-1] > 0 else np.inf
 
 
+def singular_joint(names, J, k=None) -> str:
+    """The name (of `names`, one per column of J) that moves most along J's k-th right singular vector
+    (default: the last of the min(J.shape) singular values, the smallest): the joint that a
+    singularity of J locks or frees."""
+    J = np.atleast_2d(J)
+    vt = np.linalg.svd(J)[2]
+    return names[int(np.argmax(np.abs(vt[min(J.shape) - 1 if k is None else k])))]
+
+
+def velocity_names(robot: Robot) -> list:
+    """The joint name of each velocity coordinate (nv,), a multi-DOF joint's suffixed [i]."""
+    m, out = robot.model, [""] * robot.model.nv
+    for j in range(1, m.njoints):
+        jm = m.joints[j]
+        for i in range(jm.nv):
+            out[jm.idx_v + i] = m.names[j] if jm.nv == 1 else f"{m.names[j]}[{i}]"
+    return out
+
+
+def _conditioning(robot, rd, q, kind):
+    """(condition, label, the joint it names) of kind "I" (the actuated Jacobian, scale-aware) or "II"
+    (the passive closure Jacobian, its idle DOFs excluded) at q."""
+    _, Jc = closure.residual_and_jacobian(robot, rd, q)
+    if kind == "I":
+        try:
+            J = task_jacobian(robot, rd, q, kinematics_done=True) @ velocity_map(robot, rd, q, Jc)
+        except SingularityError:  # the passive map failed first: name that joint
+            return np.inf, "serial (type-I)", _conditioning(robot, rd, q, "II")[2]
+        return actuated_conditioning(robot, J), "serial (type-I)", singular_joint(list(robot.actuated_joints), J)
+    J = Jc[:, robot.idx_vp]
+    if J.size == 0:
+        return 1.0, "parallel (type-II)", ""
+    k = J.shape[1] - len(idle_dofs(robot)) - 1
+    sv = np.linalg.svd(J, compute_uv=False)
+    cond = float(sv[0] / sv[k]) if sv[k] > 0 else np.inf
+    return cond, "parallel (type-II)", singular_joint([velocity_names(robot)[i] for i in robot.idx_vp], J, k)
+
+
+def refuse_singular(robot: Robot, rd: RobotData, q, kind: str, what: str, on: str = "refuse",
+                    limit: float = MAX_CONDITION) -> float:
+    """Raise SingularityError (on="refuse") or warn (on="warn"; "ignore": nothing) when the condition
+    of kind "I" (type I: the actuated Jacobian, scale-aware) or "II" (type II: the passive closure
+    Jacobian, idle DOFs excluded) at q exceeds `limit`; the message names the robot, `what` was asked,
+    the condition number and the joint. Returns the condition number (nan for "ignore")."""
+    if on not in ("refuse", "warn", "ignore"):
+        raise InputError(f"{robot.name}: {what}: singular must be 'refuse', 'warn' or 'ignore', got {on!r}")
+    if on == "ignore":
+        return float("nan")
+    cond, label, joint = _conditioning(robot, rd, q, kind)
+    if cond > limit:
+        msg = (f"{robot.name}: {what}: {label} singularity, condition number {cond:.3g} > {limit:g} "
+               f"(kinematics.MAX_CONDITION) at joint {joint!r}")
+        if on == "refuse":
+            raise SingularityError(msg)
+        warnings.warn(msg, SingularityWarning, stacklevel=3)
+    return cond
+
+
 def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
     """Conditioning of the passive closure Jacobian (type II, parallel) and of the actuated task
     Jacobian (type I, serial). Returns {'cond_passive', 'cond_actuated', 'sigma_min_passive',
@@ -496,7 +573,7 @@ def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
     return out
 
 
-def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=1e4, fail_cond=1e8) -> dict:
+def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=WARN_CONDITION, fail_cond=MAX_CONDITION) -> dict:
     """Warn (SingularityWarning) above `warn_cond`, raise SingularityError above `fail_cond`: the
     condition number of the passive closure Jacobian (type II) and the scale-aware one of the actuated
     Jacobian (type I, `actuated_conditioning`). Returns `singularity_measures`."""
@@ -506,6 +583,8 @@ def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=1e4, fail_cond=1
         if key == "cond_actuated_scaled":
             what += (f" (sigma_min of the actuated Jacobian {s['sigma_min_actuated']:.3g} against its scale "
                      f"{jacobian_scale(robot):.3g} at home)")
+        if s[key] > warn_cond:
+            what += f" at joint {_conditioning(robot, rd, q, 'I' if key == 'cond_actuated_scaled' else 'II')[2]!r}"
         if s[key] > fail_cond:
             raise SingularityError(f"{robot.name}: {kind} singularity: {what}")
         if s[key] > warn_cond:
