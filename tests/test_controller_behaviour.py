@@ -443,3 +443,19 @@ def test_a_task_wrench_acts_at_the_task_frame_in_world_axes(engine):
     J = point_jacobian(r, rd, qa0, np.zeros(3))
     a = np.linalg.solve(am.M, J.T @ F[:3] - am.g)
     np.testing.assert_allclose(initial_acceleration(log, dt), a, rtol=0.01)
+
+
+def test_mrac_bias_learns_the_gravity_torque_and_its_weighted_error_is_the_documented_one(fourbar):
+    """MRAC adaptive PD holding the four-bar from 0.02 rad off with d0 = 0: e -> 0 needs d = g(qa), so the
+    adaptive bias must become the exact model's gravity torque (within 1 %). With the default q_e = wn^2,
+    q_ed = 1 the weighted error is r = (ed + zeta wn e) / (2 zeta wn) (the Params docstring)."""
+    dt = 1e-3
+    ref = joint_sine(fourbar.qa0, 0.0, 0.0, 1.5, dt)
+    q0, v0 = start_off(fourbar, ref, 0.02)
+    params = dict(Kp0=400.0, Kd0=16.0, alpha=0.0, beta=0.0, delta=5e3)
+    log = run(fourbar, "mrac_adaptive_pd", params, ref, dt, "auto", q0, v0, substeps=5)
+    g = fourbar.model.dynamics(fourbar.qa0, np.zeros(1))[2][0]
+    assert log["ctrl_d"][-1, 0] == pytest.approx(g, rel=0.01)
+    wn, zeta = ctl.get("mrac_adaptive_pd").Params().wn, ctl.get("mrac_adaptive_pd").Params().zeta
+    e, ed = fourbar.qa0 - log["qa"], -log["va"]
+    np.testing.assert_allclose(log["ctrl_r"], (ed + zeta * wn * e) / (2 * zeta * wn), rtol=1e-9, atol=1e-12)
