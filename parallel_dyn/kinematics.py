@@ -508,22 +508,24 @@ def velocity_names(robot: Robot) -> list:
 
 
 def _conditioning(robot, rd, q, kind):
-    """(condition, label, the joint it names) of kind "I" (the actuated Jacobian, scale-aware) or "II"
-    (the passive closure Jacobian, its idle DOFs excluded) at q."""
+    """(condition, label, joint()) of kind "I" (the actuated Jacobian, scale-aware) or "II" (the passive
+    closure Jacobian, its idle DOFs excluded) at q; joint() names the joint (an SVD more: called only
+    for a message)."""
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     if kind == "I":
         try:
             J = task_jacobian(robot, rd, q, kinematics_done=True) @ velocity_map(robot, rd, q, Jc)
         except SingularityError:  # the passive map failed first: name that joint
             return np.inf, "serial (type-I)", _conditioning(robot, rd, q, "II")[2]
-        return actuated_conditioning(robot, J), "serial (type-I)", singular_joint(list(robot.actuated_joints), J)
+        return (actuated_conditioning(robot, J), "serial (type-I)",
+                lambda: singular_joint(list(robot.actuated_joints), J))
     J = Jc[:, robot.idx_vp]
     if J.size == 0:
-        return 1.0, "parallel (type-II)", ""
+        return 1.0, "parallel (type-II)", lambda: ""
     k = J.shape[1] - len(idle_dofs(robot)) - 1
     sv = np.linalg.svd(J, compute_uv=False)
     cond = float(sv[0] / sv[k]) if sv[k] > 0 else np.inf
-    return cond, "parallel (type-II)", singular_joint([velocity_names(robot)[i] for i in robot.idx_vp], J, k)
+    return cond, "parallel (type-II)", lambda: singular_joint([velocity_names(robot)[i] for i in robot.idx_vp], J, k)
 
 
 def refuse_singular(robot: Robot, rd: RobotData, q, kind: str, what: str, on: str = "refuse",
@@ -539,7 +541,7 @@ def refuse_singular(robot: Robot, rd: RobotData, q, kind: str, what: str, on: st
     cond, label, joint = _conditioning(robot, rd, q, kind)
     if cond > limit:
         msg = (f"{robot.name}: {what}: {label} singularity, condition number {cond:.3g} > {limit:g} "
-               f"(kinematics.MAX_CONDITION) at joint {joint!r}")
+               f"(kinematics.MAX_CONDITION) at joint {joint()!r}")
         if on == "refuse":
             raise SingularityError(msg)
         warnings.warn(msg, SingularityWarning, stacklevel=3)
@@ -584,7 +586,7 @@ def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=WARN_CONDITION, 
             what += (f" (sigma_min of the actuated Jacobian {s['sigma_min_actuated']:.3g} against its scale "
                      f"{jacobian_scale(robot):.3g} at home)")
         if s[key] > warn_cond:
-            what += f" at joint {_conditioning(robot, rd, q, 'I' if key == 'cond_actuated_scaled' else 'II')[2]!r}"
+            what += f" at joint {_conditioning(robot, rd, q, 'I' if key == 'cond_actuated_scaled' else 'II')[2]()!r}"
         if s[key] > fail_cond:
             raise SingularityError(f"{robot.name}: {kind} singularity: {what}")
         if s[key] > warn_cond:
