@@ -23,8 +23,9 @@ from typing import Protocol
 
 import numpy as np
 
-from .errors import InputError, ParallelDynError
-from .trajectories import ActuatedReference, _times
+from . import closure, dynamics, kinematics, nominal
+from .errors import InputError, ParallelDynError, UnreachablePoseError
+from .trajectories import ActuatedReference, _actuated_loop, _sample, _times
 
 PROBE_RTOL = 1e-7  # closed form vs general solver at the probe state, relative to max(1, |value|)
 CHUNK = 10_000  # samples per closed-form call: bounded memory (a million samples would need gigabytes at once)
@@ -57,7 +58,6 @@ def samples(robot, traj, times=None) -> TaskSamples:
         if hasattr(traj, "sample"):
             x, xd, xdd = traj.sample(t)
         else:
-            from .trajectories import _sample
             x, xd, xdd = _sample(traj, t)
         s = TaskSamples(t, x, xd, xdd)
     arrays = []
@@ -128,7 +128,6 @@ def _solver(robot):
 
 def _probe_state(robot):
     """(x, xd, xdd, qa, va, aa, q, v, a) at the home configuration with a generic motion, by the general solvers."""
-    from . import closure, kinematics
     rd = robot.create_data()
     q = closure.solve_closure(robot, rd, robot.q_home)
     k = np.arange(robot.n_act)
@@ -154,7 +153,6 @@ def _probe(robot, kind):
     fn = None if solver is None else getattr(solver, kind, None)
     if fn is None:
         return None, why or f"no closed-form {kind}"
-    from . import dynamics
     try:
         rd, x, xd, xdd, va, aa, q, v, a = _probe_state(robot)
         X, Xd, Xdd = x[None], xd[None], xdd[None]
@@ -198,7 +196,6 @@ def _check_limits(robot, s, Q, idx_q, general_at):
     bad = np.flatnonzero(((Q < lo - 1e-12) | (Q > hi + 1e-12)).any(axis=1))
     if bad.size:
         general_at(int(bad[0]))
-        from .errors import UnreachablePoseError
         raise UnreachablePoseError(f"at t = {s.t[bad[0]]:.6g} s: {robot.name}: pose {s.x[bad[0]].tolist()} needs "
                                    "joint(s) beyond their limits")
 
@@ -226,7 +223,6 @@ def actuated_reference(robot, traj, times=None, *, rd=None, q_guess=None, method
     """Actuated references (qa, va, aa) of a task trajectory at `times` (or of TaskSamples `traj`), with
     the task samples and, when known, the full configurations q: `trajectories.sample_actuated`'s result,
     all samples at once. method: 'auto' (closed form where it applies), 'general' (sample by sample)."""
-    from .trajectories import _actuated_loop
     s = samples(robot, traj, times)
     fn = _pick(robot, "actuated_reference", method)
 
@@ -250,7 +246,6 @@ def inverse_dynamics(robot, traj, times=None, *, rd=None, q_guess=None, method="
     """Inverse dynamics with closure forces along a task trajectory at `times` (or TaskSamples `traj`):
     `dynamics.inverse_dynamics_task` at every sample, all at once (closed form) or sample by sample
     warm-started from the previous solution (general). method: 'auto' or 'general'."""
-    from . import dynamics
     s = samples(robot, traj, times)
     fn = _pick(robot, "inverse_dynamics", method)
 
@@ -288,12 +283,11 @@ def feedforward(model, ref, method="auto") -> np.ndarray:
     (`nominal.feedforward`, all samples at once where the model's robot has a closed form). model: a
     `nominal.ClosedChainModel` or anything with `dynamics(qa, va)`; ref: qa, va, aa (N, n_act) and, for the
     closed form, x (N, n_task) (the poses near which its loops close)."""
-    from .nominal import feedforward as general
     robot = getattr(model, "robot", None)
     x = getattr(ref, "x", None)
     fn = None if robot is None or x is None else _pick(robot, "actuated_dynamics", method)
     if fn is None:
-        return general(model, ref)
+        return nominal.feedforward(model, ref)
     qa, va, aa = (np.asarray(getattr(ref, k), float) for k in ("qa", "va", "aa"))
     try:
         return _chunked(fn, qa, va, aa, np.asarray(x, float))
@@ -301,7 +295,7 @@ def feedforward(model, ref, method="auto") -> np.ndarray:
         t = getattr(ref, "t", None)
         k = getattr(e, "index", None)
         if k is None or t is None:
-            return general(model, ref)  # raises the general path's error, if any
+            return nominal.feedforward(model, ref)  # raises the general path's error, if any
         raise type(e)(f"at t = {t[k]:.6g} s: {robot.name}: {e}") from e
 
 
@@ -328,7 +322,6 @@ def actuated_maps(robot, traj, times=None, *, rd=None, q_guess=None, method="aut
     `traj`; their xdd is not used). Closed form: J^-1 column by column from the closed-form reference (va is
     linear in xd), Jd va = -J aa0 with aa0 the actuated acceleration for xdd = 0. General: J = J_x G per
     sample (`kinematics.actuated_jacobian`) at the configurations of the general reference."""
-    from . import kinematics
     s = samples(robot, traj, times)
     zero = TaskSamples(s.t, s.x, s.xd, np.zeros_like(s.xdd))
     fn = _pick(robot, "actuated_reference", method)

@@ -2,14 +2,22 @@
 from __future__ import annotations
 
 import json
+import sys
+import time
 import timeit
 from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
+from tqdm import tqdm
 
-from . import closure, dynamics, kinematics, registry
-from .robot import Robot, load, robots
+from . import closure, controllers as ctl, dynamics, kinematics, registry, simulation as S
+from .errors import InputError, SimulationDiverged
+from .mjcf import mujoco_stepper
+from .registry import load
+from .robot import Robot
+from .simulation import bare_step_seconds, plants as families
+from .studies.runner import json_safe
 
 
 def _robot(robot) -> Robot:
@@ -26,7 +34,6 @@ def per_sample_us(fn, n: int, repeat: int = 1) -> tuple[float, float]:
     """(wall, CPU) time of fn() per sample [us], fn processing n samples; the best of `repeat` calls each.
     The CPU time (this process's, time.process_time) does not count what other processes take from the
     machine's cores; the wall time does."""
-    import time
     wall = cpu = float("inf")
     for _ in range(repeat):
         t0, c0 = time.perf_counter(), time.process_time()
@@ -86,7 +93,6 @@ def _bare_cpp_us(r, rd, q, v, dt, repeat=2000, plant="closed-chain"):
     integrate (rd's forward-dynamics settings), with plant='reduced' the reduced-coordinate step of the
     first family that fits, or a family's own (plant='generic'); the floor of one step, free of Python's
     per-call cost (the best of 8 repetitions: a shared machine's noise only adds)."""
-    from .simulation import bare_step_seconds
     times = [bare_step_seconds(r, q, v, dt, rd.fd_settings, repeat, plant) for _ in range(8)]
     return None if times[0] is None else 1e6 * min(times)
 
@@ -95,7 +101,6 @@ def _against_mujoco(r, mj_time, rounds: int = 8) -> dict:
     """mj_step and our plant steps from C++ [us] (closed chain, generic, the family auto runs), timed in
     `rounds` interleaved rounds, each the best of its rounds: a shared machine's slow spells (seen here:
     the same step 1.5-2 x slower for seconds) then hit every column of a row alike, so the ratios hold."""
-    from .simulation import bare_step_seconds
     rd = r.create_data()
     q = closure.solve_closure(r, rd, r.q_home)
     v = np.zeros(r.nv)
@@ -111,10 +116,9 @@ def _against_mujoco(r, mj_time, rounds: int = 8) -> dict:
 
 def _family(r, q) -> str | None:
     """The reduced plant's family that plant='auto' runs on `r` (None: none fits)."""
-    from .simulation import plants
     try:
-        return plants.layout(r, q).kind
-    except plants.ReducedPlantUnavailable:
+        return families.layout(r, q).kind
+    except families.ReducedPlantUnavailable:
         return None
 
 
@@ -128,7 +132,6 @@ def full_step_timings(robot, controller: str = "pd", steps: int = 1000, repeat: 
     """One full simulation step (controller + constrained dynamics + integration + logging) against
     the bare Pinocchio calls it makes (constraintDynamics + integrate), both medians measured in this
     process (bare_calls_us: already measured by `core_timings`). engine, plant: SimulationOptions'."""
-    from . import controllers as ctl, simulation as S
     r = _robot(robot)
     name = r.name
     rd = r.create_data()
@@ -155,12 +158,7 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     benched registered robot's benchmarks (robot.yaml `benchmarks`: fn(timings, options) -> dict with a
     'summary' line, or None to skip; options.study_scaling = scaling_runs, the runs per configuration
     of a study-scaling measurement, 0 = none). names: registered names or Robots (a robot file's)."""
-    import sys
-
-    from tqdm import tqdm
-
-    from .errors import InputError, SimulationDiverged
-    names = names or robots()
+    names = names or registry.names()
     rows = []
     registered = set(registry.names())
     for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
@@ -178,7 +176,6 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
                        full_step_skipped=str(e))
         if mujoco:
             try:
-                from .mjcf import mujoco_stepper
                 row.update(_against_mujoco(n, mujoco_stepper(n)))
                 # like for like: mj_step(m, d, nstep) runs its steps in C, so ours is the step called
                 # from C++ when the compiled module is there (the Python call adds ~1-5 us a step), of
@@ -211,7 +208,6 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
             if result is not None:
                 extra[registry.normalize_name(key)] = result
     if json_out:
-        from .studies.runner import json_safe
         print(json.dumps(json_safe({"robots": rows, **extra}), indent=1, allow_nan=False))  # strict: null, not NaN
         return rows, extra
     cols = [("nc", "nc", "d"), ("rnea_us", "rnea", ".1f"), ("aba_us", "aba", ".1f"),

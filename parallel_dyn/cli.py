@@ -2,18 +2,32 @@
 from __future__ import annotations
 
 import argparse
+import atexit
+import contextlib
 import csv
 import json
+import multiprocessing
 import os
 import sys
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
+
+from . import batch, closure, kinematics, native, registry, workspace as W
+from .benchmark import run_bench
+from .errors import DescriptionError, ParallelDynError
+from .importers import import_file
+from .mjcf import export_mjcf
+from .plots import check_figure_path, plot_efforts
+from .report import reproduce_all, reproduce_command
+from .robot import load_urdf
+from .studies import simulate
+from .studies.runner import json_safe
+from .viz import view_command
 
 
 def _cmd_robots(args):
-    from . import closure, kinematics, registry
-    from .errors import DescriptionError, ParallelDynError
     rows, broken = [], []
     for entry in registry.entries():
         try:  # one invalid robot (of a user's folder, say) does not hide the others
@@ -39,20 +53,17 @@ def _cmd_robots(args):
 
 
 def _cmd_build_urdf(args):
-    from .build import build_all, write_urdf
     if args.all == bool(args.name):
         raise SystemExit("error: give a robot NAME or --all")  # argparse-style usage error
-    paths = build_all() if args.all else write_urdf(args.name)
+    paths = registry.build_all() if args.all else registry.write_urdf(args.name)
     for p in paths:
         print(f"wrote {p.relative_to(p.parents[1])}")
 
 
 def _cmd_inverse_dynamics(args):
-    from . import batch, registry
     if args.samples > MAX_SAMPLES:
         raise ValueError(f"--samples {args.samples:.3g} is more than the limit of {MAX_SAMPLES:.0e} samples")
     if args.plot:
-        from .plots import check_figure_path
         check_figure_path(args.plot)  # before the computation, not after it
     entry = registry.get(args.robot)
     robot = entry.load()
@@ -68,14 +79,12 @@ def _cmd_inverse_dynamics(args):
         for t, row in zip(ts, tau):
             w.writerow([repr(float(t))] + [repr(float(v)) for v in row])
     if args.plot:
-        from .plots import plot_efforts
         plot_efforts(ts, tau, robot, f"{robot.name}: {traj.name}", args.plot)
     print(f"{robot.name} {traj.name}: {len(ts)} samples, efforts in [{tau.min():.4g}, {tau.max():.4g}] -> {args.csv}")
 
 
 def _progress_bar(desc):
     """A tqdm bar on stderr fed by simulate()'s progress(k, n) callback."""
-    from tqdm import tqdm
     bar = {}
 
     def cb(k, n, label=desc):
@@ -109,7 +118,6 @@ def _parse_params(items):
 
 
 def _cmd_simulate(args):
-    from .studies import simulate
     if args.out and Path(args.out).is_dir():  # before the run, not after it
         raise ValueError(f"--out {args.out}: is a folder; give the log a file name (e.g. {Path(args.out) / 'run.npz'})")
     params = _parse_params(args.param)
@@ -131,7 +139,6 @@ def _cmd_simulate(args):
         log.save(args.out)  # exactly this file name, whatever its suffix
         summary["log"] = str(args.out)
     if args.json:
-        from .studies.runner import json_safe
         print(json.dumps(json_safe(summary), allow_nan=False))  # strict JSON: an undefined number is null
         return
     print(f"{summary['robot']} / {summary['controller']} / {args.trajectory}: {summary['duration_s']:.3g} s simulated, "
@@ -146,28 +153,24 @@ def _cmd_simulate(args):
 
 
 def _cmd_view(args):
-    from .viz import view_command
     if not (np.isfinite(args.speed) and args.speed > 0):  # checked even without --log: a typo is a typo
         raise ValueError(f"--speed must be a finite playback factor > 0, got {args.speed}")
     view_command(args.robot, log=args.log, html=args.html, speed=args.speed)
 
 
 def _cmd_reproduce(args):
-    from . import registry
     if registry.normalize_name(args.experiment) == "all":
         p = argparse.ArgumentParser(prog="parallel-dyn reproduce all",
                                     description="every registered experiment, as an HTML report")
         p.add_argument("--out", default="out/report")
         p.add_argument("--full", action="store_true", help="book-sized studies (e.g. whole trajectories, all plant draws)")
         sub = p.parse_args(args.rest)
-        from .report import reproduce_command
         reproduce_command(sub.out, full=sub.full)
         return
     _run_experiment(registry.experiment(args.experiment), "reproduce", args.rest)
 
 
 def _cmd_study(args):
-    from . import registry
     _run_experiment(registry.experiment(args.study), "study", args.rest)
 
 
@@ -187,12 +190,10 @@ def _run_experiment(ex, command, argv):
     p.add_argument("--out", default=f"out/{ex.name.replace('_', '-')}")
     p.add_argument("--full", action="store_true", help="the book-sized version")
     sub = p.parse_args(argv)
-    from .report import reproduce_all
     print(f"report: {reproduce_all(sub.out, full=sub.full, experiments=[ex.name])}")
 
 
 def _cmd_experiments(args):
-    from . import registry
     rows = [{"name": e.name.replace("_", "-"), "robot": e.robot,
              "command": getattr(e.load(), "COMMAND", "reproduce"), "title": e.title}
             for e in registry.experiments().values()]
@@ -204,17 +205,13 @@ def _cmd_experiments(args):
 
 
 def _cmd_export_mjcf(args):
-    from .mjcf import export_mjcf
     print(f"wrote {export_mjcf(args.robot, args.file)}")
 
 
 def _cmd_bench(args):
-    from pathlib import Path
 
-    from .benchmark import run_bench
-    from .robot import load, load_urdf
     # names resolved here, before the progress bar starts: an unknown name or a bad file fails first
-    robots = [load(name) for name in args.robot or ()]
+    robots = [registry.load(name) for name in args.robot or ()]
     for f in args.urdf or ():
         robots.append(load_urdf(f))
         robots[-1].name = Path(f).stem  # the table's row: the file (an export's <robot name> is often generic)
@@ -224,7 +221,6 @@ def _cmd_bench(args):
 
 
 def _cmd_build_native(args):
-    from . import native
     path = native.build(verbose=True)
     print(f"native plant step: {path}")
 
@@ -233,8 +229,6 @@ MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: ~1 ms each by the general s
 
 
 def _cmd_import(args):
-    from pathlib import Path
-    from .importers import import_file
     out = Path(args.out)
     if out.is_dir():
         raise ValueError(f"--out {out}: is a folder; give the file to write (NAME.urdf)")
@@ -243,17 +237,13 @@ def _cmd_import(args):
     out.write_text(res.urdf_text)
     print(f"wrote {out}\n{res.report()}")
 def _cmd_synthesize(args):
-    from . import registry
     _run_experiment(registry.experiment(args.target), "synthesize", args.rest)
 
 
 
 
 def _cmd_workspace(args):
-    import json
-    from . import workspace as W
     if args.plot:
-        from .plots import check_figure_path
         check_figure_path(args.plot)
     if args.compare:
         res = W.compare(args.robot, args.compare, args.resolution)
@@ -416,9 +406,6 @@ def _stop_local_clusters():
     spec = sys.modules.get("distributed.deploy.spec")
     if spec is None:
         return
-    import atexit
-    import contextlib
-    import multiprocessing
     atexit.unregister(spec.close_clusters)
     for cluster in list(getattr(spec.SpecCluster, "_instances", ())):
         with contextlib.suppress(BaseException):
@@ -428,7 +415,6 @@ def _stop_local_clusters():
 
 
 def main(argv=None):
-    from .errors import ParallelDynError
     args = build_parser().parse_args(argv)
     try:
         args.func(args)

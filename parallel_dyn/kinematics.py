@@ -591,7 +591,7 @@ def describe_idle(robot: Robot, rd: RobotData, q, N, tol=1e-8) -> tuple:
     """IdleDof entries for a basis N of idle motions: one per group of joints that move together."""
     if N.shape[1] == 0:
         return ()
-    from scipy.sparse.csgraph import connected_components
+    from scipy.sparse.csgraph import connected_components  # scipy.sparse: 0.5 s to import, only an idle robot needs it
     m, d = robot.model, rd.data
     P = N @ N.T
     moving = np.flatnonzero(np.diag(P) > tol)

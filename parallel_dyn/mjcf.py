@@ -55,6 +55,7 @@ is rotated by the body orientation. Free-joint qpos is the body's world pose: jo
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -62,8 +63,10 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import pinocchio as pin
 
+from . import closure, dynamics
 from .errors import DescriptionError, InputError
-from .robot import Robot, load
+from .registry import load
+from .robot import Robot
 
 MIN_MASS = 1e-9  # [kg] mass given to massless bodies (MuJoCo needs > 1e-15)
 MIN_INERTIA = 1e-12  # [kg m^2] isotropic inertia given to bodies with a zero principal inertia
@@ -364,7 +367,6 @@ def to_mjcf(robot: Robot, timestep: float = DEFAULT_TIMESTEP, integrator: str = 
 
     q_home = None
     if keyframe:
-        from . import closure
         try:
             q_home = closure.solve_closure(robot, robot.create_data(), robot.q_home)
         except Exception:  # a description without a closable home: no keyframe
@@ -450,7 +452,7 @@ def export_mjcf(name_or_robot, path, **kwargs) -> Path:
 
 def load_mujoco(robot: Robot, **kwargs):
     """(mujoco.MjModel, mujoco.MjData) of the exported robot (needs the `mujoco` package)."""
-    import mujoco
+    import mujoco  # optional (a test extra), 0.3-0.5 s to import: only running the export needs it
     mj = mujoco.MjModel.from_xml_string(to_mjcf(robot, **kwargs))
     return mj, mujoco.MjData(mj)
 
@@ -469,11 +471,8 @@ def mujoco_stepper(robot, **kwargs):
     """`time(repeat, steps, reduce=min) -> us`: one `mj_step` of the exported robot [us], as
     `mujoco_step_us` measures it, the export built once (so that it can be timed in rounds interleaved
     with another plant's: a shared machine's slow spells then hit both)."""
-    import time
+    import mujoco  # optional (a test extra), 0.3-0.5 s to import: only running the export needs it
 
-    import mujoco
-
-    from . import closure, dynamics
     robot = robot if isinstance(robot, Robot) else load(robot)
     rd = robot.create_data()
     q = closure.solve_closure(robot, rd, robot.q_home)

@@ -8,23 +8,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .errors import DescriptionError, UnknownNameError
+from .errors import DescriptionError
 
 KNOWN_UNITS = {"1", "m", "kg", "kg*m^2", "rad", "deg", "s", "m/s", "rad/s", "m/s^2", "N", "N*m", "m/rev",
                "N*s/m", "N*m*s/rad", "N/m"}
-
-
-def load_params(name: str, with_meta: bool = False) -> dict:
-    """{key: value} (floats or numpy arrays, SI) of a registered robot's parameter file (a variant
-    reads its base model's file).
-
-    with_meta=True returns the full entries {key: {value, unit, source, placeholder}}.
-    """
-    from . import registry
-    entry = registry.get(name)
-    if entry.params_file is None:
-        raise UnknownNameError(f"robot {entry.name!r} has no parameter file ({entry.folder / 'params.yaml'})")
-    return read_params(entry.params_file, with_meta)
 
 
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser when PyYAML has it: same documents
@@ -49,7 +36,8 @@ def read_yaml_mapping(path, what: str) -> dict:
 
 
 def read_params(path, with_meta: bool = False) -> dict:
-    """`load_params` of the file at `path`."""
+    """{key: value} (floats or numpy arrays, SI) of the params.yaml at `path`; with_meta=True gives the
+    full entries {key: {value, unit, source, placeholder}} (`registry.load_params` reads a robot's by name)."""
     raw = read_yaml_mapping(path, "parameter names to entries")
     out = {}
     for key, entry in raw.items():

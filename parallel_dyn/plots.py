@@ -10,16 +10,16 @@ from .errors import InputError
 
 def pyplot():
     """matplotlib.pyplot with the Agg backend (figures go to files, never to a window)."""
-    import matplotlib
+    import matplotlib  # matplotlib: 0.3 s to import, only a figure needs it
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # (matplotlib: only a figure)
     return plt
 
 
 def check_figure_path(path):
     """Raise InputError unless `path` can take a figure: not a folder; its suffix (if any) an image
     format matplotlib writes (png, pdf, svg, ...)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # (matplotlib: only a figure)
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{path}: is a folder; give the figure a file name (e.g. {path / 'efforts.png'})")
@@ -40,7 +40,7 @@ def save_figure(fig, path):
 
 def finish_figure(fig, path):
     """Lay out `fig`, save it to exactly `path` (`save_figure`) and close it, even if saving fails; returns `path`."""
-    import matplotlib.pyplot as plt  # closing needs no backend choice (pyplot() would set Agg)
+    import matplotlib.pyplot as plt  # (matplotlib: only a figure; closing needs no backend choice)
     try:
         fig.tight_layout()
         save_figure(fig, path)

@@ -45,10 +45,15 @@ import importlib
 import math
 import os
 from dataclasses import dataclass, field, replace
+from importlib import metadata
 from pathlib import Path
 from typing import Callable
 
+from . import trajectories
+from .build import build_entry, write_entry
 from .errors import DescriptionError, UnknownNameError
+from .params import read_params, read_yaml_mapping
+from .robot import STANDARD_GRAVITY, Robot, load_urdf, robot_from_text
 
 _PACKAGE = Path(__file__).resolve().parent
 ENTRY_POINT_GROUP = "parallel_dyn.robots"
@@ -158,8 +163,7 @@ class RobotEntry:
         return p if p.is_file() else None
 
     def params(self, with_meta: bool = False) -> dict:
-        """The robot's params.yaml (see `params.load_params`); empty without one."""
-        from .params import read_params
+        """The robot's params.yaml (see `load_params`); empty without one."""
         return {} if self.params_file is None else read_params(self.params_file, with_meta)
 
     @property
@@ -179,7 +183,6 @@ class RobotEntry:
     @property
     def gravity(self) -> float:
         """The magnitude of gravity [m/s^2] along -z: params `g` (the one source), else the standard 9.81."""
-        from .robot import STANDARD_GRAVITY
         v = self.params().get("g", STANDARD_GRAVITY)
         g = float(v) if isinstance(v, float) else float("nan")
         if not (math.isfinite(g) and g >= 0):  # a flipped sign would pull the robot upwards
@@ -196,11 +199,9 @@ class RobotEntry:
     def load(self, xacro_args: dict | None = None):
         """A new `robot.Robot` of this entry; `xacro_args` {name: value} overrides its xacro arguments
         (the robot is then built from its xacro, e.g. for a parameter study)."""
-        from .robot import load_urdf, robot_from_text
         if self.urdf is not None and not xacro_args:
             robot = load_urdf(self.urdf, self.gravity)
         else:
-            from .build import build_entry
             entry = self if not xacro_args else replace(
                 self, xacro_args={**self.xacro_args, **{k: str(v) for k, v in xacro_args.items()}})
             robot = robot_from_text(build_entry(entry), str(self.xacro), gravity=self.gravity)
@@ -230,7 +231,6 @@ class RobotEntry:
 
 
 def _build_trajectory(name, spec, where):
-    from . import trajectories
     if not isinstance(spec, dict):
         raise DescriptionError(f"{where}: expected a mapping, got {spec!r}")
     if "factory" in spec:
@@ -303,9 +303,8 @@ def _is_robot_folder(d: Path) -> bool:
 
 
 def _entry_point_folders() -> list[Path]:
-    from importlib.metadata import entry_points
     out = []
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
+    for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
         obj = ep.load()
         value = obj() if callable(obj) else obj
         out += [Path(value)] if isinstance(value, (str, os.PathLike)) else [Path(v) for v in value]
@@ -317,7 +316,6 @@ def read_entry(folder: Path, shipped: bool = False) -> list[RobotEntry]:
     folder = Path(folder)
     name = normalize_name(folder.name)
     path = folder / "robot.yaml"
-    from .params import read_yaml_mapping
     raw = read_yaml_mapping(path, "registry keys") if path.is_file() else {}
     unknown = set(raw) - ENTRY_KEYS
     if unknown:
@@ -394,6 +392,58 @@ def get(name: str) -> RobotEntry:
 
 def entries() -> list[RobotEntry]:
     return [get(n) for n in names()]
+
+
+def load(name: str) -> Robot:
+    """Load a registered robot by name (see `names()`); hyphens and underscores are interchangeable.
+    The robot's name is its registry name (a variant such as a simplified model keeps its own name)."""
+    return get(name).load()
+
+
+def load_params(name: str, with_meta: bool = False) -> dict:
+    """{key: value} (floats or numpy arrays, SI) of a registered robot's params.yaml (a variant reads its
+    base model's file); with_meta=True gives the full entries {key: {value, unit, source, placeholder}}."""
+    entry = get(name)
+    if entry.params_file is None:
+        raise UnknownNameError(f"robot {entry.name!r} has no parameter file ({entry.folder / 'params.yaml'})")
+    return read_params(entry.params_file, with_meta)
+
+
+def trajectory_names(robot: str) -> list[str]:
+    """The trajectory names registered for robot `robot`."""
+    return get(robot).trajectory_names()
+
+
+def trajectory(robot: str, name: str) -> trajectories.Trajectory:
+    """The named trajectory of a registered robot; hyphens and underscores are interchangeable."""
+    return get(robot).trajectory(name)
+
+
+# --- URDFs of the shipped robots (xacro -> urdf/, byte-stable; parallel_dyn.build does the text) ---------
+def model_names() -> list[str]:
+    """The shipped robots built from a xacro (variants included), sorted: the URDFs in urdf/."""
+    return [e.name for e in entries() if e.shipped and e.xacro.is_file() and not e.packages]
+
+
+def build(name: str) -> str:
+    """URDF text of the registered robot `name`."""
+    return build_entry(get(name))
+
+
+def write_urdf(name: str, out_dir: Path | None = None) -> list[Path]:
+    """Write <out_dir>/<robot>.urdf (default: the shipped urdf/ folder) for robot `name` and, when it
+    is a base model, for its variants; return the paths."""
+    entry = get(name)
+    if entry.packages and out_dir is None:
+        raise DescriptionError(f"robot {entry.name!r} is composed from the installed {', '.join(entry.packages)} and "
+                               f"built at load time: no URDF of it goes in urdf/ (its text: registry.build)")
+    family = [entry] + [e for e in entries() if e.base == entry.name and e.name != e.base]
+    return [write_entry(e, urdf_dir() if out_dir is None else out_dir) for e in family]
+
+
+def build_all(out_dir: Path | None = None) -> list[Path]:
+    """Write the URDF of every shipped robot."""
+    return [write_entry(get(n), urdf_dir() if out_dir is None else out_dir) for n in model_names()]
 
 
 def experiments() -> dict[str, Experiment]:

@@ -34,7 +34,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from scipy import linalg
 
 from . import kinematics
 from .controllers.models import FunctionRegressorModel, RegressorModel  # noqa: F401  (re-exported)
@@ -203,6 +202,7 @@ def identifiable_basis(robot: Robot, rd: RobotData, samples=60, tol: float = 1e-
     norms = np.linalg.norm(W, axis=0)
     scale = np.where(norms > 0, norms, 1.0)
     Wn = W / scale
+    from scipy import linalg  # scipy.linalg: 0.3 s to import, kept off every command's start
     _, R, piv = linalg.qr(Wn, mode="economic", pivoting=True)
     d = np.abs(np.diag(R))
     rank = int(np.sum(d > tol * d[0])) if d.size and d[0] > 0 else 0

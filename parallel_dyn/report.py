@@ -29,8 +29,12 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+from tqdm import tqdm
 
-from . import registry
+from . import batch, registry
+from .benchmark import per_sample_us
+from .plots import finish_figure, pyplot
+from .version import __version__
 
 
 @dataclass
@@ -85,8 +89,7 @@ class Context:
 
 def log_robot(log):
     """The robot a simulation log was made with (by its registered name)."""
-    from .robot import load
-    return load(log.metadata["robot"])
+    return registry.load(log.metadata["robot"])
 
 
 # --- the page ----------------------------------------------------------------------------------------------
@@ -107,7 +110,6 @@ figcaption { font-size: 0.85em; color: #555; }
 def _progress_factory(enabled):
     if not enabled:
         return None, lambda: None
-    from tqdm import tqdm
     bars = {}
 
     def progress(label, k, n):
@@ -131,8 +133,6 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     experiments: names to run (see `registry.experiments()`). durations: {name: simulated duration [s]}
     overrides. progress: tqdm bars on stderr. Returns the path of index.html.
     """
-    from . import __version__
-
     names = None if experiments is None else [n for n in experiments if registry.normalize_name(n) != PERFORMANCE]
     chosen = (list(registry.experiments().values()) if names is None else [registry.experiment(n) for n in names])
     if experiments is None or len(names) < len(experiments):
@@ -143,7 +143,6 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     cb, close_bars = _progress_factory(progress)
     outer = None
     if progress:
-        from tqdm import tqdm
         outer = tqdm(total=len(chosen), desc="reproduce all", unit="experiment", file=sys.stderr)
     sections, report, t_all = [], {}, time.perf_counter()
     try:
@@ -206,8 +205,6 @@ def trajectory_cost(robot, traj, sizes, general_samples=20) -> dict:
     sampled at each of `sizes` instants over its duration, where the robot's closed form applies (else at
     `general_samples` only: the general path's cost per sample does not depend on the count), and of the
     general path at `general_samples`: {kind: {"method", "sizes": {n: us}, "general_us"}}."""
-    from . import batch
-    from .benchmark import per_sample_us
     fns = {"actuated_reference": batch.actuated_reference, "inverse_dynamics": batch.inverse_dynamics}
     status = batch.closed_form_status(robot)
     out = {}
@@ -244,7 +241,6 @@ def performance_section(ctx: Context) -> Section:
     for every registered plant along its first registered trajectory (closed forms where they apply,
     parallel_dyn.batch; the general path for comparison), and the study wall time against runs and
     workers from the committed `parallel-dyn bench` results (results/performance/bench.json)."""
-    from .plots import finish_figure, pyplot
     sizes = (100, 1_000, 10_000, 100_000) if ctx.full else (100, 1_000, 10_000)
     costs = {}
     for entry in registry.entries():

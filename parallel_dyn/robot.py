@@ -9,6 +9,7 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
+import coal
 import numpy as np
 import pinocchio as pin
 from lxml import etree
@@ -325,7 +326,6 @@ def _mesh_loader():
     """One coal CachedMeshLoader per process: a mesh file is read once (an arm's meshes take seconds),
     again only when the file changes; the robots share the loaded (read-only) meshes."""
     if not _MESH_LOADER:
-        import coal
         _MESH_LOADER.append(coal.CachedMeshLoader())
     return _MESH_LOADER[0]
 
@@ -439,12 +439,6 @@ def with_serial_defaults(urdf_text: str, source: str, task_link: str | None = No
 
 
 # --- loading ---------------------------------------------------------------------------------------
-def robots() -> list[str]:
-    """Names of the registered robots (`parallel_dyn.registry`)."""
-    from . import registry
-    return registry.names()
-
-
 def robot_from_text(urdf_text: str, source: str, path: Path | None = None, gravity: float = STANDARD_GRAVITY,
                     *, task_link: str | None = None, task_coordinates: str | None = None) -> Robot:
     """A robot from URDF text with parallel_dyn extension elements; `source` names it in errors;
@@ -466,9 +460,3 @@ def load_urdf(path, gravity: float = STANDARD_GRAVITY, *, task_link: str | None 
     return robot_from_text(path.read_text(), str(path), path, gravity, task_link=task_link,
                            task_coordinates=task_coordinates)
 
-
-def load(name: str) -> Robot:
-    """Load a registered robot by name (see `robots()`); hyphens and underscores are interchangeable.
-    The robot's name is its registry name (a variant such as a simplified model keeps its own name)."""
-    from . import registry
-    return registry.get(name).load()

@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 import pinocchio as pin
 
+from . import kinematics as K
 from .errors import InputError, ParallelDynError
 
 
@@ -218,19 +219,6 @@ def piecewise_quintic(waypoints, segment_time, dwell=0.0) -> PiecewiseQuintic:
     return PiecewiseQuintic(waypoints, segment_time, dwell)
 
 
-# --- named trajectories of the registered robots -----------------------------------------------------------
-def names(robot: str) -> list[str]:
-    """The trajectory names registered for `robot` (its registry entry)."""
-    from . import registry
-    return registry.get(robot).trajectory_names()
-
-
-def get(robot: str, name: str) -> Trajectory:
-    """The named trajectory of a registered robot; hyphens and underscores are interchangeable."""
-    from . import registry
-    return registry.get(robot).trajectory(name)
-
-
 # --- actuated references --------------------------------------------------------------------------------
 @dataclass
 class ActuatedReference:
@@ -271,8 +259,6 @@ def sample_actuated(robot, rd, traj, times, q_guess=None) -> ActuatedReference:
 
 def _actuated_loop(robot, rd, t, task_at, q_guess=None) -> ActuatedReference:
     """`sample_actuated`'s loop over the instants t (N,), task_at(k) -> (x, xd, xdd) of instant k."""
-    from . import kinematics as K
-
     n = len(t)
     X, Xd, Xdd = (np.empty((n, robot.n_task)) for _ in range(3))
     Qa, Va, Aa = (np.empty((n, robot.n_act)) for _ in range(3))

@@ -28,8 +28,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from . import closure, kinematics
 from .errors import InputError
-from .robot import Robot
+from .registry import load
+from .robot import Robot, load_urdf
+from .simulation import load_log
 
 ROOT = "parallel_dyn"  # meshcat node holding everything we draw (shifted by frame_camera)
 ROBOT_NODE = ROOT + "/robot"
@@ -41,7 +44,6 @@ PATH_COLORS = {"desired": 0x22AA22, "actual": 0xDD2222}
 
 def closed_configuration(robot: Robot, rd=None) -> np.ndarray:
     """The robot's home configuration with every loop closed (closure solved from robot.q_home)."""
-    from . import closure
     return closure.solve_closure(robot, rd or robot.create_data(), robot.q_home)
 
 
@@ -56,8 +58,8 @@ class Viewer:
     def __init__(self, robot: Robot, open: bool = False, zmq_url: str | None = None):
         with warnings.catch_warnings():  # lazy: only viewers need meshcat; its server module warns
             warnings.simplefilter("ignore", DeprecationWarning)  # about pyzmq's old ioloop on import
-            import meshcat
-            from pinocchio.visualize import MeshcatVisualizer
+            import meshcat  # meshcat and pinocchio.visualize: 0.5-3 s to import, only a viewer needs them
+            from pinocchio.visualize import MeshcatVisualizer  # (meshcat: only a viewer)
 
         self.robot = robot
         with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL; url() returns it
@@ -145,7 +147,7 @@ class Viewer:
         """Frame the robot: scene centre at its bounding box's centre (q default: the closed home
         configuration), camera looking from `direction` (world frame, z up) at the distance where every
         corner of the box is inside the view of a `aspect` (width / height) window, times `margin`."""
-        import meshcat.transformations as tf
+        import meshcat.transformations as tf  # (meshcat: only a viewer)
 
         lo, hi = self.bounding_box(q)
         centre = (lo + hi) / 2
@@ -172,7 +174,7 @@ class Viewer:
         """Draw a polyline through points (N, 3) [m, world frame] as node `paths/<name>`; extra columns
         (e.g. orientation task coordinates) are ignored. Colour 0xRRGGBB (default green for 'desired',
         red for 'actual', blue otherwise)."""
-        import meshcat.geometry as g
+        import meshcat.geometry as g  # (meshcat: only a viewer)
 
         P = np.asarray(points, float)
         if P.ndim != 2 or P.shape[1] < 3 or len(P) < 2:
@@ -188,7 +190,7 @@ class Viewer:
     def draw_points(self, points, name="points", color=0x3366CC, size=0.006) -> None:
         """Draw points (N, 3) [m, world frame] as a point cloud, node `points/<name>` (e.g. a workspace
         boundary, `workspace.boundary_points`); colour 0xRRGGBB, point size [m]."""
-        import meshcat.geometry as g
+        import meshcat.geometry as g  # (meshcat: only a viewer)
 
         P = np.asarray(points, float)
         if P.ndim != 2 or P.shape[1] != 3 or not len(P) or not np.all(np.isfinite(P)):
@@ -245,7 +247,7 @@ class Viewer:
         frames per second of playback (nearest logged sample). Playback controls are in the page's
         'Animations' menu (play, pause, time scrubber, time scale).
         """
-        import meshcat.animation as ma
+        import meshcat.animation as ma  # (meshcat: only a viewer)
 
         Q, t = self._motion(log_or_Q, t)
         if not (np.isfinite(speed) and speed > 0):
@@ -288,7 +290,6 @@ class Viewer:
         return Q, t
 
     def _complete(self, QA):
-        from . import kinematics
         rd = self.robot.create_data()
         Q, guess = np.empty((len(QA), self.robot.nq)), self.q_home
         for k, qa in enumerate(QA):
@@ -339,7 +340,6 @@ def _drain(pipe):
 
 
 def _load_robot(name_or_path):
-    from .robot import load, load_urdf
     p = Path(str(name_or_path))
     return load_urdf(p) if p.suffix == ".urdf" and p.is_file() else load(str(name_or_path))
 
@@ -351,7 +351,6 @@ def view_command(robot_name, log=None, html=None, speed=1.0, out=None) -> int:
     with its desired and actual paths. Without --html: start the meshcat server, print the URL and serve
     until Ctrl-C (clean exit); with --html: write the self-contained page and exit. Returns 0.
     """
-    from .simulation import load_log
     out = out or sys.stdout
     robot = _load_robot(robot_name)
     L = None

@@ -19,9 +19,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
-from . import registry
+from . import kinematics as K, registry
 from .errors import InputError, ParallelDynError
+from .plots import finish_figure, pyplot
 
 SPATIAL = ("x", "y", "z")
 ROTATIONS = ("roll", "pitch", "yaw")
@@ -31,9 +33,8 @@ class Reachability:
     """reachable(X) and dexterity(X) for poses X (N, n_task) of one registered robot."""
 
     def __init__(self, name: str):
-        from .robot import load
         entry = registry.get(name)
-        self.name, self.robot = entry.name, load(name)
+        self.name, self.robot = entry.name, entry.load()
         if entry.workspace is None:
             raise InputError(f"robot {entry.name!r} has no `workspace` box in its robot.yaml: the workspace "
                              "search needs a centre and a scale")
@@ -58,7 +59,6 @@ class Reachability:
         return ok, dex
 
     def _numeric(self, x):
-        from . import kinematics as K
         try:
             _, q = K.inverse_kinematics(self.robot, self.rd, x, q_guess=self._q_last, max_iter=25, diagnose=False)
             J = K.actuated_jacobian(self.robot, self.rd, q)
@@ -222,8 +222,6 @@ def opening_deg(robot, center) -> float:
     """The widest free sector [deg] around the vertical through the centre pose: the largest angular gap
     between the azimuths of the robot's joints and closure anchors (at the centre pose, the closure solved
     by the general solver), seen from that axis; points within 1 cm of it are ignored."""
-    import pinocchio as pin
-    from . import kinematics as K
     rd = robot.create_data()
     _, q = K.inverse_kinematics(robot, rd, center)
     pin.forwardKinematics(robot.model, rd.data, q)
@@ -254,7 +252,6 @@ def plot(results: list, path) -> None:
     """Constant-orientation slices of one or two robots' workspaces (dexterity in colour; a second
     robot's boundary as a contour) into the figure file `path`, written under exactly that name (format
     from its suffix, PNG without one)."""
-    from .plots import finish_figure, pyplot
     plt = pyplot()
     a = results[0]
     slices = a["_grids"]["slices"]

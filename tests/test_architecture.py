@@ -56,18 +56,161 @@ def test_every_lookup_by_name_reads_the_registry():
 
 
 
+# --- the import graph ------------------------------------------------------------------------------------
+# Function-level imports allowed: optional or heavy third-party packages, each kept off the start of every
+# command (`python -X importtime -c "import parallel_dyn"`; a parallel_dyn module is always imported at the top)
+LAZY = {"mujoco": "optional, 0.3-0.5 s", "meshcat": "0.4 s", "pinocchio.visualize": "meshcat's, 1-3 s",
+        "dask": "0.3 s", "distributed": "1 s", "matplotlib": "0.3 s", "scipy": "0.3-0.6 s",
+        "xacro": "20-40 ms, only to build from a xacro"}
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {_module_name(p): p for p in sorted(PACKAGE.rglob("*.py")) if "__pycache__" not in p.parts}
+
+
+def _scan(name: str, source: str, is_package: bool, modules=MODULES) -> list[tuple[str, str, int, str]]:
+    """(imported module, 'module' or 'function', line, imported text) of every import in `source`, the
+    module `name`: absolute and relative, `from pkg import sub` naming the submodule `sub`. A package's
+    implicit import of its parents is no edge (every module would then import its own package)."""
+    package = name.split(".") if is_package else name.split(".")[:-1]
+    tree = ast.parse(source)
+    out = []
+
+    def visit(node, scope):
+        for child in ast.iter_child_nodes(node):
+            inner = "function" if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)) else scope
+            if isinstance(child, ast.ImportFrom):
+                base = package[:len(package) - child.level + 1] if child.level else []
+                mod = ".".join(base + ([child.module] if child.module else []))
+                for a in child.names:
+                    sub = f"{mod}.{a.name}"
+                    out.append((sub if sub in modules else mod, scope, child.lineno, mod))
+            elif isinstance(child, ast.Import):
+                out.extend((a.name, scope, child.lineno, a.name) for a in child.names)
+            visit(child, inner)
+    visit(tree, "module")
+    return out
+
+
+def _resolve(target: str, modules=MODULES) -> str | None:
+    """The parallel_dyn module file `target` names (a name inside a module: the module), None outside."""
+    while target and target not in modules:
+        target = target.rpartition(".")[0]
+    return target or None
+
+
+def _graph(modules=MODULES) -> dict[str, dict[str, tuple[str, int]]]:
+    """{module: {imported parallel_dyn module: (scope, line)}}, over every module under parallel_dyn/."""
+    graph = {}
+    for name, path in modules.items():
+        edges = graph.setdefault(name, {})
+        for target, scope, line, _ in _scan(name, path.read_text(), path.name == "__init__.py", modules):
+            t = _resolve(target, modules) if target.startswith("parallel_dyn") else None
+            if t and t != name and (t not in edges or scope == "module"):
+                edges[t] = (scope, line)
+    return graph
+
+
+def _cycle(graph) -> list[str] | None:
+    """One cycle of `graph` as [a, b, ..., a], None when it is acyclic (iterative depth-first search)."""
+    state = {}
+    for root in sorted(graph):
+        if root in state:
+            continue
+        stack, path = [(root, iter(sorted(graph[root])))], [root]
+        state[root] = "open"
+        while stack:
+            node, children = stack[-1]
+            child = next(children, None)
+            if child is None:
+                state[node] = "done"
+                stack.pop()
+                path.pop()
+            elif state.get(child) == "open":
+                return path[path.index(child):] + [child]
+            elif child not in state and child in graph:
+                state[child] = "open"
+                stack.append((child, iter(sorted(graph[child]))))
+                path.append(child)
+    return None
+
+
+def _core(graph):
+    return {m: {t: e for t, e in edges.items() if not _is_case(t)} for m, edges in graph.items() if not _is_case(m)}
+
+
+def _is_case(module: str) -> bool:
+    return module == "parallel_dyn.cases" or module.startswith("parallel_dyn.cases.")
+
+
+def test_the_import_checker_sees_function_level_relative_imports_and_cycles():
+    """The checker itself: a relative import inside a function is an edge of the graph, and a cycle
+    closed by one is found (else the test below could not fail)."""
+    mods = {"parallel_dyn": None, "parallel_dyn.a": None, "parallel_dyn.b": None, "parallel_dyn.sub": None,
+            "parallel_dyn.sub.c": None}
+    found = _scan("parallel_dyn.sub.c", "from .. import a\ndef f():\n    from ..b import g\n    import scipy.linalg\n",
+                  False, mods)
+    assert found == [("parallel_dyn.a", "module", 1, "parallel_dyn"), ("parallel_dyn.b", "function", 3, "parallel_dyn.b"),
+                     ("scipy.linalg", "function", 4, "scipy.linalg")]
+    assert _resolve("parallel_dyn.b.g", mods) == "parallel_dyn.b"
+    assert _cycle({"a": {"b": 0}, "b": {"c": 0}, "c": {"a": 0}, "d": {"a": 0}}) == ["a", "b", "c", "a"]
+    assert _cycle({"a": {"b": 0}, "b": {"c": 0}, "c": {}, "d": {"a": 0, "c": 0}}) is None
+
+
+def test_the_core_import_graph_is_acyclic():
+    """Every core module (outside parallel_dyn/cases/), package __init__s included (a package that
+    re-exports is a node like any other), with its module- and function-level imports of parallel_dyn
+    modules: no cycle. Names are resolved at the top (the registry, parallel_dyn.load, the CLI); the
+    layers below take objects."""
+    graph = _core(_graph())
+    assert len(graph) > 50 and sum(map(len, graph.values())) > 150  # the whole core was read
+    assert graph["parallel_dyn.registry"]["parallel_dyn.robot"] == ("module", graph["parallel_dyn.registry"]["parallel_dyn.robot"][1])
+    cycle = _cycle(graph)
+    assert cycle is None, "import cycle in the core: " + " -> ".join(
+        f"{a} ({graph[a][b][0]}-level import, line {graph[a][b][1]})" for a, b in zip(cycle, cycle[1:])) + f" -> {cycle[-1]}"
+
+
+def test_function_level_imports_are_heavy_optional_dependencies():
+    """Inside a function only the packages of LAZY are imported, each with a comment on its line saying
+    why; a parallel_dyn module (or any other) is imported at module level."""
+    bad = []
+    for name, path in MODULES.items():
+        if _is_case(name):
+            continue
+        lines = path.read_text().splitlines()
+        for target, scope, line, _ in _scan(name, path.read_text(), path.name == "__init__.py"):
+            if scope != "function":
+                continue
+            allowed = any(target == p or target.startswith(p + ".") for p in LAZY)
+            if not allowed or "#" not in lines[line - 1]:
+                bad.append(f"{path.relative_to(PACKAGE.parent)}:{line}: {lines[line - 1].strip()}"
+                           + ("" if allowed else "  (import it at module level)"))
+    assert not bad, "function-level imports other than a commented heavy optional dependency:\n" + "\n".join(bad)
+
+
+def test_only_the_registry_imports_by_name():
+    """importlib.import_module / __import__ (an import the graph cannot see) only in the registry: a
+    robot's case package and the functions its robot.yaml names are name resolution at the top."""
+    bad = []
+    for name, path in MODULES.items():
+        if _is_case(name) or name == "parallel_dyn.registry":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Call) and ast.unparse(node.func) in ("importlib.import_module", "import_module",
+                                                                          "__import__"):
+                bad.append(f"{path.relative_to(PACKAGE.parent)}:{node.lineno}: {ast.unparse(node)}")
+    assert not bad, "\n".join(bad)
+
+
 def _imports(path):
     """The parallel_dyn modules a file imports (absolute dotted names), anywhere in the file."""
-    package = list(path.relative_to(PACKAGE.parent).parts[:-1])  # the package a relative import starts from
-    out = set()
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom):
-            base = package[:len(package) - node.level + 1] if node.level else []
-            mod = ".".join(base + ([node.module] if node.module else []))
-            out |= {mod} | {f"{mod}.{a.name}" for a in node.names}
-        elif isinstance(node, ast.Import):
-            out |= {a.name for a in node.names}
-    return {m for m in out if m.startswith("parallel_dyn")}
+    name = _module_name(path)
+    return {_resolve(t) for t, *_ in _scan(name, path.read_text(), path.name == "__init__.py")
+            if t.startswith("parallel_dyn")} - {None}
 
 
 # (files under this folder, modules they must not import)

@@ -320,9 +320,9 @@ API_ROWS += [
 
 def _batch(call):
     def run():
-        from parallel_dyn import batch, trajectories as T
+        from parallel_dyn import batch
         r = pd.load("fourbar")
-        call(r, batch, T.get("fourbar", "sine"))
+        call(r, batch, pd.trajectory("fourbar", "sine"))
     return run
 
 

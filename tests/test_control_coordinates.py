@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import dynamics as D, kinematics as K, trajectories
+from parallel_dyn import dynamics as D, kinematics as K
 from parallel_dyn.cases.gough_stewart import control_coordinates as CC
 from parallel_dyn.cases.gough_stewart import analytic as gs
 from parallel_dyn.errors import InputError, UnknownNameError
@@ -188,7 +188,7 @@ def test_map_derivatives_match_finite_differences(name):
 def _tsai_samples(n=9):
     out = []
     for name in ("tsai-constant-orientation", "tsai-constant-position"):
-        traj = trajectories.get("gough_stewart", name)
+        traj = pd.trajectory("gough_stewart", name)
         out += [(name, t, *traj(t)) for t in np.linspace(0.0, traj.duration, n)]
     return out
 

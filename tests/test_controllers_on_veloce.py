@@ -35,7 +35,7 @@ REGRESSOR = {"adaptive_computed_torque", "desired_compensation_adaptive", "sloti
 @pytest.fixture(scope="module")
 def setup():
     r = pd.load("veloce")
-    ref = T.sample_actuated(r, r.create_data(), T.get("veloce", "pick-and-place"), 0.1 + np.arange(2000) * DT)
+    ref = T.sample_actuated(r, r.create_data(), pd.trajectory("veloce", "pick-and-place"), 0.1 + np.arange(2000) * DT)
     return r, ref, pd.load("veloce_simplified")
 
 

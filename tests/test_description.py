@@ -7,7 +7,6 @@ import pytest
 import yourdfpy
 
 import parallel_dyn as pd
-from parallel_dyn import build
 from parallel_dyn import registry
 from parallel_dyn.registry import urdf_dir
 
@@ -16,11 +15,11 @@ FOURBAR = (urdf_dir() / "fourbar.urdf").read_text()
 
 def test_every_model_has_a_committed_up_to_date_urdf():
     # variants included; a robot composed from an installed package (robot.yaml `packages`) is built at load
-    assert build.model_names() == [e.name for e in registry.entries() if e.shipped and not e.packages]
-    for name in build.model_names():
+    assert registry.model_names() == [e.name for e in registry.entries() if e.shipped and not e.packages]
+    for name in registry.model_names():
         path = urdf_dir() / f"{name}.urdf"
         assert path.is_file(), f"{path} missing: run `parallel-dyn build-urdf --all`"
-        assert path.read_text() == build.build(name), \
+        assert path.read_text() == registry.build(name), \
             f"{path} is stale: run `parallel-dyn build-urdf {name}` and commit"
 
 
@@ -35,7 +34,7 @@ def test_urdf_loads_unchanged_in_pinocchio_and_yourdfpy(name, tmp_path):
     path = registry.get(name).urdf
     if path is None:  # composed from an installed package at load time: its xacro's output
         path = tmp_path / f"{name}.urdf"
-        path.write_text(build.build(name))
+        path.write_text(registry.build(name))
     robot = pd.load(name)
     model = pin.buildModelFromUrdf(str(path), mimic=robot.mimic_honoured)  # an honoured <mimic>: no coordinate
     assert model.nq == robot.nq and model.nv == robot.nv
@@ -98,7 +97,7 @@ def test_missing_file():
 
 
 def test_params_have_units_and_sources():
-    for name in build.model_names():
+    for name in registry.model_names():
         for key, e in pd.load_params(name, with_meta=True).items():
             assert e.get("source"), f"{name}.{key} has no source"
     p = pd.load_params("veloce")

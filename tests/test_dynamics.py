@@ -3,7 +3,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from parallel_dyn import closure, dynamics as D, kinematics as K, trajectories
+from parallel_dyn import closure, dynamics as D, kinematics as K, registry
 from parallel_dyn.cases.veloce import analytic as veloce_book
 
 from conftest import WORKSPACE, random_poses
@@ -18,7 +18,7 @@ def test_gough_stewart_forces_equal_the_book_lagrangian_model(robots, traj):
     """Pinocchio closed-chain inverse dynamics = plain-numpy spec 02 eqs 43-65, within 1e-6 relative."""
     r = robots["gough_stewart"]
     rd = r.create_data()
-    tr = trajectories.get("gough_stewart", traj)
+    tr = registry.trajectory("gough_stewart", traj)
     ours, ref = [], []
     for t in tr.times(101):
         x, xd, xdd = tr(t)

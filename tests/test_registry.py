@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import registry, trajectories
+from parallel_dyn import registry
 from parallel_dyn.cli import main
 
 DATA = Path(__file__).parent / "data"
@@ -68,7 +68,7 @@ def test_register_from_python(fivebar_dir):
     assert entry.control_period == 1e-3 and entry.nominal == "fivebar" and not entry.shipped
     robot = pd.load("fivebar")  # built from its xacro: no URDF in the folder
     assert robot.name == "fivebar" and robot.n_act == 2
-    assert trajectories.names("fivebar") == ["circle"]
+    assert registry.trajectory_names("fivebar") == ["circle"]
     other = fivebar_dir.parent.parent / "other" / "fivebar"
     shutil.copytree(fivebar_dir, other)
     with pytest.raises(pd.DescriptionError, match="already registered"):

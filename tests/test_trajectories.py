@@ -3,7 +3,7 @@ actuated references against the book's closed forms (spec 01 eqs 6-21)."""
 import numpy as np
 import pytest
 
-from parallel_dyn import InputError, UnreachablePoseError, trajectories as T
+from parallel_dyn import InputError, UnreachablePoseError, registry, trajectories as T
 from parallel_dyn.cases.gough_stewart.trajectories import helix
 from parallel_dyn.cases.veloce import analytic as ve
 
@@ -148,8 +148,8 @@ def test_helix_matches_eq67_literally_at_center_zero():
 
 
 def test_helix_default_is_registered_and_centred_at_minus_1_5():
-    tr = T.get("gough_stewart", "helix")
-    assert "helix" in T.names("gough_stewart") and tr.duration == 3.5
+    tr = registry.trajectory("gough_stewart", "helix")
+    assert "helix" in registry.trajectory_names("gough_stewart") and tr.duration == 3.5
     for t in [0.0, 0.3, 2.9]:
         shifted = helix(0.0)(t)[0] + [-1.5, 0, 0, 0, 0, 0]
         np.testing.assert_allclose(tr(t)[0], shifted, atol=1e-15)
@@ -160,17 +160,17 @@ def test_helix_default_is_registered_and_centred_at_minus_1_5():
 
 # --- registry ------------------------------------------------------------------------------------------------
 def test_registry_keeps_existing_entries():
-    assert {"tsai-constant-orientation", "tsai-constant-position", "helix"} <= set(T.names("gough_stewart"))
-    assert {"sine", "pick-and-place"} <= set(T.names("veloce"))
-    assert T.names("veloce_simplified") == T.names("veloce")
-    assert T.get("veloce", "pick_and_place").name == "pick-and-place"
-    assert T.names("delta") == ["sine"] and T.names("fourbar") == ["sine"]
+    assert {"tsai-constant-orientation", "tsai-constant-position", "helix"} <= set(registry.trajectory_names("gough_stewart"))
+    assert {"sine", "pick-and-place"} <= set(registry.trajectory_names("veloce"))
+    assert registry.trajectory_names("veloce_simplified") == registry.trajectory_names("veloce")
+    assert registry.trajectory("veloce", "pick_and_place").name == "pick-and-place"
+    assert registry.trajectory_names("delta") == ["sine"] and registry.trajectory_names("fourbar") == ["sine"]
 
 
 # --- Veloce pick-and-place -----------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def pnp():
-    return T.get("veloce", "pick-and-place")
+    return registry.trajectory("veloce", "pick-and-place")
 
 
 def test_pick_and_place_is_reachable_everywhere_and_within_limits(pnp):
@@ -210,7 +210,7 @@ def veloce_refs(robots, pnp):
     # a transfer with rotation, a vertical move and a dwell, plus the 'sine' trajectory
     times = np.concatenate([np.linspace(5.0, 5.6, 121), [0.0, 0.05]])
     return r, rd, [(pnp, T.sample_actuated(r, rd, pnp, times)),
-                   (T.get("veloce", "sine"), T.sample_actuated(r, rd, T.get("veloce", "sine"), np.linspace(0, 2, 41)))]
+                   (registry.trajectory("veloce", "sine"), T.sample_actuated(r, rd, registry.trajectory("veloce", "sine"), np.linspace(0, 2, 41)))]
 
 
 def test_sample_actuated_shapes(veloce_refs):
@@ -269,7 +269,7 @@ def test_veloce_closed_form_actuated_reference_equals_sampled():
     from parallel_dyn import trajectories as T
     from parallel_dyn.cases.veloce import analytic as vb
     r = pd.load("veloce")
-    tr = T.get("veloce", "pick-and-place")
+    tr = registry.trajectory("veloce", "pick-and-place")
     ts = np.linspace(0.12, 1.55, 23)  # inside moves, not only dwells
     ref = T.sample_actuated(r, r.create_data(), tr, ts)
     assert np.abs(ref.va).max() > 1.0

@@ -28,7 +28,7 @@ def veloce():
 
 def _gs_motion(n=12, seed=3):
     """Tsai trajectory 1 with random offsets in all six coordinates (rotations exercised too)."""
-    tr = T.get("gough_stewart", "tsai-constant-orientation")
+    tr = pd.trajectory("gough_stewart", "tsai-constant-orientation")
     t = np.linspace(0.0, tr.duration, n)
     x, xd, xdd = tr.sample(t)
     rng = np.random.default_rng(seed)
@@ -94,7 +94,7 @@ def test_gough_stewart_quaternions_are_pinocchios():
 
 
 def test_veloce_actuated_reference_and_feedforward_closed_form_equal_general(veloce):
-    tr = T.get("veloce", "pick-and-place")
+    tr = pd.trajectory("veloce", "pick-and-place")
     ts = np.linspace(0.12, 1.55, 15)  # inside moves, not only dwells
     fast = batch.actuated_reference(veloce, tr, ts)
     slow = batch.actuated_reference(veloce, tr, ts, method="general")
@@ -113,7 +113,7 @@ def test_veloce_actuated_reference_and_feedforward_closed_form_equal_general(vel
 
 
 def test_veloce_stacked_closed_forms_equal_the_per_sample_ones():
-    tr = T.get("veloce", "pick-and-place")
+    tr = pd.trajectory("veloce", "pick-and-place")
     ts = np.linspace(0.0, tr.duration, 41)
     X, Xd, Xdd = tr.sample(ts)
     q, qd, qdd = vb.actuated_references(X, Xd, Xdd)
@@ -126,7 +126,7 @@ def test_veloce_stacked_closed_forms_equal_the_per_sample_ones():
 
 def test_vectorised_sampling_equals_a_call_per_instant():
     for robot, name in (("veloce", "pick-and-place"), ("gough_stewart", "tsai-constant-position"), ("delta", "sine")):
-        tr = T.get(robot, name)
+        tr = pd.trajectory(robot, name)
         ts = np.linspace(-0.2, tr.duration + 0.2, 301)
         for a, b in zip(tr.sample(ts), (np.array([tr(t)[k] for t in ts]) for k in range(3))):
             np.testing.assert_allclose(a, b, rtol=0, atol=1e-15 * max(1, np.abs(b).max()))
@@ -134,7 +134,7 @@ def test_vectorised_sampling_equals_a_call_per_instant():
 
 def test_robot_without_closed_forms_takes_the_general_path(robots):
     r = robots["fourbar"]
-    tr = T.get("fourbar", "sine")
+    tr = pd.trajectory("fourbar", "sine")
     ts = np.linspace(0, 1, 5)
     ref = batch.actuated_reference(r, tr, ts)
     want = T.sample_actuated(r, r.create_data(), tr, ts)
@@ -187,11 +187,11 @@ def test_zoh_discretisation_is_scipy_signals():
 
 def test_performance_section_helpers(gs_robot, robots):
     from parallel_dyn import report
-    tr = T.get("gough_stewart", "tsai-constant-orientation")
+    tr = pd.trajectory("gough_stewart", "tsai-constant-orientation")
     c = report.trajectory_cost(gs_robot, tr, sizes=(10, 30), general_samples=2)
     assert c["inverse_dynamics"]["method"] == "closed form" and set(c["inverse_dynamics"]["sizes"]) == {"10", "30"}
     assert c["inverse_dynamics"]["general_us"] > 0 and all(v > 0 for v in c["actuated_reference"]["sizes"].values())
-    general = report.trajectory_cost(robots["fourbar"], T.get("fourbar", "sine"), sizes=(10,), general_samples=20)
+    general = report.trajectory_cost(robots["fourbar"], pd.trajectory("fourbar", "sine"), sizes=(10,), general_samples=20)
     assert general["inverse_dynamics"]["sizes"] == {}  # no closed form: the general path only
     bench = {"a": {"runs": 8, "workers": {"1": {"wall_s": 10.0}, "2": {"wall_s": 6.0}}},
              "b": {"by_runs": {"4": {"runs": 4, "workers": {"1": {"wall_s": 5.0}}}}}, "c": [1, 2]}
@@ -201,7 +201,7 @@ def test_performance_section_helpers(gs_robot, robots):
 @pytest.mark.parametrize("name", ["veloce", "gough_stewart"])
 def test_actuated_maps_closed_form_equal_general(robots, name):
     r = robots[name]
-    tr = T.get(name, "pick-and-place" if name == "veloce" else "tsai-constant-orientation")
+    tr = pd.trajectory(name, "pick-and-place" if name == "veloce" else "tsai-constant-orientation")
     s = _gs_motion(n=5) if name == "gough_stewart" else batch.samples(r, tr, np.linspace(0.12, 1.55, 6))
     fast, slow = batch.actuated_maps(r, s), batch.actuated_maps(r, s, method="general")
     assert (fast.method, slow.method) == ("closed form", "general")
@@ -225,7 +225,7 @@ def test_study_runs_scaling_only_when_asked(monkeypatch):
 def test_closed_forms_run_in_chunks(veloce, monkeypatch):
     """Long trajectories go through the closed forms CHUNK samples at a time: the same numbers, and an
     error in a later chunk names its own instant."""
-    tr = T.get("veloce", "pick-and-place")
+    tr = pd.trajectory("veloce", "pick-and-place")
     ts = np.linspace(0.0, 1.6, 23)
     whole = batch.actuated_reference(veloce, tr, ts)
     monkeypatch.setattr(batch, "CHUNK", 5)

@@ -6,14 +6,14 @@ import numpy as np
 from parallel_dyn.cli import main
 from parallel_dyn.cases.veloce.feedforward import book_feedforward
 from parallel_dyn.nominal import ClosedChainModel, feedforward
-from parallel_dyn import kinematics as K, load, load_params, trajectories
+from parallel_dyn import kinematics as K, load, load_params, trajectories, trajectory
 from parallel_dyn.cases.veloce import analytic, l1_study
 from parallel_dyn.simulation import load_log
 
 
 def test_book_feedforward_equals_pinocchio_simplified_model():
     r = load("veloce")
-    tr = trajectories.get("veloce", "pick-and-place")
+    tr = trajectory("veloce", "pick-and-place")
     ref = trajectories.sample_actuated(r, r.create_data(), tr, np.linspace(0.1, 1.5, 15))
     np.testing.assert_allclose(book_feedforward(ref), feedforward(ClosedChainModel(load("veloce_simplified")), ref),
                                rtol=1e-8, atol=1e-9)

@@ -119,7 +119,7 @@ def test_sliding_mode_reaching_condition_on_the_logged_run(robot):
     from parallel_dyn.cases.wide_open import dynamics_study, smc_study as S
     from parallel_dyn.nominal import ClosedChainModel
     from parallel_dyn.simulation import Payload, SimulationOptions, simulate
-    from parallel_dyn.trajectories import get
+    from parallel_dyn.registry import trajectory as get
     setup, dt = S.Setup(), 5e-4
     ref = S.reference(get(NAME, "reduction"), np.arange(141) * dt)
     gains = S.GAINS["task_sliding_mode"]
@@ -202,7 +202,7 @@ def test_task_laws_with_an_exact_model_track_to_round_off(robot, name):
     from parallel_dyn.cases.wide_open import smc_study as S
     from parallel_dyn.nominal import ClosedChainModel
     from parallel_dyn.simulation import SimulationOptions, simulate
-    from parallel_dyn.trajectories import get
+    from parallel_dyn.registry import trajectory as get
     dt = 5e-4
     ref = S.reference(get(NAME, "reduction"), 2.0 + np.arange(200) * dt)  # mid-distraction, moving
     log = simulate(robot, ctl.create(name, None, 6, dt, ClosedChainModel(robot)), ref,

@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg
 
 from ..errors import InputError
 from .adaptive_base import RegressorAdaptive, validate_adaptation
@@ -119,6 +118,7 @@ class AdaptiveComputedTorque(RegressorAdaptive):
             W = Yv.copy()
             for ai, Ri in zip(aa, R):
                 W += ai * Ri
+            from scipy import linalg  # scipy.linalg: 0.3 s to import, kept off every command's start (0.8 us here)
             try:
                 c = linalg.cho_factor(self.M_hat)
             except linalg.LinAlgError:

@@ -17,7 +17,7 @@ def zoh_state_space(num, den, dt):
     at period dt [s]: scipy.signal.tf2ss then cont2discrete(method="zoh"), the same arithmetic (a test
     checks they are bitwise equal) with scipy.linalg.expm only, whose import costs a fraction of
     scipy.signal's (about 1 s of CPU at every command's start here)."""
-    from scipy.linalg import expm
+    from scipy.linalg import expm  # scipy.linalg: 0.3 s to import, only a filter's construction needs it
     num, den = np.divide(num, den[0]), np.divide(den, den[0])  # float arrays, den monic
     K = len(den)
     num = np.concatenate([np.zeros(K - len(num)), num])

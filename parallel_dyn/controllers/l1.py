@@ -34,7 +34,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg
 
 from ..errors import InputError
 from .base import Controller, as_matrix, as_vector, choice, positive_scalar, register
@@ -132,6 +131,7 @@ class L1Adaptive(Controller):
         self.A_m = as_matrix(p.A_m, n, "A_m", kind="hurwitz")
         self.K = as_matrix(p.K, n, "K")
         Q = as_matrix(p.Q, n, "Q", kind="pd")
+        from scipy import linalg  # scipy.linalg: 0.3 s to import, only a law's construction needs it
         self.P = linalg.solve_continuous_lyapunov(self.A_m.T, -Q)  # A_m^T P + P A_m = -Q
         self.P = 0.5 * (self.P + self.P.T)
         self.filter = LowPassFilter(p.C_num, p.C_den, n, self.dt)

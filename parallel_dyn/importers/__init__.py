@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from ..errors import InputError
 from .common import ImportResult
+from .epr import import_epr
+from .mjcf import import_mjcf
 
 
 def import_file(fmt: str, files, out=None, task=None, coordinates=None, base="fixed", lock=()) -> ImportResult:
@@ -14,11 +16,9 @@ def import_file(fmt: str, files, out=None, task=None, coordinates=None, base="fi
     if fmt == "epr":
         if len(files) != 2:
             raise InputError(f"import epr: give ROBOT.urdf ROBOT.yaml, got {len(files)} file(s)")
-        from .epr import import_epr
         return import_epr(files[0], files[1], out=out, task=task, coordinates=coordinates, lock=lock or ())
     if fmt == "mjcf":
         if len(files) != 1:
             raise InputError(f"import mjcf: give one MODEL.xml, got {len(files)} file(s)")
-        from .mjcf import import_mjcf
         return import_mjcf(files[0], out=out, task=task, coordinates=coordinates, base=base, lock=lock or ())
     raise InputError(f"unknown import format {fmt!r}; use 'epr' or 'mjcf'")

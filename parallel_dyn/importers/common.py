@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 from lxml import etree
 
 from .. import closure, kinematics
@@ -175,6 +174,7 @@ def choose_coordinates(robot, rd, q) -> list:
     chosen = _pivot(J[pos], robot.n_act, pos)
     if len(chosen) < robot.n_act:
         # what the positions already span is projected out of the angle rows
+        import scipy.linalg  # scipy.linalg: 0.3 s to import, kept off every command's start
         Q = scipy.linalg.orth(J[chosen].T) if chosen else np.zeros((J.shape[1], 0))
         R = J[rot] - (J[rot] @ Q) @ Q.T
         chosen += _pivot(R, robot.n_act - len(chosen), rot)
@@ -191,6 +191,7 @@ def _pivot(A, n, labels) -> list:
     """Up to n rows of A (their labels) that are independent, largest first (QR with column pivoting)."""
     if A.shape[0] == 0 or n <= 0:
         return []
+    import scipy.linalg  # scipy.linalg: 0.3 s to import, kept off every command's start
     _, R, piv = scipy.linalg.qr(A.T, mode="economic", pivoting=True)
     d = np.abs(np.diag(R))
     keep = [int(labels[p]) for p, dd in zip(piv, d) if dd > 1e-6 * max(d[0], 1e-300)]

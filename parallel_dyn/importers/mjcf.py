@@ -36,7 +36,7 @@ def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed", lock=
     """Read MJCF file `path`; `task`: body/site names of the task frames (default: a site `task`, else the
     bodies named ...foot / effector); `coordinates`: their pose coordinates; `base`: 'fixed' or 'floating';
     `lock`: joints to make fixed. Raises DescriptionError naming the file."""
-    import mujoco
+    import mujoco  # optional (a test extra), 0.3-0.5 s to import: only an MJCF import needs it
     path = Path(path)
     if not path.is_file():
         raise DescriptionError(f"{path}: no such file")
@@ -102,7 +102,7 @@ def _origin(el, M: pin.SE3):
 
 class _Writer:
     def __init__(self, m, path, base, result):
-        import mujoco
+        import mujoco  # (optional: only an MJCF import)
         self.mj, self.m, self.path, self.base, self.result = mujoco, m, path, base, result
         self.root = etree.Element("robot", name=path.stem)
         self.name = lambda obj, i: mujoco.mj_id2name(m, obj, i)
@@ -351,7 +351,7 @@ def _shift(kind, axis, value):
 
 def d_pose(m, b):
     """World pose (4x4) of body b at qpos0."""
-    import mujoco
+    import mujoco  # optional (a test extra), 0.3-0.5 s to import: only an MJCF import needs it
     d = mujoco.MjData(m)
     mujoco.mj_kinematics(m, d)
     return d_pose_data(d, b)

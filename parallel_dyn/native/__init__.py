@@ -43,6 +43,7 @@ cached before these records existed is checked for a complete ELF image, then re
 from __future__ import annotations
 
 import contextlib
+import fcntl  # (POSIX; the pin wheels this builds against are Linux/macOS)
 import functools
 import hashlib
 import importlib.machinery
@@ -55,6 +56,8 @@ import subprocess
 import sys
 import sysconfig
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
+from importlib import metadata
 from pathlib import Path
 
 import pinocchio as pin
@@ -175,7 +178,6 @@ def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None) -> str:
     NativeBuildError with the failing compiler's output. objects_dir: where each source's object is kept,
     named by a hash of the source, the headers and the flags, so that a rebuild after editing one source
     compiles that one only (an object appears there atomically, once complete)."""
-    from concurrent.futures import ThreadPoolExecutor
     sources = [str(p) for p in SOURCES]
     i = cmd.index(sources[0])
     flags, link = cmd[:i], cmd[i + len(sources):]  # link: -o OUT, the libraries, the rpath
@@ -217,7 +219,6 @@ def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None) -> str:
 def _key(cmd: tuple[str, ...]) -> str:
     """Hash of what the module's binary depends on: sources, compiler command, Python, and the
     versions of the wheels it is compiled and linked against (computed once per process)."""
-    from importlib import metadata
     h = hashlib.sha256(b"".join(p.read_bytes() for p in SOURCES + HEADERS))
     sources = set(map(str, SOURCES))
     versions = []
@@ -246,7 +247,6 @@ def build(verbose: bool = False) -> Path:
     target = d / f"{MODULE}-{key}{suffix}"
     if target.exists() and damage(target) is None:
         return target
-    import fcntl  # (POSIX; the pin wheels this builds against are Linux/macOS)
     with open(d / f".{key}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # another process may be building it
         problem = damage(target) if target.exists() else None

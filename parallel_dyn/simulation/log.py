@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import LogFileError
+from ..version import __version__
 
 
 @dataclass
@@ -80,7 +81,6 @@ def _jsonable(o):
 
 def versions() -> dict:
     """Versions of the packages a result depends on, for a log's metadata."""
-    from .. import __version__
     return {"parallel_dyn": __version__, "pinocchio": pin.__version__, "numpy": np.__version__,
             "python": platform.python_version()}
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..dynamics import PROXIMAL
 from ..errors import InputError
+from ..physics_checks import inertia_problem
 from ..robot import Robot
 
 
@@ -160,7 +161,6 @@ def check_options(o: SimulationOptions):
 
 
 def _check_payload(p: Payload, bad):
-    from ..physics_checks import inertia_problem
     if not np.isfinite(p.time):
         bad(f"payload.time must be finite [s], got {p.time}")
     if not (np.isfinite(p.mass) and p.mass >= 0):

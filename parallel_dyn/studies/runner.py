@@ -36,6 +36,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from tqdm import tqdm
+
 from .. import native
 from ..errors import InputError, ParallelDynError
 
@@ -224,7 +226,7 @@ def _call(fn, task: Task) -> dict:
 def connect(workers: int | None = None, scheduler: str | None = None, timeout: float = 10.0):
     """A dask.distributed Client: to `scheduler` if given, else to a new LocalCluster of `workers`
     single-threaded processes (default: the number of cores)."""
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client, LocalCluster  # dask: about 1 s to import, only a study needs it
     if scheduler:
         try:
             return Client(scheduler, timeout=timeout)
@@ -265,7 +267,6 @@ def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, pr
             print(f"retrying {n_retry} failed run(s); earlier reasons in {results.failures_path}", file=sys.stderr)
         bar = None
         if progress:
-            from tqdm import tqdm
             bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc="runs", unit="run", dynamic_ncols=True)
         try:
             if todo:
@@ -285,7 +286,7 @@ def scheduler_address(client) -> str:
 
 def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
     """Submit `todo` and append each result as it arrives (the loop of `run_tasks`)."""
-    from dask.distributed import KilledWorker, as_completed
+    from dask.distributed import KilledWorker, as_completed  # (dask: only a study)
     address = scheduler_address(client)
     lost = (f"lost the Dask scheduler at {address}; the runs finished so far are kept in {out_csv}: run the "
             f"same command again to resume")
@@ -346,7 +347,7 @@ def _collect(fn, todo, results, client, bar, worker_timeout, out_csv):
 def _lost_run(e: BaseException, task: Task) -> dict:
     """The failed row of a run whose future ended in error `e` outside `_call` (its worker died, or the
     worker could not unpickle the run function)."""
-    from dask.distributed import KilledWorker
+    from dask.distributed import KilledWorker  # (dask: only a study)
     if isinstance(e, KilledWorker):
         worker = getattr(e.last_worker, "address", e.last_worker)
         reason = (f"KilledWorker: the worker process died while running it (crash or out of memory?), "

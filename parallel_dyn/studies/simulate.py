@@ -6,7 +6,7 @@ import numpy as np
 from .. import batch, controllers as ctl, kinematics, metrics, registry, simulation as S
 from ..errors import InputError
 from ..nominal import ClosedChainModel
-from ..robot import load
+from ..registry import load
 
 
 def run(robot_name: str, controller: str, trajectory: str, duration: float | None = None,

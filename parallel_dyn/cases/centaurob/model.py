@@ -10,9 +10,10 @@ import numpy as np
 import pinocchio as pin
 
 from ... import hexapod
-from ...params import load_params
+from ...registry import load_params
 from ...phases import phase_names, with_phase
-from ...robot import Robot, load
+from ...registry import load
+from ...robot import Robot
 
 LEGS = ("A", "B")
 N_STRUTS = 6

@@ -8,9 +8,9 @@ import time
 
 import numpy as np
 
-from ... import dynamics, trajectories
+from ... import dynamics, registry
 from ...benchmark import per_sample_us
-from ...robot import load
+from ...registry import load
 
 
 def inverse_dynamics_rate(timings: dict, options) -> dict:
@@ -35,7 +35,7 @@ def id_rate(samples: int = 200) -> float:
     """Inverse-dynamics samples per second along the Tsai trajectory 1 (IK + maps + ID per sample)."""
     r = load("gough_stewart")
     rd = r.create_data()
-    tr = trajectories.get("gough_stewart", "tsai-constant-orientation")
+    tr = registry.trajectory("gough_stewart", "tsai-constant-orientation")
     ts = tr.times(samples)
     t0 = time.perf_counter()
     for t in ts:
@@ -88,7 +88,7 @@ def batch_inverse_dynamics(timings: dict, options) -> dict:
     model of tests/reference evaluated sample by sample; the ratios, and the largest force difference."""
     from ... import batch
     r = load("gough_stewart")
-    tr = trajectories.get("gough_stewart", "tsai-constant-orientation")
+    tr = registry.trajectory("gough_stewart", "tsai-constant-orientation")
     ts = tr.times(201)
     fast = batch.inverse_dynamics(r, tr, ts)
     (fw, fc), (gw, gc) = (per_sample_us(lambda: batch.inverse_dynamics(r, tr, ts), len(ts), 20),
@@ -118,7 +118,7 @@ def inverse_dynamics_scaling(sizes=(100, 1_000, 10_000, 100_000), general_sample
     does not depend on the count)."""
     from ... import batch
     r = load("gough_stewart")
-    tr = trajectories.get("gough_stewart", "tsai-constant-orientation")
+    tr = registry.trajectory("gough_stewart", "tsai-constant-orientation")
     rows = {}
     for n in sizes:
         ts = tr.times(n)

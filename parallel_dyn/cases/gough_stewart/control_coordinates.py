@@ -54,7 +54,7 @@ def pin_joint_name(book_index: int) -> str:
 
 @functools.lru_cache(maxsize=1)
 def _default_robot():
-    from ...robot import load
+    from ...registry import load
     return load("gough_stewart")
 
 
@@ -504,7 +504,7 @@ class ControlCoordinateModel:
     """
 
     def __init__(self, robot=None):
-        from ...robot import load
+        from ...registry import load
         self.robot = load("gough_stewart") if robot is None else robot
         self.p = geometry(self.robot)
         self.model = self.robot.model

@@ -75,7 +75,7 @@ from ... import controllers as ctl, kinematics, metrics, native, simulation as S
 from ...dynamics import PROXIMAL
 from ...errors import InputError, NativeBuildError, ParallelDynError
 from ...perturbation import perturbed, perturbed_parameters
-from ...robot import load
+from ...registry import load
 from .trajectories import HELIX_CENTER_X, helix
 
 DT_CONTROL = 5e-3  # s, spec 02 §10

@@ -20,9 +20,9 @@ GS_TOL = 0.05  # N
 
 def section(ctx: Context) -> Section:
     """The report's section: leg forces along both trajectories against the spec's ranges, Figs. 6-7."""
-    from ... import batch, trajectories
+    from ... import batch, registry
     from ...plots import finish_figure, pyplot
-    from ...robot import load
+    from ...registry import load
 
     robot = load("gough_stewart")
     rd = robot.create_data()
@@ -37,7 +37,7 @@ def section(ctx: Context) -> Section:
     summary, motion = {}, None
     plt = pyplot()
     for k_traj, (tname, spec) in enumerate(GS_SPEC.items()):
-        traj = trajectories.get("gough_stewart", tname)
+        traj = registry.trajectory("gough_stewart", tname)
         ts = traj.times(samples)
         res = batch.inverse_dynamics(robot, traj, ts, rd=rd)  # all samples at once (closed form)
         tau, Q = res.tau_a, res.q

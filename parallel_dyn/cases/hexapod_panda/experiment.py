@@ -27,8 +27,8 @@ import pinocchio as pin
 
 from ... import closure, dynamics as D, kinematics as K
 from ...errors import InputError, SimulationDiverged
-from ...params import load_params
-from ...robot import load
+from ...registry import load_params
+from ...registry import load
 from . import redundancy as R
 
 NAME = "hexapod_panda"

@@ -19,7 +19,7 @@ import pinocchio as pin
 
 from ... import dynamics as D, kinematics as K
 from ...packages import require_share_dir
-from ...robot import load
+from ...registry import load
 from .redundancy import PLATFORM
 
 ARM_URDF = "robots/panda_description/urdf/panda.urdf"

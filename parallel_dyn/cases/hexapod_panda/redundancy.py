@@ -24,7 +24,7 @@ import pinocchio as pin
 
 from ... import closure, kinematics as K
 from ...errors import UnreachablePoseError
-from ...params import load_params
+from ...registry import load_params
 
 PLATFORM = "platform"
 NAME = "hexapod_panda"

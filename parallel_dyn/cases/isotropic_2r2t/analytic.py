@@ -7,7 +7,7 @@ from functools import lru_cache
 import numpy as np
 
 from ...errors import UnreachablePoseError
-from ...params import load_params
+from ...registry import load_params
 
 
 @lru_cache(maxsize=1)

@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from ... import closure, dynamics, kinematics as K, registry, screws
 from ...report import Context, Section
-from ...robot import load
+from ...registry import load
 from . import analytic
 
 ROBOTS = ("isotropic_2r2t", "uncoupled_2r2t")
@@ -196,7 +196,7 @@ def section(ctx: Context) -> Section:
     # meshcat: the isotropic robot along its registered sine path
     from ... import trajectories
     robot = load("isotropic_2r2t")
-    traj = trajectories.get("isotropic_2r2t", "sine")
+    traj = registry.trajectory("isotropic_2r2t", "sine")
     ts = np.linspace(0, 2.0, 81)
     ref = trajectories.sample_actuated(robot, robot.create_data(), traj, ts)
     with Viewer(robot) as v:

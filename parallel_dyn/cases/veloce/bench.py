@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import batch, benchmark, closure, controllers as ctl, simulation as S, trajectories
-from ...robot import load
+from ... import batch, benchmark, closure, controllers as ctl, registry, simulation as S
+from ...registry import load
 from . import l1_study
 from .feedforward import book_feedforward
 
@@ -33,7 +33,7 @@ def rtf(duration: float = 1.0, bare_calls_us: float | None = None, bare_closed_c
     robot = load("veloce")
     dt = 1e-4
     times = np.arange(int(round(duration / dt))) * dt
-    ref = batch.actuated_reference(robot, trajectories.get("veloce", "pick-and-place"), times)
+    ref = batch.actuated_reference(robot, registry.trajectory("veloce", "pick-and-place"), times)
     ref.tau_ff = book_feedforward(ref)
     opts = l1_study.plant_options(robot, l1_study.PlantSetup(), dt)
     out = {}
@@ -82,7 +82,7 @@ def reference_preparation(timings: dict, options) -> dict:
     --controller extended_l1 --trajectory pick-and-place` end to end (`simulate_end_to_end`)."""
     from ...nominal import ClosedChainModel
     robot, model = load("veloce"), ClosedChainModel(load("veloce_simplified"))
-    traj = trajectories.get("veloce", "pick-and-place")
+    traj = registry.trajectory("veloce", "pick-and-place")
     dt = 1e-4
     times = np.arange(int(round(traj.duration / dt))) * dt
     out = {"samples": len(times), "status": batch.closed_form_status(robot),
@@ -135,7 +135,7 @@ def reference_scaling(sizes=(100, 1_000, 10_000, 100_000)) -> dict:
     over the pick-and-place path sampled at each of `sizes`, and of the general path at 100 samples."""
     from ...nominal import ClosedChainModel
     robot, model = load("veloce"), ClosedChainModel(load("veloce_simplified"))
-    traj = trajectories.get("veloce", "pick-and-place")
+    traj = registry.trajectory("veloce", "pick-and-place")
     rows = {str(n): benchmark.per_sample_us(lambda: _prepare(robot, model, traj, np.linspace(0, traj.duration, n)), n,
                                             3 if n <= 10_000 else 1)[1] for n in sizes}
     times = np.linspace(0, traj.duration, 100)

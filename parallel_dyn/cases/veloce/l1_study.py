@@ -23,7 +23,7 @@ import numpy as np
 
 from ... import batch, controllers as ctl, kinematics, metrics, registry, simulation as S
 from ...errors import InputError
-from ...params import load_params
+from ...registry import load_params
 from . import analytic
 from .feedforward import book_feedforward
 

@@ -24,7 +24,7 @@ class Geometry:
 
     def __init__(self, params: dict | None = None):
         if params is None:
-            from ...params import load_params
+            from ...registry import load_params
             params = load_params("wide_open")
         a = np.asarray(params["leg_angles"], float)
         ring = np.stack([np.cos(a), np.sin(a), np.zeros(3)], axis=1)

@@ -7,7 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ...robot import Robot, load
+from ...registry import load
+
+from ...robot import Robot
 
 
 def loaded(robot: Robot, mass: float) -> Robot:
@@ -50,7 +52,7 @@ def run(out_dir, samples=126) -> dict:
     from pathlib import Path
 
     from ...plots import finish_figure, pyplot
-    from ...trajectories import get
+    from ...registry import trajectory as get
     from .smc_study import Setup, limits
 
     out_dir = Path(out_dir)

@@ -24,7 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from ...errors import InputError
-from ...robot import Robot, load
+from ...registry import load
+from ...robot import Robot
 from . import analytic
 
 CONTROLLERS = ("task_sliding_mode", "task_super_twisting", "computed_torque", "pd")
@@ -116,9 +117,9 @@ def run_controller(name: str, setup: Setup, plant: Robot | None = None, progress
     """Simulate one controller on the reduction sequence; returns the SimulationLog."""
     from ... import controllers as ctl
     from ...nominal import ClosedChainModel
-    from ...params import load_params
+    from ...registry import load_params
     from ...simulation import Payload, Sensors, SimulationOptions, simulate
-    from ...trajectories import get
+    from ...registry import trajectory as get
 
     setup.check()
     plant = plant or load("wide_open")

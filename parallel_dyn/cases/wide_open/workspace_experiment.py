@@ -64,7 +64,7 @@ def singular_loci(n=121) -> dict:
 def section(ctx: Context) -> Section:
     from ... import workspace as W
     from ...plots import finish_figure, pyplot
-    from ...robot import load
+    from ...registry import load
     from ...viz import Viewer
 
     res = 41 if ctx.full else 25
