@@ -8,9 +8,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ... import closure, dynamics, kinematics as K, registry, screws
-from ...report import Context, Section
+from ... import closure, controllers as ctl, dynamics, kinematics as K, registry, screws, simulation as S, trajectories as T
+from ...nominal import ClosedChainModel
+from ...plots import finish_figure, pyplot
 from ...registry import load
+from ...report import Context, Section
+from ...viz import Viewer
 from . import analytic
 
 ROBOTS = ("isotropic_2r2t", "uncoupled_2r2t")
@@ -94,8 +97,6 @@ def step_response(name, output=2, step=0.1, duration=0.4, dt=1e-3, gains=(400.0,
     """Joint-space computed torque (the plant's own model) from STEP_FROM, the reference stepping by
     `step` on one output at t = 0 (its actuated reference by the closed-form IK). Returns (t, X (N, 4) the
     platform's outputs, X_ref (4,) the target, the largest move of the other outputs)."""
-    from ... import controllers as ctl, simulation as S, trajectories as T
-    from ...nominal import ClosedChainModel
 
     robot = load(name)
     ik = registry.get(name).closed_form("inverse_kinematics")
@@ -117,8 +118,6 @@ def step_response(name, output=2, step=0.1, duration=0.4, dt=1e-3, gains=(400.0,
 
 def section(ctx: Context) -> Section:
     """The report's section (see the module docstring)."""
-    from ...plots import finish_figure, pyplot
-    from ...viz import Viewer
 
     n_j = 1000 if ctx.full else 200
     parts, summary = [], {}
@@ -194,11 +193,10 @@ def section(ctx: Context) -> Section:
     summary["step_other_outputs_max"] = steps
     parts.append(ctx.figure(png, "Computed-torque response to a step on alpha"))
     # meshcat: the isotropic robot along its registered sine path
-    from ... import trajectories
     robot = load("isotropic_2r2t")
     traj = registry.trajectory("isotropic_2r2t", "sine")
     ts = np.linspace(0, 2.0, 81)
-    ref = trajectories.sample_actuated(robot, robot.create_data(), traj, ts)
+    ref = T.sample_actuated(robot, robot.create_data(), traj, ts)
     with Viewer(robot) as v:
         z0 = float(registry.get("isotropic_2r2t").params()["z0"])
         v.draw_path(np.column_stack([ref.x[:, :2], np.full(len(ts), z0)]), "desired")

@@ -1,9 +1,18 @@
 """The Veloce's benchmark for `parallel-dyn bench`: the 10 kHz extended-L1 closed loop's real-time factor."""
 from __future__ import annotations
 
+import json
+import resource
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 import numpy as np
 
 from ... import batch, benchmark, closure, controllers as ctl, registry, simulation as S
+from ...nominal import ClosedChainModel
 from ...registry import load
 from . import l1_study
 from .feedforward import book_feedforward
@@ -80,7 +89,6 @@ def reference_preparation(timings: dict, options) -> dict:
     samples) with `parallel_dyn.batch` (closed forms), and with method='general' on its first 200 samples
     (the path before: its cost per sample does not depend on the count); then `parallel-dyn simulate veloce
     --controller extended_l1 --trajectory pick-and-place` end to end (`simulate_end_to_end`)."""
-    from ...nominal import ClosedChainModel
     robot, model = load("veloce"), ClosedChainModel(load("veloce_simplified"))
     traj = registry.trajectory("veloce", "pick-and-place")
     dt = 1e-4
@@ -107,13 +115,6 @@ def simulate_end_to_end() -> dict:
     (user + system) seconds, the simulated seconds over each (end-to-end real-time factors), and the loop's
     own real-time factor from its --json output. The wall time includes whatever else runs on the machine;
     the CPU time does not."""
-    import json
-    import resource
-    import shutil
-    import subprocess
-    import sys
-    import time
-    from pathlib import Path
     exe = Path(sys.executable).with_name("parallel-dyn")
     cmd = [str(exe)] if exe.is_file() else [sys.executable, "-m", "parallel_dyn.cli"]
     if shutil.which(cmd[0]) is None and not Path(cmd[0]).is_file():
@@ -133,7 +134,6 @@ def simulate_end_to_end() -> dict:
 def reference_scaling(sizes=(100, 1_000, 10_000, 100_000)) -> dict:
     """Per-sample CPU time [us] of the reference preparation (`reference_preparation`) with `parallel_dyn.batch`
     over the pick-and-place path sampled at each of `sizes`, and of the general path at 100 samples."""
-    from ...nominal import ClosedChainModel
     robot, model = load("veloce"), ClosedChainModel(load("veloce_simplified"))
     traj = registry.trajectory("veloce", "pick-and-place")
     rows = {str(n): benchmark.per_sample_us(lambda: _prepare(robot, model, traj, np.linspace(0, traj.duration, n)), n,

@@ -5,6 +5,8 @@ import json
 from pathlib import Path
 
 from ...report import Context, Section, log_robot
+from ...simulation import load_log
+from ...viz import Viewer
 from . import l1_study
 
 COMMAND = "reproduce"
@@ -38,8 +40,6 @@ def main(args, progress_bar=None):
 
 def section(ctx: Context) -> Section:
     """The report's section: Table 4 next to ours, Figs. 12-16, meshcat animations."""
-    from ...simulation import load_log
-    from ...viz import Viewer
 
     duration = ctx.duration if ctx.duration is not None else (None if ctx.full else 1.6)
     cb = None if ctx.progress is None else (lambda name, k, n: ctx.progress(f"veloce {name}", k, n))

@@ -26,6 +26,7 @@ from ...errors import InputError
 from ...registry import load_params
 from . import analytic
 from .feedforward import book_feedforward
+from .l1_plots import plot_all
 
 BOOK = {"l1": {"rmsj_deg": 0.1012, "rmsc_mm": 0.4634}, "extended_l1": {"rmsj_deg": 0.0486, "rmsc_mm": 0.195},
         "improvement_pct": {"rmsj": 52.0, "rmsc": 69.7}}
@@ -131,7 +132,6 @@ def run(out_dir=None, setup: PlantSetup | None = None, progress=None) -> dict:
             log.metadata["study"] = {"name": "veloce-l1", "setup": asdict(setup)}
             log.save(out_dir / f"{name}.npz")
         (out_dir / "summary.json").write_text(json.dumps(out, indent=1))
-        from .l1_plots import plot_all
         out["figures"] = [str(p) for p in plot_all(logs, out_dir)]
     return out
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import InputError, SingularityError, UnreachablePoseError
+from ...registry import load_params
 
 N_LEGS = 3
 
@@ -24,7 +25,6 @@ class Geometry:
 
     def __init__(self, params: dict | None = None):
         if params is None:
-            from ...registry import load_params
             params = load_params("wide_open")
         a = np.asarray(params["leg_angles"], float)
         ring = np.stack([np.cos(a), np.sin(a), np.zeros(3)], axis=1)

@@ -4,12 +4,16 @@ experiment's worst steady load (the 4 kg mean payload, 1.3 x 4 kg at the top of 
 the -350 N axial muscle force and 5 N m torsion at their peaks; smc_study)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 
-from ...registry import load
-
+from ... import closure, kinematics
+from ...plots import finish_figure, pyplot
+from ...registry import load, trajectory
 from ...robot import Robot
+from .smc_study import Setup, limits
 
 
 def loaded(robot: Robot, mass: float) -> Robot:
@@ -25,7 +29,6 @@ def inverse_dynamics(robot: Robot, rd, x, xd, xdd, wrench=None, q_guess=None):
     wrench (force [N], moment [N m], world axes, at the platform origin) on the platform, by RNEA with
     that wrench on the cut tree projected on the actuated space (tau_a = G^T rnea) and the closure
     forces from J_c^T lam = rnea - S^T tau_a (as dynamics.inverse_dynamics, plus the external wrench)."""
-    from ... import closure, kinematics
     _, q = kinematics.inverse_kinematics(robot, rd, x, q_guess)
     v = kinematics.task_to_joint_velocity(robot, rd, q, xd)
     a = kinematics.task_to_joint_acceleration(robot, rd, q, v, xdd)
@@ -49,11 +52,7 @@ def inverse_dynamics(robot: Robot, rd, x, xd, xdd, wrench=None, q_guess=None):
 def run(out_dir, samples=126) -> dict:
     """Both load cases at `samples` instants of the 25 s sequence; writes inverse_dynamics.csv and
     inverse_dynamics.png into out_dir. Returns {"summary", "figure"}."""
-    from pathlib import Path
 
-    from ...plots import finish_figure, pyplot
-    from ...registry import trajectory as get
-    from .smc_study import Setup, limits
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -63,7 +62,7 @@ def run(out_dir, samples=126) -> dict:
     cases = {"bare robot": (robot, None),
              "worst steady load": (loaded(robot, s.payload_mass * (1 + s.payload_amplitude)),
                                    np.array([0, 0, -s.step_force - s.sine_force, 0, 0, s.sine_torque]))}
-    traj = get("wide_open", "reduction")
+    traj = trajectory("wide_open", "reduction")
     ts = traj.times(samples)
     results, summary = {}, {}
     for name, (r, w) in cases.items():

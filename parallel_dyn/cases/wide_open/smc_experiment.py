@@ -7,8 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ...errors import InputError
+from ...plots import finish_figure, pyplot
 from ...report import Context, Section, log_robot
-from . import smc_study
+from ...simulation import load_log
+from ...viz import Viewer
+from . import dynamics_study, smc_study
 
 COMMAND = "reproduce"
 JSON_KEYS = ("pos_rms_mm", "ori_rms_deg", "pos_max_mm", "ori_max_deg", "saturated", "command_tv")
@@ -24,7 +28,6 @@ def add_arguments(parser):
 
 
 def _controllers(text):
-    from ...errors import InputError
     names = [c.strip() for c in str(text).split(",") if c.strip()]
     bad = [c for c in names if c not in smc_study.CONTROLLERS]
     if bad or not names:
@@ -68,8 +71,6 @@ def main(args, progress_bar=None):
 
 
 def _figure(ctx, names, plt):
-    from ...plots import finish_figure
-    from ...simulation import load_log
     fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), dpi=100, sharex=True)
     for name in names:
         log = load_log(ctx.out_dir / f"{name}.npz")
@@ -94,10 +95,6 @@ def _figure(ctx, names, plt):
 def section(ctx: Context) -> Section:
     """The report's section: the table per controller, the error plot, inverse dynamics along the
     sequence and a meshcat animation of the sliding-mode run."""
-    from ...plots import pyplot
-    from ...simulation import load_log
-    from ...viz import Viewer
-    from . import dynamics_study
 
     duration = ctx.duration if ctx.duration is not None else (None if ctx.full else REPORT_DURATION)
     setup = smc_study.Setup(duration=duration)

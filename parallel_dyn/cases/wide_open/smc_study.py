@@ -19,13 +19,18 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
+from ... import controllers as ctl
 from ...errors import InputError
-from ...registry import load
+from ...nominal import ClosedChainModel
+from ...registry import load, load_params, trajectory
 from ...robot import Robot
+from ...simulation import Payload, Sensors, SimulationOptions, simulate
+from ...trajectories import ActuatedReference
 from . import analytic
 
 CONTROLLERS = ("task_sliding_mode", "task_super_twisting", "computed_torque", "pd")
@@ -86,7 +91,6 @@ def scaled_model(robot: Robot, bound: float, seed: int) -> Robot:
 def reference(traj, times):
     """The actuated reference of `traj` at `times` in closed form (vectorised IK; va = J^-1 xd; aa by a
     central difference of J^-1(x(t)) xd(t) over 1e-5 s of the analytic path, accurate to ~1e-9)."""
-    from ...trajectories import ActuatedReference
     X, Xd, Xdd = traj.sample(times)
     h = 1e-5
     Xp, Xdp, _ = traj.sample(times + h)
@@ -115,17 +119,12 @@ def limits(robot: Robot) -> np.ndarray:
 
 def run_controller(name: str, setup: Setup, plant: Robot | None = None, progress=None):
     """Simulate one controller on the reduction sequence; returns the SimulationLog."""
-    from ... import controllers as ctl
-    from ...nominal import ClosedChainModel
-    from ...registry import load_params
-    from ...simulation import Payload, Sensors, SimulationOptions, simulate
-    from ...registry import trajectory as get
 
     setup.check()
     plant = plant or load("wide_open")
     p = load_params("wide_open")
     dt = float(p["control_period"])
-    traj = get("wide_open", "reduction")
+    traj = trajectory("wide_open", "reduction")
     T = traj.duration if setup.duration is None else min(setup.duration, traj.duration)
     times = np.arange(int(round(T / dt)) + 1) * dt
     ref = reference(traj, times)
@@ -166,7 +165,6 @@ def scores(log, robot: Robot) -> dict:
 def run(setup: Setup, controllers=CONTROLLERS, out_dir=None, progress=None) -> dict:
     """Every controller on the same plant and uncertainty: {"controllers": {name: scores}, "setup": ...};
     logs saved as out_dir/<name>.npz when out_dir is given."""
-    from pathlib import Path
     plant = load("wide_open")
     out = {"controllers": {}}
     for name in controllers:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...trajectories import Trajectory, piecewise_quintic
+from .analytic import geometry
 
 SEGMENT_TIME = 5.0  # s, one quintic rest-to-rest move per step (spec 03-05 [OURS])
 # the reduction steps, relative moves of (x, y, z [m], roll, pitch, yaw [rad]) (spec 03-05 [OURS])
@@ -17,7 +18,6 @@ STEPS = (("distraction", [0.0, 0.0, 0.020, 0.0, 0.0, 0.0]),
 
 def waypoints(start=None) -> np.ndarray:
     """(6, 6) poses: the start (default: the home pose) and the pose after each step."""
-    from .analytic import geometry
     x0 = np.array([0.0, 0.0, geometry().home_height, 0.0, 0.0, 0.0]) if start is None else np.asarray(start, float)
     return np.cumsum(np.vstack([x0] + [s for _, s in STEPS]), axis=0)
 

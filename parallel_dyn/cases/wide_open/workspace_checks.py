@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import UnreachablePoseError
+from ...registry import load_params
 from . import analytic
 
 
@@ -46,7 +47,6 @@ def _cone_ok(L, axis, cone) -> np.ndarray:
 def wide_open_workspace_check(x, geo: analytic.Geometry | None = None) -> np.ndarray:
     """(N,) bool for poses x (N, 6): strokes, azimuth and elevation ranges, the spherical joints' cone
     and leg interference of models/wide_open (or of the geometry `geo`) all satisfied."""
-    from ...registry import load_params
     p, g = load_params("wide_open"), geo or analytic.geometry()
     X = np.atleast_2d(np.asarray(x, float))
     L, _ = analytic.leg_vectors(X, g)
@@ -60,7 +60,6 @@ class GSGeometry:
     """Joint centres of models/wide_open_gs_compare: a (6, 3) base, d (6, 3) platform frame [m]."""
 
     def __init__(self):
-        from ...registry import load_params
         p = self.params = load_params("wide_open_gs_compare")
         be, k = p["pair_half_angle"], np.arange(3)
         ab = np.stack([2 * np.pi / 3 * k + be, 2 * np.pi / 3 * (k + 1) - be], 1).ravel()

@@ -4,10 +4,17 @@ slices, the orientation workspace, the front opening, the singularity loci, and 
 workspace boundary with the robot."""
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
+from ... import workspace as W
+from ...plots import finish_figure, pyplot
+from ...registry import load
 from ...report import Context, Section
+from ...viz import Viewer
 from . import analytic
+from .workspace_checks import wide_open_workspace_check
 
 OTHER = "wide_open_gs_compare"
 
@@ -15,10 +22,7 @@ OTHER = "wide_open_gs_compare"
 def azimuth_sensitivity(ranges_deg=(45, 60, 90), resolution=31) -> dict:
     """{range [deg]: Wide-Open constant-orientation volume [m^3]} with the azimuth range changed (the
     rest of params.yaml kept): how much of the comparison the [OURS] +-45 deg decides."""
-    import copy
 
-    from ... import workspace as W
-    from .workspace_checks import wide_open_workspace_check
     out = {}
     for r in ranges_deg:
         geo = copy.copy(analytic.geometry())
@@ -33,7 +37,7 @@ def azimuth_sensitivity(ranges_deg=(45, 60, 90), resolution=31) -> dict:
 def parallel_singular_yaw_deg(max_deg=120.0) -> float | None:
     """The smallest pure yaw [deg] of the platform at the home position where det A vanishes (type II),
     None below max_deg: the singularity-free yaw range at the centre is +- that."""
-    from scipy.optimize import brentq
+    from scipy.optimize import brentq  # scipy.optimize: 0.3 s to import, only this search needs it
     h = analytic.geometry().home_height
     det = lambda y: analytic.singularity_measures([0, 0, h, 0, 0, y])["det_parallel"][0]  # noqa: E731
     ys = np.radians(np.linspace(0.0, max_deg, 241))
@@ -45,7 +49,6 @@ def parallel_singular_yaw_deg(max_deg=120.0) -> float | None:
 def singular_loci(n=121) -> dict:
     """On the constant-orientation slice z = home height, R = I: the points where a leg is vertical (type I,
     rho_min < 1 mm) and where det A changes sign (type II), within the reachable slice."""
-    from .workspace_checks import wide_open_workspace_check
     g = analytic.geometry()
     xs = np.linspace(-0.15, 0.15, n)
     X = np.zeros((n * n, 6))
@@ -62,10 +65,6 @@ def singular_loci(n=121) -> dict:
 
 
 def section(ctx: Context) -> Section:
-    from ... import workspace as W
-    from ...plots import finish_figure, pyplot
-    from ...registry import load
-    from ...viz import Viewer
 
     res = 41 if ctx.full else 25
     cmp = W.compare("wide_open", OTHER, res)
