@@ -9,7 +9,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
-from tqdm import tqdm
 
 from . import closure, controllers as ctl, dynamics, kinematics, registry, simulation as S
 from .errors import InputError, SimulationDiverged
@@ -158,6 +157,7 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     benched registered robot's benchmarks (robot.yaml `benchmarks`: fn(timings, options) -> dict with a
     'summary' line, or None to skip; options.study_scaling = scaling_runs, the runs per configuration
     of a study-scaling measurement, 0 = none). names: registered names or Robots (a robot file's)."""
+    from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
     names = names or registry.names()
     rows = []
     registered = set(registry.names())

@@ -12,7 +12,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
 
 from . import batch, closure, kinematics, native, registry, workspace as W
 from .benchmark import run_bench
@@ -85,6 +84,7 @@ def _cmd_inverse_dynamics(args):
 
 def _progress_bar(desc):
     """A tqdm bar on stderr fed by simulate()'s progress(k, n) callback."""
+    from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
     bar = {}
 
     def cb(k, n, label=desc):

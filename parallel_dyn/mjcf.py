@@ -58,7 +58,6 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pinocchio as pin
@@ -76,6 +75,16 @@ DEFAULT_TIMESTEP = 1e-4
 
 _HINGE_AXES = {"RX": (1, 0, 0), "RY": (0, 1, 0), "RZ": (0, 0, 1)}
 _SLIDE_AXES = {"PX": (1, 0, 0), "PY": (0, 1, 0), "PZ": (0, 0, 1)}
+
+
+def quoteattr(s: str) -> str:
+    """`s` as a quoted XML attribute value: xml.sax.saxutils.quoteattr's rules (a test compares them), here
+    because saxutils imports urllib.request and ssl, 20 ms at the start of every command."""
+    s = s.replace("&", "&amp;").replace(">", "&gt;").replace("<", "&lt;")
+    s = s.replace("\n", "&#10;").replace("\r", "&#13;").replace("\t", "&#9;")
+    if '"' not in s:
+        return f'"{s}"'
+    return f"'{s}'" if "'" not in s else '"' + s.replace('"', "&quot;") + '"'
 
 
 # --- joint layout ------------------------------------------------------------------------------------

@@ -17,7 +17,6 @@ declare `packages: [name]` in their robot.yaml (see registry.py).
 from __future__ import annotations
 
 import functools
-import importlib.metadata as md
 import os
 from pathlib import Path
 
@@ -30,6 +29,7 @@ DATA_DISTRIBUTIONS = ("example-robot-data",)  # pip distributions shipping share
 def share_dir(name: str) -> Path | None:
     """The share folder of the installed distribution `name` (e.g. `.../cmeel.prefix/share/
     example-robot-data`), found from the distribution's file list; None when not installed."""
+    import importlib.metadata as md  # importlib.metadata: 20-30 ms at start-up (email, zipfile), only a package lookup needs it
     try:
         files = md.files(name) or []
     except md.PackageNotFoundError:

@@ -45,7 +45,6 @@ import importlib
 import math
 import os
 from dataclasses import dataclass, field, replace
-from importlib import metadata
 from pathlib import Path
 from typing import Callable
 
@@ -303,6 +302,7 @@ def _is_robot_folder(d: Path) -> bool:
 
 
 def _entry_point_folders() -> list[Path]:
+    from importlib import metadata  # importlib.metadata: 20-30 ms at start-up (email, zipfile), only a package lookup needs it
     out = []
     for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
         obj = ep.load()

@@ -29,7 +29,6 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from tqdm import tqdm
 
 from . import batch, registry
 from .benchmark import per_sample_us
@@ -110,6 +109,7 @@ figcaption { font-size: 0.85em; color: #555; }
 def _progress_factory(enabled):
     if not enabled:
         return None, lambda: None
+    from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
     bars = {}
 
     def progress(label, k, n):
@@ -143,6 +143,7 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     cb, close_bars = _progress_factory(progress)
     outer = None
     if progress:
+        from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
         outer = tqdm(total=len(chosen), desc="reproduce all", unit="experiment", file=sys.stderr)
     sections, report, t_all = [], {}, time.perf_counter()
     try:

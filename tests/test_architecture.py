@@ -61,7 +61,8 @@ def test_every_lookup_by_name_reads_the_registry():
 # command (`python -X importtime -c "import parallel_dyn"`; a parallel_dyn module is always imported at the top)
 LAZY = {"mujoco": "optional, 0.3-0.5 s", "meshcat": "0.4 s", "pinocchio.visualize": "meshcat's, 1-3 s",
         "dask": "0.3 s", "distributed": "1 s", "matplotlib": "0.3 s", "scipy": "0.3-0.6 s",
-        "xacro": "20-40 ms, only to build from a xacro"}
+        "xacro": "20-40 ms, only to build from a xacro", "tqdm": "15-20 ms with its logging",
+        "importlib.metadata": "20-30 ms (email, zipfile), only a package lookup"}
 
 
 def _module_name(path: Path) -> str:
@@ -88,7 +89,7 @@ def _scan(name: str, source: str, is_package: bool, modules=MODULES) -> list[tup
                 mod = ".".join(base + ([child.module] if child.module else []))
                 for a in child.names:
                     sub = f"{mod}.{a.name}"
-                    out.append((sub if sub in modules else mod, scope, child.lineno, mod))
+                    out.append((sub if sub in modules or not mod.startswith("parallel_dyn") else mod, scope, child.lineno, mod))
             elif isinstance(child, ast.Import):
                 out.extend((a.name, scope, child.lineno, a.name) for a in child.names)
             visit(child, inner)

@@ -11,6 +11,8 @@ Tolerances of the simulation comparison (0.5 s, 1e-4 s steps, same zero-order-ho
   `pin.integrate` uses the SE(3) exponential; asserted: within 3x our Euler error against our RK4,
   and both shrink ~linearly with the timestep.
 """
+from xml.sax import saxutils
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -307,3 +309,9 @@ def test_weld_and_revolute_closures(tmp_path):
     mj, viol = simulate_mujoco(r, q0, v0, taus, integrator="RK4")
     assert np.ptp(ours[:, r.idx_qa]) > 0.05
     assert np.abs(ours[:, r.idx_qa] - mj[:, r.idx_qa]).max() < 2e-6 and viol < 1e-7
+
+
+def test_quoteattr_is_saxutils():
+    """The export's own attribute quoting (saxutils costs 20 ms at start-up) gives xml.sax.saxutils'."""
+    for text in ["", "plain", "a<b>&c", "say \"hi\"", "it's", "both ' and \"", "tab\tnew\nline\rret", "&amp;"]:
+        assert mjcf.quoteattr(text) == saxutils.quoteattr(text), text

@@ -57,7 +57,6 @@ import sys
 import sysconfig
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
-from importlib import metadata
 from pathlib import Path
 
 import pinocchio as pin
@@ -219,6 +218,7 @@ def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None) -> str:
 def _key(cmd: tuple[str, ...]) -> str:
     """Hash of what the module's binary depends on: sources, compiler command, Python, and the
     versions of the wheels it is compiled and linked against (computed once per process)."""
+    from importlib import metadata  # importlib.metadata: 20-30 ms at start-up (email, zipfile), only a package lookup needs it
     h = hashlib.sha256(b"".join(p.read_bytes() for p in SOURCES + HEADERS))
     sources = set(map(str, SOURCES))
     versions = []

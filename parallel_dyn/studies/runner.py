@@ -36,7 +36,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from tqdm import tqdm
 
 from .. import native
 from ..errors import InputError, ParallelDynError
@@ -267,6 +266,7 @@ def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, pr
             print(f"retrying {n_retry} failed run(s); earlier reasons in {results.failures_path}", file=sys.stderr)
         bar = None
         if progress:
+            from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
             bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc="runs", unit="run", dynamic_ncols=True)
         try:
             if todo:
