@@ -60,6 +60,7 @@ cached before these records existed is checked for a complete ELF image, then re
 from __future__ import annotations
 
 import contextlib
+import fcntl  # (POSIX; the pin wheels this builds against are Linux/macOS)
 import functools
 import hashlib
 import importlib.machinery
@@ -72,6 +73,7 @@ import subprocess
 import sys
 import sysconfig
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -253,7 +255,6 @@ def _compile(cmd: list[str], tmp: Path, objects_dir: Path | None = None, ext: Ex
     NativeBuildError with the failing compiler's output. objects_dir: where each source's object is kept,
     named by a hash of the source, the headers and the flags, so that a rebuild after editing one source
     compiles that one only (an object appears there atomically, once complete)."""
-    from concurrent.futures import ThreadPoolExecutor
     sources = [str(p) for p in ext.sources]
     i = cmd.index(sources[0])
     flags, link = cmd[:i], cmd[i + len(sources):]  # link: -o OUT, the libraries, the rpath
@@ -297,7 +298,7 @@ def _key(cmd: tuple[str, ...], ext: Extension = CORE) -> str:
     """Hash of what `ext`'s binary depends on: its sources and headers, the core headers, the compiler
     command, Python, and the versions of the wheels it is compiled and linked against (computed once per
     process)."""
-    from importlib import metadata
+    from importlib import metadata  # importlib.metadata: 20-30 ms at start-up (email, zipfile), only a package lookup needs it
     files = list(ext.sources) + HEADERS + list(ext.headers)
     h = hashlib.sha256(b"".join(p.read_bytes() for p in files))
     sources = set(map(str, ext.sources))
@@ -331,7 +332,6 @@ def build(verbose: bool = False, ext: Extension = CORE) -> Path:
     target = _target(ext, cxx)
     if target.exists() and damage(target) is None:
         return target
-    import fcntl  # (POSIX; the pin wheels this builds against are Linux/macOS)
     with open(d / f".{target.stem}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # another process may be building it
         problem = damage(target) if target.exists() else None

@@ -32,8 +32,7 @@ import pinocchio as pin
 from ... import closure, controllers, kinematics as K
 from ...errors import InputError, SimulationDiverged
 from ...nominal import ClosedChainModel
-from ...params import load_params
-from ...robot import load
+from ...registry import load, load_params
 from ...simulation import SimulationOptions, simulate
 from . import redundancy as R
 

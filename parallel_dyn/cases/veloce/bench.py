@@ -1,10 +1,19 @@
 """The Veloce's benchmark for `parallel-dyn bench`: the 10 kHz extended-L1 closed loop's real-time factor."""
 from __future__ import annotations
 
+import json
+import resource
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 import numpy as np
 
-from ... import batch, benchmark, closure, controllers as ctl, simulation as S, trajectories
-from ...robot import load
+from ... import batch, benchmark, closure, controllers as ctl, registry, simulation as S
+from ...nominal import ClosedChainModel
+from ...registry import load
 from . import l1_study
 from .feedforward import book_feedforward
 
@@ -33,7 +42,7 @@ def rtf(duration: float = 1.0, bare_calls_us: float | None = None, bare_closed_c
     robot = load("veloce")
     dt = 1e-4
     times = np.arange(int(round(duration / dt))) * dt
-    ref = batch.actuated_reference(robot, trajectories.get("veloce", "pick-and-place"), times)
+    ref = batch.actuated_reference(robot, registry.trajectory("veloce", "pick-and-place"), times)
     ref.tau_ff = book_feedforward(ref)
     opts = l1_study.plant_options(robot, l1_study.PlantSetup(), dt)
     out = {}
@@ -80,9 +89,8 @@ def reference_preparation(timings: dict, options) -> dict:
     samples) with `parallel_dyn.batch` (closed forms), and with method='general' on its first 200 samples
     (the path before: its cost per sample does not depend on the count); then `parallel-dyn simulate veloce
     --controller extended_l1 --trajectory pick-and-place` end to end (`simulate_end_to_end`)."""
-    from ...nominal import ClosedChainModel
     robot, model = load("veloce"), ClosedChainModel(load("veloce_simplified"))
-    traj = trajectories.get("veloce", "pick-and-place")
+    traj = registry.trajectory("veloce", "pick-and-place")
     dt = 1e-4
     times = np.arange(int(round(traj.duration / dt))) * dt
     out = {"samples": len(times), "status": batch.closed_form_status(robot),
@@ -107,13 +115,6 @@ def simulate_end_to_end() -> dict:
     (user + system) seconds, the simulated seconds over each (end-to-end real-time factors), and the loop's
     own real-time factor from its --json output. The wall time includes whatever else runs on the machine;
     the CPU time does not."""
-    import json
-    import resource
-    import shutil
-    import subprocess
-    import sys
-    import time
-    from pathlib import Path
     exe = Path(sys.executable).with_name("parallel-dyn")
     cmd = [str(exe)] if exe.is_file() else [sys.executable, "-m", "parallel_dyn.cli"]
     if shutil.which(cmd[0]) is None and not Path(cmd[0]).is_file():
@@ -133,9 +134,8 @@ def simulate_end_to_end() -> dict:
 def reference_scaling(sizes=(100, 1_000, 10_000, 100_000)) -> dict:
     """Per-sample CPU time [us] of the reference preparation (`reference_preparation`) with `parallel_dyn.batch`
     over the pick-and-place path sampled at each of `sizes`, and of the general path at 100 samples."""
-    from ...nominal import ClosedChainModel
     robot, model = load("veloce"), ClosedChainModel(load("veloce_simplified"))
-    traj = trajectories.get("veloce", "pick-and-place")
+    traj = registry.trajectory("veloce", "pick-and-place")
     rows = {str(n): benchmark.per_sample_us(lambda: _prepare(robot, model, traj, np.linspace(0, traj.duration, n)), n,
                                             3 if n <= 10_000 else 1)[1] for n in sizes}
     times = np.linspace(0, traj.duration, 100)
