@@ -163,12 +163,18 @@ def test_simulate_picks_the_registered_law_and_falls_back_to_the_python_one_with
         np.testing.assert_allclose(a[s], b[s], rtol=0, atol=1e-9, err_msg=s)
 
 
-def test_p1_and_p2_differ_and_p1_is_kept():
-    a, b = (P.run_one("4", 1.0, 0, 0, duration=0.05, protocol=p) for p in ("p1", "p2"))
-    assert a["protocol"] == "p1" and a["engine"] == "python" and b["protocol"] == "p2"
-    assert a["iae_pos"] != b["iae_pos"]
-    with pytest.raises(InputError, match="unknown protocol 'p3'"):
-        P.run_one("4", 1.0, 0, 0, duration=0.05, protocol="p3")
+def test_protocols_differ_and_each_keeps_its_plant():
+    """p1 (Python law, its own perturbation), p2 (p2's perturbation on the closed chain: its former
+    reduced plant is gone, so asking for it is refused) and p3 (p2's on the exact reduced plant)."""
+    a, b, c = (P.run_one("4", 1.0, 0, 0, duration=0.05, protocol=p) for p in ("p1", "p2", "p3"))
+    assert (a["protocol"], a["engine"], a["plant_model"]) == ("p1", "python", "closed-chain")
+    assert (b["protocol"], b["engine"], b["plant_model"]) == ("p2", "compiled", "closed-chain")
+    assert (c["protocol"], c["engine"], c["plant_model"]) == ("p3", "compiled", "reduced") and P.PROTOCOL == "p3"
+    assert len({a["iae_pos"], b["iae_pos"], c["iae_pos"]}) == 3
+    with pytest.raises(InputError, match="p2's reduced plant"):
+        P.run_one("4", 1.0, 0, 0, duration=0.05, protocol="p2", plant_model="reduced")
+    with pytest.raises(InputError, match="unknown protocol 'p4'"):
+        P.run_one("4", 1.0, 0, 0, duration=0.05, protocol="p4")
 
 
 # --- the reduced-coordinate plant ------------------------------------------------------------------------

@@ -143,7 +143,7 @@ def test_runs_are_deterministic_and_share_the_plant_across_configurations():
 
 def test_halving_the_integration_step_changes_the_iae_little():
     """The substep choice: h = 0.125 ms vs 0.0625 ms changes the IAE by under 3 % on a short run
-    (protocol p2, its reduced plant, config 4, 100 %, 0.3 s: 2.47 % position, 0.16 % orientation; 3.5 s
+    (protocol p2 on its former reduced plant, config 4, 100 %, 0.3 s: 2.47 % position, 0.16 % orientation; 3.5 s
     runs: 1.6-2.3 % position, 0.3-0.4 % orientation; the closed-chain plant: 2.0-2.7 % and 0.2-0.35 %;
     first-order convergence, the same h for every configuration)."""
     a = study.run_one("4", 1.0, 0, 0, duration=0.3, substeps=study.SUBSTEPS)
@@ -171,8 +171,8 @@ def _committed_row(folder, file, key):
     path = registry.results_dir() / folder / file
     if not path.exists():
         pytest.skip(f"{path} is not in this checkout")
-    if key.startswith("p2") and not native.available():
-        pytest.skip(f"p2 runs compiled only: {native.unavailable_reason()}")
+    if key.startswith(("p2", "p3")) and not native.available():
+        pytest.skip(f"{key[:2]} runs compiled only: {native.unavailable_reason()}")
     row = next(r for r in csv.DictReader(path.open()) if r["key"] == key)
     return row, (row["config"], float(row["level"]) / 100, int(row["run"]), int(row["seed"]), float(row["duration"]))
 
@@ -202,7 +202,7 @@ def test_committed_study_runs_are_reproduced(folder, file, key, plant_model):
 @pytest.mark.parametrize("key", ["p2-c2-l75-r120-s0-d3.5", "p2-c4-l100-r349-s0-d3.5"])
 def test_committed_p2_runs_move_less_than_the_integration_scheme_spread(key):
     """results/extended-ctc-p2/runs.csv was computed on p2's former reduced plant (the book's coordinates:
-    semi-implicit Euler on the roll-pitch-yaw pose), today's is the registered U-P-S plant (on the
+    semi-implicit Euler on the roll-pitch-yaw pose), p3's is the registered U-P-S plant (on the
     quaternion pose and the world twist): both exact, so the runs may differ by the integration schemes
     only. The change must be well inside that scheme's own first-order spread, what halving h changes
     (measured on 5 committed rows: the position IAEs moved +0.2 to +1.0 %, a fifth to a third of

@@ -72,7 +72,7 @@ def section(ctx: Context) -> Section:
     duration = ctx.duration or 3.5  # s, the helix of eq. 67
     fresh = st.run_study(runs=runs, levels=levels, out=ctx.out_dir, duration=duration, progress=ctx.progress is not None)
     studies = [("this report's run", fresh, ctx.out_dir / "fig10_11_iae.png")]
-    for folder, protocol in (("extended-ctc", "p1"), ("extended-ctc-p2", "p2")):  # the committed studies
+    for folder, protocol in (("extended-ctc", "p1"), ("extended-ctc-p2", "p2"), ("extended-ctc-p3", "p3")):  # committed
         committed = registry.results_dir() / folder / "runs.csv"
         if ctx.full or not committed.exists():
             continue

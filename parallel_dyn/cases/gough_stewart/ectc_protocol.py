@@ -3,26 +3,28 @@
     run_one("4", level=0.5, run=17, seed=0) -> {"status": "ok", "iae_pos": ..., "iae_ori": ..., ...}
 
 Protocol versions (`PROTOCOLS`; run keys carry the version, `PROTOCOL` is the current one):
-- p2 (current): the plant's parameters are `plant_p2`: exactly the parameters spec 02 §10 and Table 1
+- p3 (current): p2's plant, controller and reference (below) on the exact reduced plant: every control
+  period runs compiled (`simulation.simulate` with the law `ectc_native` registers: law, DKP, maps,
+  eq-65 model, plant substeps) on the registered U-P-S plant family that `plant="reduced"` picks (the
+  platform pose and twist the state, the legs in closed form from the plant's own a_i, d_i, the closure
+  forces dropping out of W^T (M a + b - tau) = 0; its tree accelerations equal constraintDynamics' to
+  1e-9), so the closures hold exactly without Baumgarte terms or projection; semi-implicit Euler at the
+  same h. It needs the compiled module. It differs from p2's former reduced plant (the case's
+  book-coordinate plant, semi-implicit Euler on the roll-pitch-yaw pose, deleted: the U-P-S plant is
+  1.7-1.8 x faster) by the integration schemes only: +0.1 to +1.0 % on the position IAE and 0.03 % on
+  the orientation IAE of the committed p2 rows, a fifth to a third of what halving h changes.
+- p2: the plant's parameters are `plant_p2`: exactly the parameters spec 02 §10 and Table 1
   name, drawn uniformly in [-level, +level] x their bound: the base joint points a_i and the platform
   joint points d_i (each coordinate, up to 0.1 mm), the legs' centre-of-mass distances l_ci1 (cylinder,
   from a_i) and l_ci2 (rod, from the S joint) (up to 0.1 mm), the masses m_p, m_i1, m_i2 (up to 0.01 kg)
   and the inertias I_p, I_i1, I_i2 (one factor each, isotropic as in Table 1, up to 10 %). Nothing
   else moves: the U-joint axes still intersect at a_i, the S joint stays on the rod axis (the leg-length
-  reading is the base-to-S distance), the payload and friction are as below. Every control period runs
-  compiled (`simulation.simulate` with the law `ectc_native` registers: law, DKP, maps, eq-65 model,
-  plant substeps). The plant (`PLANT_MODEL`)
-  is the same dynamics in reduced coordinates ("reduced": the registered U-P-S plant family that
-  `plant="reduced"` picks, the platform pose and twist the state, the legs in closed form from the
-  plant's own a_i, d_i, the closure forces dropping out of W^T (M a + b - tau) = 0; its tree accelerations
-  equal constraintDynamics' to 1e-9), so the closures hold exactly without Baumgarte terms or
-  projection; semi-implicit Euler at the same h. It needs the compiled module. The committed p2 rows
-  were computed on the case's former book-coordinate plant (semi-implicit Euler on the roll-pitch-yaw
-  pose); today's moves them by the schemes' difference, +0.1 to +1.0 % on the position IAE and 0.03 %
-  on the orientation IAE, a fifth to a third of what halving h changes. `plant_model="closed-chain"`
-  runs p2 on p1's plant formulation (constraintDynamics with `BAUMGARTE`, the simulator's default
-  proximal settings `dynamics.PROXIMAL` (the IAE equal to p1's `PROXIMAL_P1` to 1e-13, one iteration
-  fewer) and the projection, compiled too): its compiled and Python loops agree to 1e-12 relative on the
+  reading is the base-to-S distance), the payload and friction are as below. Its committed study
+  (results/extended-ctc-p2/runs.csv) ran on the book-coordinate reduced plant, which is gone: p2 now
+  runs on p1's plant formulation only (`plant_model="closed-chain"`: constraintDynamics with
+  `BAUMGARTE`, the simulator's default proximal settings `dynamics.PROXIMAL` (the IAE equal to p1's
+  `PROXIMAL_P1` to 1e-13, one iteration fewer) and the projection, compiled too), which reproduces its
+  committed closed_chain_plant_runs.csv: its compiled and Python loops agree to 1e-12 relative on the
   IAE, and it differed from the book-coordinate reduced plant by the two integration schemes, -0.7 to
   +0.8 % on the position IAE, 0.1-0.2 % on the orientation IAE (3.5 s runs), less than halving h moves
   either.
@@ -49,13 +51,13 @@ Protocol (spec 02 §10):
   and Table 1 point to the offset lost in extraction; the literal x = 0 centre is `center_x=0`) over
   3.5 s (the time axes of Figs 12-13; the chapter gives no duration). The plant starts on the reference
   (its own closure solved for the reference leg lengths, with the reference leg velocities).
-- Integration (of the closed-chain plant; p2's reduced plant: semi-implicit Euler on the pose at the
+- Integration (of the closed-chain plant; p3's reduced plant: semi-implicit Euler on the pose at the
   same h): the simulator's semi-implicit Euler, `SUBSTEPS` = 40 steps per 5 ms period (h = 0.125 ms),
   closure drift corrected by Baumgarte (Kp, Kd) = `BAUMGARTE` = (1e6 s^-2, 2000 s^-1) (critically damped,
   h * 1000 rad/s = 0.125). Measured on 3.5 s runs (configs 1 and 4, levels 0 and 1): the scheme is first
   order; halving h (80 substeps) changes the position IAE by 0.75 % and the orientation IAE by 0.2 % (p1,
   as measured then), by 2.0-2.7 % and 0.2-0.35 % (measured again on the closed-chain plant at p2: the
-  level-0 plant is p1's, so the 0.75 % did not hold there either), by 1.6-2.3 % and 0.3-0.4 % (p2's
+  level-0 plant is p1's, so the 0.75 % did not hold there either), by 1.6-2.3 % and 0.3-0.4 % (p2's former
   reduced plant); the same h for every configuration. The largest closure gap is
   9e-6 m (1.8e-5 m at 20 substeps). The simulator's default Baumgarte
   (1e4, 200) leaves a 5e-5 m gap at 40 substeps: half the 0.1 mm parameter perturbation, and it makes
@@ -88,9 +90,9 @@ DT_CONTROL = 5e-3  # s, spec 02 §10
 SUBSTEPS = 40  # integration steps per control period (h = 0.125 ms), see the module docstring
 # Bump when anything that changes a run's numbers changes (plant, controller, integration): study
 # keys include it, so a resumed study never mixes runs of two protocols.
-PROTOCOL = "p2"
-PROTOCOLS = ("p1", "p2")
-PLANT_MODEL = {"p1": "closed-chain", "p2": "reduced"}  # the plant's formulation (run_one's plant_model)
+PROTOCOL = "p3"
+PROTOCOLS = ("p1", "p2", "p3")
+PLANT_MODEL = {"p1": "closed-chain", "p2": "closed-chain", "p3": "reduced"}  # the plant's formulation (run_one's plant_model)
 BAUMGARTE = (1e6, 2000.0)  # closure-drift correction (Kp [1/s^2], Kd [1/s]), see the module docstring
 # constraintDynamics' proximal settings of protocol p1 (the simulator's default PROXIMAL stops one
 # iteration earlier on this robot, which moves the last digits of a run)
@@ -208,7 +210,7 @@ def build(config, level, run, seed, duration=3.5, center_x=HELIX_CENTER_X, subst
         extra_sensors=ccm.SensedJoints(cc) if cc.n_s else None,
         baumgarte=BAUMGARTE, proximal=PROXIMAL_P1 if protocol == "p1" else PROXIMAL, project=True, log_state=False,
         plant="closed-chain", python_law=True)  # p1's: the Python law (on the compiled plant step); run_one's
-    return plant, controller, ref, options          # compiled p2 sets plant_model's plant and the compiled law
+    return plant, controller, ref, options          # compiled p2, p3 set plant_model's plant and the compiled law
 
 
 def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.5,
@@ -223,8 +225,8 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
     "plant_seed", "sim_wall_s", ...} or, when the simulation diverges or a solver fails,
     {"status": "failed", "reason": ...}. Bad arguments (unknown config, level outside [0, 1], ...) raise
     UnknownNameError / InputError. controller_params: extra `extended_ctc` parameters (Kp, Kv; default the
-    5 % / 0.05 s gains). return_log=True adds the SimulationLog under "log". protocol: "p2" (default) or
-    "p1" (see the module docstring); engine (p2): "auto" (compiled when available), "native" (compiled
+    5 % / 0.05 s gains). return_log=True adds the SimulationLog under "log". protocol: "p3" (default), "p2"
+    or "p1" (see the module docstring); engine (p2, p3): "auto" (compiled when available), "native" (compiled
     or NativeBuildError) or "python" (the Python loop, the definition). plant_model: "closed-chain"
     (constraintDynamics with Baumgarte and projection) or "reduced" (the platform pose as the state, the
     legs by IK: compiled only); default `PLANT_MODEL[protocol]`."""
@@ -233,11 +235,14 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
     if engine not in ("auto", "native", "python"):
         raise InputError(f"engine must be 'auto', 'native' or 'python', got {engine!r}")
     plant_model = PLANT_MODEL[protocol] if plant_model is None else plant_model
+    if plant_model == "reduced" and protocol == "p2":
+        raise InputError("protocol p2's reduced plant (the book-coordinate plant) is gone: p2 runs on "
+                         "plant_model='closed-chain'; p3 is p2 on the exact reduced plant")
     compiled_only = plant_model == "reduced" and (engine == "python" or protocol == "p1")
     if plant_model not in ("closed-chain", "reduced") or compiled_only:
-        raise InputError(f"plant_model must be 'closed-chain' or 'reduced' (compiled p2 only), got "
+        raise InputError(f"plant_model must be 'closed-chain' or 'reduced' (compiled p3 only), got "
                          f"{plant_model!r} with engine {engine!r}")
-    compiled = protocol == "p2" and engine != "python" and (engine == "native" or ectc_native.LAW.module() is not None)
+    compiled = protocol in ("p2", "p3") and engine != "python" and (engine == "native" or ectc_native.LAW.module() is not None)
     base = {"config": cc.name, "level": level, "run": int(run), "seed": int(seed),
             "plant_seed": plant_seed(seed, level, run), "duration": float(duration), "center_x": float(center_x),
             "protocol": protocol, "engine": "compiled" if compiled else "python", "plant_model": plant_model}
@@ -252,7 +257,7 @@ def run_one(config: str, level: float, run: int, seed: int, duration: float = 3.
             raise NativeBuildError(f"the reduced plant runs compiled only: {ectc_native.EXTENSION.unavailable_reason()}")
         log = S.simulate(plant, controller, ref, options)
         if compiled and log.metadata["engine"] != "native-loop":
-            raise NativeBuildError(f"p2's compiled loop did not run: {log.metadata['engine_reason']}")
+            raise NativeBuildError(f"{protocol}'s compiled loop did not run: {log.metadata['engine_reason']}")
         e = kinematics.task_error(plant, log["x"], log["x_ref"])
         if not np.isfinite(e).all():
             raise ParallelDynError("non-finite task error")

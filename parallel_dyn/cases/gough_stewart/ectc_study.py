@@ -33,7 +33,7 @@ def parse_list(text, what):
 def make_tasks(runs: int, levels, configs, seed: int, duration: float, protocol: str | None = None) -> list[Task]:
     """One task per (configuration, level, run), run-major; all configurations of a (level, run) share
     the plant draw (common random numbers), so configurations are compared on the same plants.
-    protocol: "p1" or "p2" (default: the current `ectc_protocol.PROTOCOL`), the keys' prefix."""
+    protocol: "p1", "p2" or "p3" (default: the current `ectc_protocol.PROTOCOL`), the keys' prefix."""
     if int(runs) < 1:
         raise InputError(f"--runs must be >= 1, got {runs}")
     lv = []
