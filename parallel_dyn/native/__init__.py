@@ -5,7 +5,7 @@ calls, and the numpy arithmetic around them, costs a few microseconds of interpr
 overhead, as much as the four-bar's whole dynamics. These run in C++, each the same operations as
 its Python definition (which stays the reference and the fallback; tests/test_native.py compares them):
 
-- `PlantStepper` (simulation_loop.cpp): one control period of the plant (saturation, friction,
+- `PlantStepper` (closed_chain_plant.cpp): one control period of the plant (saturation, friction,
   `constraintDynamics`, semi-implicit Euler, every substep) in one call;
 - `ClosedLoop` (simulation_loop.cpp): the whole control loop (sensors, law, plant, logs) over a
   segment of periods, for a law that has a C++ form;
@@ -82,8 +82,10 @@ import pinocchio as pin
 from ..errors import InputError, NativeBuildError
 
 SOURCE_DIR = Path(__file__).parent
-SOURCES = [SOURCE_DIR / f for f in ("module.cpp", "simulation_loop.cpp", "laws.cpp", "translating_plant.cpp",
-                                    "ups_plant.cpp", "generic_plant.cpp", "joint_inertia.cpp")]
+# The longest to compile first (closed_chain_plant.cpp: constraintDynamics' templates, about 2 CPU
+# minutes; generic_plant.cpp: 40 s), so the others fill the second core beside it.
+SOURCES = [SOURCE_DIR / f for f in ("closed_chain_plant.cpp", "generic_plant.cpp", "module.cpp", "simulation_loop.cpp",
+                                    "laws.cpp", "translating_plant.cpp", "ups_plant.cpp", "joint_inertia.cpp")]
 HEADERS = [SOURCE_DIR / f for f in ("buffers.hpp", "law.hpp", "stepper.hpp", "reduced_plant.hpp", "joint_inertia.hpp")]
 MODULE = "_native"
 TARGET = "pinocchio::pinocchio_default"  # the CMake target of the library the module links
@@ -356,8 +358,11 @@ def build(verbose: bool = False, ext: Extension = CORE) -> Path:
 
 
 def build_all(verbose: bool = False) -> list[Path]:
-    """Build the core module and every registered extension; their paths."""
-    return [build(verbose, e) for e in (CORE, *extensions())]
+    """Build the core module and every registered extension, side by side (each has its own lock and
+    objects; only loading needs the core first); their paths."""
+    exts = (CORE, *extensions())
+    with ThreadPoolExecutor(max_workers=len(exts)) as pool:
+        return list(pool.map(lambda e: build(verbose, e), exts))
 
 
 # --- verification of a cached module ------------------------------------------------------------------
