@@ -183,11 +183,13 @@ IAES = ("iae_pos", "iae_pos_norm", "iae_ori", "iae_ori_norm")
 @pytest.mark.parametrize("folder, file, key, plant_model", [
     ("extended-ctc", "runs.csv", "p1-c1-l0-r0-s0-d3.5", None), ("extended-ctc", "runs.csv", "p1-c3-l50-r7-s0-d3.5", None),
     ("extended-ctc-p2", "closed_chain_plant_runs.csv", "p2-c2-l25-r0-s0-d3.5", "closed-chain"),
-    ("extended-ctc-p2", "closed_chain_plant_runs.csv", "p2-c1-l0-r15-s0-d3.5", "closed-chain")])
+    ("extended-ctc-p2", "closed_chain_plant_runs.csv", "p2-c1-l0-r15-s0-d3.5", "closed-chain"),
+    ("extended-ctc-p3", "runs.csv", "p3-c2-l75-r120-s0-d3.5", None), ("extended-ctc-p3", "runs.csv", "p3-c4-l100-r349-s0-d3.5", None)])
 def test_committed_study_runs_are_reproduced(folder, file, key, plant_model):
     """Rows of the committed studies run again by today's code: p1's (results/extended-ctc/runs.csv, the
-    Python law) and p2's on the closed-chain plant (results/extended-ctc-p2/closed_chain_plant_runs.csv, the
-    compiled law through simulation.simulate). On the machine that computed them the IAEs are equal to
+    Python law), p2's on the closed-chain plant (results/extended-ctc-p2/closed_chain_plant_runs.csv) and
+    p3's on the exact reduced plant (results/extended-ctc-p3/runs.csv), the last two the compiled law through
+    simulation.simulate. On the machine that computed them the IAEs are equal to
     the last bit. Another CPU makes OpenBLAS choose other kernels, whose rounding differs in the last
     digits: on an AMD EPYC (AVX2) 3.5e-14 and 2.9e-13 relative for the p1 rows, and forcing
     OPENBLAS_CORETYPE=Haswell, Sandybridge or Prescott gives yet other last digits. 1e-12 relative allows

@@ -174,7 +174,7 @@ def test_report_extended_ctc_section_short(tmp_path):
     assert "claim (spec 02 §11)" in html and "cf. Figs. 10-11" in html
     frames = re.findall(r'<iframe src="([^"]+)"', html)
     assert frames == ["extended_ctc/animation_config4_level100.html"]
-    committed = [registry.results_dir() / f / "runs.csv" for f in ("extended-ctc", "extended-ctc-p2")]  # p1, p2
+    committed = [registry.results_dir() / f / "runs.csv" for f in ("extended-ctc", "extended-ctc-p2", "extended-ctc-p3")]
     assert html.count("<img src=") == 1 + sum(c.exists() for c in committed)
     assert len((tmp_path / "extended_ctc" / "runs.csv").read_text().splitlines()) == 1 + 16
 
