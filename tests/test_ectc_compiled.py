@@ -1,6 +1,6 @@
 """Protocol p2 of the extended-CTC study: its plant perturbation (only what spec 02 §10 names) and its
 compiled period (the case's extension, parallel_dyn/cases/gough_stewart/book_model.cpp, registered as the
-extended CTC's compiled law by ectc_native.py; the projection of simulation_loop.cpp), each piece against
+extended CTC's compiled law by ectc_native.py; the projection of closed_chain_plant.cpp), each piece against
 its Python definition, whole runs through simulation.simulate against the Python loop."""
 import numpy as np
 import pinocchio as pin

@@ -45,7 +45,7 @@ def test_wheel_ships_models_urdf_and_results(installed):
     for f in ("parallel_dyn/models/veloce/veloce.urdf.xacro", "parallel_dyn/models/veloce/params.yaml",
               "parallel_dyn/models/veloce/robot.yaml", "parallel_dyn/models/common.xacro",
               "parallel_dyn/urdf/veloce_simplified.urdf", "parallel_dyn/results/extended-ctc/runs.csv",
-              "parallel_dyn/native/simulation_loop.cpp", "parallel_dyn/native/law.hpp",
+              "parallel_dyn/native/closed_chain_plant.cpp", "parallel_dyn/native/law.hpp",
               "parallel_dyn/cases/gough_stewart/book_model.cpp", "parallel_dyn/cases/veloce/l1_study.py"):
         assert f in names, f
 

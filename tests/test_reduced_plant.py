@@ -1,4 +1,4 @@
-"""The reduced-coordinate plants (simulation/reduced.py; native/translating_plant.cpp, ups_plant.cpp,
+"""The reduced-coordinate plants (simulation/plants/translating.py, ups.py; native/translating_plant.cpp, ups_plant.cpp,
 the specialised families: Delta-type robots, U-P-S platforms) against the
 closed-chain one: the same accelerations as pin.constraintDynamics at consistent states (independently
 checked: closure residual, velocity drift, task reading), the same runs to within the
@@ -12,10 +12,16 @@ import pytest
 
 from parallel_dyn import closure, controllers as ctl, load, native, simulation as S
 from parallel_dyn.dynamics import ForwardDynamicsSettings
-from parallel_dyn.errors import InputError
-from parallel_dyn.simulation import reduced
+from parallel_dyn.errors import InputError, ReducedPlantUnavailable
+from parallel_dyn.simulation import plants
 
 DT = 1e-4
+SPECIALISED = ("translating", "ups")
+
+
+def specialised_layout(robot, q):
+    """The layout of the specialised family that fits (ReducedPlantUnavailable with each one's reason)."""
+    return plants.layout(robot, q, only=SPECIALISED)
 EXACT = ForwardDynamicsSettings(0.0, 0.0, 1e-8, 1e-14, 1e-14, 50)  # no Baumgarte term, converged proximal
 
 
@@ -32,9 +38,9 @@ def plant_handle(robot, settings=EXACT, options=None, payload=None):
     if payload is not None:
         pl.add_payload(payload)
     o = options or S.SimulationOptions()
-    L = reduced.layout(robot, q0)
+    L = specialised_layout(robot, q0)
     q, v = q0.copy(), np.zeros(robot.nv)
-    h = reduced.compiled_plant(native.load(), pl, o, L, q, v, DT, np.zeros(robot.n_act), np.zeros(12))
+    h = plants.compiled_plant(native.load(), pl, o, L, q, v, DT, np.zeros(robot.n_act), np.zeros(12))
     S.engines.set_efforts(h, o, None)
     return h, pl, L, q0
 
@@ -120,7 +126,7 @@ def test_free_motion_conserves_energy_to_first_order():
         energy = lambda q, v: pin.computeKineticEnergy(m, d, q, v) + pin.computePotentialEnergy(m, d, q)  # noqa: E731
         qs, vs = (a.copy() for a in random_states(robot, h, L, q0, 1, np.random.default_rng(5))[0])
         o = S.SimulationOptions(substeps=substeps)
-        h2 = reduced.compiled_plant(native.load(), pl, o, L, qs, vs, DT / substeps, np.zeros(robot.n_act),
+        h2 = plants.compiled_plant(native.load(), pl, o, L, qs, vs, DT / substeps, np.zeros(robot.n_act),
                                     np.zeros(12))  # steps qs, vs in place
         S.engines.set_efforts(h2, o, None)
         e0 = energy(qs, vs)
@@ -191,9 +197,9 @@ def test_robots_that_do_not_fit_are_refused_with_the_reason(name, words):
     generic family (tests/test_generic_plant.py), which every robot fits."""
     robot = load(name)
     q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
-    with pytest.raises(reduced.ReducedPlantUnavailable, match=re.escape(words)) as e:
-        reduced.layout(robot, q0)
-    assert str(e.value).startswith(f"{name}: the reduced plant does not apply: not a Delta-type chain")
+    with pytest.raises(ReducedPlantUnavailable, match=re.escape(words)) as e:
+        specialised_layout(robot, q0)
+    assert str(e.value).startswith(f"{name}: no reduced plant applies: not a Delta-type chain")
     for plant in ("auto", "reduced"):
         log = run(robot, plant, duration=0.002)
         assert log.metadata["plant"] == "reduced" and log.metadata["plant_family"] == "generic"
@@ -238,7 +244,7 @@ def test_a_serial_arm_on_the_platform_is_in_the_coordinates():
     closed chain's freedoms), the legs' 18 follow."""
     robot = load("hexapod_panda")
     q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
-    L = reduced.layout(robot, q0)
+    L = specialised_layout(robot, q0)
     assert L.kind == "ups" and len(L.leg_joint) == 6 and len(L.free_iq) == 9 and L.n_x == 16
     assert [robot.model.names[j] for j in L.free_joints][-2:] == ["panda_finger_joint1", "panda_finger_joint2"]
 
@@ -247,7 +253,7 @@ def test_layout_reads_the_model():
     """The layout of the Veloce: one free flyer, the prismatic plate part, 4 arms, 8 bars of 0.53 m."""
     robot = load("veloce")
     q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
-    L = reduced.layout(robot, q0)
+    L = specialised_layout(robot, q0)
     assert L.n_x == 4 and len(L.arm_iq) == 4 and len(L.bar_iq) == 8
     assert np.allclose(np.reshape(L.bar_geo, (8, 16))[:, 15], 0.53)
     assert sorted(L.bar_part) == [-1] * 4 + [0] * 4
@@ -256,13 +262,13 @@ def test_layout_reads_the_model():
 
 @pytest.mark.parametrize("name", ["delta", "gough_stewart"])
 def test_the_layout_crosses_as_a_typed_struct_and_a_wrong_one_is_refused(name):
-    """The plant takes its family's bound struct (reduced.typed_layout), not a dict; a struct with a
+    """The plant takes its family's bound struct (plants.<family>.typed), not a dict; a struct with a
     wrong-sized geometry, or an item of another type, is refused naming the field."""
     mod = native.load()
     r = load(name)
     q0 = closure.solve_closure(r, r.create_data(), r.q_home)
-    L = reduced.layout(r, q0)
-    typed = reduced.typed_layout(mod, L)
+    L = specialised_layout(r, q0)
+    typed = {"translating": plants.translating, "ups": plants.ups}[L.kind].typed(mod, L)
     assert type(typed).__name__ == {"translating": "TranslatingLayout", "ups": "UpsLayout"}[L.kind]
     assert typed.ff_joint == L.ff_joint
     pl = S.plant.Plant(r, EXACT)

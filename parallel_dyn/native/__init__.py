@@ -13,7 +13,7 @@ its Python definition (which stays the reference and the fallback; tests/test_na
   independent velocities by a pivoted Gram-Schmidt on the closure Jacobian, the dependent joints by
   Newton, Kane's sums); `TranslatingPlant`, `UpsPlant` (translating_plant.cpp, ups_plant.cpp on
   reduced_plant.hpp): faster closed forms of the same for Delta-type robots and U-P-S platforms
-  (simulation/plants registers the families, reduced.py reads which a model fits; their definition is
+  (simulation/plants registers the families, one module each, which read what a model fits; their definition is
   constraintDynamics, tests/test_generic_plant.py and test_reduced_plant.py compare them);
 - `PDLaw`, `L1Law` (laws.cpp): the PD and L1 / extended L1 laws, on the controllers' own arrays
   (laws.py is the registry of compiled laws: controller class, model class, module, constructor);

@@ -15,7 +15,7 @@
 // constrains (a serial arm on the platform: their W rows are the identity, a0 = 0 there) takes both
 // sides from Pinocchio instead (tree_dynamics: A = W^T crba W, W^T (M a0 + b) = W^T rnea(q, v, a0)).
 // Semi-implicit Euler like the closed-chain plant: nu+ = nu + h nu_dot, then X moves with nu+ (the
-// subclass's integrate). simulation/reduced.py reads a robot's layout, checks that it fits and hands it
+// subclass's integrate). simulation/plants/<family>.py reads a robot's layout, checks that it fits and hands it
 // over as the family's typed layout (a bound struct, T::Layout); tests
 // compare the tree accelerations with constraintDynamics.
 #pragma once

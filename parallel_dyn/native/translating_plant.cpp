@@ -11,7 +11,7 @@
 // gamma the tip's acceleration at zero joint accelerations. With the tree velocity v = W(x) xd and
 // a = W xdd + a0 the reduced equations are reduced_plant.hpp's (Kane's form), X = x and nu = xd, integrated
 // by semi-implicit Euler (xd+ = xd + h xdd, x+ = x + h xd+).
-// parallel_dyn/simulation/reduced.py reads the layout off a model and checks it; tests compare the tree
+// parallel_dyn/simulation/plants/translating.py reads the layout off a model and checks it; tests compare the tree
 // accelerations with constraintDynamics.
 
 #include "reduced_plant.hpp"  // first: it includes Python.h
@@ -43,7 +43,7 @@ struct Bar {
   M3 Rc, Rb;            // orientations of the cross (after u1) and of the bar (after u2)
 };
 
-// The typed layout (simulation/reduced.py TranslatingLayout, one struct per part, arm and bar).
+// The typed layout (simulation/plants/translating.py TranslatingLayout, one struct per part, arm and bar).
 struct PartLayout {  // a prismatic part on the platform
   int joint, iq, iv;
   std::vector<double> axis, geo;  // world direction of its motion (3); placement in the free flyer: t, R row-major (12)
@@ -309,13 +309,13 @@ class TranslatingPlant : public ReducedPlant {
 }  // namespace
 
 void export_translating_plant() {
-  bp::class_<PartLayout>("TranslatingPart", "A prismatic part on the platform (simulation/reduced.py TranslatingLayout).",
+  bp::class_<PartLayout>("TranslatingPart", "A prismatic part on the platform (simulation/plants/translating.py TranslatingLayout).",
                          bp::init<int, int, int, bp::object, bp::object>((bp::arg("joint"), "iq", "iv", "axis", "geo")))
       .def_readonly("joint", &PartLayout::joint);
-  bp::class_<ArmLayout>("TranslatingArm", "A revolute arm on the world (simulation/reduced.py TranslatingLayout).",
+  bp::class_<ArmLayout>("TranslatingArm", "A revolute arm on the world (simulation/plants/translating.py TranslatingLayout).",
                         bp::init<int, int, int, bp::object>((bp::arg("joint"), "iq", "iv", "geo")))
       .def_readonly("joint", &ArmLayout::joint);
-  bp::class_<BarLayout>("TranslatingBar", "A bar on an arm's U joint (simulation/reduced.py TranslatingLayout).",
+  bp::class_<BarLayout>("TranslatingBar", "A bar on an arm's U joint (simulation/plants/translating.py TranslatingLayout).",
                         bp::init<int, int, int, int, int, bp::object>((bp::arg("joint"), "arm", "iq", "iv", "part", "geo")))
       .def_readonly("joint", &BarLayout::joint);
   bp::class_<TranslatingLayout>("TranslatingLayout", "TranslatingPlant's layout: the free flyer, parts, arms and bars.",

@@ -46,7 +46,7 @@ struct Leg {
   double ld = 0;
 };
 
-// The typed layout (simulation/reduced.py UpsLayout): one struct per leg.
+// The typed layout (simulation/plants/ups.py UpsLayout): one struct per leg.
 struct LegLayout {
   int joint, iq, iv;  // of the leg's first joint (the other two follow)
   std::vector<double> geo, anchor;  // B 3, R1p 9, a1 3, R2p 9, a2 3, R3p 9, ap 3, s 1 (row-major rotations, B and
@@ -269,7 +269,7 @@ class UpsPlant : public ReducedPlant {
 }  // namespace
 
 void export_ups_plant() {
-  bp::class_<LegLayout>("UpsLeg", "One U-P-S leg of UpsPlant's layout (simulation/reduced.py UpsLayout).",
+  bp::class_<LegLayout>("UpsLeg", "One U-P-S leg of UpsPlant's layout (simulation/plants/ups.py UpsLayout).",
                         bp::init<int, int, int, bp::object, bp::object>((bp::arg("joint"), "iq", "iv", "geo", "anchor")))
       .def_readonly("joint", &LegLayout::joint);
   bp::class_<UpsLayout>("UpsLayout", "UpsPlant's layout: the platform's free flyer, the legs, the free joints.",

@@ -7,7 +7,7 @@ The definitions stay in Python: `control_coordinates` (kinematics, DKP, model), 
 controller, and `simulation.simulate` with the Python law, `project=True` and the extra sensors
 `control_coordinates.SensedJoints`. The compiled law reads the sensed passive joints from the plant's
 state at the start of each period, exactly as `SensedJoints` does, and the closed-chain plant step
-projects the state onto the closure after each period in C++ (simulation_loop.cpp), as the Python loop's
+projects the state onto the closure after each period in C++ (closed_chain_plant.cpp), as the Python loop's
 `project` does; tests/test_ectc_compiled.py compares each piece and whole runs with those.
 """
 from __future__ import annotations

@@ -5,8 +5,9 @@ ReducedPlantUnavailable saying which joint or closure does not fit) and `compile
 layout, q, v, h, tau_applied, frame_pose)` (the C++ plant, a `Stepper` of parallel_dyn.native, on the
 run's arrays). `register(family)` adds one; a layout's `kind` names the family that made it.
 
-The specialised families (simulation/reduced.py: Delta type, U-P-S platforms) come first, and the generic one (generic.py: any tree with holonomic closures) last: every robot fits
-it, so `plant="auto"` always has an exact plant when the compiled module is there.
+A family is one module here (`NAME`, `DOC`, `fits`, `compiled`): the specialised ones come first
+(translating.py: Delta type, ups.py: U-P-S platforms; readers.py holds what they read off a model), and the
+generic one (generic.py: any tree with holonomic closures) last: every robot fits it, so `plant="auto"` always has an exact plant when the compiled module is there.
 
     layout(robot, q)                 # the first family's layout that fits
     compiled_plant(mod, plant, o, layout, q, v, h, tau_applied, frame_pose)
@@ -17,8 +18,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from ...errors import InputError, ReducedPlantUnavailable
-from .. import reduced
-from . import generic
+from . import generic, translating, ups
 
 
 @dataclass(frozen=True)
@@ -61,11 +61,13 @@ def get(name: str) -> Family:
         raise InputError(f"unknown plant family {name!r}; registered: {', '.join(_FAMILIES)}") from None
 
 
-def layout(robot, q, only: str | None = None):
-    """The layout of the first registered family (or of family `only`) that fits `robot` at the consistent
-    configuration q; ReducedPlantUnavailable gives each family's reason otherwise."""
+def layout(robot, q, only=None):
+    """The layout of the first registered family (or of the family, or families in order, `only`) that
+    fits `robot` at the consistent configuration q; ReducedPlantUnavailable gives each family's reason
+    otherwise."""
     reasons = []
-    for fam in ([get(only)] if only else families()):
+    names = [only] if isinstance(only, str) else only
+    for fam in ([get(n) for n in names] if names else families()):
         try:
             return fam.fits(robot, q)
         except ReducedPlantUnavailable as e:
@@ -79,10 +81,8 @@ def compiled_plant(mod, plant, o, layout, q, v, h: float, tau_applied, frame_pos
 
 
 def _register_builtin():
-    for name, read, doc in (("translating", reduced.translating_layout, "Delta-type robots"),
-                            ("ups", reduced.ups_layout, "platforms on U-P-S legs")):
-        register(Family(name, read, reduced.compiled_plant, doc))
-    register(Family(generic.NAME, generic.fits, generic.compiled, "any tree with holonomic closures"), last=True)
+    for family in (translating, ups, generic):
+        register(Family(family.NAME, family.fits, family.compiled, family.DOC), last=family is generic)
 
 
 _register_builtin()

@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 NAME = "generic"
+DOC = "any tree with holonomic closures"
 TOL = 1e-13  # the closure residual every step ends below (max over the rows, world frame) [m, rad]
 
 
