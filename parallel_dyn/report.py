@@ -30,7 +30,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import batch, registry
+from . import batch, native, registry
 from .benchmark import per_sample_us
 from .plots import finish_figure, pyplot
 from .version import __version__
@@ -140,6 +140,9 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     durations = {registry.normalize_name(k): v for k, v in (durations or {}).items()}
     root = Path(out_dir)
     root.mkdir(parents=True, exist_ok=True)
+    for e in chosen:  # their case packages register their compiled parts, built now beside the core's
+        e.load()
+    native.load_all(verbose=progress)
     cb, close_bars = _progress_factory(progress)
     outer = None
     if progress:

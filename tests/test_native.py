@@ -415,3 +415,15 @@ def test_a_compiled_laws_failure_raises_the_error_class_its_message_names():
     with pytest.raises(RuntimeError, match="^GenericPlant: Newton failed$") as info:
         loop.run_all(np.arange(5) * DT, None, None, None)
     assert type(info.value) is RuntimeError
+
+
+def test_load_all_builds_and_loads_every_registered_extension():
+    """A job's first step (report.reproduce_all): the core and every registered extension built side
+    by side and loaded, so none is compiled later in the middle of the job."""
+    from parallel_dyn import registry
+    registry.import_cases()
+    assert native.extensions(), "no case registered an extension"
+    native.load_all(verbose=False)
+    assert native.load(build_if_missing=False) is not None
+    for ext in native.extensions():
+        assert native.load(build_if_missing=False, ext=ext) is not None, ext.unavailable_reason()

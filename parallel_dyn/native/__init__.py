@@ -500,6 +500,17 @@ def _set_failure(ext: Extension, why: str) -> None:
         _ext_failures[ext.name] = why
 
 
+def load_all(verbose: bool = True) -> None:
+    """Build, side by side, and load the core module and every registered extension, so that no job
+    compiles one in its middle, after the other (a job's first step; a failure is recorded as `load`
+    records it, and the simulator then falls back to Python)."""
+    if os.environ.get("PARALLEL_DYN_NATIVE", "1") != "0":
+        with contextlib.suppress(NativeBuildError, OSError):
+            build_all(verbose)
+    for ext in (CORE, *extensions()):
+        load(verbose=verbose, ext=ext)
+
+
 def available(build_if_missing: bool = True) -> bool:
     """Whether the compiled plant step can be used (building it first when allowed)."""
     return load(build_if_missing) is not None

@@ -236,10 +236,8 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
     n = int(workers or os.cpu_count() or 1)
     # The compiled module built here first, once: every local worker would otherwise find it missing on its
     # first run and build it in turn (under the build's lock), minutes into the study. So are the extensions
-    # of the case packages imported so far (the study's own case: its module registered them).
-    native.load()
-    for ext in native.extensions():
-        ext.load()
+    # of the case packages imported so far (the study's own case: its module registered them), side by side.
+    native.load_all(verbose=True)
     # Dask's own logs only when critical: a run's failure is recorded in its row (and runs.failures.csv),
     # and on Ctrl-C the workers' heartbeats to the stopped scheduler would each print a traceback.
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",

@@ -100,7 +100,8 @@ def section(ctx: Context) -> Section:
     from ...plots import finish_figure, pyplot
     from . import draw
 
-    res = run(2, ctx.progress)
+    cycles = 2 if ctx.full else 1  # one cycle (2 steps) a terrain in the fast report: 82 s against 110 s
+    res = run(cycles, ctx.progress)
     rows = []
     for name, (s, _, _) in res.items():
         fmt = lambda v, f: "-" if v is None else format(v, f)  # noqa: E731
@@ -108,9 +109,9 @@ def section(ctx: Context) -> Section:
         rows.append((name, "yes" if s["completed"] else "no", s["steps"], fmt(s["min_margin_m"], ".4f"),
                      fmt(s["max_strut_force_N"], ".1f"), "-" if rng is None else f"[{rng[0]:.3f}, {rng[1]:.3f}]",
                      fmt(s["max_tracking_error_mm"], ".3f"), s["refused"] or ""))
-    parts = [ctx.para("CENTAUROB (book ch. 4; every number is the project's own, spec 03-05): the nested-feet "
-                      "quasi-static gait planned with the stability margin, strut length, speed, force and "
-                      "terrain-clearance checks at every 0.1 s sample, then simulated with the constrained dynamics "
+    parts = [ctx.para(f"CENTAUROB (book ch. 4; every number is the project's own, spec 03-05): the nested-feet "
+                      f"quasi-static gait ({cycles} gait cycle(s) of 2 steps a terrain; --full: 2) planned with the "
+                      "stability margin, strut length, speed, force and terrain-clearance checks at every 0.1 s sample, then simulated with the constrained dynamics "
                       "(a weld per stance foot, switched at touchdown and lift-off; per leg, a task-space computed-torque "
                       "law through the core's hexapod Jacobian with the legs' composite inertias, plus the planned "
                       "quasi-static strut forces as feed-forward). Margins, forces, lengths and tracking errors "
