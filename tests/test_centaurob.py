@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import closure, dynamics as D, hexapod, phases
+from parallel_dyn import closure, dynamics as D, legs, phases
 from parallel_dyn.cases.centaurob import gait, statics, terrain as T
 from parallel_dyn.cases.centaurob.model import Centaurob, foot_pose
 from parallel_dyn.cases.gough_stewart import analytic as GS
@@ -28,19 +28,19 @@ def test_hexapod_leg_lengths_match_the_gough_stewart_closed_form():
     for _ in range(20):
         x = np.r_[-1.5, 0, 1.0] + rng.uniform(-0.2, 0.2, 3)
         psi = rng.uniform(-0.25, 0.25, 3)
-        L = hexapod.leg_lengths(GS.TABLE1["a"], GS.TABLE1["d"], x, GS.rotation_rpy(psi))
+        L = legs.leg_lengths(GS.TABLE1["a"], GS.TABLE1["d"], x, GS.rotation_rpy(psi))
         np.testing.assert_allclose(L, GS.leg_lengths(np.r_[x, psi]), atol=1e-13)
         # ldot = J [v; omega] against a finite difference of the lengths
-        J = hexapod.inverse_jacobian(GS.TABLE1["a"], GS.TABLE1["d"], x, GS.rotation_rpy(psi))
+        J = legs.inverse_jacobian(GS.TABLE1["a"], GS.TABLE1["d"], x, GS.rotation_rpy(psi))
         tw, h = rng.normal(size=6), 1e-7
         R2 = pin.exp3(tw[3:] * h) @ GS.rotation_rpy(psi)
-        fd = (hexapod.leg_lengths(GS.TABLE1["a"], GS.TABLE1["d"], x + tw[:3] * h, R2) - L) / h
+        fd = (legs.leg_lengths(GS.TABLE1["a"], GS.TABLE1["d"], x + tw[:3] * h, R2) - L) / h
         np.testing.assert_allclose(J @ tw, fd, atol=1e-6)
         w = rng.normal(size=6) * [10, 10, 10, 1, 1, 1]
-        np.testing.assert_allclose(J.T @ hexapod.leg_forces(J, w), w, atol=1e-9)  # J^T f = wrench
+        np.testing.assert_allclose(J.T @ legs.leg_forces(J, w), w, atol=1e-9)  # J^T f = wrench
     flat = np.tile([0.0, 0.0, 1.0, 0.0, 0.0, 0.0], (6, 1))  # six parallel legs through one line
     with pytest.raises(pd.SingularityError, match="leg Jacobian singular"):
-        hexapod.leg_forces(flat, np.ones(6))
+        legs.leg_forces(flat, np.ones(6))
 
 
 def test_closed_form_configuration_closes_every_loop_in_pinocchio(cb):

@@ -1,5 +1,5 @@
 """CENTAUROB's geometry read from the loaded robot, the closed-form configuration of a hip pose and
-two foot poses (the hexapod leg IK of `parallel_dyn.hexapod` per leg), and the phase views.
+two foot poses (the hexapod leg IK of `parallel_dyn.legs` per leg), and the phase views.
 
 Frames: world z up; the hip frame at the hip centre; a foot frame at the centre of its sole.
 Poses are pinocchio.SE3 in the world frame [m].
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ... import hexapod
+from ... import legs
 from ...registry import load_params
 from ...phases import phase_names, with_phase
 from ...registry import load
@@ -54,7 +54,7 @@ class Centaurob:
     def leg_vectors(self, hip: pin.SE3, foot: pin.SE3, leg: str) -> np.ndarray:
         """Strut vectors (6, 3) from the U joint to the S joint, hip frame [m]."""
         rel = hip.actInv(foot)
-        return hexapod.leg_vectors(self.hip_points[leg], self.foot_points[leg], rel.translation, rel.rotation)
+        return legs.leg_vectors(self.hip_points[leg], self.foot_points[leg], rel.translation, rel.rotation)
 
     def configuration(self, hip: pin.SE3, feet: dict) -> np.ndarray:
         """The full configuration q (nq,) with the hip and feet at these world poses, every loop closed
@@ -64,7 +64,7 @@ class Centaurob:
         for leg in LEGS:
             rel = hip.actInv(feet[leg])
             q[self.iq[leg]["foot"]:self.iq[leg]["foot"] + 7] = pin.SE3ToXYZQUAT(feet[leg])
-            w = hexapod.leg_vectors(self.hip_points[leg], self.foot_points[leg], rel.translation, rel.rotation)
+            w = legs.leg_vectors(self.hip_points[leg], self.foot_points[leg], rel.translation, rel.rotation)
             n = np.linalg.norm(w, axis=1)
             q[self.iq[leg]["ux"]] = np.arctan2(w[:, 1], -w[:, 2])
             q[self.iq[leg]["uy"]] = np.arcsin(-w[:, 0] / n)

@@ -29,7 +29,7 @@ from types import SimpleNamespace
 import numpy as np
 import pinocchio as pin
 
-from ... import controllers, hexapod, simulation as S
+from ... import controllers, legs, simulation as S
 from ...controllers.base import positive_scalar
 from ...controllers.pd import PD
 from ...errors import InputError, SimulationDiverged
@@ -175,7 +175,7 @@ class LegCTC(controllers.Controller):
         every body but the stance feet and their rods (the hip, the cylinders, a swinging leg)."""
         c, m, d = self.c, self.c.robot.model, self.rd.data
         pin.forwardKinematics(m, d, q)
-        group = lambda legs: {j for lg in legs for j in (self.foot_joint[lg], *self.rods[lg])}  # noqa: E731
+        group = lambda feet: {j for lg in feet for j in (self.foot_joint[lg], *self.rods[lg])}  # noqa: E731
         swing = leg not in stance
         F = pin.SE3(c.hip_pose(q).rotation, c.foot_pose(q, leg).translation)
         Y = pin.Inertia.Zero()
@@ -186,9 +186,9 @@ class LegCTC(controllers.Controller):
 
     def _compute(self, t, qa, va, ref):
         q = _full_configuration(self, self._extra)
-        c, legs = self.c, self.model
-        i0, i1, s = plan_sample(legs.plan, t)
-        stance = legs.stance(t)
+        c, plan_legs = self.c, self.model
+        i0, i1, s = plan_sample(plan_legs.plan, t)
+        stance = plan_legs.stance(t)
         l_err_rate = ref.va - va
         hip = c.hip_pose(q)
         out = self._tau
@@ -200,14 +200,14 @@ class LegCTC(controllers.Controller):
                 self.cache = {k: v for k, v in self.cache.items() if k[0] >= i0 - 1}
                 self.cache[key] = self.inertia(q, leg, stance) / (1 if swing else len(stance))
             rel = hip.actInv(c.foot_pose(q, leg))
-            R0, R1 = legs.rel[leg][i0], legs.rel[leg][i1]
+            R0, R1 = plan_legs.rel[leg][i0], plan_legs.rel[leg][i1]
             p_d = (1 - s) * R0.translation + s * R1.translation
             R_d = R0.rotation @ pin.exp3(s * pin.log3(R0.rotation.T @ R1.rotation))
-            J = hexapod.inverse_jacobian(c.hip_points[leg], c.foot_points[leg], rel.translation, rel.rotation)
+            J = legs.inverse_jacobian(c.hip_points[leg], c.foot_points[leg], rel.translation, rel.rotation)
             idx = c.strut_index[leg]
             e = np.r_[p_d - rel.translation, pin.log3(R_d @ rel.rotation.T)]
             edot = np.linalg.solve(J, l_err_rate[idx])
-            out[idx] += hexapod.leg_forces(J, self.cache[key] @ (self.kp * e + self.kd * edot))
+            out[idx] += legs.leg_forces(J, self.cache[key] @ (self.kp * e + self.kd * edot))
         return out
 
 
@@ -232,13 +232,13 @@ def reference(plan: Plan, c: Centaurob, dt: float, T_end: float) -> SimpleNamesp
     L = plan.strut_lengths
     Ld = np.gradient(L, plan.t, axis=0)
     t = np.arange(int(round(T_end / dt)) + 1) * dt
-    out = np.empty((3, len(t), c.robot.n_act))
-    for k, tk in enumerate(t):
-        i0, i1, s = plan_sample(plan, tk)
-        out[0, k] = (1 - s) * L[i0] + s * L[i1]
-        out[1, k] = (1 - s) * Ld[i0] + s * Ld[i1]
-        out[2, k] = F[i0] if seg_of[i1] != seg_of[i0] else (1 - s) * F[i0] + s * F[i1]
-    return SimpleNamespace(t=t, qa=out[0], va=out[1], aa=np.zeros_like(out[0]), tau_ff=out[2])
+    x = np.minimum(t / plan.params.dt, len(plan.t) - 1.0)  # plan_sample, for every period at once
+    i0 = np.floor(x).astype(int)
+    i1 = np.minimum(i0 + 1, len(plan.t) - 1)
+    s = (x - i0)[:, None]
+    qa, va = (1 - s) * L[i0] + s * L[i1], (1 - s) * Ld[i0] + s * Ld[i1]
+    tau_ff = np.where((seg_of[i1] != seg_of[i0])[:, None], F[i0], (1 - s) * F[i0] + s * F[i1])
+    return SimpleNamespace(t=t, qa=qa, va=va, aa=np.zeros_like(qa), tau_ff=tau_ff)
 
 
 def phase_schedule(plan: Plan) -> tuple:
@@ -267,9 +267,9 @@ def simulate(plan: Plan, c: Centaurob | None = None, dt: float = 1e-3, law: str 
     p, r = c.p, c.robot
     T_end = plan.duration if duration is None else min(duration, plan.duration)
     ref = reference(plan, c, dt, T_end)
-    legs = PlanLegs(plan, c, dt)
+    plan_legs = PlanLegs(plan, c, dt)
     if law == "leg_ctc":
-        ctrl = controllers.create("leg_ctc", {"omega": p["ctc_omega"], "zeta": p["ctc_zeta"]}, r.n_act, dt, legs)
+        ctrl = controllers.create("leg_ctc", {"omega": p["ctc_omega"], "zeta": p["ctc_zeta"]}, r.n_act, dt, plan_legs)
     else:
         ctrl = controllers.create("strut_pd", {"Kp": p["Kp_strut"] if Kp is None else Kp,
                                                "Kd": p["Kd_strut"] if Kd is None else Kd}, r.n_act, dt)
