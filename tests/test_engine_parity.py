@@ -225,7 +225,7 @@ def test_each_compiled_law_equals_its_python_law(cls):
     precomputed feed-forward falls back to the compiled plant step without one, with the Python law."""
     assert ctl.get(cls.name) is cls
     opts = {"sensors": S.Sensors(counts_per_rev=4096, velocity="difference", noise_std=1e-5), "substeps": 2}
-    needs_ff = laws.compiled_law(cls(None, 1, DT, ZERO_MODEL), native.load()).needs_feedforward
+    needs_ff = laws.compiled_law(cls(None, 1, DT, ZERO_MODEL)).needs_feedforward
     for tau_ff in (True, False):
         py = run("fourbar", opts, "python", cls, tau_ff)
         compiled = run("fourbar", opts, "native", cls, tau_ff)

@@ -16,7 +16,7 @@ def _python_step(c):
 
 
 def _compiled_step(c):
-    law = laws.compiled_law(c, native.load())
+    law = laws.compiled_law(c)
 
     def step(t, qa, va, ref):
         law.step(qa, va, ref.qa, ref.va, None)

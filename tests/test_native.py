@@ -180,11 +180,11 @@ UNUSED_MODEL = _UnusedModel()
 def compiled_law_in_python_loop(c):
     """`c` whose every period runs its compiled law, called from the Python loop (a new law at each
     reset, as the compiled loop builds one per run)."""
-    mod, reset = native.load(), c.reset
+    reset = c.reset
 
     def bind():
         reset()
-        c.compiled = laws.compiled_law(c, mod)
+        c.compiled = laws.compiled_law(c)
 
     def compute(t, qa, va, ref, extra=None):
         c.compiled.step(qa, va, ref.qa, ref.va, ref.tau_ff if c.feedforward else None)
@@ -233,7 +233,7 @@ def test_compiled_l1_law_steps_like_the_python_law_and_refuses_bad_input():
     for _ in range(2):
         for c in (a, b):
             c.reset()
-        law = laws.compiled_law(a, native.load())
+        law = laws.compiled_law(a)
         with pytest.raises(ValueError, match="qa: expected a contiguous float64 array"):
             law.step(qa, np.array([0.1, 0, 0, 0]), z, z, None)
         assert not a.r.any() and not a.r_hat.any()

@@ -104,16 +104,15 @@ def has_compiled_form(controller) -> bool:
     return entry(controller) is not None
 
 
-def compiled_law(controller, mod=None, run: Run | None = None):
+def compiled_law(controller, run: Run | None = None):
     """The C++ law of `controller` on its arrays, with its parameters and state as of now; None when it
-    has none or its module is unavailable. mod: the loaded core module, for a core law (default: loaded
-    here); a case's law uses its own extension's. Raises Unsupported when the law cannot reproduce `run`.
-    Build it after `controller.reset()`: a new law starts a run (the L1 law's first period initialises
-    r_hat)."""
+    has none or its module (the core's, or its extension's) is unavailable. Raises Unsupported when the
+    law cannot reproduce `run`. Build it after `controller.reset()`: a new law starts a run (the L1 law's
+    first period initialises r_hat)."""
     e = entry(controller)
     if e is None:
         return None
-    m = mod if mod is not None and e.extension is None else e.module()
+    m = e.module()
     return None if m is None else e.make(m, controller, run)
 
 

@@ -23,10 +23,9 @@ from ..errors import ClosureError, InputError, NativeBuildError, ReducedPlantUna
 from ..native import laws
 from .options import Friction, SimulationOptions
 from . import plants
-from .plant import Plant
+from .plant import PROJECTION_ITERATIONS, Plant
 
 HONOURED = "honoured"
-PROJECTION_ITERATIONS = 2  # the compiled closure projection's Newton iterations, as plant.project_state
 _CALLABLE_INSIDE = "a Python callable inside the control period"
 
 # SimulationOptions fields under the compiled plant step. friction: the `Friction` law itself (a

@@ -110,7 +110,10 @@ class PythonPlantStep:
         self.q, self.v = q, v
 
 
-def project_state(robot: Robot, rd, q, v, iterations: int = 2):
+PROJECTION_ITERATIONS = 2  # minimal-norm position corrections of project_state (the compiled projection's too)
+
+
+def project_state(robot: Robot, rd, q, v, iterations: int = PROJECTION_ITERATIONS):
     """(q, v) moved to the nearest closure-consistent state (minimal-norm corrections; q [rad or m],
     v [rad/s or m/s])."""
     for _ in range(iterations):
