@@ -233,3 +233,34 @@ def test_the_walking_laws_are_registered_controllers_with_checked_inputs(cb):
     f = law.compute(0.0, ctl.Measurement(pl.strut_lengths[0], z, {"q": pl.q[0]}),
                     ctl.Reference(pl.strut_lengths[0], z, z, tau_ff=np.arange(12.0)))
     np.testing.assert_allclose(f, np.arange(12.0), atol=1e-9)
+
+
+def test_walk_reference_interpolates_the_plan_and_holds_the_feed_forward_across_a_stance_change(cb):
+    """walk.reference at every control period (here 4 a plan sample): strut lengths and rates equal to
+    the plan's at its samples and their means halfway; the feed-forward the mean within a phase, held
+    at the earlier sample where the next one is in another phase (a swing foot takes no load before its
+    weld is on); past the plan's end, its last sample."""
+    import copy
+    from parallel_dyn.cases.centaurob import walk
+    fast = copy.copy(cb)
+    fast.p = dict(cb.p, strut_speed_max=1.0)
+    ter = T.get("flat", fast.p)
+    pl = gait.plan(ter, gait.GaitParams.from_params(fast.p, ter, cycles=1, dt=0.05, swing_speed=0.1, hip_speed=0.1),
+                   robot=fast)
+    L, F = pl.strut_lengths, walk.feedforward(pl, fast)
+    Ld = np.gradient(L, pl.t, axis=0)
+    n = len(pl.t)
+    np.testing.assert_allclose(pl.t, np.arange(n) * pl.params.dt, atol=1e-12)  # the samples reference() reads
+    ref = walk.reference(pl, fast, pl.params.dt / 4, pl.duration + 0.1)
+    i = np.arange(n - 1)
+    np.testing.assert_allclose(ref.qa[4 * i], L[i], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ref.qa[4 * i + 2], 0.5 * (L[i] + L[i + 1]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ref.va[4 * i + 1], 0.75 * Ld[i] + 0.25 * Ld[i + 1], rtol=0, atol=1e-12)
+    starts = [sg[0] for sg in pl.segments]
+    phase = np.array([max(j for j, t0 in enumerate(starts) if t0 <= t + 1e-9) for t in pl.t])
+    change = phase[i + 1] != phase[i]
+    assert change.any() and not change.all()
+    want = np.where(change[:, None], F[i], 0.5 * (F[i] + F[i + 1]))
+    np.testing.assert_allclose(ref.tau_ff[4 * i + 2], want, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(ref.qa[-1], L[-1], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(ref.aa, 0.0)
