@@ -25,13 +25,15 @@ def random_poses(name, n, seed=0):
 
 @pytest.fixture(scope="session", autouse=True)
 def native_plant_step():
-    """Compile the C++ plant steps once, before the first simulation needs them: the core module and the
-    closed-chain plant's (its one long source first, the core's beside it on the other core), so that no
-    test waits for a compile in its middle (tests/test_native.py fails, with the reason, if they cannot be
-    built)."""
+    """Compile every C++ module once, before the first simulation needs it: the core module, the
+    closed-chain plant's and the case packages' (one compiler per core, sources taken as they come), so
+    that no test waits for a compile in its middle and no core idles while the other compiles
+    (tests/test_native.py fails, with the reason, if they cannot be built)."""
     from parallel_dyn import native
+    registry.import_cases()  # they register their extensions
     with contextlib.suppress(NativeBuildError, OSError):
-        native.build_all(exts=(native.CLOSED_CHAIN, native.CORE))
+        native.build_all(exts=(native.CLOSED_CHAIN, native.CORE, *(e for e in native.extensions()
+                                                                    if e is not native.CLOSED_CHAIN)))
     native.available()
 
 

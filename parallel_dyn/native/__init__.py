@@ -209,8 +209,9 @@ class Extension:
 CORE = Extension(MODULE, tuple(SOURCES), ())
 # The closed-chain plant step (plant="closed-chain", the opt-in reference plant): a module of its own,
 # built when a run first asks for it, so that a job on the default (reduced) plants never compiles
-# constraintDynamics' templates, about 2 CPU minutes.
-CLOSED_CHAIN = Extension("_closed_chain", (SOURCE_DIR / "closed_chain_plant.cpp",), (), on_demand=True)
+# it, about a CPU minute (constraintDynamics itself comes from libpinocchio_default).
+CLOSED_CHAIN = Extension("_closed_chain", (SOURCE_DIR / "closed_chain_plant.cpp",),
+                         (SOURCE_DIR / "constraint_dynamics_decl.hpp",), on_demand=True)
 _EXTENSIONS: dict[str, Extension] = {CLOSED_CHAIN.name: CLOSED_CHAIN}
 _ext_modules: dict[str, object] = {}  # name -> the loaded extension module
 _ext_failures: dict[str, str] = {}  # name -> why it is unavailable

@@ -10,8 +10,9 @@
 // It works on the caller's objects: the pinocchio Model, Data, constraint models/datas and
 // ProximalSettings are the ones Python created (taken through Pinocchio's own boost.python
 // converters, so a payload edited into the Model between segments is seen), and the state is numpy
-// arrays read and written in place (buffer protocol). Its own module because constraintDynamics'
-// templates take about two CPU minutes to compile, which a job on the reduced plants never needs.
+// arrays read and written in place (buffer protocol). Its own module because it takes about a CPU
+// minute to compile (constraintDynamics itself is linked from libpinocchio_default, see
+// constraint_dynamics_decl.hpp), which a job on the reduced plants never needs.
 
 #include "buffers.hpp"  // first: it includes Python.h
 
@@ -24,11 +25,11 @@
 #include <Eigen/Dense>
 
 #include <pinocchio/multibody.hpp>
-#include <pinocchio/algorithm/constrained-dynamics.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 
+#include "constraint_dynamics_decl.hpp"  // constraintDynamics from libpinocchio_default
 #include "stepper.hpp"
 
 namespace parallel_dyn {
