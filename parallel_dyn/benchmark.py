@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import sys
 import time
 import timeit
 from types import SimpleNamespace
@@ -10,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pinocchio as pin
 
-from . import closure, controllers as ctl, dynamics, kinematics, registry, simulation as S
+from . import closure, controllers as ctl, dynamics, kinematics, progress, registry, simulation as S
 from .errors import InputError, SimulationDiverged, UnderactuatedError
 from .mjcf import mujoco_stepper
 from .registry import load
@@ -167,11 +166,10 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
     benched registered robot's benchmarks (robot.yaml `benchmarks`: fn(timings, options) -> dict with a
     'summary' line, or None to skip; options.study_scaling = scaling_runs, the runs per configuration
     of a study-scaling measurement, 0 = none). names: registered names or Robots (a robot file's)."""
-    from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
     names = names or registry.names()
     rows = []
     registered = set(registry.names())
-    for n in tqdm(names, desc="bench", unit="robot", file=sys.stderr, leave=False):
+    for n in progress.iterate(names, "bench", "robot", leave=False):
         n = _robot(n)
         row = core_timings(n)
         row["registered"] = n.name in registered

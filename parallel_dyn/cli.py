@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import batch, closure, kinematics, native, packages, registry, workspace as W
+from . import batch, closure, kinematics, native, packages, progress, registry, workspace as W
 from .benchmark import run_bench
 from .design import objectives as design_objectives, optimize as design_optimize, space as design_space
 from .errors import DescriptionError, InputError, ParallelDynError
@@ -21,10 +21,11 @@ from .identification import commands as identification_commands
 from .importers import FORMATS, import_file
 from .mjcf import export_mjcf
 from .plots import check_figure_path, plot_efforts
-from .report import reproduce_all, reproduce_command
+from .report import reproduce_command
 from .robot import load_urdf
 from .studies import simulate
 from .studies.runner import connect, json_safe
+from .version import __version__
 from .viz import view_command
 
 
@@ -84,26 +85,6 @@ def _cmd_inverse_dynamics(args):
     print(f"{robot.name} {traj.name}: {len(ts)} samples, efforts in [{tau.min():.4g}, {tau.max():.4g}] -> {args.csv}")
 
 
-def _progress_bar(desc):
-    """A tqdm bar on stderr fed by simulate()'s progress(k, n) callback."""
-    from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
-    bar = {}
-
-    def cb(k, n, label=desc):
-        if label not in bar:
-            bar[label] = tqdm(total=n, desc=label, unit="step", unit_scale=True, leave=False, file=sys.stderr)
-        bar[label].n = k
-        bar[label].refresh()
-        if k >= n:
-            bar[label].close()
-
-    def close():  # clear the bars' line, so that a message after an interruption starts a line of its own
-        for b in bar.values():
-            b.close()
-    cb.close = close
-    return cb
-
-
 def _parse_params(items):
     out = {}
     for it in items or []:
@@ -123,14 +104,14 @@ def _cmd_simulate(args):
     if args.out and Path(args.out).is_dir():  # before the run, not after it
         raise ValueError(f"--out {args.out}: is a folder; give the log a file name (e.g. {Path(args.out) / 'run.npz'})")
     params = _parse_params(args.param)
-    progress = None if args.json else _progress_bar(args.controller)
+    bar = None if args.json else progress.steps(args.controller)
     try:
         log, summary = simulate.run(*identification_commands.simulate_inputs(args), args.duration, params,
-                                    progress=progress, engine=args.engine, plant=args.plant,
+                                    progress=bar, engine=args.engine, plant=args.plant,
                                     **identification_commands.simulate_options(args))
     except KeyboardInterrupt as e:
-        if progress is not None:
-            progress.close()
+        if bar is not None:
+            bar.close()
         partial = getattr(e, "partial_log", None)
         if args.out and partial is not None:
             partial.save(args.out)
@@ -163,14 +144,45 @@ def _cmd_view(args):
     view_command(args.robot, log=args.log, html=args.html, speed=args.speed)
 
 
+def all_parser():
+    """The command line of `reproduce all`."""
+    p = argparse.ArgumentParser(prog="parallel-dyn reproduce all", description="every registered experiment, as an "
+                                "HTML report (DIR/index.html; the numbers in DIR/report.json)")
+    _report_arguments(p, "out/report")
+    return p
+
+
+def _report_arguments(p, out):
+    """The options of a run of report sections: `reproduce all`, an experiment with no command line of its own."""
+    p.add_argument("--out", default=out, help=f"output folder (default {out}): index.html, report.json and a "
+                                              "folder for each experiment")
+    p.add_argument("--full", action="store_true", help="book-sized studies (e.g. whole trajectories, all plant draws)")
+    p.add_argument("--json", action="store_true", help="print report.json's numbers and the paths as one JSON "
+                                                       "document on stdout")
+
+
+def experiment_parser(ex, command=None):
+    """(module, argparse parser) of a registered experiment's command line, built without running it: its
+    module's add_arguments, or, for an experiment without a main, its report section's options
+    (`--out DIR [--full] [--json]`). command: the CLI command it was asked from (refused unless it is the
+    module's COMMAND, default "reproduce")."""
+    mod = ex.load()
+    name = ex.name.replace("_", "-")
+    runs_by = getattr(mod, "COMMAND", "reproduce")  # an experiment without its own command is reproduced
+    if command is not None and runs_by != command:
+        raise ValueError(f"{name} is run by `parallel-dyn {runs_by}`, not `{command}`")
+    p = argparse.ArgumentParser(prog=f"parallel-dyn {runs_by} {name}", description=ex.title)
+    if hasattr(mod, "main"):
+        mod.add_arguments(p)
+    else:
+        _report_arguments(p, f"out/{name}")
+    return mod, p
+
+
 def _cmd_reproduce(args):
     if registry.normalize_name(args.experiment) == "all":
-        p = argparse.ArgumentParser(prog="parallel-dyn reproduce all",
-                                    description="every registered experiment, as an HTML report")
-        p.add_argument("--out", default="out/report")
-        p.add_argument("--full", action="store_true", help="book-sized studies (e.g. whole trajectories, all plant draws)")
-        sub = p.parse_args(args.rest)
-        reproduce_command(sub.out, full=sub.full)
+        sub = all_parser().parse_args(args.rest)
+        reproduce_command(sub.out, full=sub.full, as_json=sub.json)
         return
     _run_experiment(registry.experiment(args.experiment), "reproduce", args.rest)
 
@@ -181,21 +193,13 @@ def _cmd_study(args):
 
 def _run_experiment(ex, command, argv):
     """An experiment's own command line (its module's add_arguments / main), or, for an experiment
-    that has none, its report section alone (`reproduce NAME --out DIR [--full]`)."""
-    mod = ex.load()
-    prog = f"parallel-dyn {command} {ex.name.replace('_', '-')}"
-    runs_by = getattr(mod, "COMMAND", "reproduce")  # an experiment without its own command is reproduced
-    if runs_by != command:
-        raise ValueError(f"{ex.name.replace('_', '-')} is run by `parallel-dyn {runs_by}`, not `{command}`")
-    p = argparse.ArgumentParser(prog=prog, description=ex.title)
-    if hasattr(mod, "main"):
-        mod.add_arguments(p)
-        mod.main(p.parse_args(argv), progress_bar=_progress_bar)
-        return
-    p.add_argument("--out", default=f"out/{ex.name.replace('_', '-')}")
-    p.add_argument("--full", action="store_true", help="the book-sized version")
+    that has none, its report section alone (`reproduce NAME --out DIR [--full] [--json]`)."""
+    mod, p = experiment_parser(ex, command)
     sub = p.parse_args(argv)
-    print(f"report: {reproduce_all(sub.out, full=sub.full, experiments=[ex.name])}")
+    if hasattr(mod, "main"):
+        mod.main(sub, progress_bar=progress.steps)
+        return
+    reproduce_command(sub.out, full=sub.full, experiments=[ex.name], as_json=sub.json)
 
 
 def _cmd_experiments(args):
@@ -302,7 +306,7 @@ def _cmd_optimize(args):
                                   vars(settings), None if entry.shipped else str(entry.folder))
     problem = design_optimize.Problem(spec, [design_space.parse_variable(t) for t in args.vary or ()])
     problem.check()
-    bar = None if args.json else _progress_bar("candidates")
+    bar = None if args.json else progress.steps("candidates")
     client = connect(args.workers, args.scheduler)
     try:
         res = design_optimize.optimize(problem, args.out, args.budget, client, args.algorithm, args.pop_size, args.seed,
@@ -340,7 +344,10 @@ def _whole(text):
 
 
 def build_parser():
-    p = argparse.ArgumentParser(prog="parallel-dyn", description="Dynamics and control of parallel robots")
+    p = argparse.ArgumentParser(prog="parallel-dyn", description="Dynamics and control of parallel robots",
+                                epilog="Conventions: results on stdout (--json: one JSON document), progress and "
+                                       "messages on stderr; an experiment writes its files under --out DIR.")
+    p.add_argument("--version", action="version", version=f"parallel-dyn {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("robots", help="list robots with DOF and number of actuators")
@@ -379,8 +386,9 @@ def build_parser():
     s.set_defaults(func=_cmd_simulate)
 
     s = sub.add_parser("reproduce", help="reproduce the book's results: all (HTML report) or one experiment",
-                       description="`reproduce all [--out DIR] [--full]`, or `reproduce EXPERIMENT [its options]` "
-                                   "(`reproduce EXPERIMENT --help`); experiments: `parallel-dyn experiments`")
+                       description="`reproduce all [--out DIR] [--full] [--json]`, or `reproduce EXPERIMENT [its "
+                                   "options]` (`reproduce EXPERIMENT --help`; every one takes --out DIR and --json); "
+                                   "experiments: `parallel-dyn experiments`")
     s.add_argument("experiment", help="all | an experiment name")
     s.add_argument("rest", nargs=argparse.REMAINDER, help="the experiment's options")
     s.set_defaults(func=_cmd_reproduce)

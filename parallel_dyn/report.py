@@ -13,6 +13,10 @@ title: ...}}`, see `registry`) and give that module
 
 ctx.full says whether to run the book-sized study; ctx.duration overrides the simulated duration [s].
 
+An experiment may also have its own command line (`COMMAND`, `add_arguments(parser)`, `main(args,
+progress_bar)`); like every one it takes `--out DIR` (its files) and `--json` (one JSON document on stdout,
+progress and messages on stderr): tests/test_cli.py checks each registered experiment's parser.
+
 After the experiments, `reproduce all` adds the robot-generic performance section (`performance_section`,
 name "performance"): whole-trajectory cost against the number of samples, measured for every registered
 plant, and the study wall time against runs and workers from the committed bench results.
@@ -30,9 +34,10 @@ from typing import Callable
 
 import numpy as np
 
-from . import batch, native, registry
+from . import batch, native, progress as bars, registry
 from .benchmark import per_sample_us
 from .plots import finish_figure, pyplot
+from .studies.runner import json_safe
 from .version import __version__
 
 
@@ -115,32 +120,12 @@ def write_page(path, title: str, body_html: str) -> Path:
     return path
 
 
-def _progress_factory(enabled):
-    if not enabled:
-        return None, lambda: None
-    from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
-    bars = {}
-
-    def progress(label, k, n):
-        if label not in bars:
-            bars[label] = tqdm(total=n, desc=label, unit="step", unit_scale=True, leave=False, file=sys.stderr)
-        bars[label].n = k
-        bars[label].refresh()
-        if k >= n:
-            bars.pop(label).close()
-
-    def close():
-        for b in bars.values():
-            b.close()
-    return progress, close
-
-
 def reproduce_all(out_dir, full=False, progress=True, experiments=None, durations=None) -> Path:
     """Run the experiments (default: every registered one, in order) and write out_dir/index.html.
 
     full: book-sized studies (whole trajectories, all plant draws) instead of the fast default.
     experiments: names to run (see `registry.experiments()`). durations: {name: simulated duration [s]}
-    overrides. progress: tqdm bars on stderr. Returns the path of index.html.
+    overrides. progress: progress bars on stderr (`parallel_dyn.progress`). Returns the path of index.html.
     """
     names = None if experiments is None else [n for n in experiments if registry.normalize_name(n) != PERFORMANCE]
     chosen = (list(registry.experiments().values()) if names is None else [registry.experiment(n) for n in names])
@@ -152,11 +137,8 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     for e in chosen:  # their case packages register their compiled parts, built now beside the core's
         e.load()
     native.load_all(verbose=progress)
-    cb, close_bars = _progress_factory(progress)
-    outer = None
-    if progress:
-        from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
-        outer = tqdm(total=len(chosen), desc="reproduce all", unit="experiment", file=sys.stderr)
+    cb = bars.Bars() if progress else None
+    outer = bars.bar(len(chosen), "reproduce all", "experiment") if progress else None
     sections, report, t_all = [], {}, time.perf_counter()
     try:
         for e in chosen:
@@ -173,7 +155,8 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
             if outer is not None:
                 outer.update(1)
     finally:
-        close_bars()
+        if cb is not None:
+            cb.close()
         if outer is not None:
             outer.close()
     total = time.perf_counter() - t_all
@@ -187,7 +170,8 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
             f"<style>{_CSS}</style></head><body>\n<h1>parallel_dyn: reproduced results</h1>\n"
             f"<p class='meta'>parallel_dyn {__version__}, {stamp}, {mode}, {total:.0f} s in all. "
             f"Numbers: <a href='report.json'>report.json</a>.</p>\n<ul>{toc}</ul>\n{body}</body></html>\n")
-    (root / "report.json").write_text(json.dumps({"mode": mode, "seconds": total, "experiments": report},
+    (root / "report.json").write_text(json.dumps({"version": __version__, "mode": mode, "seconds": total,
+                                                  "experiments": report},
                                                  indent=1, default=float))
     index = root / "index.html"
     index.write_text(page, encoding="utf-8")
@@ -311,9 +295,18 @@ def performance_section(ctx: Context) -> Section:
     return Section("".join(parts), summary)
 
 
-def reproduce_command(out="out/report", full=False, progress=True, out_stream=None) -> int:
-    """`parallel-dyn reproduce all --out DIR [--full]`: run everything, print where the page is."""
+def reproduce_command(out="out/report", full=False, progress=True, out_stream=None, experiments=None,
+                      as_json=False) -> int:
+    """`parallel-dyn reproduce all --out DIR [--full] [--json]` (and `reproduce NAME` of an experiment with no
+    command line of its own: experiments=[NAME]): run them, print where the page is, or with as_json one JSON
+    document: report.json's numbers (strict JSON: an undefined number is null) and the paths."""
     t0 = time.perf_counter()
-    index = reproduce_all(out, full=full, progress=progress)
-    print(f"report: {index} ({time.perf_counter() - t0:.0f} s)", file=out_stream or sys.stdout)
+    index = reproduce_all(out, full=full, progress=progress, experiments=experiments)
+    stream = out_stream or sys.stdout
+    if as_json:
+        numbers = index.with_name("report.json")
+        doc = {"index": str(index), "report_json": str(numbers), **json.loads(numbers.read_text())}
+        print(json.dumps(json_safe(doc), allow_nan=False), file=stream)
+    else:
+        print(f"report: {index} ({time.perf_counter() - t0:.0f} s)", file=stream)
     return 0

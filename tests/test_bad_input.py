@@ -702,7 +702,7 @@ def _wait_for(p, cond, what, timeout=120):
 
 
 def _stderr_reader(p):
-    """Collect a process's stderr in a thread (the tqdm bars never end a line); returns the buffer."""
+    """Collect a process's stderr in a thread, character by character as it comes; returns the buffer."""
     import threading
     buf = []
 
@@ -719,11 +719,13 @@ def test_ctrl_c_of_simulate_saves_the_partial_log(tmp_path):
                                 "--out", "run.txt"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, preexec_fn=default_sigint)
     err = _stderr_reader(p)
-    _wait_for(p, lambda: "1.00k/" in "".join(err), "1000 periods simulated")  # the progress bar
+    # the progress bar's first line: stderr is a pipe, so plain lines, one each tenth (of 10,000 periods)
+    _wait_for(p, lambda: "pd: 1000/10000 (10.0%)" in "".join(err), "1000 periods simulated")
     p.send_signal(signal.SIGINT)
     assert p.wait(timeout=60) == 130
     time.sleep(0.2)
-    lines = "".join(err).replace("\r", "\n").strip().splitlines()
+    assert "\r" not in "".join(err) and "\x1b" not in "".join(err)  # no terminal codes in a pipe
+    lines = "".join(err).strip().splitlines()
     assert "Traceback" not in "".join(err)
     assert lines[-1] == "parallel-dyn simulate: interrupted"
     assert re.fullmatch(r"parallel-dyn simulate: interrupted at t = [\d.]+ s; the partial log is in run.txt", lines[-2])

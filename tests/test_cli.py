@@ -1,10 +1,19 @@
-"""The command line: outputs, CSV format, and clear one-line errors with exit code 2."""
+"""The command line: outputs, CSV format, and clear one-line errors with exit code 2; the conventions of
+every command (--out, --json, progress on stderr, --version)."""
 import csv
+import io
+import json
+import re
+import sys
+import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from parallel_dyn.cli import main
+from parallel_dyn import progress, registry, report
+from parallel_dyn.cli import all_parser, experiment_parser, main
+from parallel_dyn.version import __version__
 
 from reference import tsai_lagrangian as tsai
 
@@ -51,7 +60,6 @@ def test_build_native_and_bench_run(capsys):
     """`build-native` reports the cached modules (the core's and the registered robots' case packages');
     `bench --json` on one robot gives the table's
     quantities, timed on the compiled loop and the Python one (the numbers are measured, not checked)."""
-    import json
     assert main(["build-native"]) == 0
     out = capsys.readouterr().out
     assert "native module _native: " in out and "native module _gough_stewart: " in out  # a case's extension too
@@ -66,11 +74,101 @@ def test_bench_takes_a_robot_file(tmp_path, capsys):
     """`bench --urdf FILE` benches a robot file (here the four-bar's built URDF under another name): its row
     is named after the file, runs on the generic plant (no specialised family fits a four-bar) and has the
     generic plant's step; a registered robot beside it keeps its registered benchmarks."""
-    import json
-    from parallel_dyn import registry
     f = tmp_path / "my_linkage.urdf"
     f.write_text((registry.urdf_dir() / "fourbar.urdf").read_text())
     assert main(["bench", "--urdf", str(f), "--no-mujoco", "--json"]) == 0
     row = json.loads(capsys.readouterr().out)["robots"][0]
     assert row["robot"] == "my_linkage" and not row["registered"]
     assert row["family"] == "generic" and row["generic_cpp_us"] > 0 and row["family_speedup"] is None
+
+
+# --- the conventions of every command: --out and --json, progress on stderr, --version ----------------------
+EXPERIMENTS = list(registry.experiments())  # every registered one: reproduce, study and synthesize alike
+
+
+@pytest.mark.parametrize("name", ["all", *EXPERIMENTS])
+def test_every_experiment_takes_out_and_json(tmp_path, name):
+    """`reproduce all` and each registered experiment's command line take --out DIR and --json (parsed
+    from its parser, not run)."""
+    p = all_parser() if name == "all" else experiment_parser(registry.experiment(name))[1]
+    args = p.parse_args(["--out", str(tmp_path / "o"), "--json"])
+    assert args.out == str(tmp_path / "o") and args.json is True
+
+
+def test_json_of_report_sections_is_one_document(tmp_path, monkeypatch, capsys):
+    """`reproduce all --json` and `reproduce NAME --json` of an experiment without a command line of its own
+    print report.json's numbers (strict JSON: NaN is null) and the paths; the messages stay on stderr."""
+    asked = []
+
+    def fake_reproduce_all(out, full=False, progress=True, experiments=None, durations=None):
+        asked.append(experiments)
+        root = Path(out)
+        root.mkdir(parents=True, exist_ok=True)
+        (root / "report.json").write_text(json.dumps({"version": __version__, "mode": "fast default", "seconds": 1.0,
+                                                      "experiments": {"gough_stewart_id": {"x": float("nan")}}}))
+        print("parallel_dyn.native: a message", file=sys.stderr)
+        return root / "index.html"
+    monkeypatch.setattr(report, "reproduce_all", fake_reproduce_all)
+    for argv in (["reproduce", "all"], ["reproduce", "gough-stewart-id"]):
+        assert main([*argv, "--out", str(tmp_path), "--json"]) == 0
+        doc = json.loads(capsys.readouterr().out)
+        assert doc["index"] == str(tmp_path / "index.html") and doc["report_json"] == str(tmp_path / "report.json")
+        assert doc["version"] == __version__ and doc["experiments"] == {"gough_stewart_id": {"x": None}}
+    assert asked == [None, ["gough_stewart_id"]]
+
+
+def test_centaurob_stairs_writes_its_summary_under_out(tmp_path, monkeypatch, capsys):
+    walk_experiment = registry.experiment("centaurob-stairs").load()
+    s = {"completed": True, "steps": 4, "min_margin_m": 0.05, "max_strut_force_N": 10.0, "refused": None,
+         "strut_length_range_m": [0.3, 0.4], "max_tracking_error_mm": float("nan")}
+    monkeypatch.setattr(walk_experiment, "run", lambda cycles, progress=None, mujoco=True: {"flat": (s, None, None)})
+    assert main(["reproduce", "centaurob-stairs", "--cycles", "1", "--out", str(tmp_path / "c"), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["terrains"]["flat"]["max_tracking_error_mm"] is None
+    assert json.loads((tmp_path / "c" / "summary.json").read_text()) == doc
+
+
+def test_progress_off_a_terminal_is_plain_lines(monkeypatch):
+    """Not on a terminal, a bar writes whole lines (no carriage return, no escape code) each time it has moved
+    a tenth of its total or PLAIN_EVERY_S seconds have passed, and its last line says 100 %; on a terminal it
+    is tqdm's."""
+    clock = [0.0]
+    monkeypatch.setattr(progress.time, "monotonic", lambda: clock[0])
+    out = io.StringIO()
+    bar = progress.bar(7000, "runs", "run", stream=out)
+    for _ in range(7000):
+        clock[0] += 1 / 64  # 109 s in all (exact binary steps): a tenth takes 10.9 s, so a line every 10 s
+        bar.update(1)
+    bar.close()
+    text = out.getvalue()
+    assert "\r" not in text and "\x1b" not in text
+    lines = text.splitlines()
+    assert lines[0] == "runs: 640/7000 (9.1%) 00:10 elapsed" and lines[-1] == "runs: 7000/7000 (100.0%) 01:49 elapsed"
+    assert len(lines) == 11 and all(re.fullmatch(r"runs: \d+/7000 \([\d.]+%\) \d\d:\d\d elapsed", li) for li in lines)
+
+    out = io.StringIO()
+    cb = progress.steps("pd", stream=out)  # a simulation's callback: every 1000 periods, then the last
+    for k in [*range(0, 100_000, 1000), 100_000]:
+        cb(k, 100_000)
+    lines = out.getvalue().splitlines()
+    assert len(lines) == 10 and lines[-1].startswith("pd: 100000/100000 (100.0%) ")
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+    tty = Terminal()
+    cb = progress.steps("pd", stream=tty)
+    cb(50, 100)
+    cb.close()
+    assert "\r" in tty.getvalue() and "50.0/100" in tty.getvalue()  # tqdm's bar
+
+
+def test_version(capsys):
+    """`parallel-dyn --version` prints the version of parallel_dyn/version.py, the one place it is written
+    (pyproject.toml reads it: dynamic)."""
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0 and capsys.readouterr().out == f"parallel-dyn {__version__}\n"
+    pyproject = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())
+    assert "version" not in pyproject["project"] and pyproject["project"]["dynamic"] == ["version"]
+    assert pyproject["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "parallel_dyn.version.__version__"}

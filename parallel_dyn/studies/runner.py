@@ -37,7 +37,7 @@ from pathlib import Path
 from typing import Callable
 
 
-from .. import native
+from .. import native, progress as bars
 from ..errors import InputError, ParallelDynError
 
 
@@ -315,8 +315,7 @@ def run_tasks(fn: Callable, tasks: list[Task], out_csv: Path, fields, client, pr
             print(f"retrying {n_retry} failed run(s); earlier reasons in {results.failures_path}", file=sys.stderr)
         bar = None
         if progress:
-            from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
-            bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc="runs", unit="run", dynamic_ncols=True)
+            bar = bars.bar(len(tasks), "runs", "run", initial=len(tasks) - len(todo))
         try:
             if todo:
                 with _quiet_client_logs():

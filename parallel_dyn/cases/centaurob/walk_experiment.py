@@ -5,20 +5,22 @@ tracks it within `walk.MAX_ERROR_MM`), the steps, and from the simulation the mi
 of the CoG, the peak strut force, the strut length range and the strut tracking error; the planner's
 reason when it refuses a plan; the contact check of the stance welds' wrenches (`contact`, reported,
 not refused) and the walk replayed in MuJoCo on contacts (`mujoco_replay`: hip deviation, foot slide;
-`--no-mujoco` skips it). `parallel-dyn reproduce centaurob-stairs [--json] [--cycles N]` runs
-it alone (3.3 min of CPU for two cycles; 9.4 min wall on a 2-core machine at load ~13); a report
-section with the margin, strut-force and tracking plots and a meshcat animation.
+`--no-mujoco` skips it). `parallel-dyn reproduce centaurob-stairs [--out DIR] [--json] [--cycles N]`
+runs it alone, its numbers in DIR/summary.json (3.3 min of CPU for two cycles; 9.4 min wall on a 2-core
+machine at load ~13); a report section with the margin, strut-force and tracking plots and a meshcat animation.
 """
 from __future__ import annotations
 
 import json
 import time
+from pathlib import Path
 
 import numpy as np
 
 from ...errors import InputError
 from ...plots import finish_figure, pyplot
 from ...report import Context, Section
+from ...studies.runner import json_safe, write_json
 from . import draw, gait, mujoco_replay, terrain as T, walk
 from .model import Centaurob
 
@@ -27,6 +29,7 @@ FORCE_EVERY = 1  # strut forces resolved at every plan sample
 
 
 def add_arguments(parser):
+    parser.add_argument("--out", default="out/centaurob-stairs", help="output folder (summary.json)")
     parser.add_argument("--cycles", type=int, default=2, help="gait cycles per terrain (2 steps each; default 2)")
     parser.add_argument("--no-mujoco", action="store_true",
                         help="skip the MuJoCo replay of the walks on real contacts (mujoco_replay)")
@@ -103,12 +106,20 @@ def run(cycles=2, progress=None, simulate=True, mujoco=True, plant="auto"):
 def main(args, progress_bar=None):
     if args.cycles is None or args.cycles < 1:
         raise InputError(f"--cycles {args.cycles}: must be a positive integer")
+    out = Path(args.out)
+    if out.is_file():  # before the minutes of the run, not after them
+        raise InputError(f"--out {out}: is a file; give the output folder")
     t0 = time.time()
-    res = run(args.cycles, mujoco=not args.no_mujoco)
+    bars = {}
+    progress = None if args.json or progress_bar is None else (
+        lambda name, k, n: bars.setdefault(name, progress_bar(name))(k, n))
+    res = run(args.cycles, progress, mujoco=not args.no_mujoco)
     summary = {"terrains": {k: v[0] for k, v in res.items()}, "runtime_s": round(time.time() - t0, 1)}
-    summary = json.loads(json.dumps(summary))  # plain JSON types
+    summary = json_safe(json.loads(json.dumps(summary)))  # plain JSON types; strict: an undefined number is null
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / "summary.json", summary)
     if args.json:
-        print(json.dumps(summary, indent=1))
+        print(json.dumps(summary, indent=1, allow_nan=False))
     else:
         for name, (s, _, _) in res.items():
             if s["refused"]:
@@ -128,7 +139,7 @@ def main(args, progress_bar=None):
                     print(f"{'':16s} MuJoCo on contacts: hip within {k['max_hip_deviation_mm']:.2f} mm, "
                           f"max foot slide {k['max_slide_mm']:.3f} mm, PD share {k['pd_rms_N']:.2f} N rms"
                           + (f"; {k['diverged']}" if k["diverged"] else ""))
-        print(f"runtime {summary['runtime_s']} s")
+        print(f"runtime {summary['runtime_s']} s; summary.json in {out}")
     return 0
 
 

@@ -17,7 +17,7 @@ from ... import registry, workspace as W
 from ...design import objectives as O, optimize as OPT, space as S
 from ...registry import get, load
 from ...report import Context, Section
-from ...studies.runner import connect, write_json
+from ...studies.runner import connect, json_safe, write_json
 
 COMMAND = "reproduce"
 KAPPA = 400.0
@@ -70,7 +70,8 @@ def main(args, progress_bar=None):
         client.close()
     write_json(Path(args.out) / "summary.json", {k: v for k, v in out.items() if not k.startswith("_")})
     if args.json:
-        print(json.dumps({k: v for k, v in out.items() if not k.startswith("_")}, default=float))
+        print(json.dumps(json_safe({k: v for k, v in out.items() if not k.startswith("_")}), default=float,
+                         allow_nan=False))  # strict JSON: an undefined number is null
         return
     for name in ("book", "optimised"):
         b = out[name]

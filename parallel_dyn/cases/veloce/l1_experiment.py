@@ -6,6 +6,7 @@ from pathlib import Path
 
 from ...report import Context, Section, log_robot
 from ...simulation import load_log
+from ...studies.runner import json_safe
 from ...viz import Viewer
 from . import l1_study
 
@@ -31,8 +32,9 @@ def main(args, progress_bar=None):
         lambda name, k, n: bars.setdefault(name, progress_bar(name))(k, n))
     out = l1_study.run(args.out, setup, progress=progress)
     if args.json:
-        print(json.dumps({k: out[k] for k in ("l1", "extended_l1", "improvement_pct", "improvement_pct_as_measured",
-                                              "rotor_inertia")}))
+        print(json.dumps(json_safe({k: out[k] for k in ("l1", "extended_l1", "improvement_pct",
+                                                        "improvement_pct_as_measured", "rotor_inertia")}),
+                         allow_nan=False, default=float))  # strict JSON: an undefined number is null
         return
     print(l1_study.table(out))
     print(f"logs, summary.json and figures in {args.out}")

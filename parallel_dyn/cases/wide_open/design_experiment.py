@@ -30,7 +30,7 @@ from ...design import objectives as O, optimize as OPT, space as S
 from ...plots import finish_figure, pyplot
 from ...registry import get, load
 from ...report import Context, Section
-from ...studies.runner import StudyError, connect, write_json
+from ...studies.runner import StudyError, connect, json_safe, write_json
 
 COMMAND = "reproduce"
 GS = "wide_open_gs_compare"
@@ -186,7 +186,7 @@ def main(args, progress_bar=None):
     plot(out, Path(args.out) / "fronts.png")
     write_json(Path(args.out) / "summary.json", {k: v for k, v in out.items() if not k.startswith("_")})
     if args.json:
-        print(json.dumps(public(out)))
+        print(json.dumps(json_safe(public(out)), default=float, allow_nan=False))  # strict: NaN is null
         return
     _print(out)
 

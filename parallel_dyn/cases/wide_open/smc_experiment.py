@@ -12,6 +12,7 @@ from ...plots import finish_figure, pyplot
 from ...registry import get, names as robot_names
 from ...report import Context, Section, log_robot
 from ...simulation import load_log
+from ...studies.runner import json_safe
 from ...viz import Viewer
 from . import dynamics_study, smc_study
 
@@ -69,8 +70,9 @@ def main(args, progress_bar=None):
     out["robot"] = get(args.robot).name
     (out_dir / "summary.json").write_text(json.dumps(out, indent=1, default=float))
     if args.json:
-        print(json.dumps({"robot": out["robot"],
-                          "controllers": {n: {k: s[k] for k in JSON_KEYS} for n, s in out["controllers"].items()}}))
+        print(json.dumps(json_safe({"robot": out["robot"], "controllers": {n: {k: s[k] for k in JSON_KEYS} for n, s
+                                                                          in out["controllers"].items()}}),
+                         default=float, allow_nan=False))  # strict JSON: an undefined number is null
         return
     print(f"robot: {out['robot']}")
     print(table(out))
