@@ -498,6 +498,7 @@ def build_parser():
     s.set_defaults(func=_cmd_workspace)
     identification_commands.add_identify(sub)
     identification_commands.add_excite(sub)
+    identification_commands.add_calibrate(sub)
 
     return p
 

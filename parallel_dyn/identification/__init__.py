@@ -9,10 +9,19 @@ measurements.
     result.validate(other_recording)                # measured vs predicted efforts
     write_robot(robot, result.model, result.standard, "identified.urdf")   # robot_file.py
 
-`parallel-dyn identify` is the command (commands.py); `simulate` has the workflow's options.
+    legs = ups_legs(robot)                          # calibration.py: a U-P-S robot's nominal geometry
+    cal = calibrate(legs, read_measurements("M.csv", legs))   # a_i, d_i, leg offsets from readings + poses
+    write_calibrated(legs, cal.geometry, "calibrated.urdf")
+    p = plan(legs, 50)                              # measurement poses chosen by observability (O1)
+
+`parallel-dyn identify`, `excite` and `calibrate` are the commands (commands.py); `simulate` has the
+identification workflow's options.
 """
 from __future__ import annotations
 
+from .calibration import (Calibration, Geometry, Measurements, Noise, Observability, Plan, UpsLegs, calibrate,
+                          ik_residual, observability, plan, read_measurements, synthesize, true_geometry, ups_legs,
+                          write_calibrated, write_poses)
 from .consistent import Consistent, consistent_standard
 from .data import Processed, Processing, Recording, from_log, process, read, with_torque_noise
 from .estimation import Estimate, Validation, least_squares, observations, validate
@@ -23,4 +32,6 @@ from .robot_file import write_robot
 __all__ = ["IdentificationModel", "TrajectoryStates", "Recording", "Processing", "Processed", "Estimate",
            "Validation", "Identification", "identify", "process", "read", "from_log", "with_torque_noise",
            "least_squares", "observations", "validate", "nearest_standard", "one_blas_thread", "changeable",
-           "write_robot", "Consistent", "consistent_standard"]
+           "write_robot", "Consistent", "consistent_standard", "Calibration", "Geometry", "Measurements", "Noise",
+           "Observability", "Plan", "UpsLegs", "calibrate", "ik_residual", "observability", "plan",
+           "read_measurements", "synthesize", "true_geometry", "ups_legs", "write_calibrated", "write_poses"]

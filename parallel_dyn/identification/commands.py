@@ -1,4 +1,4 @@
-"""`parallel-dyn identify` (and the other identification commands): arguments and output."""
+"""`parallel-dyn identify` (and the other identification commands: excite, calibrate): arguments and output."""
 from __future__ import annotations
 
 import json
@@ -9,6 +9,7 @@ import numpy as np
 from .. import registry
 from ..robot import load_urdf
 from ..simulation import Sensors
+from . import calibration as C
 from .data import Processing, read
 from .excitation import excite
 from .model import IdentificationModel
@@ -154,3 +155,73 @@ def cmd_excite(args):
         return
     print(f"{robot.name}: cond {e.cond:.4g} (initial guess {e.cond_initial:.4g}), limit violation {e.violation:.3g}, "
           f"{e.evaluations} evaluations; wrote {out}")
+
+
+def add_calibrate(sub):
+    s = sub.add_parser("calibrate", help="kinematic calibration of a U-P-S robot (joint centres, leg offsets) "
+                                         "from leg readings and measured platform poses; or --plan the poses")
+    s.add_argument("robot", help="robot name or robot file (.urdf): the nominal model")
+    s.add_argument("--measurements", metavar="M.csv",
+                   help="columns l1..ln (the legs' readings [m], actuator order), x, y, z [m], roll, pitch, yaw "
+                        "[rad] (R = Rz(yaw) Ry(pitch) Rx(roll)), the pose of the task frame in the base frame")
+    s.add_argument("--plan", type=int, metavar="N", help="instead: write N measurement poses chosen by observability")
+    s.add_argument("--pool", type=int, default=1000, metavar="K", help="--plan: random candidates in the workspace box")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--validate", metavar="V.csv", help="other measurements, for the pose RMS out of the fit")
+    s.add_argument("--position-noise", type=float, default=0.01, metavar="MM", help="per axis (default %(default)s)")
+    s.add_argument("--orientation-noise", type=float, default=0.005, metavar="DEG", help="per axis (default %(default)s)")
+    s.add_argument("--leg-noise", type=float, default=0.0, metavar="MM", help="of the readings (a quantum q: q / sqrt(12))")
+    s.add_argument("--out", required=True, help="the calibrated robot file (.urdf), or with --plan the poses (.csv)")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_calibrate)
+
+
+def cmd_calibrate(args):
+    if (args.plan is None) == (args.measurements is None):
+        raise ValueError("give one of --measurements M.csv and --plan N")
+    out = Path(args.out)
+    if out.is_dir():
+        raise ValueError(f"--out {out}: is a folder; give the file to write")
+    legs = C.ups_legs(robot_arg(args.robot))
+    noise = C.Noise(args.position_noise * C.MM, float(np.radians(args.orientation_noise)), args.leg_noise * C.MM).check()
+    if args.plan is not None:
+        p = C.plan(legs, args.plan, pool=args.pool, seed=args.seed, noise=noise)
+        C.write_poses(out, p.poses, p.readings)
+        summary = {"poses": len(p.poses), "candidates": p.candidates, "refused": p.refused, "file": str(out),
+                   "max_sigma_mm": float(p.observability.sigma.max() / C.MM), **p.observability.summary()}
+        if args.json:
+            print(json.dumps(summary))
+            return
+        print(f"{legs.robot.name}: {len(p.poses)} poses of {p.candidates} candidates, O1 {p.observability.index:.4g}, "
+              f"condition {p.observability.condition:.4g}, predicted sigma <= {summary['max_sigma_mm']:.3g} mm; "
+              f"wrote {out} (the readings l1..ln reach each pose on the nominal robot)")
+        return
+    cal = C.calibrate(legs, C.read_measurements(args.measurements, legs), noise)
+    C.write_calibrated(legs, cal.geometry, out, note=f"from {args.measurements}")
+    summary = cal.summary()
+    summary["robot_file"] = str(out)
+    if args.validate:
+        val = C.read_measurements(args.validate, legs, min_poses=1)
+        C.check_measurements(legs, val)
+        summary["validation"] = cal.validate(val)
+    if args.json:
+        print(json.dumps(summary, allow_nan=False))
+        return
+    sig = summary["sigma_mm"]
+    print(f"{legs.robot.name}: {cal.poses} poses, {7 * legs.n} parameters, condition {cal.observability.condition:.4g}, "
+          f"O1 {cal.observability.index:.4g}, noise factor {cal.noise_factor:.3g}")
+    print(f"  pose RMS {summary['pose_rms_mm_before']:.4g} mm -> {summary['pose_rms_mm_after']:.4g} mm (noise floor "
+          f"{summary['noise_floor_mm']:.3g}), orientation {summary['orientation_rms_deg_before']:.4g} -> "
+          f"{summary['orientation_rms_deg_after']:.4g} deg")
+    print(f"  {'leg':<6}{'a - nominal [mm]':>27}{'d - nominal [mm]':>27}{'offset [mm]':>13}{'max sigma [mm]':>16}")
+    ch = summary["change_mm"]
+    for i in range(legs.n):
+        worst = max(max(sig["a"][i]), max(sig["d"][i]), sig["leg_offset"][i])
+        print(f"  {i + 1:<6}" + "".join(f"{v:9.4f}" for v in ch["a"][i]) + "".join(f"{v:9.4f}" for v in ch["d"][i])
+              + f"{ch['leg_offset'][i]:13.4f}{worst:16.3g}")
+    if args.validate:
+        v = summary["validation"]
+        print(f"  validation on {args.validate} ({v['poses']} poses): pose RMS {v['pose_rms_mm_before']:.4g} -> "
+              f"{v['pose_rms_mm_after']:.4g} mm, orientation {v['orientation_rms_deg_before']:.4g} -> "
+              f"{v['orientation_rms_deg_after']:.4g} deg")
+    print(f"wrote {out} (leg offsets folded into the S points: its leg coordinates are the readings)")

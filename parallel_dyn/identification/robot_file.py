@@ -2,7 +2,8 @@
 loads like any other (`parallel_dyn.load_urdf`): each joint's body inertia on its first link (the other
 links merged into that body lose their <inertial>), rotor inertias as <armature>, viscous and Coulomb
 friction as the actuated joints' <dynamics damping friction> (damping acts in the model as a damper:
-`dynamics.joint_spring_forces`), offsets in a comment."""
+`dynamics.joint_spring_forces`), offsets in a comment. `save_tree` writes an edited tree (also the
+kinematic calibration's robot file, calibration.py)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -98,7 +99,12 @@ def write_robot(robot: Robot, model, theta, path, note: str = "") -> Path:
     text = f" identified by parallel_dyn.identification{': ' + note if note else ''}"
     if offsets:
         text += f"; effort offsets [N m or N]: {', '.join(offsets)}"
-    root.insert(0, etree.Comment(text.replace("--", "- -") + " "))
+    return save_tree(root, path, text)
+
+
+def save_tree(root, path, comment: str) -> Path:
+    """Write a robot file's edited URDF tree `root` to `path` (folders made), `comment` first in it."""
+    root.insert(0, etree.Comment(comment.replace("--", "- -") + " "))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_bytes(etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="utf-8"))
