@@ -197,6 +197,18 @@ struct Block {
   double conditioning0 = 1.0;
 };
 
+// The bodies whose partial twists can be non-zero in the same independent columns (W's structural
+// pattern along their supports: one leg's bodies, a platform's) and the armature rows among them: Kane's
+// product G^T G is summed group by group over its own columns (two legs moving with their own 8 columns
+// of 16 cost a quarter of the dense product).
+struct ColumnGroup {
+  std::vector<int> cols;  // columns of nu
+  Eigen::Index capacity = 0;  // rows: 6 a body, one an armature
+  Matrix G;
+  Eigen::Index rows = 0;  // filled this step
+  Eigen::Matrix<double, 6, Eigen::Dynamic> P;  // a body's partial twist on these columns
+};
+
 // A = V diag(d) V^T for a symmetric 3 x 3 A, by cyclic Jacobi rotations (accurate to round-off whatever
 // its conditioning: a thin rod's inertia; Eigen's solvers cost this file seconds of compile time).
 inline void symmetric_eigen3(M3 A, M3& V, V3& d) {
@@ -612,6 +624,7 @@ class GenericPlant : public EffortStepper {
       }
     }
     if (!blocks_from(rows)) return false;
+    column_groups();
     W_.setZero(nv, static_cast<Eigen::Index>(ind_.size()));
     for (std::size_t k = 0; k < ind_.size(); ++k) W_(ind_[k], static_cast<Eigen::Index>(k)) = 1.0;
     nu_.resize(static_cast<Eigen::Index>(ind_.size()));
@@ -698,6 +711,45 @@ class GenericPlant : public EffortStepper {
       B.rhs1.resize(nb);
     }
     return true;
+  }
+
+  // groups_ and group_of_joint_ from the structural pattern of W: W[ind] = I; a block's dependent rows
+  // are non-zero where its closure rows' independent columns are, and its earlier blocks' (velocity_map's
+  // order); a body's partial twist where its support's rows of W are (so a parent's columns are its
+  // child's). Exact zeros: J_c is zero off its closures' supports and the block solves keep them.
+  void column_groups() {
+    const auto ni = ind_.size(), nv = static_cast<std::size_t>(m_.nv), nj = static_cast<std::size_t>(m_.njoints);
+    std::vector<std::vector<char>> wpat(nv, std::vector<char>(ni, 0));
+    for (std::size_t k = 0; k < ni; ++k) wpat[static_cast<std::size_t>(ind_[k])][k] = 1;
+    for (const auto& B : blocks_) {
+      std::vector<char> pat(ni, 0);
+      for (int r : B.rows)
+        for (std::size_t k = 0; k < ni; ++k) pat[k] |= structural_[r][ind_[k]];
+      for (int c : B.up)
+        for (std::size_t k = 0; k < ni; ++k) pat[k] |= wpat[static_cast<std::size_t>(c)][k];
+      for (int c : B.cols) wpat[static_cast<std::size_t>(c)] = pat;
+    }
+    std::vector<std::vector<char>> body(nj, std::vector<char>(ni, 0));
+    std::vector<std::vector<char>> seen;  // each group's pattern
+    groups_.clear();
+    group_of_joint_.assign(nj, -1);
+    for (std::size_t i = 1; i < nj; ++i) {
+      body[i] = body[m_.parents[i]];
+      const int iv = m_.joints[i].idx_v(), n = m_.joints[i].nv();
+      for (int c = iv; c < iv + n; ++c)
+        for (std::size_t k = 0; k < ni; ++k) body[i][k] |= wpat[static_cast<std::size_t>(c)][k];
+      if (std::find(body[i].begin(), body[i].end(), 1) == body[i].end()) continue;  // moves with no column
+      const auto at = std::find(seen.begin(), seen.end(), body[i]);
+      int g = static_cast<int>(at - seen.begin());
+      if (at == seen.end()) {
+        seen.push_back(body[i]);
+        groups_.emplace_back();
+        for (std::size_t k = 0; k < ni; ++k)
+          if (body[i][k]) groups_.back().cols.push_back(static_cast<int>(k));
+      }
+      group_of_joint_[i] = g;
+      groups_[static_cast<std::size_t>(g)].capacity += 6 + n;  // the body, its joint's armature rows
+    }
   }
 
   // LU of every block at J_; false when one is singular.
@@ -880,7 +932,7 @@ class GenericPlant : public EffortStepper {
   // velocities are Jv = P_lin - c x P_ang, and with the rotational inertia Ic = (R L)(R L)^T (L from the
   // body frame's eigen-decomposition, cached while the inertia is unchanged) the body's share of
   // A_ = sum m Jv^T Jv + Jw^T Ic Jw is G_b^T G_b, G_b = [sqrt(m) Jv; (R L)^T Jw]: A_ = G^T G with G
-  // stacked over the bodies (one symmetric rank-k product), and
+  // stacked over the bodies of each column group, on the group's columns (ColumnGroup), and
   //   rhs_ = W^T tau - sum Jv^T m a_c + Jw^T (Ic alpha + w x Ic w)   (= W^T (tau - rnea(q, v, a0))).
   // A joint's armature adds a row sqrt(arm) W_c to G and arm a0_c W_c^T to the sum. The inertias are read
   // every step (a payload edited in is seen).
@@ -889,8 +941,12 @@ class GenericPlant : public EffortStepper {
     rhs_.noalias() = W_.transpose() * tau_;
     dA_[0].setZero();
     P_[0].setZero(6, ni);
-    G_.resize(6 * static_cast<Eigen::Index>(m_.njoints) + m_.nv, ni);  // 6 rows a body, one an armature
-    Eigen::Index rows = 0;
+    for (auto& g : groups_) {
+      g.G.resize(g.capacity, static_cast<Eigen::Index>(g.cols.size()));
+      g.P.resize(6, static_cast<Eigen::Index>(g.cols.size()));
+      g.rows = 0;
+    }
+    bool armature = false;
     for (pinocchio::JointIndex i = 1; i < static_cast<pinocchio::JointIndex>(m_.njoints); ++i) {
       const int iv = m_.joints[i].idx_v(), n = m_.joints[i].nv();
       const auto S = d_.J.middleCols(iv, n);
@@ -900,6 +956,17 @@ class GenericPlant : public EffortStepper {
         P_[i].noalias() = P_[parent] + S.col(0) * W_.row(iv);
       else
         P_[i].noalias() = P_[parent] + S * W_.middleRows(iv, n);
+      const int gi = group_of_joint_[i];
+      if (gi < 0) continue;  // moves with no column: no share of A_ or rhs_
+      ColumnGroup& g = groups_[static_cast<std::size_t>(gi)];
+      for (int c = iv; c < iv + n; ++c) {  // rotor inertias, as crba and rnea add them: rows sqrt(arm) W_c
+        const double arm = m_.armature[c];
+        if (arm == 0.0) continue;
+        const double root = std::sqrt(arm);
+        for (std::size_t k = 0; k < g.cols.size(); ++k) g.G(g.rows, static_cast<Eigen::Index>(k)) = root * W_(c, g.cols[k]);
+        ++g.rows;
+        armature = true;
+      }
       const pinocchio::Inertia& Y = m_.inertias[i];
       if (Y.mass() == 0.0 && Y.inertia().data().isZero(0)) continue;  // a massless link (a U joint's cross)
       const M3& R = d_.oMi[i].rotation();
@@ -914,15 +981,14 @@ class GenericPlant : public EffortStepper {
       const M3 RL = R * inertia_factor_[i];
       const M3 Ic = RL * RL.transpose();
       const double mass = Y.mass(), root = std::sqrt(std::max(mass, 0.0));
-      auto Gv = G_.middleRows(rows, 3);
-      auto Gw = G_.middleRows(rows + 3, 3);
-      const auto Plin = P_[i].topRows<3>();
-      const auto Pang = P_[i].bottomRows<3>();
+      for (std::size_t k = 0; k < g.cols.size(); ++k) g.P.col(static_cast<Eigen::Index>(k)) = P_[i].col(g.cols[k]);
+      auto Gv = g.G.middleRows(g.rows, 3);
+      auto Gw = g.G.middleRows(g.rows + 3, 3);
       const M3 rcx = root * pinocchio::skew(c);
-      Gv.noalias() = root * Plin;
-      Gv.noalias() -= rcx * Pang;  // sqrt(m) (P_lin - c x P_ang)
-      Gw.noalias() = RL.transpose() * Pang;
-      rows += 6;
+      Gv.noalias() = root * g.P.topRows<3>();
+      Gv.noalias() -= rcx * g.P.bottomRows<3>();  // sqrt(m) (P_lin - c x P_ang)
+      Gw.noalias() = RL.transpose() * g.P.bottomRows<3>();
+      g.rows += 6;
       const pinocchio::Motion& V = Vw_[i];
       const Eigen::Matrix<double, 6, 1> acc = Aw_[i].toVector() + dA_[i];  // gravity in: a_gf
       const V3 w = V.angular(), alpha = acc.tail<3>();
@@ -933,19 +999,20 @@ class GenericPlant : public EffortStepper {
       wrench.tail<3>() = torque + c.cross(wrench.head<3>());
       rhs_.noalias() -= P_[i].transpose() * wrench;
     }
-    bool armature = false;
-    for (Eigen::Index c = 0; c < m_.nv; ++c) {  // rotor inertias, as crba and rnea add them: rows sqrt(arm) W_c
-      const double arm = m_.armature[c];
-      if (arm == 0.0) continue;
-      G_.row(rows++) = std::sqrt(arm) * W_.row(c);
-      armature = true;
-    }
     if (armature) rhs_.noalias() -= W_.transpose() * m_.armature.cwiseProduct(a0_);
-    // A_ = G^T G by columns' dot products: for the few columns of nu they beat the blocked product's packing
-    A_.resize(ni, ni);
-    const auto Gt = G_.topRows(rows);
-    for (Eigen::Index a = 0; a < ni; ++a)
-      for (Eigen::Index b = 0; b <= a; ++b) A_(a, b) = A_(b, a) = Gt.col(a).dot(Gt.col(b));
+    // A_ = sum over the groups of G^T G on their columns, by columns' dot products: for the few columns of
+    // nu they beat the blocked product's packing
+    A_.setZero(ni, ni);
+    for (const auto& g : groups_) {
+      const auto Gt = g.G.topRows(g.rows);
+      const auto nc = static_cast<Eigen::Index>(g.cols.size());
+      for (Eigen::Index a = 0; a < nc; ++a)
+        for (Eigen::Index b = 0; b <= a; ++b) {
+          const double x = Gt.col(a).dot(Gt.col(b));
+          A_(g.cols[a], g.cols[b]) += x;
+          if (a != b) A_(g.cols[b], g.cols[a]) += x;
+        }
+    }
   }
 
   // The same from crba's upper triangle and rnea (joint kinds whose motion subspace moves in their body).
@@ -1029,7 +1096,8 @@ class GenericPlant : public EffortStepper {
   std::vector<pinocchio::Motion> Vw_, Aw_;
   std::vector<Eigen::Matrix<double, 6, 1>> dA_;
   std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> P_;
-  Matrix G_;  // the bodies' [sqrt(m) Jv; (R L)^T Jw] stacked (6 rows a body)
+  std::vector<ColumnGroup> groups_;  // Kane's product by groups of columns (column_groups)
+  std::vector<int> group_of_joint_;  // joint -> its body's group (-1: it moves with no column)
   std::vector<M3> inertia_factor_;  // per body: L with L L^T its rotational inertia (body frame)
   std::vector<Eigen::Matrix<double, 6, 1>> inertia_seen_;  // the inertia L was computed from
   Vector q_out_, v_out_;  // the state last written to q, v
