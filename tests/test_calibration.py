@@ -79,15 +79,14 @@ def test_noise_free_measurements_give_the_true_geometry(legs, setup):
 
 
 def test_the_calibration_recovers_the_true_geometry_within_its_predicted_sigma(setup):
-    """0.01 mm / 0.005 deg pose noise, 50 planned poses: each of the 42 parameters within 4 of its own
-    standard deviations of the truth, which are at most 0.1 mm (the Cramer-Rao bound of this design: the
-    0.005 deg on a 0.64 m platform radius is 0.056 mm per leg equation); the declared noise explains the
-    residual (noise factor near 1)."""
+    """0.01 mm / 0.005 deg pose noise, 50 planned poses: all 42 parameters within 0.05 mm of the truth
+    (the issue's target), each within 4 of its own standard deviations, which are at most 0.025 mm; the
+    declared noise explains the residual (noise factor near 1)."""
     _, truth, _, cal = setup
     err = np.abs(cal.geometry.vector() - truth.vector())
-    assert cal.sigma.max() < 1e-4
+    assert cal.sigma.max() < 0.025e-3
     assert np.all(err < 4 * cal.sigma), (err / cal.sigma).max()
-    assert err.max() < 0.25e-3 and err[18:36].max() < 0.1e-3  # measured: 0.155 mm (a_i), 0.042 mm (d_i), 0.166 mm (o_i)
+    assert err.max() < 0.05e-3, err.max()  # measured: 0.025 mm (seeds 0-4 of the truth: 0.032 mm at most)
     assert 0.8 < cal.noise_factor < 1.25
     assert np.abs(truth.vector() - cal.legs.nominal.vector()).max() > 1.4e-3  # the nominal was 1.5 mm off
 

@@ -64,6 +64,13 @@ UNIDENTIFIED_SIGMA = 1e-3  # [m] a parameter direction the data fix no better th
 # where the robot is weak and a mm of geometry moves the pose by degrees; at 10 x, 1.5 mm errors left the
 # nominal geometry without a forward solution at one planned pose in two sets, at 5 x at none (in ten)
 CONDITION_SPREAD = 5.0
+# The registered workspace box is a tracking test's; a calibration wants the legs' directions as varied as
+# the robot reaches: on the Gough-Stewart, 50 poses in the box widened twice (then filtered as above)
+# bring the largest parameter sigma from 0.068 to 0.015 mm at 0.01 mm / 0.005 deg pose noise.
+SPREAD = 2.0
+# A planned pose keeps this far from the stroke ends [m]: the real robot is millimetres off the nominal one,
+# and a pose planned at a stroke end may be out of its reach.
+STROKE_MARGIN = 5e-3
 MM = 1e-3
 
 
@@ -554,18 +561,23 @@ def _select(rows, count: int, sweeps: int = 4) -> list:
     return chosen
 
 
-def candidates(legs: UpsLegs, pool: int, seed: int = 0) -> np.ndarray:
-    """Candidate poses: the corners of the robot's registered workspace box and `pool` uniform poses in it,
-    kept where every reading is within its stroke, the robot's registered `workspace_check` passes, and the
-    legs' inverse Jacobian is conditioned within CONDITION_SPREAD times its condition at the box centre."""
+def candidates(legs: UpsLegs, pool: int, seed: int = 0, spread: float = SPREAD) -> np.ndarray:
+    """Candidate poses: the corners of the robot's registered workspace box widened `spread` times about
+    its centre and `pool` uniform poses in it, kept where every reading is within its stroke, the robot's
+    registered `workspace_check` passes, and the legs' inverse Jacobian is conditioned within
+    CONDITION_SPREAD times its condition at the box centre (readings STROKE_MARGIN inside the strokes)."""
     robot = legs.robot
     if robot.workspace_box is None:
         raise InputError(f"{robot.name}: no workspace box (robot.yaml `workspace`) to choose poses in")
+    if not (np.isfinite(spread) and spread > 0):
+        raise InputError(f"--spread {spread}: must be a finite factor > 0")
     c, h = (np.asarray(v, float) for v in robot.workspace_box)
+    h = spread * h
     corners = np.array(list(itertools.product((-1.0, 1.0), repeat=6)))
     X = c + h * np.vstack([corners, np.random.default_rng(seed).uniform(-1, 1, (pool, 6))])
     l = legs.nominal.readings(X)
-    ok = np.all((l >= legs.limits[:, 0]) & (l <= legs.limits[:, 1]), axis=1)
+    lo, hi = legs.limits[:, 0] + STROKE_MARGIN, legs.limits[:, 1] - STROKE_MARGIN
+    ok = np.all((l >= lo) & (l <= hi), axis=1)
     check = robot.closed_form("workspace_check")
     if check is not None:
         ok &= np.asarray(check(X), bool)
@@ -575,13 +587,14 @@ def candidates(legs: UpsLegs, pool: int, seed: int = 0) -> np.ndarray:
 
 
 @_one_blas_thread
-def plan(robot, count: int, pool: int = 1000, seed: int = 0, noise: Noise = Noise()) -> Plan:
-    """`count` measurement poses chosen by O1 among `candidates`, each checked by the robot's inverse
-    kinematics (joint limits, singularities: a refused pose is dropped and the choice made again)."""
+def plan(robot, count: int, pool: int = 1000, seed: int = 0, noise: Noise = Noise(), spread: float = SPREAD) -> Plan:
+    """`count` measurement poses chosen by O1 among `candidates` (the workspace box widened `spread`
+    times), each checked by the robot's inverse kinematics (joint limits, singularities: a refused pose is
+    dropped and the choice made again)."""
     legs = as_legs(robot)
     if count < MIN_POSES:
         raise InputError(f"--plan {count}: calibration needs at least {MIN_POSES} poses")
-    X = candidates(legs, pool, seed)
+    X = candidates(legs, pool, seed, spread)
     robot, rd = legs.robot, legs.robot.create_data()
     refused, verified = 0, set()
     while True:

@@ -166,6 +166,9 @@ def add_calibrate(sub):
                         "[rad] (R = Rz(yaw) Ry(pitch) Rx(roll)), the pose of the task frame in the base frame")
     s.add_argument("--plan", type=int, metavar="N", help="instead: write N measurement poses chosen by observability")
     s.add_argument("--pool", type=int, default=1000, metavar="K", help="--plan: random candidates in the workspace box")
+    s.add_argument("--spread", type=float, default=C.SPREAD, metavar="F",
+                   help=f"--plan: the robot's workspace box widened F times about its centre (default {C.SPREAD:g}), "
+                        "the reachable poses in it")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--validate", metavar="V.csv", help="other measurements, for the pose RMS out of the fit")
     s.add_argument("--position-noise", type=float, default=0.01, metavar="MM", help="per axis (default %(default)s)")
@@ -185,7 +188,7 @@ def cmd_calibrate(args):
     legs = C.ups_legs(robot_arg(args.robot))
     noise = C.Noise(args.position_noise * C.MM, float(np.radians(args.orientation_noise)), args.leg_noise * C.MM).check()
     if args.plan is not None:
-        p = C.plan(legs, args.plan, pool=args.pool, seed=args.seed, noise=noise)
+        p = C.plan(legs, args.plan, pool=args.pool, seed=args.seed, noise=noise, spread=args.spread)
         C.write_poses(out, p.poses, p.readings)
         summary = {"poses": len(p.poses), "candidates": p.candidates, "refused": p.refused, "file": str(out),
                    "max_sigma_mm": float(p.observability.sigma.max() / C.MM), **p.observability.summary()}
