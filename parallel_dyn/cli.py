@@ -255,7 +255,7 @@ def _cmd_import(args):
         raise ValueError(f"--out {out}: is a folder; give the file to write (NAME.urdf)")
     res = import_file(args.format, args.files, out, task=args.task, coordinates=args.coordinates,
                       base=args.base, lock=args.lock, actuated=_names(args.actuated),
-                      closures=args.closure, cad_tolerance=args.cad_tolerance)
+                      closures=args.closure, cad_tolerance=args.cad_tolerance, root_link=args.root)
     out.write_text(res.urdf_text)
     print(f"wrote {out}\n{res.report()}")
 def _cmd_synthesize(args):
@@ -454,8 +454,11 @@ def build_parser():
                    help="urdf: a loop closed on two frames (repeatable), TYPE ball (default), revolute (about FRAME1's "
                         "z), weld or axes=xz (a point masked to those axes of FRAME1); closing_<name>_1 / _2 pairs "
                         "need none (axes=xy)")
-    s.add_argument("--cad-tolerance", type=float, metavar="M", help="urdf: the largest loop gap [m] closed by moving "
-                                                                    "an anchor (default 1e-6, or 1e-6 of the model's size)")
+    s.add_argument("--cad-tolerance", type=float, metavar="M",
+                   help="urdf, mjcf: the largest loop gap [m] closed by moving an anchor (default 1e-6, or 1e-6 of the "
+                        "model's size)")
+    s.add_argument("--root", metavar="LINK", help="urdf: re-root the tree at this link, the one fixed to the world "
+                                                  "(the joints up to the file's root reversed)")
     s.add_argument("--lock", action="append", metavar="JOINT", help="make this joint fixed (repeatable): a spin "
                                                                     "meant idle that the CAD rounding couples to the task")
     s.set_defaults(func=_cmd_import)

@@ -166,7 +166,7 @@ class Description:
     runtime_pose_closures: tuple = ()  # names of closures whose world anchor is given at run time
     all_closures: tuple = ()  # every closure when a default phase leaves some out of `closures`
     springs: tuple = ()  # SpringSpec of every joint with a spring or a damper
-    friction: tuple = ()  # ((joint, dry friction [N m or N]), ...) from URDF <dynamics friction> (kept)
+    friction: tuple = ()  # ((joint, dry friction [N m or N]), ...) from URDF <dynamics friction> (Robot.dry_friction)
     tendons: tuple = ()  # TendonSpec: actuators over several joints (their primary joint in actuated_joints)
     couplings: tuple = ()  # CouplingSpec: joint equalities, constraint rows after the closures'
 

@@ -3,7 +3,7 @@ M(q) qdd_a + c(q, qd) + g(q) = tau_a (spec 01 eq 29 form), its task-space form, 
 forward dynamics.
 
 Tree equations (closures cut): M a + b(q, v) = S^T tau_a + tau_s(q, v) + J_c^T lam, with tau_s the
-described joint springs and dampers (`joint_spring_forces`) and J_c the closure Jacobian of
+described joint springs, dampers and dry friction (`joint_spring_forces`) and J_c the closure Jacobian of
 `closure.py` (new-family sign). `lam` for a closure is the force [N] (and moment [N m] for a weld)
 applied by the closure on link2's anchor, expressed in link1's anchor frame (minus that on link1).
 Units: tau_a in N m (revolute) or N (prismatic).
@@ -22,14 +22,29 @@ from .robot import Robot, RobotData, check_data
 from .validate import vector
 
 
-def joint_spring_forces(robot: Robot, q, v=None) -> np.ndarray:
-    """The joint efforts of the described springs and dampers (nv,): -stiffness (q - reference) - damping v
-    on each joint that has one (`<spring>`, URDF `<dynamics damping>`); without v, the springs only."""
+# [rad/s or m/s] the described dry friction Fc sign(v) is smoothed as Fc tanh(v / DRY_FRICTION_V_SMOOTH),
+# as simulation.Friction's default: smooth for the explicit integrators, within 1e-3 of Fc beyond 4 mrad/s
+DRY_FRICTION_V_SMOOTH = 1e-3
+
+
+def joint_spring_forces(robot: Robot, q, v=None, v_smooth=DRY_FRICTION_V_SMOOTH, friction=True) -> np.ndarray:
+    """The joint efforts (nv,) of the described springs, dampers and dry friction: -stiffness (q -
+    reference) - damping v - Fc tanh(v / v_smooth) on each joint that has them (`<spring>`, URDF
+    `<dynamics damping friction>`; `v_smooth` [rad/s or m/s]); without v, the springs only; without
+    `friction`, no dry friction."""
     iq, iv, k, q0, d = robot.springs
     tau = np.zeros(robot.nv)
     if iv.size:
         tau[iv] = -k * (np.asarray(q)[iq] - q0) - (0.0 if v is None else d * np.asarray(v)[iv])
+    fv, fc = robot.dry_friction
+    if v is not None and friction and fv.size:
+        tau[fv] -= fc * np.tanh(np.asarray(v)[fv] / v_smooth)
     return tau
+
+
+def has_joint_forces(robot: Robot) -> bool:
+    """Whether the robot has joint springs, dampers or dry friction (`joint_spring_forces` is not 0)."""
+    return bool(robot.springs[0].size or robot.dry_friction[0].size)
 
 
 def spring_energy(robot: Robot, q) -> float:
@@ -84,13 +99,14 @@ def inverse_dynamics(robot: Robot, rd: RobotData, q, v, a, singular: str = "refu
     "ignore") beyond kinematics.MAX_CONDITION (`check_parallel_singularity`).
     """
     check_data(robot, rd)
+    kinematics.require_actuated(robot, "inverse dynamics")  # before its singularity test: no G exists
     q = vector(q, robot.nq, "q")
     v = vector(v, robot.nv, "v")
     a = vector(a, robot.nv, "a")
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     check_parallel_singularity(robot, rd, q, Jc, "inverse dynamics", singular)
     G = kinematics.velocity_map(robot, rd, q, Jc)
-    spring = joint_spring_forces(robot, q, v)  # what the springs and dampers give, the motors need not
+    spring = joint_spring_forces(robot, q, v)  # what the springs, dampers and friction give, the motors need not
     tau_tree = pin.rnea(robot.model, rd.data, q, v, a) - spring
     if kinematics.idle_dofs(robot):
         # Idle internal DOFs carry no effort: give them the acceleration for which N^T rnea = 0
@@ -135,8 +151,9 @@ class ActuatedModel:
 def actuated_model(robot: Robot, rd: RobotData, q, v=None, *, va=None) -> ActuatedModel:
     """Actuated-space dynamics at a closure-consistent state: (q, v), or (q, va) with v = G va.
 
-    M_a = G^T M G, g_a = G^T (g(q) + k (q - q_ref)), c_a = G^T (M a0 + b(q, v) - g(q) + d v), where a0 is
-    the joint acceleration that keeps the loops closed when qdd_a = 0 and k, d the joint springs and dampers.
+    M_a = G^T M G, g_a = G^T (g(q) + k (q - q_ref)), c_a = G^T (M a0 + b(q, v) - g(q) + d v + Fc tanh(v / v_s)),
+    where a0 is the joint acceleration that keeps the loops closed when qdd_a = 0 and k, d, Fc the joint
+    springs, dampers and dry friction (`joint_spring_forces`).
     """
     m, d = robot.model, check_data(robot, rd).data
     q = vector(q, robot.nq, "q")  # a NaN would surface as a LinAlgError of the velocity map
@@ -249,12 +266,12 @@ def setup_forward_dynamics(robot: Robot, rd: RobotData, settings: ForwardDynamic
 
 def forward_dynamics(robot: Robot, rd: RobotData, q, v, tau) -> np.ndarray:
     """Joint accelerations a (nv,) of the closed chain under joint efforts tau (nv,) (use S^T tau_a
-    for actuator efforts) and the described joint springs and dampers. Closure forces are left in
+    for actuator efforts) and the described joint springs, dampers and dry friction. Closure forces are left in
     rd.rigid_constraint_datas[i].contact_force (legacy sign: equal to -lam); for a robot with joint
     couplings or masked points (`kkt_dynamics`), in rd.lam (new sign, every row)."""
     if check_data(robot, rd).fd_settings is None:
         setup_forward_dynamics(robot, rd)
-    if robot.springs[0].size:
+    if has_joint_forces(robot):
         tau = tau + joint_spring_forces(robot, q, v)
     if robot.couplings or robot.closure_rows is not None:
         return kkt_dynamics(robot, rd, q, v, tau)

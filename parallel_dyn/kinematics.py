@@ -246,6 +246,7 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
     """
     x = vector(x, robot.n_task, f"task pose {list(robot.task_names)}")
     check_data(robot, rd)
+    require_actuated(robot, "inverse kinematics")  # the motors would not hold the pose
     q0 = (rd.q_warm if q_guess is None else vector(q_guess, robot.nq, "q_guess")).copy()
     q0 = _seed_task_frame(robot, q0, x)
 
@@ -464,6 +465,7 @@ def actuated_jacobian(robot: Robot, rd: RobotData, q) -> np.ndarray:
 
 def task_to_joint_velocity(robot: Robot, rd: RobotData, q, xd) -> np.ndarray:
     """Full joint velocity v from a task velocity xd: [J_c; J_x] v = [0; xd]."""
+    require_actuated(robot, "the task-to-joint velocity map")  # else xd leaves DOFs undetermined
     _, Jc = closure.residual_and_jacobian(robot, rd, vector(q, robot.nq, "q"))
     Jx = task_jacobian(robot, rd, q, kinematics_done=True)
     A = np.vstack([Jc, Jx])
@@ -474,6 +476,7 @@ def task_to_joint_velocity(robot: Robot, rd: RobotData, q, xd) -> np.ndarray:
 def task_to_joint_acceleration(robot: Robot, rd: RobotData, q, v, xdd) -> np.ndarray:
     """Full joint acceleration a from a task acceleration: [J_c; J_x] a = [-J_c_dot v; xdd - J_x_dot v]."""
     xdd = vector(xdd, robot.n_task, "task acceleration xdd")
+    require_actuated(robot, "the task-to-joint acceleration map")
     q, v = vector(q, robot.nq, "q"), vector(v, robot.nv, "v")
     gamma_c = closure.drift(robot, rd, q, v)
     gamma_x = task_drift(robot, rd, q, v)
@@ -683,16 +686,16 @@ def unactuated_dofs(robot: Robot) -> tuple:
 def require_actuated(robot: Robot, what: str):
     """Raise UnderactuatedError (one line: what was asked, the unactuated DOFs) unless every DOF of the
     robot is actuated (idle DOFs aside) and each actuator drives one joint."""
-    if robot.tendon_actuated:
-        names = [t.name for t in robot.description.tendons]
-        raise UnderactuatedError(f"{robot.name}: {what} needs one joint per actuator; the tendon transmission(s) "
-                                 f"{', '.join(names)} drive several joints (forward dynamics, simulate_passive and the "
-                                 f"simulator with a controller without an inverse model work)")
     free = unactuated_dofs(robot)
-    if free:
-        raise UnderactuatedError(f"{robot.name}: {what} needs as many actuators as DOFs; {len(free)} DOF(s) are not "
-                                 f"actuated (joints {', '.join(dict.fromkeys(free))}; {robot.n_act} actuators) (forward dynamics, "
-                                 f"simulate_passive and the simulator with a controller without an inverse model work)")
+    if not (free or robot.tendon_actuated):
+        return
+    tendons = ", ".join(repr(t.name) for t in robot.description.tendons)
+    split = f"the tendon transmission(s) {tendons} each over several joints" if tendons else ""
+    dofs = (f"{len(free)} DOF(s) are not actuated: joints {', '.join(dict.fromkeys(free))} ({robot.n_act} actuator(s)"
+            f"{', ' + split if split else ''})" if free else split)
+    need = "as many actuators as DOFs, each on one joint" if tendons else "as many actuators as DOFs"
+    raise UnderactuatedError(f"{robot.name}: {what} needs {need}; {dofs} (forward dynamics, simulate_passive and the "
+                             f"simulator with a controller without an inverse model work)")
 
 
 # --- idle internal DOFs ------------------------------------------------------------------------------

@@ -10,9 +10,10 @@ merged into their parent joint's body):
 * its joint: `hinge` for RX/RY/RZ/RevoluteUnaligned/RevoluteUnbounded*, `slide` for PX/PY/PZ/
   PrismaticUnaligned, `ball` for Spherical, `free` for the free-flyer; the description's `<armature>`
   (which Pinocchio's mass matrix includes), the joint springs and dampers (`<spring>`, `<dynamics
-  damping>`: stiffness, springref, damping), tendon transmissions as fixed tendons and joint couplings
-  as joint equalities; no limits or dry friction (Pinocchio's
-  `constraintDynamics` has none of them);
+  damping>`: stiffness, springref, damping), the dry friction (`<dynamics friction>`) as frictionloss
+  (MuJoCo's holds a joint at rest up to it, ours is the smoothed -Fc tanh(v / v_smooth): they differ
+  near rest), tendon transmissions as fixed tendons and joint couplings as joint equalities; no limits
+  (Pinocchio's `constraintDynamics` has none);
 * visual geoms from the URDF primitives (box, cylinder, sphere, capsule), `contype = conaffinity = 0`
   and contacts disabled: nothing collides;
 * sites at the closure anchors and one `<equality>` per Pinocchio constraint model: `connect` (site1,
@@ -383,6 +384,7 @@ def to_mjcf(robot: Robot, timestep: float = DEFAULT_TIMESTEP, integrator: str = 
     # joint springs and dampers per velocity index: (stiffness, reference, damping)
     iq_s, iv_s, k_s, q0_s, d_s = robot.springs
     spring = {int(iv): (float(k), float(q0), float(d)) for iv, k, q0, d in zip(iv_s, k_s, q0_s, d_s)}
+    friction = {int(iv): float(fc) for iv, fc in zip(*robot.dry_friction)}
 
     q_home = None
     if keyframe:
@@ -421,6 +423,9 @@ def to_mjcf(robot: Robot, timestep: float = DEFAULT_TIMESTEP, integrator: str = 
                     attrs["stiffness"], attrs["springref"] = repr(k), repr(q0)
                 if d > 0:
                     attrs["damping"] = repr(d)
+            fc = [friction.get(m.joints[j].idx_v + k, 0.0) for k in range(m.joints[j].nv)]
+            if max(fc, default=0.0) > 0:  # (a ball: one frictionloss, MuJoCo's per joint)
+                attrs["frictionloss"] = repr(max(fc))
             lines.append(f'{ind}  <joint {_a(**attrs)}/>')
         if visuals:
             lines += _geoms(robot, j, ind + "  ")

@@ -101,6 +101,9 @@ class Robot:
     tendon_actuated : bool        some actuator drives several joints (`<tendon_transmission>`)
     springs : tuple of arrays     (idx_q, idx_v, stiffness, reference, damping) of the joints with a spring
                                   or a damper (`dynamics.joint_spring_forces`); empty arrays for none
+    dry_friction : tuple of arrays  (idx_v, Fc [N m or N]) of the joints with dry friction (URDF `<dynamics
+                                  friction>`, MJCF frictionloss), applied as -Fc tanh(v / v_smooth)
+                                  (`dynamics.joint_spring_forces`); empty arrays for none
     couplings : list[Coupling]    joint couplings: constraint rows after the closures' (`closure.py`)
     nc : int                      number of constraint rows (closures, then couplings)
     closure_rows : int array or None   which rows of the constraint models' stacked residual are closure rows
@@ -164,6 +167,7 @@ class Robot:
                 self.S[t.index, j.idx_v], self.Sq[t.index, j.idx_q] = c, c
         self.tendon_actuated = bool(description.tendons)
         self.springs = self._springs(description)
+        self.dry_friction = self._dry_friction(description)
 
         self.reduction = np.array(description.reductions or [1.0] * len(jids), float)
         self.task = description.task
@@ -205,17 +209,27 @@ class Robot:
         """(idx_q, idx_v, stiffness, reference, damping) arrays of the joint springs and dampers; a damper
         on one of a ball's three revolutes is on that velocity of the ball (stiffness 0 there: a spring on
         a ball is refused by the parser)."""
-        m, rows = self.model, []
-        balls = {jn: (sp.name, k) for sp in description.spherical_joints for k, jn in enumerate(sp.joints)}
+        rows = []
         for s in description.springs:
-            if s.joint in balls:
-                j = m.joints[self._joint_id(balls[s.joint][0])]
-                rows.append((j.idx_q, j.idx_v + balls[s.joint][1], 0.0, 0.0, s.damping))
-            else:
-                j = m.joints[self._joint_id(s.joint)]
-                rows.append((j.idx_q, j.idx_v, s.stiffness, s.reference, s.damping))
+            iq, iv, ball = self._velocity_of(description, s.joint)
+            rows.append((iq, iv, 0.0, 0.0, s.damping) if ball else (iq, iv, s.stiffness, s.reference, s.damping))
         cols = list(zip(*rows)) if rows else [(), (), (), (), ()]
         return tuple(np.array(c, int if k < 2 else float) for k, c in enumerate(cols))
+
+    def _dry_friction(self, description):
+        """(idx_v, Fc) arrays of the joints with dry friction (one of a ball's revolutes: that velocity of the ball)."""
+        rows = [(self._velocity_of(description, jn)[1], fc) for jn, fc in description.friction]
+        return np.array([r[0] for r in rows], int), np.array([r[1] for r in rows], float)
+
+    def _velocity_of(self, description, jn) -> tuple:
+        """(idx_q, idx_v, in a ball) of the described 1-DOF joint jn: one of a ball's three revolutes is
+        that velocity of the ball (`merge_spherical`)."""
+        for sp in description.spherical_joints:
+            if jn in sp.joints:
+                j = self.model.joints[self._joint_id(sp.name)]
+                return j.idx_q, j.idx_v + sp.joints.index(jn), True
+        j = self.model.joints[self._joint_id(jn)]
+        return j.idx_q, j.idx_v, False
 
     def rebuild_closures(self, perturb_anchor=None):
         """(Re)build the Pinocchio constraint models from the description; `perturb_anchor(SE3) -> SE3`

@@ -119,14 +119,13 @@ def test_identified_robot_file_loads_and_predicts_the_efforts(tmp_path, gs, nois
     assert np.abs(th2[:model.n_tree] - res.standard[:model.n_tree]).max() < 1e-12
     assert np.allclose(back.model.armature[back.idx_va], [res.standard[model.names.index(f"{j}.Ia")]
                                                           for j in gs.actuated_joints], rtol=1e-12)
-    # the written robot's inverse dynamics (its dampers the viscous friction; plus Coulomb and offsets) predicts
-    # the run's efforts
+    # the written robot's inverse dynamics (its dampers and dry friction the viscous and Coulomb friction, both
+    # in tau; plus the offsets) predicts the run's efforts
     i = {s: [model.names.index(f"{j}.{s}") for j in gs.actuated_joints] for s in ("Fv", "Fc", "off")}
     ts = rec.t[::25]
-    ref = batch.actuated_reference(back, MULTISINE, ts)
     tau = batch.inverse_dynamics(back, MULTISINE, ts, method="general").tau_a
-    th = res.standard
-    pred = tau + th[i["Fc"]] * np.tanh(ref.va / VS) + th[i["off"]]  # viscous: the file's damping, in tau
+    assert VS == D.DRY_FRICTION_V_SMOOTH  # the file's Coulomb friction is smoothed as the run's
+    pred = tau + res.standard[i["off"]]
     assert np.abs(pred - rec.tau[::25]).max() < 1e-3 * np.abs(rec.tau).max()
 
 

@@ -1,6 +1,7 @@
 """`parallel-dyn import urdf` on the onshape-to-robot URDFs of placo-examples (planar-2dof, orbita, spm):
-closure at round-off, mobility, FK o IK and FD(ID) on the actuated joints, the same robot renamed, CAD
-gaps closed by moving an anchor (and wider ones refused), the masked-point closure's rows, bad input."""
+closure at round-off, mobility, FK o IK and FD(ID) on the actuated joints, CAD gaps closed by moving an
+anchor (and wider ones refused), the masked-point closure's rows, bad input (renamed, re-rooted and gapped
+variants: tests/test_import_variants.py)."""
 from __future__ import annotations
 
 import re
@@ -68,6 +69,9 @@ def test_placo_model(name):
     a = D.forward_dynamics(robot, rd, idr.q, idr.v, D.actuator_torque_vector(robot, idr.tau_a))
     assert np.allclose(a[robot.idx_va], aa, atol=1e-8) and np.allclose(a, idr.a, atol=1e-8)
     assert any("closing_" in n and "axes=xy" in n for n in res.notes)  # placo's default, said
+    if name != "spm":  # <limit effort velocity> only (the SPM's motors have bounds): unlimited, said
+        assert np.isinf(robot.model.upperPositionLimit[robot.idx_qa]).all()
+        assert any("without lower/upper limits: unlimited" in n for n in res.notes)
 
 
 def test_spm_cad_rounding_closed_and_logged():
@@ -91,29 +95,6 @@ def test_masked_point_drift_by_finite_differences():
     assert robot.closure_rows is not None and robot.nc == 4  # 2 rows of each masked point
 
 
-def test_renamed_links_and_joints(tmp_path):
-    """Every link and joint renamed: the same robot (closing_ pairs and motors still found)."""
-    text = (PLACO / "planar-2dof" / "robot.urdf").read_text()
-    names = set(re.findall(r'(?:link|joint) name="([^"]+)"', text))
-    edit = lambda t: re.sub(r'((?:link|joint) name=|link=)"([^"]+)"',  # noqa: E731
-                            lambda m: f'{m.group(1)}"{"my_" + m.group(2) if m.group(2) in names else m.group(2)}"', t)
-    _, ref, rref = _import("planar-2dof")
-    res, robot, rd = _import("planar-2dof", _variant(tmp_path, "planar-2dof", edit), task=["my_effector"])
-    assert robot.actuated_joints == ("my_motor1", "my_motor2") and K.mobility(robot, rd, robot.q_home) == 2
-    qa = ref.q_home[ref.idx_qa] + 0.1
-    assert np.allclose(K.forward_kinematics(robot, rd, qa, robot.q_home)[0],
-                       K.forward_kinematics(ref, rref, qa, ref.q_home)[0], atol=1e-10)
-
-
-def test_sub_micron_gap_closed(tmp_path):
-    """A 0.5 um gap added to orbita's loop (in every direction): closed by moving the anchor, logged."""
-    path = _variant(tmp_path, "orbita", _shift_origin("closing_ring2_br2_2_frame", np.array([3e-7, -3e-7, 2.5e-7])))
-    res, robot, rd = _import("orbita", path)
-    line, = [n for n in res.notes if n.startswith("CAD tolerance")]
-    assert "'closing_ring2_br2'" in line and "0.492 um" in line
-    assert np.abs(closure.residual(robot, rd, robot.q_home)).max() < 1e-12 and K.mobility(robot, rd, robot.q_home) == 3
-
-
 def test_gap_beyond_tolerance_refused(tmp_path):
     """A ball closure 1 mm out of the planar robot's plane cannot close: refused, naming the loop and gap;
     the masked default (the point free along the loop's axis) accepts the same file."""
@@ -127,12 +108,16 @@ def test_gap_beyond_tolerance_refused(tmp_path):
 
 
 def test_closure_types(tmp_path):
-    """A --closure on a closing_ pair replaces its type; revolute and ball on the planar loop keep 2 DOF."""
-    for kind, ctype, rows in (("ball", "spherical", 3), ("revolute", "revolute", 6), ("axes=yx", "masked_point", 2)):
-        _, robot, rd = _import("planar-2dof", closures=[f"closing_effector_1:closing_effector_2:{kind}"])
+    """A --closure on a closing_ pair replaces its type; revolute and ball on the planar loop keep 2 DOF, a
+    weld holds the two links' relative turn too (1 DOF for 2 motors: warned)."""
+    for kind, ctype, rows, dof in (("ball", "spherical", 3, 2), ("revolute", "revolute", 6, 2),
+                                   ("axes=yx", "masked_point", 2, 2), ("weld", "weld", 6, 1)):
+        res, robot, rd = _import("planar-2dof", closures=[f"closing_effector_1:closing_effector_2:{kind}"])
         c, = robot.closures
-        assert (c.spec.type, robot.nc) == (ctype, rows) and K.mobility(robot, rd, robot.q_home) == 2
-    assert robot.closures[0].spec.axes == "xy"
+        assert (c.spec.type, robot.nc) == (ctype, rows) and K.mobility(robot, rd, robot.q_home) == dof
+        assert any("warning: mobility 1 for 2 motors" in n for n in res.notes) == (dof == 1)
+        if kind.startswith("axes"):
+            assert c.spec.axes == "xy"
 
 
 def test_a_masked_point_robot_simulates_on_the_generic_plant():

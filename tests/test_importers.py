@@ -438,3 +438,35 @@ def test_floating_base_import_says_what_moves():
     from parallel_dyn.importers.mjcf import import_mjcf
     with pytest.raises(pd.DescriptionError, match=r"floating joint cassie-pelvis_free0 moves freely: fix the base"):
         import_mjcf(CASSIE, base="floating")
+
+
+TWIN = """<mujoco model="twin"><worldbody>
+  <body name="a" pos="0 0 0.5"><joint name="motor_a" type="hinge" axis="0 1 0"/>
+    <inertial pos="0.1 0 0" mass="0.5" diaginertia="1e-3 1e-3 1e-3"/>
+    <site name="sa" pos="0.2 0 0.01" quat="0.9 0.1 0.2 0.3"/><site name="effector" pos="0.3 0 0"/></body>
+  <body name="b" pos="0 0 0.5" quat="0.96 0 0.28 0"><joint name="b_hinge" type="hinge" axis="0 1 0"/>
+    <inertial pos="0.1 0 0.02" mass="0.5" diaginertia="1e-3 2e-3 1e-3"/>
+    <site name="sb" pos="0.2 0 0.01" quat="0.9 0.1 0.2 0.3"/></body>
+  <body name="c" pos="0 0.1 0"><joint name="c_hinge" type="hinge" axis="1 0 0"/>
+    <inertial pos="0 0 0.1" mass="0.2" diaginertia="1e-3 1e-3 1e-3"/></body>
+</worldbody><equality>{}</equality><actuator><motor joint="motor_a"/></actuator></mujoco>"""
+
+
+@pytest.mark.parametrize("eq,types", [
+    ('<weld body1="a" body2="b"/><weld body1="c"/>', ["weld", "weld"]),
+    ('<weld site1="sa" site2="sb"/><connect body1="c" anchor="0 0 0.1"/>', ["weld", "spherical"]),
+    ('<connect body1="a" body2="b" anchor="0.2 0 0"/><weld body1="c"/>', ["spherical", "weld"])],
+    ids=["welds", "sites", "connect"])
+def test_mjcf_connect_and_weld_between_bodies_and_sites(tmp_path, eq, types):
+    """Two coaxial hinges (b turned by 32 deg about their axis at qpos0) held by a weld or a connect, between
+    bodies (their qpos0 relative pose: closed there; one body to the world) or sites (closed where they
+    meet: b at -32 deg): the closures MuJoCo means, closed at home, b turning with a (1 DOF), c held to the
+    world by a weld or a connect off its axis."""
+    from parallel_dyn.importers.mjcf import import_mjcf
+    (tmp_path / "twin.xml").write_text(TWIN.replace("{}", eq))
+    r = _load(import_mjcf(tmp_path / "twin.xml").urdf_text, "twin")
+    rd = r.create_data()
+    assert [c.spec.type for c in r.closures] == types and K.mobility(r, rd, r.q_home) == 1
+    assert np.abs(closure.residual(r, rd, r.q_home)).max() < 1e-12
+    dq = K.forward_kinematics(r, rd, r.q_home[r.idx_qa] + 0.3, r.q_home)[1] - r.q_home
+    assert dq[[r.joint_q_index(j) for j in ("b_hinge", "c_hinge")]] == pytest.approx([0.3, 0.0], abs=1e-9)

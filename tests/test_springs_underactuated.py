@@ -1,9 +1,10 @@
-"""Joint springs and dampers, tendon transmissions, joint couplings and underactuated robots (issue 24):
-energy balance of a sprung, damped four-bar (kinetic + gravity + spring conserved without damping, the
-damper's d v^2 dissipated exactly), the spring force against finite differences of its energy, the
-compiled plants against the Python one, and MuJoCo's Robotiq 2F-85 and Cassie against MuJoCo itself
-(mj_fullM, and a 50 ms passive run under a constant actuator force with near-hard equalities and RK4,
-by the Python closed chain's RK4 and by the compiled generic plant, first order in h)."""
+"""Joint springs, dampers and dry friction, tendon transmissions, joint couplings and underactuated robots
+(issue 24): energy balance of a sprung, damped four-bar (kinetic + gravity + spring conserved without
+damping, the damper's d v^2 dissipated exactly) and of a pendulum with dry friction (where it stops), the
+spring force against finite differences of its energy, the compiled plants against the Python one, and
+MuJoCo's Robotiq 2F-85 and Cassie against MuJoCo itself (mj_fullM, and a 50 ms passive run under a
+constant actuator force with near-hard equalities and RK4, by the Python closed chain's RK4 and by the
+compiled generic plant, first order in h); the 2F-85 in the simulator (in the viewer: tests/test_viz.py)."""
 import os
 from pathlib import Path
 from types import SimpleNamespace
@@ -19,7 +20,6 @@ from parallel_dyn.robot import robot_from_text
 PEER = Path(os.environ.get("PARALLEL_DYN_PEER_MODELS", "/work/shared/peer-models"))
 GRIPPER = PEER / "mujoco_menagerie" / "robotiq_2f85" / "2f85.xml"
 CASSIE = PEER / "mujoco_menagerie" / "agility_cassie" / "cassie.xml"
-SPM = PEER / "placo-examples" / "spm" / "robot.xml"
 K_COUPLER, Q0_COUPLER, D_ROCKER = 3.0, 0.2, 0.05
 
 
@@ -115,8 +115,13 @@ def test_gripper_imports_as_three_dofs_on_one_tendon(gripper):
     rd = r.create_data()
     q = C.assemble(r, rd)
     assert np.abs(C.residual(r, rd, q)).max() < 1e-13 and K.mobility(r, rd, q) == 3
-    with pytest.raises(pd.UnderactuatedError, match=r"tendon transmission\(s\) split"):
-        K.velocity_map(r, rd, q)
+    for f, args in ((K.velocity_map, (q,)), (K.inverse_kinematics, ([0.01],)), (K.task_to_joint_velocity, (q, [0.1])),
+                    (D.inverse_dynamics, (q, np.zeros(r.nv), np.zeros(r.nv)))):
+        with pytest.raises(pd.UnderactuatedError, match=r"2 DOF\(s\) are not actuated: joints right_follower_joint, "
+                                                        r"left_follower_joint \(1 actuator\(s\), the tendon transmission"
+                                                        r"\(s\) 'split' each over several joints\)") as e:
+            f(r, rd, *args)
+        assert "\n" not in str(e.value)
     a = D.forward_dynamics(r, rd, q, np.zeros(r.nv), D.actuator_torque_vector(r, [0.1]))
     _, J = C.residual_and_jacobian(r, rd, q)
     assert np.abs(J @ a + C.drift(r, rd, q, np.zeros(r.nv))).max() < 1e-9
@@ -252,18 +257,44 @@ def test_gripper_runs_in_the_simulator_and_round_trips_through_export(gripper, t
     np.testing.assert_allclose(sorted(m.jnt_stiffness[m.jnt_stiffness > 0]), [0.05, 0.05])
 
 
-def test_spm_mjcf_with_actuated_motors():
-    """placo's SPM as MJCF: --actuated m1 m2 m3 of seven position servos, the two connects of each loop as
-    one revolute closure, its 0.08-0.09 um CAD gaps closed by moving the second anchor."""
-    if not SPM.is_file():
-        pytest.skip(f"peer model not found: {SPM} (PARALLEL_DYN_PEER_MODELS)")
+FC_PENDULUM = 0.5  # [N m] the pendulum's frictionloss
+PENDULUM = f"""<mujoco model="pendulum"><worldbody><body name="arm" pos="0 0 1">
+  <joint name="hinge" type="hinge" axis="0 1 0" frictionloss="{FC_PENDULUM}"/>
+  <inertial pos="0.5 0 0" mass="1" diaginertia="1e-3 1e-3 1e-3"/><site name="effector" pos="1 0 0"/>
+</body></worldbody><actuator><motor joint="hinge"/></actuator></mujoco>"""
+
+
+def _first_stop(q, v) -> float:
+    """The angle [rad] where v first turns negative (linear in between the two samples)."""
+    k = int(np.argmax(v[1:] < 0)) + 1
+    return float(q[k - 1] + (q[k] - q[k - 1]) * v[k - 1] / (v[k - 1] - v[k]))
+
+
+def test_dry_friction_stops_a_pendulum_where_the_energy_balance_says(tmp_path):
+    """A 1 kg, 0.5 m pendulum released level with MJCF frictionloss 0.5 N m on its hinge: it stops at the
+    angle where the potential energy lost equals the friction's work, m g l sin(th) = Fc th (2.847 rad; 3.14
+    without friction): by simulate_passive (RK4) and the simulator's compiled and Python plants (no motor
+    effort); export-mjcf writes the frictionloss back."""
+    import mujoco
+    from scipy.optimize import brentq
+    from parallel_dyn import controllers as ctl, simulation as S
     from parallel_dyn.importers.mjcf import import_mjcf
-    res = import_mjcf(SPM, actuated=["m1", "m2", "m3"])
-    r = robot_from_text(res.urdf_text, "spm")
-    assert r.actuated_joints == ("m1", "m2", "m3") and [c.spec.type for c in r.closures] == ["revolute"] * 2
-    assert any("closed by moving its anchor" in n for n in res.notes) and any("left out" in n and "m1_p1" in n for n in res.notes)
-    rd = r.create_data()
-    assert np.abs(C.residual(r, rd, C.solve_closure(r, rd, r.q_home))).max() < 1e-10
+    from parallel_dyn.mjcf import export_mjcf
+    (tmp_path / "p.xml").write_text(PENDULUM)
+    r = robot_from_text(import_mjcf(tmp_path / "p.xml").urdf_text, "pendulum")
+    assert r.dry_friction[1].tolist() == [FC_PENDULUM]
+    stop = brentq(lambda th: 9.81 * 0.5 * np.sin(th) - FC_PENDULUM * th, np.pi / 2, np.pi)
+    _, Q, V = D.simulate_passive(r, r.create_data(), np.zeros(1), np.zeros(1), 1.2, 1e-3)
+    assert _first_stop(Q[:, 0], V[:, 0]) == pytest.approx(stop, abs=1e-5)
+    n = 1200
+    ref = SimpleNamespace(t=np.arange(n) * 1e-3, qa=np.zeros((n, 1)), va=np.zeros((n, 1)), aa=np.zeros((n, 1)))
+    for engine in ("auto", "python"):
+        log = S.simulate(r, ctl.create("pd", {"Kp": 0.0, "Kd": 0.0}, 1, 1e-3), ref,
+                         S.SimulationOptions(dt_control=1e-3, substeps=4, engine=engine, log_state=True),
+                         q0=np.zeros(1), v0=np.zeros(1))
+        assert _first_stop(log.signals["q"][:, 0], log.signals["v"][:, 0]) == pytest.approx(stop, abs=1e-5), engine
+    m = mujoco.MjModel.from_xml_path(str(export_mjcf(r, tmp_path / "back.xml")))
+    assert m.dof_frictionloss.tolist() == [FC_PENDULUM]
 
 
 def test_bench_takes_the_underactuated_gripper(gripper, tmp_path, capsys):

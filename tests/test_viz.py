@@ -1,7 +1,9 @@
 """Meshcat viewer, `view` command and the HTML report (the Gough-Stewart section; Veloce very short)."""
 import base64
 import json
+import os
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +15,8 @@ from parallel_dyn.errors import InputError, UnknownNameError
 from parallel_dyn.simulation import SimulationLog
 
 from conftest import PARAMS_VARIANTS
+
+PEER = Path(os.environ.get("PARALLEL_DYN_PEER_MODELS", "/work/shared/peer-models"))
 
 
 def scene_commands(html):
@@ -137,6 +141,42 @@ def test_view_command_html_and_serve(tmp_path, monkeypatch, capsys):
     assert viz.view_command("fourbar") == 0  # serves until Ctrl-C, then exits cleanly
     out = capsys.readouterr().out
     assert "http://127.0.0.1:" in out and "stopped" in out
+
+
+def test_view_an_underactuated_import_with_its_simulation(tmp_path, capsys):
+    """`view ROBOT.urdf --log RUN.npz --html` of the Robotiq 2F-85's import (3 DOF, one actuator on a tendon:
+    no inverse model) with 30 ms of a PD run on it: a page drawing its pads where the assembled home puts
+    them, and the run's animation."""
+    from types import SimpleNamespace
+
+    import pinocchio as pin
+    from parallel_dyn import closure, controllers as ctl, simulation as S
+    from parallel_dyn.importers.mjcf import import_mjcf
+    from parallel_dyn.robot import load_urdf
+    src = PEER / "mujoco_menagerie" / "robotiq_2f85" / "2f85.xml"
+    if not src.is_file():
+        pytest.skip(f"peer model not found: {src} (PARALLEL_DYN_PEER_MODELS)")
+    pytest.importorskip("mujoco")
+    f = tmp_path / "2f85.urdf"
+    f.write_text(import_mjcf(src, task=["right_pad", "left_pad"]).urdf_text)
+    r = load_urdf(f)
+    rd = r.create_data()
+    q = closure.solve_closure(r, rd, r.q_home)
+    n = 30
+    ref = SimpleNamespace(t=np.arange(n) * 1e-3, qa=np.tile(r.actuated_positions(q) + 0.3, (n, 1)),
+                          va=np.zeros((n, 1)), aa=np.zeros((n, 1)))
+    S.simulate(r, ctl.create("pd", {"Kp": 2.0, "Kd": 0.05}, 1, 1e-3), ref, S.SimulationOptions(dt_control=1e-3),
+               q0=q, v0=np.zeros(r.nv)).save(tmp_path / "run.npz")
+    assert viz.view_command(str(f), log=tmp_path / "run.npz", html=tmp_path / "v.html") == 0
+    assert "wrote" in capsys.readouterr().out
+    cmds = scene_commands((tmp_path / "v.html").read_text())
+    assert sum(c.get("type") == "set_animation" for c in cmds) == 1
+    at = {c["path"].rsplit("/", 1)[-1]: np.array(c["matrix"]).reshape(4, 4).T for c in cmds
+          if c.get("type") == "set_transform" and f"{viz.ROBOT_NODE}/visuals/" in c.get("path", "")}
+    pin.forwardKinematics(r.model, rd.data, q)
+    for pad in ("right_pad_0", "left_pad_0"):
+        g = r.visual_model.geometryObjects[r.visual_model.getGeometryId(pad)]
+        np.testing.assert_allclose(at[pad], (rd.data.oMi[g.parentJoint] * g.placement).homogeneous, atol=1e-9)
 
 
 def test_report_gough_stewart_section(tmp_path):

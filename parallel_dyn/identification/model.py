@@ -13,7 +13,9 @@ Standard parameters theta, in this order:
   offset, an unbalanced cable).
 
 Described joint springs and dampers are known efforts: the model explains tau_a - tau_spring with
-tau_spring = -G^T `dynamics.joint_spring_forces` (q, v) (`known_effort`).
+tau_spring = -G^T `dynamics.joint_spring_forces` (q, v) (`known_effort`). The described dry friction is
+not: its step at each reversal would have to be filtered like the efforts (the Fc columns are), and on
+the actuated joints it is what Fc identifies.
 
 Base parameters (`base_parameters`): the identifiable combinations, from a column-pivoted QR of the
 column-normalised observation matrix stacked over random closure-consistent states (`regressor.basis_of`).
@@ -100,7 +102,7 @@ class IdentificationModel:
         """tau_spring (n_act,): what the described springs and dampers ask of the actuators."""
         if not len(self.robot.springs[0]):
             return np.zeros(self.robot.n_act)
-        return -G.T @ dynamics.joint_spring_forces(self.robot, q, v)
+        return -G.T @ dynamics.joint_spring_forces(self.robot, q, v, friction=False)
 
     def observation(self, states: TrajectoryStates) -> tuple[np.ndarray, np.ndarray]:
         """(W (N n_act, n), tau_known (N n_act,)): the regressors of the N states stacked sample by sample

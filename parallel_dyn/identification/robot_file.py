@@ -1,9 +1,9 @@
 """Write identified standard parameters into a robot file (the URDF with its extension elements) that
 loads like any other (`parallel_dyn.load_urdf`): each joint's body inertia on its first link (the other
 links merged into that body lose their <inertial>), rotor inertias as <armature>, viscous and Coulomb
-friction as the actuated joints' <dynamics damping friction> (damping acts in the model as a damper:
-`dynamics.joint_spring_forces`), offsets in a comment. `save_tree` writes an edited tree (also the
-kinematic calibration's robot file, calibration.py)."""
+friction as the actuated joints' <dynamics damping friction> (both act in the model: a damper and dry
+friction smoothed as tanh(v / 1e-3), `dynamics.joint_spring_forces`), offsets in a comment. `save_tree`
+writes an edited tree (also the kinematic calibration's robot file, calibration.py)."""
 from __future__ import annotations
 
 from pathlib import Path

@@ -17,10 +17,11 @@ FORMATS = dict(epr="ROBOT.urdf ROBOT.yaml", mjcf="MODEL.xml", urdf="ROBOT.urdf")
 
 
 def import_file(fmt: str, files, out=None, task=None, coordinates=None, base="fixed", lock=(), actuated=None,
-                closures=(), cad_tolerance=None) -> ImportResult:
+                closures=(), cad_tolerance=None, root_link=None) -> ImportResult:
     """Import `files` of format `fmt` (FORMATS: 'epr': ROBOT.urdf ROBOT.yaml; 'mjcf': MODEL.xml; 'urdf':
     ROBOT.urdf); `out` is where the result will be written (mesh paths relative to it); `actuated`,
-    `closures`, `cad_tolerance`: see `import_urdf`. `out` is never one of `files`."""
+    `closures`, `cad_tolerance`, `root_link`: see `import_urdf` (`cad_tolerance` also for mjcf). `out` is
+    never one of `files`."""
     if fmt not in FORMATS:
         raise InputError(f"unknown import format {fmt!r}; use {', '.join(map(repr, FORMATS))}")
     if len(files) != len(FORMATS[fmt].split()):
@@ -29,10 +30,12 @@ def import_file(fmt: str, files, out=None, task=None, coordinates=None, base="fi
     for k, c in enumerate(coordinates or ()):
         if not isinstance(c, str) or not c.split():
             raise InputError(f"--coordinates #{k + 1}: {c!r} names no task coordinate; give them, e.g. 'x y z'")
+    if root_link is not None and fmt in ("epr", "mjcf"):
+        raise InputError(f"import {fmt}: --root is for urdf (a URDF tree to re-root)")
     if fmt == "epr":
         return import_epr(files[0], files[1], out=out, task=task, coordinates=coordinates, lock=lock or ())
     if fmt == "mjcf":
         return import_mjcf(files[0], out=out, task=task, coordinates=coordinates, base=base, lock=lock or (),
-                           actuated=actuated)
+                           actuated=actuated, cad_tolerance=cad_tolerance)
     return import_urdf(files[0], out=out, actuated=actuated, closures=closures or (), task=task,
-                       coordinates=coordinates, lock=lock or (), cad_tolerance=cad_tolerance)
+                       coordinates=coordinates, lock=lock or (), cad_tolerance=cad_tolerance, root_link=root_link)

@@ -2,7 +2,9 @@
 coordinates, the assembled `<home>`, and the report of what was kept, changed or dropped."""
 from __future__ import annotations
 
+import copy
 import os
+import re
 import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -111,9 +113,12 @@ def _check_tree(root, source):
 
 def choose_task_frames(root, source, frames, task, coordinates, result: ImportResult) -> list:
     """The task frames of a URDF import: `task` (names among `frames`), else the first link named as in
-    TASK_NAMES; `coordinates` (None or one string per frame) must match them. Noted in `result`."""
+    TASK_NAMES, or ending so after a prefix (`x_effector`, `robot/tcp`); `coordinates` (None or one
+    string per frame) must match them. Noted in `result`."""
     links = [lk.get("name") for lk in root.findall("link")]
-    task_frames = list(task) if task else [n for n in TASK_NAMES if n in links][:1]
+    named = [n for n in TASK_NAMES if n in links] + [lk for n in TASK_NAMES for lk in links
+                                                      if re.split(r"[_/:-]", lk)[-1] == n and lk != n]
+    task_frames = list(task) if task else named[:1]
     if not task_frames:
         raise DescriptionError(f"{source}: no link named {' / '.join(TASK_NAMES)}; give the task frame (--task)")
     for f in task_frames:
@@ -128,9 +133,10 @@ def choose_task_frames(root, source, frames, task, coordinates, result: ImportRe
 def finish(root, source: str, task_frames, coordinates, result: ImportResult, q_start=None, out=None,
            close_gaps=False, tolerance=None) -> ImportResult:
     """Add `<task>` (coordinates chosen when `coordinates` is None) and an assembled `<home>` to `root`,
-    load the result and note its idle DOFs and mass warnings. `task_frames`: frame names, one <task> each;
-    `coordinates`: one string per frame, or None. `close_gaps`: close the loops open by CAD rounding
-    (`close_cad_gaps`, up to `tolerance` [m], default its own) by moving their anchors, with a note each."""
+    load the result and note its idle DOFs, mass warnings and a mechanism locked by CAD rounding
+    (`rounding_lock`). `task_frames`: frame names, one <task> each; `coordinates`: one string per frame,
+    or None. `close_gaps`: close the loops open by CAD rounding (`close_cad_gaps`, up to `tolerance` [m],
+    default its own) by moving their anchors, with a note each."""
     multi = len(task_frames) > 1
 
     def with_tasks(coords):
@@ -141,24 +147,29 @@ def finish(root, source: str, task_frames, coordinates, result: ImportResult, q_
             sub(root, "task", frame=f, coordinates=c, **kw)
         return text(root)
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        probe = robot_from_text(with_tasks(["x y z roll pitch yaw"] * len(task_frames)), source)
+    probe = _probe(root, source, task_frames)
     q0 = probe.q_home if q_start is None else q_start
     if close_gaps:
         moved, lines = close_cad_gaps(probe, tolerance, q0)
         result.notes += lines
         if moved:
             write_anchors(root, moved)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                probe = robot_from_text(with_tasks(["x y z roll pitch yaw"] * len(task_frames)), source)
+            probe = _probe(root, source, task_frames)
     rd = probe.create_data()
     try:
         q = closure.assemble(probe, rd, q0)
     except ClosureError as e:
         raise DescriptionError(f"{source}: cannot assemble the imported robot from q = 0: "
                                f"{lone_loops(probe, rd, q0) or e}") from None
+    tight, loose = rounding_lock(probe, rd, q, cad_tolerance(probe, rd, q, tolerance))
+    if tight < loose:
+        result.notes.append(f"warning: the mechanism is locked by CAD rounding: mobility {tight} at round-off, "
+                            f"{loose} within the CAD tolerance; rows of its closures are redundant in the geometry "
+                            f"as designed (axes meant to meet). Close those loops on fewer rows (a masked point: "
+                            f"--closure F1:F2:axes=xy in a URDF import)")
+    elif tight < probe.n_act:
+        result.notes.append(f"warning: mobility {tight} for {probe.n_act} motors: the closures hold motions the motors "
+                            f"drive, the motors would fight each other. Check the closure types")
     if coordinates is None:
         coordinates = choose_coordinates(probe, rd, q)
         result.notes.append(f"task coordinates chosen for {probe.n_act} actuators (best conditioned at home): "
@@ -174,6 +185,101 @@ def finish(root, source: str, task_frames, coordinates, result: ImportResult, q_
         result.notes.append(f"idle internal DOF (carries no effort; the velocity map leaves it at rest): {idle}")
     result.urdf_text = text(root) if out is None else relative_meshes(text(root), Path(out).parent)
     return result
+
+
+def _probe(root, source, task_frames) -> Robot:
+    """The robot of the description `root` (left as it is) with every pose coordinate of each task frame as
+    its task, warnings silenced: what an import measures before it chooses the task coordinates."""
+    el = copy.deepcopy(root)
+    for t in el.findall("task"):
+        el.remove(t)
+    for f in task_frames:
+        sub(el, "task", frame=f, coordinates="x y z roll pitch yaw", **({"name": f} if len(task_frames) > 1 else {}))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return robot_from_text(text(el), source)
+
+
+def cad_tolerance(robot, rd, q, tolerance=None) -> float:
+    """The CAD tolerance [m]: `tolerance` if given, else CAD_TOLERANCE or 1e-6 of the model's size at q
+    (`_model_size`), whichever is larger."""
+    return max(CAD_TOLERANCE, 1e-6 * _model_size(robot, rd, q)) if tolerance is None else float(tolerance)
+
+
+def rounding_lock(robot, rd, q, tol) -> tuple[int, int]:
+    """(mobility at round-off, mobility within the CAD tolerance `tol` [m]) of the closed chain at q. The
+    closure Jacobian's singular values [m per rad or m] between round-off (`kinematics.mobility`'s rank
+    tolerance) and `tol` are rows independent only by CAD rounding: redundant in the geometry as
+    designed (the joint axes of a spherical mechanism missing their common point by 0.1 um), they lock it."""
+    tight = kinematics.mobility(robot, rd, q)
+    if robot.nc == 0:
+        return tight, tight
+    s = np.linalg.svd(closure.residual_and_jacobian(robot, rd, q)[1], compute_uv=False)
+    return tight, robot.nv - int(np.sum(s > tol))
+
+
+def _closed_mobility(root, source, task_frames, tolerance) -> tuple | None:
+    """`rounding_lock` of the description `root` (left as it is) at its home, its CAD gaps closed and
+    assembled; None when it does not close."""
+    probe = _probe(root, source, task_frames)
+    try:
+        moved, _ = close_cad_gaps(probe, tolerance)
+        if moved:
+            el = copy.deepcopy(root)
+            write_anchors(el, moved)
+            probe = _probe(el, source, task_frames)
+        rd = probe.create_data()
+        q = closure.assemble(probe, rd, probe.q_home)
+    except (ClosureError, DescriptionError):
+        return None
+    return rounding_lock(probe, rd, q, cad_tolerance(probe, rd, q, tolerance))
+
+
+def relax_locked_loops(root, source, task_frames, alternatives: dict, result: ImportResult, tolerance=None):
+    """Free a mechanism that CAD rounding locks through closures holding more rows than its geometry needs.
+
+    `alternatives`: {closure name: [(<loop_closure> element with fewer rows, what it is), ...]}, the
+    closures of `root` that may be relaxed (two connects on one axis read as a revolute closure), each with
+    its weaker forms, the same number of them, in order of preference. When the mechanism's mobility at
+    round-off is below its mobility within the CAD tolerance (`rounding_lock`), every such closure takes
+    its k-th form, for the first k that gives the tolerance's mobility at round-off and frees no motion
+    beyond it (a form that frees a motion the geometry really holds is refused); then each closure whose
+    own form is not needed for that (the others relaxed) gets its full form back. Each change is noted;
+    `root` is edited in place."""
+    state = _closed_mobility(root, source, task_frames, tolerance)
+    if not alternatives or state is None or state[0] >= state[1]:
+        return
+    loose = state[1]
+    for k in range(min(len(forms) for forms in alternatives.values())):
+        trial = copy.deepcopy(root)
+        for name, forms in alternatives.items():
+            _replace_closure(trial, name, forms[k][0])
+        if _closed_mobility(trial, source, task_frames, tolerance) == (loose, loose):
+            break
+    else:
+        return  # no form frees it: finish warns of the lock
+    relaxed = dict(alternatives)
+    for name in alternatives:  # the smallest set of relaxed closures: give back those not needed
+        back = copy.deepcopy(trial)
+        _replace_closure(back, name, _closure(root, name))
+        if _closed_mobility(back, source, task_frames, tolerance) == (loose, loose):
+            trial = back
+            del relaxed[name]
+    for name in relaxed:
+        _replace_closure(root, name, _closure(trial, name))
+    result.notes.append(f"CAD rounding locked the mechanism (mobility {state[0]} at round-off, {loose} within the CAD "
+                        f"tolerance: axes meant to meet miss each other); relaxed to mobility {loose}, the rows the "
+                        f"geometry makes redundant dropped: "
+                        + "; ".join(f"{n!r} as {alternatives[n][k][1]}" for n in relaxed))
+
+
+def _closure(root, name):
+    return next(el for el in root.findall("loop_closure") if el.get("name") == name)
+
+
+def _replace_closure(root, name, form):
+    """Put a copy of the <loop_closure> `form` in place of the one of `root` named `name`."""
+    root.replace(_closure(root, name), copy.deepcopy(form))
 
 
 @dataclass(frozen=True)
@@ -205,7 +311,7 @@ def close_cad_gaps(robot, tolerance=None, q0=None) -> tuple[list, list]:
     rd = robot.create_data()
     q0 = robot.q_home if q0 is None else np.asarray(q0, float)
     size = _model_size(robot, rd, q0)
-    tol = max(CAD_TOLERANCE, 1e-6 * size) if tolerance is None else float(tolerance)
+    tol = cad_tolerance(robot, rd, q0, tolerance)
     gaps = _gaps(robot, rd, q0, size, tol)
     moved = {c.spec.name: (g, M) for c, (g, M) in zip(robot.closures, gaps) if ROUND_OFF < g <= tol}
     where = "at home"
@@ -510,3 +616,66 @@ def lock_joints(root, names, source, result: ImportResult):
         joints[n].set("type", "fixed")
     if names:
         result.notes.append(f"locked at 0 (now fixed joints): {', '.join(names)}")
+
+
+def reroot(root, link: str, source, result: ImportResult | None = None):
+    """Make `link` the root of the URDF tree `root` (edited in place; extension elements stripped first, as
+    `read_tree` does): the joints on the path from the old root are reversed, each keeping its name, type,
+    coordinate and limits (the axis turned over: q is the same relative motion), and each link on that
+    path takes as its frame the frame of the joint that now carries it, its inertial, visuals, collisions
+    and other joints re-expressed there. Every configuration q places the links relative to one another
+    as before; what is fixed to the world is `link`'s body instead. Raises DescriptionError naming the
+    file for an unknown link or a floating or planar joint on the path."""
+    links = {lk.get("name"): lk for lk in root.findall("link")}
+    if link not in links:
+        raise DescriptionError(f"{source}: --root {link!r}: no such link")
+    by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
+    path, at = [], link  # the joints from `link` up to the old root
+    while at in by_child:
+        j = by_child[at]
+        if j.get("type") in ("floating", "planar"):
+            raise DescriptionError(f"{source}: --root {link!r}: the {j.get('type')} joint {j.get('name')!r} on the way "
+                                   f"to the root cannot be reversed")
+        path.append(j)
+        at = j.find("parent").get("link")
+        if len(path) > len(by_child):
+            raise DescriptionError(f"{source}: --root {link!r}: the joints form a cycle")
+    if not path:
+        return
+    frames = [origin(j) for j in path]  # O_k: each path joint's origin, from link up
+    for k, j in enumerate(path):
+        parent, child = j.find("parent").get("link"), j.find("child").get("link")
+        # the old parent's new frame is this joint's frame at q = 0: what it carried moves by O^-1
+        X = frames[k].inverse()
+        _reframe(links[parent], X, [jj for jj in root.findall("joint") if jj.find("parent").get("link") == parent
+                                    and jj not in path])
+        new_origin = pin.SE3.Identity() if k == 0 else frames[k - 1].inverse()
+        _set_origin(j, new_origin)
+        j.find("parent").set("link", child)
+        j.find("child").set("link", parent)
+        if j.get("type") != "fixed":
+            ax = j.find("axis")
+            if ax is None:
+                ax = sub(j, "axis", xyz="1 0 0")
+            ax.set("xyz", fmt(-np.fromstring(ax.get("xyz", "1 0 0"), sep=" ")))
+    if result is not None:
+        names = ", ".join(j.get("name") for j in path)
+        result.notes.append(f"re-rooted at {link!r}: {len(path)} joints reversed ({names})")
+
+
+def _reframe(link_el, X, joints):
+    """Re-express what a link carries (inertial, visuals, collisions, the `joints` it is the parent of) in
+    its new frame, X (SE3) taking placements in the old frame to the new one."""
+    for el in link_el.findall("inertial") + link_el.findall("visual") + link_el.findall("collision"):
+        _set_origin(el, X * origin(el))
+    for j in joints:
+        _set_origin(j, X * origin(j))
+
+
+def _set_origin(el, M):
+    o = el.find("origin")
+    if o is None:
+        o = etree.Element("origin")
+        el.insert(0, o)
+    o.set("xyz", fmt(M.translation))
+    o.set("rpy", fmt(pin.rpy.matrixToRpy(M.rotation)))

@@ -14,7 +14,9 @@ geoms are dropped first) and written from the compiled numbers:
   links; a free joint welded to the world at its pose (`base="fixed"`) or a floating joint;
 * `connect` -> spherical closure (between bodies: the second anchor from the model's defining
   configuration, where MuJoCo assumes it satisfied; between sites: the sites), two `connect`s between
-  the same two bodies at distinct points -> one revolute closure on the axis through them; `weld` ->
+  the same two bodies at distinct points -> one revolute closure on the axis through them, or a masked
+  point across that axis where CAD rounding locks the mechanism with it (`common.relax_locked_loops`:
+  a spherical mechanism whose axes miss their centre by 0.1 um); `weld` ->
   weld closure (bodies: its `relpose`; sites: the sites' frames); `joint` equalities -> `<joint_coupling>`
   (the polynomial about qpos0); inactive ones dropped, noted; sub-micron gaps of site-defined closures
   that no configuration closes (CAD rounding) closed by moving the second anchor (`common.close_cad_gaps`);
@@ -34,17 +36,21 @@ import pinocchio as pin
 from lxml import etree
 
 from ..errors import DescriptionError
-from .common import TASK_NAMES, ImportResult, add_closure, add_transmission, finish, fmt, lock_joints, sub
+from .common import (TASK_NAMES, ImportResult, add_closure, add_transmission, finish, fmt, lock_joints,
+                     relax_locked_loops, sub)
 
 
 NO_LIMIT = "1e9"  # the effort / velocity limit written when the MJCF has none (URDF needs a number)
 
 
-def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed", lock=(), actuated=None) -> ImportResult:
+def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed", lock=(), actuated=None,
+                cad_tolerance=None) -> ImportResult:
     """Read MJCF file `path`; `task`: body/site names of the task frames (default: a site `task`, else the
     bodies or sites named ...foot / effector); `coordinates`: their pose coordinates; `base`: 'fixed' or
     'floating'; `lock`: joints to make fixed; `actuated`: the joints (or actuator names) whose motors to
-    keep, in that order (default: every motor). Raises DescriptionError naming the file."""
+    keep, in that order (default: every motor); `cad_tolerance` [m]: the largest loop gap closed by moving
+    an anchor, and the rounding that relaxes a locked hinge (default `common.cad_tolerance`'s). Raises
+    DescriptionError naming the file."""
     import mujoco  # optional (a test extra), 0.3-0.5 s to import: only an MJCF import needs it
     path = Path(path)
     if not path.is_file():
@@ -81,7 +87,10 @@ def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed", lock=
             raise DescriptionError(f"{path}: task frame {f!r} is not a body or site")
     result.notes.append(f"task frame(s): {', '.join(task_frames)}")
     # loops between sites may stay open by CAD rounding (bodies' connects close at qpos0 by definition)
-    return finish(w.root, str(path), task_frames, coordinates, result, out=out, close_gaps=bool(w.site_closures))
+    if w.hinges:
+        relax_locked_loops(w.root, str(path), task_frames, w.hinges, result, cad_tolerance)
+    return finish(w.root, str(path), task_frames, coordinates, result, out=out, close_gaps=bool(w.site_closures),
+                  tolerance=cad_tolerance)
 
 
 def _resolve_includes(path: Path, seen: set):
@@ -334,6 +343,7 @@ class _Writer:
         mj, m = self.mj, self.m
         skipped, couplings, revolute = [], 0, []
         self.site_closures = []  # closures between sites (close_cad_gaps may move their second anchor)
+        self.hinges = {}  # revolute closures from two connects: {name: their masked-point forms} (relax_locked_loops)
         points = self._connect_points(d)
         merged = _axis_pairs(points)
         for e in range(m.neq):
@@ -356,8 +366,12 @@ class _Writer:
                             axis_length=repr(float(np.linalg.norm(p1b - p1))))
                     sub(c, "link1", link=self.links[b1], **a1)
                     sub(c, "link2", link=self.links[b2], **a2)
-                    if int(m.eq_objtype[e]) == int(mj.mjtObj.mjOBJ_SITE):
+                    sites = int(m.eq_objtype[e]) == int(mj.mjtObj.mjOBJ_SITE)
+                    if sites:
                         self.site_closures.append(name)
+                    self.hinges[name] = [self._across_axis(name, b1, b2, p, p_other, q2, where)
+                                         for p, p_other, q2, where in
+                                         ((p1, p1b, p2, self._where(e, sites)), (p1b, p1, p2b, self._where(e2, sites)))]
                     revolute.append(f"{name} + {n2}")
                 continue
             sites = int(m.eq_objtype[e]) == int(mj.mjtObj.mjOBJ_SITE)
@@ -389,6 +403,22 @@ class _Writer:
                                  + (f"; {couplings} joint equalities as <joint_coupling>" if couplings else "")
                                  + (f"; dropped (inactive or not connect/weld/joint): {', '.join(skipped)}"
                                     if skipped else ""))
+
+    def _across_axis(self, name, b1, b2, p, p_other, p2, where) -> tuple:
+        """(<loop_closure> element, what it is) of a masked point at the connect point p of body b1 (p2 on
+        b2) kept across the axis through p and p_other [m, bodies' frames]: the revolute closure with its
+        rows along the axis and about it dropped (what a spherical mechanism's loop needs)."""
+        c = etree.Element("loop_closure", name=name, type="masked_point", axes="xy")
+        sub(c, "link1", link=self.links[b1], **_axis_anchor(p, p_other))
+        sub(c, "link2", link=self.links[b2], xyz=fmt(p2))
+        return c, f"a masked point at {where} across the axis"
+
+    def _where(self, e, sites) -> str:
+        """The point of connect e, for the log: its first site's name, or its body and point."""
+        m = self.m
+        if sites:
+            return repr(self.sites[m.eq_obj1id[e]])
+        return f"{self.links[m.eq_obj1id[e]]!r} {np.round(m.eq_data[e][:3], 6).tolist()}"
 
     def _connect_points(self, d) -> dict:
         """{equality id: (body1, point on body1, body2, point on body2)} of the active connects, points in

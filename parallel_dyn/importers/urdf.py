@@ -22,28 +22,32 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import DescriptionError
-from .common import ImportResult, add_closure, add_transmission, choose_task_frames, finish, read_tree
+from .common import ImportResult, add_closure, add_transmission, choose_task_frames, finish, read_tree, reroot
 
 # --closure TYPE -> (loop_closure type, axes)
 TYPES = {"ball": ("spherical", ""), "spherical": ("spherical", ""), "revolute": ("revolute", ""), "weld": ("weld", "")}
 CLOSING_TYPE = "axes=xy"  # a closing_ pair: placo's mask for onshape-to-robot loops
 GIVEN_TYPE = "ball"  # a --closure pair without a type
-# joint names that say "motor" (motor1, mot_knee, m1, hip_actuator, servo2, drive_left)
-MOTOR_NAME = re.compile(r"motor|^mot[_\d]|_mot$|^m\d+$|actuat|servo|drive", re.IGNORECASE)
+# joint names that say "motor" (motor1, mot_knee, m1, hip_actuator, servo2, drive_left), also after a
+# prefix (left_m1, robot1/mot_knee: a xacro or CAD namespace)
+MOTOR_NAME = re.compile(r"motor|(^|[_/:-])mot([_\d]|$)|(^|[_/:-])m\d+$|actuat|servo|drive", re.IGNORECASE)
 MOVING = ("revolute", "prismatic", "continuous")
 
 
 def import_urdf(path, out=None, actuated=None, closures=(), task=None, coordinates=None, lock=(),
-                cad_tolerance=None) -> ImportResult:
+                cad_tolerance=None, root_link=None) -> ImportResult:
     """Read a URDF tree whose loops close on pairs of frames. `actuated`: joint names (default: the moving
     joints named like motors, MOTOR_NAME); `closures`: "FRAME1:FRAME2[:TYPE]" strings (TYPE: ball,
     revolute, weld, axes=xz; see the module docstring), added to the `closing_` pairs; `task`: frame
     name(s), one <task> each; `coordinates`: their pose coordinates (one string per frame); `lock`: joints
     to make fixed; `cad_tolerance` [m]: the largest loop gap closed by moving an anchor (default
-    `common.close_cad_gaps`'s: 1 um, or 1e-6 of the model's size); `out`: where the result will be
-    written (mesh paths relative to its folder). Raises DescriptionError naming the file."""
+    `common.close_cad_gaps`'s: 1 um, or 1e-6 of the model's size); `root_link`: the link to make the
+    tree's root, fixed to the world (`common.reroot`; default the file's root); `out`: where the result
+    will be written (mesh paths relative to its folder). Raises DescriptionError naming the file."""
     path, result = Path(path), ImportResult("")
     root = read_tree(path, lock, result)
+    if root_link is not None:
+        reroot(root, root_link, path, result)
     _unlimited(root, result)
     joints = {j.get("name"): j.get("type") for j in root.findall("joint")}
     frames = set(joints) | {lk.get("name") for lk in root.findall("link")}

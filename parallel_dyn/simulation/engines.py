@@ -21,7 +21,7 @@ from .. import closure, kinematics, native
 from ..dynamics import ForwardDynamicsSettings
 from ..errors import ClosureError, InputError, NativeBuildError, ReducedPlantUnavailable, SingularityError
 from ..native import laws
-from .options import Friction, SimulationOptions
+from .options import Friction, SimulationOptions, friction_smoothing
 from . import plants
 from .plant import PROJECTION_ITERATIONS, Plant, constraint_dynamics_lacks
 
@@ -167,19 +167,25 @@ def whole_loop_law(o: SimulationOptions, controller, step, has_tau_ff: bool, rob
 
 def set_efforts(handle, o: SimulationOptions, limit, robot=None):
     """Give a compiled plant `handle` the torque limit (n_act,) or None, `o.friction`, and `robot`'s joint
-    springs and dampers and tendon actuation."""
+    springs and dampers, dry friction (added to o.friction's Coulomb terms, smoothed alike:
+    `options.friction_smoothing`) and tendon actuation."""
     handle.set_torque_limit(np.zeros(0) if limit is None else np.ascontiguousarray(limit, float))
+    f = o.friction
+    viscous, coulomb = (None, None) if f is None else (np.array(f.viscous, float), np.array(f.coulomb, float))
     if robot is not None:
         iq, iv, k, q0, d = robot.springs
-        f = lambda a: np.ascontiguousarray(a, float)  # noqa: E731
-        handle.set_springs(f(iq), f(iv), f(k), f(q0), f(d))
-        handle.set_actuation(f(robot.S.ravel()) if robot.tendon_actuated else np.zeros(0))
-    f = o.friction
-    if f is None:
+        c = lambda a: np.ascontiguousarray(a, float)  # noqa: E731
+        handle.set_springs(c(iq), c(iv), c(k), c(q0), c(d))
+        handle.set_actuation(c(robot.S.ravel()) if robot.tendon_actuated else np.zeros(0))
+        fi, fc = robot.dry_friction
+        if fi.size:
+            if viscous is None:
+                viscous, coulomb = np.zeros(robot.nv), np.zeros(robot.nv)
+            np.add.at(coulomb, fi, fc)
+    if viscous is None:
         handle.set_friction(np.zeros(0), np.zeros(0), 1.0)
     else:
-        handle.set_friction(np.ascontiguousarray(f.viscous, float), np.ascontiguousarray(f.coulomb, float),
-                            float(f.v_smooth))
+        handle.set_friction(np.ascontiguousarray(viscous), np.ascontiguousarray(coulomb), friction_smoothing(o))
 
 
 class CompiledPlantStep:

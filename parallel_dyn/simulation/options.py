@@ -7,7 +7,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..dynamics import PROXIMAL
+from ..dynamics import DRY_FRICTION_V_SMOOTH, PROXIMAL
 from ..errors import InputError
 from ..physics_checks import inertia_problem
 from ..robot import Robot
@@ -37,6 +37,13 @@ class Friction:
 
     def __call__(self, v):
         return self.viscous * v + self.coulomb * np.tanh(v / self.v_smooth)
+
+
+def friction_smoothing(o) -> float:
+    """The run's v_smooth [rad/s or m/s]: that of `o.friction`, else dynamics.DRY_FRICTION_V_SMOOTH. It
+    smooths the robot's described dry friction too (`Robot.dry_friction`): one smoothing per run, as the
+    compiled plants hold one."""
+    return float(getattr(o.friction, "v_smooth", DRY_FRICTION_V_SMOOTH))
 
 
 @dataclass

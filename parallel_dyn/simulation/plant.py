@@ -3,7 +3,8 @@
 plant step of parallel_dyn.native follows operation by operation).
 
 Plant equations: M a + b = S^T sat(tau_a) - tau_friction(v) + tau_s(q, v) + tau_ext(t) + J_c^T lam
-(closures; tau_s the joint springs and dampers, dynamics.joint_spring_forces), with Baumgarte drift
+(closures; tau_s the joint springs, dampers and dry friction, dynamics.joint_spring_forces, the friction
+smoothed by the run's v_smooth, options.friction_smoothing), with Baumgarte drift
 correction inside the KKT solve (`dynamics.kkt_dynamics` for a robot with joint couplings or masked
 points, which constraintDynamics has no model for); semi-implicit Euler v+ = v + h a, q+ = q (+) h v+.
 """
@@ -13,10 +14,11 @@ import numpy as np
 import pinocchio as pin
 
 from .. import closure, kinematics
-from ..dynamics import ForwardDynamicsSettings, kkt_dynamics, init_constraint_dynamics, joint_spring_forces
+from ..dynamics import (ForwardDynamicsSettings, has_joint_forces, kkt_dynamics, init_constraint_dynamics,
+                        joint_spring_forces)
 from ..errors import InputError
 from ..robot import Robot, copy_rigid_constraint_models
-from .options import Payload, SimulationOptions
+from .options import Payload, SimulationOptions, friction_smoothing
 
 
 def constraint_dynamics_lacks(robot) -> str | None:
@@ -82,7 +84,7 @@ class PythonPlantStep:
         self.limit, self.neg_limit = limit, None if limit is None else -limit
         self.ia = robot.idx_va
         self.S = robot.S if robot.tendon_actuated else None  # a tendon: tau = S^T tau_a
-        self.springs = robot.springs[0].size > 0
+        self.springs, self.v_smooth = has_joint_forces(robot), friction_smoothing(o)
         self.robot = robot
         if constraint_dynamics_lacks(robot):  # rows constraintDynamics has no model for: the KKT solve over every row
             rd = robot.create_data()
@@ -119,7 +121,7 @@ class PythonPlantStep:
             if friction is not None:
                 tau = tau - friction(v)
             if self.springs:
-                tau = tau + joint_spring_forces(self.robot, q, v)
+                tau = tau + joint_spring_forces(self.robot, q, v, self.v_smooth)
             if disturbance is not None:
                 tau = tau + disturbance(t)
             if task_wrench is not None:  # tau_ext = J^T F, J the task frame's world-aligned Jacobian
