@@ -115,7 +115,8 @@ def test_live_update_is_rate_limited(viewers):
     q = v.q_home
     v._last_update = -np.inf
     assert v.update(q) is True
-    assert v.update(q) is False  # within 1/30 s
+    assert v.update(q, min_interval=3600.0) is False  # within the interval (1/30 s by default: a loaded
+    # machine's display alone may take longer, so the test's interval is an hour)
     assert v.update(q, min_interval=0.0) is True
     hook = v.simulation_hook(every=2, chain=lambda q, v: {"a": 1})
     assert hook(q, None) == {"a": 1}
