@@ -115,20 +115,49 @@ def check_inside(path: Path, filename: str, urdf_dir: Path | None, what: str, al
                            f"{ALLOW_OUTSIDE_ENV}=1)")
 
 
+def yourdfpy_urdf():
+    """The module yourdfpy.urdf (URDF, filename handlers), its logger passing only errors: it logs a
+    warning per unresolved file, which the loader's own warning already names once, with its link."""
+    import logging
+
+    from yourdfpy import urdf as yu  # yourdfpy imports trimesh (~1 s): only meshes need it
+    logging.getLogger("yourdfpy").setLevel(logging.ERROR)
+    return yu
+
+
+def _handlers(filename: str, urdf_dir: Path | None) -> list:
+    """yourdfpy filename handlers giving the candidate files of `filename` in the module docstring's order."""
+    yu = yourdfpy_urdf()
+    if not filename.startswith("package://"):  # file://, absolute, or relative to the URDF's folder
+        return [yu.filename_handler_ignore_directive if urdf_dir is None else
+                functools.partial(yu.filename_handler_relative, dir=str(urdf_dir))]
+    pkg = filename[len("package://"):].partition("/")[0]
+    hs = []
+    for root in search_roots(urdf_dir):
+        if root.name == pkg or not pkg:  # root is PKG (or `package:///x`): root/x
+            hs.append(functools.partial(yu.filename_handler_relative, dir=str(root)))
+        if pkg:  # root holds PKG: root/PKG/x (".." kept, for check_inside to see where it leads)
+            hs.append(lambda fname, root=str(root): os.path.join(root, yu.filename_handler_ignore_directive(fname)))
+    return hs
+
+
 def resolve_mesh(filename: str, urdf_dir: Path | None) -> Path | None:
-    """The file a URDF mesh name denotes, or None when it is nowhere to be found."""
-    if filename.startswith("package://"):
-        pkg, _, rest = filename[len("package://"):].partition("/")
-        for root in search_roots(urdf_dir):
-            for cand in ((root / rest) if root.name == pkg else None, root / pkg / rest):
-                if cand is not None and cand.is_file():
-                    return cand.resolve()
+    """The file (real path) a URDF mesh name denotes, found by yourdfpy's `filename_handler_meta` over the
+    candidates of the module docstring; None when it is nowhere to be found."""
+    found = yourdfpy_urdf().filename_handler_meta(filename, _handlers(filename, urdf_dir))
+    # meta returns its input when no candidate exists: a relative name must not be found from the cwd
+    if found == filename and not os.path.isabs(found) or not os.path.isfile(found):
         return None
-    if filename.startswith("file://"):
-        filename = filename[len("file://"):]
-    p = Path(filename)
-    if not p.is_absolute():
-        if urdf_dir is None:
-            return None
-        p = Path(urdf_dir) / p
-    return p.resolve() if p.is_file() else None
+    return Path(found).resolve()
+
+
+def filename_handler(urdf_dir: Path | None, what: str, allow: bool | None = None):
+    """A yourdfpy `filename_handler` (fname -> file name) for a URDF in `urdf_dir`: `resolve_mesh`, then
+    `check_inside` (DescriptionError for a file outside the robot's roots unless allowed); "" for a
+    file not found (yourdfpy leaves that geometry out)."""
+    def handler(fname: str) -> str:
+        path = resolve_mesh(fname, urdf_dir)
+        return "" if path is None else str(check_inside(path, fname, urdf_dir, what, allow))
+    return handler
+
+

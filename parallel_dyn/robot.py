@@ -16,7 +16,7 @@ from lxml import etree
 
 from .description import ClosureSpec, Description, check_link_count, check_tree_depth, parse
 from .errors import DescriptionError, InputError, UnknownNameError
-from .packages import check_inside, resolve_mesh
+from .packages import filename_handler
 from .physics_checks import check_urdf
 from .spherical import merge_spherical
 
@@ -85,6 +85,7 @@ class Robot:
     model : pin.Model            the kinematic tree (closures cut), gravity (0, 0, -gravity)
     gravity : float               magnitude of gravity [m/s^2], along -z (a registered robot: params `g`)
     visual_model : pin.GeometryModel
+    visual_text : str             the URDF with its meshes' resolved files, unreadable ones left out (viz)
     description : Description    the parsed extension elements
     closures : list[Closure]
     constraint_models : pin.StdVec_ConstraintModel        new family: residuals, Jacobians
@@ -135,7 +136,9 @@ class Robot:
             self.model = pin.buildModelFromXML(urdf_text, mimic=self.mimic_honoured)
         except Exception as e:  # Pinocchio raises plain RuntimeError/ValueError with terse text
             raise DescriptionError(f"{src}: Pinocchio cannot build the model: {e}") from None
-        self.visual_model = _visual_model(self.model, visual_urdf(urdf_text, src, self.mesh_dir, allow_outside_files), src)
+        # visual_text: the URDF whose meshes are the resolved, readable files (the viewer's yourdfpy scene)
+        self.visual_model, self.visual_text = _visual_model(
+            self.model, visual_urdf(urdf_text, src, self.mesh_dir, allow_outside_files), src)
         self.model, (self.visual_model,) = merge_spherical(self.model, [self.visual_model],
                                                            description.spherical_joints, src)
         self.gravity = float(gravity)
@@ -452,10 +455,11 @@ class UnreadableMeshWarning(LoadWarning):
 
 
 def _visual_model(model, text: str, source: str):
-    """The visual GeometryModel of URDF `text`; a mesh file the loader cannot read is left out with an
-    UnreadableMeshWarning (one line: the loader's first), the other visuals kept."""
+    """(the visual GeometryModel of URDF `text`, the text it was built from): a mesh file the loader
+    cannot read is left out with an UnreadableMeshWarning (one line: the loader's first), the other
+    visuals kept."""
     try:
-        return pin.buildGeomFromUrdfString(model, text, pin.GeometryType.VISUAL, None, None, _mesh_loader())
+        return pin.buildGeomFromUrdfString(model, text, pin.GeometryType.VISUAL, None, None, _mesh_loader()), text
     except Exception:  # assimp's multi-line error about one file: find which, drop it, keep the robot
         pass
     root = etree.fromstring(text.encode())
@@ -473,9 +477,9 @@ def _visual_model(model, text: str, source: str):
                 warnings.warn(f"{source}: link {link.get('name')!r}: mesh {mesh.get('filename')!r} cannot be read "
                               f"({first}); that visual is left out", UnreadableMeshWarning, stacklevel=5)
                 link.remove(vis)
+    text = etree.tostring(root, encoding="unicode")
     try:
-        return pin.buildGeomFromUrdfString(model, etree.tostring(root, encoding="unicode"), pin.GeometryType.VISUAL,
-                                           None, None, _mesh_loader())
+        return pin.buildGeomFromUrdfString(model, text, pin.GeometryType.VISUAL, None, None, _mesh_loader()), text
     except Exception as e:  # noqa: BLE001
         raise DescriptionError(f"{source}: Pinocchio cannot build the visual model: "
                                f"{(str(e).strip().splitlines() or [''])[-1]}") from None
@@ -483,9 +487,9 @@ def _visual_model(model, text: str, source: str):
 
 def visual_urdf(urdf_text: str, source: str, mesh_dir: Path | None, allow_outside_files: bool | None = None) -> str:
     """The URDF text for the visual model: every `<visual>` mesh name replaced by the file it denotes
-    (`packages.resolve_mesh`: package://, file://, absolute, or relative to `mesh_dir`); a visual whose
-    mesh is nowhere is dropped with a MissingMeshWarning naming the file and the link; a mesh outside the
-    robot's folders is refused unless allowed (`packages.check_inside`)."""
+    (`packages.filename_handler`, yourdfpy's handlers: package://, file://, absolute, or relative to
+    `mesh_dir`); a visual whose mesh is nowhere is dropped with a MissingMeshWarning naming the file and
+    the link; a mesh outside the robot's folders is refused unless allowed (`packages.check_inside`)."""
     if "<mesh" not in urdf_text:
         return urdf_text
     root = etree.fromstring(urdf_text.encode())
@@ -496,16 +500,15 @@ def visual_urdf(urdf_text: str, source: str, mesh_dir: Path | None, allow_outsid
             name = mesh.get("filename", "") if mesh is not None else None
             if name is None:
                 continue
-            path = resolve_mesh(name, mesh_dir)
+            path = filename_handler(mesh_dir, f"{source}: link {link.get('name')!r}", allow_outside_files)(name)
             changed = True
-            if path is None:
+            if not path:
                 warnings.warn(f"{source}: link {link.get('name')!r}: mesh {name!r} not found (looked in "
                               f"{mesh_dir or 'no folder'}, ROS_PACKAGE_PATH and the installed robot-data "
                               f"packages); that visual is left out", MissingMeshWarning, stacklevel=4)
                 link.remove(vis)
             else:
-                check_inside(path, name, mesh_dir, f"{source}: link {link.get('name')!r}", allow_outside_files)
-                mesh.set("filename", str(path))
+                mesh.set("filename", path)
     return etree.tostring(root, encoding="unicode") if changed else urdf_text
 
 

@@ -9,7 +9,13 @@ as meshcat animations, desired and actual platform paths, live updates, self-con
     v.save_html("delta.html")               # one file, three.js inlined, works offline
     v.close()
 
-meshcat is imported only when a Viewer is made. Framing: meshcat 0.3.2's orbit controls always turn
+The scene is yourdfpy's: `robot.visual_text` (the URDF whose meshes the loader resolved through
+`packages.filename_handler` and found readable) becomes a yourdfpy.URDF whose trimesh scene gives each
+link's geometries (meshes loaded and scaled, primitives, `<origin>`, material colours); each is sent to
+meshcat once, as a triangle mesh under `robot/<link>/<geometry>`, and a configuration places the link
+nodes at Pinocchio's body-frame placements (closures and ball joints are Pinocchio's, not yourdfpy's).
+
+meshcat and yourdfpy are imported only when a Viewer is made. Framing: meshcat 0.3.2's orbit controls always turn
 about the scene origin, so `frame_camera` translates the whole scene (robot, paths, grid and axes
 together) to put the centre of the robot's bounding box at the origin, then places the camera at the
 distance where the whole box is in view. Positions of the drawn objects relative to each other (and to
@@ -28,7 +34,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from . import closure, kinematics
+from . import closure, kinematics, packages
 from .errors import InputError
 from .registry import load
 from .robot import Robot, load_urdf
@@ -47,8 +53,39 @@ def closed_configuration(robot: Robot, rd=None) -> np.ndarray:
     return closure.solve_closure(robot, rd or robot.create_data(), robot.q_home)
 
 
+_GREY = np.array([0.6, 0.6, 0.6, 1.0])  # a geometry without colour or material
+
+
+def link_geometries(robot: Robot) -> list:
+    """The robot's visual geometries as yourdfpy's trimesh scene holds them: a list of (link name, node
+    name, 4x4 placement [m] of the geometry in the link frame, trimesh.Trimesh with the mesh's scale applied
+    in the link's units [m], rgba in [0, 1])."""
+    yu = packages.yourdfpy_urdf()
+    urdf = yu.URDF.load(io.BytesIO(robot.visual_text.encode()), build_scene_graph=True, load_meshes=True,
+                        filename_handler=packages.filename_handler(robot.mesh_dir, robot.name,
+                                                                   robot.allow_outside_files))
+    s, out = urdf.scene, []
+    for node in sorted(s.graph.nodes_geometry):
+        link = s.graph.transforms.parents[node]
+        T = s.graph.get(frame_to=node, frame_from=link)[0]
+        mesh = s.geometry[s.graph[node][1]]
+        out.append((link, node, T, mesh, _rgba(mesh)))
+    return out
+
+
+def _rgba(mesh) -> np.ndarray:
+    """The main colour of a trimesh geometry (its URDF material's, applied by yourdfpy, or its file's)."""
+    try:
+        v = mesh.visual
+        c = v.main_color if v.kind != "texture" else v.material.main_color
+        return np.asarray(c, float) / 255.0
+    except Exception:  # noqa: BLE001 (a visual without colour information)
+        return _GREY
+
+
 class Viewer:
-    """A robot in meshcat (pinocchio.visualize.MeshcatVisualizer on the robot's visual model).
+    """A robot in meshcat: yourdfpy's scene of its visual geometry (`link_geometries`), the links placed by
+    Pinocchio's kinematics.
 
     robot: a parallel_dyn Robot. open: also open the page in the default browser. zmq_url: connect to a
     running `meshcat-server` instead of starting one (the server we start is stopped by `close()`).
@@ -58,16 +95,14 @@ class Viewer:
     def __init__(self, robot: Robot, open: bool = False, zmq_url: str | None = None):
         with warnings.catch_warnings():  # lazy: only viewers need meshcat; its server module warns
             warnings.simplefilter("ignore", DeprecationWarning)  # about pyzmq's old ioloop on import
-            import meshcat  # meshcat and pinocchio.visualize: 0.5-3 s to import, only a viewer needs them
-            from pinocchio.visualize import MeshcatVisualizer  # (meshcat: only a viewer)
+            import meshcat  # meshcat: 0.5-3 s to import, only a viewer needs it
 
         self.robot = robot
         with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL; url() returns it
             self.vis = meshcat.Visualizer(zmq_url=zmq_url)
         self._drain_server_pipes()
-        self.viz = MeshcatVisualizer(robot.model, None, robot.visual_model)
-        self.viz.initViewer(viewer=self.vis)
-        self.viz.loadViewerModel(rootNodeName=ROBOT_NODE)
+        self.geometries = link_geometries(robot)
+        self._load_geometries()
         self.q_home = closed_configuration(robot)
         self.q = self.q_home.copy()
         self._last_update = -np.inf
@@ -87,8 +122,38 @@ class Viewer:
         if q.shape != (self.robot.nq,) or not np.all(np.isfinite(q)):
             raise InputError(f"{self.robot.name}: display needs a finite configuration of size {self.robot.nq}, "
                              f"got shape {q.shape}")
-        self.viz.display(q)
+        self.place(q, self.vis)
         self.q = q.copy()
+
+    def place(self, q, target) -> None:
+        """Set every link node's transform at configuration q (nq,) on `target`: the viewer (`self.vis`) or
+        a frame of a meshcat animation (`meshcat.animation.Animation.at_frame`)."""
+        for link, M in self._link_placements(q).items():
+            target[f"{ROBOT_NODE}/{link}"].set_transform(M)
+
+    def _link_placements(self, q) -> dict:
+        """{link: 4x4 placement [m] in the world frame} of the links holding a geometry, at q."""
+        m, d = self.robot.model, self._data
+        pin.forwardKinematics(m, d, np.asarray(q, float))
+        return {link: pin.updateFramePlacement(m, d, f).homogeneous if f is not None else np.eye(4)
+                for link, f in self._link_frames.items()}
+
+    def _load_geometries(self) -> None:
+        """Send each geometry to meshcat once, as a triangle mesh at its place in its link's node."""
+        import meshcat.geometry as g  # (meshcat: only a viewer)
+
+        m = self.robot.model
+        self._data = m.createData()
+        self._link_frames = {}  # a link Pinocchio does not know (none should be) stays at the world origin
+        for link, node, T, mesh, rgba in self.geometries:
+            self._link_frames[link] = m.getFrameId(link, pin.FrameType.BODY) if m.existFrame(
+                link, pin.FrameType.BODY) else None
+            obj = self.vis[f"{ROBOT_NODE}/{link}/{node}"]
+            obj.set_object(g.TriangularMeshGeometry(np.asarray(mesh.vertices, np.float32),
+                                                    np.asarray(mesh.faces, np.uint32)),
+                           g.MeshLambertMaterial(color=_hex(rgba), opacity=float(rgba[3]),
+                                                 transparent=bool(rgba[3] < 1)))
+            obj.set_transform(T)
 
     def close(self) -> None:
         """Stop the meshcat server this viewer started (no-op when connected to an external one)."""
@@ -124,23 +189,14 @@ class Viewer:
     # --- camera ------------------------------------------------------------------------------------------
     def bounding_box(self, q=None) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) corners [m] of the world-aligned box holding every visual geometry at q
-        (default: the closed home configuration)."""
-        m, gm = self.robot.model, self.robot.visual_model
-        d, gd = m.createData(), gm.createData()
-        pin.forwardKinematics(m, d, self.q_home if q is None else np.asarray(q, float))
-        pin.updateGeometryPlacements(m, d, gm, gd)
-        pts = []
-        for k, g in enumerate(gm.geometryObjects):
-            M = gd.oMg[k]
-            try:
-                g.geometry.computeLocalAABB()
-                bb = g.geometry.aabb_local
-                lo, hi = np.array(bb.min_), np.array(bb.max_)
-                corners = np.array(np.meshgrid(*zip(lo, hi))).T.reshape(-1, 3) * np.asarray(g.meshScale)
-                pts.extend(M.act(c) for c in corners)
-            except Exception:  # a geometry without a local box: use its origin
-                pts.append(M.translation)
-        pts = np.array(pts) if pts else np.zeros((1, 3))
+        (default: the closed home configuration); the origin alone for a robot without geometry."""
+        M = self._link_placements(self.q_home if q is None else q)
+        pts = [np.zeros(3)] if not self.geometries else []
+        for link, _, T, mesh, _ in self.geometries:
+            corners = np.array(np.meshgrid(*mesh.bounds.T)).T.reshape(-1, 3)
+            H = M[link] @ T
+            pts.extend(corners @ H[:3, :3].T + H[:3, 3])
+        pts = np.array(pts)
         return pts.min(axis=0), pts.max(axis=0)
 
     def frame_camera(self, q=None, direction=(1.0, 0.7, 0.55), margin=1.0, aspect=4 / 3) -> None:
@@ -257,13 +313,9 @@ class Viewer:
         idx = np.clip(np.searchsorted(t, t_frames), 0, len(t) - 1)
         idx = np.where((idx > 0) & (np.abs(t[idx - 1] - t_frames) < np.abs(t[idx] - t_frames)), idx - 1, idx)
         anim = ma.Animation(default_framerate=fps)
-        try:
-            for k, i in enumerate(idx):
-                with anim.at_frame(self.vis, k) as frame:
-                    self.viz.viewer = frame  # record display() into the frame
-                    self.viz.display(Q[i])
-        finally:
-            self.viz.viewer = self.vis
+        for k, i in enumerate(idx):
+            with anim.at_frame(self.vis, k) as frame:
+                self.place(Q[i], frame)
         self.vis.set_animation(anim, play=play, repetitions=10 ** 6 if loop else 1)
         return n_frames
 
@@ -332,6 +384,12 @@ class Viewer:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(self.static_html(), encoding="utf-8")
         return path
+
+
+def _hex(rgba) -> int:
+    """0xRRGGBB of an rgba colour in [0, 1]."""
+    r, g, b = (int(round(255 * float(np.clip(c, 0, 1)))) for c in rgba[:3])
+    return (r << 16) | (g << 8) | b
 
 
 def _drain(pipe):

@@ -1,7 +1,9 @@
 """Meshcat viewer, `view` command and the HTML report (the Gough-Stewart section; Veloce very short)."""
 import base64
 import json
+import os
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +15,10 @@ from parallel_dyn.errors import InputError, UnknownNameError
 from parallel_dyn.simulation import SimulationLog
 
 from conftest import PARAMS_VARIANTS
+
+_BESIDE = Path(__file__).resolve().parents[2] / "shared" / "peer-models"  # shared/ beside the checkout (CI's copy)
+PEER = Path(os.environ.get("PARALLEL_DYN_PEER_MODELS", _BESIDE if _BESIDE.is_dir() else "/work/shared/peer-models"))
+FIVEBAR_MESHES = PEER / "example-parallel-robots" / "5bar_linkage_iso3d" / "with_meshes.urdf"
 
 
 def scene_commands(html):
@@ -53,8 +59,9 @@ def test_viewer_static_page_holds_every_geometry(viewers, name):
     assert html.lstrip().startswith("<!DOCTYPE html>") and html.rstrip().endswith("</html>")
     assert "MeshCat.Viewer" in html
     paths = {c.get("path") for c in scene_commands(html)}
-    for g in v.robot.visual_model.geometryObjects:
-        assert f"/meshcat/{viz.ROBOT_NODE}/visuals/{g.name}" in paths, g.name
+    assert len(v.geometries) >= v.robot.visual_model.ngeoms  # yourdfpy's scene: a multi-part file gives several
+    for link, node, *_ in v.geometries:
+        assert f"/meshcat/{viz.ROBOT_NODE}/{link}/{node}" in paths, node
     # the camera was placed, the scene shifted to the robot's bounding-box centre
     cam = [c for c in scene_commands(html) if c.get("path") == "/Cameras/default/rotated/<object>"
            and c.get("type") == "set_property"]
@@ -77,7 +84,7 @@ def test_animate_log_and_array_at_30_fps(viewers):
     anim = [c for c in scene_commands(v.static_html()) if c.get("type") == "set_animation"]
     assert len(anim) == 1
     tracks = {a["path"] for a in anim[0]["animations"]}
-    assert {f"/meshcat/{viz.ROBOT_NODE}/visuals/{g.name}" for g in v.robot.visual_model.geometryObjects} <= tracks
+    assert {f"/meshcat/{viz.ROBOT_NODE}/{link}" for link, *_ in v.geometries} <= tracks
     keys = anim[0]["animations"][0]["clip"]["tracks"][0]["keys"]
     assert len(keys) == int(0.39 / 0.25 * 30) + 1
     # an array of configurations, and a log without full state (closure solved from qa)
@@ -188,3 +195,41 @@ def test_report_unknown_experiment(tmp_path):
     assert {"gough-stewart-id", "extended-ctc", "veloce-l1", "wide-open-smc", "centaurob-stairs"} <= set(names)
     with pytest.raises(UnknownNameError, match="unknown experiment 'nope'; available: " + ", ".join(names) + "$"):
         report.reproduce_all(tmp_path, experiments=["nope"], progress=False)
+
+
+def stl_vertices(path) -> np.ndarray:
+    """The (3 n, 3) vertices of a binary STL file, read by hand (not by trimesh, which the viewer uses)."""
+    raw = Path(path).read_bytes()
+    n = int(np.frombuffer(raw, "<u4", 1, 80)[0])
+    rec = np.frombuffer(raw, np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]), n, 84)
+    return rec["v"].reshape(-1, 3).astype(float)
+
+
+def test_static_page_embeds_every_mesh_of_the_urdf_at_its_scale(tmp_path):
+    """A robot with STL meshes (example-parallel-robots' five-bar, `package:///x.stl`): the page written
+    by `view --html` holds one triangle mesh per <visual> mesh of the URDF, each with the file's
+    vertices times the URDF's scale, in its link's node."""
+    if not FIVEBAR_MESHES.is_file():
+        pytest.skip(f"peer model not found: {FIVEBAR_MESHES} (PARALLEL_DYN_PEER_MODELS)")
+    from lxml import etree
+    root = etree.parse(str(FIVEBAR_MESHES)).getroot()
+    # the URDF's visual meshes, counted here from the XML: (link, file, scale)
+    want = sorted((lk.get("name"), m.get("filename").split("/")[-1],
+                   tuple(np.fromstring(m.get("scale", "1 1 1"), sep=" ")))
+                  for lk in root.findall("link") for m in lk.findall("visual/geometry/mesh"))
+    assert len(want) >= 5
+    assert viz.view_command(str(FIVEBAR_MESHES), html=tmp_path / "p.html", out=open(os.devnull, "w")) == 0
+    node = f"/meshcat/{viz.ROBOT_NODE}/"
+    objs = [c for c in scene_commands((tmp_path / "p.html").read_text())
+            if c.get("type") == "set_object" and c["path"].startswith(node)]
+    assert len(objs) == len(want)
+    got = {}
+    for c in objs:
+        link = c["path"][len(node):].split("/")[0]
+        pos = c["object"]["geometries"][0]["data"]["attributes"]["position"]["array"]
+        V = np.frombuffer(pos.data if hasattr(pos, "data") else pos, np.float32).reshape(-1, 3)
+        got.setdefault(link, []).append((V.min(axis=0), V.max(axis=0)))
+    for link, fn, scale in want:
+        S = stl_vertices(FIVEBAR_MESHES.parent / fn) * scale
+        assert any(np.allclose(lo, S.min(axis=0), atol=1e-6) and np.allclose(hi, S.max(axis=0), atol=1e-6)
+                   for lo, hi in got[link]), (link, fn)

@@ -86,14 +86,10 @@ def walk_viewer(plan: Plan, result=None, speed: float = 5.0, fps: int = 10, view
     n = int(np.floor((t[-1] - t[0]) / speed * fps)) + 1
     idx = np.clip(np.searchsorted(t, t[0] + np.arange(n) * speed / fps), 0, len(t) - 1)
     anim = ma.Animation(default_framerate=fps)
-    try:
-        for k, i in enumerate(idx):
-            with anim.at_frame(v.vis, k) as frame:
-                v.viz.viewer = frame
-                v.viz.display(Q[i])
-                ground = float(plan.terrain.height(C[i, 0], C[i, 1]))
-                frame[NODE + "/cog"].set_transform(_T([C[i, 0], C[i, 1], ground + 0.005]))
-    finally:
-        v.viz.viewer = v.vis
+    for k, i in enumerate(idx):
+        with anim.at_frame(v.vis, k) as frame:
+            v.place(Q[i], frame)
+            ground = float(plan.terrain.height(C[i, 0], C[i, 1]))
+            frame[NODE + "/cog"].set_transform(_T([C[i, 0], C[i, 1], ground + 0.005]))
     v.vis.set_animation(anim, play=True, repetitions=10 ** 6)
     return v
