@@ -25,6 +25,7 @@ declare `packages: [name]` in their robot.yaml (see registry.py).
 from __future__ import annotations
 
 import functools
+import logging
 import os
 from pathlib import Path
 
@@ -118,8 +119,6 @@ def check_inside(path: Path, filename: str, urdf_dir: Path | None, what: str, al
 def yourdfpy_urdf():
     """The module yourdfpy.urdf (URDF, filename handlers), its logger passing only errors: it logs a
     warning per unresolved file, which the loader's own warning already names once, with its link."""
-    import logging
-
     from yourdfpy import urdf as yu  # yourdfpy imports trimesh (~1 s): only meshes need it
     logging.getLogger("yourdfpy").setLevel(logging.ERROR)
     return yu

@@ -63,11 +63,12 @@ def test_every_lookup_by_name_reads_the_registry():
 # --- the import graph ------------------------------------------------------------------------------------
 # Function-level imports allowed: optional or heavy third-party packages, each kept off the start of every
 # command (`python -X importtime -c "import parallel_dyn"`; a parallel_dyn module is always imported at the top)
-LAZY = {"mujoco": "optional, 0.3-0.5 s", "meshcat": "0.4 s", "pinocchio.visualize": "meshcat's, 1-3 s",
+LAZY = {"mujoco": "optional, 0.3-0.5 s", "meshcat": "0.4 s",
         "dask": "0.3 s", "distributed": "1 s", "matplotlib": "0.3 s", "scipy": "0.3-0.6 s",
         "xacro": "20-40 ms, only to build from a xacro", "tqdm": "15-20 ms with its logging",
         "importlib.metadata": "20-30 ms (email, zipfile), only a package lookup",
-        "pymoo": "1 s, only an optimisation", "cma": "1-3 s, only a single-objective optimisation"}
+        "pymoo": "1 s, only an optimisation", "cma": "1-3 s, only a single-objective optimisation",
+        "yourdfpy": "1-2 s (trimesh, networkx), only a robot with meshes or a viewer"}
 
 
 def _module_name(path: Path) -> str:

@@ -14,6 +14,7 @@ from lxml import etree
 from .. import closure, kinematics
 from ..description import check_tree_depth
 from ..errors import ClosureError, DescriptionError, SingularityError, UnderactuatedError
+from ..packages import resolve_mesh
 from ..robot import Robot, robot_from_text
 
 # Link names taken as the task frame when none is given, in this order
@@ -433,9 +434,11 @@ def origin(el):
 
 
 def resolve_meshes(root, src_dir: Path, result: ImportResult):
-    """Point every mesh of `root` at its file found next to the source (`package://name` and relative
-    paths are looked up in `src_dir`), as an absolute path (`relative_meshes` rewrites them for the output
-    file). A <visual>/<collision> whose mesh is not found is dropped, with a note naming the files."""
+    """Point every mesh of `root` at its file (`packages.resolve_mesh`, the loader's lookup from `src_dir`;
+    else a file of the same name in `src_dir`: CAD exports name package folders they do not ship), as an
+    absolute path (`relative_meshes` rewrites them for the output file). A <visual>/<collision> whose mesh
+    is not found is dropped, with a note naming the files. Whether a file may be read is the loader's
+    check, when the output is loaded (`packages.check_inside`)."""
     missing = []
     for link in root.findall("link"):
         for shape in link.findall("visual") + link.findall("collision"):
@@ -443,14 +446,12 @@ def resolve_meshes(root, src_dir: Path, result: ImportResult):
             if mesh is None:
                 continue
             fn = mesh.get("filename", "")
-            rel = fn.split("://", 1)[1].lstrip("/") if "://" in fn else fn
-            cands = [src_dir / rel, src_dir / Path(rel).name] if not Path(rel).is_absolute() else [Path(rel)]
-            found = next((c for c in cands if c.is_file()), None)
+            found = resolve_mesh(fn, src_dir) or resolve_mesh(fn.rsplit("/", 1)[-1], src_dir)
             if found is None:
                 missing.append(fn)
                 link.remove(shape)
                 continue
-            mesh.set("filename", str(found.resolve()))
+            mesh.set("filename", str(found))
     if missing:
         result.notes.append(f"{len(missing)} visual/collision meshes not found next to the source, dropped: "
                             f"{', '.join(sorted(set(missing))[:6])}{' ...' if len(set(missing)) > 6 else ''}")
