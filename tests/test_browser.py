@@ -78,3 +78,20 @@ def test_robot_is_drawn_and_moves(tmp_path, name):  # (gough_stewart: 26 s, with
     assert diff > 0.005, f"{name}: the two configurations give nearly the same image ({diff:.2%} differ)"
     # the empty scene is meshcat's background, grid and axes: mostly the sky gradient
     assert changed(centre(img_empty), np.median(centre(img_empty), axis=(0, 1))[None, None], tol=0.3) < 0.2
+
+
+@pytest.mark.slow
+def test_robot_with_meshes_is_drawn(tmp_path):  # (about 10 s, with --slow)
+    """A robot whose visuals are STL meshes (example-parallel-robots' five-bar, `package:///x.stl`), through
+    `parallel-dyn view --html`: the page draws it (the centre differs from the scene without the robot)."""
+    from test_viz import FIVEBAR_MESHES
+    if not FIVEBAR_MESHES.is_file():
+        pytest.skip(f"peer model not found: {FIVEBAR_MESHES} (PARALLEL_DYN_PEER_MODELS)")
+    assert viz.view_command(str(FIVEBAR_MESHES), html=tmp_path / "m.html", out=open(os.devnull, "w")) == 0
+    with viz.Viewer(pd.load_urdf(FIVEBAR_MESHES)) as v:
+        v.vis[viz.ROBOT_NODE].delete()
+        empty = v.static_html()
+    img, img_empty = (screenshot(h, tmp_path, k) for k, h in
+                      (("meshes", (tmp_path / "m.html").read_text()), ("empty", empty)))
+    drawn = changed(centre(img), centre(img_empty))
+    assert drawn > 0.03, f"only {drawn:.2%} of the centre differs from the empty scene"
