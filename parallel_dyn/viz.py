@@ -61,9 +61,22 @@ def link_geometries(robot: Robot) -> list:
     name, 4x4 placement [m] of the geometry in the link frame, trimesh.Trimesh with the mesh's scale applied
     in the link's units [m], rgba in [0, 1])."""
     yu = packages.yourdfpy_urdf()
+    import trimesh  # (yourdfpy's mesh library, imported by it just above: only meshes need it)
+
+    formats = set(trimesh.available_formats())
+    find = packages.filename_handler(robot.mesh_dir, robot.name, robot.allow_outside_files)
+
+    def drawable(fname: str) -> str:
+        # assimp (the loader's) reads formats trimesh does not (.3ds, .fbx): such a visual is not drawn,
+        # rather than failing the whole scene
+        path = find(fname)
+        if path and Path(path).suffix.lower().lstrip(".") not in formats:
+            warnings.warn(f"{robot.name}: mesh {fname!r}: the viewer (trimesh) cannot read {Path(path).suffix} "
+                          f"files; that visual is not drawn", UserWarning, stacklevel=4)
+            return ""
+        return path
     urdf = yu.URDF.load(io.BytesIO(robot.visual_text.encode()), build_scene_graph=True, load_meshes=True,
-                        filename_handler=packages.filename_handler(robot.mesh_dir, robot.name,
-                                                                   robot.allow_outside_files))
+                        filename_handler=drawable)
     s, out = urdf.scene, []
     for node in sorted(s.graph.nodes_geometry):
         link = s.graph.transforms.parents[node]

@@ -68,7 +68,7 @@ LAZY = {"mujoco": "optional, 0.3-0.5 s", "meshcat": "0.4 s",
         "xacro": "20-40 ms, only to build from a xacro", "tqdm": "15-20 ms with its logging",
         "importlib.metadata": "20-30 ms (email, zipfile), only a package lookup",
         "pymoo": "1 s, only an optimisation", "cma": "1-3 s, only a single-objective optimisation",
-        "yourdfpy": "1-2 s (trimesh, networkx), only a robot with meshes or a viewer"}
+        "yourdfpy": "1-2 s (trimesh, networkx), only a robot with meshes or a viewer", "trimesh": "yourdfpy's"}
 
 
 def _module_name(path: Path) -> str:
