@@ -57,20 +57,22 @@ _GREY = np.array([0.6, 0.6, 0.6, 1.0])  # a geometry without colour or material
 
 
 def link_geometries(robot: Robot) -> list:
-    """The robot's visual geometries as yourdfpy's trimesh scene holds them: a list of (link name, node
-    name, 4x4 placement [m] of the geometry in the link frame, trimesh.Trimesh with the mesh's scale applied
-    in the link's units [m], rgba in [0, 1])."""
+    """The robot's visual geometries as yourdfpy's trimesh scene of `robot.visual_text` holds them (its
+    mesh names: the files the loader resolved and allowed): a list of (link name, node name, 4x4 placement
+    [m] of the geometry in the link frame, trimesh.Trimesh with the mesh's scale applied [m], rgba in [0, 1])."""
     yu = packages.yourdfpy_urdf()
     import trimesh  # (yourdfpy's mesh library, imported by it just above: only meshes need it)
 
     formats = set(trimesh.available_formats())
-    find = packages.filename_handler(robot.mesh_dir, robot.name, robot.allow_outside_files)
 
     def drawable(fname: str) -> str:
+        # the names are the files the loader resolved and let through (packages.filename_handler), not
+        # checked again: as absolute names, those it reached by package://PKG via a parent folder named
+        # PKG would no longer count as inside.
         # assimp (the loader's) reads formats trimesh does not (.3ds, .fbx): such a visual is not drawn,
         # rather than failing the whole scene
-        path = find(fname)
-        if path and Path(path).suffix.lower().lstrip(".") not in formats:
+        path = yu.filename_handler_null(fname)
+        if Path(path).suffix.lower().lstrip(".") not in formats:
             warnings.warn(f"{robot.name}: mesh {fname!r}: the viewer (trimesh) cannot read {Path(path).suffix} "
                           f"files; that visual is not drawn", UserWarning, stacklevel=4)
             return ""

@@ -153,3 +153,13 @@ def test_gough_stewart_legs_are_connected_telescopes():
             assert overlap > 0.01, (i, x, s)
             assert s["cyl"][1] < qa[i - 1] and abs(s["rod"][1] - qa[i - 1]) < 1e-9  # barrel short of the S joint
     assert min(lengths) < 0.93 and max(lengths) > 1.85
+
+
+def test_a_relative_mesh_name_is_not_looked_up_in_the_working_folder(tmp_path, monkeypatch):
+    (tmp_path / "a.stl").write_text("solid a\nendsolid a\n")
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "robot").mkdir()
+    assert packages.resolve_mesh("a.stl", tmp_path / "robot") is None
+    assert packages.resolve_mesh("a.stl", None) is None
+    assert packages.resolve_mesh("../a.stl", tmp_path / "robot") == (tmp_path / "a.stl").resolve()
+    assert packages.resolve_mesh(f"file://{tmp_path / 'a.stl'}", None) == (tmp_path / "a.stl").resolve()

@@ -3,6 +3,7 @@ import base64
 import json
 import os
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -233,3 +234,19 @@ def test_static_page_embeds_every_mesh_of_the_urdf_at_its_scale(tmp_path):
         S = stl_vertices(FIVEBAR_MESHES.parent / fn) * scale
         assert any(np.allclose(lo, S.min(axis=0), atol=1e-6) and np.allclose(hi, S.max(axis=0), atol=1e-6)
                    for lo, hi in got[link]), (link, fn)
+
+
+def test_a_mesh_format_the_viewer_cannot_read_is_left_out_with_a_warning(monkeypatch):
+    """A mesh the loader (assimp) read but trimesh cannot (a .3ds, say: here trimesh told it reads no STL):
+    the viewer warns, naming the file, and draws the rest."""
+    if not FIVEBAR_MESHES.is_file():
+        pytest.skip(f"peer model not found: {FIVEBAR_MESHES} (PARALLEL_DYN_PEER_MODELS)")
+    import trimesh
+    robot = pd.load_urdf(FIVEBAR_MESHES)
+    monkeypatch.setattr(trimesh, "available_formats", lambda: ["obj"])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert viz.link_geometries(robot) == []
+    msgs = [str(w.message) for w in caught]
+    assert len(msgs) == robot.visual_model.ngeoms and all(
+        re.search(r"mesh '.*part_\d\.stl': the viewer \(trimesh\) cannot read \.stl files", m) for m in msgs), msgs
