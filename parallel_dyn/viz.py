@@ -15,10 +15,10 @@ link's geometries (meshes loaded and scaled, primitives, `<origin>`, material co
 meshcat once, as a triangle mesh under `robot/<link>/<geometry>`, and a configuration places the link
 nodes at Pinocchio's body-frame placements (closures and ball joints are Pinocchio's, not yourdfpy's).
 
-meshcat and yourdfpy are imported only when a Viewer is made. Framing: meshcat 0.3.2's orbit controls always turn
-about the scene origin, so `frame_camera` translates the whole scene (robot, paths, grid and axes
-together) to put the centre of the robot's bounding box at the origin, then places the camera at the
-distance where the whole box is in view. Positions of the drawn objects relative to each other (and to
+meshcat is imported only when a Viewer is made (yourdfpy with it, or by a robot's meshes). Framing:
+meshcat 0.3.2's orbit controls always turn about the scene origin, so `frame_camera` translates the
+whole scene (robot, paths, grid and axes together) to put the centre of the robot's bounding box at
+the origin, then places the camera at the distance where the whole box is in view. Positions of the drawn objects relative to each other (and to
 the grid and axes of the world frame) are unchanged.
 """
 from __future__ import annotations

@@ -209,31 +209,39 @@ def stl_vertices(path) -> np.ndarray:
 def test_static_page_embeds_every_mesh_of_the_urdf_at_its_scale(tmp_path):
     """A robot with STL meshes (example-parallel-robots' five-bar, `package:///x.stl`): the page written
     by `view --html` holds one triangle mesh per <visual> mesh of the URDF, each with the file's
-    vertices times the URDF's scale, in its link's node."""
+    vertices times the URDF's scale, in its link's node, placed at the visual's <origin>, in its colour."""
     if not FIVEBAR_MESHES.is_file():
         pytest.skip(f"peer model not found: {FIVEBAR_MESHES} (PARALLEL_DYN_PEER_MODELS)")
+    import pinocchio as pin
     from lxml import etree
     root = etree.parse(str(FIVEBAR_MESHES)).getroot()
-    # the URDF's visual meshes, counted here from the XML: (link, file, scale)
-    want = sorted((lk.get("name"), m.get("filename").split("/")[-1],
-                   tuple(np.fromstring(m.get("scale", "1 1 1"), sep=" ")))
-                  for lk in root.findall("link") for m in lk.findall("visual/geometry/mesh"))
+    want = []  # the URDF's visual meshes, read here from the XML
+    for lk in root.findall("link"):
+        for vis in lk.findall("visual"):
+            m, o = vis.find("geometry/mesh"), vis.find("origin")
+            rpy, xyz = (np.fromstring(o.get(k), sep=" ") for k in ("rpy", "xyz"))
+            M = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
+            rgba = np.fromstring(vis.find("material/color").get("rgba"), sep=" ")
+            want.append((lk.get("name"), m.get("filename").split("/")[-1],
+                         np.fromstring(m.get("scale", "1 1 1"), sep=" "), M.homogeneous, rgba))
     assert len(want) >= 5
     assert viz.view_command(str(FIVEBAR_MESHES), html=tmp_path / "p.html", out=open(os.devnull, "w")) == 0
     node = f"/meshcat/{viz.ROBOT_NODE}/"
-    objs = [c for c in scene_commands((tmp_path / "p.html").read_text())
-            if c.get("type") == "set_object" and c["path"].startswith(node)]
+    cmds = scene_commands((tmp_path / "p.html").read_text())
+    placed = {c["path"]: np.array(c["matrix"], float).reshape(4, 4).T for c in cmds if c.get("type") == "set_transform"}
+    objs = [c for c in cmds if c.get("type") == "set_object" and c["path"].startswith(node)]
     assert len(objs) == len(want)
     got = {}
     for c in objs:
-        link = c["path"][len(node):].split("/")[0]
         pos = c["object"]["geometries"][0]["data"]["attributes"]["position"]["array"]
         V = np.frombuffer(pos.data if hasattr(pos, "data") else pos, np.float32).reshape(-1, 3)
-        got.setdefault(link, []).append((V.min(axis=0), V.max(axis=0)))
-    for link, fn, scale in want:
+        got.setdefault(c["path"][len(node):].split("/")[0], []).append(
+            (V.min(axis=0), V.max(axis=0), placed[c["path"]], c["object"]["materials"][0]["color"]))
+    for link, fn, scale, H, rgba in want:
         S = stl_vertices(FIVEBAR_MESHES.parent / fn) * scale
+        colour = int(round(255 * rgba[0])) << 16 | int(round(255 * rgba[1])) << 8 | int(round(255 * rgba[2]))
         assert any(np.allclose(lo, S.min(axis=0), atol=1e-6) and np.allclose(hi, S.max(axis=0), atol=1e-6)
-                   for lo, hi in got[link]), (link, fn)
+                   and np.allclose(T, H, atol=1e-9) and col == colour for lo, hi, T, col in got[link]), (link, fn)
 
 
 def test_a_mesh_format_the_viewer_cannot_read_is_left_out_with_a_warning(monkeypatch):
