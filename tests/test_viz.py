@@ -176,12 +176,14 @@ def test_view_an_underactuated_import_with_its_simulation(tmp_path, capsys):
     assert "wrote" in capsys.readouterr().out
     cmds = scene_commands((tmp_path / "v.html").read_text())
     assert sum(c.get("type") == "set_animation" for c in cmds) == 1
-    at = {c["path"].rsplit("/", 1)[-1]: np.array(c["matrix"]).reshape(4, 4).T for c in cmds
-          if c.get("type") == "set_transform" and f"{viz.ROBOT_NODE}/visuals/" in c.get("path", "")}
+    node = f"/meshcat/{viz.ROBOT_NODE}/"
+    at = {c["path"][len(node):]: np.array(c["matrix"]).reshape(4, 4).T for c in cmds  # the last of each link
+          if c.get("type") == "set_transform" and c.get("path", "").startswith(node)
+          and "/" not in c["path"][len(node):]}
     pin.forwardKinematics(r.model, rd.data, q)
-    for pad in ("right_pad_0", "left_pad_0"):
-        g = r.visual_model.geometryObjects[r.visual_model.getGeometryId(pad)]
-        np.testing.assert_allclose(at[pad], (rd.data.oMi[g.parentJoint] * g.placement).homogeneous, atol=1e-9)
+    for pad in ("right_pad", "left_pad"):  # the link nodes, where the assembled home puts them
+        f = r.model.getFrameId(pad, pin.FrameType.BODY)
+        np.testing.assert_allclose(at[pad], pin.updateFramePlacement(r.model, rd.data, f).homogeneous, atol=1e-9)
 
 
 def test_report_gough_stewart_section(tmp_path):

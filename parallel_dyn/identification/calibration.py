@@ -65,7 +65,7 @@ UNIDENTIFIED_SIGMA = 1e-3  # [m] a parameter direction the data fix no better th
 # nominal geometry without a forward solution at one planned pose in two sets, at 5 x at none (in ten)
 CONDITION_SPREAD = 5.0
 # The registered workspace box is a tracking test's; a calibration wants the legs' directions as varied as
-# the robot reaches: on the Gough-Stewart, 50 poses in the box widened twice (then filtered as above)
+# the robot reaches: on the registered 6-UPS benchmark, 50 poses in the box widened twice (then filtered as above)
 # bring the largest parameter sigma from 0.068 to 0.015 mm at 0.01 mm / 0.005 deg pose noise.
 SPREAD = 2.0
 # A planned pose keeps this far from the stroke ends [m]: the real robot is millimetres off the nominal one,
