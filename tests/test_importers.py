@@ -470,3 +470,26 @@ def test_mjcf_connect_and_weld_between_bodies_and_sites(tmp_path, eq, types):
     assert np.abs(closure.residual(r, rd, r.q_home)).max() < 1e-12
     dq = K.forward_kinematics(r, rd, r.q_home[r.idx_qa] + 0.3, r.q_home)[1] - r.q_home
     assert dq[[r.joint_q_index(j) for j in ("b_hinge", "c_hinge")]] == pytest.approx([0.3, 0.0], abs=1e-9)
+
+
+def test_an_import_written_elsewhere_brings_its_meshes_and_loads(tmp_path):
+    """The peer five-bar's STL meshes lie beside its source; imported into another folder, the loader
+    (which reads no file outside a robot's folder) would refuse them: the import copies each one into
+    `<stem>_meshes/` beside the output, byte for byte, and the output loads with every visual mesh. Written
+    next to its source, nothing is copied."""
+    from parallel_dyn.importers import import_file
+    from parallel_dyn.robot import load_urdf
+    src = EPR / "5bar_linkage_iso3d"
+    if not src.is_dir():
+        pytest.skip(f"peer model not found: {src}")
+    out = tmp_path / "fb.urdf"
+    res = import_file("epr", [src / "robot.urdf", src / "robot.yaml"], out=out)
+    out.write_text(res.urdf_text)
+    named = {Path(m).name for m in re.findall(r'<mesh filename="([^"]+)"', (src / "robot.urdf").read_text())}
+    copies = sorted((tmp_path / "fb_meshes").iterdir())
+    assert {p.name for p in copies} == named and any("copied into" in n for n in res.notes)
+    assert all(p.read_bytes() == (src / p.name).read_bytes() for p in copies)
+    r = load_urdf(out)
+    assert r.visual_model.ngeoms >= len(named)
+    beside = import_file("epr", [src / "robot.urdf", src / "robot.yaml"], out=src / "x.urdf")
+    assert not any("copied into" in n for n in beside.notes) and not (src / "x_meshes").exists()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import os
 import re
+import shutil
 import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -16,7 +17,7 @@ from lxml import etree
 from .. import closure, kinematics
 from ..description import check_tree_depth
 from ..errors import ClosureError, DescriptionError, SingularityError, UnderactuatedError
-from ..packages import resolve_mesh
+from ..packages import inside_roots, resolve_mesh
 from ..robot import Robot, robot_from_text
 
 # Link names taken as the task frame when none is given, in this order
@@ -184,7 +185,7 @@ def finish(root, source: str, task_frames, coordinates, result: ImportResult, q_
         result.notes.append(f"warning: {w.message}")
     for idle in kinematics.idle_dofs(robot):
         result.notes.append(f"idle internal DOF (carries no effort; the velocity map leaves it at rest): {idle}")
-    result.urdf_text = text(root) if out is None else relative_meshes(text(root), Path(out).parent)
+    result.urdf_text = text(root) if out is None else relative_meshes(text(root), out, result)
     return result
 
 
@@ -563,13 +564,34 @@ def resolve_meshes(root, src_dir: Path, result: ImportResult):
                             f"{', '.join(sorted(set(missing))[:6])}{' ...' if len(set(missing)) > 6 else ''}")
 
 
-def relative_meshes(urdf_text: str, out_dir: Path) -> str:
-    """The text with absolute mesh paths made relative to `out_dir` (where the file is written)."""
+def relative_meshes(urdf_text: str, out: Path, result: ImportResult) -> str:
+    """The text with absolute mesh paths made relative to the folder of `out` (the file the import writes).
+    A mesh the loader would refuse from there (outside that folder and the package roots,
+    `packages.inside_roots`) is copied into `<out's stem>_meshes/` beside it, so that the imported robot
+    loads wherever it is written; `result` notes the copies."""
+    out = Path(out).resolve()
+    out_dir, mesh_dir = out.parent, out.parent / f"{out.stem}_meshes"
     root = etree.fromstring(urdf_text.encode())
+    copies: dict[Path, Path] = {}  # source file -> its copy
     for mesh in root.iter("mesh"):
         fn = mesh.get("filename", "")
-        if os.path.isabs(fn):
-            mesh.set("filename", os.path.relpath(fn, Path(out_dir).resolve()))
+        if not os.path.isabs(fn):
+            continue
+        real = Path(os.path.realpath(fn))
+        if not any(real == r or r in real.parents for r in inside_roots(fn, out_dir)):
+            if real not in copies:
+                dst = mesh_dir / real.name
+                k = 1
+                while dst in copies.values():  # two sources of one name
+                    dst, k = mesh_dir / f"{real.stem}_{k}{real.suffix}", k + 1
+                mesh_dir.mkdir(exist_ok=True)
+                shutil.copyfile(real, dst)
+                copies[real] = dst
+            fn = str(copies[real])
+        mesh.set("filename", os.path.relpath(fn, out_dir))
+    if copies:
+        result.notes.append(f"{len(copies)} mesh file(s) outside {out_dir} copied into {mesh_dir} (the loader reads "
+                            "no file outside a robot's folder and package roots)")
     return text(root)
 
 
