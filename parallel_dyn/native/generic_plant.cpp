@@ -981,13 +981,16 @@ class GenericPlant : public EffortStepper {
       const M3 RL = R * inertia_factor_[i];
       const M3 Ic = RL * RL.transpose();
       const double mass = Y.mass(), root = std::sqrt(std::max(mass, 0.0));
-      for (std::size_t k = 0; k < g.cols.size(); ++k) g.P.col(static_cast<Eigen::Index>(k)) = P_[i].col(g.cols[k]);
+      const bool all = static_cast<Eigen::Index>(g.cols.size()) == ni;  // every column: no gather
+      if (!all)
+        for (std::size_t k = 0; k < g.cols.size(); ++k) g.P.col(static_cast<Eigen::Index>(k)) = P_[i].col(g.cols[k]);
+      const Eigen::Matrix<double, 6, Eigen::Dynamic>& Pb = all ? P_[i] : g.P;
       auto Gv = g.G.middleRows(g.rows, 3);
       auto Gw = g.G.middleRows(g.rows + 3, 3);
       const M3 rcx = root * pinocchio::skew(c);
-      Gv.noalias() = root * g.P.topRows<3>();
-      Gv.noalias() -= rcx * g.P.bottomRows<3>();  // sqrt(m) (P_lin - c x P_ang)
-      Gw.noalias() = RL.transpose() * g.P.bottomRows<3>();
+      Gv.noalias() = root * Pb.topRows<3>();
+      Gv.noalias() -= rcx * Pb.bottomRows<3>();  // sqrt(m) (P_lin - c x P_ang)
+      Gw.noalias() = RL.transpose() * Pb.bottomRows<3>();
       g.rows += 6;
       const pinocchio::Motion& V = Vw_[i];
       const Eigen::Matrix<double, 6, 1> acc = Aw_[i].toVector() + dA_[i];  // gravity in: a_gf
