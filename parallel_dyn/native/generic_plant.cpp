@@ -729,6 +729,7 @@ class GenericPlant : public EffortStepper {
         for (std::size_t k = 0; k < ni; ++k) pat[k] |= wpat[static_cast<std::size_t>(c)][k];
       for (int c : B.cols) wpat[static_cast<std::size_t>(c)] = pat;
     }
+    for (auto& P : P_) P.setZero(6, static_cast<Eigen::Index>(ni));  // kane_sums writes a group's columns only
     std::vector<std::vector<char>> body(nj, std::vector<char>(ni, 0));
     std::vector<std::vector<char>> seen;  // each group's pattern
     groups_.clear();
@@ -940,7 +941,6 @@ class GenericPlant : public EffortStepper {
     const Eigen::Index ni = W_.cols();
     rhs_.noalias() = W_.transpose() * tau_;
     dA_[0].setZero();
-    P_[0].setZero(6, ni);
     for (auto& g : groups_) {
       g.G.resize(g.capacity, static_cast<Eigen::Index>(g.cols.size()));
       g.P.resize(6, static_cast<Eigen::Index>(g.cols.size()));
@@ -952,13 +952,16 @@ class GenericPlant : public EffortStepper {
       const auto S = d_.J.middleCols(iv, n);
       const auto parent = m_.parents[i];
       dA_[i] = dA_[parent] + S * a0_.segment(iv, n);
-      if (n == 1)
-        P_[i].noalias() = P_[parent] + S.col(0) * W_.row(iv);
-      else
-        P_[i].noalias() = P_[parent] + S * W_.middleRows(iv, n);
       const int gi = group_of_joint_[i];
-      if (gi < 0) continue;  // moves with no column: no share of A_ or rhs_
+      if (gi < 0) continue;  // moves with no column: no share of A_ or rhs_ (its P_ stays zero)
       ColumnGroup& g = groups_[static_cast<std::size_t>(gi)];
+      // P_i = P_p + S_i W_i on the group's columns: off them both terms are zero (column_groups zeroed P_)
+      if (n == 1) {
+        const auto s = S.col(0);
+        for (int c : g.cols) P_[i].col(c) = P_[parent].col(c) + s * W_(iv, c);
+      } else {
+        for (int c : g.cols) P_[i].col(c) = P_[parent].col(c) + S * W_.block(iv, c, n, 1);
+      }
       for (int c = iv; c < iv + n; ++c) {  // rotor inertias, as crba and rnea add them: rows sqrt(arm) W_c
         const double arm = m_.armature[c];
         if (arm == 0.0) continue;
@@ -1000,7 +1003,7 @@ class GenericPlant : public EffortStepper {
       Eigen::Matrix<double, 6, 1> wrench;  // Jv^T f + Jw^T torque = P^T [f; torque + c x f]
       wrench.head<3>() = mass * a_c;
       wrench.tail<3>() = torque + c.cross(wrench.head<3>());
-      rhs_.noalias() -= P_[i].transpose() * wrench;
+      for (int c : g.cols) rhs_[c] -= P_[i].col(c).dot(wrench);
     }
     if (armature) rhs_.noalias() -= W_.transpose() * m_.armature.cwiseProduct(a0_);
     // A_ = sum over the groups of G^T G on their columns, by columns' dot products: for the few columns of
