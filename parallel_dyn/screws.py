@@ -12,7 +12,8 @@ Conventions (every function here):
 * The **reciprocal product** of two screws is $1 ∘ $2 = a1 · b2 + a2 · b1; of a twist and a wrench it is
   the power f · v + m · ω [W], the same at every reference point (`shift`). A wrench is reciprocal to a
   twist when it does no work on it.
-* Pinocchio orders motions and forces the other way round, (v, ω) and (f, τ); `from_pinocchio` swaps.
+* Pinocchio orders motions the other way round, (v, ω); its forces (f, τ) are already in wrench order.
+  `from_pinocchio` swaps a motion (a `pin.Motion`, a 6-vector, a Jacobian) and keeps a `pin.Force`.
 
 Ranks use an SVD with a tolerance relative to the largest singular value (at least 1): the systems mix
 metres and radians, so robots are expected in metre-sized units.
@@ -81,9 +82,11 @@ def shift(screws, point) -> np.ndarray:
 
 
 def from_pinocchio(motion_or_force) -> np.ndarray:
-    """(a, b) from Pinocchio's (b, a) order: a `pin.Motion`/`pin.Force`, a 6-vector, or a 6 x n
-    Jacobian (returned as n rows of twists)."""
-    x = motion_or_force.vector if hasattr(motion_or_force, "vector") else np.asarray(motion_or_force, float)
+    """The screw of a Pinocchio motion or force: a `pin.Motion`, a 6-vector (v, ω) or a 6 x n Jacobian
+    (returned as n rows of twists) in (ω, v) order; a `pin.Force` (f, τ) is already a wrench (f, m)."""
+    if isinstance(motion_or_force, pin.Force):
+        return motion_or_force.vector.copy()
+    x = np.asarray(motion_or_force, float)  # a pin.Motion converts to its vector (v, ω)
     if x.ndim == 1:
         return np.concatenate([x[3:], x[:3]])
     return np.vstack([x[3:], x[:3]]).T
@@ -269,8 +272,12 @@ def _local_joint_twists(jm):
     kind = name.removeprefix("JointModel")
     if kind in ("RX", "RY", "RZ", "RUBX", "RUBY", "RUBZ"):
         return np.concatenate([e[_AXES[kind[-1]]], np.zeros(3)])[None]
-    if kind in ("RevoluteUnaligned", "RevoluteUnboundedUnaligned"):
+    if kind == "RevoluteUnaligned":
         return np.concatenate([_unit(jm.extract().axis), np.zeros(3)])[None]
+    if kind == "RevoluteUnboundedUnaligned":  # (a URDF continuous joint) its binding has no axis: the
+        jd = jm.createData()                  # rotation by 1 rad about it is exp3(axis)
+        jm.calc(jd, np.array([np.cos(1.0), np.sin(1.0)]))
+        return np.concatenate([_unit(pin.log3(jd.M.rotation)), np.zeros(3)])[None]
     if kind in ("PX", "PY", "PZ"):
         return np.concatenate([np.zeros(3), e[_AXES[kind[-1]]]])[None]
     if kind == "PrismaticUnaligned":
@@ -292,14 +299,13 @@ def _placed(M, local):
 
 def joint_twists(robot, rd, q) -> np.ndarray:
     """World twists (nv, 6) of every tree freedom at q, in velocity-index order: row i is the twist of
-    the child body relative to the parent for a unit velocity v_i (from the joint placements and axes)."""
+    the child body relative to the parent for a unit velocity v_i (from the joint placements and axes).
+    A mimic joint (no velocity of its own, moving its child with its primary's) is refused."""
     m, d = robot.model, rd.data
     pin.forwardKinematics(m, d, np.asarray(q, float))
     T = np.zeros((m.nv, 6))
     for j in range(1, m.njoints):
         jm = m.joints[j]
-        if jm.nv == 0:
-            continue
         try:
             local = _local_joint_twists(jm)
         except ScrewError as e:
@@ -385,12 +391,6 @@ def rank_matrix(A, tol=DEFAULT_TOL) -> int:
         return 0
     sv = np.linalg.svd(A, compute_uv=False)
     return _cut(sv, tol)
-
-
-def _frame_world(robot, rd, link):
-    fid = robot.frame_id(link)
-    f = robot.model.frames[fid]
-    return f.parentJoint, rd.data.oMi[f.parentJoint] * f.placement
 
 
 def platform_twist_system(robot, rd, q, link=None, tol=DEFAULT_TOL) -> np.ndarray:
