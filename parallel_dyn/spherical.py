@@ -66,17 +66,18 @@ def merge_spherical(model: pin.Model, geom_models: list, specs, source: str):
                     dst[b.idx_q:b.idx_q + b.nq] = src[a.idx_q:a.idx_q + a.nq]
                 elif len(src) == model.nv and len(dst) == new.nv:
                     dst[b.idx_v:b.idx_v + b.nv] = src[a.idx_v:a.idx_v + a.nv]
-    for j in range(1, model.njoints):
+    for j in range(model.njoints):  # the universe's too (a fixed base link's inertia)
         new.inertias[jmap[j]] = new.inertias[jmap[j]] + offset[j].act(model.inertias[j])
-    fmap = {0: 0}
+    fmap, ball_frame = {0: 0}, {}  # old frame id -> new; the frame parents precede their children
     for f in range(1, len(model.frames)):
         fr = model.frames[f]
         sp, k = role.get(fr.parentJoint, (None, None))
         if fr.type == pin.FrameType.JOINT and sp is not None:
-            if k == 0:
-                fmap[f] = new.addJointFrame(jmap[fr.parentJoint], fmap.get(fr.parentFrame, 0))
-            continue  # the frames of j2, j3 are gone; that of j1 becomes the ball's
-        nf = pin.Frame(fr.name, jmap[fr.parentJoint], fmap.get(fr.parentFrame, 0),
+            if k == 0:  # j1's frame becomes the ball's; those of j2, j3 are gone: what hung on them hangs on it
+                ball_frame[sp.name] = new.addJointFrame(jmap[fr.parentJoint], fmap[fr.parentFrame])
+            fmap[f] = ball_frame[sp.name]
+            continue
+        nf = pin.Frame(fr.name, jmap[fr.parentJoint], fmap[fr.parentFrame],
                        offset[fr.parentJoint] * fr.placement, fr.type, fr.inertia)
         fmap[f] = new.addFrame(nf, False)  # inertias are already in new.inertias
     out = []
@@ -85,7 +86,7 @@ def merge_spherical(model: pin.Model, geom_models: list, specs, source: str):
         for go in gm.geometryObjects:
             c = go.copy()
             c.parentJoint = jmap[go.parentJoint]
-            c.parentFrame = fmap.get(go.parentFrame, 0)
+            c.parentFrame = fmap[go.parentFrame]
             c.placement = offset[go.parentJoint] * go.placement
             g2.addGeometryObject(c)
         out.append(g2)
@@ -117,12 +118,12 @@ def _check(model, sp, j1, j2, j3, source):
 
 
 def _axis(jm):
-    """Unit axis of a revolute joint model in its own frame."""
+    """Unit axis of a revolute joint model with one coordinate (`_check` refuses the others) in its own frame."""
     sn = jm.shortname()
-    if sn in ("JointModelRX", "JointModelRUBX"):
+    if sn == "JointModelRX":
         return np.array([1.0, 0, 0])
-    if sn in ("JointModelRY", "JointModelRUBY"):
+    if sn == "JointModelRY":
         return np.array([0, 1.0, 0])
-    if sn in ("JointModelRZ", "JointModelRUBZ"):
+    if sn == "JointModelRZ":
         return np.array([0, 0, 1.0])
     return np.array(jm.extract().axis, float)
