@@ -205,6 +205,21 @@ def test_robots_that_do_not_fit_are_refused_with_the_reason(name, words):
         assert log.metadata["plant"] == "reduced" and log.metadata["plant_family"] == "generic"
 
 
+@pytest.mark.parametrize("name", ["gough_stewart", "veloce"])
+def test_rotor_inertias_take_the_robot_to_the_generic_family(name):
+    """The specialised families' C++ sums the bodies' inertias only: a robot with rotor inertias (armature) is
+    refused by them, with the reason, and auto runs the generic family, which reads them
+    (tests/test_generic_plant.py). Before, the U-P-S plant ran a platform with 0.5 kg of rotor on each leg as
+    if it had none (identified from its runs: |Ia| < 0.002 kg)."""
+    robot = load(name).copy()
+    robot.model.armature[robot.idx_va] = 0.5
+    q0 = closure.solve_closure(robot, robot.create_data(), robot.q_home)
+    with pytest.raises(ReducedPlantUnavailable, match="rotor inertias"):
+        specialised_layout(robot, q0)
+    log = run(robot, "auto", duration=0.002)
+    assert log.metadata["plant"] == "reduced" and log.metadata["plant_family"] == "generic"
+
+
 def test_options_are_checked():
     robot = load("delta")
     with pytest.raises(InputError, match="plant must be 'closed-chain', 'reduced' or 'auto', got 'tree'"):

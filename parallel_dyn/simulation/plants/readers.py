@@ -25,14 +25,16 @@ def axis(jm) -> np.ndarray:
 
 def refuser(robot, family: str):
     """refuse(why), raising ReducedPlantUnavailable for `family`, and the model's joint kinds; refused
-    at once when the robot has rows that the specialised families do not read (masked points, joint
-    couplings: the generic family holds them)."""
+    at once when the robot has what the specialised families do not read (masked points, joint couplings,
+    rotor inertias: the generic family holds them)."""
     def refuse(why):
         raise ReducedPlantUnavailable(f"{robot.name}: not {family}: {why}")
 
     if robot.closure_rows is not None or robot.couplings:
         refuse("it has masked points or joint couplings")
     m = robot.model
+    if np.any(np.asarray(m.armature) != 0):  # their C++ sums the bodies' inertias only
+        refuse("it has rotor inertias (armature)")
     return refuse, [m.joints[i].shortname() for i in range(m.njoints)]
 
 
