@@ -202,15 +202,21 @@ def identifiable_basis(robot: Robot, rd: RobotData, samples=60, tol: float = 1e-
     return basis_of(W, parameter_vector(robot)[1], tol)
 
 
+ZERO_COLUMN = 1e-10  # a regressor column below this fraction of the largest one is zero (round-off)
+
+
 def basis_of(W, names, tol: float = 1e-8) -> IdentifiableBasis:
     """The identifiable combinations of the parameters `names` of a stacked observation matrix W
     (rows, n_p): independent columns by QR with column pivoting of the column-normalised W (|R_kk| /
-    |R_00| > tol), the others expressed on them by least squares."""
+    |R_00| > tol; columns below ZERO_COLUMN of the largest are zero), the others expressed on them by
+    least squares."""
     W = np.asarray(W, float)
     n_p = W.shape[1]
     norms = np.linalg.norm(W, axis=0)
-    scale = np.where(norms > 0, norms, 1.0)
-    Wn = W / scale
+    # a column of round-off only (e.g. a link's first moment along its joint's axis: 1e-16 of the others) is
+    # no parameter's effect: normalised to unit length, its noise would pass for an independent column
+    live = norms > ZERO_COLUMN * norms.max(initial=0.0)
+    Wn = np.where(live, W / np.where(live, norms, 1.0), 0.0)
     from scipy import linalg  # scipy.linalg: 0.3 s to import, kept off every command's start
     _, R, piv = linalg.qr(Wn, mode="economic", pivoting=True)
     d = np.abs(np.diag(R))

@@ -76,7 +76,8 @@ def test_identifiable_basis_is_full_rank_and_reported(name, setups):
     s = np.linalg.svd(Wb / np.linalg.norm(Wb, axis=0), compute_uv=False)
     assert s[-1] > 1e-6 * s[0]
     norms = np.linalg.norm(W, axis=0)
-    Wn = W[:, norms > 0] / norms[norms > 0]
+    live = norms > 1e-10 * norms.max()  # columns of round-off only are no parameter's effect (R.ZERO_COLUMN)
+    Wn = W[:, live] / norms[live]
     sn = np.linalg.svd(Wn, compute_uv=False)
     assert int(np.sum(sn > 1e-8 * sn[0])) == basis.rank
     assert np.abs(W - Wb @ basis.K).max() <= 1e-9 * np.abs(W).max()  # Y_a = (Y_a B) K on every state

@@ -14,7 +14,8 @@ The estimate minimises, by scipy.optimize.least_squares (trust-region reflective
 (theta_b, C: the base parameters and their covariance; K: the base map; phi_0: the nominal's factors),
 with lam decreased in steps to `lam_final`: the base fit dominates (a noise-free estimate is reproduced
 to round-off), the prior only picks a point among the standard parameters that give the same base
-parameters. Bodies massless in the nominal stay massless (no link appears from nothing).
+parameters. Bodies massless in the nominal stay massless (no link appears from nothing). A base parameter
+that is one rotor inertia or friction coefficient alone, estimated below zero, is aimed at zero.
 """
 from __future__ import annotations
 
@@ -140,12 +141,18 @@ def consistent_standard(model, basis, theta_b, C, theta_nominal, whitener=None, 
     x = np.concatenate([phi0, u0])
     target = x.copy()
     prior_w = np.concatenate([np.ones(nphi), 1.0 / np.maximum(np.abs(u0), 1.0)])
+    # a base parameter that is one rotor inertia or friction coefficient alone, estimated below zero, is met at
+    # zero (a run with its viscous friction as a described damper estimates Fv at -1e-5): no consistent
+    # parameters reach it, and aiming at it stalls the solver's progress on every other one
+    big = np.abs(K) > 1e-9 * np.abs(K).max(axis=1, keepdims=True)  # (K's round-off left out)
+    lone = (big.sum(axis=1) == 1) & np.isin(np.abs(K).argmax(axis=1), act_cols[nonneg])
+    target_b = np.where(lone & (theta_b < 0), 0.0, theta_b)
     # first the base parameters relative to their size (well scaled whatever the noise level: a noise-free
     # estimate's covariance spans many decades), then weighted by their covariance from there
     rel = 1.0 / np.maximum(np.abs(theta_b), 1e-6 * np.abs(theta_b).max())
-    stages = [(rel[:, None] * K, rel * theta_b, lam) for lam in (*[s for s in steps if s > lam_final], lam_final)]
+    stages = [(rel[:, None] * K, rel * target_b, lam) for lam in (*[s for s in steps if s > lam_final], lam_final)]
     scale = np.linalg.norm(rel[:, None] * K, 2) / np.linalg.norm(Wh @ K, 2)  # the first stages' scale
-    stages.append((scale * Wh @ K, scale * Wh @ theta_b, lam_final, 200))
+    stages.append((scale * Wh @ K, scale * Wh @ target_b, lam_final, 200))
     stages[:-1] = [(*st, 40) for st in stages[:-1]]
     nfev = 0
     for A, y, lam, most in stages:
