@@ -160,13 +160,14 @@ def full_step_timings(robot, controller: str = "pd", steps: int = 1000, repeat: 
             "ratio": step_us / bare, "engine": log.metadata["engine"]}
 
 
-def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
+def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0, only=None):
     """`parallel-dyn bench`: the per-robot table (bare Pinocchio calls, closure solve, inverse
     dynamics, full step and its ratio to the bare calls, the plant steps from C++: closed chain, generic
     reduced plant and the family auto runs, and MuJoCo's step of the robot's own export), then each
     benched registered robot's benchmarks (robot.yaml `benchmarks`: fn(timings, options) -> dict with a
     'summary' line, or None to skip; options.study_scaling = scaling_runs, the runs per configuration
-    of a study-scaling measurement, 0 = none). names: registered names or Robots (a robot file's)."""
+    of a study-scaling measurement, 0 = none). names: registered names or Robots (a robot file's); only:
+    the registered benchmarks to run (their names; default all)."""
     from tqdm import tqdm  # tqdm: 15-20 ms at start-up (with its logging), only a progress bar needs it
     names = names or registry.names()
     rows = []
@@ -214,6 +215,8 @@ def run_bench(names=None, json_out=False, mujoco=True, scaling_runs=0):
         if not row["registered"]:
             continue
         for key, fn in registry.get(row["robot"]).benchmarks().items():
+            if only is not None and registry.normalize_name(key) not in {registry.normalize_name(k) for k in only}:
+                continue
             result = fn(row, options)
             if result is not None:
                 extra[registry.normalize_name(key)] = result

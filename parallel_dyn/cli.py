@@ -222,7 +222,8 @@ def _cmd_bench(args):
         robots[-1].name = Path(f).stem  # the table's row: the file (an export's <robot name> is often generic)
     if args.study_scaling < 0:
         raise ValueError(f"--study-scaling must be >= 0 runs, got {args.study_scaling}")
-    run_bench(robots or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling)
+    run_bench(robots or None, json_out=args.json, mujoco=not args.no_mujoco, scaling_runs=args.study_scaling,
+              only=_names(args.benchmark))
 
 
 def _cmd_build_native(args):
@@ -417,6 +418,9 @@ def build_parser():
                    help="a robot file (a URDF with parallel_dyn's extension elements, e.g. written by "
                         "`parallel-dyn import`; repeatable), benched beside the --robot ones")
     s.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo step timing")
+    s.add_argument("--benchmark", action="append", metavar="NAME",
+                   help="only this registered benchmark of the robots (robot.yaml `benchmarks`; repeatable or "
+                        "comma-separated; default all)")
     s.add_argument("--study-scaling", type=int, default=0, metavar="RUNS",
                    help="also time the extended-CTC study runner on 1 and 2 workers (4 x RUNS runs each)")
     s.add_argument("--json", action="store_true")

@@ -1,7 +1,9 @@
 """Dynamic identification (parallel_dyn.identification), each part checked against something independent:
 the regressor against the closed-chain inverse dynamics, the base parameters against the full model,
-the estimation on noise-free data against the true parameters, the written robot file against the
-parameters it was written from."""
+the estimation on noise-free data against the true parameters, on noisy data against the truth within its
+own standard deviations, the written robot file against the parameters it was written from, the
+controllers' model of identified parameters against the closed-chain model, and (slow) a law on the
+identified model against the same law on the true one (issue 25's targets)."""
 import json
 
 import numpy as np
@@ -9,10 +11,13 @@ import pinocchio
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import batch, dynamics as D, regressor as R, trajectories as T
+from parallel_dyn import batch, dynamics as D, registry, regressor as R, trajectories as T
 from parallel_dyn import identification as I
 from parallel_dyn.cli import main
+from parallel_dyn.identification import verification as V
+from parallel_dyn.identification.control import ParameterModel
 from parallel_dyn.identification.truth import altered
+from parallel_dyn.nominal import ClosedChainModel
 
 FV, FC, OFF, VS = 20.0, 5.0, 1.0, 1e-3  # the friction and offset of the synthetic runs; tanh(v / VS)
 
@@ -60,12 +65,19 @@ MULTISINE = T.sinusoid([-1.5, 0, 1, 0, 0, 0], [0.15, 0.15, 0.12, 0.15, 0.15, 0.2
 
 
 @pytest.fixture(scope="module")
-def noise_free(gs):
+def basis():
+    """The platform's base parameters (the model's structure, whatever its masses and Coulomb smoothing: the
+    friction terms are base parameters of their own), computed once for the module."""
+    return I.IdentificationModel(pd.load("gough_stewart"), coulomb_velocity=VS).base_parameters()
+
+
+@pytest.fixture(scope="module")
+def noise_free(gs, basis):
     rec = _run(gs, MULTISINE, 6.0)
     model = I.IdentificationModel(gs, coulomb_velocity=VS)
     nominal = pd.load("gough_stewart")
     res = I.identify(nominal, [rec], I.Processing(zoh=False, cutoff_hz=10.0, decimate=10, min_speed=0.0),
-                     model=model)
+                     model=model, basis=basis)
     return rec, model, res
 
 
@@ -162,9 +174,9 @@ def test_identify_command_writes_json_and_robot_file(tmp_path, gs, noise_free, c
     # steps (5 N at each reversal) are above the band, and leave 4.2 % (measured); a wrong model leaves more
     assert j["validation"]["torque_rms_rel"] < 0.05 and len(j["validation"]["per_joint_rms"]) == 6
     assert pd.load_urdf(out).n_act == 6
-    # physical; the base parameters reproduced to 1.5e-4 of the largest (measured: from the truth file as the
-    # prior the solver leaves 7.6e-4 kg m on the legs' mcy, estimated ~1e-11; from the nominal, 1e-6: the
-    # test above)
+    # physical; the base parameters reproduced to 1e-3 of the largest (measured 1.6e-5 from the truth file as
+    # the prior: its dampers explain the viscous friction, the Fv estimated at -8e-5 are met at 0; from the
+    # nominal, 1e-6: the test above)
     assert j["consistent"]["max_base_rel"] < 1e-3 and j["consistent"]["min_pseudo_inertia_eig"] > 0
 
 
@@ -180,3 +192,101 @@ def test_excite_lowers_the_condition_number_and_writes_a_loadable_file(tmp_path,
     ref = batch.actuated_reference(r, tr, np.linspace(0, 4, 50))  # reachable, within the actuated limits
     lo, hi = r.model.lowerPositionLimit[r.idx_qa], r.model.upperPositionLimit[r.idx_qa]
     assert np.all(ref.qa >= lo) and np.all(ref.qa <= hi)
+
+
+# --- noisy runs: the estimate's statistics and the validation noise floor (issue 25) ---------------------------
+FV_N, FC_N, IA_N, VS_N = [6.0, 4.0, 7.0, 3.0, 5.0, 8.0], [2.0, 1.5, 2.5, 1.0, 3.0, 2.0], 0.05, 1e-2
+SIGMA = 0.5  # [N] of the measured leg forces (the platform's: 5-40 N along these runs)
+
+
+def _measured(robot, traj, duration, seed, dt=1e-3):
+    """An open-loop run as the robot measures it: the closed-chain inverse dynamics by the platform's closed
+    form (a Newton-Euler model of its own, not the regressor) plus rotor inertia IA_N and friction, encoders
+    of 1 um, N(0, SIGMA^2) on the forces."""
+    ts = np.arange(0.0, duration, dt)
+    res = batch.inverse_dynamics(robot, traj, ts)
+    assert res.method == "closed form"
+    tau = res.tau_a + IA_N * res.aa + np.multiply(FV_N, res.va) + np.multiply(FC_N, np.tanh(res.va / VS_N))
+    noise = np.random.default_rng(seed).normal(0.0, SIGMA, tau.shape)
+    return I.Recording(ts, np.round(res.qa * 1e6) / 1e6, tau + noise, f"noisy {traj.name}")
+
+
+@pytest.fixture(scope="module")
+def noisy(basis):
+    """Five seconds of the registered excitation at 1 kHz, identified (the default data chain: 50 Hz, one
+    sample in five kept), and the truth's base parameters."""
+    true, nominal = altered(pd.load("gough_stewart"), seed=1), pd.load("gough_stewart")
+    model = I.IdentificationModel(nominal, coulomb_velocity=VS_N)
+    rec = _measured(true, registry.trajectory("gough_stewart", "identification-excitation"), 5.0, seed=0)
+    res = I.identify(nominal, [rec], I.Processing(zoh=False), model=model, basis=basis)
+    theta = model.standard(true, viscous=FV_N, coulomb=FC_N)
+    theta[[model.names.index(f"{j}.Ia") for j in true.actuated_joints]] = IA_N
+    return true, res, basis.K @ theta
+
+
+def test_noisy_identification_is_within_3_sigma_of_the_truth(noisy):
+    """Every base parameter within 3 of its sigma of the truth, and the whole error of the size its covariance
+    says: chi2 / n_b = ||R (theta - theta_true)||^2 / n_b (R^T R = C^-1) near 1 (100 parameters: 1 +- 0.14;
+    measured 1.16, the largest |z| 2.82). It fails if the sigma are wrong: weighting by an error sigma 10 x
+    too small or too large makes chi2 / n_b 116 or 0.012 (measured), ignoring the low-pass filter's
+    sample-to-sample noise correlation (kappa 2.2 at one sample in five of a 50 Hz cutoff at 1 kHz) 2.6 with
+    17 % outside 3 sigma; and if the model is wrong: a Coulomb column of the wrong sign fits Fc of the wrong
+    sign, 304 sigma away."""
+    _, res, truth = noisy
+    c = V.base_check(res.estimate, truth)
+    assert res.estimate.rows > 5000 and res.processed[0].kappa == pytest.approx(2.225, abs=0.01)
+    assert c["max_abs_z"] < 3.0, c
+    assert 0.6 < c["chi2_per_dof"] < 1.5, c
+
+
+def test_validation_on_another_run_is_at_the_noise_floor(noisy, basis):
+    """The forces of another trajectory (inside the excitation's range), predicted from its measured positions,
+    differ from the measured ones by the measurement noise alone: RMS within 10 % of sigma on every leg
+    (measured 0.97-1.05, not below 0.9: the noise is there); the nominal model (masses 10-30 % off, no
+    friction or rotors) misses them by 2.8 to 8.8 sigma (measured)."""
+    true, res, _ = noisy
+    run = _measured(true, MULTISINE, 3.0, seed=1)
+    ratio = res.validate(run).per_joint_rms / SIGMA
+    assert np.all((0.9 < ratio) & (ratio < 1.1)), ratio
+    model = res.model
+    nominal = I.estimation.validate(model, basis, basis.K @ model.standard(), run, res.processing)
+    assert np.all(nominal.per_joint_rms / SIGMA > 2.0), nominal.per_joint_rms / SIGMA
+
+
+def test_the_model_of_identified_parameters_is_the_closed_chain_model(gs, basis):
+    """ParameterModel (the controllers' model from base parameters) gives M, c, g of the closed-chain model
+    of the same robot (nominal.ClosedChainModel), its friction and rotor inertias added, at warm-started
+    and cold states alike."""
+    model = I.IdentificationModel(gs, coulomb_velocity=VS)
+    theta = model.standard(gs, viscous=FV, coulomb=FC, offset=OFF)
+    pm, cc = ParameterModel(model, basis.K @ theta, basis.index), ClosedChainModel(gs)
+    for q, v, _ in R.random_states(gs, gs.create_data(), 3, seed=7):
+        qa, va = q[gs.idx_qa], v[gs.idx_va]
+        M, c, g = pm.dynamics(qa, va)
+        M0, c0, g0 = cc.dynamics(qa, va)
+        tol = 1e-9 * max(1.0, np.abs(g0).max())
+        assert np.abs(M - M0).max() < tol and np.abs(g - (g0 + OFF)).max() < tol
+        assert np.abs(c - (c0 + FV * va + FC * np.tanh(va / VS))).max() < tol
+    ref = batch.actuated_reference(gs, MULTISINE, np.arange(0.0, 0.5, 1e-3))
+    tau = pm.along(ref.qa, ref.va, ref.aa)
+    assert np.abs(pm.along(ref.qa, ref.va, ref.aa, every=10) - tau).max() < 1e-4 * np.abs(tau).max()
+    k = 123
+    assert np.allclose(tau[k], pm.inverse_dynamics(ref.qa[k], ref.va[k], ref.aa[k]), atol=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("experiment", ["gough-stewart-identification", "veloce-identification"])
+def test_a_law_on_the_identified_model_tracks_like_on_the_true_one(experiment):
+    """Issue 25's targets, on closed-loop runs of a true robot (the experiment's fast size): the experiment's
+    law (computed torque, extended L1) on the identified model tracking within 10 % of the same law on the true
+    model, where the registered nominal model is much worse (the comparison can tell a wrong model); another
+    trajectory's efforts predicted to within 1.1 x the noise sigma; the base parameters' errors of the size
+    their covariance says (chi2 / n_b), at most 2 of them outside 3 sigma: for 71-106 estimates whose sigma
+    are right, all are inside in 75-83 % of runs, more than 2 outside in 0.1-0.4 % (the Veloce's run here: 1,
+    at 3.03 sigma, chi2 / n_b 0.78; other noise draws: none)."""
+    out = V.run(registry.experiment(experiment).load().SPEC)
+    b = out["base"]
+    assert round((1.0 - b["within_3sigma"]) * b["n"]) <= 2 and 0.6 < b["chi2_per_dof"] < 1.5, b
+    assert out["validation"]["max_rms_over_sigma"] <= 1.1, out["validation"]
+    assert out["tracking_ratio"] <= 1.1, out["tracking"]
+    assert out["nominal_ratio"] > 1.5, out["tracking"]

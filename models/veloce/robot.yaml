@@ -12,6 +12,8 @@ trajectories:
       phase: [0.0, 1.5707963267948966, 0.0, 0.0]
     doc: a circle of radius 5 cm with a 3 cm vertical oscillation and +-0.3 rad of s
   pick-and-place: {factory: "parallel_dyn.cases.veloce.trajectories:pick_and_place"}
+  # `parallel-dyn excite veloce --duration 3 --harmonics 4 --restarts 1 --evaluations 400 --amplitude 0.3 0.3 0.15 2.0 --center 0 0 -0.5 0`
+  identification-excitation: {file: identification_excitation.yaml}
 closed_forms:
   inverse_kinematics: "parallel_dyn.cases.veloce.analytic:inverse_kinematics"
   forward_kinematics: "parallel_dyn.cases.veloce.analytic:forward_kinematics"
@@ -25,10 +27,14 @@ experiments:
   veloce-regular-box:
     module: parallel_dyn.cases.veloce.design_experiment
     title: "Veloce: the regular workspace of the pick-and-place tool angles, book geometry against an optimised one"
+  veloce-identification:
+    module: parallel_dyn.cases.veloce.identification_experiment
+    title: "Veloce: dynamic identification against a true robot (issue 25): 3 sigma, validation, extended L1"
 benchmarks:
   veloce-extended-l1: "parallel_dyn.cases.veloce.bench:extended_l1_rtf"
   reference-preparation: "parallel_dyn.cases.veloce.bench:reference_preparation"
   reference-growth: "parallel_dyn.cases.veloce.bench:reference_growth"
+  identification: "parallel_dyn.cases.veloce.bench:identification"  # issue 25: <= 2 s regressor, <= 10 s identify
 variants:
   # the book's Assumption 2 (massless bars, forearm masses lumped at the bar ends): a nominal model
   veloce_simplified:

@@ -9,7 +9,12 @@ measurements.
     result.validate(other_recording)                # measured vs predicted efforts
     write_robot(robot, result.model, result.standard, "identified.urdf")   # robot_file.py
 
-`parallel-dyn identify` is the command (commands.py); `simulate` has the workflow's options.
+    ParameterModel(model, result.estimate.theta, result.basis.index)  # a controllers' model of them (control.py)
+
+`parallel-dyn identify` is the command (commands.py); `simulate` has the workflow's options; `parallel-dyn
+excite` the excitation (excitation.py). verification.py checks the whole chain against a known truth
+(truth.py: a perturbed robot with friction) in closed loop, for the case packages' experiments; timing.py
+times it for their `parallel-dyn bench` benchmarks.
 """
 from __future__ import annotations
 

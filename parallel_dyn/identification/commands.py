@@ -131,6 +131,11 @@ def add_excite(sub):
     s.add_argument("robot", help="robot name or robot file (.urdf)")
     s.add_argument("--duration", type=float, required=True, metavar="S", help="one period [s]")
     s.add_argument("--harmonics", type=int, default=3, metavar="N")
+    s.add_argument("--amplitude", type=float, nargs="+", default=[0.05], metavar="A",
+                   help="velocity amplitude of the initial guesses [task units / s]: one, or one per task coordinate "
+                        "(default %(default)s)")
+    s.add_argument("--center", type=float, nargs="+", metavar="X",
+                   help="the series' mean pose in task coordinates (default: the home pose)")
     s.add_argument("--restarts", type=int, default=2)
     s.add_argument("--evaluations", type=int, default=300, metavar="N", help="Nelder-Mead evaluations per start")
     s.add_argument("--seed", type=int, default=0)
@@ -142,8 +147,12 @@ def add_excite(sub):
 def cmd_excite(args):
     robot = robot_arg(args.robot)
     with one_blas_thread():
-        e = excite(robot, args.duration, args.harmonics, restarts=args.restarts, max_evaluations=args.evaluations,
-                   seed=args.seed)
+        amplitude = args.amplitude[0] if len(args.amplitude) == 1 else np.array(args.amplitude)
+        if np.size(amplitude) not in (1, robot.n_task):
+            raise ValueError(f"--amplitude: give one value or {robot.n_task} (one per task coordinate "
+                             f"{', '.join(robot.task_names)}), got {len(args.amplitude)}")
+        e = excite(robot, args.duration, args.harmonics, amplitude=amplitude, restarts=args.restarts,
+                   max_evaluations=args.evaluations, seed=args.seed, center=args.center)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(e.yaml(out.stem))

@@ -44,12 +44,22 @@ class Recording:
             raise InputError(f"{self.name}: the samples must be evenly spaced in time")
 
 
-def from_log(log, name: str = "log") -> Recording:
+def from_log(log, name: str = "log", every: int = 1) -> Recording:
     """The measurements of a simulation log: the encoder readings `qa_meas` and the measured effort
-    `tau_meas` (`with_torque_noise`), else the applied effort `tau`."""
+    `tau_meas` (`with_torque_noise`), else the applied effort `tau`. every: one sample in this many logged
+    periods, with the efforts averaged over the `every` periods from it (a logger's anti-aliasing: a drive
+    reports its mean current over the log period, which is what the held-effort pairing of `process`
+    models), the positions read at its start."""
     s = log.signals
-    tau = s["tau_meas"] if "tau_meas" in s else s["tau"]
-    return Recording(np.asarray(log.t, float), np.asarray(s["qa_meas"], float), np.asarray(tau, float), name)
+    tau = np.asarray(s["tau_meas"] if "tau_meas" in s else s["tau"], float)
+    t, qa = np.asarray(log.t, float), np.asarray(s["qa_meas"], float)
+    every = int(every)
+    if every < 1:
+        raise InputError(f"from_log: every must be >= 1 logged periods, got {every}")
+    if every > 1:
+        n = len(t) // every
+        t, qa, tau = t[:n * every:every], qa[:n * every:every], tau[:n * every].reshape(n, every, -1).mean(axis=1)
+    return Recording(t, qa, tau, name)
 
 
 def read(path) -> Recording:
@@ -72,13 +82,18 @@ def with_torque_noise(log, sigma, seed: int = 0):
     a torque sensor's (or a current measurement's) noise, in the logged measurement only, never in the
     effort the plant received. Seeded; the metadata records sigma and the seed. Returns the log."""
     tau = np.asarray(log.signals["tau"], float)
-    sigma = np.broadcast_to(np.asarray(sigma, float), tau.shape[1:])
+    log.signals["tau_meas"] = tau + torque_noise(tau.shape, sigma, seed)
+    log.metadata["torque_noise"] = {"sigma": np.broadcast_to(np.asarray(sigma, float), tau.shape[1:]).tolist(),
+                                    "seed": seed}
+    return log
+
+
+def torque_noise(shape, sigma, seed: int = 0) -> np.ndarray:
+    """Seeded N(0, sigma^2) noise of `shape` (N, n_act); sigma [N m or N] a scalar or (n_act,), >= 0."""
+    sigma = np.broadcast_to(np.asarray(sigma, float), shape[1:])
     if not (np.isfinite(sigma).all() and (sigma >= 0).all()):
         raise InputError(f"torque noise must be finite and >= 0, got {sigma.tolist()}")
-    rng = np.random.default_rng([seed, 25])
-    log.signals["tau_meas"] = tau + rng.normal(size=tau.shape) * sigma
-    log.metadata["torque_noise"] = {"sigma": sigma.tolist(), "seed": seed}
-    return log
+    return np.random.default_rng([seed, 25]).normal(size=shape) * sigma
 
 
 @dataclass
@@ -102,12 +117,29 @@ class Processing:
 
 
 def bandwidth(t, x, energy: float = 0.9999) -> float:
-    """The frequency [Hz] below which `energy` of the variance of the signals x (N, n) lies."""
+    """The frequency [Hz] below which `energy` of the variance of the signals x (N, n) lies. The spectrum
+    is of the Hann-windowed signals: a run's ends do not meet, and unwindowed their step leaks a 1/f^2 tail
+    that put 1e-4 of the energy of a 0.4 Hz multisine beyond 280 Hz (the cutoff then sat at its 0.4 fs cap)."""
     from scipy import signal  # scipy: 0.3-0.6 s to import, only the identification needs it
-    X = np.abs(np.fft.rfft(signal.detrend(np.asarray(x, float), axis=0), axis=0)) ** 2
+    w = signal.get_window("hann", len(t))[:, None]
+    X = np.abs(np.fft.rfft(signal.detrend(np.asarray(x, float), axis=0) * w, axis=0)) ** 2
     f = np.fft.rfftfreq(len(t), float(t[1] - t[0]))
     c = np.cumsum(X.sum(axis=1))
     return float(f[min(np.searchsorted(c, energy * c[-1]), len(f) - 1)])
+
+
+def noise_correlation(sos, decimate: int, fs: float, cutoff_hz: float) -> float:
+    """kappa = sum over lags l of rho(l r): white noise filtered by the zero-phase low-pass `sos` and kept one
+    sample in r = decimate is correlated from sample to sample; the information of N such samples is that of
+    N / kappa independent ones (for a regressor that varies slowly over the filter's memory, as a motion
+    below the cutoff does). rho: the autocorrelation of the forward-backward filter's impulse response."""
+    from scipy import signal  # scipy: 0.3-0.6 s to import, only the identification needs it
+    n = int(np.ceil(40.0 * fs / cutoff_hz)) | 1
+    delta = np.zeros(n)
+    delta[n // 2] = 1.0
+    h = signal.sosfiltfilt(sos, delta, padlen=0)
+    rho = np.correlate(h, h, "full")[n - 1:] / (h @ h)  # lags 0 .. n-1
+    return float(rho[0] + 2.0 * rho[decimate::decimate].sum())
 
 
 @dataclass
@@ -116,7 +148,8 @@ class Processed:
     aa (M, n_act); tau (M, n_act) the filtered efforts, tau_raw the measured ones at the same samples;
     cutoff_hz, decimate, dt as used. coulomb: sign(va) (or its smoothed form) at the full rate, filtered
     by the same low-pass and decimated (Gautier's parallel filtering: the efforts' steps at velocity
-    reversals are filtered alike in the regressor column that explains them)."""
+    reversals are filtered alike in the regressor column that explains them). kappa: white noise's
+    variance inflation over these samples (`noise_correlation`): each carries 1 / kappa of an independent one."""
 
     t: np.ndarray
     qa: np.ndarray
@@ -128,6 +161,7 @@ class Processed:
     decimate: int
     dt: float
     coulomb: np.ndarray | None = None  # (M, n_act): the Coulomb column, filtered like the efforts (`process`)
+    kappa: float = 1.0  # the filtered noise's correlation from sample to sample (`noise_correlation`)
 
 
 # 4th-order stencils at the midpoint t_k + h/2 of samples k-2 .. k+3 (position and velocity use k-1 .. k+2)
@@ -175,4 +209,5 @@ def process(rec: Recording, p: Processing = Processing(), coulomb=None) -> Proce
         col[every] = coulomb(_stencil(qf, stencils[1], every) / h)
         col[:2], col[-3:] = col[2], col[-4]
         fc_col = signal.sosfiltfilt(sos, col, axis=0, padlen=pad)[k]
-    return Processed(t[k] + h / 2 if p.zoh else t[k], q, v, a, tf[k], tau[k], float(fc), int(r), h, fc_col)
+    return Processed(t[k] + h / 2 if p.zoh else t[k], q, v, a, tf[k], tau[k], float(fc), int(r), h, fc_col,
+                     noise_correlation(sos, r, fs, fc))

@@ -5,8 +5,11 @@ Stacked over the processed samples of every run, y = tau - tau_known = W_b theta
 regressor. WLS (Gautier 1997): each joint's error variance from the OLS residual,
 sigma_j^2 = ||e_j||^2 / (N_j - n_b / n_act) (its share of the degrees of freedom), rows weighted by
 1 / sigma_j, then ordinary LS on the weighted system; the covariance of the estimate is
-C = (W_w^T W_w)^-1 (the weighted errors have unit variance) and the relative standard deviation of base
-parameter i is 100 sqrt(C_ii) / |theta_i| [%].
+C = (W_w^T W_w)^-1 (the weighted errors have unit variance), with each row's information divided by its
+run's kappa: the low-pass leaves the noise correlated from one kept sample to the next
+(`data.noise_correlation`; without it, one sample in five of a 50 Hz low-pass at 1 kHz, kappa 2.2, understates
+sigma by 1.5 and puts 17 % of a noisy run's base parameters outside 3 sigma of the truth). The relative
+standard deviation of base parameter i is 100 sqrt(C_ii) / |theta_i| [%].
 """
 from __future__ import annotations
 
@@ -22,16 +25,21 @@ from .model import IdentificationModel
 @dataclass
 class Observations:
     """The stacked base system y = W theta_b of one or more processed runs: W (rows, n_b), y (rows,),
-    joint (rows,) the actuator of each row; tau_raw (rows,) the measured efforts minus the known ones."""
+    joint (rows,) the actuator of each row; tau_raw (rows,) the measured efforts minus the known ones;
+    kappa (rows,): the noise correlation of each row's run (`data.noise_correlation`, 1: independent rows)."""
 
     W: np.ndarray
     y: np.ndarray
     joint: np.ndarray
     tau_raw: np.ndarray
+    kappa: np.ndarray | None = None
 
     @staticmethod
     def stack(parts):
-        return Observations(*(np.concatenate([getattr(o, f) for o in parts]) for f in ("W", "y", "joint", "tau_raw")))
+        parts = [o if o.kappa is not None else Observations(o.W, o.y, o.joint, o.tau_raw, np.ones(len(o.y)))
+                 for o in parts]
+        return Observations(*(np.concatenate([getattr(o, f) for o in parts])
+                              for f in ("W", "y", "joint", "tau_raw", "kappa")))
 
 
 def observations(model: IdentificationModel, basis, processed: D.Processed, min_speed: float = 0.0) -> Observations:
@@ -39,17 +47,20 @@ def observations(model: IdentificationModel, basis, processed: D.Processed, min_
     dependent columns folded in by basis.K: W_b = W B exactly reproduces W theta = W_b K theta); the
     rows of a joint slower than min_speed x its peak speed are left out (`Processing.min_speed`)."""
     st = model.states(processed.qa, processed.va, processed.aa)
-    W, known = model.observation(st)
+    W, known = model.observation(st, basis.index)
     na = model.robot.n_act
     if processed.coulomb is not None and "Fc" in model.terms:  # the parallel-filtered Coulomb column
         c0 = model.n_tree + model.terms.index("Fc") * na
         for i in range(na):
-            W[i::na, c0 + i] = processed.coulomb[:, i]
+            col = np.flatnonzero(basis.index == c0 + i)
+            if col.size:
+                W[i::na, col[0]] = processed.coulomb[:, i]
     joint = np.tile(np.arange(na), len(processed.t))
     va = np.abs(processed.va)
     keep = (va >= min_speed * va.max(axis=0)).reshape(-1) if min_speed > 0 else slice(None)
-    return Observations(W[keep][:, basis.index], (processed.tau.reshape(-1) - known)[keep], joint[keep],
-                        (processed.tau_raw.reshape(-1) - known)[keep])
+    y = (processed.tau.reshape(-1) - known)[keep]
+    return Observations(W[keep], y, joint[keep], (processed.tau_raw.reshape(-1) - known)[keep],
+                        np.full(len(y), processed.kappa))
 
 
 @dataclass
@@ -105,6 +116,8 @@ def least_squares(obs: Observations, n_act: int, method: str = "wls", names=()) 
     n_b = W.shape[1]
     if len(y) <= n_b:
         raise InputError(f"{len(y)} equations for {n_b} base parameters: record longer runs or decimate less")
+    # a row of a filtered run carries 1 / kappa of an independent equation's information (data.noise_correlation)
+    share = 1.0 / np.sqrt(obs.kappa) if obs.kappa is not None else np.ones(len(y))
     theta = np.linalg.lstsq(W, y, rcond=None)[0]
     e = y - W @ theta
     dof = np.array([max(np.sum(j == i) - n_b / n_act, 1.0) for i in range(n_act)])
@@ -114,12 +127,11 @@ def least_squares(obs: Observations, n_act: int, method: str = "wls", names=()) 
         Ww = W * w[:, None]
         theta = np.linalg.lstsq(Ww, y * w, rcond=None)[0]
         e = y - W @ theta
-        R = np.linalg.qr(Ww, mode="r")
-        C = _covariance(R)
+        R = np.linalg.qr(Ww * share[:, None], mode="r")
     else:
         s2 = np.sum(e ** 2) / max(len(y) - n_b, 1)
-        R = np.linalg.qr(W, mode="r") / np.sqrt(s2 if s2 > 0 else 1.0)
-        C = _covariance(R)
+        R = np.linalg.qr(W * share[:, None], mode="r") / np.sqrt(s2 if s2 > 0 else 1.0)
+    C = _covariance(R)
     rms = np.array([np.sqrt(np.mean(e[j == i] ** 2)) for i in range(n_act)])
     ref = np.array([np.sqrt(np.mean(y[j == i] ** 2)) for i in range(n_act)])
     return Estimate(theta, np.sqrt(np.clip(np.diag(C), 0, None)), C, sigma_e, rms,
@@ -160,11 +172,13 @@ def validate(model: IdentificationModel, basis, theta_b, rec: D.Recording, p: D.
 
 
 def noise_floor(rec: D.Recording, cutoff_hz: float) -> np.ndarray:
-    """Per joint: the RMS of the measured effort above the cutoff (a zero-phase high-pass), scaled by
-    sqrt(Nyquist / (Nyquist - cutoff)) to the whole band: the standard deviation of white measurement noise."""
+    """Per joint: the RMS of the measured effort above twice the cutoff (a zero-phase high-pass; at most
+    0.8 x the Nyquist frequency), scaled by sqrt(Nyquist / (Nyquist - f_hp)) to the whole band: the
+    standard deviation of white measurement noise."""
     from scipy import signal  # scipy: 0.3-0.6 s to import, only the identification needs it
     fs = 1.0 / rec.dt
-    sos = signal.butter(4, cutoff_hz * 2.0, btype="highpass", fs=fs, output="sos")
-    hp = signal.sosfiltfilt(sos, np.asarray(rec.tau, float), axis=0)
     nyq = fs / 2
-    return np.sqrt(np.mean(hp ** 2, axis=0) * nyq / (nyq - 2.0 * cutoff_hz))
+    f_hp = min(2.0 * cutoff_hz, 0.8 * nyq)
+    sos = signal.butter(4, f_hp, btype="highpass", fs=fs, output="sos")
+    hp = signal.sosfiltfilt(sos, np.asarray(rec.tau, float), axis=0)
+    return np.sqrt(np.mean(hp ** 2, axis=0) * nyq / (nyq - f_hp))

@@ -12,6 +12,7 @@ import numpy as np
 
 from ... import batch, dynamics, registry
 from ...benchmark import per_sample_us
+from ...identification import timing as identification_timing
 from ...registry import load
 from .ectc_protocol import run_one
 from .ectc_study import run_study
@@ -173,3 +174,9 @@ def study_run_time(config: str = "4", level: float = 1.0, repeat: int = 2) -> di
     p1, p2cc, p2 = best(1, protocol="p1"), best(repeat, plant_model="closed-chain"), best(repeat)
     return {"p1_s": p1, "p2_closed_chain_s": p2cc, "p2_s": p2, "speedup": p1 / p2,
             "study_p1_min": 7000 * p1 / 2 / 60, "study_p2_min": 7000 * p2 / 2 / 60}
+
+
+def identification(timings: dict, options) -> dict:
+    """The base regressor of a 10,000-sample run and `parallel-dyn identify` end to end on a 10,000-sample log,
+    along the registered excitation (`identification.timing`)."""
+    return identification_timing.benchmark("gough_stewart", "identification-excitation")

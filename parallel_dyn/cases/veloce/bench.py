@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import batch, benchmark, closure, controllers as ctl, registry, simulation as S
+from ...identification import timing as identification_timing
 from ...nominal import ClosedChainModel
 from ...registry import load
 from . import l1_study
@@ -149,3 +150,9 @@ def reference_growth(timings: dict, options) -> dict:
     rows = ", ".join(f"{int(n):.0e}: {us:.2f}" for n, us in sc["batch_us"].items())
     return {**sc, "summary": f"Veloce reference preparation per sample [us] against the number of samples, all at once: "
                              f"{rows}; general (sample by sample): {sc['general_us']:.0f}"}
+
+
+def identification(timings: dict, options) -> dict:
+    """The base regressor of a 10,000-sample run and `parallel-dyn identify` end to end on a 10,000-sample log,
+    along the registered excitation (`identification.timing`)."""
+    return identification_timing.benchmark("veloce", "identification-excitation")
