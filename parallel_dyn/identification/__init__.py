@@ -14,8 +14,12 @@ measurements.
     write_calibrated(legs, cal.geometry, "calibrated.urdf")
     p = plan(legs, 50)                              # measurement poses chosen by observability (O1)
 
-`parallel-dyn identify`, `excite` and `calibrate` are the commands (commands.py); `simulate` has the
-identification workflow's options.
+    ParameterModel(model, result.estimate.theta, result.basis.index)  # a controllers' model of them (control.py)
+
+`parallel-dyn identify`, `excite` (excitation.py) and `calibrate` are the commands (commands.py); `simulate`
+has the identification workflow's options. verification.py checks the whole chain against a known truth
+(truth.py: a perturbed robot with friction) in closed loop, for the case packages' experiments; timing.py
+times it for their `parallel-dyn bench` benchmarks.
 """
 from __future__ import annotations
 
