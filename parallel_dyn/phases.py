@@ -35,7 +35,7 @@ def _as_se3(pose, where):
         M = pin.SE3(a)
     if not (np.all(np.isfinite(M.translation)) and np.all(np.isfinite(M.rotation))):
         raise InputError(f"{where}: non-finite pose")
-    if not np.allclose(M.rotation @ M.rotation.T, np.eye(3), atol=1e-9) or np.linalg.det(M.rotation) < 0:
+    if not np.allclose(M.rotation @ M.rotation.T, np.eye(3), rtol=0, atol=1e-9) or np.linalg.det(M.rotation) < 0:
         raise InputError(f"{where}: the rotation is not a proper rotation matrix")
     return M
 
