@@ -3,7 +3,8 @@
 Residual convention (Pinocchio's new constraint family): for each closure, the position of anchor 2
 minus anchor 1, expressed in anchor 1's frame [m] (a weld adds the orientation error [rad]; a masked
 point keeps the rows of its axes, `Robot.closure_rows`).
-`J_c = d r / d v` (nc x nv), so `J_c v = 0` on the constraint manifold.
+`J_c = d r / d v` (nc x nv), so `J_c v = 0` on the constraint manifold (a weld's rows are that derivative
+on the manifold only: off it Pinocchio's 6-D rows are the Jacobian of the relative twist).
 """
 from __future__ import annotations
 
@@ -71,14 +72,15 @@ def drift(robot: Robot, rd: RobotData, q, v) -> np.ndarray:
 
 
 def worst_closure(robot: Robot, r) -> tuple[str, float]:
-    """Name and residual norm of the closure with the largest residual."""
-    norms = [np.linalg.norm(r[c.rows]) for c in robot.closures]
-    k = int(np.argmax(norms))
-    return robot.closures[k].spec.name, float(norms[k])
+    """Name and residual norm of the closure, or joint coupling, with the largest residual (of a robot
+    with constraint rows)."""
+    named = [(c.spec.name, np.linalg.norm(r[c.rows])) for c in robot.closures]
+    named += [(c.spec.name, abs(r[c.row])) for c in robot.couplings]
+    k = int(np.argmax([n for _, n in named]))
+    return named[k][0], float(named[k][1])
 
 
-def solve_least_squares(robot: Robot, rd: RobotData, q0, fun, free_v, tol=1e-12, max_iter=60,
-                        what="closure"):
+def solve_least_squares(robot: Robot, rd: RobotData, q0, fun, free_v, tol=1e-12, max_iter=60):
     """Levenberg-Marquardt on a stacked residual `fun(q) -> (r, J)` over the velocity indices `free_v`.
 
     Damped least squares handles redundant (rank-deficient) rows. Steps are applied with
@@ -136,11 +138,12 @@ def solve_closure(robot: Robot, rd: RobotData, q0, fixed_v=None, tol=1e-12, max_
     free_v = np.setdiff1d(np.arange(robot.nv), fixed_v)
     q, nr, it = solve_least_squares(robot, rd, q0, lambda x: residual_and_jacobian(robot, rd, x), free_v,
                                     tol=tol, max_iter=max_iter)
-    if not nr <= max(tol, 1e-10):
-        r = residual(robot, rd, q)
-        name, worst = worst_closure(robot, r) if robot.nc else ("-", nr)
+    if not nr <= max(tol, 1e-10):  # (a robot without constraint rows has nr = 0)
+        name, worst = worst_closure(robot, residual(robot, rd, q))
+        where = (f"loop {name!r} residual {worst:.3g} m" if any(c.spec.name == name for c in robot.closures)
+                 else f"joint coupling {name!r} residual {worst:.3g}")
         raise ClosureError(f"{robot.name}: loop closure did not converge after {it} iterations: "
-                           f"||r|| = {nr:.3g}; worst loop {name!r} residual {worst:.3g} m")
+                           f"||r|| = {nr:.3g}; worst {where}")
     rd.q_warm = q.copy()
     return q
 

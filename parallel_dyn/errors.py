@@ -35,7 +35,7 @@ class ReducedPlantUnavailable(InputError):
 
 
 class ClosureError(ParallelDynError, RuntimeError):
-    """The loop-closure equations could not be solved (names the worst loop and its residual)."""
+    """The loop-closure equations could not be solved (names the worst loop, or joint coupling, and its residual)."""
 
 
 class UnreachablePoseError(ParallelDynError, ValueError):
