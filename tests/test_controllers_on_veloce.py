@@ -51,7 +51,13 @@ def test_every_controller_has_a_veloce_case():
     assert set(CASES) == core - GOUGH_STEWART_ONLY
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+# In the default run: the book's law on Veloce and one of each kind (joint PD, model-based, task-space);
+# the others' closed-loop behaviour is checked on lighter robots (tests/test_controller_behaviour.py),
+# their Veloce run (8-20 s each on the 2-core CI) with --slow
+DEFAULT = {"extended_l1", "computed_torque", "pd_gravity", "task_sliding_mode"}
+
+
+@pytest.mark.parametrize("name", [n if n in DEFAULT else pytest.param(n, marks=pytest.mark.slow) for n in sorted(CASES)])
 def test_controller_tracks_veloce_move(setup, name):
     plant, ref, nominal = setup
     params, bound = CASES[name]
