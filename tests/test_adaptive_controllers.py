@@ -83,7 +83,10 @@ FOURBAR = {
 }
 
 
-@pytest.mark.parametrize("name", NAMES)
+# slotine_li in the default run; the other three with --slow (8 s each on the 2-core CI): their adaptation is
+# checked in the default run by tests/test_controller_behaviour.py (the parameter error falls on an exciting
+# path; MRAC: its leakage rate and its learnt gravity torque)
+@pytest.mark.parametrize("name", [n if n == "slotine_li" else pytest.param(n, marks=pytest.mark.slow) for n in NAMES])
 def test_adaptation_improves_tracking_on_fourbar(name, fourbar):
     prm = FOURBAR[name]
     rms_on, est, p_true_b, drift = run_fourbar(fourbar, name, prm)

@@ -238,7 +238,10 @@ def differences(r, rd, QA, QB, stride=10):
     return dqa, np.abs(K.task_error(r, xa, xb)).max(axis=0)
 
 
-@pytest.mark.parametrize("name", [pytest.param("veloce", marks=pytest.mark.slow), "gough_stewart"])
+# both with --slow (17 s each on the 2-core CI); MuJoCo's forward runs are matched in the default run on the
+# 2F-85 and Cassie imports (tests/test_springs_underactuated.py), its mass matrix and bias forces here
+@pytest.mark.parametrize("name", [pytest.param("veloce", marks=pytest.mark.slow),
+                                  pytest.param("gough_stewart", marks=pytest.mark.slow)])
 def test_forward_simulation_agrees_with_mujoco(name):  # (veloce: 45 s, with --slow)
     r, rd, q0, v0, taus = _case(name)
     ours_rk4 = simulate_ours(r, rd, q0, v0, taus, "rk4")
