@@ -230,10 +230,17 @@ def _cmd_bench(args):
               only=_names(args.benchmark))
 
 
-def _cmd_build_native(args):
+def _cmd_native(args):
     registry.import_cases()  # they register their extensions
-    for ext, path in zip((native.CORE, *native.extensions()), native.build_all(verbose=True)):
-        print(f"native module {ext.name}: {path}")
+    rows = native.status()
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        for r in rows:
+            state = (f"loads (compiled against Pinocchio {r['pinocchio']}): {r['path']}" if r["loaded"]
+                     else f"unavailable: {r['reason']}")
+            print(f"{r['module']}: {state}")
+    return 0 if all(r["loaded"] for r in rows) else 1
 
 
 MAX_SAMPLES = 1_000_000  # inverse-dynamics samples: ~1 ms each by the general solver: minutes already
@@ -434,9 +441,11 @@ def build_parser():
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_bench)
 
-    s = sub.add_parser("build-native", help="compile the C++ plant step (parallel_dyn.native) now instead "
-                                            "of at the first simulation; prints the cached module's path")
-    s.set_defaults(func=_cmd_build_native)
+    s = sub.add_parser("native", help="the compiled modules (built at pip install): whether each loads, its file and "
+                                      "the Pinocchio it was compiled against, or why it is unavailable; "
+                                      "exit 1 when one is unavailable")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_native)
 
     s = sub.add_parser("import", help="convert a peer robot format to this toolkit's description (a URDF with "
                                       "closures, actuation, task and home): epr ROBOT.urdf ROBOT.yaml | mjcf MODEL.xml | "
@@ -535,7 +544,7 @@ def _stop_local_clusters():
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        args.func(args)
+        code = args.func(args)  # a command may return its exit code (`native`: 1 when a module is unavailable)
         sys.stdout.flush()  # a closed pipe shows here, not at exit
     except KeyboardInterrupt:
         _stop_local_clusters()
@@ -553,7 +562,7 @@ def main(argv=None):
             print(f"parallel-dyn {args.command}: {e.code}", file=sys.stderr)
             return 2
         raise
-    return 0
+    return code if type(code) is int else 0
 
 
 if __name__ == "__main__":

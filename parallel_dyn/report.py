@@ -25,8 +25,11 @@ from __future__ import annotations
 
 import html as _html
 import json
+import multiprocessing as mp
+import os
 import sys
 import time
+from concurrent.futures import FIRST_EXCEPTION, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
@@ -120,45 +123,58 @@ def write_page(path, title: str, body_html: str) -> Path:
     return path
 
 
-def reproduce_all(out_dir, full=False, progress=True, experiments=None, durations=None) -> Path:
+def reproduce_all(out_dir, full=False, progress=True, experiments=None, durations=None, jobs=None) -> Path:
     """Run the experiments (default: every registered one, in order) and write out_dir/index.html.
 
     full: book-sized studies (whole trajectories, all plant draws) instead of the fast default.
     experiments: names to run (see `registry.experiments()`). durations: {name: simulated duration [s]}
-    overrides. progress: progress bars on stderr (`parallel_dyn.progress`). Returns the path of index.html.
+    overrides. progress: progress bars on stderr (`parallel_dyn.progress`). jobs: experiments run side by
+    side, each in a process of its own (default: one per core; 1: one after the other in this process,
+    with each experiment's own progress bars); the performance section, which times things, always runs
+    alone, last. Returns the path of index.html.
     """
     names = None if experiments is None else [n for n in experiments if registry.normalize_name(n) != PERFORMANCE]
     chosen = (list(registry.experiments().values()) if names is None else [registry.experiment(n) for n in names])
-    if experiments is None or len(names) < len(experiments):
-        chosen.append(_Performance())
+    timed = experiments is None or len(names) < len(experiments)  # the performance section too
     durations = {registry.normalize_name(k): v for k, v in (durations or {}).items()}
     root = Path(out_dir)
     root.mkdir(parents=True, exist_ok=True)
-    for e in chosen:  # their case packages register their compiled parts, built now beside the core's
+    for e in chosen:  # their case packages register their compiled parts
         e.load()
     native.load_all(verbose=progress)
-    cb = bars.Bars() if progress else None
-    outer = bars.bar(len(chosen), "reproduce all", "experiment") if progress else None
-    sections, report, t_all = [], {}, time.perf_counter()
+    jobs = max(1, min(int(jobs or os.cpu_count() or 1), len(chosen)))
+    done: dict[str, tuple] = {}  # name -> (section, seconds)
+    outer = bars.bar(len(chosen) + timed, "reproduce all", "experiment") if progress else None
+    t_all = time.perf_counter()
     try:
-        for e in chosen:
-            n = e.name
+        if jobs == 1:
+            cb = bars.Bars() if progress else None
+            try:
+                for e in chosen:
+                    if outer is not None:
+                        outer.set_postfix_str(e.name)
+                    done[e.name] = _run_section(e.name, root, full, durations.get(e.name), cb)
+                    if outer is not None:
+                        outer.update(1)
+            finally:
+                if cb is not None:
+                    cb.close()
+        else:
+            _run_side_by_side(chosen, root, full, durations, jobs, done, outer)
+        if timed:
             if outer is not None:
-                outer.set_postfix_str(n)
-            ctx = Context(root, root / n, full, durations.get(n), cb)
-            ctx.out_dir.mkdir(parents=True, exist_ok=True)
-            t0 = time.perf_counter()
-            s = e.load().section(ctx)
-            dt = time.perf_counter() - t0
-            sections.append((e, s, dt))
-            report[n] = {"title": e.title, "seconds": dt, **s.summary}
+                outer.set_postfix_str(PERFORMANCE)
+            done[PERFORMANCE] = _run_section(PERFORMANCE, root, full, None, None)
             if outer is not None:
                 outer.update(1)
     finally:
-        if cb is not None:
-            cb.close()
         if outer is not None:
             outer.close()
+    sections, report = [], {}
+    for e in chosen + ([_Performance()] if timed else []):
+        s, dt = done[e.name]
+        sections.append((e, s, dt))
+        report[e.name] = {"title": e.title, "seconds": dt, **s.summary}
     total = time.perf_counter() - t_all
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     mode = "full (book-sized studies)" if full else "fast default"
@@ -176,6 +192,43 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     index = root / "index.html"
     index.write_text(page, encoding="utf-8")
     return index
+
+
+def _run_section(name, root, full, duration, cb):
+    """(Section, seconds) of one experiment (or the performance section), into root/<name>/."""
+    e = _Performance() if name == PERFORMANCE else registry.experiment(name)
+    ctx = Context(root, root / name, full, duration, cb)
+    ctx.out_dir.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    s = e.load().section(ctx)
+    return s, time.perf_counter() - t0
+
+
+def _run_side_by_side(chosen, root, full, durations, jobs, done, outer):
+    """Run the experiments `chosen` in `jobs` processes (forked from this one, which has imported and loaded
+    everything they use), filling done[name]; the first failure stops the others and is raised. An
+    experiment's own progress bars are off there (lines of several processes would interleave)."""
+    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
+    running: dict = {}
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        try:
+            for e in chosen:
+                running[pool.submit(_run_section, e.name, root, full, durations.get(e.name), None)] = e.name
+            pending = set(running)
+            while pending:
+                if outer is not None:  # the pool takes them in order: the first `jobs` not done are running
+                    outer.set_postfix_str(", ".join([running[f] for f in running if not f.done()][:jobs]))
+                finished, pending = wait(pending, timeout=1.0, return_when=FIRST_EXCEPTION)
+                for f in finished:
+                    done[running[f]] = f.result()  # raises the experiment's error, named below
+                    if outer is not None:
+                        outer.update(1)
+        except BaseException as exc:
+            pool.shutdown(wait=False, cancel_futures=True)
+            failed = [running[f] for f in running if f.done() and not f.cancelled() and f.exception() is not None]
+            if failed and isinstance(exc, Exception):
+                raise type(exc)(f"reproduce all: experiment {failed[0]} failed: {exc}") from exc
+            raise
 
 
 # --- the performance section ---------------------------------------------------------------------------------

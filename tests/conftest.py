@@ -1,11 +1,8 @@
-import contextlib
-
 import numpy as np
 import pytest
 
 import parallel_dyn as pd
 from parallel_dyn import registry
-from parallel_dyn.errors import NativeBuildError
 
 # Task-space boxes (centre, half-width) inside each robot's reachable workspace, in its task
 # coordinates (m, rad): the registry's `workspace` of every robot that declares one.
@@ -24,17 +21,12 @@ def random_poses(name, n, seed=0):
 
 
 @pytest.fixture(scope="session", autouse=True)
-def native_plant_step():
-    """Compile every C++ module once, before the first simulation needs it: the core module, the
-    closed-chain plant's and the case packages' (one compiler per core, sources taken as they come), so
-    that no test waits for a compile in its middle and no core idles while the other compiles
-    (tests/test_native.py fails, with the reason, if they cannot be built)."""
+def native_modules():
+    """The compiled modules (built at `pip install`) loaded once per test process, every case package's
+    registered first (tests/test_native.py fails, with the reason, if one is unavailable)."""
     from parallel_dyn import native
     registry.import_cases()  # they register their extensions
-    with contextlib.suppress(NativeBuildError, OSError):
-        native.build_all(exts=(native.CLOSED_CHAIN, native.CORE, *(e for e in native.extensions()
-                                                                    if e is not native.CLOSED_CHAIN)))
-    native.available()
+    native.load_all(verbose=True)
 
 
 @pytest.fixture(scope="session")

@@ -199,10 +199,12 @@ def test_function_level_imports_are_heavy_optional_dependencies():
 
 def test_only_the_registry_imports_by_name():
     """importlib.import_module / __import__ (an import the graph cannot see) only in the registry: a
-    robot's case package and the functions its robot.yaml names are name resolution at the top."""
+    robot's case package and the functions its robot.yaml names are name resolution at the top. And in
+    native, which imports the compiled modules that packages register by name: C++ that imports no
+    parallel_dyn module, so leaves of the graph."""
     bad = []
     for name, path in MODULES.items():
-        if _is_case(name) or name == "parallel_dyn.registry":
+        if _is_case(name) or name in ("parallel_dyn.registry", "parallel_dyn.native"):
             continue
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Call) and ast.unparse(node.func) in ("importlib.import_module", "import_module",

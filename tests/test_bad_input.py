@@ -1077,32 +1077,12 @@ def test_runs_csv_cut_and_duplicate_rows_are_dropped_and_redone(tmp_path, capsys
         runner.run_tasks(None, [runner.Task("a", {}), runner.Task("a", {})], path, ectc_study.FIELDS, None)
 
 
-def test_a_waiting_build_says_who_holds_the_lock(tmp_path, capsys, monkeypatch):
-    import fcntl
-    import threading
+def test_an_unavailable_module_says_why_once_and_that_the_run_goes_on_in_python(capsys, monkeypatch):
     from parallel_dyn import native
-    lock = tmp_path / ".x.lock"
-    lock.write_text("pid 4242 on elsewhere since 10:00:00\n")
-    holder = open(lock, "a+")
-    fcntl.flock(holder, fcntl.LOCK_EX)
-    threading.Timer(1.2, lambda: (fcntl.flock(holder, fcntl.LOCK_UN), holder.close())).start()
-    monkeypatch.setattr(native, "WAIT_REPORT", 0.5)
-    with open(lock, "a+") as f:
-        native._wait_for_lock(f, native.CORE, verbose=True)
-    err = capsys.readouterr().err.splitlines()
-    assert err[0].startswith("parallel_dyn.native: waiting for pid 4242 on elsewhere since 10:00:00, which is "
-                             "building _native (0 s so far") and len(err) >= 2
-    assert lock.read_text().startswith(f"pid {__import__('os').getpid()} on ")
-
-
-def test_a_failed_build_says_why_and_that_it_falls_back(capsys, monkeypatch):
-    from parallel_dyn import native
-    ext = native.Extension("_nowhere27", (native.source("joint_inertia.cpp"),))
-
-    def no_compiler(verbose=False, ext=None):
-        raise NativeBuildError("parallel_dyn.native: no C++ compiler (set CXX, or install g++)")
-    monkeypatch.setattr(native, "build", no_compiler)
-    monkeypatch.setattr(native, "_ext_failures", {})
-    assert native.load(ext=ext) is None
-    assert capsys.readouterr().err == ("parallel_dyn.native: _nowhere27 is unavailable, the simulation falls back to "
-                                       "Python: parallel_dyn.native: no C++ compiler (set CXX, or install g++)\n")
+    ext = native.Extension("parallel_dyn.native._nowhere27")
+    monkeypatch.setattr(native, "_failures", {})
+    monkeypatch.setattr(native, "_said", set())
+    assert native.load(ext=ext) is None and native.load(ext=ext) is None
+    assert capsys.readouterr().err == ("parallel_dyn.native: _nowhere27 is unavailable, the simulation runs in Python: "
+                                       "parallel_dyn.native._nowhere27 is not installed (the build at `pip install` "
+                                       "did not make it: reinstall, and read the build's output)\n")

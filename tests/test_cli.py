@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from parallel_dyn import progress, registry, report
+from parallel_dyn import native, progress, registry, report
 from parallel_dyn.cli import all_parser, experiment_parser, main
 from parallel_dyn.version import __version__
 
@@ -56,13 +56,24 @@ def test_bad_input_gives_one_line_and_exit_2(tmp_path, monkeypatch, capsys, argv
     assert not (tmp_path / "f.csv").exists()
 
 
-def test_build_native_and_bench_run(capsys):
-    """`build-native` reports the cached modules (the core's and the registered robots' case packages');
-    `bench --json` on one robot gives the table's
+def test_native_status_and_bench_run(capsys):
+    """`native` reports each compiled module (the core's and the registered robots' case packages'), and
+    exits 1 naming the reason when one is unavailable; `bench --json` on one robot gives the table's
     quantities, timed on the compiled loop and the Python one (the numbers are measured, not checked)."""
-    assert main(["build-native"]) == 0
+    import pinocchio as pin
+    assert main(["native"]) == 0
     out = capsys.readouterr().out
-    assert "native module _native: " in out and "native module _gough_stewart: " in out  # a case's extension too
+    for m in ("parallel_dyn.native._native", "parallel_dyn.native._closed_chain",
+              "parallel_dyn.cases.gough_stewart._gough_stewart"):  # a case's extension too
+        assert f"{m}: loads (compiled against Pinocchio {pin.__version__}): " in out, out
+    ext = native.register_extension("parallel_dyn.native._nowhere_cli")
+    try:
+        assert main(["native", "--json"]) == 1
+        rows = {r["module"]: r for r in json.loads(capsys.readouterr().out)}
+        assert rows[ext.module]["loaded"] is False and "is not installed" in rows[ext.module]["reason"]
+        assert rows["parallel_dyn.native._native"]["loaded"] is True
+    finally:
+        native._EXTENSIONS.pop(ext.module, None)
     assert main(["bench", "--robot", "fourbar", "--no-mujoco", "--json"]) == 0
     row = json.loads(capsys.readouterr().out)["robots"][0]
     assert row["robot"] == "fourbar" and row["engine"] == "native-loop"
@@ -171,4 +182,7 @@ def test_version(capsys):
     assert e.value.code == 0 and capsys.readouterr().out == f"parallel-dyn {__version__}\n"
     pyproject = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())
     assert "version" not in pyproject["project"] and pyproject["project"]["dynamic"] == ["version"]
-    assert pyproject["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "parallel_dyn.version.__version__"}
+    assert pyproject["tool"]["scikit-build"]["metadata"]["version"] == {
+        "provider": "scikit_build_core.metadata.regex", "input": "parallel_dyn/version.py"}
+    from importlib.metadata import version
+    assert version("parallel_dyn") == __version__  # what the build read there

@@ -1,14 +1,12 @@
 """Model loading hardened (issue 11): gravity from the robot's params (one source), the URDF depth check,
 and a compiled module verified before it is imported."""
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import closure, dynamics as D, native, registry
+from parallel_dyn import closure, dynamics as D, registry
 from parallel_dyn.description import MAX_TREE_DEPTH, tree_depth
 from parallel_dyn.errors import DescriptionError
 
@@ -79,67 +77,3 @@ def test_tree_depth_counts_joints_from_the_root():
     assert tree_depth(etree.fromstring(f"<robot>{chain}</robot>")) == (MAX_TREE_DEPTH + 1, f"l{MAX_TREE_DEPTH + 1}")
 
 
-# --- the compiled module, verified before import -------------------------------------------------------------
-@pytest.fixture(scope="module")
-def built():
-    return native.build()
-
-
-def _load_in_subprocess(cache):
-    """(exit code, output) of loading the module from `cache` without building, in a fresh process."""
-    code = ("from parallel_dyn import native; m = native.load(build_if_missing=False); "
-            "print('loaded' if m else native.unavailable_reason())")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
-                       env={**__import__("os").environ, "PARALLEL_DYN_CACHE": str(cache)})
-    return r.returncode, r.stdout + r.stderr
-
-
-@pytest.mark.parametrize("record", [True, False], ids=["with its record", "cached before records"])
-def test_a_truncated_cached_module_is_reported_not_imported(tmp_path, built, record):
-    """Importing a truncated library is a SIGBUS (exit -7); the check refuses it first."""
-    (tmp_path / "native").mkdir()
-    copy = tmp_path / "native" / built.name
-    shutil.copy(built, copy)
-    if record:
-        shutil.copy(native.record_path(built), native.record_path(copy))
-    assert native.damage(copy) is None
-    copy.write_bytes(built.read_bytes()[: built.stat().st_size // 2])
-    if not record:
-        native.record_path(copy).unlink()
-    rc, out = _load_in_subprocess(tmp_path)
-    assert rc == 0, out
-    words = "bytes, " if record else "(truncated)"
-    assert f"cached module {copy} is damaged" in out and words in out and "build-native` rebuilds it" in out
-
-
-def test_a_changed_byte_is_caught_by_the_checksum(tmp_path, built):
-    copy = tmp_path / built.name
-    data = bytearray(built.read_bytes())
-    data[len(data) // 2] ^= 0xFF
-    copy.write_bytes(bytes(data))
-    shutil.copy(native.record_path(built), native.record_path(copy))
-    assert "its SHA-256 differs" in native.damage(copy)
-    assert native.elf_problem(copy) is None  # (what the ELF check alone would miss)
-
-
-def test_a_damaged_module_is_rebuilt(tmp_path, built, monkeypatch, capsys):
-    """build() replaces a damaged module (the compiler stubbed by a copy of the good one) and records it."""
-    monkeypatch.setenv("PARALLEL_DYN_CACHE", str(tmp_path))
-    target = native.cache_dir() / built.name
-    target.parent.mkdir(parents=True)
-    target.write_bytes(built.read_bytes()[:1000])
-    compiled = []
-
-    def fake_compiler(cmd, **kw):
-        out = cmd[cmd.index("-o") + 1]
-        shutil.copy(built, out)
-        compiled.append(out)
-        return subprocess.CompletedProcess(cmd, 0, "", "")
-    monkeypatch.setattr(native, "_run_compiler", fake_compiler)  # every compile and the link go through it
-    assert native.build() == target
-    linked = [out for out in compiled if out.endswith(built.name)]
-    assert len(linked) == 1, compiled  # one build: its compiles, then one link
-    assert "is damaged" in capsys.readouterr().err and native.damage(target) is None
-    assert target.read_bytes() == built.read_bytes()
-    calls = len(compiled)
-    assert native.build() == target and len(compiled) == calls  # verified: not rebuilt again

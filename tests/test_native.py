@@ -137,7 +137,7 @@ def test_unavailable_native_falls_back_or_says_why(monkeypatch):
     q0, ref = wobble_reference(r, 10)
     c = ctl.create("pd", None, 1, DT)
     monkeypatch.setattr(native, "load", lambda *a, **k: None)
-    monkeypatch.setattr(native, "_failure", "no C++ compiler (test)")
+    monkeypatch.setitem(native._failures, native.CORE.module, "no C++ compiler (test)")
     meta = S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata
     assert meta["engine"] == "python"
     assert meta["engine_reason"] == "parallel_dyn.native is unavailable: no C++ compiler (test)"
@@ -162,11 +162,6 @@ def test_stepper_rejects_wrong_buffers():
     with pytest.raises(ValueError, match="tau_a: expected a float64 array of length 1"):
         st.step(np.zeros(2))
     assert st.step(np.zeros(1))
-
-
-def test_build_is_cached():
-    assert native.build() == native.build()
-    assert native.build().exists()
 
 
 class _UnusedModel:
@@ -274,103 +269,73 @@ def test_compiled_loop_answers_ctrl_c():
     assert time.perf_counter() - t0 < 2.0
 
 
-def test_build_flags_come_from_pinocchios_cmake_configuration():
-    """The compile definitions are the ones Pinocchio's installed CMake targets export (they fix the
-    Model's memory layout); warnings are on, third-party headers are -isystem."""
-    text = (native.prefix() / "lib" / "cmake" / "pinocchio" / "pinocchioTargets.cmake").read_text()
-    cfg = native.build_configuration()
-    for d in ("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "BOOST_MPL_LIMIT_LIST_SIZE=30",
-              "BOOST_FUSION_INVOKE_MAX_ARITY=12"):
-        assert d in text and d in cfg["defines"]
-    assert not any("$<" in d for d in cfg["defines"])  # generator expressions resolved
-    assert native.prefix() / "include" / "eigen3" in map(Path, cfg["include_dirs"])  # through Eigen3::Eigen
-    cmd = native.compile_command("c++", Path("out.so"))
-    assert "-w" not in cmd and {"-Wall", "-Wextra"} <= set(cmd)
-    assert not any(c.startswith("-I") for c in cmd)
-    log = native.build().with_suffix(".log")
-    assert not log.exists() or "parallel_dyn/native/" not in log.read_text(), log.read_text()  # no warnings of ours
+def test_each_module_records_the_pinocchio_and_the_sources_it_was_built_from():
+    """CMake's record beside each installed module: the Pinocchio it was compiled against (the one Python
+    imports) and the hash of its sources and headers, which `sources_hash` recomputes from the files."""
+    import pinocchio as pin
+    from parallel_dyn import registry
+    registry.import_cases()
+    for ext in (native.CORE, *native.extensions()):
+        info = native.build_record(ext)
+        assert info["pinocchio"] == pin.__version__ and Path(info["path"]).is_file()
+        assert any(f.endswith(".cpp") for f in info["files"]) and any(f.endswith("law.hpp") for f in info["files"])
+        pkg = Path(__import__(ext.module.rpartition(".")[0], fromlist=["_"]).__file__).parent
+        assert native.sources_hash(pkg, info["files"]) == info["sources_sha256"], ext.module
+        assert native.stale_reason(ext, info) is None
 
 
-def test_cmake_configuration_is_followed_or_refused(tmp_path, monkeypatch):
-    cmake = tmp_path / "lib" / "cmake" / "pinocchio"
-    cmake.mkdir(parents=True)
-    (cmake / "pinocchioTargets.cmake").write_text(
-        "set_target_properties(pinocchio::pinocchio_default PROPERTIES\n"
-        '  INTERFACE_COMPILE_DEFINITIONS "A;\\$<TARGET_PROPERTY:dep::dep,INTERFACE_COMPILE_DEFINITIONS>"\n'
-        '  INTERFACE_INCLUDE_DIRECTORIES "${_IMPORT_PREFIX}/include"\n'
-        '  INTERFACE_LINK_LIBRARIES "pinocchio::pinocchio_headers;Boost::boost"\n)\n'
-        "set_target_properties(pinocchio::pinocchio_headers PROPERTIES\n"
-        '  INTERFACE_COMPILE_DEFINITIONS "B=30"\n)\n'
-        "set_target_properties(dep::dep PROPERTIES\n"
-        '  INTERFACE_COMPILE_DEFINITIONS "C;A"\n)\n')
-    monkeypatch.setattr(native, "prefix", lambda: tmp_path)
-    assert native.build_configuration() == {"defines": ["A", "C", "B=30"], "include_dirs": [f"{tmp_path}/include"]}
-    (cmake / "pinocchioTargets.cmake").write_text(
-        "set_target_properties(pinocchio::pinocchio_default PROPERTIES\n"
-        '  INTERFACE_COMPILE_DEFINITIONS "$<$<CONFIG:Debug>:SLOW>"\n)\n')
-    with pytest.raises(NativeBuildError, match="generator expression"):
-        native.build_configuration()
-    (cmake / "pinocchioTargets.cmake").write_text("")
-    with pytest.raises(NativeBuildError, match="pinocchio::pinocchio_default is not declared"):
-        native.build_configuration()
+def test_a_stale_or_foreign_module_is_refused_with_the_reason_and_the_simulator_falls_back(tmp_path, monkeypatch,
+                                                                                             capsys):
+    """An edited source (an editable install not rebuilt) or a module compiled against another Pinocchio
+    is not loaded: the reason names the file and the fix, is printed once, and the run goes on in Python
+    (engine='native' raises it)."""
+    info = native.build_record(native.CORE)
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    (pkg / "a.cpp").write_text("// one\n")
+    h = native.sources_hash(pkg, ["a.cpp"])
+    (pkg / "a.cpp").write_text("// two\n")
+    assert native.sources_hash(pkg, ["a.cpp"]) != h and native.sources_hash(pkg, ["none.cpp"]) is None
+    edited = {**info, "sources_sha256": "0" * 64}
+    assert "edited since it was installed" in native.stale_reason(native.CORE, edited)
+    assert "pip install -e ." in native.stale_reason(native.CORE, edited)
+    foreign = {**info, "pinocchio": "3.0.0"}
+    assert "compiled against Pinocchio 3.0.0" in native.stale_reason(native.CORE, foreign)
 
-
-def test_a_failed_build_raises_its_own_error_and_the_simulator_falls_back(tmp_path, monkeypatch):
-    monkeypatch.setenv("PARALLEL_DYN_CACHE", str(tmp_path))
-    monkeypatch.setenv("CXX", "false")  # a "compiler" that fails
-    with pytest.raises(NativeBuildError, match="compiling .* failed"):
-        native.build()
-    monkeypatch.setattr(native, "_module", None)
-    monkeypatch.setattr(native, "_failure", None)
-    assert native.load() is None and "failed" in native.unavailable_reason()
+    monkeypatch.setattr(native, "build_record", lambda ext: edited)
+    monkeypatch.setattr(native, "_modules", {})
+    monkeypatch.setattr(native, "_failures", {})
+    monkeypatch.setattr(native, "_said", set())
+    assert native.load() is None and native.load() is None
+    err = capsys.readouterr().err
+    assert err.count("_native is unavailable, the simulation runs in Python") == 1, err
     r = load("fourbar")
     q0, ref = wobble_reference(r, 10)
     c = ctl.create("pd", None, 1, DT)
     assert S.simulate(r, c, ref, S.SimulationOptions(), q0=q0).metadata["engine"] == "python"
-    with pytest.raises(NativeBuildError, match="engine='native' is unavailable: parallel_dyn.native: compiling"):
+    with pytest.raises(NativeBuildError, match="engine='native' is unavailable: .*edited since it was installed"):
         S.simulate(r, c, ref, S.SimulationOptions(engine="native"), q0=q0)
 
 
+def test_a_module_that_is_not_installed_is_reported_not_raised(monkeypatch):
+    ext = native.Extension("parallel_dyn.native._nowhere")
+    monkeypatch.setattr(native, "_failures", {})
+    assert native.load(False, ext) is None
+    assert "parallel_dyn.native._nowhere is not installed" in ext.unavailable_reason()
+
+
 # --- extensions: a package's own C++ -------------------------------------------------------------------
-def test_an_extension_is_registered_once_and_bad_registrations_are_refused(tmp_path):
-    src, other = tmp_path / "x.cpp", tmp_path / "y.cpp"
-    src.write_text("// x\n")
-    other.write_text("// y\n")
-    with pytest.raises(InputError, match="must be an identifier starting with '_'"):
-        native.register_extension("x", [src])
-    with pytest.raises(InputError, match="must be an identifier starting with '_' other than '_native'"):
-        native.register_extension("_native", [src])
-    with pytest.raises(InputError, match="missing source or header files .*none.cpp"):
-        native.register_extension("_x_missing", [tmp_path / "none.cpp"])
-    with pytest.raises(InputError, match="no core source 'none.cpp'"):
-        native.source("none.cpp")
+def test_an_extension_is_registered_once_and_bad_registrations_are_refused():
+    for bad in ("x", "_x", "pkg.x", "pkg._x-y", native.CORE.module):
+        with pytest.raises(InputError, match="must be a dotted import name"):
+            native.register_extension(bad)
     try:
-        e = native.register_extension("_x_test", [src])
-        assert native.register_extension("_x_test", [str(src)]) == e and e in native.extensions()
-        with pytest.raises(InputError, match="'_x_test' is already registered with other files"):
-            native.register_extension("_x_test", [src, other])
+        e = native.register_extension("pkg._x_test")
+        assert native.register_extension("pkg._x_test") == e and e in native.extensions() and e.name == "_x_test"
+        with pytest.raises(InputError, match="'pkg._x_test' is already registered"):
+            native.register_extension("pkg._x_test", on_demand=True)
     finally:
-        native._EXTENSIONS.pop("_x_test", None)
-
-
-def test_an_edited_source_or_header_never_finds_the_stale_module(tmp_path, monkeypatch):
-    """The cache path hashes the extension's sources and headers and the core headers (the file name
-    is the module's: one per version of its inputs)."""
-    src, hdr, core_hdr = tmp_path / "x.cpp", tmp_path / "x.hpp", tmp_path / "core.hpp"
-    for f in (src, hdr, core_hdr):
-        f.write_text("// one\n")
-    ext = native.Extension("_x_key", (src,), (hdr,))
-    paths = [native._target(ext, "c++")]
-    for f in (src, hdr):
-        f.write_text(f.read_text() + "// two\n")
-        native._key.cache_clear()
-        paths.append(native._target(ext, "c++"))
-    monkeypatch.setattr(native, "HEADERS", native.HEADERS + [core_hdr])
-    native._key.cache_clear()
-    paths.append(native._target(ext, "c++"))
-    native._key.cache_clear()
-    assert len(set(paths)) == 4 and all(p.name.startswith("_x_key-") for p in paths)
-    assert native._target(native.CORE, "c++").name.startswith("_native-")
+        native._EXTENSIONS.pop("pkg._x_test", None)
 
 
 def test_a_case_registers_its_compiled_law_whatever_is_imported_first():
@@ -387,7 +352,7 @@ def test_a_case_registers_its_compiled_law_whatever_is_imported_first():
             "    configuration = staticmethod(configuration)\n"
             "    reference = evaluate = dynamics = staticmethod(lambda *a, **k: None)\n"
             "o = ctl.create('extended_ctc', {'config': '4'}, n_act=6, dt=5e-3, model=Other())\n"
-            "assert native._ext_modules == {} and native._module is None  # nothing loaded yet\n"
+            "assert native._modules == {}  # nothing loaded yet\n"
             "print(laws.has_compiled_form(c), laws.has_compiled_form(o), [e.name for e in native.extensions()], "
             "laws.entry(c).honours)\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
@@ -417,37 +382,12 @@ def test_a_compiled_laws_failure_raises_the_error_class_its_message_names():
     assert type(info.value) is RuntimeError
 
 
-def test_load_all_builds_and_loads_every_registered_extension():
-    """A job's first step (report.reproduce_all): the core and every registered extension built side
-    by side and loaded, so none is compiled later in the middle of the job."""
+def test_load_all_loads_every_registered_extension():
+    """A job's first step (report.reproduce_all): the core and every registered extension loaded (the
+    on-demand closed chain's only when asked), so an unavailable one is reported there."""
     from parallel_dyn import registry
     registry.import_cases()
     assert native.extensions(), "no case registered an extension"
-    native.load_all(verbose=False)
-    assert native.load(build_if_missing=False) is not None
-    for ext in native.extensions():
-        assert native.load(build_if_missing=False, ext=ext) is not None, ext.unavailable_reason()
-
-
-def test_ctrl_c_during_a_build_stops_its_compilers_at_once(tmp_path):
-    """Ctrl-C while a module compiles: the compilers (driver and cc1plus, a session of their own) are
-    killed and the interrupt arrives within seconds, not after the minutes the compile would take."""
-    import os
-    import signal
-    import subprocess
-    import sys
-    code = ("import os, signal, sys, threading, time\n"
-            "from parallel_dyn import native\n"
-            "threading.Timer(3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
-            "t0 = time.time()\n"
-            "try:\n"
-            "    native.CLOSED_CHAIN.build()\n"
-            "except KeyboardInterrupt:\n"
-            "    print(f'interrupted after {time.time() - t0:.1f} s', flush=True)\n"
-            "    sys.exit(130)\n")
-    env = dict(os.environ, PARALLEL_DYN_CACHE=str(tmp_path))
-    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60,
-                       preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    assert r.returncode == 130, r.stderr
-    assert float(r.stdout.split()[2]) < 10.0, r.stdout
-    assert not list((tmp_path / "native").glob("_closed_chain-*.so"))  # nothing half-built kept
+    native.load_all(verbose=False, also=(native.CLOSED_CHAIN,))
+    for ext in (native.CORE, *native.extensions()):
+        assert native.load(False, ext) is not None, ext.unavailable_reason()

@@ -1,5 +1,8 @@
-"""The wheel carries the robots: built, installed (not editable) in a fresh venv, and run from an
-unrelated folder, it lists the robots and reproduces a short Veloce run from its packaged data."""
+"""The binary wheel: `pip wheel .` compiles the C++ part (CMake, scikit-build-core) and ships it with the
+robots; installed (not editable) in a fresh venv, with no compiler on the PATH, and run from an unrelated
+folder, its compiled modules load, it lists the robots and reproduces a short Veloce run from its
+packaged data. Slow (the wheel's build compiles every module again, a few minutes on 2 cores): CI's
+install already builds them once."""
 import json
 import os
 import subprocess
@@ -19,11 +22,14 @@ def _run(cmd, cwd, env=None, timeout=900):
     return r.stdout
 
 
+pytestmark = pytest.mark.slow
+
+
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
     """(venv bin folder, wheel path): the wheel built from this checkout, installed in a new venv."""
     tmp = tmp_path_factory.mktemp("wheel")
-    _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", tmp / "dist", REPO], cwd=tmp)
+    _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", tmp / "dist", REPO], cwd=tmp, timeout=1800)
     wheel = next((tmp / "dist").glob("parallel_dyn-*.whl"))
     _run([sys.executable, "-m", "venv", "--without-pip", tmp / "venv"], cwd=tmp)
     python = tmp / "venv" / "bin" / "python"
@@ -50,14 +56,24 @@ def test_wheel_ships_models_urdf_and_results(installed):
         assert f in names, f
 
 
-@pytest.mark.slow  # (9 s; what the wheel ships: test_wheel_ships_models_urdf_and_results)
+def test_wheel_holds_the_compiled_modules_and_their_records(installed):
+    _, wheel = installed
+    names = zipfile.ZipFile(wheel).namelist()
+    for stem in ("parallel_dyn/native/_native", "parallel_dyn/native/_closed_chain",
+                 "parallel_dyn/cases/gough_stewart/_gough_stewart", "parallel_dyn/cases/centaurob/_centaurob"):
+        assert any(n.startswith(stem + ".cpython-") and n.endswith(".so") for n in names), stem
+        assert stem + ".build.json" in names, stem
+    assert "parallel_dyn/cmake/parallel_dynConfig.cmake" in names
+
+
 def test_installed_wheel_runs_from_an_unrelated_folder(installed, tmp_path):
     bin_dir, _ = installed
-    # the compiled loop is tested elsewhere; here the Python engine keeps this test free of a build
     env = {k: v for k, v in os.environ.items() if not k.startswith("PARALLEL_DYN")}
-    env.update(PARALLEL_DYN_NATIVE="0", PYTHONNOUSERSITE="1")
+    env.update(PYTHONNOUSERSITE="1", CXX="false", PATH=f"{bin_dir}:/usr/local/bin/none")  # no compiler to be found
     where = _run([bin_dir / "python", "-c", "import parallel_dyn, sys; print(parallel_dyn.__file__)"], tmp_path, env)
     assert str(REPO) not in where and "site-packages" in where  # the installed copy, not this checkout
+    status = json.loads(_run([bin_dir / "parallel-dyn", "native", "--json"], tmp_path, env))
+    assert all(r["loaded"] and "site-packages" in r["path"] for r in status), status  # the wheel's own modules
     rows = json.loads(_run([bin_dir / "parallel-dyn", "robots", "--json"], tmp_path, env))
     assert {r["name"] for r in rows} >= {"delta", "fourbar", "gough_stewart", "veloce", "veloce_simplified"}
     out = json.loads(_run([bin_dir / "parallel-dyn", "reproduce", "veloce-l1", "--duration", "0.2", "--out", "vl1",

@@ -275,23 +275,22 @@ def connect(workers: int | None = None, scheduler: str | None = None, timeout: f
     if workers is not None and int(workers) < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
     n = int(workers or os.cpu_count() or 1)
-    # The compiled module built here first, once: every local worker would otherwise find it missing on its
-    # first run and build it in turn (under the build's lock), minutes into the study. So are the extensions
-    # of the case packages imported so far (the study's own case: its module registered them), side by side.
+    # The compiled modules loaded here first, so one that is unavailable is reported once, before the study
+    # starts (the case packages imported so far registered theirs: the study's own case among them).
     native.load_all(verbose=True, also=native_also)
     # Dask's own logs only when critical: a run's failure is recorded in its row (and runs.failures.csv),
     # and on Ctrl-C the workers' heartbeats to the stopped scheduler would each print a traceback.
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.CRITICAL)
     client = Client(cluster)
-    client.run(_load_native, [e.name for e in native_also])  # each worker imports them before its first run
+    client.run(_load_native, [e.module for e in native_also])  # each worker imports them before its first run
     return client
 
 
 def _load_native(also=()):
     native.load()
     for e in native.extensions():
-        if e.name in also:
+        if e.module in also:
             e.load()
 
 

@@ -5,7 +5,6 @@ tests/test_centaurob.py compares the two along a walk.
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
@@ -14,7 +13,7 @@ from ...native import laws
 from .model import LEGS
 from .walk import N_RODS, FullConfiguration, LegCTC, PlanLegs
 
-EXTENSION = native.register_extension("_centaurob", [Path(__file__).with_name("leg_ctc.cpp")])
+EXTENSION = native.register_extension(f"{__package__}._centaurob")  # CMakeLists.txt beside this file
 
 
 def make_law(mod, controller: LegCTC, run: laws.Run | None):

@@ -12,7 +12,6 @@ projects the state onto the closure after each period in C++ (closed_chain_plant
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
@@ -22,8 +21,7 @@ from ...controllers.extended_ctc import ExtendedCTC
 from ...errors import NativeBuildError
 from ...native import laws
 
-EXTENSION = native.register_extension("_gough_stewart", [Path(__file__).with_name("book_model.cpp"),
-                                                          native.source("joint_inertia.cpp")])
+EXTENSION = native.register_extension(f"{__package__}._gough_stewart")  # CMakeLists.txt beside this file
 
 
 def module():
