@@ -61,19 +61,24 @@ if(NOT TARGET Boost::python)
                       "${PARALLEL_DYN_CMEEL_PREFIX} (it comes with the `cmeel-boost` wheel that `pin` depends on)")
 endif()
 
-# parallel_dyn_add_extension(NAME DESTINATION DIR SOURCES src... [HASHED file...])
+# parallel_dyn_add_extension(NAME DESTINATION DIR SOURCES src... [TOGETHER src...] [HASHED file...])
 # A Python extension module NAME (its sources define BOOST_PYTHON_MODULE(NAME)) installed in DIR (a
 # package folder relative to site-packages), linked to libpinocchio_default, with the core headers
-# (law.hpp, stepper.hpp, ...) on its include path. Beside it, NAME.build.json records the Pinocchio it
+# (law.hpp, stepper.hpp, ...) on its include path. TOGETHER: short sources compiled as one (a unity
+# build: Pinocchio's and Boost.Python's headers are parsed once for them, several seconds each). Beside it, NAME.build.json records the Pinocchio it
 # was compiled against and a hash of its sources and headers (HASHED: more files in that hash), which
 # parallel_dyn.native checks when it loads it, so an edited source or another Pinocchio is reported
 # instead of running a stale module.
 function(parallel_dyn_add_extension name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "DESTINATION" "SOURCES;HASHED")
-  if(NOT ARG_DESTINATION OR NOT ARG_SOURCES)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "DESTINATION" "SOURCES;TOGETHER;HASHED")
+  if(NOT ARG_DESTINATION OR NOT (ARG_SOURCES OR ARG_TOGETHER))
     message(FATAL_ERROR "parallel_dyn_add_extension(${name}): DESTINATION and SOURCES are required")
   endif()
-  Python_add_library(${name} MODULE WITH_SOABI ${ARG_SOURCES})
+  Python_add_library(${name} MODULE WITH_SOABI ${ARG_SOURCES} ${ARG_TOGETHER})
+  if(ARG_TOGETHER)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+    set_source_files_properties(${ARG_TOGETHER} TARGET_DIRECTORY ${name} PROPERTIES UNITY_GROUP "${name}_together")
+  endif()
   target_link_libraries(${name} PRIVATE pinocchio::pinocchio_default Boost::python)
   target_include_directories(${name} PRIVATE "${PARALLEL_DYN_NATIVE_DIR}")
   target_compile_features(${name} PRIVATE cxx_std_17)
@@ -90,7 +95,7 @@ function(parallel_dyn_add_extension name)
   install(TARGETS ${name} LIBRARY DESTINATION "${ARG_DESTINATION}")
 
   # The build record (read by parallel_dyn.native.build_record): Pinocchio's version, the sources' hash.
-  set(_files ${ARG_SOURCES} ${ARG_HASHED})
+  set(_files ${ARG_SOURCES} ${ARG_TOGETHER} ${ARG_HASHED})
   file(GLOB _core_headers "${PARALLEL_DYN_NATIVE_DIR}/*.hpp")
   list(APPEND _files ${_core_headers})
   list(REMOVE_DUPLICATES _files)
