@@ -160,7 +160,7 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
                 if cb is not None:
                     cb.close()
         else:
-            _run_side_by_side(chosen, root, full, durations, jobs, done, outer)
+            _run_side_by_side(_longest_first(chosen, root, full), root, full, durations, jobs, done, outer)
         if timed:
             if outer is not None:
                 outer.set_postfix_str(PERFORMANCE)
@@ -174,7 +174,10 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     for e in chosen + ([_Performance()] if timed else []):
         s, dt = done[e.name]
         sections.append((e, s, dt))
-        report[e.name] = {"title": e.title, "seconds": dt, **s.summary}
+        summary = dict(s.summary)
+        if "seconds" in summary:  # an experiment's own timings (its parts) beside the section's wall time
+            summary["timings"] = summary.pop("seconds")
+        report[e.name] = {"title": e.title, **summary, "seconds": dt}
     total = time.perf_counter() - t_all
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     mode = "full (book-sized studies)" if full else "fast default"
@@ -202,6 +205,26 @@ def _run_section(name, root, full, duration, cb):
     t0 = time.perf_counter()
     s = e.load().section(ctx)
     return s, time.perf_counter() - t0
+
+
+REPORT_SECONDS = "report/report.json"  # under results/: a fast default run's report.json (its "seconds" per experiment)
+
+
+def _longest_first(chosen, root, full):
+    """The experiments in the order that keeps every process busy to the end: the longest first, by the
+    seconds each took in root's last report of the same mode, else in the committed default run's
+    (results/report/report.json); an experiment neither knows goes first."""
+    mode = "full (book-sized studies)" if full else "fast default"
+    seconds = {}
+    for f in (registry.results_dir() / REPORT_SECONDS, Path(root) / "report.json"):  # the later one wins
+        try:
+            doc = json.loads(f.read_text())
+        except (OSError, ValueError):
+            continue
+        if doc.get("mode") == mode:
+            seconds.update({k: v.get("seconds") for k, v in doc.get("experiments", {}).items()
+                            if isinstance(v, dict) and isinstance(v.get("seconds"), (int, float))})
+    return sorted(chosen, key=lambda e: -seconds.get(e.name, float("inf")))
 
 
 def _run_side_by_side(chosen, root, full, durations, jobs, done, outer):

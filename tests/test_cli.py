@@ -186,3 +186,17 @@ def test_version(capsys):
         "provider": "scikit_build_core.metadata.regex", "input": "parallel_dyn/version.py"}
     from importlib.metadata import version
     assert version("parallel_dyn") == __version__  # what the build read there
+
+
+def test_side_by_side_report_runs_the_longest_experiments_first(tmp_path, monkeypatch):
+    """`reproduce all` side by side takes the experiments longest first, by the seconds of the last report of
+    the same mode in its folder (else the committed default run's): an unknown one first, a report of the
+    other mode ignored; an experiment's own timings do not hide the section's seconds."""
+    from types import SimpleNamespace as NS
+    monkeypatch.setattr(registry, "results_dir", lambda: tmp_path / "none")
+    exps = [NS(name=n) for n in ("a", "b", "c", "d")]
+    doc = {"mode": "fast default", "experiments": {"a": {"seconds": 1.0}, "b": {"seconds": 30.0},
+                                                    "c": {"seconds": 5.0, "timings": {"total_s": 99.0}}}}
+    (tmp_path / "report.json").write_text(json.dumps(doc))
+    assert [e.name for e in report._longest_first(exps, tmp_path, full=False)] == ["d", "b", "c", "a"]
+    assert [e.name for e in report._longest_first(exps, tmp_path, full=True)] == ["a", "b", "c", "d"]
