@@ -174,6 +174,7 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
     for e in chosen + ([_Performance()] if timed else []):
         s, dt = done[e.name]
         sections.append((e, s, dt))
+        (root / e.name / "section.html").write_text(s.html, encoding="utf-8")  # (the docs' chapter pages read it)
         summary = dict(s.summary)
         if "seconds" in summary:  # an experiment's own timings (its parts) beside the section's wall time
             summary["timings"] = summary.pop("seconds")

@@ -29,6 +29,7 @@ import sys
 import threading
 import time
 import warnings
+import weakref
 from pathlib import Path
 
 import numpy as np
@@ -98,6 +99,13 @@ def _rgba(mesh) -> np.ndarray:
         return _GREY
 
 
+def _stop(proc) -> None:
+    """Stop a meshcat server process (None: none was started)."""
+    if proc is not None and proc.poll() is None:
+        proc.kill()
+        proc.wait()
+
+
 class Viewer:
     """A robot in meshcat: yourdfpy's scene of its visual geometry (`link_geometries`), the links placed by
     Pinocchio's kinematics.
@@ -115,6 +123,9 @@ class Viewer:
         self.robot = robot
         with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL; url() returns it
             self.vis = meshcat.Visualizer(zmq_url=zmq_url)
+        # the server we started stops with this viewer, or at the latest when Python exits (a kernel shut
+        # down, a script's end): else it outlives the process
+        self._stop_server = weakref.finalize(self, _stop, getattr(self.vis.window, "server_proc", None))
         self._drain_server_pipes()
         self.geometries = link_geometries(robot)
         self._load_geometries()
@@ -172,10 +183,7 @@ class Viewer:
 
     def close(self) -> None:
         """Stop the meshcat server this viewer started (no-op when connected to an external one)."""
-        proc = getattr(self.vis.window, "server_proc", None)
-        if proc is not None and proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        self._stop_server()
 
     def __enter__(self):
         return self

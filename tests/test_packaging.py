@@ -80,3 +80,24 @@ def test_installed_wheel_runs_from_an_unrelated_folder(installed, tmp_path):
                            "--json"], tmp_path, env))
     assert out["extended_l1"]["rmsj_deg"] < out["l1"]["rmsj_deg"]
     assert (tmp_path / "vl1" / "summary.json").is_file()
+
+
+def test_a_users_package_builds_its_own_compiled_law_against_the_wheel(installed, tmp_path):
+    """tests/data/ext_package: a package of its own with C++ (a Law subclass), its CMakeLists.txt using
+    `find_package(parallel_dyn CONFIG)` and `parallel_dyn_add_extension`, built by its own scikit-build-core
+    build against parallel_dyn's wheel (found through the `cmake.prefix` entry point), then installed: its
+    module loads after the core's, its law is a core `Law`, and it computes what it says."""
+    bin_dir, wheel = installed
+    src = REPO / "tests" / "data" / "ext_package"
+    _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", tmp_path / "dist", "--find-links",
+          wheel.parent, src], cwd=tmp_path, timeout=1800)
+    ext = next((tmp_path / "dist").glob("pd_ext_example-*.whl"))
+    _run([bin_dir / "python", "-m", "pip", "install", "-q", "--no-deps", "--ignore-installed", "--prefix",
+          bin_dir.parent, ext], cwd=tmp_path)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PARALLEL_DYN")}
+    code = ("import pd_ext_example\nfrom parallel_dyn import native\n"
+            "law = pd_ext_example.gain_law(2.0, 3)\n"
+            "assert isinstance(law, native.load().Law)\n"
+            "print(law.step([0.0, 1.0, 2.0], [1.0, 1.0, 0.0]))\n")
+    out = _run([bin_dir / "python", "-c", code], tmp_path, env)
+    assert out.strip() == "[2.0, 0.0, -4.0]"

@@ -107,7 +107,7 @@ class Geometry:
         return len(self.a)
 
     def vector(self) -> np.ndarray:
-        """The 7n parameters [a.ravel(), d.ravel(), offset] [m]."""
+        """The 7n parameters (a.ravel(), d.ravel(), offset) [m]."""
         return np.concatenate([self.a.ravel(), self.d.ravel(), self.offset])
 
     def with_vector(self, theta) -> "Geometry":

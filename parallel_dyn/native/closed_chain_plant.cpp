@@ -220,6 +220,6 @@ void export_closed_chain_plant() {
 
 }  // namespace parallel_dyn
 
-// Its own module (parallel_dyn.native.CLOSED_CHAIN, built when a run first asks for the closed-chain
+// Its own module (parallel_dyn.native.CLOSED_CHAIN, loaded when a run first asks for the closed-chain
 // plant): the EffortStepper base is the core module's class, loaded first.
 BOOST_PYTHON_MODULE(_closed_chain) { parallel_dyn::export_closed_chain_plant(); }

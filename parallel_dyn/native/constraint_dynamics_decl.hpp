@@ -6,7 +6,7 @@
 // the implicit instantiation of an inline function: including it costs about a CPU minute of template
 // work per build for a call the library already holds. Declared here (same signature, so the same
 // symbol), the calls link to the library's instances. A signature that drifts in another Pinocchio
-// version fails at load with the missing symbol named (native.build checks that the module loads).
+// version fails at load with the missing symbol named (the import of `_closed_chain` raises ImportError naming it, which native.load reports).
 #pragma once
 
 #include <vector>

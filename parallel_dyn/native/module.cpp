@@ -1,5 +1,5 @@
-// parallel_dyn.native's extension module: built on first use by parallel_dyn/native/__init__.py
-// against the installed pin wheel's headers and libraries.
+// parallel_dyn.native's extension module, built by CMake at pip install (parallel_dyn/native/CMakeLists.txt)
+// against the pin wheel's CMake configuration; loaded by parallel_dyn/native/__init__.py.
 #include <boost/python.hpp>
 
 namespace parallel_dyn {

@@ -126,7 +126,7 @@ def plant_step(o: SimulationOptions, plant: Plant, q, v, h: float, limit, layout
 
 
 def _plant_module(closed_chain: bool):
-    """(the compiled module of the plant: the closed chain's own, built on first use, or the core's with
+    """(the compiled module of the plant: the closed chain's own, loaded on first use, or the core's with
     the reduced plants; None) or (None, why it is unavailable)."""
     mod = native.load()
     if mod is not None and closed_chain:

@@ -114,7 +114,7 @@ class SimulationOptions:
     project: bool = False
     proximal: tuple = PROXIMAL  # constraintDynamics' proximal solver: (abs., rel. accuracy, mu, max_iter)
     # "python": the loop of `simulate` (loop.py). "native": parallel_dyn.native's C++ (the same
-    # operations, built on first use): the plant's control period always, and the whole loop (sensors,
+    # operations, compiled at pip install): the plant's control period always, and the whole loop (sensors,
     # law, logs) when the controller has a C++ law (parallel_dyn.native.laws) and no Python callable
     # runs every period (extra_sensors) and no projection is asked for. "auto": native when it can be
     # built and no Python callable acts inside a period (disturbance, task_wrench), else python. Which
