@@ -37,7 +37,14 @@ def installed(tmp_path_factory):
     # The dependencies (and pip) come from this test's environment: installing pin and the rest again takes
     # most of a minute, and the suite's own install already proves pyproject's list. They are appended
     # after the new venv's own site-packages, so the wheel's copy of parallel_dyn is found first.
-    (site / "zz_test_dependencies.pth").write_text(f"import site; site.addsitedir({sysconfig.get_path('purelib')!r})\n")
+    # Their .pth files are processed too (cmeel's puts Pinocchio's Python package on the path), except this
+    # checkout's editable hook, which would import parallel_dyn from here instead of from the wheel.
+    (site / "zz_test_dependencies.py").write_text(
+        f"import os, site, sys\nd = {sysconfig.get_path('purelib')!r}\nsys.path.append(d)\n"
+        "for f in sorted(os.listdir(d)):\n"
+        "    if f.endswith('.pth') and 'parallel_dyn' not in f:\n"
+        "        site.addpackage(d, f, set())\n")
+    (site / "zz_test_dependencies.pth").write_text("import zz_test_dependencies\n")
     # run by the new venv's python, so the console script points at it; --ignore-installed leaves this
     # environment's editable install alone
     _run([python, "-m", "pip", "install", "-q", "--no-deps", "--ignore-installed", "--prefix", tmp / "venv", wheel],
