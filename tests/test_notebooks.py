@@ -1,5 +1,7 @@
 """Every notebook's code cells run top to bottom (executed without Jupyter, Agg backend), in a temporary
-working directory (files the notebooks write with `tempfile` land there too)."""
+working directory (files the notebooks write with `tempfile` land there too). In the default run the
+documentation build executes every notebook in a Jupyter kernel, failing on any error
+(tests/test_docs.py): this in-process run, easier to debug, is with --slow."""
 import json
 import tempfile
 from pathlib import Path
@@ -8,12 +10,12 @@ import matplotlib
 import pytest
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
-# notebooks whose run is beyond the default run's budget: with --slow
+# notebooks whose run is beyond the default run's budget (the docs build executes them all)
 SLOW = {"10_identification.ipynb": "five closed-loop runs of the 6-UPS platform under computed torque, ~10 s"}
 
 
-@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow) if p.name in SLOW else p for p in NOTEBOOKS],
-                         ids=[p.name for p in NOTEBOOKS])
+@pytest.mark.slow
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_notebook_runs(path, tmp_path, monkeypatch):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -23,7 +25,6 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
     try:
         for cell in json.loads(path.read_text())["cells"]:
             if cell["cell_type"] == "code":
-                assert not cell.get("outputs"), f"{path.name}: commit notebooks without outputs"
                 exec(compile("".join(cell["source"]), f"{path.name}", "exec"), ns)
     finally:
         plt.close("all")
@@ -36,6 +37,6 @@ def test_notebooks_exist():
     names = [p.name[:2] for p in NOTEBOOKS]
     assert names[:4] == ["01", "02", "03", "04"]
     assert set(SLOW) <= {p.name for p in NOTEBOOKS}
-    for name in SLOW:  # committed without outputs (test_notebook_runs checks the others' in the default run)
-        cells = json.loads((NOTEBOOKS[0].parent / name).read_text())["cells"]
-        assert not any(c.get("outputs") for c in cells if c["cell_type"] == "code"), name
+    for path in NOTEBOOKS:  # committed without outputs (the docs build renders them with theirs)
+        cells = json.loads(path.read_text())["cells"]
+        assert not any(c.get("outputs") for c in cells if c["cell_type"] == "code"), f"{path.name}: commit it without outputs"
