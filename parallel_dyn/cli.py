@@ -555,7 +555,8 @@ def main(argv=None):
         os.dup2(devnull, sys.stdout.fileno())  # Python's flush at exit would raise again
         return 141  # 128 + SIGPIPE
     except (ParallelDynError, OSError, ValueError, RuntimeError) as e:
-        print(f"parallel-dyn {args.command}: error: {e}", file=sys.stderr)
+        where = "".join(f" ({n})" for n in getattr(e, "__notes__", ()))  # e.g. which experiment of `reproduce all`
+        print(f"parallel-dyn {args.command}: error: {e}{where}", file=sys.stderr)
         return 2
     except SystemExit as e:
         if isinstance(e.code, str):

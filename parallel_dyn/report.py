@@ -181,7 +181,7 @@ def reproduce_all(out_dir, full=False, progress=True, experiments=None, duration
         report[e.name] = {"title": e.title, **summary, "seconds": dt}
     total = time.perf_counter() - t_all
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    mode = "full (book-sized studies)" if full else "fast default"
+    mode = _mode(full)
     toc = "".join(f'<li><a href="#{e.name}">{_html.escape(e.title)}</a></li>' for e, _, _ in sections)
     body = "".join(f'<section id="{e.name}"><h2>{_html.escape(e.title)}</h2>\n{s.html}'
                    f'<p class="meta">computed in {dt:.1f} s; files in <a href="{e.name}/">{e.name}/</a></p></section>\n'
@@ -208,6 +208,11 @@ def _run_section(name, root, full, duration, cb):
     return s, time.perf_counter() - t0
 
 
+def _mode(full: bool) -> str:
+    """The report's mode, as report.json states it."""
+    return "full (book-sized studies)" if full else "fast default"
+
+
 REPORT_SECONDS = "report/report.json"  # under results/: a fast default run's report.json (its "seconds" per experiment)
 
 
@@ -215,7 +220,7 @@ def _longest_first(chosen, root, full):
     """The experiments in the order that keeps every process busy to the end: the longest first, by the
     seconds each took in root's last report of the same mode, else in the committed default run's
     (results/report/report.json); an experiment neither knows goes first."""
-    mode = "full (book-sized studies)" if full else "fast default"
+    mode = _mode(full)
     seconds = {}
     for f in (registry.results_dir() / REPORT_SECONDS, Path(root) / "report.json"):  # the later one wins
         try:
@@ -251,7 +256,7 @@ def _run_side_by_side(chosen, root, full, durations, jobs, done, outer):
             pool.shutdown(wait=False, cancel_futures=True)
             failed = [running[f] for f in running if f.done() and not f.cancelled() and f.exception() is not None]
             if failed and isinstance(exc, Exception):
-                raise type(exc)(f"reproduce all: experiment {failed[0]} failed: {exc}") from exc
+                exc.add_note(f"reproduce all: in experiment {failed[0]}")  # (its own class and message kept)
             raise
 
 

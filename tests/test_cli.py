@@ -200,3 +200,21 @@ def test_side_by_side_report_runs_the_longest_experiments_first(tmp_path, monkey
     (tmp_path / "report.json").write_text(json.dumps(doc))
     assert [e.name for e in report._longest_first(exps, tmp_path, full=False)] == ["d", "b", "c", "a"]
     assert [e.name for e in report._longest_first(exps, tmp_path, full=True)] == ["a", "b", "c", "d"]
+
+
+def test_side_by_side_report_raises_a_failing_experiments_own_error_naming_it(tmp_path, monkeypatch):
+    """An experiment that fails in its process stops `reproduce all`: its own error class and message, with a
+    note naming the experiment; the other's result is not waited for."""
+    from types import SimpleNamespace as NS
+
+    def section(ctx):
+        if ctx.out_dir.name == "bad":
+            raise ValueError("leg 3 out of stroke")
+        return report.Section("<p>ok</p>", {"x": 1})
+    fake = {n: NS(name=n, title=n, load=lambda: NS(section=section)) for n in ("good", "bad")}
+    monkeypatch.setattr(registry, "experiment", lambda n: fake[n])
+    with pytest.raises(ValueError) as info:
+        report.reproduce_all(tmp_path, experiments=["good", "bad"], progress=False, jobs=2)
+    assert str(info.value) == "leg 3 out of stroke" and info.value.__notes__ == ["reproduce all: in experiment bad"]
+    index = report.reproduce_all(tmp_path, experiments=["good"], progress=False, jobs=2)
+    assert json.loads(index.with_name("report.json").read_text())["experiments"]["good"]["x"] == 1
