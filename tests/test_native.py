@@ -391,3 +391,33 @@ def test_load_all_loads_every_registered_extension():
     native.load_all(verbose=False, also=(native.CLOSED_CHAIN,))
     for ext in (native.CORE, *native.extensions()):
         assert native.load(False, ext) is not None, ext.unavailable_reason()
+
+
+def test_parallel_dyn_native_0_selects_the_python_engine():
+    """PARALLEL_DYN_NATIVE=0: nothing compiled is loaded, a run says it ran in Python and why, silently
+    (no 'unavailable' message: it was asked for), and `engine='native'` is refused naming the variable."""
+    import os
+    import subprocess
+    import sys
+    code = ("from types import SimpleNamespace\n"
+            "import numpy as np\n"
+            "from parallel_dyn import closure, controllers as ctl, load, native, simulation as S\n"
+            "from parallel_dyn.errors import NativeBuildError\n"
+            "r = load('fourbar')\n"
+            "q0 = closure.solve_closure(r, r.create_data(), r.q_home)\n"
+            "qa = np.repeat(q0[r.idx_qa][None], 10, axis=0)\n"
+            "ref = SimpleNamespace(t=np.arange(10) * 1e-4, qa=qa, va=0 * qa, aa=0 * qa)\n"
+            "run = lambda **o: S.simulate(r, ctl.create('pd', None, 1, 1e-4), ref,\n"
+            "                             S.SimulationOptions(dt_control=1e-4, **o), q0=q0)\n"
+            "meta = run().metadata\n"
+            "print(meta['engine'], '|', meta['engine_reason'], '|', native.load() is None)\n"
+            "try:\n"
+            "    run(engine='native')\n"
+            "except NativeBuildError as e:\n"
+            "    print('refused:', e)\n")
+    env = {**os.environ, "PARALLEL_DYN_NATIVE": "0"}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
+    assert r.returncode == 0, r.stderr
+    first, refused = r.stdout.strip().splitlines()
+    assert first.startswith("python | ") and "disabled by PARALLEL_DYN_NATIVE=0" in first and first.endswith("| True")
+    assert "PARALLEL_DYN_NATIVE=0" in refused and "unavailable" not in r.stderr

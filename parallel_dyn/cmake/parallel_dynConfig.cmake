@@ -48,9 +48,10 @@ file(CREATE_LINK "${_pd_prefix}" "${_pd_link}" SYMBOLIC)
 list(PREPEND CMAKE_PREFIX_PATH "${_pd_link}")
 
 find_package(pinocchio 4 CONFIG QUIET)
-if(NOT pinocchio_FOUND)
-  message(FATAL_ERROR "parallel_dyn: Pinocchio 4's CMake configuration was not found under "
-                      "${PARALLEL_DYN_CMEEL_PREFIX} (install the `pin` wheel, 4.x)")
+if(NOT pinocchio_FOUND)  # its configuration found, but a dependency of it missing, or another version
+  message(FATAL_ERROR "parallel_dyn: Pinocchio 4's CMake configuration under ${_pd_prefix} did not load: "
+                      "${pinocchio_NOT_FOUND_MESSAGE} (the build environment needs the `libpinocchio` wheel 4.x, "
+                      "`cmeel-urdfdom-headers` and `cmeel-eigen`: parallel_dyn's build requirements)")
 endif()
 # Boost.Python of this Python (Boost's CMake configuration picks the variant by Boost_PYTHON_VERSION)
 set(Boost_PYTHON_VERSION "${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}")
