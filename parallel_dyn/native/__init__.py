@@ -64,8 +64,6 @@ import pinocchio as pin
 
 from ..errors import InputError
 
-SOURCE_DIR = Path(__file__).parent
-
 _modules: dict[str, object] = {}  # import name -> the loaded module
 _failures: dict[str, str] = {}  # import name -> why it is unavailable
 _said: set[str] = set()  # the modules whose unavailability was printed (once per process)
