@@ -306,7 +306,8 @@ def test_a_stale_or_foreign_module_is_refused_with_the_reason_and_the_simulator_
     monkeypatch.setattr(native, "_modules", {})
     monkeypatch.setattr(native, "_failures", {})
     monkeypatch.setattr(native, "_said", set())
-    assert native.load() is None and native.load() is None
+    assert not native.available() and capsys.readouterr().err == ""  # a quiet look first
+    assert native.load() is None and native.load() is None  # then said, at the first verbose call only
     err = capsys.readouterr().err
     assert err.count("_native is unavailable, the simulation runs in Python") == 1, err
     r = load("fourbar")

@@ -10,8 +10,6 @@ import matplotlib
 import pytest
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
-# notebooks whose run is beyond the default run's budget (the docs build executes them all)
-SLOW = {"10_identification.ipynb": "five closed-loop runs of the 6-UPS platform under computed torque, ~10 s"}
 
 
 @pytest.mark.slow
@@ -36,7 +34,6 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
 def test_notebooks_exist():
     names = [p.name[:2] for p in NOTEBOOKS]
     assert names[:4] == ["01", "02", "03", "04"]
-    assert set(SLOW) <= {p.name for p in NOTEBOOKS}
     for path in NOTEBOOKS:  # committed without outputs (the docs build renders them with theirs)
         cells = json.loads(path.read_text())["cells"]
         assert not any(c.get("outputs") for c in cells if c["cell_type"] == "code"), f"{path.name}: commit it without outputs"

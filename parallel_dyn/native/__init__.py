@@ -165,27 +165,32 @@ def load(verbose: bool = True, ext: Extension = CORE):
     """The compiled module `ext` (default: the core one), or None when it is unavailable, with the reason
     in `unavailable_reason()` (`ext.unavailable_reason()`), printed once with verbose. An extension loads
     the core module first (its classes derive from the core's). Not retried in this process."""
-    if ext.module in _modules or ext.module in _failures:
-        return _modules.get(ext.module)
-    failed = None
-    if os.environ.get("PARALLEL_DYN_NATIVE", "1") == "0":
-        failed = "disabled by PARALLEL_DYN_NATIVE=0"
-    elif ext is not CORE and load(verbose) is None:
-        failed = f"the core module is unavailable: {_failures[CORE.module]}"
-    else:
-        try:
-            failed = stale_reason(ext, build_record(ext))
-            if failed is None:
-                _modules[ext.module] = importlib.import_module(ext.module)
-        except ImportError as e:  # not installed, or an unresolved symbol (another Pinocchio's ABI)
-            failed = str(e)
-    if failed is not None:
-        _failures[ext.module] = failed
-        if verbose and ext.module not in _said and "PARALLEL_DYN_NATIVE=0" not in failed:
-            _said.add(ext.module)  # never silent: the run goes on in Python, several times slower
-            print(f"parallel_dyn.native: {ext.name} is unavailable, the simulation runs in Python: "
-                  f"{(failed.strip().splitlines() or ['(no reason given)'])[0]}", file=sys.stderr)
+    if ext.module not in _modules and ext.module not in _failures:
+        failed = _try_load(ext, verbose)
+        if failed is not None:
+            _failures[ext.module] = failed
+    failed = _failures.get(ext.module)
+    # said at the first verbose call, even when a quiet one (available(), status()) found it first
+    if verbose and failed is not None and ext.module not in _said and "PARALLEL_DYN_NATIVE=0" not in failed:
+        _said.add(ext.module)  # never silent: the run goes on in Python, several times slower
+        print(f"parallel_dyn.native: {ext.name} is unavailable, the simulation runs in Python: "
+              f"{(failed.strip().splitlines() or ['(no reason given)'])[0]}", file=sys.stderr)
     return _modules.get(ext.module)
+
+
+def _try_load(ext: Extension, verbose: bool) -> str | None:
+    """Import `ext` into `_modules`; why it cannot be, or None."""
+    if os.environ.get("PARALLEL_DYN_NATIVE", "1") == "0":
+        return "disabled by PARALLEL_DYN_NATIVE=0"
+    if ext is not CORE and load(verbose) is None:
+        return f"the core module is unavailable: {_failures[CORE.module]}"
+    try:
+        failed = stale_reason(ext, build_record(ext))
+        if failed is None:
+            _modules[ext.module] = importlib.import_module(ext.module)
+        return failed
+    except ImportError as e:  # not installed, or an unresolved symbol (another Pinocchio's ABI)
+        return str(e)
 
 
 def load_all(verbose: bool = True, also=()) -> None:
