@@ -11,9 +11,9 @@
 // at nu_dot = 0,
 //     A = sum m Jv^T Jv + Jw^T I Jw,   W^T (M a0 + b) = sum Jv^T m (a_c0 - g) + Jw^T (I alpha0 + w x I w),
 // the inertias read from the caller's Model every step (a payload edited into it is seen), g its
-// gravity, tau = S^T sat(tau_a) - friction(v). A plant whose coordinates include joints that no closure
-// constrains (a serial arm on the platform: their W rows are the identity, a0 = 0 there) takes both
-// sides from Pinocchio instead (tree_dynamics: A = W^T crba W, W^T (M a0 + b) = W^T rnea(q, v, a0)).
+// gravity, tau = S^T sat(tau_a) - friction(v). A family may sum a group of bodies in coordinates of
+// its own (a leg's joint rates) and map the group's share through its rows of W, or take a subtree's
+// share from crba and rnea (ups_plant.cpp).
 // Semi-implicit Euler like the closed-chain plant: nu+ = nu + h nu_dot, then X moves with nu+ (the
 // subclass's integrate). simulation/plants/<family>.py reads a robot's layout, checks that it fits and hands it
 // over as the family's typed layout (a bound struct, T::Layout); tests
@@ -114,16 +114,14 @@ class ReducedPlant : public EffortStepper {
  public:
   ReducedPlant(bp::object model, bp::object q, bp::object v, bp::object tau_applied, bp::object frame_pose,
                bp::list actuated_v, double h, int substeps, int frame_id, double v_max, Eigen::Index n_x,
-               Eigen::Index n_nu, const char* reach, bool tree_dynamics = false)
+               Eigen::Index n_nu, const char* reach)
       : EffortStepper(q, v, tau_applied, frame_pose, bp::extract<const Model&>(model)().nq,
                       bp::extract<const Model&>(model)().nv, actuated_v),
         model_obj_(model), m_(bp::extract<const Model&>(model)()), d_(m_), hstep_(h), substeps_(substeps), frame_id_(frame_id),
-        v_max_(v_max), n_x_(n_x), n_nu_(n_nu), reach_(reach), tree_dynamics_(tree_dynamics) {
+        v_max_(v_max), n_x_(n_x), n_nu_(n_nu), reach_(reach) {
     if (substeps < 1 || !(h > 0)) throw std::invalid_argument("reduced plant: substeps >= 1 and h > 0");
     if (frame_id < 0 || frame_id >= static_cast<int>(m_.nframes))
       throw std::invalid_argument("frame_id " + std::to_string(frame_id) + " is not a frame of the model");
-    if (n_nu > MAX_NU && !tree_dynamics)
-      throw std::invalid_argument("reduced plant: at most " + std::to_string(MAX_NU) + " velocities in Kane's form");
     W_.setZero(m_.nv, n_nu);
     A_.setZero(n_nu, n_nu);
     rhs_.setZero(n_nu);
@@ -221,10 +219,8 @@ class ReducedPlant : public EffortStepper {
   virtual void from_tree(const double* q, const double* v, Vector& X, Vector& nu) const = 0;
   // qt_, vt_ = W_ nu, W_, a0_ (and what add_bodies needs) at (X, nu); false outside the reach.
   virtual bool motion(const Eigen::Ref<const Vector>& X, const Eigen::Ref<const Vector>& nu) = 0;
-  // add_body for every body, at the last motion (not called with tree_dynamics).
+  // Every body's share of A_ and rhs_ (add_body, or a family's own sums), at the last motion.
   virtual void add_bodies(const V3& g) = 0;
-  // A_ = W^T M W from crba's upper triangle in d_.M, knowing W's sparsity (with tree_dynamics).
-  virtual void tree_inertia() { throw std::logic_error("reduced plant: tree_dynamics without tree_inertia"); }
   // X moved for a step h [s] with the velocity nu.
   virtual void integrate(Vector& X, const Vector& nu, double h) const = 0;
   // The task frame's placement at X (world).
@@ -234,43 +230,54 @@ class ReducedPlant : public EffortStepper {
     if (j < 1 || j >= static_cast<int>(m_.njoints)) throw std::invalid_argument("reduced plant: joint id out of range");
   }
 
-  // One body's share of A and of W^T (M a0 + b): inertia I (in its joint frame), orientation R, origin
-  // velocity partials Jo with origin acceleration ao0 at nu_dot = 0, angular velocity w, its partials Jw
-  // and angular acceleration alpha0 at nu_dot = 0 (all world). Only the n partials' columns from lo may
-  // be non-zero (the others are skipped).
-  void add_body(const pinocchio::Inertia& I, const M3& R, const Partial& Jo, const V3& ao0, const V3& w,
-                const Partial& Jw, const V3& alpha0, const V3& g, Eigen::Index lo = 0, Eigen::Index n = -1) {
-    if (n < 0) n = n_nu_;
+  // One body's share of A and of W^T (M a0 + b) (add_body), or of the same in other coordinates
+  // (body_share: A += G^T H, rhs -= G^T f into the caller's C x C matrix and C vector, e.g. a leg's joint
+  // rates, which the caller then maps through its rows of W): inertia I (in its joint frame),
+  // orientation R, origin velocity partials Jo with origin acceleration ao0 at nu_dot = 0, angular
+  // velocity w, its partials Jw and angular acceleration alpha0 at nu_dot = 0 (all world). The partials
+  // are 3 x C: a Partial (3 x n_nu), or a fixed-size matrix (Eigen then unrolls the products).
+  template <class P, class MA, class VB>
+  static void body_share(const pinocchio::Inertia& I, const M3& R, const Eigen::MatrixBase<P>& Jo, const V3& ao0,
+                         const V3& w, const Eigen::MatrixBase<P>& Jw, const V3& alpha0, const V3& g,
+                         MA&& A, VB&& rhs) {
+    constexpr int C = P::ColsAtCompileTime;
+    constexpr int C_MAX = C == Eigen::Dynamic ? MAX_NU : C;
+    const Eigen::Index n = Jo.cols();
     const double m = I.mass();
     const M3 Ic = R * I.inertia().matrix() * R.transpose();
     const V3 r = R * I.lever();  // origin to centre of mass
     // G = [Jv; Jw] (Jv of the centre of mass: v_c = v_o + w x r), H = [m Jv; Ic Jw]: A += G^T H
-    Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, MAX_NU> G(6, n), H(6, n);
-    G.bottomRows<3>() = Jw.middleCols(lo, n);
-    for (Eigen::Index c = 0; c < n; ++c) G.col(c).head<3>() = Jo.col(lo + c) - r.cross(Jw.col(lo + c));
-    H.topRows<3>() = m * G.topRows<3>();
-    H.bottomRows<3>().noalias() = Ic * G.bottomRows<3>();
+    Eigen::Matrix<double, 6, C, 0, 6, C_MAX> G(6, n), H(6, n);
+    G.template bottomRows<3>() = Jw;
+    G.template topRows<3>().noalias() = Jo - pinocchio::skew(r) * Jw;
+    H.template topRows<3>() = m * G.template topRows<3>();
+    H.template bottomRows<3>().noalias() = Ic * Jw;
     const V3 ac0 = ao0 + alpha0.cross(r) + w.cross(w.cross(r));
     Eigen::Matrix<double, 6, 1> f;
     f << m * (ac0 - g), Ic * alpha0 + w.cross(Ic * w);
-    A_.block(lo, lo, n, n) += G.transpose().lazyProduct(H);
-    rhs_.segment(lo, n).noalias() -= G.transpose() * f;
+    A += G.transpose().lazyProduct(H);
+    rhs.noalias() -= G.transpose() * f;
+  }
+
+  template <class P>
+  void add_body(const pinocchio::Inertia& I, const M3& R, const Eigen::MatrixBase<P>& Jo, const V3& ao0, const V3& w,
+                const Eigen::MatrixBase<P>& Jw, const V3& alpha0, const V3& g) {
+    constexpr int C = P::ColsAtCompileTime;
+    if constexpr (C == Eigen::Dynamic) {
+      if (Jo.cols() > MAX_NU) throw std::logic_error("reduced plant: a Partial holds at most MAX_NU velocities");
+      body_share(I, R, Jo, ao0, w, Jw, alpha0, g, A_.topLeftCorner(Jo.cols(), Jo.cols()), rhs_.head(Jo.cols()));
+    } else {
+      body_share(I, R, Jo, ao0, w, Jw, alpha0, g, A_.template topLeftCorner<C, C>(), rhs_.template head<C>());
+    }
   }
 
   // fresh: the motion of (X, nu) is the one computed last.
   bool acceleration(const Vector& X, const Vector& nu, Vector& nud, bool fresh = false) {
     if (!fresh && !motion(X, nu)) return false;
     efforts_.at(qt_, vt_, tau_);
-    if (tree_dynamics_) {
-      tau_ -= pinocchio::rnea(m_, d_, qt_, vt_, a0_);  // M a0 + b
-      joint_inertia_upper(m_, d_, qt_);
-      tree_inertia();
-      rhs_.noalias() = W_.transpose() * tau_;
-    } else {
-      A_.setZero();
-      rhs_.noalias() = W_.transpose() * tau_;
-      add_bodies(m_.gravity.linear());
-    }
+    A_.setZero();
+    rhs_.noalias() = W_.transpose() * tau_;
+    add_bodies(m_.gravity.linear());
     ldlt_.compute(A_);
     nud = ldlt_.solve(rhs_);
     return nud.allFinite();
@@ -284,7 +291,6 @@ class ReducedPlant : public EffortStepper {
   double v_max_;
   Eigen::Index n_x_, n_nu_;
   const char* reach_;  // "outside the arms' reach", ...
-  bool tree_dynamics_;  // A and the right-hand side from crba and rnea instead of Kane's sums
   Vector X_, nu_, nud_, qt_, vt_, a0_, tau_, rhs_;
   Matrix W_, A_;
   Eigen::LDLT<Matrix> ldlt_;

@@ -2,8 +2,8 @@
 platforms): one free flyer on the world (the platform) and legs of a revolute joint on the world, a
 second revolute joint through the same point, a prismatic joint with no offset, closed by a spherical
 closure at a point of the prismatic axis on the platform, and optionally revolute or prismatic joints on
-the platform that no closure constrains (a serial arm: further coordinates; the reduced equations then
-come from crba and rnea). State: the platform pose and twist (and the arm's joints); the legs follow in
+the platform that no closure constrains (a serial arm: further coordinates; the platform's subtree then
+enters from crba and rnea on its own model, `platform_model`). State: the platform pose and twist (and the arm's joints); the legs follow in
 closed form, so the closures hold exactly (no Baumgarte term, no projection). The accelerations equal
 constraintDynamics' at every consistent state (tests/test_reduced_plant.py).
 
@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from .readers import PRISMATIC, REVOLUTE, TOL, axis, chunk, closure_ends, construct, freedoms, reader
 
@@ -38,6 +39,7 @@ class UpsLayout:
     free_joints: list = field(default_factory=list)  # joints on the platform no closure constrains (a serial arm)
     free_iq: list = field(default_factory=list)
     free_iv: list = field(default_factory=list)
+    platform_model: pin.Model | None = None  # with free joints: the platform's subtree alone (legs locked)
 
     @property
     def n_x(self) -> int:
@@ -90,6 +92,9 @@ def fits(robot, q: np.ndarray) -> UpsLayout:
     if null.shape[0] != 6 + len(L.free_iq):
         refuse(f"at this configuration the closed chain has {null.shape[0]} freedoms (the platform and the "
                f"joints it carries: {6 + len(L.free_iq)})")
+    if L.free_joints:
+        keep = {ff, *L.free_joints}
+        L.platform_model = pin.buildReducedModel(m, [i for i in range(1, m.njoints) if i not in keep], q)
     return L
 
 
@@ -98,7 +103,7 @@ def typed(mod, L: UpsLayout):
     legs = [mod.UpsLeg(int(j), int(iq), int(iv), chunk(L.leg_geo, 40, k), chunk(L.leg_anchor, 3, k))
             for k, (j, iq, iv) in enumerate(zip(L.leg_joint, L.leg_iq, L.leg_iv))]
     return mod.UpsLayout(int(L.ff_joint), int(L.ff_iq), int(L.ff_iv), legs, [int(i) for i in L.free_iq],
-                         [int(i) for i in L.free_iv])
+                         [int(i) for i in L.free_iv], L.platform_model)
 
 
 def compiled(mod, plant, o, layout: UpsLayout, q, v, h: float, tau_applied, frame_pose):
