@@ -545,6 +545,8 @@ CLI_ROWS = [
     ("study of a reproduce experiment", lambda tmp: ["study", "gough-stewart-id"],
      "gough-stewart-id is run by `parallel-dyn reproduce`, not `study`"),
     ("reproduce of a study", lambda tmp: ["reproduce", "extended-ctc"], "extended-ctc is run by `parallel-dyn study`, not `reproduce`"),
+    ("identification noise draws 0", lambda tmp: ["reproduce", "veloce-identification", "--draws", "0", "--out", str(tmp)],
+     "draws: n must be 1-1000 noise draws, got 0"),
     ("study empty levels", lambda tmp: STUDY[:2] + ["--levels", "", "--out", str(tmp)], "--levels: empty list"),
     ("study unknown config", lambda tmp: STUDY[:2] + ["--configs", "9", "--out", str(tmp)],
      "--configs: unknown sensor configuration '9'; available: 1, 2, 3, 4"),

@@ -4,6 +4,7 @@ the estimation on noise-free data against the true parameters, on noisy data aga
 own standard deviations, the written robot file against the parameters it was written from, the
 controllers' model of identified parameters against the closed-chain model, and (slow) a law on the
 identified model against the same law on the true one (issue 25's targets)."""
+import dataclasses
 import json
 
 import numpy as np
@@ -14,6 +15,7 @@ import parallel_dyn as pd
 from parallel_dyn import batch, dynamics as D, registry, regressor as R, trajectories as T
 from parallel_dyn import identification as I
 from parallel_dyn.cli import main
+from parallel_dyn.errors import InputError
 from parallel_dyn.identification import verification as V
 from parallel_dyn.identification.control import ParameterModel
 from parallel_dyn.identification.truth import altered
@@ -289,3 +291,46 @@ def test_a_law_on_the_identified_model_tracks_like_on_the_true_one(experiment):
     assert out["validation"]["max_rms_over_sigma"] <= 1.1, out["validation"]
     assert out["tracking_ratio"] <= 1.1, out["tracking"]
     assert out["nominal_ratio"] > 1.5, out["tracking"]
+
+
+def _synthetic_draws(monkeypatch, bias=0.0, nb=60):
+    """`draws` on synthetic estimates: each draw's z ~ N(0, 1) (parameter 7 shifted by `bias`), no simulation."""
+    calls = []
+
+    def fake(spec, full, seed):
+        calls.append(seed)
+        z = np.random.default_rng(seed).standard_normal(nb)
+        z[7] += bias
+        return {"seed": seed, "within_3sigma": float(np.mean(np.abs(z) <= 3)), "max_abs_z": float(np.abs(z).max()),
+                "chi2_per_dof": float(z @ z / nb), "n": nb, "z": z.tolist(), "names": [f"p{i}" for i in range(nb)]}
+    monkeypatch.setattr(V, "_excitation_estimate", fake)
+    return calls
+
+
+def test_noise_draws_pool_the_z_and_resume_from_their_file(monkeypatch, tmp_path):
+    """Unbiased draws: the pooled counts are the z's own, the largest |mean z| sqrt(n) stays under its 95 %
+    bound; a second call with the same folder re-runs nothing, one with another spec is refused."""
+    from parallel_dyn.cases.veloce.identification_experiment import SPEC
+    calls = _synthetic_draws(monkeypatch)
+    out = V.draws(SPEC, 40, out_dir=tmp_path)
+    Z = np.array([np.random.default_rng(s).standard_normal(60) for s in calls])
+    assert out["outside_3sigma"] == int((np.abs(Z) > 3).sum()) and out["z_count"] == 2400
+    assert out["all_inside_draws"] == int((np.abs(Z) <= 3).all(axis=1).sum())
+    assert abs(out["all_inside_bound"] - 0.9973 ** 60) < 1e-3 and abs(out["outside_expected"] - 2400 * 0.0027) < 0.01
+    assert abs(out["mean_chi2_per_dof"] - 1) < 0.05 and abs(out["z_variance"] - 1) < 0.1
+    assert 3.2 < out["max_abs_t_bound"] < 3.45 and out["max_abs_t"] < out["max_abs_t_bound"]
+    assert len((tmp_path / "draws.jsonl").read_text().splitlines()) == 40
+    n_calls = len(calls)
+    again = V.draws(SPEC, 40, out_dir=tmp_path)
+    assert len(calls) == n_calls and again["outside_3sigma"] == out["outside_3sigma"]
+    with pytest.raises(InputError, match="draws of another experiment"):
+        V.draws(dataclasses.replace(SPEC, torque_noise=0.3), 40, out_dir=tmp_path)
+
+
+def test_noise_draws_name_a_biased_parameter(monkeypatch):
+    """One parameter off by 0.7 sigma in every draw: its mean z sqrt(n) (about 4.4 over 40 draws) exceeds the
+    95 % bound of the largest of 60 unbiased ones, and it is the one named."""
+    from parallel_dyn.cases.veloce.identification_experiment import SPEC
+    _synthetic_draws(monkeypatch, bias=0.7)
+    out = V.draws(SPEC, 40)
+    assert out["max_abs_t"] > out["max_abs_t_bound"] and out["max_abs_t_parameter"] == "p7"

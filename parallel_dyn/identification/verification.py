@@ -12,6 +12,13 @@ judged on what an engineer would ask of it:
   true model and on the robot's registered nominal model: RMS of the actuated tracking error [rad or m].
 
 `Spec` is one robot's experiment (its case package fills it in); `run` does it, `section` reports it.
+`draws` checks the sigma themselves: the same true robot identified from n independent noise draws
+(encoder readings in the closed loop, measured efforts), each draw's base parameters against the truth.
+With right sigma and no bias, 0.27 % of the z lie outside 3 sigma, chi^2 / n_b averages 1 and every z has
+mean 0 and variance 1 over the draws; "all n_b within 3 sigma" then holds in a share of draws of at least
+0.9973^n_b (85 % for 60; Sidak's inequality: correlated estimates only raise it), so one draw's miss is
+not by itself a defect, a share of draws well under that bound, or a parameter whose mean z is
+significantly off 0, is.
 """
 from __future__ import annotations
 
@@ -203,6 +210,73 @@ def run(spec: Spec, full: bool = False, out_dir=None) -> dict:
 
 
 
+def _excitation_estimate(spec: Spec, full: bool, seed: int) -> dict:
+    """One noise draw of `spec`'s excitation run (closed loop, encoders, measured efforts, all seeded by
+    `seed`), identified and checked against the truth (`base_check`)."""
+    entry = registry.get(spec.robot)
+    true = true_robot(entry.load(), **spec.truth)
+    dt = spec.control_period or entry.control_period or 1e-3
+    model = IdentificationModel(entry.load(), coulomb_velocity=spec.coulomb_velocity)
+    nominal = nominal_model(model, registry.load(entry.nominal))
+    log = closed_loop(true, spec.controller, nominal, entry.trajectory(spec.excitation),
+                      spec.durations["full" if full else "fast"][0], dt, sensors(spec), seed, spec.controller_params)
+    res = identify(entry.load(), [recording(log, float(spec.torque_noise), seed, spec.log_every)], spec.processing,
+                   model=model)
+    check = base_check(res.estimate, res.basis.K @ true.standard(model))
+    return {"seed": seed, **{k: v for k, v in check.items() if k != "z"}, "z": check["z"].tolist(),
+            "names": [r["combination"] for r in res.base_table()]}
+
+
+def draws(spec: Spec, n: int, full: bool = False, out_dir=None, progress=None) -> dict:
+    """The sigma checked over n independent noise draws of the excitation run on the same true robot
+    (module doc): per draw the share within 3 sigma, chi^2 / n_b and max |z|; pooled, the z outside 3 sigma
+    against the 0.27 % expected, the draws with every base parameter inside against the 0.9973^n_b bound,
+    the mean chi^2 / n_b, the variance of z, and each parameter's mean z over the draws times sqrt(n) (a
+    standard normal each without bias: the largest named, against the 95 % bound of the largest of n_b). With out_dir, each draw is appended to draws.jsonl as it ends and a
+    rerun resumes from it (draws of another spec or duration are refused). progress(k, n): after each draw."""
+    if not 1 <= int(n) <= 1000:
+        raise InputError(f"draws: n must be 1-1000 noise draws, got {n}")
+    seeds = [spec.seed + 1000 * (k + 1) for k in range(int(n))]  # apart from the experiment's own seeds
+    key = {"robot": spec.robot, "truth": spec.truth, "full": bool(full), "torque_noise": spec.torque_noise,
+           "encoder_counts": list(spec.encoder_counts)}
+    done = {}
+    path = None
+    if out_dir is not None:
+        path = Path(out_dir) / "draws.jsonl"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if path.exists():
+            for line in path.read_text().splitlines():
+                row = json.loads(line)
+                if row.get("key") != json.loads(json.dumps(key, default=float)):
+                    raise InputError(f"{path}: draws of another experiment (robot, truth, duration or noise); "
+                                     "use another --out")
+                done[row["seed"]] = row
+    for k, seed in enumerate(seeds):
+        if seed not in done:
+            row = {"key": key, **_excitation_estimate(spec, full, seed)}
+            done[seed] = json.loads(json.dumps(row, default=float))
+            if path is not None:
+                with path.open("a") as f:
+                    f.write(json.dumps(row, default=float) + "\n")
+        if progress is not None:
+            progress(k + 1, len(seeds))
+    rows = [done[s] for s in seeds]
+    Z = np.array([r["z"] for r in rows])
+    nb = Z.shape[1]
+    mean_z = Z.mean(axis=0)
+    from scipy.stats import norm  # scipy: only the identification needs it
+    t = mean_z * np.sqrt(len(rows))  # N(0, 1) each without bias (z has unit variance)
+    worst = int(np.argmax(np.abs(t)))
+    return {"robot": spec.robot, "full": bool(full), "draws": len(rows), "base_parameters": nb,
+            "per_draw": [{k: r[k] for k in ("seed", "within_3sigma", "max_abs_z", "chi2_per_dof")} for r in rows],
+            "outside_3sigma": int((np.abs(Z) > 3.0).sum()), "z_count": int(Z.size),
+            "outside_expected": float(Z.size * 0.0026998), "all_inside_draws": int((np.abs(Z) <= 3.0).all(axis=1).sum()),
+            "all_inside_bound": float(0.9973002 ** nb), "mean_chi2_per_dof": float(np.mean([r["chi2_per_dof"] for r in rows])),
+            "z_variance": float(Z.var()), "max_abs_t": float(abs(t[worst])), "max_abs_t_parameter": rows[0]["names"][worst],
+            "max_abs_t_bound": float(norm.ppf((1 + 0.95 ** (1 / nb)) / 2)),
+            "mean_z": mean_z.tolist()}
+
+
 # --- command line and report ------------------------------------------------------------------------------
 TARGETS = {"within_3sigma": 1.0, "validation": 1.1, "tracking": 1.1}  # issue 25's targets (module doc)
 
@@ -223,13 +297,43 @@ def add_arguments(parser, default_out: str):
     parser.add_argument("--out", default=default_out, help="output folder (logs, summary.json)")
     parser.add_argument("--full", action="store_true", help="the book-sized runs (longer excitation and validation)")
     parser.add_argument("--seed", type=int, help="another true robot and noise draw (default: the experiment's)")
+    parser.add_argument("--draws", type=int, metavar="N",
+                        help="instead: check the sigma over N independent noise draws of the excitation run on the "
+                             "same true robot (resumable: OUT/draws.jsonl)")
     parser.add_argument("--json", action="store_true")
 
 
-def main(spec: Spec, args):
-    """An experiment's command: run it (`run`), print the targets' table or (--json) the summary."""
+def print_draws(out: dict, as_json: bool = False):
+    """`draws`' summary, as JSON or as lines."""
+    if as_json:
+        print(json.dumps({k: v for k, v in out.items() if k != "mean_z"}, default=float, allow_nan=False))
+        return
+    n, nb = out["draws"], out["base_parameters"]
+    print(f"{out['robot']}: {n} noise draws of the {'full' if out['full'] else 'default'} excitation run, "
+          f"{nb} base parameters each")
+    for r in out["per_draw"]:
+        print(f"  seed {r['seed']}: {round(r['within_3sigma'] * nb)}/{nb} within 3 sigma, max |z| "
+              f"{r['max_abs_z']:.3g}, chi2/n_b {r['chi2_per_dof']:.3g}")
+    print(f"  z outside 3 sigma: {out['outside_3sigma']} of {out['z_count']} (expected {out['outside_expected']:.2g}); "
+          f"draws with all inside: {out['all_inside_draws']}/{n} (at least {100 * out['all_inside_bound']:.0f} % "
+          f"expected); mean chi2/n_b {out['mean_chi2_per_dof']:.3g}; var(z) {out['z_variance']:.3g}; largest |mean z| "
+          f"sqrt(n) {out['max_abs_t']:.3g} ({out['max_abs_t_parameter'][:60]}; 95 % bound without bias "
+          f"{out['max_abs_t_bound']:.3g})")
+
+
+def main(spec: Spec, args, progress_bar=None):
+    """An experiment's command: run it (`run`), print the targets' table or (--json) the summary; with
+    --draws, `draws` instead."""
     if args.seed is not None:
         spec = replace(spec, seed=args.seed, truth={**spec.truth, "seed": args.seed})
+    if args.draws is not None:
+        bar = progress_bar(f"{spec.robot} noise draws", unit="draw") if progress_bar else None
+        try:
+            out = draws(spec, args.draws, args.full, args.out, bar)
+        finally:
+            if bar is not None:
+                bar.close()
+        return print_draws(out, args.json)
     out = run(spec, args.full, args.out)
     out.pop("_arrays")
     if args.json:
@@ -254,7 +358,7 @@ def experiment(spec: Spec, default_out: str):
         add_arguments(parser, default_out)
 
     def run_main(args, progress_bar=None):
-        main(spec, args)
+        main(spec, args, progress_bar)
 
     def report_section(ctx):
         return section(ctx, spec)
