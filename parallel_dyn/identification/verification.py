@@ -237,8 +237,7 @@ def draws(spec: Spec, n: int, full: bool = False, out_dir=None, progress=None) -
     if not 1 <= int(n) <= 1000:
         raise InputError(f"draws: n must be 1-1000 noise draws, got {n}")
     seeds = [spec.seed + 1000 * (k + 1) for k in range(int(n))]  # apart from the experiment's own seeds
-    key = {"robot": spec.robot, "truth": spec.truth, "full": bool(full), "torque_noise": spec.torque_noise,
-           "encoder_counts": list(spec.encoder_counts)}
+    key = {"spec": asdict(spec), "full": bool(full)}  # every setting: a draw of another one is not this check's
     done = {}
     path = None
     if out_dir is not None:
@@ -248,8 +247,8 @@ def draws(spec: Spec, n: int, full: bool = False, out_dir=None, progress=None) -
             for line in path.read_text().splitlines():
                 row = json.loads(line)
                 if row.get("key") != json.loads(json.dumps(key, default=float)):
-                    raise InputError(f"{path}: draws of another experiment (robot, truth, duration or noise); "
-                                     "use another --out")
+                    raise InputError(f"{path}: draws of another experiment (its robot, truth, runs, noise or "
+                                     "processing differ); use another --out")
                 done[row["seed"]] = row
     for k, seed in enumerate(seeds):
         if seed not in done:
