@@ -95,3 +95,23 @@ def test_filtered_difference_reaches_a_constant_speed_as_a_first_order_lag(wide_
         assert out is vm  # updated in place
         q_prev = q
     np.testing.assert_allclose(vm, speed * (1 - np.exp(-2 * np.pi * fc * 30 * DT)), rtol=1e-12)
+
+
+def test_exact_sensors_draw_nothing_from_the_runs_stream(wide_open):
+    """Without noise a reading takes no number from the run's seeded stream (its other users, e.g. the
+    compiled loop's noise table, see the same numbers in the same order)."""
+    rng = np.random.default_rng(11)
+    e = _encoders(wide_open, rng=rng, counts_per_rev=1000)
+    e.measure(np.zeros(6))
+    assert rng.normal() == np.random.default_rng(11).normal()
+
+
+def test_a_reading_beside_exact_joints_raises_no_floating_point_warning(wide_open):
+    """Quantised and exact joints together: no division by a zero resolution on the way (numpy's
+    RuntimeWarning turned into an error here)."""
+    import warnings
+    e = _encoders(wide_open, counts_per_rev=1000)  # the prismatic joints exact
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = e.measure(np.full(6, 0.3))
+    assert np.isfinite(out).all()
