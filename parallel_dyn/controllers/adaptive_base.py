@@ -45,7 +45,10 @@ from .models import RegressorModel
 
 def _any_size_gain(value, what: str, kind: str = "psd") -> None:
     """Check a gain whose size is only known with the model (scalar, vector or square matrix)."""
-    a = np.asarray(value, dtype=float) if not isinstance(value, str) else None
+    try:
+        a = np.asarray(value, dtype=float) if not isinstance(value, str) else None
+    except (TypeError, ValueError):  # entries that are not numbers, a ragged nesting
+        a = None
     if a is None or a.ndim > 2 or (a.ndim == 2 and a.shape[0] != a.shape[1]) or a.size == 0:
         raise InputError(f"{what}: expected a scalar, a vector or a square matrix, got {value!r}")
     as_matrix(a, 1 if a.ndim == 0 else a.shape[0], what, kind=kind)
