@@ -125,24 +125,24 @@ class ExtendedCTC(Controller):
         self._sig_res[()] = 0.0
 
     def _sensed(self, key):
-        ns = self.cc.n_s
+        ns, names = self.cc.n_s, list(self.cc.names[self.n_act:])  # q_c = [q_a; q_s]
         try:
             a = np.asarray(self._extra[key], dtype=float)
         except (KeyError, TypeError):
             raise InputError(f"controller {self.name!r} (config {self.cc.name}) needs meas.extra[{key!r}]: the "
-                             f"{ns} sensed passive joints {list(self.cc.names[6:])}") from None
+                             f"{ns} sensed passive joints {names}") from None
         if a.shape != (ns,) or not np.isfinite(a).all():
             raise InputError(f"controller {self.name!r}: meas.extra[{key!r}] must be {ns} finite values "
-                             f"({list(self.cc.names[6:])}), got {a.tolist()}")
+                             f"({names}), got {a.tolist()}")
         return a
 
     def _compute(self, t, qa, va, ref: Reference):
         if ref.x is None or ref.xd is None or ref.xdd is None:
             raise InputError(f"controller {self.name!r} needs a task-space reference (ref.x, ref.xd, ref.xdd)")
-        cc, qc, vc = self.cc, self._qc, self._vc
-        qc[:6], vc[:6] = qa, va
+        cc, qc, vc, na = self.cc, self._qc, self._vc, self.n_act
+        qc[:na], vc[:na] = qa, va
         if cc.n_s:
-            qc[6:], vc[6:] = self._sensed("qs"), self._sensed("vs")
+            qc[na:], vc[na:] = self._sensed("qs"), self._sensed("vs")
         qcd, vcd, acd = self.model.reference(cc, ref.x, ref.xd, ref.xdd)
         # the DKP starts from the last estimate advanced by its velocity (first call: the reference pose)
         x0 = np.asarray(ref.x, float) if self._x_hat is None else self._x_hat + self.dt * self._xd_hat
