@@ -182,7 +182,9 @@ def test_the_size_free_checks_of_validate_adaptation():
     ok = dict(Gamma=1.0, p_hat0=None, p_min=None, p_max=None)
     for Gamma in (0.0, [1.0, 2.0], np.eye(3)):
         AB.validate_adaptation(type("P", (), dict(ok, Gamma=Gamma))())
-    for Gamma, words in (("fast", "got 'fast'"), ("1e3", "got '1e3'"), (["fast"], r"got \['fast'\]"), ([[1.0, 2.0], [3.0]], r"got \[\[1.0"), (np.ones((2, 3)), "got array"), (np.zeros((1, 1, 1)), "got array"),
+    for Gamma, words in (("fast", "got 'fast'"), ("1e3", "got '1e3'"), (["fast"], r"got \['fast'\]"),
+                         ([[1.0, 2.0], [3.0]], r"got \[\[1.0"), (np.ones((2, 3)), "got array"),
+                         (np.zeros((1, 1, 1)), "got array"),
                          (np.zeros(0), "got array")):
         with pytest.raises(InputError, match=r"^Gamma \[adaptation gain\]: expected a scalar, a vector or a square "
                            r"matrix, " + words):
