@@ -324,7 +324,11 @@ def simulate_passive(robot: Robot, rd: RobotData, q0, v0, duration, dt, tau_a=No
     Q, V = np.empty((n + 1, m.nq)), np.empty((n + 1, m.nv))
     q, v = np.array(q0, float), np.array(v0, float)
     Q[0], V[0] = q, v
-    f = lambda q_, v_: forward_dynamics(robot, rd, q_, v_, tau)
+
+    def f(q_, v_):  # an RK4 stage that left the finite states: the step diverged (reported below), not an input
+        if not (np.isfinite(q_).all() and np.isfinite(v_).all()):
+            return np.full(m.nv, np.nan)
+        return forward_dynamics(robot, rd, q_, v_, tau)
     for k in range(n):
         if method == "euler":
             v = v + dt * f(q, v)
