@@ -9,7 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .base import Controller, as_matrix, register
+from .base import Controller, register
+from .pd import pd_gains
 
 
 @dataclass
@@ -21,8 +22,7 @@ class ComputedTorqueParams:
     Kd: object = 100.0
 
     def validate(self, n_act: int, dt: float) -> None:
-        as_matrix(self.Kp, n_act, "Kp")
-        as_matrix(self.Kd, n_act, "Kd")
+        pd_gains(self, n_act)
 
 
 @register
@@ -34,8 +34,7 @@ class ComputedTorque(Controller):
     needs_model = True
 
     def _setup(self):
-        self.Kp = as_matrix(self.params.Kp, self.n_act, "Kp")
-        self.Kd = as_matrix(self.params.Kd, self.n_act, "Kd")
+        self.Kp, self.Kd = pd_gains(self.params, self.n_act)
         self._a = np.zeros(self.n_act)
 
     def reset(self):

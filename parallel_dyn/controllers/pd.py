@@ -21,8 +21,13 @@ class PDParams:
     Kd: object = 6.0
 
     def validate(self, n_act: int, dt: float) -> None:
-        as_matrix(self.Kp, n_act, "Kp")
-        as_matrix(self.Kd, n_act, "Kd")
+        pd_gains(self, n_act)
+
+
+def pd_gains(params, n: int):
+    """(Kp, Kd) of params with gains Kp, Kd (scalar, per-joint vector or symmetric PSD matrix) as (n, n)
+    matrices: the check of `validate` and the conversion of `_setup` in one place."""
+    return as_matrix(params.Kp, n, "Kp"), as_matrix(params.Kd, n, "Kd")
 
 
 @register
@@ -33,8 +38,7 @@ class PD(Controller):
     Params = PDParams
 
     def _setup(self):
-        self.Kp = as_matrix(self.params.Kp, self.n_act, "Kp")
-        self.Kd = as_matrix(self.params.Kd, self.n_act, "Kd")
+        self.Kp, self.Kd = pd_gains(self.params, self.n_act)
         self._e = np.zeros(self.n_act)
         self._ed = np.zeros(self.n_act)
 
