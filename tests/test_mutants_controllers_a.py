@@ -383,6 +383,18 @@ def test_super_twisting_z_keeps_integrating():
     np.testing.assert_allclose(c.signals()["z"], 3 * DT * k2 * np.sign(s), rtol=1e-14)
 
 
+def test_super_twisting_on_the_surface_is_the_equivalent_control_and_z_stays():
+    """s = 0 exactly (the measurement on the reference): sgn 0 = 0, so F is the nominal equivalent
+    control (the plant follows xdd_d) and z does not move."""
+    c = ctl.create("task_super_twisting", None, 2, DT, ArmModel(P))
+    ref = task_reference((0.0, 0.0), (0.0, 0.0))
+    for _ in range(2):
+        tau = c.compute(0.0, meas(), ref)
+        np.testing.assert_array_equal(c.signals()["s"], 0.0)
+        np.testing.assert_allclose(task_xdd(P, Q, V, tau), ref.xdd, rtol=1e-9)
+        np.testing.assert_array_equal(c.signals()["z"], 0.0)
+
+
 @pytest.mark.parametrize("key,value,words", [
     ("Lambda", [1.0, 0.0], "Lambda: must be positive definite (smallest eigenvalue 0)"),
     ("k1", [1.0, 0.0], "k1 [super-twisting gain]: must be > 0, got [1.0, 0.0]"),

@@ -36,16 +36,21 @@ class DesiredCompensationParams:
     p_max: object = None
 
     def validate(self, n_act: int, dt: float) -> None:
-        as_matrix(self.Kp, n_act, "Kp")
-        as_matrix(self.Kv, n_act, "Kv")
-        as_matrix(self.lam, n_act, "lam", kind="pd")
-        try:
-            k_n = float(self.k_n)
-        except (TypeError, ValueError):
-            raise InputError(f"k_n: expected a number >= 0, got {self.k_n!r}") from None
-        if not np.isfinite(k_n) or k_n < 0:
-            raise InputError(f"k_n: gains must be >= 0, got {self.k_n!r}")
+        _gains(self, n_act)
         validate_adaptation(self)
+
+
+def _gains(params, n: int):
+    """(Kp, Kv, lam, k_n): the (n, n) matrices and the float >= 0 (the check of `validate` and the
+    conversion of `_setup` in one place)."""
+    gains = as_matrix(params.Kp, n, "Kp"), as_matrix(params.Kv, n, "Kv"), as_matrix(params.lam, n, "lam", kind="pd")
+    try:
+        k_n = float(params.k_n)
+    except (TypeError, ValueError):
+        raise InputError(f"k_n: expected a number >= 0, got {params.k_n!r}") from None
+    if not np.isfinite(k_n) or k_n < 0:
+        raise InputError(f"k_n: gains must be >= 0, got {params.k_n!r}")
+    return (*gains, k_n)
 
 
 @register
@@ -57,11 +62,8 @@ class DesiredCompensationAdaptive(RegressorAdaptive):
     Params = DesiredCompensationParams
 
     def _setup(self):
-        p, n = self.params, self.n_act
-        self.Kp = as_matrix(p.Kp, n, "Kp")
-        self.Kv = as_matrix(p.Kv, n, "Kv")
-        self.lam = as_matrix(p.lam, n, "lam", kind="pd")
-        self.k_n = float(p.k_n)
+        n = self.n_act
+        self.Kp, self.Kv, self.lam, self.k_n = _gains(self.params, n)
         self._setup_adaptation()
         self.s = np.zeros(n)
 

@@ -25,14 +25,20 @@ class SlidingModeParams:
     phi: object = 0.1
 
     def validate(self, n_act: int, dt: float) -> None:
-        as_matrix(self.Lambda, n_act, "Lambda", kind="pd")
-        as_vector(self.K, n_act, "K [switching gain]", nonneg=True)
-        as_vector(self.phi, n_act, "phi [boundary layer]", positive=True)
+        surface_slope(self, n_act)
+        boundary_layer_gains(self, n_act)
+
+
+def surface_slope(params, n: int) -> np.ndarray:
+    """Lambda of sliding-mode params (scalar, vector or symmetric PD matrix) as an (n, n) matrix (the
+    check of `validate` and the conversion of `_setup` in one place)."""
+    return as_matrix(params.Lambda, n, "Lambda", kind="pd")
 
 
 def boundary_layer_gains(params, n: int):
     """(K, phi) of sliding-mode params as (n,) vectors: K >= 0 the switching gain, phi > 0 the layer width."""
-    return as_vector(params.K, n, "K", nonneg=True), as_vector(params.phi, n, "phi", positive=True)
+    return (as_vector(params.K, n, "K [switching gain]", nonneg=True),
+            as_vector(params.phi, n, "phi [boundary layer]", positive=True))
 
 
 def switching_term(K, s, phi):
@@ -51,7 +57,7 @@ class SlidingMode(Controller):
 
     def _setup(self):
         n = self.n_act
-        self.Lambda = as_matrix(self.params.Lambda, n, "Lambda", kind="pd")
+        self.Lambda = surface_slope(self.params, n)
         self.K, self.phi = boundary_layer_gains(self.params, n)
         self._s = np.zeros(n)
         self._a = np.zeros(n)

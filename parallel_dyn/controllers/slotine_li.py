@@ -33,9 +33,14 @@ class SlotineLiParams:
     p_max: object = None
 
     def validate(self, n_act: int, dt: float) -> None:
-        as_matrix(self.Lambda, n_act, "Lambda", kind="pd")
-        as_matrix(self.K_D, n_act, "K_D", kind="pd")
+        _gains(self, n_act)
         validate_adaptation(self)
+
+
+def _gains(params, n: int):
+    """(Lambda, K_D) as (n, n) symmetric PD matrices (the check of `validate` and the conversion of
+    `_setup` in one place)."""
+    return as_matrix(params.Lambda, n, "Lambda", kind="pd"), as_matrix(params.K_D, n, "K_D", kind="pd")
 
 
 @register
@@ -46,9 +51,8 @@ class SlotineLi(RegressorAdaptive):
     Params = SlotineLiParams
 
     def _setup(self):
-        p, n = self.params, self.n_act
-        self.Lambda = as_matrix(p.Lambda, n, "Lambda", kind="pd")
-        self.K_D = as_matrix(p.K_D, n, "K_D", kind="pd")
+        n = self.n_act
+        self.Lambda, self.K_D = _gains(self.params, n)
         self._setup_adaptation()
         self.s = np.zeros(n)
         self.v_r = np.zeros(n)

@@ -36,8 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .base import Controller, as_matrix, as_vector, register
-from .sliding_mode import SlidingModeParams, boundary_layer_gains, switching_term
+from .base import Controller, as_vector, register
+from .sliding_mode import SlidingModeParams, boundary_layer_gains, surface_slope, switching_term
 
 
 class _TaskLaw(Controller):
@@ -49,7 +49,7 @@ class _TaskLaw(Controller):
         if not (hasattr(self.model, "task_dynamics") and hasattr(self.model, "task_error")):
             raise InputError(f"controller {self.name!r} needs a model with task_dynamics(qa, va) and "
                              "task_error(x, x_ref) (e.g. nominal.ClosedChainModel)")
-        self.Lambda = as_matrix(self.params.Lambda, self.n_act, "Lambda", kind="pd")
+        self.Lambda = surface_slope(self.params, self.n_act)
         self._s = np.zeros(self.n_act)
         self._e = np.zeros(self.n_act)
 
@@ -120,9 +120,15 @@ class TaskSuperTwistingParams:
     k2: object = 2000.0
 
     def validate(self, n_act: int, dt: float) -> None:
-        as_matrix(self.Lambda, n_act, "Lambda", kind="pd")
-        as_vector(self.k1, n_act, "k1 [super-twisting gain]", positive=True)
-        as_vector(self.k2, n_act, "k2 [super-twisting gain]", positive=True)
+        surface_slope(self, n_act)
+        twisting_gains(self, n_act)
+
+
+def twisting_gains(params, n: int):
+    """(k1, k2) of super-twisting params as (n,) vectors > 0 (the check of `validate` and the conversion
+    of `_setup` in one place)."""
+    return (as_vector(params.k1, n, "k1 [super-twisting gain]", positive=True),
+            as_vector(params.k2, n, "k2 [super-twisting gain]", positive=True))
 
 
 @register
@@ -134,8 +140,7 @@ class TaskSuperTwisting(_TaskLaw):
 
     def _setup(self):
         super()._setup()
-        self.k1 = as_vector(self.params.k1, self.n_act, "k1", positive=True)
-        self.k2 = as_vector(self.params.k2, self.n_act, "k2", positive=True)
+        self.k1, self.k2 = twisting_gains(self.params, self.n_act)
         self._z = np.zeros(self.n_act)
 
     def reset(self):
