@@ -93,6 +93,8 @@ def test_as_vector():
 
 
 @pytest.mark.parametrize("value,kw,msg", [
+    ("fast", {}, "k: expected numbers, got 'fast'"),
+    ({"a": 1}, {"nonneg": True}, "k: expected numbers, got {'a': 1}"),
     ([1.0, 2.0, 3.0], {}, "k: expected a scalar or a vector of length 2, got shape (3,)"),
     (np.eye(2), {}, "k: expected a scalar or a vector of length 2, got shape (2, 2)"),
     ([1.0, np.nan], {}, "k: non-finite entries"),
@@ -102,6 +104,23 @@ def test_as_vector():
 ])
 def test_as_vector_refuses_with_the_reason(value, kw, msg):
     assert words(B.as_vector, value, 2, "k", **kw) == msg
+
+
+def test_a_gain_vector_that_is_not_numbers_is_refused_naming_the_controller():
+    """(Was a bare ValueError from numpy: as_vector did not catch it as as_matrix does.)"""
+    model = ctl.FunctionModel(lambda qa, va: (np.eye(2), Z2, Z2))
+    assert (words(ctl.create, "sliding_mode", {"K": "fast"}, 2, 1e-3, model)
+            == "controller 'sliding_mode': K [switching gain]: expected numbers, got 'fast'")
+
+
+def test_an_integer_vector_becomes_floats():
+    """as_vector's result is a float array: an integer initial estimate can then be adapted in place."""
+    v = B.as_vector([1, 2], 2, "k")
+    assert v.dtype == float and v.tolist() == [1.0, 2.0]
+    fn = lambda qa, va, aa: np.array([[1.0, 0.0], [0.0, 1.0]])  # noqa: E731
+    c = ctl.create("slotine_li", {"Gamma": 1.0, "p_hat0": [1, 2]}, 2, 1e-3, ctl.FunctionRegressorModel(fn, [1.0, 1.0]))
+    c.compute(0.0, ctl.Measurement(Z2, Z2), ref2())
+    assert np.all(c.signals()["p_hat"] != [1.0, 2.0])
 
 
 def test_positive_scalar_and_choice():
@@ -144,10 +163,11 @@ class Probe(B.Controller):
         np.multiply(self.k, ref.qa - qa, out=self._tau)
         self._tau += self._extra.get("bias", 0.0)
         self.state += 1.0
+        self.t_seen = t
         return self._tau
 
     def _signals(self):
-        return {"state": self.state}
+        return {"state": self.state, "count": np.array([int(self.state[0])])}
 
 
 class ModelProbe(Probe):
@@ -180,6 +200,11 @@ def test_a_controller_is_built_from_its_params_and_computes_a_new_array():
     np.testing.assert_array_equal(tau, [3.0, 6.0])
     assert tau is not c.output
     np.testing.assert_array_equal(c.output, tau)  # the buffer holds the last command
+    assert Probe().n_act == 1 and Probe().dt == 1e-4  # the defaults
+    c.compute(2.5, ctl.Measurement(Z2, Z2), ref2())
+    assert c.t_seen == 2.5
+    c.compute_trusted(-1.0, Z2, Z2, ref2())
+    assert c.t_seen == -1.0
     c2 = Probe(None, np.int64(1), 1)  # numpy integers, an integer dt
     assert c2.n_act == 1 and type(c2.n_act) is int and c2.dt == 1.0 and c2.params == ProbeParams()
     p = ProbeParams(5.0)
@@ -204,6 +229,8 @@ def test_signals_are_copies_unless_asked_for_the_live_buffers():
     c.compute(0.0, ctl.Measurement(Z2, Z2), ref2())
     s = c.signals()
     np.testing.assert_array_equal(s["state"], [1.0, 1.0])
+    assert s["count"].dtype == float and s["count"].tolist() == [1.0]  # float copies, even of integers
+    assert c.signals(copy=False)["count"].dtype != float
     s["state"][:] = 7.0
     np.testing.assert_array_equal(c.signals()["state"], [1.0, 1.0])
     live = c.signals(copy=False)
@@ -226,6 +253,7 @@ def test_construction_errors_name_the_controller():
     assert words(Probe, None, 2, "x") == "controller 'probe': dt [s]: expected a positive number, got 'x'"
     assert words(Probe, {"gain": -1.0}, 2) == "controller 'probe': gain: must be >= 0, got -1.0"
     assert words(Probe, {"gain": 1.0, "Kp": 2.0}, 2) == "controller 'probe': unknown parameter 'Kp' (known: gain)"
+    assert words(ctl.create, "pd", {"gamma": 1.0}, 2) == "controller 'pd': unknown parameter 'gamma' (known: Kp, Kd)"
     assert (words(Probe, [1.0], 2)
             == "controller 'probe': params must be a ProbeParams, a dict or None, got list")
     assert (words(ModelProbe, None, 2)

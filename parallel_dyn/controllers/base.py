@@ -100,7 +100,10 @@ def as_matrix(value, n: int, what: str, *, kind: str = "psd") -> np.ndarray:
 
 def as_vector(value, n: int, what: str, *, positive: bool = False, nonneg: bool = False) -> np.ndarray:
     """Length-n vector from a scalar or a length-n vector; positive / nonneg require entries > 0 / >= 0."""
-    a = np.asarray(value, dtype=float)
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{what}: expected numbers, got {value!r}") from None
     if a.ndim == 0:
         a = np.full(n, float(a))
     elif a.shape != (n,):
