@@ -266,6 +266,7 @@ def test_construction_errors_name_the_controller():
     assert ModelProbe(None, 2, 1e-3, model).model is model
 
 
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")  # the sum of 1e308 + 1e308
 def test_compute_checks_every_input_by_name():
     c = Probe(None, 2)
     m, r = ctl.Measurement(Z2, Z2), ref2()
