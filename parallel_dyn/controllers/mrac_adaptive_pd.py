@@ -47,33 +47,40 @@ class MRACAdaptivePDParams:
     Kd_max: object = np.inf
 
     def validate(self, n_act: int, dt: float) -> None:
-        n = n_act
-        as_vector(self.wn, n, "wn [rad/s]", positive=True)
-        as_vector(self.zeta, n, "zeta", positive=True)
-        if self.q_e is not None:
-            as_vector(self.q_e, n, "q_e", positive=True)
-        as_vector(self.q_ed, n, "q_ed", positive=True)
-        as_vector(self.Kp0, n, "Kp0", nonneg=True)
-        as_vector(self.Kd0, n, "Kd0", nonneg=True)
-        as_vector(self.d0, n, "d0")
-        for name in ("alpha", "beta", "delta"):
-            as_vector(getattr(self, name), n, name, nonneg=True)
+        mrac_gains(self, n_act)
+
+
+def mrac_gains(p, n: int) -> dict:
+    """The parameters of p (an MRACAdaptivePDParams) converted for n axes: wn, zeta, q_e (wn^2 when
+    None), q_ed, Kp0, Kd0, d0, alpha, beta, delta as length-n vectors, sigma a float, Kp_max, Kd_max
+    length-n vectors (inf allowed). The check of `validate` and the conversion of `_setup` in one place."""
+    g = {"wn": as_vector(p.wn, n, "wn [rad/s]", positive=True),
+         "zeta": as_vector(p.zeta, n, "zeta", positive=True)}
+    g["q_e"] = g["wn"] ** 2 if p.q_e is None else as_vector(p.q_e, n, "q_e", positive=True)
+    g["q_ed"] = as_vector(p.q_ed, n, "q_ed", positive=True)
+    g["Kp0"] = as_vector(p.Kp0, n, "Kp0", nonneg=True)
+    g["Kd0"] = as_vector(p.Kd0, n, "Kd0", nonneg=True)
+    g["d0"] = as_vector(p.d0, n, "d0")
+    for name in ("alpha", "beta", "delta"):
+        g[name] = as_vector(getattr(p, name), n, name, nonneg=True)
+    try:
+        g["sigma"] = float(p.sigma)
+    except (TypeError, ValueError):
+        raise InputError(f"sigma: expected a number >= 0, got {p.sigma!r}") from None
+    if not np.isfinite(g["sigma"]) or g["sigma"] < 0:
+        raise InputError(f"sigma: must be a finite number >= 0, got {p.sigma!r}")
+    for name, k0 in (("Kp_max", g["Kp0"]), ("Kd_max", g["Kd0"])):
         try:
-            sig = float(self.sigma)
+            b = np.array(getattr(p, name), dtype=float)
         except (TypeError, ValueError):
-            raise InputError(f"sigma: expected a number >= 0, got {self.sigma!r}") from None
-        if not np.isfinite(sig) or sig < 0:
-            raise InputError(f"sigma: must be a finite number >= 0, got {self.sigma!r}")
-        for name, k0 in (("Kp_max", self.Kp0), ("Kd_max", self.Kd0)):
-            try:
-                b = np.asarray(getattr(self, name), dtype=float)
-            except (TypeError, ValueError):
-                b = np.full(0, np.nan)
-            b = np.full(n, float(b)) if b.ndim == 0 else b
-            if b.shape != (n,) or np.any(np.isnan(b)) or np.any(b <= 0):
-                raise InputError(f"{name}: expected a scalar or a length-{n} vector of values > 0 (inf allowed)")
-            if np.any(as_vector(k0, n, "initial gain") > b):
-                raise InputError(f"{name}: initial gain above its bound")
+            b = np.full(0, np.nan)
+        b = np.full(n, float(b)) if b.ndim == 0 else b
+        if b.shape != (n,) or np.any(np.isnan(b)) or np.any(b <= 0):
+            raise InputError(f"{name}: expected a scalar or a length-{n} vector of values > 0 (inf allowed)")
+        if np.any(k0 > b):
+            raise InputError(f"{name}: initial gain above its bound")
+        g[name] = b
+    return g
 
 
 @register
@@ -84,24 +91,16 @@ class MRACAdaptivePD(Controller):
     Params = MRACAdaptivePDParams
 
     def _setup(self):
-        p, n = self.params, self.n_act
-        wn = as_vector(p.wn, n, "wn", positive=True)
-        zeta = as_vector(p.zeta, n, "zeta", positive=True)
-        q_e = wn**2 if p.q_e is None else as_vector(p.q_e, n, "q_e", positive=True)
-        q_ed = as_vector(p.q_ed, n, "q_ed", positive=True)
+        n = self.n_act
+        g = mrac_gains(self.params, n)
+        wn, zeta, q_e, q_ed = g["wn"], g["zeta"], g["q_e"], g["q_ed"]
         # closed form of A_m' P + P A_m = -diag(q_e, q_ed) (checked against scipy in the tests)
         self.P12 = q_e / (2.0 * wn**2)
         self.P22 = (2.0 * self.P12 + q_ed) / (4.0 * zeta * wn)
         self.P11 = 2.0 * zeta * wn * self.P12 + wn**2 * self.P22
-        self.Kp0 = as_vector(p.Kp0, n, "Kp0")
-        self.Kd0 = as_vector(p.Kd0, n, "Kd0")
-        self.d0 = as_vector(p.d0, n, "d0")
-        self.alpha = as_vector(p.alpha, n, "alpha")
-        self.beta = as_vector(p.beta, n, "beta")
-        self.delta = as_vector(p.delta, n, "delta")
-        self.sigma = float(p.sigma)
-        self.Kp_max = np.broadcast_to(np.asarray(p.Kp_max, dtype=float), (n,)).copy()
-        self.Kd_max = np.broadcast_to(np.asarray(p.Kd_max, dtype=float), (n,)).copy()
+        self.Kp0, self.Kd0, self.d0 = g["Kp0"], g["Kd0"], g["d0"]
+        self.alpha, self.beta, self.delta, self.sigma = g["alpha"], g["beta"], g["delta"], g["sigma"]
+        self.Kp_max, self.Kd_max = g["Kp_max"], g["Kd_max"]
         z = lambda: np.zeros(n)  # noqa: E731
         self.Kp, self.Kd, self.d, self.e, self.ed, self.r = z(), z(), z(), z(), z(), z()
 
