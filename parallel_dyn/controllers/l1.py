@@ -80,41 +80,50 @@ class L1Params:
     sigma0: object = 0.0
 
     def validate(self, n_act: int, dt: float) -> None:
-        n = n_act
-        as_matrix(self.Lambda, n, "Lambda", kind="pd")
-        A_m = as_matrix(self.A_m, n, "A_m", kind="hurwitz")
-        as_matrix(self.Q, n, "Q", kind="pd")
-        K = as_matrix(self.K, n, "K", kind="psd")
-        positive_scalar(self.Sigma, "Sigma [adaptation gain]")
-        positive_scalar(self.proj_eps, "proj_eps")
-        choice(self.projection, ("norm", "box"), "projection")
-        choice(self.r_norm, ("running_max", "instantaneous"), "r_norm")
-        for bound, x0, label in ((self.theta_max, self.theta0, "theta"), (self.sigma_max, self.sigma0, "sigma")):
-            what = f"{label}_max"
-            if self.projection == "norm":
-                b = positive_scalar(bound, f"{what} (a scalar bound on ||{label}_hat||_2 with projection='norm')")
-                v = as_vector(x0, n, f"{label}0")
-                if np.linalg.norm(v) > b:
-                    raise InputError(f"{label}0: initial estimate norm {np.linalg.norm(v):.6g} exceeds {what}={b}")
-            else:
-                b = as_vector(bound, n, what, positive=True)
-                v = as_vector(x0, n, f"{label}0")
-                if np.any(np.abs(v) > b):
-                    raise InputError(f"{label}0: initial estimate outside the box |{label}_i| <= {what}")
-        try:
-            f = LowPassFilter(self.C_num, self.C_den, n, dt)
-        except InputError as exc:
-            raise InputError(f"C(s): {exc}") from None
-        if f.num.size >= f.den.size:
-            raise InputError(f"C(s) must be strictly proper (numerator degree < denominator degree); "
-                             f"got num={f.num.tolist()}, den={f.den.tolist()}")
-        dc = f.num[-1] / f.den[-1]
-        if abs(dc - 1.0) > 1e-9:
-            raise InputError(f"C(s) must have unit DC gain C(0) = 1; got C(0) = {dc:.12g}")
-        rho = np.abs(np.linalg.eigvals(np.eye(n) + dt * (A_m - K))).max()
-        if rho >= 1.0:
-            raise InputError(f"K/A_m too large for forward Euler at dt={dt} s: the predictor-error "
-                             f"iteration I + dt (A_m - K) has spectral radius {rho:.4g} >= 1")
+        l1_gains(self, n_act, dt)
+
+
+def l1_gains(p, n: int, dt: float) -> dict:
+    """The parameters of p (an L1Params) checked and converted for n joints at the period dt: Lambda,
+    A_m, Q, K as (n, n) matrices, Sigma a float, theta_max and sigma_max (a float with
+    projection="norm", a length-n vector with "box") and the filter C(s) (a LowPassFilter). The check
+    of `validate` and the conversion of `_setup` in one place."""
+    g = {"Lambda": as_matrix(p.Lambda, n, "Lambda", kind="pd")}
+    g["A_m"] = A_m = as_matrix(p.A_m, n, "A_m", kind="hurwitz")
+    g["Q"] = as_matrix(p.Q, n, "Q", kind="pd")
+    g["K"] = K = as_matrix(p.K, n, "K", kind="psd")
+    g["Sigma"] = positive_scalar(p.Sigma, "Sigma [adaptation gain]")
+    positive_scalar(p.proj_eps, "proj_eps")
+    choice(p.projection, ("norm", "box"), "projection")
+    choice(p.r_norm, ("running_max", "instantaneous"), "r_norm")
+    for bound, x0, label in ((p.theta_max, p.theta0, "theta"), (p.sigma_max, p.sigma0, "sigma")):
+        what = f"{label}_max"
+        if p.projection == "norm":
+            b = positive_scalar(bound, f"{what} (a scalar bound on ||{label}_hat||_2 with projection='norm')")
+            v = as_vector(x0, n, f"{label}0")
+            if np.linalg.norm(v) > b:
+                raise InputError(f"{label}0: initial estimate norm {np.linalg.norm(v):.6g} exceeds {what}={b}")
+        else:
+            b = as_vector(bound, n, what, positive=True)
+            v = as_vector(x0, n, f"{label}0")
+            if np.any(np.abs(v) > b):
+                raise InputError(f"{label}0: initial estimate outside the box |{label}_i| <= {what}")
+        g[what] = b
+    try:
+        g["filter"] = f = LowPassFilter(p.C_num, p.C_den, n, dt)
+    except InputError as exc:
+        raise InputError(f"C(s): {exc}") from None
+    if f.num.size >= f.den.size:
+        raise InputError(f"C(s) must be strictly proper (numerator degree < denominator degree); "
+                         f"got num={f.num.tolist()}, den={f.den.tolist()}")
+    dc = f.num[-1] / f.den[-1]
+    if abs(dc - 1.0) > 1e-9:
+        raise InputError(f"C(s) must have unit DC gain C(0) = 1; got C(0) = {dc:.12g}")
+    rho = np.abs(np.linalg.eigvals(np.eye(n) + dt * (A_m - K))).max()
+    if rho >= 1.0:
+        raise InputError(f"K/A_m too large for forward Euler at dt={dt} s: the predictor-error "
+                         f"iteration I + dt (A_m - K) has spectral radius {rho:.4g} >= 1")
+    return g
 
 
 @register
@@ -127,18 +136,14 @@ class L1Adaptive(Controller):
 
     def _setup(self):
         p, n = self.params, self.n_act
-        self.Lambda = as_matrix(p.Lambda, n, "Lambda", kind="pd")
-        self.A_m = as_matrix(p.A_m, n, "A_m", kind="hurwitz")
-        self.K = as_matrix(p.K, n, "K")
-        Q = as_matrix(p.Q, n, "Q", kind="pd")
+        g = l1_gains(p, n, self.dt)
+        self.Lambda, self.A_m, self.K = g["Lambda"], g["A_m"], g["K"]
         from scipy import linalg  # scipy.linalg: 0.3 s to import, only a law's construction needs it
-        self.P = linalg.solve_continuous_lyapunov(self.A_m.T, -Q)  # A_m^T P + P A_m = -Q
+        self.P = linalg.solve_continuous_lyapunov(self.A_m.T, -g["Q"])  # A_m^T P + P A_m = -Q
         self.P = 0.5 * (self.P + self.P.T)
-        self.filter = LowPassFilter(p.C_num, p.C_den, n, self.dt)
-        box = p.projection == "box"
-        self.theta_max = as_vector(p.theta_max, n, "theta_max") if box else float(p.theta_max)
-        self.sigma_max = as_vector(p.sigma_max, n, "sigma_max") if box else float(p.sigma_max)
-        self.gain_dt = float(p.Sigma) * self.dt  # adaptation gain times the period
+        self.filter = g["filter"]
+        self.theta_max, self.sigma_max = g["theta_max"], g["sigma_max"]
+        self.gain_dt = g["Sigma"] * self.dt  # adaptation gain times the period
         self.running_norm = p.r_norm == "running_max"
         z = lambda: np.zeros(n)  # noqa: E731
         self.theta_hat, self.sigma_hat, self.eta_hat = z(), z(), z()
