@@ -43,17 +43,25 @@ class AdaptiveComputedTorqueParams:
     p_max: object = None
 
     def validate(self, n_act: int, dt: float) -> None:
-        as_vector(self.Kp, n_act, "Kp", positive=True)
-        Kd = as_vector(self.Kd, n_act, "Kd", positive=True)
-        Psi = as_vector(self.Psi, n_act, "Psi", positive=True)
-        if np.any(Psi >= Kd):
-            raise InputError(f"Psi must be < Kd on every axis (strict positive realness of "
-                             f"(s + Psi)/(s^2 + Kd s + Kp)); got Psi={Psi.tolist()}, Kd={Kd.tolist()}")
-        choice(self.accel, ("auto", "measured", "estimated"), "accel")
-        fc = positive_scalar(self.accel_cutoff, "accel_cutoff [Hz]")
-        if fc >= 0.5 / dt:
-            raise InputError(f"accel_cutoff [Hz] must be below the Nyquist frequency {0.5 / dt:.6g} Hz, got {fc}")
+        act_gains(self, n_act, dt)
         validate_adaptation(self)
+
+
+def act_gains(p, n: int, dt: float):
+    """(Kp, Kd, Psi, accel_cutoff) of p (an AdaptiveComputedTorqueParams) checked for n joints at the
+    period dt: the gains as length-n vectors, the cutoff [Hz] a float. The check of `validate` and the
+    conversion of `_setup` in one place (the adaptation's parameters: validate_adaptation)."""
+    Kp = as_vector(p.Kp, n, "Kp", positive=True)
+    Kd = as_vector(p.Kd, n, "Kd", positive=True)
+    Psi = as_vector(p.Psi, n, "Psi", positive=True)
+    if np.any(Psi >= Kd):
+        raise InputError(f"Psi must be < Kd on every axis (strict positive realness of "
+                         f"(s + Psi)/(s^2 + Kd s + Kp)); got Psi={Psi.tolist()}, Kd={Kd.tolist()}")
+    choice(p.accel, ("auto", "measured", "estimated"), "accel")
+    fc = positive_scalar(p.accel_cutoff, "accel_cutoff [Hz]")
+    if fc >= 0.5 / dt:
+        raise InputError(f"accel_cutoff [Hz] must be below the Nyquist frequency {0.5 / dt:.6g} Hz, got {fc}")
+    return Kp, Kd, Psi, fc
 
 
 @register
@@ -66,10 +74,8 @@ class AdaptiveComputedTorque(RegressorAdaptive):
 
     def _setup(self):
         p, n = self.params, self.n_act
-        self.Kp = as_vector(p.Kp, n, "Kp")
-        self.Kd = as_vector(p.Kd, n, "Kd")
-        self.Psi = as_vector(p.Psi, n, "Psi")
-        self._alpha = math.exp(-2.0 * math.pi * float(p.accel_cutoff) * self.dt)
+        self.Kp, self.Kd, self.Psi, fc = act_gains(p, n, self.dt)
+        self._alpha = math.exp(-2.0 * math.pi * fc * self.dt)
         self._setup_adaptation()
         self.aa_est = np.zeros(n)
         self.aa_used = np.zeros(n)
