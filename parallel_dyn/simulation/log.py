@@ -72,7 +72,7 @@ def _jsonable(o):
         return o.tolist()
     if isinstance(o, (np.floating, np.integer)):
         return o.item()
-    if dataclasses.is_dataclass(o):
+    if dataclasses.is_dataclass(o) and not isinstance(o, type):  # an instance; a dataclass type is callable
         return dataclasses.asdict(o)
     if callable(o):
         return getattr(o, "__name__", repr(o))
