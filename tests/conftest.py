@@ -20,6 +20,27 @@ def random_poses(name, n, seed=0):
     return c + h * rng.uniform(-1, 1, (n, len(c)))
 
 
+_PHASED = []
+
+
+def phased_fourbar():
+    """The four-bar with two phases: its loop closed (the default) and open (built once per process)."""
+    if not _PHASED:
+        import tempfile
+        from pathlib import Path
+        text = (registry.urdf_dir() / "fourbar.urdf").read_text().replace(
+            "</robot>", '<phase name="closed" closures="loop" default="true"/><phase name="open" closures=""/></robot>')
+        path = Path(tempfile.mkdtemp()) / "fourbar_phases.urdf"
+        path.write_text(text)
+        _PHASED.append(pd.load_urdf(path))
+    return _PHASED[0]
+
+
+@pytest.fixture(scope="session")
+def phased():
+    return phased_fourbar()
+
+
 @pytest.fixture(scope="session", autouse=True)
 def native_modules():
     """The compiled modules (built at `pip install`) loaded once per test process, every case package's

@@ -9,7 +9,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from parallel_dyn import closure, controllers as ctl, load, load_urdf, native, simulation as S
+from conftest import phased_fourbar
+from parallel_dyn import closure, controllers as ctl, load, native, simulation as S
 from parallel_dyn.controllers.pd import PD
 from parallel_dyn.errors import InputError, SimulationDiverged
 from parallel_dyn.native import laws
@@ -52,23 +53,6 @@ class RobotFriction:
 
 def pay(**kw):
     return dataclasses.replace(S.Payload(time=0.003, mass=0.5, inertia=1e-3 * np.eye(3)), **kw)
-
-
-_PHASED = []
-
-
-def phased_fourbar():
-    """The four-bar with two phases: its loop closed (the default) and open."""
-    if not _PHASED:
-        import tempfile
-        from pathlib import Path
-        from parallel_dyn.registry import urdf_dir
-        text = (urdf_dir() / "fourbar.urdf").read_text().replace(
-            "</robot>", '<phase name="closed" closures="loop" default="true"/><phase name="open" closures=""/></robot>')
-        path = Path(tempfile.mkdtemp()) / "fourbar_phases.urdf"
-        path.write_text(text)
-        _PHASED.append(load_urdf(path))
-    return _PHASED[0]
 
 
 # field -> (robot name or a function returning the robot, options of the context, the field's

@@ -19,7 +19,6 @@ from parallel_dyn import kinematics as K, simulation as S
 from parallel_dyn.dynamics import ForwardDynamicsSettings
 from parallel_dyn.errors import InputError
 from parallel_dyn.nominal import ClosedChainModel
-from parallel_dyn.registry import urdf_dir
 from parallel_dyn.simulation.events import BaseMotion, PhaseSchedule
 from parallel_dyn.simulation.options import PHASE_TOL
 from parallel_dyn.simulation.plant import PythonPlantStep
@@ -110,15 +109,6 @@ def test_the_controller_models_gravity_is_g0_minus_a():
     b.finish()
     np.testing.assert_allclose(model.robot.model.gravity.linear, g0, rtol=0, atol=0)
     np.testing.assert_array_equal(r.model.gravity.linear, g0)
-
-
-@pytest.fixture(scope="module")
-def phased(tmp_path_factory):
-    text = (urdf_dir() / "fourbar.urdf").read_text().replace(
-        "</robot>", '<phase name="closed" closures="loop" default="true"/><phase name="open" closures=""/></robot>')
-    path = tmp_path_factory.mktemp("phased") / "fourbar_phases.urdf"
-    path.write_text(text)
-    return pd.load_urdf(path)
 
 
 def test_no_schedule(phased):
@@ -226,17 +216,23 @@ def test_switch_compiled_continues_from_the_bound_step(phased):
     assert s._run[4] is step2 and s.done == [(2e-3, "open"), (5e-3, "closed")]
 
 
+def _wiggle(r, n=60):
+    """A reference of n periods wiggling the crank 0.02 rad about home, and the closed configuration it
+    starts from."""
+    z = np.zeros((n, r.n_act))
+    qa = np.tile(r.q_home[r.idx_qa], (n, 1)) + 0.02 * np.sin(np.arange(n) * 0.1)[:, None]
+    ref = SimpleNamespace(t=np.arange(n) * DT, qa=qa, va=z, aa=z.copy(), q=np.tile(r.q_home, (n, 1)))
+    return ref, K.complete_configuration(r, r.create_data(), qa[0], q_guess=r.q_home)
+
+
 @pytest.mark.parametrize("engine", ["python", "native"])
 def test_a_switch_to_the_same_closures_with_a_payload_changes_nothing(phased, engine):
     """The plant rebuilt at the switch keeps the payload added before it: a run switching to the default
     phase (the same closures) is the run without the switch."""
     if engine == "native" and not pd.native.available():
         pytest.skip(pd.native.unavailable_reason())
-    r, n = phased, 60
-    z = np.zeros((n, r.n_act))
-    qa = np.tile(r.q_home[r.idx_qa], (n, 1)) + 0.02 * np.sin(np.arange(n) * 0.1)[:, None]
-    ref = SimpleNamespace(t=np.arange(n) * DT, qa=qa, va=z, aa=z.copy(), q=np.tile(r.q_home, (n, 1)))
-    q0 = K.complete_configuration(r, r.create_data(), qa[0], q_guess=r.q_home)
+    r = phased
+    ref, q0 = _wiggle(r)
     law = lambda: pd.controllers.create("pd", {"Kp": 50.0, "Kd": 2.0}, r.n_act, DT)
     base = dict(dt_control=DT, engine=engine, plant="closed-chain", torque_limit=0.05, payload=S.Payload(5e-3, 3.0, com=np.array([0.4, 0.0, 0.0])))
     plain = S.simulate(r, law(), ref, S.SimulationOptions(**base), q0=q0, v0=np.zeros(r.nv))
@@ -261,11 +257,8 @@ def test_the_reduced_plant_is_laid_out_again_at_a_switch(phased):
     run without it, not the closed-chain plant's (which differs by its constraint stabilisation)."""
     if not pd.native.available():
         pytest.skip(pd.native.unavailable_reason())
-    r, n = phased, 60
-    z = np.zeros((n, r.n_act))
-    qa = np.tile(r.q_home[r.idx_qa], (n, 1)) + 0.02 * np.sin(np.arange(n) * 0.1)[:, None]
-    ref = SimpleNamespace(t=np.arange(n) * DT, qa=qa, va=z, aa=z.copy(), q=np.tile(r.q_home, (n, 1)))
-    q0 = K.complete_configuration(r, r.create_data(), qa[0], q_guess=r.q_home)
+    r = phased
+    ref, q0 = _wiggle(r)
 
     def run(**kw):
         law = pd.controllers.create("pd", {"Kp": 50.0, "Kd": 2.0}, r.n_act, DT)

@@ -12,7 +12,6 @@ import parallel_dyn as pd
 from parallel_dyn import controllers as ctl, kinematics as K, native, simulation as S
 from parallel_dyn.errors import InputError
 from parallel_dyn.nominal import ClosedChainModel
-from parallel_dyn.registry import urdf_dir
 
 DT = 1e-4
 
@@ -114,16 +113,6 @@ def test_a_bad_base_acceleration_is_refused_naming_it(slider):
         run_slider(slider, DT, 1, 5, np.zeros(3))
     with pytest.raises(InputError, match="cannot honour the option base_acceleration"):
         run_slider(slider, DT, 1, 5, lambda t: np.zeros(3), engine="native")
-
-
-@pytest.fixture(scope="module")
-def phased(tmp_path_factory):
-    """The four-bar with two phases: its loop closed (the default) and open."""
-    text = (urdf_dir() / "fourbar.urdf").read_text().replace(
-        "</robot>", '<phase name="closed" closures="loop" default="true"/><phase name="open" closures=""/></robot>')
-    path = tmp_path_factory.mktemp("phased") / "fourbar_phases.urdf"
-    path.write_text(text)
-    return pd.load_urdf(path)
 
 
 def pd_law(r):
