@@ -297,13 +297,14 @@ def _synthetic_draws(monkeypatch, bias=0.0, nb=60):
     """`draws` on synthetic estimates: each draw's z ~ N(0, 1) (parameter 7 shifted by `bias`), no simulation."""
     calls = []
 
-    def fake(spec, full, seed):
+    def fake(prepared, spec, full, seed):
         calls.append(seed)
         z = np.random.default_rng(seed).standard_normal(nb)
         z[7] += bias
         return {"seed": seed, "within_3sigma": float(np.mean(np.abs(z) <= 3)), "max_abs_z": float(np.abs(z).max()),
                 "chi2_per_dof": float(z @ z / nb), "n": nb, "z": z.tolist(), "names": [f"p{i}" for i in range(nb)]}
     monkeypatch.setattr(V, "_excitation_estimate", fake)
+    monkeypatch.setattr(V, "setup", lambda spec: None)  # no robot loaded: the draws are synthetic
     return calls
 
 

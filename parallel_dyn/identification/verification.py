@@ -140,18 +140,24 @@ def tracking_rms(log) -> float:
     return float(np.sqrt(np.mean((log["qa_ref"] - log["qa"]) ** 2)))
 
 
-def run(spec: Spec, full: bool = False, out_dir=None) -> dict:
-    """The experiment (module doc); with out_dir, its summary.json and the runs' logs there. Returns the
-    summary (JSON-able) with the arrays the report plots under "_arrays"."""
-    t_start = time.perf_counter()
+def setup(spec: Spec):
+    """(registry entry, true robot, control period [s], identification model, the controllers' nominal
+    model) of `spec`'s experiment."""
     entry = registry.get(spec.robot)
     nominal_robot = registry.load(entry.nominal)
     true = true_robot(entry.load(), **spec.truth)
     dt = spec.control_period or entry.control_period or 1e-3
+    model = IdentificationModel(entry.load(), coulomb_velocity=spec.coulomb_velocity)
+    return entry, true, dt, model, nominal_model(model, nominal_robot)
+
+
+def run(spec: Spec, full: bool = False, out_dir=None) -> dict:
+    """The experiment (module doc); with out_dir, its summary.json and the runs' logs there. Returns the
+    summary (JSON-able) with the arrays the report plots under "_arrays"."""
+    t_start = time.perf_counter()
+    entry, true, dt, model, nominal = setup(spec)
     d_exc, d_val, d_track = spec.durations["full" if full else "fast"]
     sens, sigma = sensors(spec), float(spec.torque_noise)
-    model = IdentificationModel(entry.load(), coulomb_velocity=spec.coulomb_velocity)
-    nominal = nominal_model(model, nominal_robot)
     times = {}
 
     def lap(key, t0):
@@ -210,14 +216,10 @@ def run(spec: Spec, full: bool = False, out_dir=None) -> dict:
 
 
 
-def _excitation_estimate(spec: Spec, full: bool, seed: int) -> dict:
+def _excitation_estimate(prepared, spec: Spec, full: bool, seed: int) -> dict:
     """One noise draw of `spec`'s excitation run (closed loop, encoders, measured efforts, all seeded by
-    `seed`), identified and checked against the truth (`base_check`)."""
-    entry = registry.get(spec.robot)
-    true = true_robot(entry.load(), **spec.truth)
-    dt = spec.control_period or entry.control_period or 1e-3
-    model = IdentificationModel(entry.load(), coulomb_velocity=spec.coulomb_velocity)
-    nominal = nominal_model(model, registry.load(entry.nominal))
+    `seed`) on its `setup(spec)`, identified and checked against the truth (`base_check`)."""
+    entry, true, dt, model, nominal = prepared
     log = closed_loop(true, spec.controller, nominal, entry.trajectory(spec.excitation),
                       spec.durations["full" if full else "fast"][0], dt, sensors(spec), seed, spec.controller_params)
     res = identify(entry.load(), [recording(log, float(spec.torque_noise), seed, spec.log_every)], spec.processing,
@@ -232,8 +234,9 @@ def draws(spec: Spec, n: int, full: bool = False, out_dir=None, progress=None) -
     (module doc): per draw the share within 3 sigma, chi^2 / n_b and max |z|; pooled, the z outside 3 sigma
     against the 0.27 % expected, the draws with every base parameter inside against the 0.9973^n_b bound,
     the mean chi^2 / n_b, the variance of z, and each parameter's mean z over the draws times sqrt(n) (a
-    standard normal each without bias: the largest named, against the 95 % bound of the largest of n_b). With out_dir, each draw is appended to draws.jsonl as it ends and a
-    rerun resumes from it (draws of another spec or duration are refused). progress(k, n): after each draw."""
+    standard normal each without bias: the largest named, against the 95 % bound of the largest of n_b).
+    With out_dir, each draw is appended to draws.jsonl as it ends and a rerun resumes from it (draws of
+    another spec or duration are refused). progress(k, n): after each draw."""
     if not 1 <= int(n) <= 1000:
         raise InputError(f"draws: n must be 1-1000 noise draws, got {n}")
     seeds = [spec.seed + 1000 * (k + 1) for k in range(int(n))]  # apart from the experiment's own seeds
@@ -250,9 +253,10 @@ def draws(spec: Spec, n: int, full: bool = False, out_dir=None, progress=None) -
                     raise InputError(f"{path}: draws of another experiment (its robot, truth, runs, noise or "
                                      "processing differ); use another --out")
                 done[row["seed"]] = row
+    prepared = setup(spec) if any(seed not in done for seed in seeds) else None
     for k, seed in enumerate(seeds):
         if seed not in done:
-            row = {"key": key, **_excitation_estimate(spec, full, seed)}
+            row = {"key": key, **_excitation_estimate(prepared, spec, full, seed)}
             done[seed] = json.loads(json.dumps(row, default=float))
             if path is not None:
                 with path.open("a") as f:
