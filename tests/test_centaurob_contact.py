@@ -200,3 +200,20 @@ def test_replay_scene_terrain_is_the_height_function_under_the_soles(cb, name):
                 assert m.geom(geomid[0]).name == "terrain"
                 err.append(z + 1.0 - dist - float(ter.height(x, y)))
     assert np.abs(err).max() < 5e-4
+
+
+def test_a_rigid_foot_b_on_three_contacts_cannot_hold_the_planned_margin(cb):
+    """Why the rough walk fails in MuJoCo (docs/guide/centaurob.md): a rigid sole on a smooth heightfield
+    rests on three of its contact spheres, and no triangle of foot B's spheres contains a disc of the
+    planner's target radius (min_margin + 1 cm); the flat sole's whole polygon does."""
+    import itertools
+    from parallel_dyn.cases.centaurob import mujoco_replay as MR
+    P = MR.sole_spheres(cb, "B")
+    t = np.array(list(itertools.combinations(range(len(P)), 3)))
+    a, b, c = P[t[:, 0]], P[t[:, 1]], P[t[:, 2]]
+    area = 0.5 * np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+    half_perimeter = 0.5 * (np.linalg.norm(b - a, axis=1) + np.linalg.norm(c - b, axis=1) + np.linalg.norm(a - c, axis=1))
+    inradius = (area / half_perimeter).max()
+    assert 0.04 < inradius < cb.p["min_margin"] + 0.01
+    whole = statics.chebyshev_centre(statics.support_polygon(P))[1]
+    assert whole > cb.p["min_margin"] + 0.01
