@@ -36,10 +36,13 @@ _FAMILIES: dict[str, Family] = {}
 
 
 def register(family: Family, *, last: bool = False) -> Family:
-    """Add `family` (replacing one of the same name, in its place), tried before the generic family
-    unless `last`."""
+    """Add `family`, tried before the generic family unless `last`; one of the same name is replaced in
+    its place (the order the families are tried in is kept)."""
     global _FAMILIES
-    items = [(n, f) for n, f in _FAMILIES.items() if n != family.name]
+    if family.name in _FAMILIES:
+        _FAMILIES = {n: family if n == family.name else f for n, f in _FAMILIES.items()}
+        return family
+    items = list(_FAMILIES.items())
     if last or not items or items[-1][0] != "generic":
         items.append((family.name, family))
     else:
