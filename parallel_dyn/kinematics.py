@@ -261,6 +261,7 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
         return q_, nr_ <= max(tol, 1e-10), fun, nr_
 
     q, ok, fun, nr = solve(q0, x)
+    nr_x = nr  # the residual at x (the continuation's below are at poses on the way)
     if not ok:
         # Far from the guess: continuation along the straight task-space path from the guess's pose.
         q_prev, target, s = q0, x, 1.0
@@ -276,11 +277,11 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
         except ClosureError:
             pass
         if not ok and not diagnose:
-            raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable (||r|| = {nr:.3g})")
+            raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable (||r|| = {nr_x:.3g})")
         if not ok:
             _, _, fun_x, _ = solve(q_prev, x) if s < 1.0 else (None, None, fun, None)
             raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable "
-                                       f"(||r|| = {nr:.3g}): "
+                                       f"(||r|| = {nr_x:.3g}): "
                                        f"{_diagnose_unreachable(robot, rd, q_prev, fun_x, tol, max_iter)}")
     check_joint_limits(robot, q, f"pose {np.round(x, 6).tolist()}", UnreachablePoseError)
     refuse_singular(robot, rd, q, "I", f"inverse kinematics of pose {np.round(x, 9).tolist()}", singular)

@@ -1,0 +1,450 @@
+"""parallel_dyn.kinematics against its mutmut mutants (pyproject.toml [tool.mutmut]).
+
+Independent references: the four-bar's closed forms (the rocker angle of a crank angle on the home
+assembly mode, as the intersection of two circles; its derivatives by finite differences of that closed
+form; the dead point where crank and coupler align, type I, and the type-II configuration of a long base,
+where coupler and rocker align); a three-revolute wrist whose joints compose as Rz Ry Rx, so that its
+roll-pitch-yaw are its joint angles; a planar two-link arm's reach; Pinocchio's placements and numpy's
+pseudo-inverse; task Jacobians and drifts by finite differences; the idle spin of a disk on its own axis;
+the words of every message. Robots: the four-bar and variants of it (a long base, a loop that cannot close,
+an idle disk, a sprung disk, no loop), the wrist, a planar arm (with tendons), the Delta.
+Equivalent mutants: tools/equivalent_mutants.md."""
+import re
+import warnings
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import parallel_dyn as pd
+from parallel_dyn import closure, kinematics as K
+from parallel_dyn.errors import (ClosureError, InputError, SingularityError, UnderactuatedError,
+                                 UnreachablePoseError)
+from parallel_dyn.robot import robot_from_text
+
+CRANK, COUPLER, ROCKER, GROUND = 0.3, 1.0, 0.8, 1.0  # models/fourbar/params.yaml [m]
+LOOP = ('<loop_closure name="loop" type="spherical">\n    <link1 link="coupler" rpy="0 0 0" xyz="1.0 0 0"/>\n'
+        '    <link2 link="rocker" rpy="0 0 0" xyz="0.8 0 0"/>\n  </loop_closure>')
+ROCKER_ORIGIN = '<origin rpy="0 0 0" xyz="1.0 0 0"/>\n    <axis xyz="0 1 0"/>\n    <limit effort="0.0"'
+DISK = ('<link name="disk"><inertial><origin xyz="0.1 0.02 0.03"/><mass value="0.3"/><inertia ixx="0.002" iyy="0.003" '
+        'izz="0.004" ixy="0.0001" ixz="0" iyz="0"/></inertial></link><joint name="spin" type="revolute"><parent '
+        'link="rocker"/><child link="disk"/><origin xyz="0.4 0 0"/><axis xyz="1 0 0"/>'
+        '<limit effort="0" velocity="10" lower="-3" upper="3"/></joint>')
+LIM = '<limit effort="1" velocity="1" lower="-3" upper="3"/>'
+INERTIAL = '<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.02" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial>'
+L1, TIP = 0.3, (0.25, 0.05)  # the planar arm: second joint 0.3 along x, the tip (x, z) on the second link
+
+
+def _transmission(j):
+    return (f'<transmission name="t{j}"><type>transmission_interface/SimpleTransmission</type><joint name="{j}">'
+            '<hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>'
+            f'<actuator name="m{j}"><mechanicalReduction>1</mechanicalReduction></actuator></transmission>')
+
+
+def _links(*names):
+    return "".join(f'<link name="{n}">{INERTIAL}</link>' for n in names)
+
+
+def _joint(name, parent, child, axis, xyz="0 0 0"):
+    return (f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz}"/><axis xyz="{axis}"/>{LIM}</joint>')
+
+
+def _planar_arm(name="arm", transmissions=("j1", "j2"), extra=""):
+    """Two revolutes about y (the second 0.3 along x), the task the tip's x and z."""
+    return robot_from_text(
+        f'<robot name="{name}">' + _links("base", "a", "b") + _joint("j1", "base", "a", "0 1 0")
+        + _joint("j2", "a", "b", "0 1 0", f"{L1} 0 0") + '<link name="tip"/><joint name="tool" type="fixed"><parent '
+        f'link="b"/><child link="tip"/><origin xyz="{TIP[0]} 0 {TIP[1]}"/></joint><task coordinates="x z" link="tip"/>'
+        + "".join(_transmission(j) for j in transmissions) + extra + '</robot>', name)
+
+
+# The wrist: yaw about z, pitch about y, roll about x, with translations only between them: the tip's
+# rotation is Rz(q0) Ry(q1) Rx(q2), its roll-pitch-yaw (q2, q1, q0). Its tasks read the coordinates in
+# a mixed order on the tip, two more on link b, and the third joint as a coordinate of scale 2.5.
+WRIST = ('<robot name="wrist">' + _links("base", "a", "b", "c") + _joint("yaw_j", "base", "a", "0 0 1")
+         + _joint("pitch_j", "a", "b", "0 1 0", "0.3 0 0") + _joint("roll_j", "b", "c", "1 0 0", "0.2 0 0.1")
+         + '<link name="tip"/><joint name="tool" type="fixed"><parent link="c"/><child link="tip"/>'
+           '<origin xyz="0.1 0.05 0"/></joint>'
+         + '<task coordinates="yaw z x pitch" link="tip"/><task coordinates="roll y" link="b">'
+           '<joint_coordinate joint="roll_j" name="s" scale="2.5"/></task>'
+         + "".join(_transmission(j) for j in ("yaw_j", "pitch_j", "roll_j")) + '</robot>')
+
+
+def _variant(base, name, *edits):
+    text = base.urdf_text
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new)
+    return robot_from_text(text.replace('name="fourbar"', f'name="{name}"', 1), name)
+
+
+@pytest.fixture(scope="module")
+def robots():
+    b = pd.load("fourbar")
+    return {
+        "fourbar": b, "delta": pd.load("delta"), "wrist": robot_from_text(WRIST, "wrist"), "arm": _planar_arm(),
+        "long": _variant(b, "long", (ROCKER_ORIGIN, ROCKER_ORIGIN.replace("1.0 0 0", "1.6 0 0"))),
+        "short": _variant(b, "short", (LOOP, '<loop_closure name="loop" type="spherical"><link1 link="coupler" '
+                                             'xyz="0.2 0 0"/><link2 link="rocker" xyz="0.1 0 0"/></loop_closure>')),
+        "idle": _variant(b, "idle", ("</robot>", DISK + "</robot>")),
+        "sprung_disk": _variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" stiffness="2" '
+                                                                      'reference="0"/></robot>')),
+        "open": _variant(b, "open", (LOOP, "")),
+    }
+
+
+# --- the four-bar's closed forms --------------------------------------------------------------------------
+
+def _ry(a, v):
+    """R_y(a) v (the four-bar's joint axes are y)."""
+    return np.array([np.cos(a) * v[0] + np.sin(a) * v[2], v[1], -np.sin(a) * v[0] + np.cos(a) * v[2]])
+
+
+def _angle(u):
+    """The angle a about y with R_y(a) x along u (u in the xz plane)."""
+    return np.arctan2(-u[2], u[0])
+
+
+def _fourbar_q(theta, ground=GROUND, side=-1):
+    """The closed configuration (crank, coupler, rocker) at crank angle theta on the assembly mode `side`
+    (+1 / -1: the side of the line crank tip -> rocker pivot where the coupler-rocker joint lies; default
+    the home configuration's, as checked below)."""
+    A, D = _ry(theta, [CRANK, 0, 0]), np.array([ground, 0.0, 0.0])
+    d = np.linalg.norm(D - A)
+    a = (COUPLER ** 2 - ROCKER ** 2 + d ** 2) / (2 * d)
+    h = np.sqrt(COUPLER ** 2 - a ** 2)
+    u = (D - A) / d
+    P = A + a * u + side * h * np.array([-u[2], 0.0, u[0]])
+    wrap = lambda a: (a + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
+    return np.array([theta, wrap(_angle(P - A) - theta), wrap(_angle(P - D))])
+
+
+def _phi(theta, ground=GROUND):
+    return _fourbar_q(theta, ground)[2]
+
+
+def _assert_q(q, ref, atol):
+    """q == ref to atol, revolute angles compared modulo 2 pi."""
+    np.testing.assert_allclose((np.asarray(q) - ref + np.pi) % (2 * np.pi) - np.pi, 0.0, atol=atol)
+
+
+def _dphi(theta, h=1e-6):
+    return (_phi(theta + h) - _phi(theta - h)) / (2 * h)
+
+
+# the dead point (type I): crank and coupler aligned, the coupler's end 1.3 from the crank pivot and 0.8
+# from the rocker's: cos(theta) = (1.3^2 + 1 - 0.8^2) / (2 1.3), on the home mode at theta > 0
+DEAD = np.arccos(((CRANK + COUPLER) ** 2 + GROUND ** 2 - ROCKER ** 2) / (2 * (CRANK + COUPLER) * GROUND))
+
+
+def test_the_closed_form_is_the_home_configuration(robots):
+    r = robots["fourbar"]
+    np.testing.assert_allclose(r.q_home, _fourbar_q(r.q_home[0]), atol=1e-12)
+    assert abs(_fourbar_q(DEAD)[1]) < 1e-7  # coupler along the crank at the dead point
+    assert abs(_dphi(DEAD)) < 1e-6
+
+
+# --- task coordinates --------------------------------------------------------------------------------
+
+def _rpy(R):
+    """roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll) (|pitch| < 90 deg)."""
+    return np.array([np.arctan2(R[2, 1], R[2, 2]), -np.arcsin(R[2, 0]), np.arctan2(R[1, 0], R[0, 0])])
+
+
+def _wrist_x(r, q):
+    """The wrist's task coordinates from Pinocchio's placements of its two frames."""
+    d = r.model.createData()
+    pin.forwardKinematics(r.model, d, q)
+    pin.updateFramePlacements(r.model, d)
+    tip = d.oMf[r.model.getFrameId("tip", pin.FrameType.BODY)]
+    b = d.oMf[r.model.getFrameId("b", pin.FrameType.BODY)]
+    rt, rb = _rpy(tip.rotation), _rpy(b.rotation)
+    return np.array([rt[2], tip.translation[2], tip.translation[0], rt[1], rb[0], b.translation[1], 2.5 * q[2]])
+
+
+WRIST_Q = np.array([0.4, -0.7, 1.1])
+
+
+def test_task_pose_reads_each_frames_coordinates_in_their_order(robots):
+    r = robots["wrist"]
+    assert r.task_names == ("yaw", "z", "x", "pitch", "roll", "y", "s")
+    rd = r.create_data()
+    x = K.task_pose(r, rd, WRIST_Q)
+    np.testing.assert_allclose(x, _wrist_x(r, WRIST_Q), atol=1e-15)
+    np.testing.assert_allclose(x[[4, 3, 0]], [0.0, -0.7, 0.4], atol=1e-15)  # link b: Rz(q0) Ry(q1), no roll
+    np.testing.assert_allclose(_rpy(rd.data.oMf[r.task_frame_id].rotation), WRIST_Q[::-1], atol=1e-15)  # updated
+    for bad, msg in ((WRIST_Q[:2], r"^q: expected a vector of length 3, got shape \(2,\)$"),
+                     ([0, np.nan, 0], r"^q: non-finite value\(s\) at index \[1\]: \[nan\]$")):
+        with pytest.raises(InputError, match=msg):
+            K.task_pose(r, rd, bad)
+    with pytest.raises(InputError, match="rd must be a RobotData"):
+        K.task_pose(r, None, WRIST_Q)
+    f = robots["fourbar"]  # a joint coordinate only
+    np.testing.assert_array_equal(K.task_pose(f, f.create_data(), [0.1, 0.2, 0.3]), [0.3])
+
+
+def test_the_task_reader_is_built_once_and_reads_a_recorded_pose(robots):
+    r = robots["wrist"]
+    reader = K.task_reader(r)
+    assert K.task_reader(r) is reader and r.__dict__["_task_reader"] is reader
+    assert reader.frame_id == r.task_frame_id and reader.n == 7
+    rd = r.create_data()
+    pin.forwardKinematics(r.model, rd.data, WRIST_Q)
+    out = np.full(7, 9.0)
+    assert reader(r.model, rd.data, WRIST_Q, out) is out
+    np.testing.assert_allclose(out, _wrist_x(r, WRIST_Q), atol=1e-15)
+    np.testing.assert_allclose(reader(r.model, rd.data, WRIST_Q), out, atol=0)
+    # the first frame's pose as 12 numbers (translation, rotation row-major): its four coordinates only
+    M = rd.data.oMf[r.task_frame_id]
+    out = np.full(7, 9.0)
+    assert reader.from_pose(np.concatenate([M.translation, M.rotation.ravel()]), out) is out
+    np.testing.assert_allclose(out, np.r_[_wrist_x(r, WRIST_Q)[:4], 9, 9, 9], atol=1e-15)
+    out = np.zeros(7)
+    assert reader.from_joints(np.array([1.0, 2.0, 3.0]), out) is out
+    np.testing.assert_array_equal(out, [0, 0, 0, 0, 0, 0, 7.5])
+    f = K.task_reader(robots["arm"])  # no joint coordinate, no angle
+    out = np.zeros(2)
+    assert f.from_joints(np.array([1.0, 2.0]), out) is out and not out.any()
+    np.testing.assert_array_equal(f.from_pose(np.r_[1.0, 2.0, 3.0, np.eye(3).ravel()], out), [1.0, 3.0])
+
+
+def _fd_task_jacobian(r, q, h=1e-6):
+    rd = r.create_data()
+    e = np.eye(r.nv)
+    return np.column_stack([K.task_error(r, K.task_pose(r, rd, pin.integrate(r.model, q, h * e[i])),
+                                         K.task_pose(r, rd, pin.integrate(r.model, q, -h * e[i]))) / (2 * h)
+                            for i in range(r.nv)])
+
+
+@pytest.mark.parametrize("name", ["wrist", "arm", "fourbar"])
+def test_task_jacobian_and_drift_are_derivatives_of_the_task_pose(robots, name):
+    r = robots[name]
+    rd = r.create_data()
+    q = WRIST_Q if name == "wrist" else r.q_home + 0.1
+    v = np.array([0.3, -0.8, 1.3])[:r.nv]
+    J = K.task_jacobian(r, rd, q)
+    assert J.shape == (r.n_task, r.nv)
+    np.testing.assert_allclose(J, _fd_task_jacobian(r, q), atol=1e-8)
+    pin.computeJointJacobians(r.model, rd.data, q)
+    np.testing.assert_array_equal(K.task_jacobian(r, rd, [9.0] * r.nq, kinematics_done=True), J)
+    h = 1e-6
+    Jdot_v = (K.task_jacobian(r, rd, pin.integrate(r.model, q, h * v))
+              - K.task_jacobian(r, rd, pin.integrate(r.model, q, -h * v))) @ v / (2 * h)
+    np.testing.assert_allclose(K.task_drift(r, rd, q, v), Jdot_v, atol=1e-7)
+    with pytest.raises(InputError, match=r"^v: expected a vector of length \d, got shape \(4,\)$"):
+        K.task_drift(r, rd, q, np.zeros(4))
+    with pytest.raises(InputError, match=r"^q: expected a vector"):
+        K.task_jacobian(r, rd, np.zeros(4))
+
+
+def test_the_wrist_jacobians_angular_rows_are_the_joint_rates(robots):
+    """rpy = (q2, q1, q0): d(rpy)/dt = the joint rates, exactly, and no drift on those rows."""
+    r = robots["wrist"]
+    rd = r.create_data()
+    J = K.task_jacobian(r, rd, WRIST_Q)
+    np.testing.assert_allclose(J[[0, 3]], [[1, 0, 0], [0, 1, 0]], atol=1e-14)
+    np.testing.assert_allclose(J[4], [0, 0, 0], atol=1e-14)  # link b does not roll
+    np.testing.assert_array_equal(J[6], [0, 0, 2.5])
+    drift = K.task_drift(r, rd, WRIST_Q, [0.3, -0.8, 1.3])
+    np.testing.assert_allclose(drift[[0, 3, 4, 6]], 0.0, atol=1e-13)
+
+
+def test_the_roll_pitch_yaw_rates_are_refused_at_pitch_90_degrees(robots):
+    r = robots["wrist"]
+    rd = r.create_data()
+    q = np.array([0.4, np.pi / 2 - 2e-6, 1.1])  # cos(pitch) = 2e-6: still inverted
+    assert np.isfinite(K.task_jacobian(r, rd, q)).all()
+    for pitch, shown in ((np.pi / 2 - 5e-7, "90.0000"), (-np.pi / 2, "-90.0000")):
+        q = np.array([0.4, pitch, 1.1])
+        msg = f"^roll-pitch-yaw representation singular at pitch = {shown} deg$"
+        with pytest.raises(SingularityError, match=msg):
+            K.task_jacobian(r, rd, q)
+        with pytest.raises(SingularityError, match=msg):
+            K.task_drift(r, rd, q, np.zeros(3))
+
+
+def test_task_error_wraps_the_angles_only(robots):
+    r = robots["wrist"]
+    x = np.array([0.5, 7.0, -7.0, 0.0, 3 * np.pi / 2, 7.0, 7.0])
+    e = K.task_error(r, x, np.zeros(7))
+    np.testing.assert_allclose(e, [0.5, 7.0, -7.0, 0.0, -np.pi / 2, 7.0, 7.0], atol=1e-15)
+    assert K.task_error(r, np.r_[np.pi, np.zeros(6)], np.zeros(7))[0] == -np.pi  # [-pi, pi)
+    assert K.task_error(r, np.r_[-np.pi, np.zeros(6)], np.zeros(7))[0] == -np.pi
+    X = np.array([x, -x])
+    np.testing.assert_allclose(K.task_error(r, X, [0.0] * 7), [e, [-0.5, -7.0, 7.0, 0.0, np.pi / 2, -7.0, -7.0]],
+                               atol=1e-15)
+    assert K.task_error(r, [1, 2, 3, 4, 5, 6, 7], [0, 0, 0, 0, 0, 0, 0]).dtype == float
+
+
+# --- forward / inverse kinematics --------------------------------------------------------------------
+
+def test_fk_follows_the_crank_on_the_home_assembly_mode(robots):
+    """From a new RobotData (home), crank angles near and far: the closed form's configuration; a far
+    one is reached by continuation (a direct Newton solve from home lands on the other mode)."""
+    r = robots["fourbar"]
+    assert K.FK_STEP == 0.1 and K.MAX_FK_STEPS == 1000
+    for theta in (0.35, 0.3 + K.FK_STEP, 1.1, 2.6, -2.0):
+        rd = r.create_data()
+        x, q = K.forward_kinematics(r, rd, [theta])
+        _assert_q(q, _fourbar_q(theta), 1e-10)
+        _assert_q(x, [_phi(theta)], 1e-10)
+        np.testing.assert_array_equal(rd.q_warm, q)
+        assert rd.q_warm is not q
+    rd = r.create_data()
+    q0 = r.q_home.copy()
+    q0[0] = 2.6
+    mirrored = closure.solve_closure(r, rd, q0)
+    _assert_q(mirrored, _fourbar_q(2.6, side=1), 1e-9)  # the direct solve's mode
+    # the start is q_guess when given: the mirrored mode is kept
+    _, q = K.forward_kinematics(r, r.create_data(), [1.1], q_guess=mirrored)
+    _assert_q(q, _fourbar_q(1.1, side=1), 1e-10)
+    q = K.complete_configuration(r, r.create_data(), [2.65], q_guess=_fourbar_q(2.6, side=1))
+    _assert_q(q, _fourbar_q(2.65, side=1), 1e-10)
+
+
+def test_complete_configuration_refuses_a_target_beyond_its_travel(robots):
+    r = robots["arm"]
+    rd = r.create_data()
+    tail = ("the closure is followed at most 100 rad or m (kinematics.MAX_FK_STEPS): give a q_guess near the "
+            "target")
+    with pytest.raises(UnreachablePoseError, match=re.escape(
+            f"arm: actuated joint 'j2' = -120 is 120 from the start configuration's 0; {tail}")):
+        K.complete_configuration(r, rd, [0.5, -120.0])
+    with pytest.raises(UnreachablePoseError, match=re.escape(
+            f"arm: actuated joint 'j1' = 100.6 is 100 from the start configuration's 0.5; {tail}")):
+        K.complete_configuration(r, rd, [100.6, 0.0], q_guess=[0.5, 0.0])
+    np.testing.assert_array_equal(K.complete_configuration(r, rd, [100.0, 3.0], q_guess=[0.0, 0.0]), [100.0, 3.0])
+    np.testing.assert_array_equal(rd.q_warm, [100.0, 3.0])
+    for bad, msg in (([0.1], r"^actuated positions qa: expected a vector of length 2, got shape \(1,\)$"),
+                     ([0.1, np.inf], r"^actuated positions qa: non-finite")):
+        with pytest.raises(InputError, match=msg):
+            K.complete_configuration(r, rd, bad)
+    with pytest.raises(InputError, match=r"^q_guess: expected a vector of length 2, got shape \(3,\)$"):
+        K.complete_configuration(r, rd, [0.1, 0.1], q_guess=[0, 0, 0])
+    with pytest.raises(InputError, match="rd must be a RobotData"):
+        K.complete_configuration(r, None, [0.1, 0.1])
+    with pytest.raises(UnderactuatedError, match="^open: completing q from the actuated positions needs"):
+        K.complete_configuration(robots["open"], robots["open"].create_data(), [0.3])
+
+
+def test_a_loop_that_cannot_close_is_the_solvers_error(robots):
+    r = robots["short"]
+    for qa in ([0.35], [1.3]):  # near the start (one solve), far (direct and continued: both fail)
+        with pytest.raises(ClosureError, match=r"^short: loop closure did not converge after 60 iterations: "
+                                               r"\|\|r\|\| = [\d.]+; worst loop 'loop' residual [\d.]+ m$"):
+            K.complete_configuration(r, r.create_data(), qa)
+
+
+def test_forward_kinematics_checks_in_order_and_names_the_limits(robots):
+    r = robots["arm"]
+    rd = r.create_data()
+    with pytest.raises(InputError, match=r"^actuated positions qa: expected a vector of length 2"):
+        K.forward_kinematics(r, rd, [0.1])
+    with pytest.raises(UnderactuatedError, match=re.escape(
+            "open: forward kinematics needs as many actuators as DOFs; 2 DOF(s) are not actuated: joints "
+            "coupler_joint, rocker_joint (1 actuator(s)) (forward dynamics, simulate_passive and the simulator with "
+            "a controller without an inverse model work)")):
+        K.forward_kinematics(robots["open"], robots["open"].create_data(), [9.0])  # before the limits
+    with pytest.raises(UnreachablePoseError, match=re.escape(
+            "arm: forward kinematics: actuated joint(s) beyond their limits: j1 = 3.5 outside [-3, 3]; "
+            "j2 = -3.2 outside [-3, 3]")):
+        K.forward_kinematics(r, rd, [3.5, -3.2])
+    x, q = K.forward_kinematics(r, rd, [0.4, -0.7])
+    np.testing.assert_array_equal(q, [0.4, -0.7])
+    c1, s1, c12, s12 = np.cos(0.4), np.sin(0.4), np.cos(-0.3), np.sin(-0.3)  # R_y: x = c, z = -s
+    np.testing.assert_allclose(x, [L1 * c1 + TIP[0] * c12 + TIP[1] * s12, -L1 * s1 - TIP[0] * s12 + TIP[1] * c12],
+                               atol=1e-15)
+
+
+def test_fk_refuses_warns_or_ignores_a_type_ii_singularity(robots):
+    """The long base (1.6): the crank at pi puts the crank tip 1.9 from the rocker's pivot, and the crank
+    angle where that distance is coupler + rocker (1.8) aligns them: the loop no longer locks the rocker,
+    which moves most (1 / 0.8 rad per unit of the joint's motion, the coupler 1 / 1.0)."""
+    r = robots["long"]
+    # |A - D|^2 = 0.09 + 2.56 - 0.96 cos(theta) = 1.8^2
+    theta = np.arccos((CRANK ** 2 + 1.6 ** 2 - (COUPLER + ROCKER) ** 2) / (2 * CRANK * 1.6))
+    q0 = _fourbar_q(theta - 0.02, ground=1.6)
+    what = f"long: forward kinematics of qa = [{np.round(theta, 9)}]: "
+    with pytest.raises(SingularityError, match=re.escape(what + "parallel (type-II) singularity, condition number ")
+                       + r"[\d.e+]+ > 1e\+06 \(kinematics\.MAX_CONDITION\) at joint 'rocker_joint'$"):
+        K.forward_kinematics(r, r.create_data(), [theta], q_guess=q0)
+    with pytest.warns(K.SingularityWarning, match=re.escape(what + "parallel (type-II) singularity")):
+        x, q = K.forward_kinematics(r, r.create_data(), [theta], q_guess=q0, singular="warn")
+    _assert_q(q, _fourbar_q(theta, ground=1.6), 1e-6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        x2, q2 = K.forward_kinematics(r, r.create_data(), [theta], q_guess=q0, singular="ignore")
+        np.testing.assert_array_equal(q2, q)
+        np.testing.assert_array_equal(x2, x)
+        K.forward_kinematics(r, r.create_data(), [theta - 0.3], q_guess=q0)  # away from it: nothing
+    with pytest.raises(InputError, match=re.escape(what + "singular must be 'refuse', 'warn' or 'ignore', got 'no'")):
+        K.forward_kinematics(r, r.create_data(), [theta], q_guess=q0, singular="no")
+
+
+def test_inverse_kinematics_of_the_fourbar_is_the_closed_form(robots):
+    r = robots["fourbar"]
+    rd = r.create_data()
+    for theta in (0.2, 1.5, 2.4):
+        qa, q = K.inverse_kinematics(r, rd, [_phi(theta)], q_guess=_fourbar_q(theta + 0.05))
+        _assert_q(q, _fourbar_q(theta), 1e-10)
+        np.testing.assert_array_equal(qa, q[r.idx_qa])
+        np.testing.assert_array_equal(rd.q_warm, q)
+        assert rd.q_warm is not q
+        q[0] = 9.0
+        assert qa[0] != 9.0  # a copy
+    # 0.6 rad of rocker from home in 4 iterations: the direct solve does not make it, the continuation does
+    qa, q = K.inverse_kinematics(r, r.create_data(), [r.q_home[2] + 0.6], max_iter=4)
+    _assert_q(q, _fourbar_q(qa[0]), 1e-9)
+    assert abs(q[2] - r.q_home[2] - 0.6) < 1e-12
+    for bad, msg in (([0.1, 0.2], r"^task pose \['phi'\]: expected a vector of length 1, got shape \(2,\)$"),
+                     ([np.nan], r"^task pose \['phi'\]: non-finite")):
+        with pytest.raises(InputError, match=msg):
+            K.inverse_kinematics(r, rd, bad)
+    with pytest.raises(InputError, match=r"^q_guess: expected a vector of length 3"):
+        K.inverse_kinematics(r, rd, [1.6], q_guess=[0.0])
+    with pytest.raises(InputError, match="rd must be a RobotData"):
+        K.inverse_kinematics(r, None, [1.6])
+    with pytest.raises(UnderactuatedError, match="^open: inverse kinematics needs"):
+        K.inverse_kinematics(robots["open"], robots["open"].create_data(), [1.6])
+
+
+def test_ik_refuses_warns_or_ignores_the_dead_point(robots):
+    """Started at the dead point, on its pose: the solve stays there (from elsewhere it stops about 5e-7
+    rad short of this double root, condition 8e5)."""
+    r = robots["fourbar"]
+    guess = _fourbar_q(DEAD)
+    x = K.task_pose(r, r.create_data(), guess)
+    what = f"fourbar: inverse kinematics of pose [{np.round(x[0], 9)}]: "
+    with pytest.raises(SingularityError, match=re.escape(what + "serial (type-I) singularity, condition number ")
+                       + r"[\d.e+]+ > 1e\+06 \(kinematics\.MAX_CONDITION\) at joint 'crank_joint'$"):
+        K.inverse_kinematics(r, r.create_data(), x, q_guess=guess)
+    with pytest.warns(K.SingularityWarning, match=re.escape(what + "serial (type-I)")):
+        _, q = K.inverse_kinematics(r, r.create_data(), x, q_guess=guess, singular="warn")
+    _assert_q(q, _fourbar_q(DEAD), 1e-6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        K.inverse_kinematics(r, r.create_data(), x, q_guess=guess, singular="ignore")
+    with pytest.raises(InputError, match=re.escape(what + "singular must be")):
+        K.inverse_kinematics(r, r.create_data(), x, q_guess=guess, singular="Refuse")
+
+
+ARM_REACH = L1 + np.hypot(*TIP)
+
+
+def test_ik_names_what_cannot_reach(robots):
+    """The arm (no loop) 1 m out: it misses by 1 - (0.3 + |tip|), the residual reported. The Delta 2 m
+    below its base: every leg alone fails."""
+    r = robots["arm"]
+    head = f"arm: pose [1.0, 0.0] not reachable (||r|| = {1 - ARM_REACH:.3g})"
+    with pytest.raises(UnreachablePoseError, match=re.escape(head) + "$"):
+        K.inverse_kinematics(r, r.create_data(), [1.0, 0.0], diagnose=False)
+    with pytest.raises(UnreachablePoseError, match=re.escape(head + ": the loops cannot close at this pose") + "$"):
+        K.inverse_kinematics(r, r.create_data(), [1.0, 0.0])
+    d = robots["delta"]
+    legs = " and ".join(f"the leg of joint 'q{i}' (loops bar{i}a_S, bar{i}b_S)" for i in (1, 2, 3))
+    with pytest.raises(UnreachablePoseError, match=r"^delta: pose \[0\.0, 0\.0, -2\.0\] not reachable \(\|\|r\|\| = "
+                                                   r"[\d.e-]+\): " + re.escape(legs + " cannot reach") + "$"):
+        K.inverse_kinematics(d, d.create_data(), [0, 0, -2.0])
+    with pytest.raises(UnreachablePoseError, match=r"^arm: pose \[0\.05, 0\.0\] needs joint\(s\) beyond their limits"):
+        K.inverse_kinematics(r, r.create_data(), [0.05, 0.0])
