@@ -439,6 +439,7 @@ def complete_velocity(robot: Robot, rd: RobotData, q, va) -> np.ndarray:
 
 def complete_acceleration(robot: Robot, rd: RobotData, q, v, aa, G=None) -> np.ndarray:
     """Full joint acceleration a (nv,) from actuated accelerations aa: J_c a = -J_c_dot v."""
+    q = vector(q, robot.nq, "q")
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     if G is None:
         G = velocity_map(robot, rd, q, Jc)
@@ -448,6 +449,7 @@ def complete_acceleration(robot: Robot, rd: RobotData, q, v, aa, G=None) -> np.n
 def acceleration_offset(robot, rd, q, v, Jc=None):
     """a0 (nv,): the closure-consistent acceleration for zero actuated acceleration
     (J_c a0 = -J_c_dot v, a0 = 0 on the actuated joints). Jc: the closure Jacobian at q, if known."""
+    q = vector(q, robot.nq, "q")
     gamma = closure.drift(robot, rd, q, v)
     if Jc is None:
         _, Jc = closure.residual_and_jacobian(robot, rd, q)
@@ -584,7 +586,7 @@ def refuse_singular(robot: Robot, rd: RobotData, q, kind: str, what: str, on: st
         raise InputError(f"{robot.name}: {what}: singular must be 'refuse', 'warn' or 'ignore', got {on!r}")
     if on == "ignore":
         return float("nan")
-    cond, label, joint = _conditioning(robot, rd, q, kind)
+    cond, label, joint = _conditioning(robot, rd, vector(q, robot.nq, "q"), kind)
     if cond > limit:
         msg = (f"{robot.name}: {what}: {label} singularity, condition number {cond:.3g} > {limit:g} "
                f"(kinematics.MAX_CONDITION) at joint {joint()!r}")
@@ -625,6 +627,7 @@ def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=WARN_CONDITION, 
     """Warn (SingularityWarning) above `warn_cond`, raise SingularityError above `fail_cond`: the
     condition number of the passive closure Jacobian (type II) and the scale-aware one of the actuated
     Jacobian (type I, `actuated_conditioning`). Returns `singularity_measures`."""
+    q = vector(q, robot.nq, "q")
     s = singularity_measures(robot, rd, q)
     for kind, key in (("parallel (type-II)", "cond_passive"), ("serial (type-I)", "cond_actuated_scaled")):
         what = f"condition number {s[key]:.3g}"
@@ -750,6 +753,7 @@ def _without_idle_momentum(robot, rd, q, Jc, X):
 def idle_basis(robot: Robot, rd: RobotData, q, Jc=None, tol=1e-8) -> np.ndarray:
     """Orthonormal basis (nv, k) of the joint velocities with zero actuated part that keep the loops closed,
     move no task coordinate and no sprung joint (a spring acts on that motion: not idle) at q."""
+    q = vector(q, robot.nq, "q")
     if Jc is None:
         _, Jc = closure.residual_and_jacobian(robot, rd, q)
     Jx = task_jacobian(robot, rd, q)

@@ -71,6 +71,10 @@ WRIST = ('<robot name="wrist">' + _links("base", "a", "b", "c") + _joint("yaw_j"
          + "".join(_transmission(j) for j in ("yaw_j", "pitch_j", "roll_j")) + '</robot>')
 
 
+TENDON = ('<tendon_transmission name="tt"><joint name="j1" coefficient="1"/><joint name="j2" coefficient="0.5"/>'
+          '</tendon_transmission>')
+
+
 def _variant(base, name, *edits):
     text = base.urdf_text
     for old, new in edits:
@@ -91,6 +95,9 @@ def robots():
         "sprung_disk": _variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" stiffness="2" '
                                                                       'reference="0"/></robot>')),
         "open": _variant(b, "open", (LOOP, "")),
+        "long_idle": _variant(b, "long_idle", (ROCKER_ORIGIN, ROCKER_ORIGIN.replace("1.0 0 0", "1.6 0 0")),
+                              ("</robot>", DISK + "</robot>")),
+        "tendon": _planar_arm("tendon", (), TENDON), "tendon_and_motor": _planar_arm("tendon_and_motor", ("j2",), TENDON),
     }
 
 
@@ -113,7 +120,7 @@ def _fourbar_q(theta, ground=GROUND, side=-1):
     A, D = _ry(theta, [CRANK, 0, 0]), np.array([ground, 0.0, 0.0])
     d = np.linalg.norm(D - A)
     a = (COUPLER ** 2 - ROCKER ** 2 + d ** 2) / (2 * d)
-    h = np.sqrt(COUPLER ** 2 - a ** 2)
+    h = np.sqrt(max(COUPLER ** 2 - a ** 2, 0.0))  # 0 where coupler and rocker align
     u = (D - A) / d
     P = A + a * u + side * h * np.array([-u[2], 0.0, u[0]])
     wrap = lambda a: (a + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
@@ -448,3 +455,464 @@ def test_ik_names_what_cannot_reach(robots):
         K.inverse_kinematics(d, d.create_data(), [0, 0, -2.0])
     with pytest.raises(UnreachablePoseError, match=r"^arm: pose \[0\.05, 0\.0\] needs joint\(s\) beyond their limits"):
         K.inverse_kinematics(r, r.create_data(), [0.05, 0.0])
+
+
+def test_joint_limits_are_checked_to_1e_12(robots):
+    r = robots["arm"]
+    K.check_actuated_limits(r, [3 + 5e-13, -3 - 5e-13], "w")
+    K.check_joint_limits(r, np.array([3 + 5e-13, -3 - 5e-13]), "w")
+    with pytest.raises(UnreachablePoseError, match=re.escape(
+            "arm: w: actuated joint(s) beyond their limits: j2 = -3 outside [-3, 3]") + "$"):
+        K.check_actuated_limits(r, [3.0, -3 - 2e-12], "w")
+    with pytest.raises(UnreachablePoseError, match=re.escape(
+            "arm: w: actuated joint(s) beyond their limits: j1 = 3 outside [-3, 3]") + "$"):
+        K.check_actuated_limits(r, [3 + 2e-12, 0.0], "w")
+    with pytest.raises(UnreachablePoseError, match=re.escape(
+            "arm: w needs joint(s) beyond their limits: j1 = -3.5 outside [-3, 3]; j2 = 3.25 outside [-3, 3]") + "$"):
+        K.check_joint_limits(r, np.array([-3.5, 3.25]), "w")
+    with pytest.raises(UnreachablePoseError, match=re.escape("arm: w needs joint(s) beyond their limits: j2 = 3 "
+                                                             "outside [-3, 3]") + "$"):
+        K.check_joint_limits(r, np.array([-3.0, 3 + 2e-12]), "w")
+    with pytest.raises(InputError, match=r"^arm: v needs joint\(s\) beyond their limits: j1 = -3\.1"):
+        K.check_joint_limits(r, np.array([-3.1, 0.0]), "v", InputError)
+    # the Delta: a floating platform (nq 7) and the revolutes; only the revolutes have a scalar limit
+    d = robots["delta"]
+    q = d.q_home.copy()
+    q[:7] = [50, -50, 50, 0, 0, 0, 1]
+    K.check_joint_limits(d, q, "w")
+    k = d.joint_q_index("bar2a_u1")
+    q[k] = d.model.upperPositionLimit[k] + 0.5
+    with pytest.raises(UnreachablePoseError, match=r"^delta: w needs joint\(s\) beyond their limits: bar2a_u1 = "):
+        K.check_joint_limits(d, q, "w")
+
+
+def test_closure_branches_group_the_loops_by_leg(robots):
+    d = robots["delta"]
+    assert K.closure_branches(d) == {"q1": [0, 1], "q2": [2, 3], "q3": [4, 5]}  # bar<i>a_S, bar<i>b_S on leg q<i>
+    assert [c.spec.name for c in d.closures] == [f"bar{i}{s}_S" for i in (1, 2, 3) for s in "ab"]
+    assert K.closure_branches(robots["fourbar"]) == {"crank_joint": [0]}  # link1 the coupler, on the crank
+    assert K.closure_branches(robots["arm"]) == {}
+
+
+DELTA_R, DELTA_L, DELTA_BAR, DELTA_PLATFORM = 0.20, 0.25, 0.60, 0.05  # models/delta/params.yaml [m]
+
+
+def _delta_leg_reaches(i, p):
+    """Leg q<i> (pivot at radius R, angle 120 (i - 1) deg; its arm L turns in the vertical plane through
+    the pivot) reaches the platform at p when its forearm's length lies between the nearest and farthest
+    distances from the elbow's circle to the platform's joint (p + r u_i)."""
+    a = np.radians(120 * (i - 1))
+    u = np.array([np.cos(a), np.sin(a), 0.0])
+    c = np.asarray(p) + (DELTA_PLATFORM - DELTA_R) * u  # from the pivot
+    along, off = np.hypot(c @ u, c[2]), c @ np.cross([0, 0, 1.0], u)
+    return np.hypot(along - DELTA_L, off) <= DELTA_BAR <= np.hypot(along + DELTA_L, off)
+
+
+@pytest.mark.parametrize("x, legs", [([-0.6, 0.0, -0.5], (1,)), ([0.6, 0.0, -0.5], (2, 3))])
+def test_the_delta_names_the_legs_that_cannot_reach(robots, x, legs):
+    d = robots["delta"]
+    assert [i for i in (1, 2, 3) if not _delta_leg_reaches(i, x)] == list(legs)
+    names = " and ".join(f"the leg of joint 'q{i}' (loops bar{i}a_S, bar{i}b_S)" for i in legs)
+    with pytest.raises(UnreachablePoseError, match=re.escape(f"delta: pose {x} not reachable (||r|| = ")
+                       + r"[\d.]+\): " + re.escape(names + " cannot reach") + "$"):
+        K.inverse_kinematics(d, d.create_data(), x)
+
+
+def test_the_task_frame_on_a_free_joint_is_seeded_at_the_target(robots):
+    d = robots["delta"]
+    q = d.q_home.copy()
+    seeded = K._seed_task_frame(d, q, np.array([0.1, -0.2, -0.4]))
+    np.testing.assert_array_equal(seeded[:3], [0.1, -0.2, -0.4])  # the free joint's position
+    np.testing.assert_array_equal(seeded[3:], q[3:])  # its rotation (no angle is a task coordinate) and the rest
+    np.testing.assert_array_equal(q, d.q_home)  # a copy
+    f = robots["fourbar"]
+    assert K._seed_task_frame(f, f.q_home, np.array([9.0])) is f.q_home  # not on a free joint
+
+
+SIX_DOF_PLATFORM = ('<robot name="float">' + _links("base", "plate") + '<joint name="free" type="floating"><parent '
+                    'link="base"/><child link="plate"/></joint><task coordinates="pitch x yaw" link="plate"/></robot>')
+
+
+def test_the_seed_sets_the_free_joints_angles_of_the_task_too():
+    r = robot_from_text(SIX_DOF_PLATFORM, "float")
+    q = pin.neutral(r.model)
+    q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.3, 0.2, 0.1)).coeffs()
+    seeded = K._seed_task_frame(r, q, np.array([-0.5, 2.0, 1.2]))
+    np.testing.assert_array_equal(seeded[[0, 1, 2]], [2.0, 0.0, 0.0])
+    np.testing.assert_allclose(_rpy(pin.Quaternion(seeded[3:7]).matrix()), [0.3, -0.5, 1.2], atol=1e-15)
+    assert abs(np.linalg.norm(seeded[3:7]) - 1) < 1e-15
+    q[3:7] *= 2.0  # not normalised: read as its rotation
+    np.testing.assert_allclose(_rpy(pin.Quaternion(K._seed_task_frame(r, q, np.array([-0.5, 2.0, 1.2]))[3:7])
+                                    .matrix()), [0.3, -0.5, 1.2], atol=1e-15)
+
+
+# --- velocity and acceleration maps ------------------------------------------------------------------
+
+def _fd_closure_jacobian(r, q, h=1e-7):
+    rd = r.create_data()
+    e = np.eye(r.nv)
+    return np.column_stack([(closure.residual(r, rd, pin.integrate(r.model, q, h * e[i]))
+                             - closure.residual(r, rd, pin.integrate(r.model, q, -h * e[i]))) / (2 * h)
+                            for i in range(r.nv)])
+
+
+def _fourbar_state(theta=1.1, omega=0.7, alpha=-0.4, h=1e-4):
+    """(q, v, a) of the four-bar with the crank at theta, omega, alpha, by differences of the closed form."""
+    qs = [_fourbar_q(theta + omega * t + 0.5 * alpha * t * t) for t in (-h, 0.0, h)]
+    return qs[1], (qs[2] - qs[0]) / (2 * h), (qs[2] - 2 * qs[1] + qs[0]) / h ** 2
+
+
+def test_the_fourbars_velocity_and_acceleration_maps_are_the_closed_forms(robots):
+    r = robots["fourbar"]
+    rd = r.create_data()
+    q, v, a = _fourbar_state()
+    G = K.velocity_map(r, rd, q)
+    np.testing.assert_allclose(G[:, 0], v / 0.7, atol=1e-7)
+    np.testing.assert_allclose(K.complete_velocity(r, rd, q, [0.7]), v, atol=1e-7)
+    np.testing.assert_allclose(K.complete_acceleration(r, rd, q, v, [-0.4]), a, atol=1e-5)
+    np.testing.assert_allclose(K.complete_acceleration(r, rd, q, v, [-0.4], G=2 * G), a + G[:, 0] * -0.4, atol=1e-5)
+    a0 = K.acceleration_offset(r, rd, q, v)
+    np.testing.assert_allclose(a0, a + 0.4 * G[:, 0], atol=1e-5)
+    assert a0[0] == 0.0
+    np.testing.assert_allclose(K.acceleration_offset(r, rd, q, v, Jc=_fd_closure_jacobian(r, q)), a0, atol=1e-7)
+    np.testing.assert_allclose(K.actuated_jacobian(r, rd, q), [[_dphi(1.1)]], atol=1e-8)
+    np.testing.assert_allclose(K.task_to_joint_velocity(r, rd, q, [v[2]]), v, atol=1e-7)
+    np.testing.assert_allclose(K.task_to_joint_acceleration(r, rd, q, v, [a[2]]), a, atol=1e-5)
+    for f, args, msg in ((K.complete_velocity, (q, [0.1, 0.2]), "actuated velocities va"),
+                         (K.complete_acceleration, (q, v, [0.1, 0.2]), "actuated accelerations aa"),
+                         (K.task_to_joint_velocity, (q, [0.1, 0.2]), "task velocity xd"),
+                         (K.task_to_joint_acceleration, (q, v, [0.1, 0.2]), "task acceleration xdd"),
+                         (K.task_to_joint_acceleration, (q, v[:2], [0.1]), "v"),
+                         (K.task_to_joint_velocity, (q[:2], [0.1]), "q"),
+                         (K.velocity_map, (q[:2],), "q")):
+        with pytest.raises(InputError, match=f"^{re.escape(msg)}: expected a vector of length"):
+            f(r, rd, *args)
+
+
+def test_the_arms_maps_without_a_loop(robots):
+    r = robots["arm"]
+    rd = r.create_data()
+    np.testing.assert_array_equal(K.velocity_map(r, rd, [0.2, 0.3]), np.eye(2))
+    np.testing.assert_array_equal(K.acceleration_offset(r, rd, [0.2, 0.3], [1.0, -2.0]), [0.0, 0.0])
+    assert K.passive_map(r, np.zeros((0, 2))).shape == (0, 2)
+
+
+def test_the_inverse_task_maps_refuse_the_dead_point(robots):
+    r = robots["fourbar"]
+    rd = r.create_data()
+    q = _fourbar_q(DEAD)
+    for f, args, what in ((K.task_to_joint_velocity, ([1.0],), "velocity"),
+                          (K.task_to_joint_acceleration, (np.zeros(3), [1.0]), "acceleration")):
+        with pytest.raises(SingularityError, match=rf"^fourbar: task {what} not realisable at this configuration "
+                                                   r"\(residual 0\.\d+\): singular configuration$"):
+            f(r, rd, q, *args)
+    np.testing.assert_allclose(K.task_to_joint_velocity(r, rd, q, [0.0]), 0.0, atol=1e-15)
+    with pytest.raises(UnderactuatedError, match="^open: the task-to-joint velocity map needs"):
+        K.task_to_joint_velocity(robots["open"], robots["open"].create_data(), robots["open"].q_home, [0.0])
+    with pytest.raises(UnderactuatedError, match="^open: the task-to-joint acceleration map needs"):
+        K.task_to_joint_acceleration(robots["open"], robots["open"].create_data(), robots["open"].q_home, np.zeros(3),
+                                     [0.0])
+    with pytest.raises(UnderactuatedError, match="^open: the velocity map v = G v_a needs"):
+        K.velocity_map(robots["open"], robots["open"].create_data(), robots["open"].q_home)
+
+
+def test_passive_map_is_minus_the_pseudo_inverse(robots):
+    for name in ("fourbar", "idle", "delta"):
+        r = robots[name]
+        q = closure.solve_closure(r, r.create_data(), r.q_home)
+        Jc = _fd_closure_jacobian(r, q)
+        Kp = K.passive_map(r, Jc)
+        np.testing.assert_allclose(Kp, -np.linalg.pinv(Jc[:, r.idx_vp], rcond=1e-6) @ Jc[:, r.idx_va], atol=1e-6)
+
+
+def _long_type_ii(ground=1.6):
+    """The crank angle of the long four-bar where coupler and rocker align: |A - D| = coupler + rocker."""
+    return np.arccos((CRANK ** 2 + ground ** 2 - (COUPLER + ROCKER) ** 2) / (2 * CRANK * ground))
+
+
+def test_passive_map_names_the_parallel_singularity(robots):
+    r = robots["long"]
+    q = _fourbar_q(_long_type_ii(), ground=1.6)
+    _, Jc = closure.residual_and_jacobian(r, r.create_data(), q)
+    with pytest.raises(SingularityError, match=r"^long: passive-joint Jacobian rank-deficient \(min/max \|R_ii\| = "
+                                               r"[\d.]+e-1\d\): parallel \(type-II\) singularity$"):
+        K.passive_map(r, Jc)
+    with pytest.raises(SingularityError, match=r"^long: passive-joint Jacobian rank-deficient"):
+        K.velocity_map(r, r.create_data(), q)
+    r = robots["long_idle"]
+    q = np.r_[q, 0.2]
+    _, Jc = closure.residual_and_jacobian(r, r.create_data(), q)
+    with pytest.raises(SingularityError, match=r"^long_idle: passive-joint Jacobian rank-deficient beyond its 1 idle "
+                                               r"DOF\(s\) \(sigma = [\d.]+e-1\d\): parallel \(type-II\) singularity; "
+                                               r"mobility 2 for 1 actuators \(1 idle internal DOF\(s\) at home: "
+                                               r"`kinematics\.idle_dofs`\)$"):
+        K.passive_map(r, Jc)
+    r = robots["open"]
+    with pytest.raises(SingularityError, match=re.escape(
+            "open: 0 closure rows cannot lock 2 passive joints: the passive joints move with the actuators locked; "
+            "mobility 3 for 1 actuators (0 idle internal DOF(s) at home: `kinematics.idle_dofs`)") + "$"):
+        K.passive_map(r, np.zeros((0, 3)))
+
+
+# --- singularities -----------------------------------------------------------------------------------
+
+def _arm_jacobian(q):
+    """d(x, z) / d(q1, q2) of the planar arm (R_y: x = cos, z = -sin)."""
+    c1, s1, c12, s12 = np.cos(q[0]), np.sin(q[0]), np.cos(q[0] + q[1]), np.sin(q[0] + q[1])
+    return np.array([[-L1 * s1 - TIP[0] * s12 + TIP[1] * c12, -TIP[0] * s12 + TIP[1] * c12],
+                     [-L1 * c1 - TIP[0] * c12 - TIP[1] * s12, -TIP[0] * c12 - TIP[1] * s12]])
+
+
+def test_jacobian_scale_is_the_largest_singular_value_at_home(robots):
+    assert K.jacobian_scale(robots["fourbar"]) == pytest.approx(abs(_dphi(0.3)), rel=1e-9)
+    sv = np.linalg.svd(_arm_jacobian([0.0, 0.0]), compute_uv=False)
+    assert K.jacobian_scale(robots["arm"]) == pytest.approx(sv[0], rel=1e-14)
+    assert robots["arm"].derived["jacobian_scale"] == K.jacobian_scale(robots["arm"])
+    assert K.jacobian_scale(robots["short"]) == 0.0  # home cannot be closed
+    np.testing.assert_allclose(K.actuated_jacobian(robots["arm"], robots["arm"].create_data(), [0.2, 0.3]),
+                               _arm_jacobian([0.2, 0.3]), atol=1e-15)
+
+
+def test_actuated_conditioning_compares_with_the_scale_at_home(robots):
+    r = robots["arm"]
+    scale = K.jacobian_scale(r)
+    assert K.actuated_conditioning(r, np.diag([2 * scale, 0.5])) == pytest.approx(4 * scale, rel=1e-15)
+    assert K.actuated_conditioning(r, np.diag([0.5 * scale, 0.1])) == pytest.approx(scale / 0.1, rel=1e-15)
+    assert K.actuated_conditioning(r, [[0.25 * scale]]) == pytest.approx(4.0, rel=1e-15)  # 1 x 1, 2-D
+    assert K.actuated_conditioning(r, np.array([0.0])) == np.inf
+    assert K.actuated_conditioning(r, [[1.0, 0.0], [2.0, 0.0]]) == np.inf
+
+
+def test_singular_joint_is_the_largest_entry_of_a_right_singular_vector():
+    names = ["a", "b", "c"]
+    J = np.array([[3.0, 0.0, 0.0], [0.0, 0.0, 1e-3]])
+    assert K.singular_joint(names, J) == "c"  # the smallest singular value (index 1 of 2)
+    assert K.singular_joint(names, J, 0) == "a"
+    assert K.singular_joint(names, J, 2) == "b"  # the null space
+    assert K.singular_joint(names[:1], np.array([0.5])) == "a"
+    assert K.singular_joint(["a", "b"], np.array([[0.0, 2.0], [1e-4, 0.0]]).T) == "b"  # J's second column: 1e-4
+
+
+def test_velocity_names_suffix_the_multi_dof_joints(robots):
+    assert K.velocity_names(robots["arm"]) == ["j1", "j2"]
+    names = K.velocity_names(robots["delta"])
+    assert names[:7] == [f"platform_free[{i}]" for i in range(6)] + ["q1"]
+    assert names[7:11] == ["bar1a_u1", "bar1a_u2", "bar1b_u1", "bar1b_u2"] and len(names) == 21
+
+
+def test_singularity_measures_of_the_fourbar_and_the_arm(robots):
+    r = robots["fourbar"]
+    q = _fourbar_q(1.1)
+    s = K.singularity_measures(r, r.create_data(), q)
+    sp = np.linalg.svd(_fd_closure_jacobian(r, q)[:, 1:], compute_uv=False)[:2]
+    assert s.keys() == {"sigma_min_passive", "cond_passive", "sigma_min_actuated", "cond_actuated",
+                        "cond_actuated_scaled"}
+    assert s["sigma_min_passive"] == pytest.approx(sp[1], rel=1e-7)
+    assert s["cond_passive"] == pytest.approx(sp[0] / sp[1], rel=1e-7)
+    assert s["sigma_min_actuated"] == pytest.approx(abs(_dphi(1.1)), rel=1e-8)
+    assert s["cond_actuated"] == 1.0
+    assert s["cond_actuated_scaled"] == pytest.approx(max(abs(_dphi(1.1)), abs(_dphi(0.3))) / abs(_dphi(1.1)), rel=1e-8)
+    assert s["cond_actuated_scaled"] > 1.1
+    assert K.passive_conditioning(r, _fd_closure_jacobian(r, q)) == pytest.approx(sp[0] / sp[1], rel=1e-7)
+    # the idle disk's spin (a zero column) is left out: the four-bar's number
+    assert K.passive_conditioning(robots["idle"], _fd_closure_jacobian(robots["idle"], np.r_[q, 0.3])) == \
+        pytest.approx(sp[0] / sp[1], rel=1e-7)
+    a = robots["arm"]
+    s = K.singularity_measures(a, a.create_data(), [0.2, 0.3])
+    sa = np.linalg.svd(_arm_jacobian([0.2, 0.3]), compute_uv=False)
+    assert (s["sigma_min_passive"], s["cond_passive"]) == (1.0, 1.0)
+    assert s["sigma_min_actuated"] == pytest.approx(sa[1], rel=1e-12)
+    assert s["cond_actuated"] == pytest.approx(sa[0] / sa[1], rel=1e-12)
+    assert s["cond_actuated_scaled"] == pytest.approx(max(sa[0], K.jacobian_scale(a)) / sa[1], rel=1e-12)
+    assert K.passive_conditioning(a, np.zeros((0, 2))) == 1.0
+    with pytest.raises(InputError, match=r"^q: expected a vector of length 2"):
+        K.singularity_measures(a, a.create_data(), [0.2])
+
+
+def test_singularity_measures_at_the_type_ii_singularity(robots):
+    r = robots["long"]
+    q = _fourbar_q(_long_type_ii(), ground=1.6)
+    s = K.singularity_measures(r, r.create_data(), q)
+    assert s["sigma_min_passive"] < 1e-12 and s["cond_passive"] > 1e12
+    assert (s["sigma_min_actuated"], s["cond_actuated"], s["cond_actuated_scaled"]) == (0.0, np.inf, np.inf)
+    Jc = _fd_closure_jacobian(r, q)
+    Jc[:, 1:] = [[1.0, 0.0], [0.0, 0.0], [0.0, 0.0]]  # rank 1: a zero singular value
+    assert K.passive_conditioning(r, Jc) == np.inf
+
+
+def test_refuse_singular(robots):
+    a = robots["arm"]
+    q = [0.2, 0.3]
+    sa = np.linalg.svd(_arm_jacobian(q), compute_uv=False)
+    cond = max(sa[0], K.jacobian_scale(a)) / sa[1]
+    vt = np.linalg.svd(_arm_jacobian(q))[2]
+    joint = ["j1", "j2"][int(np.argmax(np.abs(vt[1])))]
+    assert K.refuse_singular(a, a.create_data(), q, "I", "w") == pytest.approx(cond, rel=1e-12)
+    assert K.refuse_singular(a, a.create_data(), q, "I", "w", limit=cond * (1 + 1e-9)) == pytest.approx(cond)
+    msg = re.escape(f"arm: w: serial (type-I) singularity, condition number {cond:.3g} > 40 "
+                    f"(kinematics.MAX_CONDITION) at joint '{joint}'") + "$"
+    with pytest.raises(SingularityError, match=msg):
+        K.refuse_singular(a, a.create_data(), q, "I", "w", limit=40.0)
+    with pytest.warns(K.SingularityWarning, match=msg):
+        assert K.refuse_singular(a, a.create_data(), q, "I", "w", on="warn", limit=40.0) == pytest.approx(cond)
+    assert np.isnan(K.refuse_singular(a, a.create_data(), q, "I", "w", on="ignore", limit=1.0))
+    with pytest.raises(InputError, match=re.escape("arm: w: singular must be 'refuse', 'warn' or 'ignore', got None")):
+        K.refuse_singular(a, a.create_data(), q, "I", "w", on=None)
+    # no passive joint: type II is 1, the joint unnamed
+    assert K.refuse_singular(a, a.create_data(), q, "II", "w") == 1.0
+    with pytest.raises(SingularityError, match=re.escape("arm: w: parallel (type-II) singularity, condition number 1 > "
+                                                         "0.5 (kinematics.MAX_CONDITION) at joint ''") + "$"):
+        K.refuse_singular(a, a.create_data(), q, "II", "w", limit=0.5)
+    # type I asked at a type-II singularity: the passive map fails first, its joint is named
+    r = robots["long"]
+    qs = _fourbar_q(_long_type_ii(), ground=1.6)
+    with pytest.raises(SingularityError, match=re.escape("long: w: serial (type-I) singularity, condition number inf > "
+                                                         "1e+06 (kinematics.MAX_CONDITION) at joint 'rocker_joint'")):
+        K.refuse_singular(r, r.create_data(), qs, "I", "w")
+    with pytest.raises(SingularityError, match=re.escape("long: w: parallel (type-II) singularity, condition number ")
+                       + r"[\d.]+e\+1\d > 1e\+06 \(kinematics\.MAX_CONDITION\) at joint 'rocker_joint'$"):
+        K.refuse_singular(r, r.create_data(), qs, "II", "w")
+    assert K.MAX_CONDITION == 1e6 and K.WARN_CONDITION == 1e4
+
+
+def test_check_singularity_warns_then_refuses(robots):
+    a = robots["arm"]
+    q = [0.2, 0.3]
+    s = K.singularity_measures(a, a.create_data(), q)
+    cond, smin = s["cond_actuated_scaled"], s["sigma_min_actuated"]
+    assert 40 < cond < 50
+    vt = np.linalg.svd(_arm_jacobian(q))[2]
+    joint = ["j1", "j2"][int(np.argmax(np.abs(vt[1])))]
+    what = (f"condition number {cond:.3g} (sigma_min of the actuated Jacobian {smin:.3g} against its scale "
+            f"{K.jacobian_scale(a):.3g} at home)")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert K.check_singularity(a, a.create_data(), q) == s
+        K.check_singularity(a, a.create_data(), q, warn_cond=cond, fail_cond=cond)  # strictly above
+    with pytest.warns(K.SingularityWarning, match=re.escape(f"arm: near a serial (type-I) singularity: {what} at joint "
+                                                            f"'{joint}'") + "$"):
+        K.check_singularity(a, a.create_data(), q, warn_cond=40)
+    with pytest.raises(SingularityError, match=re.escape(f"arm: serial (type-I) singularity: {what} at joint "
+                                                         f"'{joint}'") + "$"):
+        K.check_singularity(a, a.create_data(), q, warn_cond=40, fail_cond=45)
+    with pytest.raises(SingularityError, match=re.escape(f"arm: serial (type-I) singularity: {what}") + "$"):
+        K.check_singularity(a, a.create_data(), q, warn_cond=1e9, fail_cond=45)  # the joint only above warn_cond
+    r = robots["long"]
+    q = _fourbar_q(_long_type_ii() - 4e-10, ground=1.6)  # the condition grows as 1 / sqrt(distance)
+    cp = K.singularity_measures(r, r.create_data(), q)["cond_passive"]
+    assert 1e4 < cp < 1e6
+    with pytest.warns(K.SingularityWarning, match=re.escape(f"long: near a parallel (type-II) singularity: condition "
+                                                            f"number {cp:.3g} at joint 'rocker_joint'") + "$"):
+        K.check_singularity(r, r.create_data(), q, warn_cond=1e4)
+    with pytest.raises(SingularityError, match=re.escape(f"long: parallel (type-II) singularity: condition number "
+                                                         f"{cp:.3g} at joint 'rocker_joint'") + "$"):
+        K.check_singularity(r, r.create_data(), q, fail_cond=1e4)
+
+
+def test_mobility(robots):
+    f = robots["fourbar"]
+    assert K.mobility(f, f.create_data(), f.q_home) == 1
+    assert K.mobility(f, f.create_data(), f.q_home, tol=10.0) == 3  # no singular value above 10 max(s0, 1)
+    assert K.mobility(robots["arm"], robots["arm"].create_data(), [0.1, 0.2]) == 2
+    assert K.mobility(robots["idle"], robots["idle"].create_data(), np.r_[f.q_home, 0.0]) == 2
+    with pytest.raises(InputError, match=r"^q: expected a vector of length 3"):
+        K.mobility(f, f.create_data(), [0.1])
+
+
+# --- underactuation, idle DOFs -------------------------------------------------------------------------
+
+def test_unactuated_dofs(robots):
+    assert set(K.unactuated_dofs(robots["open"])) == {"coupler_joint", "rocker_joint"}
+    assert len(K.unactuated_dofs(robots["open"])) == 2
+    assert robots["open"].derived["unactuated"] is K.unactuated_dofs(robots["open"])
+    for name in ("fourbar", "idle", "arm", "delta", "short"):
+        assert K.unactuated_dofs(robots[name]) == (), name
+    assert K.unactuated_dofs(robots["sprung_disk"]) == ("spin",)  # a spring acts on the spin: not idle
+    assert K.unactuated_dofs(robots["tendon"]) == ("j2",) or K.unactuated_dofs(robots["tendon"]) == ("j1",)
+
+
+def test_require_actuated_names_the_dofs_and_the_tendons(robots):
+    tail = "(forward dynamics, simulate_passive and the simulator with a controller without an inverse model work)"
+    with pytest.raises(UnderactuatedError, match=re.escape(
+            f"open: X needs as many actuators as DOFs; 2 DOF(s) are not actuated: joints coupler_joint, rocker_joint "
+            f"(1 actuator(s)) {tail}") + "$"):
+        K.require_actuated(robots["open"], "X")
+    j = K.unactuated_dofs(robots["tendon"])[0]
+    with pytest.raises(UnderactuatedError, match=re.escape(
+            f"tendon: X needs as many actuators as DOFs, each on one joint; 1 DOF(s) are not actuated: joints {j} "
+            f"(1 actuator(s), the tendon transmission(s) 'tt' each over several joints) {tail}") + "$"):
+        K.require_actuated(robots["tendon"], "X")
+    with pytest.raises(UnderactuatedError, match=re.escape(
+            f"tendon_and_motor: X needs as many actuators as DOFs, each on one joint; the tendon transmission(s) 'tt' "
+            f"each over several joints {tail}") + "$"):
+        K.require_actuated(robots["tendon_and_motor"], "X")
+    assert K.require_actuated(robots["idle"], "X") is None
+
+
+def _disk_axis(q):
+    """The spin's axis (the rocker's x, R_y(phi) x) and its joint's origin, 0.4 along it from the pivot."""
+    u = _ry(q[2], [1.0, 0, 0])
+    return u, np.array([GROUND, 0.0, 0.0]) + 0.4 * u
+
+
+def test_the_idle_disk_spins_about_its_own_axis(robots):
+    r = robots["idle"]
+    (idle,) = K.idle_dofs(r)
+    assert K.idle_dofs(r) is r.derived["idle_dofs"]
+    u, p = _disk_axis(r.q_home)
+    assert idle.joints == ("spin",) and idle.bodies == ("disk",)
+    np.testing.assert_allclose(np.abs(np.asarray(idle.axis) @ u), 1.0, atol=1e-12)
+    np.testing.assert_allclose(np.cross(np.asarray(idle.point) - p, u), 0.0, atol=1e-12)  # on the axis
+    assert str(idle) == (f"disk turn(s) about the axis {np.round(idle.axis, 4).tolist()} through "
+                         f"{np.round(idle.point, 4).tolist()} m (joints spin)")
+    for name in ("fourbar", "arm", "sprung_disk", "short", "delta"):
+        assert K.idle_dofs(robots[name]) == (), name
+    q = np.r_[_fourbar_q(1.1), 0.3]
+    rd = r.create_data()
+    N = K.idle_basis(r, rd, q)
+    np.testing.assert_allclose(np.abs(N), [[0], [0], [0], [1]], atol=1e-12)
+    np.testing.assert_allclose(K.idle_basis(r, rd, q, _fd_closure_jacobian(r, q)), N, atol=1e-12)
+    assert K.idle_basis(robots["arm"], robots["arm"].create_data(), [0.1, 0.2]).shape == (2, 0)
+    assert K.describe_idle(r, rd, q, np.zeros((4, 0))) == ()
+    (moved,) = K.describe_idle(r, rd, q, N)
+    u, p = _disk_axis(q)
+    np.testing.assert_allclose(np.abs(np.asarray(moved.axis) @ u), 1.0, atol=1e-12)
+    np.testing.assert_allclose(np.cross(np.asarray(moved.point) - p, u), 0.0, atol=1e-12)
+
+
+def test_the_idle_spin_gets_no_momentum(robots):
+    """G and a0 keep the loop closed, and their motion has no momentum along the spin: N^T M G = 0."""
+    r = robots["idle"]
+    rd = r.create_data()
+    q = np.r_[_fourbar_q(1.1), 0.3]
+    _, v, a = _fourbar_state()
+    v, a = np.r_[v, 0.0], np.r_[a, 0.0]
+    M = pin.crba(r.model, r.model.createData(), q)
+    N = np.array([0.0, 0, 0, 1])
+    G = K.velocity_map(r, rd, q)
+    np.testing.assert_allclose(_fd_closure_jacobian(r, q) @ G, 0.0, atol=1e-8)
+    np.testing.assert_allclose(N @ M @ G, 0.0, atol=1e-15)
+    np.testing.assert_allclose(G[:3, 0], v[:3] / 0.7, atol=1e-7)  # the four-bar's part
+    assert abs(G[3, 0]) > 1e-3  # the disk turns with the rocker's inertia coupling
+    a0 = K.acceleration_offset(r, rd, q, v + G[:, 0] * 0.0)
+    np.testing.assert_allclose(N @ M @ a0, 0.0, atol=1e-14)
+    np.testing.assert_allclose(a0[:3], (a + 0.4 * v / 0.7)[:3], atol=1e-5)
+
+
+def test_a_list_q_is_read_and_a_wrong_one_named(robots):
+    """(Before: a q given as a list reached Pinocchio as one: Boost.Python.ArgumentError from
+    acceleration_offset, complete_acceleration, refuse_singular, idle_basis, and from check_singularity
+    once above warn_cond, where it names the joint.)"""
+    a = robots["arm"]
+    rd = a.create_data()
+    np.testing.assert_array_equal(K.acceleration_offset(a, rd, [0.2, 0.3], [1.0, -2.0]), [0.0, 0.0])
+    np.testing.assert_array_equal(K.complete_acceleration(a, rd, [0.2, 0.3], [1.0, -2.0], [0.5, 0.25]), [0.5, 0.25])
+    assert K.refuse_singular(a, rd, [0.2, 0.3], "I", "w") > 40
+    with pytest.warns(K.SingularityWarning, match="at joint"):
+        K.check_singularity(a, rd, [0.2, 0.3], warn_cond=40)
+    i = robots["idle"]
+    assert K.idle_basis(i, i.create_data(), list(np.r_[_fourbar_q(1.1), 0.3])).shape == (4, 1)
+    for f, args in ((K.acceleration_offset, ([0.1], [1.0, 2.0])), (K.complete_acceleration, ([0.1], [1.0, 2.0], [0, 0])),
+                    (K.refuse_singular, ([0.1], "I", "w")), (K.check_singularity, ([0.1],)), (K.idle_basis, ([0.1],))):
+        with pytest.raises(InputError, match=r"^q: expected a vector of length 2, got shape \(1,\)$"):
+            f(a, rd, *args)
