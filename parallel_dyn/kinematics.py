@@ -644,7 +644,8 @@ def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=WARN_CONDITION, 
 
 
 def mobility(robot: Robot, rd: RobotData, q, tol=1e-9) -> int:
-    """Degrees of freedom of the closed chain at q: nv - rank(J_c)."""
+    """Degrees of freedom of the closed chain at q: nv - rank(J_c), the rank counting the singular values
+    above tol max(sigma_max, 1)."""
     _, Jc = closure.residual_and_jacobian(robot, rd, vector(q, robot.nq, "q"))
     if robot.nc == 0:
         return robot.nv

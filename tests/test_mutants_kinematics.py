@@ -15,6 +15,8 @@ import warnings
 import numpy as np
 import pinocchio as pin
 import pytest
+import scipy.linalg  # noqa: F401  kinematics imports these on first use (0.8 s): once here, not in every
+import scipy.sparse.csgraph  # noqa: F401  process mutmut forks from the one that imported this file
 
 import parallel_dyn as pd
 from parallel_dyn import closure, kinematics as K
@@ -71,6 +73,10 @@ WRIST = ('<robot name="wrist">' + _links("base", "a", "b", "c") + _joint("yaw_j"
          + "".join(_transmission(j) for j in ("yaw_j", "pitch_j", "roll_j")) + '</robot>')
 
 
+# a second idle spin after the disk's: a flag of 0.1 mg (massless for naming: below 1e-6 kg)
+FLAG = ('<link name="flag"><inertial><mass value="1e-7"/><inertia ixx="1e-9" iyy="1e-9" izz="1e-9" ixy="0" ixz="0" '
+        'iyz="0"/></inertial></link><joint name="flap" type="revolute"><parent link="disk"/><child link="flag"/>'
+        '<origin xyz="0.05 0 0"/><axis xyz="1 0 0"/><limit effort="0" velocity="10" lower="-3" upper="3"/></joint>')
 TENDON = ('<tendon_transmission name="tt"><joint name="j1" coefficient="1"/><joint name="j2" coefficient="0.5"/>'
           '</tendon_transmission>')
 
@@ -83,22 +89,35 @@ def _variant(base, name, *edits):
     return robot_from_text(text.replace('name="fourbar"', f'name="{name}"', 1), name)
 
 
+LONG = (ROCKER_ORIGIN, ROCKER_ORIGIN.replace("1.0 0 0", "1.6 0 0"))  # the rocker's pivot 1.6 from the crank's
+BUILD = {  # each robot built on first use (a mutant's tests build only theirs)
+    "fourbar": lambda b: b, "delta": lambda b: pd.load("delta"), "wrist": lambda b: robot_from_text(WRIST, "wrist"),
+    "arm": lambda b: _planar_arm(),
+    "long": lambda b: _variant(b, "long", LONG),
+    "short": lambda b: _variant(b, "short", (LOOP, '<loop_closure name="loop" type="spherical"><link1 link="coupler" '
+                                                   'xyz="0.2 0 0"/><link2 link="rocker" xyz="0.1 0 0"/></loop_closure>')),
+    "idle": lambda b: _variant(b, "idle", ("</robot>", DISK + "</robot>")),
+    "sprung_disk": lambda b: _variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" stiffness="2" '
+                                                                            'reference="0"/></robot>')),
+    "open": lambda b: _variant(b, "open", (LOOP, "")),
+    "long_idle": lambda b: _variant(b, "long_idle", LONG, ("</robot>", DISK + "</robot>")),
+    "twin": lambda b: _variant(b, "twin", ("</robot>", DISK + FLAG + "</robot>")),
+    "idle_unactuated": lambda b: _variant(b, "idle_unactuated", ("</robot>", DISK + "</robot>"),
+                                          (re.search(r"<transmission.*?</transmission>", b.urdf_text, re.S)[0], "")),
+    "tendon": lambda b: _planar_arm("tendon", (), TENDON),
+    "tendon_and_motor": lambda b: _planar_arm("tendon_and_motor", ("j2",), TENDON),
+}
+
+
+class _Robots(dict):
+    def __missing__(self, name):
+        self[name] = BUILD[name](self["fourbar"] if name != "fourbar" else pd.load("fourbar"))
+        return self[name]
+
+
 @pytest.fixture(scope="module")
 def robots():
-    b = pd.load("fourbar")
-    return {
-        "fourbar": b, "delta": pd.load("delta"), "wrist": robot_from_text(WRIST, "wrist"), "arm": _planar_arm(),
-        "long": _variant(b, "long", (ROCKER_ORIGIN, ROCKER_ORIGIN.replace("1.0 0 0", "1.6 0 0"))),
-        "short": _variant(b, "short", (LOOP, '<loop_closure name="loop" type="spherical"><link1 link="coupler" '
-                                             'xyz="0.2 0 0"/><link2 link="rocker" xyz="0.1 0 0"/></loop_closure>')),
-        "idle": _variant(b, "idle", ("</robot>", DISK + "</robot>")),
-        "sprung_disk": _variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" stiffness="2" '
-                                                                      'reference="0"/></robot>')),
-        "open": _variant(b, "open", (LOOP, "")),
-        "long_idle": _variant(b, "long_idle", (ROCKER_ORIGIN, ROCKER_ORIGIN.replace("1.0 0 0", "1.6 0 0")),
-                              ("</robot>", DISK + "</robot>")),
-        "tendon": _planar_arm("tendon", (), TENDON), "tendon_and_motor": _planar_arm("tendon_and_motor", ("j2",), TENDON),
-    }
+    return _Robots()
 
 
 # --- the four-bar's closed forms --------------------------------------------------------------------------
@@ -508,11 +527,15 @@ def _delta_leg_reaches(i, p):
     return np.hypot(along - DELTA_L, off) <= DELTA_BAR <= np.hypot(along + DELTA_L, off)
 
 
-@pytest.mark.parametrize("x, legs", [([-0.6, 0.0, -0.5], (1,)), ([0.6, 0.0, -0.5], (2, 3))])
-def test_the_delta_names_the_legs_that_cannot_reach(robots, x, legs):
+@pytest.mark.parametrize("x, legs, join", [([-0.6, 0.0, -0.5], (1,), " and "), ([0.6, 0.0, -0.5], (2, 3), " and "),
+                                           ([0.52, 0.0, -0.5], (2, 3), " or ")])
+def test_the_delta_names_the_legs_that_cannot_reach(robots, x, legs, join):
+    """Those the closed form's level platform says cannot reach. Far out, they cannot even alone (a leg
+    alone may tilt the platform): "and"; just beyond the boundary each can alone, and the others reach
+    without it: "or"."""
     d = robots["delta"]
     assert [i for i in (1, 2, 3) if not _delta_leg_reaches(i, x)] == list(legs)
-    names = " and ".join(f"the leg of joint 'q{i}' (loops bar{i}a_S, bar{i}b_S)" for i in legs)
+    names = join.join(f"the leg of joint 'q{i}' (loops bar{i}a_S, bar{i}b_S)" for i in legs)
     with pytest.raises(UnreachablePoseError, match=re.escape(f"delta: pose {x} not reachable (||r|| = ")
                        + r"[\d.]+\): " + re.escape(names + " cannot reach") + "$"):
         K.inverse_kinematics(d, d.create_data(), x)
@@ -813,6 +836,10 @@ def test_mobility(robots):
     f = robots["fourbar"]
     assert K.mobility(f, f.create_data(), f.q_home) == 1
     assert K.mobility(f, f.create_data(), f.q_home, tol=10.0) == 3  # no singular value above 10 max(s0, 1)
+    s = np.linalg.svd(_fd_closure_jacobian(f, f.q_home), compute_uv=False)
+    assert s[0] > 1.0 and s[2] < 1e-9
+    for tol in (0.9 * s[1] / s[0], 1.1 * s[1] / s[0], 0.5, 1.1 * s[0] / max(s[0], 1.0)):
+        assert K.mobility(f, f.create_data(), f.q_home, tol=tol) == 3 - np.sum(s > tol * s[0]), tol
     assert K.mobility(robots["arm"], robots["arm"].create_data(), [0.1, 0.2]) == 2
     assert K.mobility(robots["idle"], robots["idle"].create_data(), np.r_[f.q_home, 0.0]) == 2
     with pytest.raises(InputError, match=r"^q: expected a vector of length 3"):
@@ -847,6 +874,11 @@ def test_require_actuated_names_the_dofs_and_the_tendons(robots):
             f"each over several joints {tail}") + "$"):
         K.require_actuated(robots["tendon_and_motor"], "X")
     assert K.require_actuated(robots["idle"], "X") is None
+
+
+def test_an_idle_dof_in_words():
+    d = K.IdleDof(("a", "b"), ("l1", "l2"), (0.0, 0.6, 0.8), (0.123456, -2.0, 0.0))
+    assert str(d) == "l1, l2 turn(s) about the axis [0.0, 0.6, 0.8] through [0.1235, -2.0, 0.0] m (joints a, b)"
 
 
 def _disk_axis(q):
@@ -916,3 +948,29 @@ def test_a_list_q_is_read_and_a_wrong_one_named(robots):
                     (K.refuse_singular, ([0.1], "I", "w")), (K.check_singularity, ([0.1],)), (K.idle_basis, ([0.1],))):
         with pytest.raises(InputError, match=r"^q: expected a vector of length 2, got shape \(1,\)$"):
             f(a, rd, *args)
+
+
+def test_two_idle_spins_in_series_are_two_groups(robots):
+    """The disk's spin moves the disk and the flag (named: the disk, the flag below 1e-6 kg), the flap the
+    flag only (named although light: nothing heavier moves); both about the rocker's axis."""
+    r = robots["twin"]
+    spin, flap = K.idle_dofs(r)
+    assert (spin.joints, spin.bodies, flap.joints, flap.bodies) == (("spin",), ("disk",), ("flap",), ("flag",))
+    u, p = _disk_axis(r.q_home)
+    for d in (spin, flap):
+        np.testing.assert_allclose(np.abs(np.asarray(d.axis) @ u), 1.0, atol=1e-12)
+        np.testing.assert_allclose(np.cross(np.asarray(d.point) - p, u), 0.0, atol=1e-12)
+        assert abs(np.linalg.norm(d.axis) - 1) < 1e-15
+
+
+def test_the_free_dof_beside_an_idle_one(robots):
+    """No actuator on the idle four-bar: its one DOF is unactuated, the disk's spin is not (idle), named by
+    the joint that moves most in it (the closed form's velocities)."""
+    r = robots["idle_unactuated"]
+    assert r.n_act == 0 and len(K.idle_dofs(r)) == 1
+    _, v, _ = _fourbar_state(0.3)
+    assert K.unactuated_dofs(r) == (("crank_joint", "coupler_joint", "rocker_joint")[int(np.argmax(np.abs(v)))],)
+    with pytest.raises(UnderactuatedError, match=re.escape(
+            f"idle_unactuated: Y needs as many actuators as DOFs; 1 DOF(s) are not actuated: joints "
+            f"{K.unactuated_dofs(r)[0]} (0 actuator(s))")):
+        K.require_actuated(r, "Y")
