@@ -597,8 +597,8 @@ def refuse_singular(robot: Robot, rd: RobotData, q, kind: str, what: str, on: st
 
 
 def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
-    """Conditioning of the passive closure Jacobian (type II, parallel) and of the actuated task
-    Jacobian (type I, serial). Returns {'cond_passive', 'cond_actuated', 'sigma_min_passive',
+    """Conditioning of the passive closure Jacobian (type II, parallel; its idle DOFs excluded) and of the
+    actuated task Jacobian (type I, serial). Returns {'cond_passive', 'cond_actuated', 'sigma_min_passive',
     'sigma_min_actuated', 'cond_actuated_scaled'}; cond = inf at a singularity. cond_actuated is
     sigma_max / sigma_min of J (always 1 for one actuator); cond_actuated_scaled
     (`actuated_conditioning`) compares sigma_min with the Jacobian's scale at home too, and is the
@@ -606,8 +606,8 @@ def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
     _, Jc = closure.residual_and_jacobian(robot, rd, vector(q, robot.nq, "q"))
     Jx = task_jacobian(robot, rd, q, kinematics_done=True)
     Jp = Jc[:, robot.idx_vp]
-    sp = np.linalg.svd(Jp, compute_uv=False) if Jp.size else np.array([1.0])
-    sp = sp[:Jp.shape[1]] if Jp.size else sp
+    n = Jp.shape[1] - len(idle_dofs(robot))  # idle DOFs excluded (zero singular values), as passive_conditioning
+    sp = np.linalg.svd(Jp, compute_uv=False)[:n] if Jp.size and n else np.array([1.0])
     out = {"sigma_min_passive": float(sp[-1]),
            "cond_passive": float(sp[0] / sp[-1]) if sp[-1] > 0 else np.inf}
     try:

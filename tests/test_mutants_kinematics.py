@@ -423,6 +423,9 @@ def test_inverse_kinematics_of_the_fourbar_is_the_closed_form(robots):
     qa, q = K.inverse_kinematics(r, r.create_data(), [r.q_home[2] + 0.6], max_iter=4)
     _assert_q(q, _fourbar_q(qa[0]), 1e-9)
     assert abs(q[2] - r.q_home[2] - 0.6) < 1e-12
+    with pytest.raises(UnreachablePoseError, match=r"^fourbar: pose \[2\.183903\] not reachable \(\|\|r\|\| = [\d.]+\): "
+                                                   "the loops cannot close at this pose$"):
+        K.inverse_kinematics(r, r.create_data(), [r.q_home[2] + 0.6], max_iter=1)  # one step: not even on the way
     for bad, msg in (([0.1, 0.2], r"^task pose \['phi'\]: expected a vector of length 1, got shape \(2,\)$"),
                      ([np.nan], r"^task pose \['phi'\]: non-finite")):
         with pytest.raises(InputError, match=msg):
@@ -556,6 +559,20 @@ SIX_DOF_PLATFORM = ('<robot name="float">' + _links("base", "plate") + '<joint n
                     'link="base"/><child link="plate"/></joint><task coordinates="pitch x yaw" link="plate"/></robot>')
 
 
+def test_no_seed_off_a_free_joint_of_the_base():
+    """The task frame offset from the free body, or the free joint on a moving link: the guess is kept."""
+    tool = '<link name="tool"/><joint name="t" type="fixed"><parent link="plate"/><child link="tool"/><origin ' \
+           'xyz="0 0 0.1"/></joint>'
+    offset = robot_from_text(SIX_DOF_PLATFORM.replace('link="plate"/></robot>', 'link="tool"/>' + tool + '</robot>'),
+                             "offset")
+    on_arm = robot_from_text(SIX_DOF_PLATFORM.replace(
+        '<joint name="free" type="floating"><parent link="base"/>', _links("arm") + _joint("j", "base", "arm", "0 0 1")
+        + '<joint name="free" type="floating"><parent link="arm"/>'), "on_arm")
+    for r in (offset, on_arm):
+        q = pin.neutral(r.model)
+        assert K._seed_task_frame(r, q, np.array([-0.5, 2.0, 1.2])) is q
+
+
 def test_the_seed_sets_the_free_joints_angles_of_the_task_too():
     r = robot_from_text(SIX_DOF_PLATFORM, "float")
     q = pin.neutral(r.model)
@@ -606,6 +623,7 @@ def test_the_fourbars_velocity_and_acceleration_maps_are_the_closed_forms(robots
                          (K.task_to_joint_velocity, (q, [0.1, 0.2]), "task velocity xd"),
                          (K.task_to_joint_acceleration, (q, v, [0.1, 0.2]), "task acceleration xdd"),
                          (K.task_to_joint_acceleration, (q, v[:2], [0.1]), "v"),
+                         (K.task_to_joint_acceleration, (q[:2], v, [0.1]), "q"),
                          (K.task_to_joint_velocity, (q[:2], [0.1]), "q"),
                          (K.velocity_map, (q[:2],), "q")):
         with pytest.raises(InputError, match=f"^{re.escape(msg)}: expected a vector of length"):
@@ -926,9 +944,15 @@ def test_the_idle_spin_gets_no_momentum(robots):
     np.testing.assert_allclose(N @ M @ G, 0.0, atol=1e-15)
     np.testing.assert_allclose(G[:3, 0], v[:3] / 0.7, atol=1e-7)  # the four-bar's part
     assert abs(G[3, 0]) > 1e-3  # the disk turns with the rocker's inertia coupling
-    a0 = K.acceleration_offset(r, rd, q, v + G[:, 0] * 0.0)
+    a0 = K.acceleration_offset(r, rd, q, v)
     np.testing.assert_allclose(N @ M @ a0, 0.0, atol=1e-14)
     np.testing.assert_allclose(a0[:3], (a + 0.4 * v / 0.7)[:3], atol=1e-5)
+    # the full acceleration: the crank's -0.4, the loop's acceleration closed, no momentum along the spin
+    a_full = K.complete_acceleration(r, rd, q, v, [-0.4])
+    assert a_full[0] == -0.4
+    np.testing.assert_allclose(_fd_closure_jacobian(r, q) @ a_full, -closure.drift(r, rd, q, v), atol=1e-7)
+    np.testing.assert_allclose(N @ M @ a_full, 0.0, atol=1e-14)
+    np.testing.assert_allclose(a_full[:3], a[:3], atol=1e-5)
 
 
 def test_a_list_q_is_read_and_a_wrong_one_named(robots):
@@ -974,3 +998,32 @@ def test_the_free_dof_beside_an_idle_one(robots):
             f"idle_unactuated: Y needs as many actuators as DOFs; 1 DOF(s) are not actuated: joints "
             f"{K.unactuated_dofs(r)[0]} (0 actuator(s))")):
         K.require_actuated(r, "Y")
+
+
+def test_the_arms_task_maps_invert_its_closed_form_jacobian(robots):
+    """xd = J v and xdd = J a + Jdot v with the planar arm's J, Jdot v by differences of J along v."""
+    r = robots["arm"]
+    rd = r.create_data()
+    q, v, xd, xdd = np.array([0.2, 0.9]), np.array([1.5, -2.0]), np.array([0.3, -0.1]), np.array([-0.4, 0.6])
+    J = _arm_jacobian(q)
+    h = 1e-6
+    jdot_v = (_arm_jacobian(q + h * v) - _arm_jacobian(q - h * v)) @ v / (2 * h)
+    np.testing.assert_allclose(K.task_drift(r, rd, q, v), jdot_v, atol=1e-8)
+    np.testing.assert_allclose(K.task_to_joint_velocity(r, rd, q, xd), np.linalg.solve(J, xd), atol=1e-13)
+    np.testing.assert_allclose(K.task_to_joint_acceleration(r, rd, q, v, xdd), np.linalg.solve(J, xdd - jdot_v),
+                               atol=1e-7)
+
+
+def test_an_idle_dof_is_no_parallel_singularity(robots):
+    """(Before: singularity_measures counted the disk's spin, a zero column of the passive Jacobian, so
+    check_singularity refused every configuration of a robot with an idle DOF as a type-II singularity.)"""
+    r, f = robots["idle"], robots["fourbar"]
+    q = _fourbar_q(1.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = K.check_singularity(r, r.create_data(), np.r_[q, 0.3])
+    sf = K.singularity_measures(f, f.create_data(), q)
+    for key in ("sigma_min_passive", "cond_passive"):
+        assert s[key] == pytest.approx(sf[key], rel=1e-9), key
+    assert s["cond_passive"] == pytest.approx(K.passive_conditioning(r, _fd_closure_jacobian(r, np.r_[q, 0.3])),
+                                              rel=1e-7)
