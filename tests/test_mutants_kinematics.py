@@ -63,13 +63,14 @@ def _planar_arm(name="arm", transmissions=("j1", "j2"), extra=""):
 
 # The wrist: yaw about z, pitch about y, roll about x, with translations only between them: the tip's
 # rotation is Rz(q0) Ry(q1) Rx(q2), its roll-pitch-yaw (q2, q1, q0). Its tasks read the coordinates in
-# a mixed order on the tip, two more on link b, and the third joint as a coordinate of scale 2.5.
+# a mixed order on the tip, two more on link b, the third joint as a coordinate of scale 2.5, and an
+# angle alone (no position) on link a.
 WRIST = ('<robot name="wrist">' + _links("base", "a", "b", "c") + _joint("yaw_j", "base", "a", "0 0 1")
          + _joint("pitch_j", "a", "b", "0 1 0", "0.3 0 0") + _joint("roll_j", "b", "c", "1 0 0", "0.2 0 0.1")
          + '<link name="tip"/><joint name="tool" type="fixed"><parent link="c"/><child link="tip"/>'
            '<origin xyz="0.1 0.05 0"/></joint>'
          + '<task coordinates="yaw z x pitch" link="tip"/><task coordinates="roll y" link="b">'
-           '<joint_coordinate joint="roll_j" name="s" scale="2.5"/></task>'
+           '<joint_coordinate joint="roll_j" name="s" scale="2.5"/></task><task name="a" coordinates="yaw" link="a"/>'
          + "".join(_transmission(j) for j in ("yaw_j", "pitch_j", "roll_j")) + '</robot>')
 
 
@@ -179,14 +180,15 @@ def _rpy(R):
 
 
 def _wrist_x(r, q):
-    """The wrist's task coordinates from Pinocchio's placements of its two frames."""
+    """The wrist's task coordinates from Pinocchio's placements of its three frames."""
     d = r.model.createData()
     pin.forwardKinematics(r.model, d, q)
     pin.updateFramePlacements(r.model, d)
     tip = d.oMf[r.model.getFrameId("tip", pin.FrameType.BODY)]
     b = d.oMf[r.model.getFrameId("b", pin.FrameType.BODY)]
     rt, rb = _rpy(tip.rotation), _rpy(b.rotation)
-    return np.array([rt[2], tip.translation[2], tip.translation[0], rt[1], rb[0], b.translation[1], 2.5 * q[2]])
+    ra = _rpy(d.oMf[r.model.getFrameId("a", pin.FrameType.BODY)].rotation)
+    return np.array([rt[2], tip.translation[2], tip.translation[0], rt[1], rb[0], b.translation[1], 2.5 * q[2], ra[2]])
 
 
 WRIST_Q = np.array([0.4, -0.7, 1.1])
@@ -194,11 +196,11 @@ WRIST_Q = np.array([0.4, -0.7, 1.1])
 
 def test_task_pose_reads_each_frames_coordinates_in_their_order(robots):
     r = robots["wrist"]
-    assert r.task_names == ("yaw", "z", "x", "pitch", "roll", "y", "s")
+    assert r.task_names == ("yaw", "z", "x", "pitch", "roll", "y", "s", "a.yaw")
     rd = r.create_data()
     x = K.task_pose(r, rd, WRIST_Q)
     np.testing.assert_allclose(x, _wrist_x(r, WRIST_Q), atol=1e-15)
-    np.testing.assert_allclose(x[[4, 3, 0]], [0.0, -0.7, 0.4], atol=1e-15)  # link b: Rz(q0) Ry(q1), no roll
+    np.testing.assert_allclose(x[[4, 3, 0, 7]], [0.0, -0.7, 0.4, 0.4], atol=1e-15)  # link b: Rz(q0) Ry(q1), no roll
     np.testing.assert_allclose(_rpy(rd.data.oMf[r.task_frame_id].rotation), WRIST_Q[::-1], atol=1e-15)  # updated
     for bad, msg in ((WRIST_Q[:2], r"^q: expected a vector of length 3, got shape \(2,\)$"),
                      ([0, np.nan, 0], r"^q: non-finite value\(s\) at index \[1\]: \[nan\]$")):
@@ -214,21 +216,21 @@ def test_the_task_reader_is_built_once_and_reads_a_recorded_pose(robots):
     r = robots["wrist"]
     reader = K.task_reader(r)
     assert K.task_reader(r) is reader and r.__dict__["_task_reader"] is reader
-    assert reader.frame_id == r.task_frame_id and reader.n == 7
+    assert reader.frame_id == r.task_frame_id and reader.n == 8
     rd = r.create_data()
     pin.forwardKinematics(r.model, rd.data, WRIST_Q)
-    out = np.full(7, 9.0)
+    out = np.full(8, 9.0)
     assert reader(r.model, rd.data, WRIST_Q, out) is out
     np.testing.assert_allclose(out, _wrist_x(r, WRIST_Q), atol=1e-15)
     np.testing.assert_allclose(reader(r.model, rd.data, WRIST_Q), out, atol=0)
     # the first frame's pose as 12 numbers (translation, rotation row-major): its four coordinates only
     M = rd.data.oMf[r.task_frame_id]
-    out = np.full(7, 9.0)
+    out = np.full(8, 9.0)
     assert reader.from_pose(np.concatenate([M.translation, M.rotation.ravel()]), out) is out
-    np.testing.assert_allclose(out, np.r_[_wrist_x(r, WRIST_Q)[:4], 9, 9, 9], atol=1e-15)
-    out = np.zeros(7)
+    np.testing.assert_allclose(out, np.r_[_wrist_x(r, WRIST_Q)[:4], 9, 9, 9, 9], atol=1e-15)
+    out = np.zeros(8)
     assert reader.from_joints(np.array([1.0, 2.0, 3.0]), out) is out
-    np.testing.assert_array_equal(out, [0, 0, 0, 0, 0, 0, 7.5])
+    np.testing.assert_array_equal(out, [0, 0, 0, 0, 0, 0, 7.5, 0])
     f = K.task_reader(robots["arm"])  # no joint coordinate, no angle
     out = np.zeros(2)
     assert f.from_joints(np.array([1.0, 2.0]), out) is out and not out.any()
@@ -272,8 +274,9 @@ def test_the_wrist_jacobians_angular_rows_are_the_joint_rates(robots):
     np.testing.assert_allclose(J[[0, 3]], [[1, 0, 0], [0, 1, 0]], atol=1e-14)
     np.testing.assert_allclose(J[4], [0, 0, 0], atol=1e-14)  # link b does not roll
     np.testing.assert_array_equal(J[6], [0, 0, 2.5])
+    np.testing.assert_allclose(J[7], [1, 0, 0], atol=1e-14)
     drift = K.task_drift(r, rd, WRIST_Q, [0.3, -0.8, 1.3])
-    np.testing.assert_allclose(drift[[0, 3, 4, 6]], 0.0, atol=1e-13)
+    np.testing.assert_allclose(drift[[0, 3, 4, 6, 7]], 0.0, atol=1e-13)
 
 
 def test_the_roll_pitch_yaw_rates_are_refused_at_pitch_90_degrees(robots):
@@ -292,15 +295,15 @@ def test_the_roll_pitch_yaw_rates_are_refused_at_pitch_90_degrees(robots):
 
 def test_task_error_wraps_the_angles_only(robots):
     r = robots["wrist"]
-    x = np.array([0.5, 7.0, -7.0, 0.0, 3 * np.pi / 2, 7.0, 7.0])
-    e = K.task_error(r, x, np.zeros(7))
-    np.testing.assert_allclose(e, [0.5, 7.0, -7.0, 0.0, -np.pi / 2, 7.0, 7.0], atol=1e-15)
-    assert K.task_error(r, np.r_[np.pi, np.zeros(6)], np.zeros(7))[0] == -np.pi  # [-pi, pi)
-    assert K.task_error(r, np.r_[-np.pi, np.zeros(6)], np.zeros(7))[0] == -np.pi
+    x = np.array([0.5, 7.0, -7.0, 0.0, 3 * np.pi / 2, 7.0, 7.0, 4.0])
+    e = K.task_error(r, x, np.zeros(8))
+    np.testing.assert_allclose(e, [0.5, 7.0, -7.0, 0.0, -np.pi / 2, 7.0, 7.0, 4.0 - 2 * np.pi], atol=1e-15)
+    assert K.task_error(r, np.r_[np.pi, np.zeros(7)], np.zeros(8))[0] == -np.pi  # [-pi, pi)
+    assert K.task_error(r, np.r_[-np.pi, np.zeros(7)], np.zeros(8))[0] == -np.pi
     X = np.array([x, -x])
-    np.testing.assert_allclose(K.task_error(r, X, [0.0] * 7), [e, [-0.5, -7.0, 7.0, 0.0, np.pi / 2, -7.0, -7.0]],
-                               atol=1e-15)
-    assert K.task_error(r, [1, 2, 3, 4, 5, 6, 7], [0, 0, 0, 0, 0, 0, 0]).dtype == float
+    np.testing.assert_allclose(K.task_error(r, X, [0.0] * 8),
+                               [e, [-0.5, -7.0, 7.0, 0.0, np.pi / 2, -7.0, -7.0, 2 * np.pi - 4.0]], atol=1e-15)
+    assert K.task_error(r, [1, 2, 3, 4, 5, 6, 7, 8], [0, 0, 0, 0, 0, 0, 0, 0]).dtype == float
 
 
 # --- forward / inverse kinematics --------------------------------------------------------------------
@@ -1010,6 +1013,8 @@ def test_the_arms_task_maps_invert_its_closed_form_jacobian(robots):
     jdot_v = (_arm_jacobian(q + h * v) - _arm_jacobian(q - h * v)) @ v / (2 * h)
     np.testing.assert_allclose(K.task_drift(r, rd, q, v), jdot_v, atol=1e-8)
     np.testing.assert_allclose(K.task_to_joint_velocity(r, rd, q, xd), np.linalg.solve(J, xd), atol=1e-13)
+    # the residual's tolerance is relative to |xd| (1e-8 of it): round-off of 1e7 m/s is not a singularity
+    np.testing.assert_allclose(K.task_to_joint_velocity(r, rd, q, 1e7 * xd), np.linalg.solve(J, 1e7 * xd), rtol=1e-12)
     np.testing.assert_allclose(K.task_to_joint_acceleration(r, rd, q, v, xdd), np.linalg.solve(J, xdd - jdot_v),
                                atol=1e-7)
 
@@ -1027,3 +1032,45 @@ def test_an_idle_dof_is_no_parallel_singularity(robots):
         assert s[key] == pytest.approx(sf[key], rel=1e-9), key
     assert s["cond_passive"] == pytest.approx(K.passive_conditioning(r, _fd_closure_jacobian(r, np.r_[q, 0.3])),
                                               rel=1e-7)
+
+
+def test_the_per_robot_results_are_computed_once(robots):
+    r = _variant(robots["fourbar"], "cached", ("</robot>", DISK + "</robot>"))
+    for f, key in ((K.jacobian_scale, "jacobian_scale"), (K.idle_dofs, "idle_dofs"),
+                   (K.unactuated_dofs, "unactuated")):
+        f(r)
+        r.derived[key] = "kept"
+        assert f(r) == "kept", key
+
+
+def _passive_jacobian(r, Jp):
+    """A closure Jacobian (3, nv) with passive block Jp and the actuated column (1, 0, 0)."""
+    Jc = np.zeros((3, r.nv))
+    Jc[:, r.idx_va] = [[1.0], [0.0], [0.0]]
+    Jc[:, r.idx_vp] = Jp
+    return Jc
+
+
+def test_passive_maps_rank_test_is_relative_to_max_of_1_and_the_largest(robots):
+    """Hand-built passive Jacobians, |R_ii| (or sigma) of 4 and 4e-9: refused at 1e-9 of 4 (inclusive);
+    of 1.5 and 1.8e-9: kept (1e-9 of max(1.5, 1)); of 0.5 and 1.1e-9: kept (1e-9 of max(0.5, 1))."""
+    f, i = robots["fourbar"], robots["idle"]  # passive: coupler, rocker (and the idle spin)
+    for big, small, refused in ((4.0, 4e-9, True), (1.5, 1.8e-9, False), (0.5, 1.1e-9, False)):
+        Jp = np.array([[big, 0.0], [0.0, small], [0.0, 0.0]])
+        for r, J in ((f, Jp), (i, np.c_[Jp, np.zeros(3)])):
+            Jc = _passive_jacobian(r, J)
+            if refused:
+                with pytest.raises(SingularityError):
+                    K.passive_map(r, Jc)
+            else:
+                Kp = K.passive_map(r, Jc)
+                np.testing.assert_allclose(Kp[:2, 0], [-1.0 / big, 0.0], atol=1e-15)
+    # J_c's singular values: about 4.1 and 2e-9 (below 1e-9 of 4.1): rank 1, mobility 2
+    with pytest.raises(SingularityError, match=re.escape("fourbar: passive-joint Jacobian rank-deficient (min/max |R_ii| "
+                                                         "= 5.00e-10): parallel (type-II) singularity; mobility 2 for 1 "
+                                                         "actuators (0 idle internal DOF(s) at home: "
+                                                         "`kinematics.idle_dofs`)") + "$"):
+        K.passive_map(f, _passive_jacobian(f, [[4.0, 0.0], [0.0, 2e-9], [0.0, 0.0]]))
+    with pytest.raises(SingularityError, match=re.escape("idle: passive-joint Jacobian rank-deficient beyond its 1 idle "
+                                                         "DOF(s) (sigma = 2.00e-09): parallel (type-II) singularity")):
+        K.passive_map(i, _passive_jacobian(i, [[4.0, 0.0, 0.0], [0.0, 2e-9, 0.0], [0.0, 0.0, 0.0]]))
