@@ -262,6 +262,8 @@ def test_task_jacobian_and_drift_are_derivatives_of_the_task_pose(robots, name):
     np.testing.assert_allclose(K.task_drift(r, rd, q, v), Jdot_v, atol=1e-7)
     with pytest.raises(InputError, match=r"^v: expected a vector of length \d, got shape \(4,\)$"):
         K.task_drift(r, rd, q, np.zeros(4))
+    with pytest.raises(InputError, match=r"^q: expected a vector of length \d, got shape \(4,\)$"):
+        K.task_drift(r, rd, np.zeros(4), v)
     with pytest.raises(InputError, match=r"^q: expected a vector"):
         K.task_jacobian(r, rd, np.zeros(4))
 
@@ -486,6 +488,10 @@ def test_joint_limits_are_checked_to_1e_12(robots):
     r = robots["arm"]
     K.check_actuated_limits(r, [3 + 5e-13, -3 - 5e-13], "w")
     K.check_joint_limits(r, np.array([3 + 5e-13, -3 - 5e-13]), "w")
+    K.check_actuated_limits(r, [3 + 1e-12, -3 - 1e-12], "w")  # inclusive
+    K.check_actuated_limits(r, [-3 - 1e-12, 3 + 1e-12], "w")
+    K.check_joint_limits(r, np.array([3 + 1e-12, -3 - 1e-12]), "w")
+    K.check_joint_limits(r, np.array([-3 - 1e-12, 3 + 1e-12]), "w")
     with pytest.raises(UnreachablePoseError, match=re.escape(
             "arm: w: actuated joint(s) beyond their limits: j2 = -3 outside [-3, 3]") + "$"):
         K.check_actuated_limits(r, [3.0, -3 - 2e-12], "w")
@@ -781,7 +787,9 @@ def test_singularity_measures_at_the_type_ii_singularity(robots):
     assert (s["sigma_min_actuated"], s["cond_actuated"], s["cond_actuated_scaled"]) == (0.0, np.inf, np.inf)
     Jc = _fd_closure_jacobian(r, q)
     Jc[:, 1:] = [[1.0, 0.0], [0.0, 0.0], [0.0, 0.0]]  # rank 1: a zero singular value
-    assert K.passive_conditioning(r, Jc) == np.inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # inf, not a division by zero
+        assert K.passive_conditioning(r, Jc) == np.inf
 
 
 def test_refuse_singular(robots):
@@ -792,7 +800,8 @@ def test_refuse_singular(robots):
     vt = np.linalg.svd(_arm_jacobian(q))[2]
     joint = ["j1", "j2"][int(np.argmax(np.abs(vt[1])))]
     assert K.refuse_singular(a, a.create_data(), q, "I", "w") == pytest.approx(cond, rel=1e-12)
-    assert K.refuse_singular(a, a.create_data(), q, "I", "w", limit=cond * (1 + 1e-9)) == pytest.approx(cond)
+    c = K.refuse_singular(a, a.create_data(), q, "I", "w")
+    assert K.refuse_singular(a, a.create_data(), q, "I", "w", limit=c) == c  # refused strictly above
     msg = re.escape(f"arm: w: serial (type-I) singularity, condition number {cond:.3g} > 40 "
                     f"(kinematics.MAX_CONDITION) at joint '{joint}'") + "$"
     with pytest.raises(SingularityError, match=msg):
@@ -1055,7 +1064,7 @@ def test_passive_maps_rank_test_is_relative_to_max_of_1_and_the_largest(robots):
     """Hand-built passive Jacobians, |R_ii| (or sigma) of 4 and 4e-9: refused at 1e-9 of 4 (inclusive);
     of 1.5 and 1.8e-9: kept (1e-9 of max(1.5, 1)); of 0.5 and 1.1e-9: kept (1e-9 of max(0.5, 1))."""
     f, i = robots["fourbar"], robots["idle"]  # passive: coupler, rocker (and the idle spin)
-    for big, small, refused in ((4.0, 4e-9, True), (1.5, 1.8e-9, False), (0.5, 1.1e-9, False)):
+    for big, small, refused in ((4.0, 4e-9, True), (1.5, 1.8e-9, False), (0.5, 1.1e-9, False), (0.5, 1e-10, True)):
         Jp = np.array([[big, 0.0], [0.0, small], [0.0, 0.0]])
         for r, J in ((f, Jp), (i, np.c_[Jp, np.zeros(3)])):
             Jc = _passive_jacobian(r, J)
@@ -1071,6 +1080,8 @@ def test_passive_maps_rank_test_is_relative_to_max_of_1_and_the_largest(robots):
                                                          "actuators (0 idle internal DOF(s) at home: "
                                                          "`kinematics.idle_dofs`)") + "$"):
         K.passive_map(f, _passive_jacobian(f, [[4.0, 0.0], [0.0, 2e-9], [0.0, 0.0]]))
+    with pytest.raises(SingularityError, match=re.escape("(min/max |R_ii| = 2.00e-10)")):
+        K.passive_map(f, _passive_jacobian(f, [[0.5, 0.0], [0.0, 1e-10], [0.0, 0.0]]))
     with pytest.raises(SingularityError, match=re.escape("idle: passive-joint Jacobian rank-deficient beyond its 1 idle "
                                                          "DOF(s) (sigma = 2.00e-09): parallel (type-II) singularity")):
         K.passive_map(i, _passive_jacobian(i, [[4.0, 0.0, 0.0], [0.0, 2e-9, 0.0], [0.0, 0.0, 0.0]]))
