@@ -20,6 +20,27 @@ def random_poses(name, n, seed=0):
     return c + h * rng.uniform(-1, 1, (n, len(c)))
 
 
+def fourbar_variant(base, name, *edits):
+    """The four-bar `base` with each (old, new) text edit of its URDF made (each old must be there), named `name`."""
+    from parallel_dyn.robot import robot_from_text
+    text = base.urdf_text
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new)
+    return robot_from_text(text.replace('name="fourbar"', f'name="{name}"', 1), name)
+
+
+def fd_closure_jacobian(r, q, h=1e-7):
+    """dr/dv of the closure residual at q by central differences along Pinocchio's integrate."""
+    from pinocchio import integrate
+    from parallel_dyn import closure
+    rd = r.create_data()
+    e = np.eye(r.nv)
+    return np.column_stack([(closure.residual(r, rd, integrate(r.model, q, h * e[i]))
+                             - closure.residual(r, rd, integrate(r.model, q, -h * e[i]))) / (2 * h)
+                            for i in range(r.nv)])
+
+
 _PHASED = []
 
 

@@ -18,6 +18,8 @@ from parallel_dyn import closure
 from parallel_dyn.errors import ClosureError
 from parallel_dyn.robot import robot_from_text
 
+from conftest import fd_closure_jacobian
+
 LOOP = ('<loop_closure name="loop" type="spherical">\n    <link1 link="coupler" rpy="0 0 0" xyz="1.0 0 0"/>\n'
         '    <link2 link="rocker" rpy="0 0 0" xyz="0.8 0 0"/>\n  </loop_closure>')
 UP = 'rpy="-1.5707963267948966 0 0"'
@@ -94,14 +96,6 @@ def test_the_residual_from_the_urdfs_numbers(robots):
     assert closure.residual(r, r.create_data(), np.zeros(2)).shape == (0,)
 
 
-def _fd_jacobian(r, q, h=1e-7):
-    rd = r.create_data()
-    e = np.eye(r.nv)
-    return np.column_stack([(closure.residual(r, rd, pin.integrate(r.model, q, h * e[i]))
-                             - closure.residual(r, rd, pin.integrate(r.model, q, -h * e[i]))) / (2 * h)
-                            for i in range(r.nv)])
-
-
 @pytest.mark.parametrize("name", ["fourbar", "masked", "revolute", "isotropic_2r2t", "arm", "geared_arm"])
 def test_the_jacobian_and_the_drift_are_derivatives_of_the_residual(robots, name):
     """Everywhere for points and couplings; for welds on the constraint manifold (off it, Pinocchio's 6-D
@@ -112,7 +106,7 @@ def test_the_jacobian_and_the_drift_are_derivatives_of_the_residual(robots, name
         res, J = closure.residual_and_jacobian(r, rd, q)
         assert J.shape == (r.nc, r.nv)
         np.testing.assert_allclose(res, closure.residual(r, rd, q), atol=0)
-        np.testing.assert_allclose(J, _fd_jacobian(r, q), rtol=1e-6, atol=1e-7)
+        np.testing.assert_allclose(J, fd_closure_jacobian(r, q), rtol=1e-6, atol=1e-7)
         h = 1e-6  # drift = J_dot v = d(J v)/dt along v
         Jp = closure.residual_and_jacobian(r, rd, pin.integrate(r.model, q, h * v))[1]
         Jm = closure.residual_and_jacobian(r, rd, pin.integrate(r.model, q, -h * v))[1]

@@ -23,6 +23,8 @@ from parallel_dyn import closure, dynamics as D, kinematics as K
 from parallel_dyn.errors import InputError, SimulationDiverged, SingularityError, UnderactuatedError
 from parallel_dyn.robot import copy_rigid_constraint_models, robot_from_text
 
+from conftest import fourbar_variant
+
 LOOP = ('<loop_closure name="loop" type="spherical">\n    <link1 link="coupler" rpy="0 0 0" xyz="1.0 0 0"/>\n'
         '    <link2 link="rocker" rpy="0 0 0" xyz="0.8 0 0"/>\n  </loop_closure>')
 TASK = '<task coordinates="" link="rocker">\n    <joint_coordinate joint="rocker_joint" name="phi" scale="1"/>\n  </task>'
@@ -43,14 +45,6 @@ def _arm(extra=""):
               f'<axis xyz="0 1 0"/>{lim}</joint>{extra}</robot>')
 
 
-def _variant(base, name, *edits):
-    text = base.urdf_text
-    for old, new in edits:
-        assert old in text
-        text = text.replace(old, new)
-    return robot_from_text(text.replace('name="fourbar"', f'name="{name}"', 1), name)
-
-
 @pytest.fixture(scope="module")
 def robots():
     b = pd.load("fourbar")
@@ -58,19 +52,19 @@ def robots():
     spring = f'<spring joint="coupler_joint" stiffness="{K_S}" reference="{Q0_S}"/></robot>'
     return {
         "fourbar": b, "delta": pd.load("delta"),
-        "sprung": _variant(b, "sprung", (crank, crank + f'<dynamics friction="{FC}"/>'),
+        "sprung": fourbar_variant(b, "sprung", (crank, crank + f'<dynamics friction="{FC}"/>'),
                            (rocker, rocker + f'<dynamics damping="{D_R}"/>'), ("</robot>", spring)),
-        "rubbing": _variant(b, "rubbing", (crank, crank + f'<dynamics friction="{FC}"/>')),
-        "stiff": _variant(b, "stiff", ("</robot>", spring)),
-        "masked": _variant(b, "masked", (LOOP, '<loop_closure name="loop" type="masked_point" axes="xz"><link1 '
+        "rubbing": fourbar_variant(b, "rubbing", (crank, crank + f'<dynamics friction="{FC}"/>')),
+        "stiff": fourbar_variant(b, "stiff", ("</robot>", spring)),
+        "masked": fourbar_variant(b, "masked", (LOOP, '<loop_closure name="loop" type="masked_point" axes="xz"><link1 '
                                                'link="coupler" xyz="1.0 0 0"/><link2 link="rocker" xyz="0.8 0 0"/>'
                                                '</loop_closure>')),
-        "long": _variant(b, "long", (ROCKER, ROCKER.replace("1.0 0 0", "1.6 0 0"))),  # base 1.6: a type-II singularity
-        "two": _variant(b, "two", (TASK, '<task coordinates="x z" link="rocker"/>')),
-        "idle": _variant(b, "idle", ("</robot>", DISK + "</robot>")),
-        "sprung_idle": _variant(b, "sprung_idle", (rocker, rocker + f'<dynamics damping="{D_R}"/>'),
+        "long": fourbar_variant(b, "long", (ROCKER, ROCKER.replace("1.0 0 0", "1.6 0 0"))),  # base 1.6: a type-II singularity
+        "two": fourbar_variant(b, "two", (TASK, '<task coordinates="x z" link="rocker"/>')),
+        "idle": fourbar_variant(b, "idle", ("</robot>", DISK + "</robot>")),
+        "sprung_idle": fourbar_variant(b, "sprung_idle", (rocker, rocker + f'<dynamics damping="{D_R}"/>'),
                                 ("</robot>", DISK + spring)),
-        "open": _variant(b, "open", (LOOP, "")),
+        "open": fourbar_variant(b, "open", (LOOP, "")),
         "arm": robot_from_text(_arm(), "arm"),
         "planar_arm": robot_from_text(_arm('<link name="tip"/><joint name="tool" type="fixed"><parent link="b"/>'
                                            '<child link="tip"/><origin xyz="0.25 0 0.05"/></joint>'

@@ -24,6 +24,8 @@ from parallel_dyn.errors import (ClosureError, InputError, SingularityError, Und
                                  UnreachablePoseError)
 from parallel_dyn.robot import robot_from_text
 
+from conftest import fd_closure_jacobian, fourbar_variant
+
 CRANK, COUPLER, ROCKER, GROUND = 0.3, 1.0, 0.8, 1.0  # models/fourbar/params.yaml [m]
 LOOP = ('<loop_closure name="loop" type="spherical">\n    <link1 link="coupler" rpy="0 0 0" xyz="1.0 0 0"/>\n'
         '    <link2 link="rocker" rpy="0 0 0" xyz="0.8 0 0"/>\n  </loop_closure>')
@@ -82,29 +84,22 @@ TENDON = ('<tendon_transmission name="tt"><joint name="j1" coefficient="1"/><joi
           '</tendon_transmission>')
 
 
-def _variant(base, name, *edits):
-    text = base.urdf_text
-    for old, new in edits:
-        assert old in text
-        text = text.replace(old, new)
-    return robot_from_text(text.replace('name="fourbar"', f'name="{name}"', 1), name)
-
-
 LONG = (ROCKER_ORIGIN, ROCKER_ORIGIN.replace("1.0 0 0", "1.6 0 0"))  # the rocker's pivot 1.6 from the crank's
 BUILD = {  # each robot built on first use (a mutant's tests build only theirs)
     "fourbar": lambda b: b, "delta": lambda b: pd.load("delta"), "wrist": lambda b: robot_from_text(WRIST, "wrist"),
     "arm": lambda b: _planar_arm(),
-    "long": lambda b: _variant(b, "long", LONG),
-    "short": lambda b: _variant(b, "short", (LOOP, '<loop_closure name="loop" type="spherical"><link1 link="coupler" '
-                                                   'xyz="0.2 0 0"/><link2 link="rocker" xyz="0.1 0 0"/></loop_closure>')),
-    "idle": lambda b: _variant(b, "idle", ("</robot>", DISK + "</robot>")),
-    "sprung_disk": lambda b: _variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" stiffness="2" '
-                                                                            'reference="0"/></robot>')),
-    "open": lambda b: _variant(b, "open", (LOOP, "")),
-    "long_idle": lambda b: _variant(b, "long_idle", LONG, ("</robot>", DISK + "</robot>")),
-    "twin": lambda b: _variant(b, "twin", ("</robot>", DISK + FLAG + "</robot>")),
-    "idle_unactuated": lambda b: _variant(b, "idle_unactuated", ("</robot>", DISK + "</robot>"),
-                                          (re.search(r"<transmission.*?</transmission>", b.urdf_text, re.S)[0], "")),
+    "long": lambda b: fourbar_variant(b, "long", LONG),
+    "short": lambda b: fourbar_variant(b, "short", (LOOP, '<loop_closure name="loop" type="spherical"><link1 '
+                                                          'link="coupler" xyz="0.2 0 0"/><link2 link="rocker" '
+                                                          'xyz="0.1 0 0"/></loop_closure>')),
+    "idle": lambda b: fourbar_variant(b, "idle", ("</robot>", DISK + "</robot>")),
+    "sprung_disk": lambda b: fourbar_variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" '
+                                                                                   'stiffness="2" reference="0"/></robot>')),
+    "open": lambda b: fourbar_variant(b, "open", (LOOP, "")),
+    "long_idle": lambda b: fourbar_variant(b, "long_idle", LONG, ("</robot>", DISK + "</robot>")),
+    "twin": lambda b: fourbar_variant(b, "twin", ("</robot>", DISK + FLAG + "</robot>")),
+    "idle_unactuated": lambda b: fourbar_variant(b, "idle_unactuated", ("</robot>", DISK + "</robot>"),
+                                                 (re.search(r"<transmission.*?</transmission>", b.urdf_text, re.S)[0], "")),
     "tendon": lambda b: _planar_arm("tendon", (), TENDON),
     "tendon_and_motor": lambda b: _planar_arm("tendon_and_motor", ("j2",), TENDON),
 }
@@ -597,14 +592,6 @@ def test_the_seed_sets_the_free_joints_angles_of_the_task_too():
 
 # --- velocity and acceleration maps ------------------------------------------------------------------
 
-def _fd_closure_jacobian(r, q, h=1e-7):
-    rd = r.create_data()
-    e = np.eye(r.nv)
-    return np.column_stack([(closure.residual(r, rd, pin.integrate(r.model, q, h * e[i]))
-                             - closure.residual(r, rd, pin.integrate(r.model, q, -h * e[i]))) / (2 * h)
-                            for i in range(r.nv)])
-
-
 def _fourbar_state(theta=1.1, omega=0.7, alpha=-0.4, h=1e-4):
     """(q, v, a) of the four-bar with the crank at theta, omega, alpha, by differences of the closed form."""
     qs = [_fourbar_q(theta + omega * t + 0.5 * alpha * t * t) for t in (-h, 0.0, h)]
@@ -623,7 +610,7 @@ def test_the_fourbars_velocity_and_acceleration_maps_are_the_closed_forms(robots
     a0 = K.acceleration_offset(r, rd, q, v)
     np.testing.assert_allclose(a0, a + 0.4 * G[:, 0], atol=1e-5)
     assert a0[0] == 0.0
-    np.testing.assert_allclose(K.acceleration_offset(r, rd, q, v, Jc=_fd_closure_jacobian(r, q)), a0, atol=1e-7)
+    np.testing.assert_allclose(K.acceleration_offset(r, rd, q, v, Jc=fd_closure_jacobian(r, q)), a0, atol=1e-7)
     np.testing.assert_allclose(K.actuated_jacobian(r, rd, q), [[_dphi(1.1)]], atol=1e-8)
     np.testing.assert_allclose(K.task_to_joint_velocity(r, rd, q, [v[2]]), v, atol=1e-7)
     np.testing.assert_allclose(K.task_to_joint_acceleration(r, rd, q, v, [a[2]]), a, atol=1e-5)
@@ -670,7 +657,7 @@ def test_passive_map_is_minus_the_pseudo_inverse(robots):
     for name in ("fourbar", "idle", "delta"):
         r = robots[name]
         q = closure.solve_closure(r, r.create_data(), r.q_home)
-        Jc = _fd_closure_jacobian(r, q)
+        Jc = fd_closure_jacobian(r, q)
         Kp = K.passive_map(r, Jc)
         np.testing.assert_allclose(Kp, -np.linalg.pinv(Jc[:, r.idx_vp], rcond=1e-6) @ Jc[:, r.idx_va], atol=1e-6)
 
@@ -754,7 +741,7 @@ def test_singularity_measures_of_the_fourbar_and_the_arm(robots):
     r = robots["fourbar"]
     q = _fourbar_q(1.1)
     s = K.singularity_measures(r, r.create_data(), q)
-    sp = np.linalg.svd(_fd_closure_jacobian(r, q)[:, 1:], compute_uv=False)[:2]
+    sp = np.linalg.svd(fd_closure_jacobian(r, q)[:, 1:], compute_uv=False)[:2]
     assert s.keys() == {"sigma_min_passive", "cond_passive", "sigma_min_actuated", "cond_actuated",
                         "cond_actuated_scaled"}
     assert s["sigma_min_passive"] == pytest.approx(sp[1], rel=1e-7)
@@ -763,9 +750,9 @@ def test_singularity_measures_of_the_fourbar_and_the_arm(robots):
     assert s["cond_actuated"] == 1.0
     assert s["cond_actuated_scaled"] == pytest.approx(max(abs(_dphi(1.1)), abs(_dphi(0.3))) / abs(_dphi(1.1)), rel=1e-8)
     assert s["cond_actuated_scaled"] > 1.1
-    assert K.passive_conditioning(r, _fd_closure_jacobian(r, q)) == pytest.approx(sp[0] / sp[1], rel=1e-7)
+    assert K.passive_conditioning(r, fd_closure_jacobian(r, q)) == pytest.approx(sp[0] / sp[1], rel=1e-7)
     # the idle disk's spin (a zero column) is left out: the four-bar's number
-    assert K.passive_conditioning(robots["idle"], _fd_closure_jacobian(robots["idle"], np.r_[q, 0.3])) == \
+    assert K.passive_conditioning(robots["idle"], fd_closure_jacobian(robots["idle"], np.r_[q, 0.3])) == \
         pytest.approx(sp[0] / sp[1], rel=1e-7)
     a = robots["arm"]
     s = K.singularity_measures(a, a.create_data(), [0.2, 0.3])
@@ -785,7 +772,7 @@ def test_singularity_measures_at_the_type_ii_singularity(robots):
     s = K.singularity_measures(r, r.create_data(), q)
     assert s["sigma_min_passive"] < 1e-12 and s["cond_passive"] > 1e12
     assert (s["sigma_min_actuated"], s["cond_actuated"], s["cond_actuated_scaled"]) == (0.0, np.inf, np.inf)
-    Jc = _fd_closure_jacobian(r, q)
+    Jc = fd_closure_jacobian(r, q)
     Jc[:, 1:] = [[1.0, 0.0], [0.0, 0.0], [0.0, 0.0]]  # rank 1: a zero singular value
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # inf, not a division by zero
@@ -866,7 +853,7 @@ def test_mobility(robots):
     f = robots["fourbar"]
     assert K.mobility(f, f.create_data(), f.q_home) == 1
     assert K.mobility(f, f.create_data(), f.q_home, tol=10.0) == 3  # no singular value above 10 max(s0, 1)
-    s = np.linalg.svd(_fd_closure_jacobian(f, f.q_home), compute_uv=False)
+    s = np.linalg.svd(fd_closure_jacobian(f, f.q_home), compute_uv=False)
     assert s[0] > 1.0 and s[2] < 1e-9
     for tol in (0.9 * s[1] / s[0], 1.1 * s[1] / s[0], 0.5, 1.1 * s[0] / max(s[0], 1.0)):
         assert K.mobility(f, f.create_data(), f.q_home, tol=tol) == 3 - np.sum(s > tol * s[0]), tol
@@ -933,7 +920,7 @@ def test_the_idle_disk_spins_about_its_own_axis(robots):
     rd = r.create_data()
     N = K.idle_basis(r, rd, q)
     np.testing.assert_allclose(np.abs(N), [[0], [0], [0], [1]], atol=1e-12)
-    np.testing.assert_allclose(K.idle_basis(r, rd, q, _fd_closure_jacobian(r, q)), N, atol=1e-12)
+    np.testing.assert_allclose(K.idle_basis(r, rd, q, fd_closure_jacobian(r, q)), N, atol=1e-12)
     assert K.idle_basis(robots["arm"], robots["arm"].create_data(), [0.1, 0.2]).shape == (2, 0)
     assert K.describe_idle(r, rd, q, np.zeros((4, 0))) == ()
     (moved,) = K.describe_idle(r, rd, q, N)
@@ -952,7 +939,7 @@ def test_the_idle_spin_gets_no_momentum(robots):
     M = pin.crba(r.model, r.model.createData(), q)
     N = np.array([0.0, 0, 0, 1])
     G = K.velocity_map(r, rd, q)
-    np.testing.assert_allclose(_fd_closure_jacobian(r, q) @ G, 0.0, atol=1e-8)
+    np.testing.assert_allclose(fd_closure_jacobian(r, q) @ G, 0.0, atol=1e-8)
     np.testing.assert_allclose(N @ M @ G, 0.0, atol=1e-15)
     np.testing.assert_allclose(G[:3, 0], v[:3] / 0.7, atol=1e-7)  # the four-bar's part
     assert abs(G[3, 0]) > 1e-3  # the disk turns with the rocker's inertia coupling
@@ -962,7 +949,7 @@ def test_the_idle_spin_gets_no_momentum(robots):
     # the full acceleration: the crank's -0.4, the loop's acceleration closed, no momentum along the spin
     a_full = K.complete_acceleration(r, rd, q, v, [-0.4])
     assert a_full[0] == -0.4
-    np.testing.assert_allclose(_fd_closure_jacobian(r, q) @ a_full, -closure.drift(r, rd, q, v), atol=1e-7)
+    np.testing.assert_allclose(fd_closure_jacobian(r, q) @ a_full, -closure.drift(r, rd, q, v), atol=1e-7)
     np.testing.assert_allclose(N @ M @ a_full, 0.0, atol=1e-14)
     np.testing.assert_allclose(a_full[:3], a[:3], atol=1e-5)
 
@@ -1039,12 +1026,12 @@ def test_an_idle_dof_is_no_parallel_singularity(robots):
     sf = K.singularity_measures(f, f.create_data(), q)
     for key in ("sigma_min_passive", "cond_passive"):
         assert s[key] == pytest.approx(sf[key], rel=1e-9), key
-    assert s["cond_passive"] == pytest.approx(K.passive_conditioning(r, _fd_closure_jacobian(r, np.r_[q, 0.3])),
+    assert s["cond_passive"] == pytest.approx(K.passive_conditioning(r, fd_closure_jacobian(r, np.r_[q, 0.3])),
                                               rel=1e-7)
 
 
 def test_the_per_robot_results_are_computed_once(robots):
-    r = _variant(robots["fourbar"], "cached", ("</robot>", DISK + "</robot>"))
+    r = fourbar_variant(robots["fourbar"], "cached", ("</robot>", DISK + "</robot>"))
     for f, key in ((K.jacobian_scale, "jacobian_scale"), (K.idle_dofs, "idle_dofs"),
                    (K.unactuated_dofs, "unactuated")):
         f(r)
