@@ -1072,3 +1072,18 @@ def test_passive_maps_rank_test_is_relative_to_max_of_1_and_the_largest(robots):
     with pytest.raises(SingularityError, match=re.escape("idle: passive-joint Jacobian rank-deficient beyond its 1 idle "
                                                          "DOF(s) (sigma = 2.00e-09): parallel (type-II) singularity")):
         K.passive_map(i, _passive_jacobian(i, [[4.0, 0.0, 0.0], [0.0, 2e-9, 0.0], [0.0, 0.0, 0.0]]))
+
+
+def test_the_conditions_of_a_robot_with_an_idle_dof(robots):
+    """Type I: the disk's spin moves no task coordinate, the actuated Jacobian is the four-bar's. Type II at
+    the long base's singularity: named the rocker (the spin's zero column left out)."""
+    r, f = robots["idle"], robots["fourbar"]
+    q = _fourbar_q(1.1)
+    assert K.refuse_singular(r, r.create_data(), np.r_[q, 0.3], "I", "w") == \
+        pytest.approx(K.refuse_singular(f, f.create_data(), q, "I", "w"), rel=1e-12)
+    r = robots["long_idle"]
+    qs = np.r_[_fourbar_q(_long_type_ii(), ground=1.6), 0.3]
+    with pytest.raises(SingularityError, match=re.escape("long_idle: w: parallel (type-II) singularity, condition "
+                                                         "number ") + r"[\d.]+e\+1\d > 1e\+06 \(kinematics\.MAX_"
+                                                                      r"CONDITION\) at joint 'rocker_joint'$"):
+        K.refuse_singular(r, r.create_data(), qs, "II", "w")
