@@ -76,8 +76,8 @@ WRIST = ('<robot name="wrist">' + _links("base", "a", "b", "c") + _joint("yaw_j"
          + "".join(_transmission(j) for j in ("yaw_j", "pitch_j", "roll_j")) + '</robot>')
 
 
-# a second idle spin after the disk's: a flag of 0.1 mg (massless for naming: below 1e-6 kg)
-FLAG = ('<link name="flag"><inertial><mass value="1e-7"/><inertia ixx="1e-9" iyy="1e-9" izz="1e-9" ixy="0" ixz="0" '
+# a second idle spin after the disk's: a flag of 0.5 kg
+FLAG = ('<link name="flag"><inertial><mass value="0.5"/><inertia ixx="1e-9" iyy="1e-9" izz="1e-9" ixy="0" ixz="0" '
         'iyz="0"/></inertial></link><joint name="flap" type="revolute"><parent link="disk"/><child link="flag"/>'
         '<origin xyz="0.05 0 0"/><axis xyz="1 0 0"/><limit effort="0" velocity="10" lower="-3" upper="3"/></joint>')
 TENDON = ('<tendon_transmission name="tt"><joint name="j1" coefficient="1"/><joint name="j2" coefficient="0.5"/>'
@@ -94,7 +94,11 @@ BUILD = {  # each robot built on first use (a mutant's tests build only theirs)
                                                           'xyz="0.1 0 0"/></loop_closure>')),
     "idle": lambda b: fourbar_variant(b, "idle", ("</robot>", DISK + "</robot>")),
     "sprung_disk": lambda b: fourbar_variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" '
-                                                                                   'stiffness="2" reference="0"/></robot>')),
+                                                                                   'stiffness="0.5" reference="0"/></robot>')),
+    "damped_disk": lambda b: fourbar_variant(b, "damped_disk", ("</robot>", DISK.replace(
+        "</joint>", '<dynamics damping="0.1"/></joint>') + "</robot>")),
+    "light": lambda b: fourbar_variant(b, "light", ("</robot>", DISK + FLAG.replace('value="0.5"', 'value="1e-6"')
+                                                    + "</robot>")),
     "open": lambda b: fourbar_variant(b, "open", (LOOP, "")),
     "long_idle": lambda b: fourbar_variant(b, "long_idle", LONG, ("</robot>", DISK + "</robot>")),
     "twin": lambda b: fourbar_variant(b, "twin", ("</robot>", DISK + FLAG + "</robot>")),
@@ -546,6 +550,10 @@ def test_the_delta_names_the_legs_that_cannot_reach(robots, x, legs, join):
     with pytest.raises(UnreachablePoseError, match=re.escape(f"delta: pose {x} not reachable (||r|| = ")
                        + r"[\d.]+\): " + re.escape(names + " cannot reach") + "$"):
         K.inverse_kinematics(d, d.create_data(), x)
+    # the diagnosis solves with the iterations given: one closes no leg
+    every = " and ".join(f"the leg of joint 'q{i}' (loops bar{i}a_S, bar{i}b_S)" for i in (1, 2, 3))
+    with pytest.raises(UnreachablePoseError, match=re.escape(every + " cannot reach") + "$"):
+        K.inverse_kinematics(d, d.create_data(), x, max_iter=1)
 
 
 def test_the_task_frame_on_a_free_joint_is_seeded_at_the_target(robots):
@@ -916,6 +924,7 @@ def test_the_idle_disk_spins_about_its_own_axis(robots):
                          f"{np.round(idle.point, 4).tolist()} m (joints spin)")
     for name in ("fourbar", "arm", "sprung_disk", "short", "delta"):
         assert K.idle_dofs(robots[name]) == (), name
+    assert [d.joints for d in K.idle_dofs(robots["damped_disk"])] == [("spin",)]  # a damper: still idle
     q = np.r_[_fourbar_q(1.1), 0.3]
     rd = r.create_data()
     N = K.idle_basis(r, rd, q)
@@ -974,11 +983,14 @@ def test_a_list_q_is_read_and_a_wrong_one_named(robots):
 
 
 def test_two_idle_spins_in_series_are_two_groups(robots):
-    """The disk's spin moves the disk and the flag (named: the disk, the flag below 1e-6 kg), the flap the
-    flag only (named although light: nothing heavier moves); both about the rocker's axis."""
+    """The disk's spin moves the disk and the flag (named heaviest first: the flag of 0.5 kg, the disk of
+    0.3), the flap the flag only; both about the rocker's axis. A flag of 1e-6 kg is massless for the
+    names (more than 1e-6 kg is named), unless nothing heavier moves."""
+    spin, flap = K.idle_dofs(robots["light"])
+    assert (spin.joints, spin.bodies, flap.joints, flap.bodies) == (("spin",), ("disk",), ("flap",), ("flag",))
     r = robots["twin"]
     spin, flap = K.idle_dofs(r)
-    assert (spin.joints, spin.bodies, flap.joints, flap.bodies) == (("spin",), ("disk",), ("flap",), ("flag",))
+    assert (spin.joints, spin.bodies, flap.joints, flap.bodies) == (("spin",), ("flag", "disk"), ("flap",), ("flag",))
     u, p = _disk_axis(r.q_home)
     for d in (spin, flap):
         np.testing.assert_allclose(np.abs(np.asarray(d.axis) @ u), 1.0, atol=1e-12)
