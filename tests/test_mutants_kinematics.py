@@ -466,21 +466,22 @@ ARM_REACH = L1 + np.hypot(*TIP)
 
 
 def test_ik_names_what_cannot_reach(robots):
-    """The arm (no loop) 1 m out: it misses by 1 - (0.3 + |tip|), the residual reported. The Delta 2 m
-    below its base: every leg alone fails."""
+    """The arm (no loop) 1.2345678 m out: it misses by that minus its reach 0.3 + |tip|, the residual
+    reported (the pose to 6 decimals). The Delta 2 m below its base: every leg alone fails."""
     r = robots["arm"]
-    head = f"arm: pose [1.0, 0.0] not reachable (||r|| = {1 - ARM_REACH:.3g})"
-    with pytest.raises(UnreachablePoseError, match=re.escape(head) + "$"):
-        K.inverse_kinematics(r, r.create_data(), [1.0, 0.0], diagnose=False)
-    with pytest.raises(UnreachablePoseError, match=re.escape(head + ": the loops cannot close at this pose") + "$"):
-        K.inverse_kinematics(r, r.create_data(), [1.0, 0.0])
+    for out in (1.0, 1.2345678):
+        head = f"arm: pose [{round(out, 6)}, 0.0] not reachable (||r|| = {out - ARM_REACH:.3g})"
+        with pytest.raises(UnreachablePoseError, match=re.escape(head) + "$"):
+            K.inverse_kinematics(r, r.create_data(), [out, 0.0], diagnose=False)
+        with pytest.raises(UnreachablePoseError, match=re.escape(head + ": the loops cannot close at this pose") + "$"):
+            K.inverse_kinematics(r, r.create_data(), [out, 0.0])
     d = robots["delta"]
     legs = " and ".join(f"the leg of joint 'q{i}' (loops bar{i}a_S, bar{i}b_S)" for i in (1, 2, 3))
     with pytest.raises(UnreachablePoseError, match=r"^delta: pose \[0\.0, 0\.0, -2\.0\] not reachable \(\|\|r\|\| = "
                                                    r"[\d.e-]+\): " + re.escape(legs + " cannot reach") + "$"):
         K.inverse_kinematics(d, d.create_data(), [0, 0, -2.0])
     with pytest.raises(UnreachablePoseError, match=r"^arm: pose \[0\.05, 0\.0\] needs joint\(s\) beyond their limits"):
-        K.inverse_kinematics(r, r.create_data(), [0.05, 0.0])
+        K.inverse_kinematics(r, r.create_data(), [0.0500004, 0.0])
 
 
 def test_joint_limits_are_checked_to_1e_12(robots):
