@@ -72,7 +72,7 @@ WRIST = ('<robot name="wrist">' + _links("base", "a", "b", "c") + _joint("yaw_j"
          + '<link name="tip"/><joint name="tool" type="fixed"><parent link="c"/><child link="tip"/>'
            '<origin xyz="0.1 0.05 0"/></joint>'
          + '<task coordinates="yaw z x pitch" link="tip"/><task coordinates="roll y" link="b">'
-           '<joint_coordinate joint="roll_j" name="s" scale="2.5"/></task><task name="a" coordinates="yaw" link="a"/>'
+           '<joint_coordinate joint="roll_j" name="s" scale="2.5"/></task><task name="a" coordinates="pitch" link="a"/>'
          + "".join(_transmission(j) for j in ("yaw_j", "pitch_j", "roll_j")) + '</robot>')
 
 
@@ -187,7 +187,7 @@ def _wrist_x(r, q):
     b = d.oMf[r.model.getFrameId("b", pin.FrameType.BODY)]
     rt, rb = _rpy(tip.rotation), _rpy(b.rotation)
     ra = _rpy(d.oMf[r.model.getFrameId("a", pin.FrameType.BODY)].rotation)
-    return np.array([rt[2], tip.translation[2], tip.translation[0], rt[1], rb[0], b.translation[1], 2.5 * q[2], ra[2]])
+    return np.array([rt[2], tip.translation[2], tip.translation[0], rt[1], rb[0], b.translation[1], 2.5 * q[2], ra[1]])
 
 
 WRIST_Q = np.array([0.4, -0.7, 1.1])
@@ -195,11 +195,11 @@ WRIST_Q = np.array([0.4, -0.7, 1.1])
 
 def test_task_pose_reads_each_frames_coordinates_in_their_order(robots):
     r = robots["wrist"]
-    assert r.task_names == ("yaw", "z", "x", "pitch", "roll", "y", "s", "a.yaw")
+    assert r.task_names == ("yaw", "z", "x", "pitch", "roll", "y", "s", "a.pitch")
     rd = r.create_data()
     x = K.task_pose(r, rd, WRIST_Q)
     np.testing.assert_allclose(x, _wrist_x(r, WRIST_Q), atol=1e-15)
-    np.testing.assert_allclose(x[[4, 3, 0, 7]], [0.0, -0.7, 0.4, 0.4], atol=1e-15)  # link b: Rz(q0) Ry(q1), no roll
+    np.testing.assert_allclose(x[[4, 3, 0, 7]], [0.0, -0.7, 0.4, 0.0], atol=1e-15)  # link b: Rz(q0) Ry(q1), no roll; a: no pitch
     np.testing.assert_allclose(_rpy(rd.data.oMf[r.task_frame_id].rotation), WRIST_Q[::-1], atol=1e-15)  # updated
     for bad, msg in ((WRIST_Q[:2], r"^q: expected a vector of length 3, got shape \(2,\)$"),
                      ([0, np.nan, 0], r"^q: non-finite value\(s\) at index \[1\]: \[nan\]$")):
@@ -275,7 +275,7 @@ def test_the_wrist_jacobians_angular_rows_are_the_joint_rates(robots):
     np.testing.assert_allclose(J[[0, 3]], [[1, 0, 0], [0, 1, 0]], atol=1e-14)
     np.testing.assert_allclose(J[4], [0, 0, 0], atol=1e-14)  # link b does not roll
     np.testing.assert_array_equal(J[6], [0, 0, 2.5])
-    np.testing.assert_allclose(J[7], [1, 0, 0], atol=1e-14)
+    np.testing.assert_allclose(J[7], [0, 0, 0], atol=1e-14)
     drift = K.task_drift(r, rd, WRIST_Q, [0.3, -0.8, 1.3])
     np.testing.assert_allclose(drift[[0, 3, 4, 6, 7]], 0.0, atol=1e-13)
 
@@ -587,11 +587,14 @@ def test_no_seed_off_a_free_joint_of_the_base():
 
 
 def test_the_seed_sets_the_free_joints_angles_of_the_task_too():
-    r = robot_from_text(SIX_DOF_PLATFORM, "float")
+    """The free joint's quaternion q[3:7], a flap on the plate after it (q[7]) kept."""
+    r = robot_from_text(SIX_DOF_PLATFORM.replace("</robot>", _links("flap") + _joint("fj", "plate", "flap", "1 0 0")
+                                                 + "</robot>"), "float")
     q = pin.neutral(r.model)
+    q[7] = 0.25
     q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.3, 0.2, 0.1)).coeffs()
     seeded = K._seed_task_frame(r, q, np.array([-0.5, 2.0, 1.2]))
-    np.testing.assert_array_equal(seeded[[0, 1, 2]], [2.0, 0.0, 0.0])
+    np.testing.assert_array_equal(seeded[[0, 1, 2, 7]], [2.0, 0.0, 0.0, 0.25])
     np.testing.assert_allclose(_rpy(pin.Quaternion(seeded[3:7]).matrix()), [0.3, -0.5, 1.2], atol=1e-15)
     assert abs(np.linalg.norm(seeded[3:7]) - 1) < 1e-15
     q[3:7] *= 2.0  # not normalised: read as its rotation
