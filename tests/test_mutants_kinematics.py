@@ -4,10 +4,12 @@ Independent references: the four-bar's closed forms (the rocker angle of a crank
 assembly mode, as the intersection of two circles; its derivatives by finite differences of that closed
 form; the dead point where crank and coupler align, type I, and the type-II configuration of a long base,
 where coupler and rocker align); a three-revolute wrist whose joints compose as Rz Ry Rx, so that its
-roll-pitch-yaw are its joint angles; a planar two-link arm's reach; Pinocchio's placements and numpy's
-pseudo-inverse; task Jacobians and drifts by finite differences; the idle spin of a disk on its own axis;
-the words of every message. Robots: the four-bar and variants of it (a long base, a loop that cannot close,
-an idle disk, a sprung disk, no loop), the wrist, a planar arm (with tendons), the Delta.
+roll-pitch-yaw are its joint angles; a planar two-link arm's reach and closed-form Jacobian; the Delta's
+legs' reach with a level platform; Pinocchio's placements and numpy's pseudo-inverse; task Jacobians,
+drifts and the closure Jacobian by finite differences; hand-built Jacobians at the rank tolerances; the
+idle spin of a disk on its own axis (no momentum along it); the words of every message. Robots: the
+four-bar and variants of it (a long base, a loop that cannot close, idle disks, a sprung and a damped
+disk, no loop, no actuator), the wrist, a planar arm (with tendons), free-floating plates, the Delta.
 Equivalent mutants: tools/equivalent_mutants.md."""
 import re
 import warnings
