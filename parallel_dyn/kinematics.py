@@ -261,6 +261,7 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
         return q_, nr_ <= max(tol, 1e-10), fun, nr_
 
     q, ok, fun, nr = solve(q0, x)
+    nr_x = nr  # the residual at x (the continuation's below are at poses on the way)
     if not ok:
         # Far from the guess: continuation along the straight task-space path from the guess's pose.
         q_prev, target, s = q0, x, 1.0
@@ -276,11 +277,11 @@ def inverse_kinematics(robot: Robot, rd: RobotData, x, q_guess=None, tol=1e-12, 
         except ClosureError:
             pass
         if not ok and not diagnose:
-            raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable (||r|| = {nr:.3g})")
+            raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable (||r|| = {nr_x:.3g})")
         if not ok:
             _, _, fun_x, _ = solve(q_prev, x) if s < 1.0 else (None, None, fun, None)
             raise UnreachablePoseError(f"{robot.name}: pose {np.round(x, 6).tolist()} not reachable "
-                                       f"(||r|| = {nr:.3g}): "
+                                       f"(||r|| = {nr_x:.3g}): "
                                        f"{_diagnose_unreachable(robot, rd, q_prev, fun_x, tol, max_iter)}")
     check_joint_limits(robot, q, f"pose {np.round(x, 6).tolist()}", UnreachablePoseError)
     refuse_singular(robot, rd, q, "I", f"inverse kinematics of pose {np.round(x, 9).tolist()}", singular)
@@ -438,6 +439,7 @@ def complete_velocity(robot: Robot, rd: RobotData, q, va) -> np.ndarray:
 
 def complete_acceleration(robot: Robot, rd: RobotData, q, v, aa, G=None) -> np.ndarray:
     """Full joint acceleration a (nv,) from actuated accelerations aa: J_c a = -J_c_dot v."""
+    q = vector(q, robot.nq, "q")
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     if G is None:
         G = velocity_map(robot, rd, q, Jc)
@@ -447,6 +449,7 @@ def complete_acceleration(robot: Robot, rd: RobotData, q, v, aa, G=None) -> np.n
 def acceleration_offset(robot, rd, q, v, Jc=None):
     """a0 (nv,): the closure-consistent acceleration for zero actuated acceleration
     (J_c a0 = -J_c_dot v, a0 = 0 on the actuated joints). Jc: the closure Jacobian at q, if known."""
+    q = vector(q, robot.nq, "q")
     gamma = closure.drift(robot, rd, q, v)
     if Jc is None:
         _, Jc = closure.residual_and_jacobian(robot, rd, q)
@@ -583,7 +586,7 @@ def refuse_singular(robot: Robot, rd: RobotData, q, kind: str, what: str, on: st
         raise InputError(f"{robot.name}: {what}: singular must be 'refuse', 'warn' or 'ignore', got {on!r}")
     if on == "ignore":
         return float("nan")
-    cond, label, joint = _conditioning(robot, rd, q, kind)
+    cond, label, joint = _conditioning(robot, rd, vector(q, robot.nq, "q"), kind)
     if cond > limit:
         msg = (f"{robot.name}: {what}: {label} singularity, condition number {cond:.3g} > {limit:g} "
                f"(kinematics.MAX_CONDITION) at joint {joint()!r}")
@@ -594,8 +597,8 @@ def refuse_singular(robot: Robot, rd: RobotData, q, kind: str, what: str, on: st
 
 
 def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
-    """Conditioning of the passive closure Jacobian (type II, parallel) and of the actuated task
-    Jacobian (type I, serial). Returns {'cond_passive', 'cond_actuated', 'sigma_min_passive',
+    """Conditioning of the passive closure Jacobian (type II, parallel; its idle DOFs excluded) and of the
+    actuated task Jacobian (type I, serial). Returns {'cond_passive', 'cond_actuated', 'sigma_min_passive',
     'sigma_min_actuated', 'cond_actuated_scaled'}; cond = inf at a singularity. cond_actuated is
     sigma_max / sigma_min of J (always 1 for one actuator); cond_actuated_scaled
     (`actuated_conditioning`) compares sigma_min with the Jacobian's scale at home too, and is the
@@ -603,8 +606,8 @@ def singularity_measures(robot: Robot, rd: RobotData, q) -> dict:
     _, Jc = closure.residual_and_jacobian(robot, rd, vector(q, robot.nq, "q"))
     Jx = task_jacobian(robot, rd, q, kinematics_done=True)
     Jp = Jc[:, robot.idx_vp]
-    sp = np.linalg.svd(Jp, compute_uv=False) if Jp.size else np.array([1.0])
-    sp = sp[:Jp.shape[1]] if Jp.size else sp
+    n = Jp.shape[1] - len(idle_dofs(robot))  # idle DOFs excluded (zero singular values), as passive_conditioning
+    sp = np.linalg.svd(Jp, compute_uv=False)[:n] if Jp.size and n else np.array([1.0])
     out = {"sigma_min_passive": float(sp[-1]),
            "cond_passive": float(sp[0] / sp[-1]) if sp[-1] > 0 else np.inf}
     try:
@@ -624,6 +627,7 @@ def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=WARN_CONDITION, 
     """Warn (SingularityWarning) above `warn_cond`, raise SingularityError above `fail_cond`: the
     condition number of the passive closure Jacobian (type II) and the scale-aware one of the actuated
     Jacobian (type I, `actuated_conditioning`). Returns `singularity_measures`."""
+    q = vector(q, robot.nq, "q")
     s = singularity_measures(robot, rd, q)
     for kind, key in (("parallel (type-II)", "cond_passive"), ("serial (type-I)", "cond_actuated_scaled")):
         what = f"condition number {s[key]:.3g}"
@@ -640,7 +644,8 @@ def check_singularity(robot: Robot, rd: RobotData, q, warn_cond=WARN_CONDITION, 
 
 
 def mobility(robot: Robot, rd: RobotData, q, tol=1e-9) -> int:
-    """Degrees of freedom of the closed chain at q: nv - rank(J_c)."""
+    """Degrees of freedom of the closed chain at q: nv - rank(J_c), the rank counting the singular values
+    above tol max(sigma_max, 1)."""
     _, Jc = closure.residual_and_jacobian(robot, rd, vector(q, robot.nq, "q"))
     if robot.nc == 0:
         return robot.nv
@@ -749,6 +754,7 @@ def _without_idle_momentum(robot, rd, q, Jc, X):
 def idle_basis(robot: Robot, rd: RobotData, q, Jc=None, tol=1e-8) -> np.ndarray:
     """Orthonormal basis (nv, k) of the joint velocities with zero actuated part that keep the loops closed,
     move no task coordinate and no sprung joint (a spring acts on that motion: not idle) at q."""
+    q = vector(q, robot.nq, "q")
     if Jc is None:
         _, Jc = closure.residual_and_jacobian(robot, rd, q)
     Jx = task_jacobian(robot, rd, q)
