@@ -323,6 +323,7 @@ class CompiledLoop:
         cuts = sorted(cuts)
         payload_done = payload is None
         for k0, k1 in zip(cuts, cuts[1:]):
+            self.k_done = k0  # (before progress, which Ctrl-C may interrupt: the segments before k0 are done)
             if progress is not None and k0 % 1000 == 0:
                 progress(k0, n)
             if not payload_done and t_ref[k0] >= payload.time:
@@ -332,7 +333,6 @@ class CompiledLoop:
                 plant, step = phases.switch_compiled(t_ref[k0], plant, payload if payload_done else None)
                 self.handle.set_stepper(step.handle)
                 self.step = step
-            self.k_done = k0
             try:
                 bad = self.run(k0, k1)
             except RuntimeError as e:  # a C++ law's failure, "ClosureError: ..." (the class to raise first)

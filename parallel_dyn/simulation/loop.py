@@ -216,7 +216,7 @@ def _check_run(plant, controller, ref, o, t_ref):
         raise InputError(f"reference must be sampled at the control period {o.dt_control} s")
     if controller.n_act != plant.n_act:
         raise InputError(f"controller has {controller.n_act} actuators, plant {plant.name!r} has {plant.n_act}")
-    if not np.isclose(controller.dt, o.dt_control, rtol=1e-9):
+    if not np.isclose(controller.dt, o.dt_control, rtol=1e-9, atol=0.0):  # (numpy's default atol is 1e-8 s)
         raise InputError(f"controller {controller.name!r} was built for dt = {controller.dt} s but runs every "
                          f"{o.dt_control} s (its filters and adaptation laws depend on dt)")
     for name in ("qa", "va", "aa", "tau_ff"):
