@@ -36,6 +36,25 @@ def phased_fourbar():
     return _PHASED[0]
 
 
+def fourbar_variant(name, *replacements):
+    """A robot from the four-bar's URDF with each (old, new) text replaced (each old must be there)."""
+    from parallel_dyn.robot import robot_from_text
+    text = (registry.urdf_dir() / "fourbar.urdf").read_text()
+    for old, new in replacements:
+        assert old in text, old
+        text = text.replace(old, new)
+    return robot_from_text(text, name)
+
+
+def belt_fourbar():
+    """The four-bar driven by a tendon over the crank (coefficient 1) and the coupler joint (0.5)."""
+    text = (registry.urdf_dir() / "fourbar.urdf").read_text()
+    a, b = text.index("<transmission"), text.index("</transmission>") + len("</transmission>")
+    return fourbar_variant("belt", (text[a:b], '<tendon_transmission name="belt"><joint name="crank_joint" '
+                                               'coefficient="1"/><joint name="coupler_joint" coefficient="0.5"/>'
+                                               '</tendon_transmission>'))
+
+
 @pytest.fixture(scope="session")
 def phased():
     return phased_fourbar()

@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import closure, kinematics as K, registry, simulation as S
+from conftest import belt_fourbar, fourbar_variant
+from parallel_dyn import closure, kinematics as K, simulation as S
 from parallel_dyn.controllers.base import Controller, Reference
 from parallel_dyn.dynamics import ForwardDynamicsSettings
 from parallel_dyn.errors import InputError, SimulationDiverged
-from parallel_dyn.robot import robot_from_text
 from parallel_dyn.simulation.loop import Q0_CLOSURE_TOL
 from parallel_dyn.simulation.plant import Plant, PythonPlantStep, project_state
 from parallel_dyn.simulation.sensors import Encoders
@@ -223,11 +223,8 @@ def test_the_first_difference_velocity_sees_the_initial_velocity(fourbar):
     np.testing.assert_allclose(log["va_meas"][0], log["va"][0], rtol=1e-9)
 
 
-def test_a_tendon_is_sensed_and_driven_through_s(fourbar):
-    text = fourbar.urdf_text
-    a, b = text.index("<transmission"), text.index("</transmission>") + len("</transmission>")
-    belt = robot_from_text(text[:a] + '<tendon_transmission name="belt"><joint name="crank_joint" coefficient="1"/>'
-                           '<joint name="rocker_joint" coefficient="0.5"/></tendon_transmission>' + text[b:], "belt")
+def test_a_tendon_is_sensed_and_driven_through_s():
+    belt = belt_fourbar()
     ref = wobble(belt, 6)
     rd = belt.create_data()
     q0 = ref.q[0]
@@ -238,8 +235,8 @@ def test_a_tendon_is_sensed_and_driven_through_s(fourbar):
     log = S.simulate(belt, c, ref, o, q0=q0, v0=v0)
     rows = reference_loop(belt, Recorder(None, 1, DT), ref, o, q0, v0)
     assert_log_is(log, rows)
-    np.testing.assert_allclose(log["qa"][:, 0], log["q"][:, 0] + 0.5 * log["q"][:, 2], rtol=1e-15)
-    np.testing.assert_allclose(log["va"][:, 0], log["v"][:, 0] + 0.5 * log["v"][:, 2], rtol=1e-15)
+    np.testing.assert_allclose(log["qa"][:, 0], log["q"][:, 0] + 0.5 * log["q"][:, 1], rtol=1e-15)
+    np.testing.assert_allclose(log["va"][:, 0], log["v"][:, 0] + 0.5 * log["v"][:, 1], rtol=1e-15)
     np.testing.assert_allclose(log["va_meas"][0], belt.S @ v0, rtol=1e-9)
 
 
@@ -337,10 +334,9 @@ def test_a_start_off_the_closure_manifold_is_refused(fourbar):
     assert refusal(fourbar, ref, v0=np.zeros(2)) == "v0: expected a vector of length 3, got shape (2,)"
 
 
-def test_an_open_chain_start_is_never_off_a_manifold():
-    text = (registry.urdf_dir() / "fourbar.urdf").read_text()
-    a, b = text.index("<loop_closure"), text.index("</loop_closure>") + len("</loop_closure>")
-    arm = robot_from_text(text[:a] + text[b:], "arm")
+def test_an_open_chain_start_is_never_off_a_manifold(fourbar):
+    text = fourbar.urdf_text
+    arm = fourbar_variant("arm", (text[text.index("<loop_closure"):text.index("</loop_closure>") + 15], ""))
     ref = wobble(arm, 3)
     log = S.simulate(arm, Recorder(None, 1, DT), ref, python_options(), q0=np.array([0.3, 2.0, 1.0]), v0=np.zeros(3))
     assert log["q"][0].tolist() == [0.3, 2.0, 1.0]

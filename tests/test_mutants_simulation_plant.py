@@ -16,27 +16,16 @@ import pinocchio as pin
 import pytest
 
 import parallel_dyn as pd
-from parallel_dyn import closure, kinematics as K, registry
+from conftest import belt_fourbar, fourbar_variant
+from parallel_dyn import closure, kinematics as K
 from parallel_dyn.dynamics import ForwardDynamicsSettings, joint_spring_forces, kkt_dynamics
 from parallel_dyn.errors import InputError
-from parallel_dyn.robot import robot_from_text
 from parallel_dyn.simulation.options import Friction, Payload, SimulationOptions
 from parallel_dyn.simulation.plant import (Plant, PythonPlantStep, add_payload, constraint_dynamics_lacks,
                                            project_state)
 
 H = 5e-4
 LOOP = '<loop_closure name="loop" type="spherical">'
-TRANSMISSION = ('<actuator name="crank_motor">\n      <mechanicalReduction>1</mechanicalReduction>\n    </actuator>\n'
-                '  </transmission>')
-
-
-def fourbar_variant(name, *replacements):
-    """The four-bar's URDF with each (old, new) replaced (each old must be there)."""
-    text = (registry.urdf_dir() / "fourbar.urdf").read_text()
-    for old, new in replacements:
-        assert old in text, old
-        text = text.replace(old, new)
-    return robot_from_text(text, name)
 
 
 @pytest.fixture(scope="module")
@@ -201,10 +190,7 @@ def test_the_disturbance_is_read_at_every_substep():
 
 
 def test_a_tendon_applies_s_transpose_tau(fourbar):
-    text = (registry.urdf_dir() / "fourbar.urdf").read_text()
-    a, b = text.index("<transmission"), text.index("</transmission>") + len("</transmission>")
-    belt = robot_from_text(text[:a] + '<tendon_transmission name="belt"><joint name="crank_joint" coefficient="1"/>'
-                           '<joint name="coupler_joint" coefficient="0.5"/></tendon_transmission>' + text[b:], "belt")
+    belt = belt_fourbar()
     o = SimulationOptions(dt_control=H)
     s = period_with(belt, o, (0.4,))
     np.testing.assert_array_equal(s.v, period_with(belt, o, (0.0,), disturbance=lambda t: np.array([0.4, 0.2, 0.0])).v)
