@@ -188,11 +188,41 @@ def test_log_every_keeps_every_nth_period_and_the_closure_residual_every_100th_r
 
 
 def test_a_reference_without_task_rows_or_tau_ff_reaches_the_law_as_none(fourbar):
-    ref = wobble(fourbar, 5)
-    ref.x = np.zeros((5, 1))  # a task pose without its derivatives: not given to the law
+    for rows in (("x",), ("x", "xd"), ("xdd",), ("xd", "xdd")):  # task rows without all of x, xd, xdd: not given
+        ref = wobble(fourbar, 5)
+        for name in rows:
+            setattr(ref, name, np.zeros((5, 1)))
+        c = Recorder(None, 1, DT)
+        S.simulate(fourbar, c, ref, python_options())
+        assert all(k.ref.x is None and k.ref.xd is None and k.ref.tau_ff is None for k in c.calls)
+
+
+def test_a_reference_of_integers_reaches_the_law_and_the_log_as_floats(fourbar):
+    n = 4
+    ints = np.zeros((n, 1), dtype=int)
+    ref = SimpleNamespace(t=np.arange(n) * DT, qa=ints, va=ints, aa=ints, tau_ff=ints, x=ints, xd=ints, xdd=ints)
     c = Recorder(None, 1, DT)
-    S.simulate(fourbar, c, ref, python_options())
-    assert all(k.ref.x is None and k.ref.xd is None and k.ref.tau_ff is None for k in c.calls)
+    log = S.simulate(fourbar, c, ref, python_options())
+    for k in c.calls:
+        for name in ("qa", "va", "aa", "tau_ff", "x", "xd", "xdd"):
+            assert getattr(k.ref, name).dtype == np.float64, name
+    assert log["qa_ref"].dtype == log["va_ref"].dtype == np.float64
+
+
+def test_auto_runs_the_reduced_plant_and_the_whole_compiled_loop_where_it_can(fourbar):
+    from parallel_dyn.controllers.pd import PD
+    from parallel_dyn.simulation import plants
+    ref = wobble(fourbar, 5)
+    log = S.simulate(fourbar, PD(None, 1, DT), ref, S.SimulationOptions(dt_control=DT))
+    m = log.metadata
+    assert (m["engine"], m["engine_reason"], m["plant"], m["plant_reason"]) == ("native-loop", None, "reduced", None)
+    assert m["plant_family"] == plants.layout(fourbar, start(fourbar, ref)[0]).kind
+    belt = belt_fourbar()
+    ref = wobble(belt, 5)
+    log = S.simulate(belt, PD(None, 1, DT), ref, S.SimulationOptions(dt_control=DT, plant="closed-chain"), q0=ref.q[0],
+                     v0=np.zeros(3))
+    assert log.metadata["engine"] == "native"
+    assert log.metadata["engine_reason"] == "a tendon actuator: the compiled loop reads one joint per actuator"
 
 
 def test_the_run_starts_on_the_reference_or_on_q0_v0(fourbar):
@@ -201,7 +231,7 @@ def test_the_run_starts_on_the_reference_or_on_q0_v0(fourbar):
     other = K.complete_configuration(fourbar, rd, ref.qa[0], q_guess=np.array([ref.qa[0, 0], -1.0, -1.0]))
     assert np.abs(other - ref.q[0]).max() > 0.5  # the other assembly mode
     for guess in (ref.q[0], other):
-        ref.q = np.tile(guess, (4, 1))
+        ref.q = np.array([guess, ref.q[0] + other - guess, guess, guess])  # the first row is the guess
         log = S.simulate(fourbar, Recorder(None, 1, DT), ref, python_options())
         q0 = K.complete_configuration(fourbar, rd, ref.qa[0], q_guess=guess)
         np.testing.assert_array_equal(log["q"][0], q0)
@@ -291,6 +321,10 @@ def refusal(robot, ref, controller=None, o=None, **kw):
 def test_bad_runs_are_refused_naming_what_is_wrong(fourbar):
     assert refusal(fourbar, wobble(fourbar, 1)) == ("reference has 1 sample(s); a simulation needs at least 2 control "
                                                    "periods")
+    assert len(S.simulate(fourbar, Recorder(None, 1, DT), wobble(fourbar, 2), python_options()).t) == 2
+    ref = wobble(fourbar, 4)
+    ref.t = [0.0, 1e-3, None, 3e-3]  # a missing time is not a sample
+    assert refusal(fourbar, ref) == "reference must be sampled at the control period 0.001 s"
     ref = wobble(fourbar, 4)
     ref.t = ref.t * (1 + 2e-6)
     assert refusal(fourbar, ref) == "reference must be sampled at the control period 0.001 s"
@@ -316,6 +350,8 @@ def test_bad_runs_are_refused_naming_what_is_wrong(fourbar):
         a[2, 0] = np.inf
         setattr(ref, name, a)
         assert refusal(fourbar, ref) == f"reference {name}: non-finite value at sample 2 (t = 0.002 s)"
+        setattr(ref, name, [[0.0], [0.0], [0.0], [None]])  # a missing value: not a number
+        assert refusal(fourbar, ref) == f"reference {name}: non-finite value at sample 3 (t = 0.003 s)"
 
 
 def test_a_start_off_the_closure_manifold_is_refused(fourbar):
@@ -330,6 +366,16 @@ def test_a_start_off_the_closure_manifold_is_refused(fourbar):
                                                     f"closure 'loop' (> 1e-06); close it first (closure.solve_closure)")
         else:
             S.simulate(fourbar, Recorder(None, 1, DT), ref, python_options(), q0=q0)
+    delta = pd.load("delta")  # six closures: the worst one is named
+    ref3, rd3 = wobble(delta, 3), delta.create_data()
+    q0 = ref3.q[0].copy()
+    q0[delta.joint_q_index("bar2a_u1")] += 1e-3
+    per_closure = {c.spec.name: np.abs(closure.residual(delta, rd3, q0)[c.rows]).max() for c in delta.closures}
+    worst = max(per_closure, key=per_closure.get)
+    assert worst != delta.closures[0].spec.name and per_closure[worst] > 2 * Q0_CLOSURE_TOL
+    assert refusal(delta, ref3, Recorder(None, 3, DT), q0=q0) == (
+        f"q0 is off the closure manifold of delta: residual {per_closure[worst]:.3g} at closure {worst!r} (> 1e-06); "
+        f"close it first (closure.solve_closure)")
     assert refusal(fourbar, ref, q0=q[:2]) == "q0: expected a vector of length 3, got shape (2,)"
     assert refusal(fourbar, ref, v0=np.zeros(2)) == "v0: expected a vector of length 3, got shape (2,)"
 
@@ -351,7 +397,7 @@ def run_stopped(robot, ref, o, **gains):
 
 @pytest.mark.parametrize("engine", ["python", "native"])
 def test_a_divergence_names_the_time_and_keeps_the_periods_done(fourbar, engine):
-    ref = wobble(fourbar, 12)
+    ref = wobble(fourbar, 12, task=True)
     o = python_options(engine=engine, log_every=2)
     e = run_stopped(fourbar, ref, o, nan_at=4)
     full = S.simulate(fourbar, Recorder(None, 1, DT), ref, o)
@@ -360,8 +406,18 @@ def test_a_divergence_names_the_time_and_keeps_the_periods_done(fourbar, engine)
     p = e.partial_log
     assert p.metadata["interrupted"] is True and p.metadata["periods_done"] == 5 and len(p.t) == 3
     np.testing.assert_array_equal(p.t, ref.t[:5:2])
-    np.testing.assert_array_equal(p["qa"], full["qa"][:3])
+    assert set(p.signals) == set(full.signals)  # the reference and the law's signals too
+    for name in ("qa", "qa_ref", "va_ref", "x_ref", "ctrl_e"):
+        np.testing.assert_array_equal(p[name], full[name][:3], err_msg=name)
+    np.testing.assert_array_equal(p["tau"][:2], full["tau"][:2])
+    assert np.isnan(p["tau"][2]).all()  # the efforts of the period that diverged
+    for key in ("engine", "engine_reason", "plant", "plant_reason", "plant_family"):
+        assert p.metadata[key] == full.metadata[key], key
     assert p.metadata["engine"] == ("python" if engine == "python" else "native")
+    assert p.metadata["engine_reason"] == ("engine='python'" if engine == "python" else
+                                           "Recorder (recorder) has no compiled law")
+    # the run's duration is that of the periods done: 5 ms
+    assert p.metadata["real_time_factor"] == pytest.approx(5 * DT / p.metadata["wall_time_s"], rel=1e-9)
 
 
 @pytest.mark.parametrize("engine", ["python", "native"])
