@@ -165,6 +165,8 @@ def test_the_python_loop_is_sensors_law_plant_in_that_order(fourbar, kw):
         assert call.extra == {}
     assert log.metadata["engine"] == "python" and log.metadata["engine_reason"] == "engine='python'"
     assert log.metadata["plant"] == "closed-chain"
+    wall = log.metadata["wall_time_s"]  # the run's own wall time, and the real-time factor of its 30 ms
+    assert 0 < wall < 60 and log.metadata["real_time_factor"] == pytest.approx(30 * DT / wall, rel=1e-12)
     if not kw:  # exact sensors: the law sees the true state; the reference is logged
         np.testing.assert_array_equal(log["qa_meas"], log["qa"])
         np.testing.assert_array_equal(log["qa_ref"], ref.qa)
