@@ -369,6 +369,11 @@ def test_bare_step_seconds(fourbar, slotted, monkeypatch):
     q_before = q.copy()
     engines.bare_step_seconds(fourbar, q, v, H, ForwardDynamicsSettings(), repeat=3)
     assert q.tolist() == q_before.tolist()  # on copies
+    text = fourbar.urdf_text  # an open chain: any q is consistent, given as integers
+    arm = fourbar_variant("arm", (text[text.index("<loop_closure"):text.index("</loop_closure>") + 15], ""))
+    assert engines.bare_step_seconds(arm, [0, 1, 0], [0, 0, 0], H, repeat=3) > 0
+    delta = pd.load("delta")  # the translating family reads the platform's orientation from q
+    assert engines.bare_step_seconds(delta, home(delta), np.zeros(delta.nv), H, repeat=3, plant="translating") > 0
     seen = []
     monkeypatch.setattr(engines, "_plant_module", lambda closed_chain: seen.append(closed_chain) or (None, "gone"))
     assert engines.bare_step_seconds(fourbar, q, v, H, repeat=3) is None
@@ -486,6 +491,8 @@ def test_closure_residuals_of_the_kept_configurations(fourbar):
     loop.closure_residuals(phased_fourbar(), None, 3, phases)
     assert views == [0, 300, 600]
     np.testing.assert_array_equal(loop.L["closure_residual"], res)
+    loop.closure_residuals(phased_fourbar(), None, phases=phases)  # one logged row a period by default
+    assert views[3:] == [0, 100, 200]
 
 
 def test_the_compiled_loop_is_the_python_loop(fourbar):

@@ -462,7 +462,7 @@ def test_ctrl_c_in_the_compiled_loop_keeps_its_finished_segments(fourbar):
 
 
 def test_the_compiled_loop_logs_the_closure_residual(fourbar):
-    ref = wobble(fourbar, 120)
+    ref = wobble(fourbar, 101)  # the 101st row: a second configuration kept
     o = S.SimulationOptions(dt_control=DT, plant="closed-chain", log_every=1)
     log = S.simulate(fourbar, pd.controllers.create("pd", {"Kp": 5.0, "Kd": 0.5}, 1, DT), ref, o)
     assert log.metadata["engine"] == "native-loop"
