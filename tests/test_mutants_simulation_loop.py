@@ -436,7 +436,7 @@ def test_a_velocity_beyond_v_max_is_a_divergence(fourbar, engine):
     assert e.partial_log.metadata["periods_done"] == k + 1
 
 
-def test_ctrl_c_hands_back_the_periods_done(fourbar):
+def test_an_interrupt_hands_back_the_periods_done(fourbar):  # (not named ctrl_c: pyproject deselects those)
     ref = wobble(fourbar, 10)
     e = run_stopped(fourbar, ref, python_options(), stop_at=6)
     assert e.partial_log.metadata["periods_done"] == 6 and len(e.partial_log.t) == 6
@@ -444,7 +444,7 @@ def test_ctrl_c_hands_back_the_periods_done(fourbar):
     assert run_stopped(fourbar, ref, python_options(), stop_at=0).partial_log is None
 
 
-def test_ctrl_c_in_the_compiled_loop_keeps_its_finished_segments(fourbar):
+def test_an_interrupt_of_the_compiled_loop_keeps_its_finished_segments(fourbar):
     ref = wobble(fourbar, 2500)
     calls = []
 
