@@ -495,22 +495,42 @@ def test_closure_residuals_of_the_kept_configurations(fourbar):
     assert views[3:] == [0, 100, 200]
 
 
-def test_the_compiled_loop_is_the_python_loop(fourbar):
-    """PD on the four-bar with noisy, quantised, differenced sensors, two substeps, a torque limit,
-    friction, a payload and log_every: the whole compiled loop against the Python loop."""
-    steps = 150
-    q = home(fourbar)
-    t = np.arange(steps) * 1e-3
-    qa = q[fourbar.idx_qa] + 0.05 * np.sin(20 * t)[:, None]
-    ref = SimpleNamespace(t=t, qa=qa, va=np.gradient(qa, 1e-3, axis=0), aa=np.zeros_like(qa))
-    opts = dict(dt_control=1e-3, substeps=2, torque_limit=1.0, plant="closed-chain", log_every=3,
+def pose_tip_fourbar():
+    """The four-bar whose task is the coupler tip's x, z and pitch (position and rotation coordinates)."""
+    return fourbar_variant("pose tip", ('<task coordinates="" link="rocker">', '<task coordinates="x z pitch" frame="tip">'),
+                           ("</robot>", '<frame name="tip" link="coupler" xyz="1.0 0 0"/></robot>'),
+                           ("<joint_coordinate", "<!--"), ('scale="1"/>', "-->"))
+
+
+CORE_LAWS = [e.controller for e in laws.registered() if e.extension is None and e.model is None]
+
+
+@pytest.mark.parametrize("robot_name, law", [("fourbar", cls) for cls in CORE_LAWS] + [("pose tip", PD)],
+                         ids=lambda x: getattr(x, "name", x))
+def test_the_compiled_loop_is_the_python_loop(robot_name, law):
+    """Each core compiled law (its signals logged, the reference's tau_ff given) on the four-bar, and PD on
+    a task of positions and a rotation, with noisy, quantised, differenced sensors, two substeps, a torque
+    limit, friction, a payload and log_every: the whole compiled loop against the Python loop."""
+    from parallel_dyn.nominal import ClosedChainModel
+    robot = pd.load("fourbar") if robot_name == "fourbar" else pose_tip_fourbar()
+    steps, dt = 150, 1e-4
+    q = home(robot)
+    t = np.arange(steps) * dt
+    qa = q[robot.idx_qa] + 0.05 * np.sin(200 * t)[:, None]
+    ref = SimpleNamespace(t=t, qa=qa, va=np.gradient(qa, dt, axis=0), aa=np.zeros_like(qa),
+                          tau_ff=0.05 * np.cos(100 * t)[:, None])
+    opts = dict(dt_control=dt, substeps=2, torque_limit=1.0, plant="closed-chain", log_every=3,
                 sensors=S.Sensors(counts_per_rev=4096, velocity="difference", velocity_cutoff_hz=200.0, noise_std=1e-4),
-                friction=S.Friction.for_robot(fourbar, actuated=(0.05, 0.02)), seed=5,
-                payload=S.Payload(time=0.05, mass=0.3))
-    logs = {e: S.simulate(fourbar, PD({"Kp": 30.0, "Kd": 1.0}, 1, 1e-3), ref, S.SimulationOptions(engine=e, **opts),
+                friction=S.Friction.for_robot(robot, actuated=(0.05, 0.02)), seed=5,
+                payload=S.Payload(time=0.005, mass=0.3))
+    logs = {e: S.simulate(robot, law({"Kp": 300.0, "Kd": 10.0} if law is PD else None, 1, dt, ClosedChainModel(robot)),
+                          ref, S.SimulationOptions(engine=e, **opts),
                           q0=q, v0=np.zeros(3)) for e in ("python", "native")}
     assert logs["native"].metadata["engine"] == "native-loop"
+    assert logs["native"].signals.keys() == logs["python"].signals.keys()
+    assert law.has_signals() == any(k.startswith("ctrl_") for k in logs["python"].signals)
     for k, a in logs["python"].signals.items():
-        np.testing.assert_allclose(logs["native"][k], a, rtol=0, atol=1e-10, err_msg=k)
-    assert np.abs(logs["python"]["tau"]).max() == 1.0  # the limit is reached
+        np.testing.assert_allclose(logs["native"][k], a, rtol=0, atol=1e-10 * max(1.0, np.abs(a).max()), err_msg=k)
+    assert np.ptp(logs["python"]["x"], axis=0).min() > 1e-6  # every task coordinate moves
+    assert np.abs(logs["python"]["tau"]).max() == 1.0 or law is not PD  # the limit is reached
     assert dataclasses.asdict(opts["sensors"])["noise_std"] > 0
