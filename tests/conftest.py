@@ -20,16 +20,6 @@ def random_poses(name, n, seed=0):
     return c + h * rng.uniform(-1, 1, (n, len(c)))
 
 
-def fourbar_variant(base, name, *edits):
-    """The four-bar `base` with each (old, new) text edit of its URDF made (each old must be there), named `name`."""
-    from parallel_dyn.robot import robot_from_text
-    text = base.urdf_text
-    for old, new in edits:
-        assert old in text
-        text = text.replace(old, new)
-    return robot_from_text(text.replace('name="fourbar"', f'name="{name}"', 1), name)
-
-
 def fd_closure_jacobian(r, q, h=1e-7):
     """dr/dv of the closure residual at q by central differences along Pinocchio's integrate."""
     from pinocchio import integrate
@@ -55,6 +45,25 @@ def phased_fourbar():
         path.write_text(text)
         _PHASED.append(pd.load_urdf(path))
     return _PHASED[0]
+
+
+def fourbar_variant(name, *edits):
+    """The four-bar's URDF with each (old, new) text edit made (each old must be there), as robot `name`."""
+    from parallel_dyn.robot import robot_from_text
+    text = (registry.urdf_dir() / "fourbar.urdf").read_text()
+    for old, new in edits:
+        assert old in text, old
+        text = text.replace(old, new)
+    return robot_from_text(text.replace('name="fourbar"', f'name="{name}"', 1), name)
+
+
+def belt_fourbar():
+    """The four-bar driven by a tendon over the crank (coefficient 1) and the coupler joint (0.5)."""
+    text = (registry.urdf_dir() / "fourbar.urdf").read_text()
+    a, b = text.index("<transmission"), text.index("</transmission>") + len("</transmission>")
+    return fourbar_variant("belt", (text[a:b], '<tendon_transmission name="belt"><joint name="crank_joint" '
+                                               'coefficient="1"/><joint name="coupler_joint" coefficient="0.5"/>'
+                                               '</tendon_transmission>'))
 
 
 @pytest.fixture(scope="session")

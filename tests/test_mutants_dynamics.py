@@ -52,19 +52,19 @@ def robots():
     spring = f'<spring joint="coupler_joint" stiffness="{K_S}" reference="{Q0_S}"/></robot>'
     return {
         "fourbar": b, "delta": pd.load("delta"),
-        "sprung": fourbar_variant(b, "sprung", (crank, crank + f'<dynamics friction="{FC}"/>'),
+        "sprung": fourbar_variant("sprung", (crank, crank + f'<dynamics friction="{FC}"/>'),
                            (rocker, rocker + f'<dynamics damping="{D_R}"/>'), ("</robot>", spring)),
-        "rubbing": fourbar_variant(b, "rubbing", (crank, crank + f'<dynamics friction="{FC}"/>')),
-        "stiff": fourbar_variant(b, "stiff", ("</robot>", spring)),
-        "masked": fourbar_variant(b, "masked", (LOOP, '<loop_closure name="loop" type="masked_point" axes="xz"><link1 '
+        "rubbing": fourbar_variant("rubbing", (crank, crank + f'<dynamics friction="{FC}"/>')),
+        "stiff": fourbar_variant("stiff", ("</robot>", spring)),
+        "masked": fourbar_variant("masked", (LOOP, '<loop_closure name="loop" type="masked_point" axes="xz"><link1 '
                                                'link="coupler" xyz="1.0 0 0"/><link2 link="rocker" xyz="0.8 0 0"/>'
                                                '</loop_closure>')),
-        "long": fourbar_variant(b, "long", (ROCKER, ROCKER.replace("1.0 0 0", "1.6 0 0"))),  # base 1.6: a type-II singularity
-        "two": fourbar_variant(b, "two", (TASK, '<task coordinates="x z" link="rocker"/>')),
-        "idle": fourbar_variant(b, "idle", ("</robot>", DISK + "</robot>")),
-        "sprung_idle": fourbar_variant(b, "sprung_idle", (rocker, rocker + f'<dynamics damping="{D_R}"/>'),
+        "long": fourbar_variant("long", (ROCKER, ROCKER.replace("1.0 0 0", "1.6 0 0"))),  # base 1.6: a type-II singularity
+        "two": fourbar_variant("two", (TASK, '<task coordinates="x z" link="rocker"/>')),
+        "idle": fourbar_variant("idle", ("</robot>", DISK + "</robot>")),
+        "sprung_idle": fourbar_variant("sprung_idle", (rocker, rocker + f'<dynamics damping="{D_R}"/>'),
                                 ("</robot>", DISK + spring)),
-        "open": fourbar_variant(b, "open", (LOOP, "")),
+        "open": fourbar_variant("open", (LOOP, "")),
         "arm": robot_from_text(_arm(), "arm"),
         "planar_arm": robot_from_text(_arm('<link name="tip"/><joint name="tool" type="fixed"><parent link="b"/>'
                                            '<child link="tip"/><origin xyz="0.25 0 0.05"/></joint>'

@@ -90,21 +90,21 @@ LONG = (ROCKER_ORIGIN, ROCKER_ORIGIN.replace("1.0 0 0", "1.6 0 0"))  # the rocke
 BUILD = {  # each robot built on first use (a mutant's tests build only theirs)
     "fourbar": lambda b: b, "delta": lambda b: pd.load("delta"), "wrist": lambda b: robot_from_text(WRIST, "wrist"),
     "arm": lambda b: _planar_arm(),
-    "long": lambda b: fourbar_variant(b, "long", LONG),
-    "short": lambda b: fourbar_variant(b, "short", (LOOP, '<loop_closure name="loop" type="spherical"><link1 '
+    "long": lambda b: fourbar_variant("long", LONG),
+    "short": lambda b: fourbar_variant("short", (LOOP, '<loop_closure name="loop" type="spherical"><link1 '
                                                           'link="coupler" xyz="0.2 0 0"/><link2 link="rocker" '
                                                           'xyz="0.1 0 0"/></loop_closure>')),
-    "idle": lambda b: fourbar_variant(b, "idle", ("</robot>", DISK + "</robot>")),
-    "sprung_disk": lambda b: fourbar_variant(b, "sprung_disk", ("</robot>", DISK + '<spring joint="spin" '
+    "idle": lambda b: fourbar_variant("idle", ("</robot>", DISK + "</robot>")),
+    "sprung_disk": lambda b: fourbar_variant("sprung_disk", ("</robot>", DISK + '<spring joint="spin" '
                                                                                    'stiffness="0.5" reference="0"/></robot>')),
-    "damped_disk": lambda b: fourbar_variant(b, "damped_disk", ("</robot>", DISK.replace(
+    "damped_disk": lambda b: fourbar_variant("damped_disk", ("</robot>", DISK.replace(
         "</joint>", '<dynamics damping="0.1"/></joint>') + "</robot>")),
-    "light": lambda b: fourbar_variant(b, "light", ("</robot>", DISK + FLAG.replace('value="0.5"', 'value="1e-6"')
+    "light": lambda b: fourbar_variant("light", ("</robot>", DISK + FLAG.replace('value="0.5"', 'value="1e-6"')
                                                     + "</robot>")),
-    "open": lambda b: fourbar_variant(b, "open", (LOOP, "")),
-    "long_idle": lambda b: fourbar_variant(b, "long_idle", LONG, ("</robot>", DISK + "</robot>")),
-    "twin": lambda b: fourbar_variant(b, "twin", ("</robot>", DISK + FLAG + "</robot>")),
-    "idle_unactuated": lambda b: fourbar_variant(b, "idle_unactuated", ("</robot>", DISK + "</robot>"),
+    "open": lambda b: fourbar_variant("open", (LOOP, "")),
+    "long_idle": lambda b: fourbar_variant("long_idle", LONG, ("</robot>", DISK + "</robot>")),
+    "twin": lambda b: fourbar_variant("twin", ("</robot>", DISK + FLAG + "</robot>")),
+    "idle_unactuated": lambda b: fourbar_variant("idle_unactuated", ("</robot>", DISK + "</robot>"),
                                                  (re.search(r"<transmission.*?</transmission>", b.urdf_text, re.S)[0], "")),
     "tendon": lambda b: _planar_arm("tendon", (), TENDON),
     "tendon_and_motor": lambda b: _planar_arm("tendon_and_motor", ("j2",), TENDON),
@@ -1049,7 +1049,7 @@ def test_an_idle_dof_is_no_parallel_singularity(robots):
 
 
 def test_the_per_robot_results_are_computed_once(robots):
-    r = fourbar_variant(robots["fourbar"], "cached", ("</robot>", DISK + "</robot>"))
+    r = fourbar_variant("cached", ("</robot>", DISK + "</robot>"))
     for f, key in ((K.jacobian_scale, "jacobian_scale"), (K.idle_dofs, "idle_dofs"),
                    (K.unactuated_dofs, "unactuated")):
         f(r)
