@@ -601,7 +601,7 @@ def unlocked_motion(robot, rd, q) -> str:
     _, Jc = closure.residual_and_jacobian(robot, rd, q)
     Jp = Jc[:, robot.idx_vp]
     _, sv, Vt = np.linalg.svd(Jp)
-    rank = int(np.sum(sv > 1e-8 * max(sv[0], 1.0)))
+    rank = int(np.sum(sv > 1e-8 * max(sv[0] if sv.size else 0.0, 1.0)))  # (no closure: no singular value)
     N = Vt[rank:].T
     idle = kinematics.idle_basis(robot, rd, q, Jc)[robot.idx_vp]
     if idle.shape[1]:

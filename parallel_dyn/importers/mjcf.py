@@ -74,7 +74,8 @@ def import_mjcf(path, out=None, task=None, coordinates=None, base="fixed", lock=
         result.notes.append(f"gravity {m.opt.gravity.tolist()} not kept (the toolkit uses 0 0 -9.81)")
     key = next((k for k in range(m.nkey) if mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_KEY, k) == "home"), None)
     w.home(m.key_qpos[key] if key is not None else m.qpos0)
-    for el in w.root.findall("spring") + w.root.findall("home/joint"):  # a locked joint: no spring, no home
+    # a locked joint: no spring, no armature (a fixed joint has none), no home
+    for el in w.root.findall("spring") + w.root.findall("armature") + w.root.findall("home/joint"):
         if el.get("joint", el.get("name")) in lock:
             el.getparent().remove(el)
     for jel in w.root.findall("joint"):
@@ -392,8 +393,8 @@ class _Writer:
             l1, l2 = self.links[o1], self.links[o2]
             if l1 == "world":  # link1 must be a robot link
                 l1, l2, attrs = l2, l1, attrs[::-1]
-                if ctype == "weld":
-                    rel = M2.actInv(M1)
+                if ctype == "weld":  # the world's frame on body2: relpose^-1 (MuJoCo's relpose, given or from qpos0)
+                    rel = rel.inverse()
                     attrs = [{"xyz": fmt(rel.translation), "rpy": fmt(pin.rpy.matrixToRpy(rel.rotation))}, {}]
             add_closure(self.root, name, ctype, {"link": l1, **attrs[0]}, {"link": l2, **attrs[1]})
         n = m.neq - len(skipped) - couplings
