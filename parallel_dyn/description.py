@@ -455,6 +455,9 @@ def parse(xml_text: str, source: str = "<string>") -> Description:
 
 
 ONE_DOF = ("revolute", "prismatic", "continuous")
+# joints whose coordinate is one number: a continuous joint's is Pinocchio's (cos, sin) pair, which a spring, a
+# tendon or a coupling would read as its angle
+ONE_COORDINATE = ("revolute", "prismatic")
 
 
 def _tendon(tr, where, joints, spherical, index) -> TendonSpec:
@@ -463,7 +466,7 @@ def _tendon(tr, where, joints, spherical, index) -> TendonSpec:
     pairs = []
     for j in tr.findall("joint"):
         jn = j.get("name")
-        if joints.get(jn) not in ONE_DOF or any(jn in sp.joints for sp in spherical):
+        if joints.get(jn) not in ONE_COORDINATE or any(jn in sp.joints for sp in spherical):
             raise DescriptionError(f"{where}: joint {jn!r} is not a revolute or prismatic joint of the tree")
         c = _floats(j.get("coefficient"), 1, f"{where}/<joint name={jn!r}> coefficient")[0]
         if c == 0 or jn in dict(pairs):
@@ -482,7 +485,7 @@ def _springs(root, source, joints, spherical):
     for el in root.findall("spring"):
         jn = el.get("joint")
         where = f"{source}: <spring joint={jn!r}>"
-        if joints.get(jn) not in ONE_DOF or any(jn in sp.joints for sp in spherical):
+        if joints.get(jn) not in ONE_COORDINATE or any(jn in sp.joints for sp in spherical):
             raise DescriptionError(f"{where}: not a revolute or prismatic joint of the tree")
         if jn in k:
             raise DescriptionError(f"{where}: a second spring on the joint")
@@ -515,7 +518,7 @@ def _couplings(root, source, joints):
     for el, name, where in _named(root, "joint_coupling", "joint coupling", source):
         jn, other = el.get("joint"), el.get("with")
         for x in (jn, other):
-            if x is not None and joints.get(x) not in ONE_DOF:
+            if x is not None and joints.get(x) not in ONE_COORDINATE:
                 raise DescriptionError(f"{where}: {x!r} is not a revolute or prismatic joint of the tree")
         if jn is None or jn == other:
             raise DescriptionError(f"{where}: needs joint= (and with= another joint, or none)")

@@ -114,8 +114,10 @@ def _joint_kind(jm):
         return "hinge_unbounded", _HINGE_AXES["R" + key[-1]]
     if key == "RevoluteUnaligned":
         return "hinge", tuple(float(a) for a in jm.extract().axis)
-    if key == "RevoluteUnboundedUnaligned":
-        return "hinge_unbounded", tuple(float(a) for a in jm.extract().axis)
+    if key == "RevoluteUnboundedUnaligned":  # (its binding has no `axis`: the angular part of its motion subspace)
+        jd = jm.createData()
+        jm.calc(jd, np.array([1.0, 0.0]))
+        return "hinge_unbounded", tuple(float(a) for a in np.asarray(jd.S).ravel()[3:])
     if key == "PrismaticUnaligned":
         return "slide", tuple(float(a) for a in jm.extract().axis)
     if key == "FreeFlyer":
