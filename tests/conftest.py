@@ -1,3 +1,5 @@
+import os
+
 import numpy as np
 import pytest
 
@@ -62,6 +64,8 @@ def pytest_addoption(parser):
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: a test of more than about 20 s, run only with --slow")
+    if os.environ.get("MUTANT_UNDER_TEST"):  # under mutmut: Python's own tracebacks. pytest's long ones parse the
+        config.option.tbstyle = "native"  # whole mutated module (~20,000 lines) per frame: 7 s of CPU, a "timeout"
 
 
 def pytest_collection_modifyitems(config, items):

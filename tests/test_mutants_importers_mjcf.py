@@ -174,9 +174,11 @@ def assert_same_kinematics_and_inertia(r, text):
 
 # --- the tree: kinematics, inertia, joint data, motors, notes ---------------------------------------------
 
-@pytest.fixture(scope="module")
-def tree(tmp_path_factory):
-    res = imp(tmp_path_factory.mktemp("tree"), TREE.format(extra=""))
+@pytest.fixture
+def tree(tmp_path):
+    """The tree imported (again for each test: mutmut runs a mutant against the tests whose own run calls
+    the mutated function, a module fixture's calls count for its first test only)."""
+    res = imp(tmp_path, TREE.format(extra=""))
     return res, load(res, "tree")
 
 
@@ -462,12 +464,13 @@ def test_files_next_to_the_model_are_stripped_and_counted():
     xml = etree.fromstring(
         '<mujoco><compiler meshdir="m" texturedir="t" assetdir="a" angle="radian"/><asset><mesh name="m1" file="a.stl"/>'
         '<mesh name="m2" file="b.stl"/><texture name="t" file="t.png"/><hfield name="h" file="h.png"/>'
-        '<skin file="s.skn"/><material name="mat" texture="t" rgba="1 0 0 1"/></asset><asset><mesh file="c.stl"/>'
-        '</asset><worldbody><geom type="mesh" mesh="m1"/><geom mesh="m2"/><geom type="hfield" hfield="h"/>'
+        '<skin file="s.skn"/><material name="mat" texture="t" rgba="1 0 0 1"/><material name="plain"/></asset>'
+        '<asset><mesh file="c.stl"/></asset><worldbody><body name="flex"><flexcomp name="fc" type="mesh" file="f.obj"/></body><geom type="mesh" mesh="m1"/><geom mesh="m2"/><geom type="hfield" hfield="h"/>'
         '<geom type="sdf"/><geom type="box" size="1 1 1" material="mat"/><body><geom type="sphere" size="1"/>'
         '<geom type="mesh"/></body></worldbody></mujoco>')
     assert I._strip_files(xml) == 3 + 5  # three mesh assets, five geoms
-    assert [el.tag for a in xml.iter("asset") for el in a] == ["material"]
+    assert [el.tag for a in xml.iter("asset") for el in a] == ["material", "material"]
+    assert xml.find("worldbody/body/flexcomp").get("type") == "mesh"  # not a geom: left for MuJoCo to refuse
     assert dict(xml.find("asset/material").attrib) == {"name": "mat", "rgba": "1 0 0 1"}
     assert [g.get("type") for g in xml.iter("geom")] == ["box", "sphere"]
     assert dict(xml.find("compiler").attrib) == {"angle": "radian"}
@@ -700,10 +703,16 @@ def test_axis_pairs_pair_distinct_points_between_the_same_bodies_in_order():
     q = {0: p[0], 5: p[5], 7: (1, np.array([0, 0, 1e-3]), 2, np.zeros(3))}
     assert I._axis_pairs(q) == {0: 5, 5: None}
     assert I._axis_pairs({0: p[0], 9: (1, np.array([0, 0, 0.999e-3]), 2, np.zeros(3))}) == {}
+    # exactly 1 mm apart is not "more than 1 mm": the next connect pairs
+    assert I._axis_pairs({0: p[0], 7: q[7], 5: p[5]}) == {0: 5, 5: None}
+    # the first connect without a partner left out, the next two pair up
+    near = {0: p[0], 1: (1, np.array([0, 0, -0.9e-3]), 2, np.zeros(3)), 2: (1, np.array([0, 0, 0.9e-3]), 2, np.zeros(3))}
+    assert I._axis_pairs(near) == {1: 2, 2: None}
 
 
 @pytest.mark.parametrize("p,p_other", [([0.1, 0.2, 0.3], [0.4, -0.2, 1.0]), ([0, 0, 0], [0, 2, 0]),
-                                       ([0, 0, 0], [0, -1, 0.1]), ([1, 0, 0], [1, 0.95, 0.3])])
+                                       ([0, 0, 0], [0, -1, 0.1]), ([1, 0, 0], [1, 0.95, 0.3]), ([0, 0, 0], [2, 0, 0]),
+                                       ([0, 0, 0], [0, 1, 1]), ([0, 0, 0], [1, 1, 0]), ([0, 0, 0], [1, 0, 1])])
 def test_axis_anchor_frames_have_z_towards_the_other_point(p, p_other):
     a = I._axis_anchor(np.array(p, float), np.array(p_other, float))
     assert a["xyz"] == I.fmt(p)
@@ -835,3 +844,125 @@ def test_a_tree_with_a_passive_joint_and_no_closure_is_refused_naming_the_joint(
                             f"motion 1 per unit joint speed) (mobility 2 for 1 motors and 0 idle DOFs). If that motion is "
                             f"meant to be idle (a revolute meant coaxial with a ball, off by CAD rounding), lock one of its "
                             f"joints (--lock JOINT); else give the task coordinates (--coordinates)")
+
+
+# --- import paths through the finish: defaults, locks, CAD rounding --------------------------------------
+
+def test_a_free_base_carrying_the_motors_is_welded_by_default(tmp_path):
+    res = imp(tmp_path, FREE.replace(FREE[FREE.index(' <body name="plate"'):FREE.index("</worldbody>")], ""))
+    assert res.notes[0] == "free joint 'root' of 'trunk' welded to the world at its pose (--base floating keeps it)"
+    assert load(res).actuated_joints == ("hip",) and root(res).find("joint[@name='trunk_fixed']") is not None
+
+
+def test_an_unknown_locked_joint_is_refused_naming_the_file(tmp_path):
+    p = write(tmp_path, TWO)
+    with pytest.raises(DescriptionError) as e:
+        import_mjcf(p, lock=["nope"])
+    assert str(e.value) == f"{p}: --lock 'nope': no such joint"
+
+
+def test_given_task_coordinates_are_kept(tmp_path):
+    res = imp(tmp_path, TWO, coordinates=["x z"])
+    assert [t.coordinates for t in load(res).tasks] == [("x", "z")]
+    assert not any(n.startswith("task coordinates chosen") for n in res.notes)
+
+
+def hinge_pair_fourbar(tilt, z="0.0000004"):
+    """The four-bar closed by two connects on the rocker-coupler axis, the rocker's hinge tilted by `tilt`
+    [rad] and the first point `z` [m] off the plane (CAD rounding: the revolute closure's rows about the axis
+    then lock the planar mechanism)."""
+    eq = (f'<connect name="p" body1="coupler" body2="rocker" anchor="0.4 -0.05 {z}"/>'
+          '<connect name="n" body1="coupler" body2="rocker" anchor="0.4 0.07 0"/>')
+    return FOURBAR.format(eq=eq, act="", extra="").replace('<joint name="qc" axis="0 1 0"/>',
+                                                           f'<joint name="qc" axis="0 1 {tilt}"/>')
+
+
+def test_a_hinge_pair_locked_by_cad_rounding_is_relaxed_to_a_masked_point(tmp_path):
+    res = imp(tmp_path, hinge_pair_fourbar(1e-6))
+    assert res.notes[3] == ("CAD rounding locked the mechanism (mobility 0 at round-off, 1 within the CAD tolerance: "
+                            "axes meant to meet miss each other); relaxed to mobility 1, the rows the geometry makes "
+                            "redundant dropped: 'p' as a masked point at 'coupler' [0.4, -0.05, 0.0] across the axis")
+    r = load(res)
+    (c,) = r.closures
+    assert (c.spec.type, c.spec.axes, c.spec.link1.link, c.spec.link2.link) == ("masked_point", "xy", "coupler", "rocker")
+    m, d = compiled(hinge_pair_fourbar(1e-6))
+    mujoco.mj_kinematics(m, d)
+    (j1, M1, j2, M2, _), = r.anchor_pairs(c.spec)  # at the first connect's points, z along the axis
+    np.testing.assert_allclose(M1.translation, m.eq_data[0][:3], atol=1e-15)
+    np.testing.assert_allclose(M2.translation, m.eq_data[0][3:6], atol=1e-12)
+    axis = m.eq_data[1][:3] - m.eq_data[0][:3]
+    np.testing.assert_allclose(M1.rotation[:, 2], axis / np.linalg.norm(axis), atol=1e-12)
+    # a tolerance below the tilt's gaps: the revolute closure kept, the lock warned about
+    res = imp(tmp_path, hinge_pair_fourbar(1e-6), cad_tolerance=1e-12)
+    assert [c.spec.type for c in load(res).closures] == ["revolute"]
+    assert ("warning: mobility 0 for 1 motors: the closures hold motions the motors drive, the motors would fight "
+            "each other. Check the closure types") in res.notes
+    assert not any(n.startswith("CAD rounding") for n in imp(tmp_path, hinge_pair_fourbar(0, "0")).notes)
+
+
+def test_a_site_loop_open_by_cad_rounding_is_closed_within_the_tolerance(tmp_path):
+    text = FOURBAR.format(eq='<connect site1="cs" site2="rs"/>', act="", extra="").replace(
+        '<site name="rs" pos="0 0 0.1"/>', '<site name="rs" pos="3e-7 0 0.1"/>')
+    res = imp(tmp_path, text)
+    assert ("CAD tolerance 1 um: loop 'eq0' (spherical) open by 0.3 um at home, closed by moving its anchor on 'rs' by "
+            "that much") in res.notes
+    assert not any(n.startswith("CAD tolerance") for n in imp(tmp_path, text, cad_tolerance=1e-7).notes)
+    body = FOURBAR.format(eq='<connect body1="coupler" body2="rocker" anchor="0.4000003 0 0"/>', act="", extra="")
+    assert not any(n.startswith("CAD tolerance") for n in imp(tmp_path, body).notes)  # closed at qpos0 by definition
+
+
+def test_the_gravity_threshold(tmp_path):
+    def notes(g):
+        return [n for n in imp(tmp_path, ONE.format(extra=f'<option gravity="{g}"/>')).notes if "gravity" in n]
+    assert notes("1e-9 0 -9.81") == [] and len(notes("1.1e-9 0 -9.81")) == 1
+
+
+# --- which connects pair up ----------------------------------------------------------------------------
+
+def closure_types(eq):
+    w, r, m = closures_of(eq)
+    return [(c.spec.type, c.spec.link1.link, c.spec.link2.link) for c in r.closures]
+
+
+def test_connects_from_the_world_and_other_equalities_do_not_pair():
+    # two world connects on the rocker's hinge axis: spherical closures, the world as link2
+    assert closure_types('<connect body1="world" body2="rocker" anchor="0.4 -0.05 0"/>'
+                         '<connect body1="world" body2="rocker" anchor="0.4 0.05 0"/>') == [
+        ("spherical", "rocker", "world"), ("spherical", "rocker", "world")]
+    # the crank (body 1) pairs like any body
+    assert closure_types('<connect body1="crank" body2="world" anchor="0 -0.05 0"/>'
+                         '<connect body1="crank" body2="world" anchor="0 0.05 0"/>') == [("revolute", "crank", "world")]
+    # a weld and an inactive connect between the same bodies do not pair with a connect
+    assert closure_types('<weld body1="coupler" body2="rocker"/><connect body1="coupler" body2="rocker" anchor="0.4 0 0" '
+                         'active="false"/><connect body1="coupler" body2="rocker" anchor="0.4 0.05 0"/>') == [
+        ("weld", "coupler", "rocker"), ("spherical", "coupler", "rocker")]
+    # other equalities before them do not stop the pairing
+    w, r, m = closures_of('<joint joint1="qb" joint2="qa" polycoef="0 -1"/><connect body1="coupler" body2="rocker" '
+                          'anchor="0.4 -0.05 0"/><connect body1="coupler" body2="rocker" anchor="0.4 0.05 0"/>')
+    assert [c.spec.type for c in r.closures] == ["revolute"] and w.site_closures == []
+
+
+def test_a_joint_equality_on_a_free_joint_is_refused():
+    w, m, d = writer(FREE)
+    with pytest.raises(DescriptionError) as e:
+        w._coupling("je", 0, 1, np.zeros(11))
+    assert str(e.value) == "/models/m.xml: joint equality 'je': joint 'root' is not a hinge or slide of the tree"
+
+
+def test_rotated_welds_keep_the_relative_rotation():
+    rel = np.eye(4)
+    rel[:3, :3] = pin.Quaternion(0.8, 0, 0.6, 0).matrix()
+    w, r, m = closures_of('<weld body1="coupler" body2="rocker" relpose="0.4 0 -0.1 0.8 0 0.6 0"/>'
+                          '<weld body1="world" body2="rocker" relpose="0.4 0 0 0.8 0 0.6 0"/>')
+    c1, c2 = r.closures
+    d = mujoco.MjData(m)
+    for d in random_states(m, d):  # MuJoCo's weld: body2 = body1 * relpose
+        q = pin_q(r, m, d.qpos)
+        (A1, A2), = anchors_world(r, q, c1)
+        rel[:3, 3] = m.eq_data[0][3:6]
+        np.testing.assert_allclose(A1.homogeneous, I.d_pose_data(d, 2) @ rel, atol=1e-12)
+        np.testing.assert_allclose(A2.homogeneous, I.d_pose_data(d, 3), atol=1e-12)
+        (W1, W2), = anchors_world(r, q, c2)  # swapped: the world's frame (relpose^-1) on the rocker
+        rel[:3, 3] = m.eq_data[1][3:6]
+        np.testing.assert_allclose(W1.homogeneous, I.d_pose_data(d, 3) @ np.linalg.inv(rel), atol=1e-12)
+        np.testing.assert_allclose(W2.homogeneous, np.eye(4), atol=1e-12)

@@ -96,25 +96,33 @@ def quiet(text, name):
 
 
 @pytest.fixture(scope="module")
-def serial():
-    r = quiet(SERIAL, "serial")
-    m, d = mjcf.load_mujoco(r)
-    return r, m, d
+def serial_robot():
+    return quiet(SERIAL, "serial")
 
 
 @pytest.fixture(scope="module")
-def flyer():
-    r = quiet(FREE, "flyer")
-    m, d = mjcf.load_mujoco(r)
-    return r, m, d
+def flyer_robot():
+    return quiet(FREE, "flyer")
 
 
-def fourbar(ctype=None, rpy="0 0 0", xyz2="0.8 0 0", extra=""):
+# exported again for each test: mutmut runs a mutant against the tests whose own run calls the mutated
+# function (a module fixture's calls count for its first test only)
+@pytest.fixture
+def serial(serial_robot):
+    return (serial_robot, *mjcf.load_mujoco(serial_robot))
+
+
+@pytest.fixture
+def flyer(flyer_robot):
+    return (flyer_robot, *mjcf.load_mujoco(flyer_robot))
+
+
+def fourbar(ctype=None, rpy="0 0 0", xyz2="0.8 0 0", extra="", link2="rocker"):
     text = (urdf_dir() / "fourbar.urdf").read_text()
     if ctype:
         text = re.sub(r"<loop_closure.*?</loop_closure>",
                       f'<loop_closure name="loop" type="{ctype}"><link1 link="coupler" xyz="1 0 0" rpy="{rpy}"/>'
-                      f'<link2 link="rocker" xyz="{xyz2}" rpy="{rpy}"/></loop_closure>', text, flags=re.S)
+                      f'<link2 link="{link2}" xyz="{xyz2}" rpy="{rpy}"/></loop_closure>', text, flags=re.S)
     return quiet(text.replace("</robot>", extra + "</robot>"), "fourbar")
 
 
@@ -178,6 +186,24 @@ def test_bodies_follow_pinocchio_at_random_configurations(serial):
         assert mjcf.q_from_mujoco(r, d.qpos, m).tolist() == mjcf.q_from_mujoco(r, d.qpos).tolist()
 
 
+def test_serial_velocities_and_accelerations_are_pinocchios(serial):
+    r, m, d = serial
+    data = r.model.createData()
+    names = mjcf._body_names(r)
+    rng = np.random.default_rng(5)
+    q, v, a = random_q(r, rng), rng.uniform(-1, 1, r.nv), rng.uniform(-1, 1, r.nv)
+    d.qpos[:], d.qvel[:] = mjcf.qpos_from_pin(r, q), mjcf.qvel_from_pin(r, q, v)
+    mujoco.mj_forward(m, d)
+    pin.forwardKinematics(r.model, data, q, v)
+    for j in range(1, r.model.njoints):
+        vel = np.zeros(6)  # (angular, linear) of the body frame, in the body frame
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_XBODY, body_id(m, names[j]), vel, 1)
+        np.testing.assert_allclose(vel, np.r_[data.v[j].angular, data.v[j].linear], atol=1e-12)
+    assert mjcf.qvel_from_pin(r, q, v, m).tolist() == v.tolist() == mjcf.v_from_mujoco(r, d.qpos, d.qvel).tolist()
+    assert mjcf.qacc_from_pin(r, q, v, a).tolist() == a.tolist()  # no free joint: the same numbers
+    np.testing.assert_array_equal(mjcf.velocity_transform(r, q), np.eye(r.nv))
+
+
 def test_mass_matrix_is_crba_of_the_exported_inertias(serial):
     r, m, d = serial
     model = r.model.copy()
@@ -236,6 +262,15 @@ def test_joint_data_motors_and_options(serial):
     unlimited = mujoco.MjModel.from_xml_string(mjcf.to_mjcf(r, ctrl_limits=False, timestep=2e-3, integrator="RK4"))
     assert unlimited.actuator_ctrllimited.tolist() == [0, 0, 0, 0] and unlimited.opt.timestep == 2e-3
     assert unlimited.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+
+
+def test_no_ctrlrange_for_an_infinite_effort_limit(serial_robot):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (the missing mesh, named again)
+        r = serial_robot.copy()
+    r.model.effortLimit[r.joint_v_index("j5")] = np.inf
+    m = mujoco.MjModel.from_xml_string(mjcf.to_mjcf(r))
+    assert m.actuator_ctrllimited.tolist() == [1, 1, 0, 0]
 
 
 def test_visuals_are_the_primitive_geoms(serial):
@@ -396,11 +431,16 @@ def sites_world(m, d, name):
     return d.site_xpos[s], d.site_xmat[s].reshape(3, 3)
 
 
-@pytest.mark.parametrize("ctype,rpy,xyz2,neq,rows", [
-    ("spherical", "0 0 0", "0.8 0 0", 1, 3), ("weld", "0 0 0", "0.2 0 0", 1, 6),
-    ("revolute", "-1.5707963267948966 0 0", "0.8 0 0", 2, 6)])
-def test_closures_are_sites_at_the_anchors_and_equalities_between_them(ctype, rpy, xyz2, neq, rows):
-    r = fourbar(ctype, rpy, xyz2)
+@pytest.mark.parametrize("ctype,rpy,xyz2,neq,rows,link2", [
+    ("spherical", "0 0 0", "0.8 0 0", 1, 3, "rocker"), ("weld", "0 0 0", "0.2 0 0", 1, 6, "rocker"),
+    ("revolute", "-1.5707963267948966 0 0", "0.8 0 0", 2, 6, "rocker"), ("spherical", "0 0 0", None, 1, 3, "base")])
+def test_closures_are_sites_at_the_anchors_and_equalities_between_them(ctype, rpy, xyz2, neq, rows, link2):
+    if xyz2 is None:  # the coupler's end pinned to the base (the world body) where it is at home
+        r0 = fourbar()
+        rd = r0.create_data()
+        pin.forwardKinematics(r0.model, rd.data, closure.solve_closure(r0, rd, r0.q_home))
+        xyz2 = " ".join(map(repr, (rd.data.oMi[r0.model.getJointId("coupler_joint")] * np.array([1.0, 0, 0])).tolist()))
+    r = fourbar(ctype, rpy, xyz2, link2=link2)
     m, d = mjcf.load_mujoco(r)
     assert m.neq == neq and [int(t) for t in m.eq_type] == [int(mujoco.mjtEq.mjEQ_WELD if ctype == "weld" else
                                                                  mujoco.mjtEq.mjEQ_CONNECT)] * neq
@@ -420,6 +460,8 @@ def test_closures_are_sites_at_the_anchors_and_equalities_between_them(ctype, rp
                 np.testing.assert_allclose(p, (data.oMi[j] * M).translation, atol=1e-12)
                 np.testing.assert_allclose(R, (data.oMi[j] * M).rotation, atol=1e-12)
         assert d.nefc == rows
+        assert [m.site_bodyid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{tags[0]}_2")]] == [body_id(m, link2) if
+                                                                                               link2 != "base" else 0]
         ours = closure.residual(r, r.create_data(), q)
         if ctype != "weld":  # the points' gaps: MuJoCo's violation is ours (world frame: the same norms)
             np.testing.assert_allclose(np.linalg.norm(d.efc_pos.reshape(-1, 3), axis=1),
@@ -506,16 +548,24 @@ def test_export_writes_the_file_into_new_folders(tmp_path, serial):
     assert "<!-- generated by parallel_dyn.mjcf from serial -->" in mjcf.to_mjcf(r)
 
 
-def test_step_timing_on_a_fake_clock(monkeypatch):
-    ticks = iter(np.arange(0.0, 1e6, 0.5))  # every perf_counter() call 0.5 s after the last
+def fake_clock(monkeypatch, durations):
+    """perf_counter() giving the step loop these durations [s], one per sample; mj_step records its n."""
+    ticks = iter([t for k, dt in enumerate(durations) for t in (10.0 * k, 10.0 * k + dt)])
     monkeypatch.setattr(mjcf.time, "perf_counter", lambda: next(ticks))
     steps = []
-    real = mujoco.mj_step
-    monkeypatch.setattr(mujoco, "mj_step", lambda m, d, n: steps.append(n) or real(m, d, 1))
-    assert mjcf.mujoco_step_us("fourbar", repeat=3, steps=4) == 0.5e6 / 4
+    monkeypatch.setattr(mujoco, "mj_step", lambda m, d, n: steps.append(n))
+    return steps
+
+
+def test_step_timing_on_a_fake_clock(monkeypatch):
+    steps = fake_clock(monkeypatch, [1.0, 4.0, 2.0])
+    assert mjcf.mujoco_step_us("fourbar", repeat=3, steps=4) == 2e6 / 4  # the median sample, per step
     assert steps == [4, 4, 4]
+    steps = fake_clock(monkeypatch, [1.0, 4.0, 2.0] * 3)
     timed = mjcf.mujoco_stepper(pd.load("fourbar"))
-    assert timed(2, 5) == 0.5e6 / 5 and timed(2, 5, reduce=np.sum) == 1e6 / 5
+    assert timed(3, 5) == 1e6 / 5 and timed(3, 5, reduce=np.sum) == 7e6 / 5 and timed(3, 2, np.max) == 4e6 / 2
+    steps = fake_clock(monkeypatch, [0.5] * 200)
+    assert mjcf.mujoco_step_us("fourbar") == 0.5e6 / 100 and steps == [100] * 200  # the defaults
 
 
 def test_the_stepper_holds_the_robot_at_rest_with_gravity_compensation(monkeypatch):
@@ -527,14 +577,15 @@ def test_the_stepper_holds_the_robot_at_rest_with_gravity_compensation(monkeypat
         seen.append((d.qpos.copy(), d.ctrl.copy(), d.qvel.copy()))
     monkeypatch.setattr(mujoco, "mj_forward", forward)
     r = pd.load("fourbar")
-    mjcf.mujoco_stepper(r)(1, 1)
+    mjcf.mujoco_stepper(r)(2, 50)  # each sample from the same state (reset: at rest)
     q = closure.solve_closure(r, r.create_data(), r.q_home)
     from parallel_dyn import dynamics
     tau = dynamics.inverse_dynamics(r, r.create_data(), q, np.zeros(3), np.zeros(3)).tau_a
-    (qpos, ctrl, qvel), = seen
-    np.testing.assert_allclose(qpos, mjcf.qpos_from_pin(r, q), atol=0)
-    np.testing.assert_allclose(ctrl, tau, atol=1e-12)
-    np.testing.assert_array_equal(qvel, 0)
+    assert len(seen) == 2
+    for qpos, ctrl, qvel in seen:
+        np.testing.assert_allclose(qpos, mjcf.qpos_from_pin(r, q), atol=0)
+        np.testing.assert_allclose(ctrl, tau, atol=1e-12)
+        np.testing.assert_array_equal(qvel, 0)
     assert np.abs(tau).max() > 0.1
     under = quiet(SERIAL, "serial")  # an underactuated robot: no inverse model, no effort
     seen.clear()
