@@ -654,15 +654,28 @@ def test_two_site_connects_on_one_axis(tmp_path):
         "a masked point at 'cs' across the axis", "a masked point at 'cs2' across the axis"]
 
 
-def test_joint_equalities_are_couplings_and_others_are_dropped(tmp_path):
-    # the parallelogram's joints (qa, qb, qc given refs 0.3, 0.25, 0): qc - 0 = qa - 0.3, qb - 0.25 = -(qa - 0.3)
-    text = FOURBAR.format(eq='<connect site1="cs" site2="rs"/><joint name="jc" joint1="qc" joint2="qa" '
-                             'polycoef="0 1 0 0 0"/><joint joint1="qb" joint2="qa" polycoef="0 -1 0 0 0"/>'
-                             '<connect name="off" site1="cs" site2="rs" active="false"/>'
-                             '<tendon name="te" tendon1="t1"/>',
-                          act="", extra='<tendon><fixed name="t1"><joint joint="qa" coef="1"/></fixed></tendon>')
-    text = text.replace('<joint name="qa" axis="0 1 0"/>', '<joint name="qa" axis="0 1 0" ref="0.3"/>').replace(
+COUPLED = ('<connect site1="cs" site2="rs"/><joint name="jc" joint1="qc" joint2="qa" polycoef="0 1 0 0 0"/>'
+           '<joint joint1="qb" joint2="qa" polycoef="0 -1 0 0 0"/>')
+
+
+def refs(text):
+    """The four-bar's joints given refs (qa 0.3, qb 0.25, qc 0): MuJoCo's qpos0, the couplings' origin."""
+    return text.replace('<joint name="qa" axis="0 1 0"/>', '<joint name="qa" axis="0 1 0" ref="0.3"/>').replace(
         '<joint name="qb" axis="0 1 0"/>', '<joint name="qb" axis="0 1 0" ref="0.25"/>')
+
+
+def test_joint_equalities_are_written_about_qpos0():
+    w, m, d = writer(refs(FOURBAR.format(eq=COUPLED, act="", extra="")))
+    w.equalities(d)
+    assert [(c.get("origin"), c.get("with")) for c in w.root.findall("joint_coupling")] == [("0.0 0.3", "qa"),
+                                                                                           ("0.25 0.3", "qa")]
+
+
+def test_joint_equalities_are_couplings_and_others_are_dropped(tmp_path):
+    # the parallelogram's joints: qc - 0 = qa - 0.3, qb - 0.25 = -(qa - 0.3)
+    text = refs(FOURBAR.format(eq=COUPLED + '<connect name="off" site1="cs" site2="rs" active="false"/>'
+                                            '<tendon name="te" tendon1="t1"/>',
+                               act="", extra='<tendon><fixed name="t1"><joint joint="qa" coef="1"/></fixed></tendon>'))
     res = imp(tmp_path, text)
     el = root(res)
     assert [dict(c.attrib) for c in el.findall("joint_coupling")] == [
@@ -805,11 +818,13 @@ def test_unknown_actuated_motors_and_no_motor_are_refused():
     with pytest.raises(DescriptionError) as e:
         w.actuators()
     assert str(e.value) == "/models/m.xml: no motor imported (the model has no actuator); a robot needs at least one"
-    w, m, d = writer(FOURBAR.format(eq="", act="", extra=TENDONS).replace('<motor joint="qa"/>', '<motor tendon="sp"/>'))
+    w, m, d = writer(FOURBAR.format(eq="", act="", extra=TENDONS).replace('<motor joint="qa"/>',
+                                                                          '<motor tendon="sp"/><motor site="cs"/>'))
     with pytest.raises(DescriptionError) as e:
         w.actuators()
     assert str(e.value) == ("/models/m.xml: no motor imported (actuator0 (not on a hinge/slide joint or a fixed tendon "
-                            "of the tree: not imported)); a robot needs at least one")
+                            "of the tree: not imported); actuator1 (not on a hinge/slide joint or a fixed tendon of the "
+                            "tree: not imported)); a robot needs at least one")
 
 
 def test_motors_on_a_ball_are_not_imported():
@@ -847,6 +862,15 @@ def test_a_tree_with_a_passive_joint_and_no_closure_is_refused_naming_the_joint(
 
 
 # --- import paths through the finish: defaults, locks, CAD rounding --------------------------------------
+
+def test_home_of_a_ball_before_other_joints():
+    w, m, d = writer('<mujoco><worldbody><body name="a"><joint name="ball" type="ball"/><inertial pos="0.1 0 0" mass="1" '
+                     'diaginertia="1 1 1"/><body name="b" pos="0.2 0 0"><joint name="h" axis="0 1 0"/><inertial '
+                     'pos="0.1 0 0" mass="1" diaginertia="1 1 1"/></body></body></worldbody></mujoco>')
+    w.home(np.array([0.8, 0.0, 0.6, 0.0, 0.25]))  # MuJoCo's w x y z, then the hinge
+    assert [(j.get("name"), j.get("value")) for j in w.root.findall("home/joint")] == [
+        ("ball", "0.0 0.6 0.0 0.8"), ("h", "0.25")]
+
 
 def test_a_free_base_carrying_the_motors_is_welded_by_default(tmp_path):
     res = imp(tmp_path, FREE.replace(FREE[FREE.index(' <body name="plate"'):FREE.index("</worldbody>")], ""))
@@ -966,3 +990,38 @@ def test_rotated_welds_keep_the_relative_rotation():
         rel[:3, 3] = m.eq_data[1][3:6]
         np.testing.assert_allclose(W1.homogeneous, I.d_pose_data(d, 3) @ np.linalg.inv(rel), atol=1e-12)
         np.testing.assert_allclose(W2.homogeneous, np.eye(4), atol=1e-12)
+
+
+def test_negative_armature_after_a_ball_or_a_free_joint_names_its_own_joint():
+    ball = ('<mujoco><worldbody><body name="a"><joint name="ball" type="ball"/><inertial pos="0.1 0 0" mass="1" '
+            'diaginertia="1 1 1"/><body name="b" pos="0.2 0 0"><joint name="h" axis="0 1 0" armature="-0.5"/><inertial '
+            'pos="0.1 0 0" mass="1" diaginertia="1 1 1"/></body></body></worldbody></mujoco>')
+    for text, bad in ((ball, "h"), (FREE.replace('<joint name="hip" axis="0 1 0"/>',
+                                                 '<joint name="hip" axis="0 1 0" armature="-0.5"/>'), "hip")):
+        with pytest.raises(DescriptionError) as e:
+            writer(text)
+        assert str(e.value) == f"/models/m.xml: joint {bad!r}: negative armature -0.5 (a reflected inertia is >= 0)"
+
+
+def test_jointless_bodies_before_others_sites_named_as_a_ball_and_balls_without_armature():
+    w, m, d = writer('<mujoco><worldbody><body name="a"><joint name="ball" type="ball"/><inertial pos="0.1 0 0" mass="1" '
+                     'diaginertia="1 1 1"/><site name="ball"/><body name="f" pos="0.2 0 0"><inertial pos="0 0 0" '
+                     'mass="1" diaginertia="1 1 1"/><body name="c" pos="0.2 0 0"><joint name="h" axis="0 1 0"/>'
+                     '<inertial pos="0.1 0 0" mass="1" diaginertia="1 1 1"/></body></body></body></worldbody></mujoco>')
+    assert [j.get("name") for j in w.root.findall("joint")] == ["ball_x", "ball_y", "ball_z", "f_fixed", "h"]
+    assert [f.get("name") for f in w.root.findall("frame")] == ["site_ball"]  # the ball's name is a frame's
+    assert w.root.findall("armature") == [] and w.result.notes == []
+
+
+def test_notes_list_every_spring_and_revolute_pair():
+    w, m, d = writer(TWO)
+    assert w.result.notes == ["armature kept on 2 joints",
+                              "joint springs kept as <spring> (they move; --lock JOINT makes one rigid): ja (stiffness 1, "
+                              "reference 0); jb (stiffness 2, reference 0)"]
+    w, r, m = closures_of('<connect name="p" body1="coupler" body2="rocker" anchor="0.4 -0.05 0"/><connect name="n" '
+                          'body1="coupler" body2="rocker" anchor="0.4 0.07 0"/><connect name="a" body1="crank" '
+                          'anchor="0 -0.05 0"/><connect name="b" body1="crank" anchor="0 0.05 0"/>'
+                          '<connect name="s" site1="cs" site2="rs"/>')
+    assert w.result.notes[-1] == ("5 equalities as loop closures (2 revolute closures from two connects on one axis: "
+                                  "p + n, a + b)")
+    assert w.site_closures == ["s"]

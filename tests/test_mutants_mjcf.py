@@ -371,12 +371,42 @@ def test_the_free_body_starts_at_its_home_pose(flyer):
     np.testing.assert_allclose(m3.body_pos[1], P.translation, atol=1e-15)
 
 
-def test_joint_layout_uses_the_models_addresses():
+def test_the_conversions_use_the_models_addresses():
+    """With an MjModel the joints are looked up by name (here a fake model numbering them backwards)."""
     r = fourbar()
-    fake = SimpleNamespace(joint=lambda n: SimpleNamespace(qposadr=[{"crank_joint": 2, "coupler_joint": 0,
-                                                                       "rocker_joint": 1}[n]], dofadr=[5]))
-    assert [(j.qadr, j.vadr) for j in mjcf.joint_layout(r, fake)] == [(2, 5), (0, 5), (1, 5)]
-    assert mjcf.qpos_from_pin(r, [0.1, 0.2, 0.3], fake).tolist() == [0.2, 0.3, 0.1]
+    order = {"crank_joint": 2, "coupler_joint": 0, "rocker_joint": 1}
+    fake = SimpleNamespace(joint=lambda n: SimpleNamespace(qposadr=[order[n]], dofadr=[order[n]]))
+    assert [(j.qadr, j.vadr) for j in mjcf.joint_layout(r, fake)] == [(2, 2), (0, 0), (1, 1)]
+    q, v, a = np.array([0.1, 0.2, 0.3]), np.array([1.0, 2.0, 3.0]), np.array([4.0, 5.0, 6.0])
+    assert mjcf.qpos_from_pin(r, q, fake).tolist() == [0.2, 0.3, 0.1]
+    assert mjcf.qvel_from_pin(r, q, v, fake).tolist() == [2.0, 3.0, 1.0]
+    assert mjcf.qacc_from_pin(r, q, v, a, fake).tolist() == [5.0, 6.0, 4.0]
+    assert mjcf.q_from_mujoco(r, [0.2, 0.3, 0.1], fake).tolist() == q.tolist()
+    assert mjcf.v_from_mujoco(r, [0.2, 0.3, 0.1], [2.0, 3.0, 1.0], fake).tolist() == v.tolist()
+    np.testing.assert_array_equal(mjcf.velocity_transform(r, q, fake), [[0, 0, 1], [1, 0, 0], [0, 1, 0]])  # v = T qvel
+
+
+BALL_FIRST = ('<robot name="ballfirst">' + link("base", None) + link("bx", None)
+              + joint("ball_x", "revolute", "base", "bx", "1 0 0", "0 0 0.1") + link("by", None)
+              + joint("ball_y", "revolute", "bx", "by", "0 1 0") + link("cup", 0.5)
+              + joint("ball_z", "revolute", "by", "cup", "0 0 1") + '<spherical_joint name="ball" joints="ball_x ball_y ball_z"/>'
+              + link("arm", 0.3) + joint("h", "revolute", "cup", "arm", "0 1 0", "0.2 0 0") + transmission("h", 1)
+              + '<task link="arm" coordinates="x"/></robot>')
+
+
+def test_a_ball_before_other_joints_converts_both():
+    r = quiet(BALL_FIRST, "ballfirst")
+    m, d = mjcf.load_mujoco(r, keyframe=False, timestep=2e-3)
+    assert m.nkey == 0 and m.opt.timestep == 2e-3  # the keywords reach to_mjcf
+    q = pin.integrate(r.model, pin.neutral(r.model), np.array([0.3, -0.2, 0.5, 0.7]))
+    d.qpos[:] = mjcf.qpos_from_pin(r, q)
+    mujoco.mj_kinematics(m, d)
+    data = r.model.createData()
+    pin.forwardKinematics(r.model, data, q)
+    np.testing.assert_allclose(d.xmat[body_id(m, "arm")].reshape(3, 3), data.oMi[2].rotation, atol=1e-12)
+    np.testing.assert_allclose(d.xpos[body_id(m, "arm")], data.oMi[2].translation, atol=1e-12)
+    np.testing.assert_allclose(mjcf.q_from_mujoco(r, d.qpos), q, atol=1e-15)
+    np.testing.assert_allclose(mjcf.q_from_mujoco(r, d.qpos, m), q, atol=1e-15)
 
 
 def test_preorder_visits_children_depth_first_by_increasing_id():
@@ -566,6 +596,11 @@ def test_step_timing_on_a_fake_clock(monkeypatch):
     assert timed(3, 5) == 1e6 / 5 and timed(3, 5, reduce=np.sum) == 7e6 / 5 and timed(3, 2, np.max) == 4e6 / 2
     steps = fake_clock(monkeypatch, [0.5] * 200)
     assert mjcf.mujoco_step_us("fourbar") == 0.5e6 / 100 and steps == [100] * 200  # the defaults
+    seen = []
+    monkeypatch.setattr(mujoco, "mj_step", lambda m, d, n: seen.append(m.opt.timestep))
+    fake_clock_ticks = iter(np.arange(0.0, 10.0, 1.0))
+    monkeypatch.setattr(mjcf.time, "perf_counter", lambda: next(fake_clock_ticks))
+    assert mjcf.mujoco_step_us("fourbar", repeat=1, steps=1, timestep=2e-3) == 1e6 and seen == [2e-3]  # to the export
 
 
 def test_the_stepper_holds_the_robot_at_rest_with_gravity_compensation(monkeypatch):
