@@ -75,7 +75,7 @@ SERIAL = ('<robot name="serial">'
           + link("by", None) + joint("ball_y", "revolute", "bx", "by", "0 1 0", extra='<dynamics damping="0.05"/>')
           + link("tip", 0.1) + joint("ball_z", "revolute", "by", "tip", "0 0 1", extra='<dynamics damping="0.05"/>')
           + '<spherical_joint name="ball" joints="ball_x ball_y ball_z"/>'
-          + '<spring joint="j4" stiffness="2.0" reference="0.1"/><spring joint="j5" stiffness="3.0" reference="-0.05"/>'
+          + '<spring joint="j4" stiffness="0.5" reference="0.1"/><spring joint="j5" stiffness="3.0" reference="-0.05"/>'
           + '<armature joint="j1" value="0.02"/><armature joint="ball" value="0.01"/>'
           + "".join(transmission(j, n) for j, n in (("j4", 1), ("j1", 2), ("j3", -0.5), ("j5", 1)))
           + '<task link="tip" coordinates="x y z roll pitch yaw"/></robot>')
@@ -231,7 +231,8 @@ def test_massless_bodies_and_zero_inertias_get_the_minimum(serial):
     mass, lever, C = mjcf._inertial(pin.Inertia(0.5, np.array([1.0, 2.0, 3.0]), I))
     assert (mass, lever.tolist(), C) == (0.5, [1.0, 2.0, 3.0], (2.0, 3.0, 4.0, 0.1, 0.2, 0.3))
     # the thresholds: a mass of MIN_MASS is kept, an inertia of smallest eigenvalue MIN_INERTIA is kept
-    assert mjcf._inertial(pin.Inertia(1e-9, np.ones(3), np.eye(3)))[:2][0] == 1e-9
+    mass, lever, _ = mjcf._inertial(pin.Inertia(1e-9, np.ones(3), np.eye(3)))
+    assert (mass, lever.tolist()) == (1e-9, [1.0, 1.0, 1.0])
     assert mjcf._inertial(pin.Inertia(0.9e-9, np.ones(3), np.eye(3)))[1].tolist() == [0.0, 0.0, 0.0]
     assert mjcf._inertial(pin.Inertia(1.0, np.ones(3), 1e-12 * np.eye(3)))[2][:3] == (1e-12, 1e-12, 1e-12)
     assert mjcf._inertial(pin.Inertia(1.0, np.ones(3), 0.9e-12 * np.eye(3)))[2][0] == pytest.approx(1.9e-12, rel=1e-12)
@@ -245,7 +246,7 @@ def test_joint_data_motors_and_options(serial):
     assert m.dof_armature.tolist() == [0.02, 0, 0, 0, 0, 0, 0.01, 0.01, 0.01]
     assert m.dof_damping.tolist() == [0.3, 0, 0, 0, 0, 0, 0.05, 0.05, 0.05]
     assert m.dof_frictionloss.tolist() == [0.2, 0, 0, 0, 0, 0.4, 0, 0, 0]
-    assert m.jnt_stiffness.tolist() == [0, 0, 0, 2.0, 3.0, 0, 0]
+    assert m.jnt_stiffness.tolist() == [0, 0, 0, 0.5, 3.0, 0, 0]
     assert m.qpos_spring[[3, 4]].tolist() == [0.1, -0.05] and dof["ball"] == 6
     assert [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in range(m.nu)] == [
         "j4_motor", "j1_motor", "j3_motor", "j5_motor"]
@@ -271,6 +272,25 @@ def test_no_ctrlrange_for_an_infinite_effort_limit(serial_robot):
     r.model.effortLimit[r.joint_v_index("j5")] = np.inf
     m = mujoco.MjModel.from_xml_string(mjcf.to_mjcf(r))
     assert m.actuator_ctrllimited.tolist() == [1, 1, 0, 0]
+
+
+def test_the_text_is_indented_by_nesting(serial_robot):
+    """Two spaces per level: the bodies nested as the tree, their elements one level in."""
+    lines = mjcf.to_mjcf(serial_robot).splitlines()
+    start, end = lines.index("  <worldbody>"), lines.index("  </worldbody>")
+    depth = 2
+    for line in lines[start + 1:end]:
+        depth -= line.strip().startswith("</body")
+        assert line == "  " * depth + line.strip(), line
+        depth += line.strip().startswith("<body")
+    assert depth == 2 and sum(x.strip().startswith("<body") for x in lines) == 7
+    assert all(re.fullmatch(r"(  )*<.*>", x) for x in lines)  # whole levels of indentation, one element a line
+
+
+def test_a_ball_without_damper_takes_no_spring_of_the_joint_before(serial_robot):
+    r = quiet(SERIAL.replace('<dynamics damping="0.05"/>', ""), "serial")
+    m = mujoco.MjModel.from_xml_string(mjcf.to_mjcf(r, keyframe=False))
+    assert m.jnt_stiffness.tolist() == [0, 0, 0, 0.5, 3.0, 0, 0] and m.dof_damping[6:].tolist() == [0, 0, 0]
 
 
 def test_visuals_are_the_primitive_geoms(serial):
@@ -506,10 +526,12 @@ def test_task_site_and_custom_solver_settings():
     np.testing.assert_allclose(m.eq_solref[0], [0.01, 0.5])
     np.testing.assert_allclose(m.eq_solimp[0], [0.9, 0.95, 0.002, 0.4, 3.0])
     s = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "task")
+    assert s >= 0
     f = r.model.frames[r.task_frame_id]
     assert m.site_bodyid[s] == body_id(m, mjcf._body_names(r)[f.parentJoint])
     np.testing.assert_allclose(m.site_pos[s], f.placement.translation, atol=1e-15)
     np.testing.assert_allclose(m.site_size[s], [0.005, 0.005, 0.005])
+    np.testing.assert_allclose(m.site_rgba[s], [1, 0.3, 0.1, 1], atol=1e-7)
 
 
 def test_joint_couplings_are_joint_equalities_with_mujocos_polynomial():
