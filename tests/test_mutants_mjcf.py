@@ -77,7 +77,7 @@ SERIAL = ('<robot name="serial">'
           + '<spherical_joint name="ball" joints="ball_x ball_y ball_z"/>'
           + '<spring joint="j4" stiffness="0.5" reference="0.1"/><spring joint="j5" stiffness="3.0" reference="-0.05"/>'
           + '<armature joint="j1" value="0.02"/><armature joint="ball" value="0.01"/>'
-          + "".join(transmission(j, n) for j, n in (("j4", 1), ("j1", 2), ("j3", -0.5), ("j5", 1)))
+          + "".join(transmission(j, n) for j, n in (("j4", 1), ("j1", 8), ("j3", -0.5), ("j5", 1)))
           + '<task link="tip" coordinates="x y z roll pitch yaw"/></robot>')
 
 # a free-flying trunk carrying an arm
@@ -252,10 +252,11 @@ def test_joint_data_motors_and_options(serial):
         "j4_motor", "j1_motor", "j3_motor", "j5_motor"]
     assert [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[a][0]) for a in range(m.nu)] == [
         "j4", "j1", "j3", "j5"]
-    assert m.actuator_gear[:, 0].tolist() == [1.0, 2.0, -0.5, 1.0]
-    # ctrlrange = effort limit / |n|: j4 5 / 1, j1 4 / 2, j3 effort 0: none, j5 10 / 1
+    assert m.actuator_gear[:, 0].tolist() == [1.0, 8.0, -0.5, 1.0]
+    # ctrlrange = effort limit / |n|: j4 5 / 1, j1 4 / 8, j3 effort 0: none, j5 10 / 1
     assert m.actuator_ctrllimited.tolist() == [1, 1, 0, 1]
-    assert m.actuator_ctrlrange[[0, 1, 3]].tolist() == [[-5.0, 5.0], [-2.0, 2.0], [-10.0, 10.0]]
+    assert m.actuator_ctrlrange[[0, 1, 3]].tolist() == [[-5.0, 5.0], [-0.5, 0.5], [-10.0, 10.0]]
+    assert 'name="j3_motor" joint="j3" gear="-0.5"/>' in mjcf.to_mjcf(r)  # (no ctrlrange="0 0" written)
     assert m.opt.timestep == 1e-4 and m.opt.gravity.tolist() == [0, 0, -9.81]
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     assert m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
@@ -293,6 +294,13 @@ def test_a_ball_without_damper_takes_no_spring_of_the_joint_before(serial_robot)
     assert m.jnt_stiffness.tolist() == [0, 0, 0, 0.5, 3.0, 0, 0] and m.dof_damping[6:].tolist() == [0, 0, 0]
 
 
+def test_the_robots_gravity_is_the_models():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = robot_from_text(BALL_FIRST, "ballfirst", gravity=3.71)
+    assert mujoco.MjModel.from_xml_string(mjcf.to_mjcf(r)).opt.gravity.tolist() == [0.0, 0.0, -3.71]
+
+
 def test_visuals_are_the_primitive_geoms(serial):
     r, m, _ = serial
     geoms = [(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g), int(m.geom_type[g]), m.geom_bodyid[g],
@@ -316,14 +324,17 @@ def test_geoms_of_capsules_clip_colours_and_skip_other_shapes():
     import coal
     gm = pin.GeometryModel()
     for k, (name, geo) in enumerate([("cap", coal.Capsule(0.1, 0.4)), ("box", coal.Box(0.2, 0.4, 0.6)),
-                                     ("other", coal.Cone(0.1, 0.2)), ("elsewhere", coal.Sphere(0.5))]):
-        g = pin.GeometryObject(name, 1 if k < 3 else 2, pin.SE3(np.eye(3), np.array([0.1 * k, 0, 0])), geo)
+                                     ("other", coal.Cone(0.1, 0.2)), ("ball", coal.Sphere(0.5)),
+                                     ("elsewhere", coal.Sphere(0.5))]):
+        g = pin.GeometryObject(name, 1 if k < 4 else 2, pin.SE3(np.eye(3), np.array([0.1 * k, 0, 0])), geo)
         g.meshColor = np.array([1.5, -0.5, 0.5, 1.0])
         gm.addGeometryObject(g)
     lines = mjcf._geoms(SimpleNamespace(visual_model=gm), 1, "  ")
     assert lines == [
         '  <geom name="cap" type="capsule" size="0.1 0.2" pos="0.0 0.0 0.0" quat="1.0 0.0 0.0 0.0" rgba="1.0 0.0 0.5 1.0"/>',
-        '  <geom name="box" type="box" size="0.1 0.2 0.3" pos="0.1 0.0 0.0" quat="1.0 0.0 0.0 0.0" rgba="1.0 0.0 0.5 1.0"/>']
+        '  <geom name="box" type="box" size="0.1 0.2 0.3" pos="0.1 0.0 0.0" quat="1.0 0.0 0.0 0.0" rgba="1.0 0.0 0.5 1.0"/>',
+        '  <geom name="ball" type="sphere" size="0.5" pos="0.30000000000000004 0.0 0.0" quat="1.0 0.0 0.0 0.0" '
+        'rgba="1.0 0.0 0.5 1.0"/>']
 
 
 def test_the_home_keyframe_is_the_closed_home():
@@ -571,8 +582,9 @@ def test_a_continuous_joint_has_no_spring_coupling_or_tendon(element, words):
 
 def test_tendon_transmissions_are_fixed_tendons_with_a_motor():
     text = SERIAL.replace(transmission("j3", -0.5), "").replace(transmission("j4", 1), "").replace(
-        "</robot>", '<tendon_transmission name="tt"><joint name="j3" coefficient="1.5"/><joint name="j4" coefficient="-0.5"/>'
-                    '<actuator name="tm"><mechanicalReduction>2</mechanicalReduction></actuator></tendon_transmission></robot>')
+        "<transmission", '<tendon_transmission name="tt"><joint name="j3" coefficient="1.5"/><joint name="j4" '
+                         'coefficient="-0.5"/><actuator name="tm"><mechanicalReduction>2</mechanicalReduction></actuator>'
+                         '</tendon_transmission><transmission', 1)  # the first motor: the others follow it
     r = quiet(text, "tendon")
     m = mujoco.MjModel.from_xml_string(mjcf.to_mjcf(r, keyframe=False))
     assert m.ntendon == 1 and mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_TENDON, 0) == "tt"
@@ -580,6 +592,7 @@ def test_tendon_transmissions_are_fixed_tendons_with_a_motor():
     assert [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.wrap_objid[w]) for w in range(adr, adr + 2)] == ["j3", "j4"]
     assert m.wrap_prm[adr:adr + 2].tolist() == [1.5, -0.5]
     k = list(r.actuated_joints).index("j3")
+    assert k == 0
     names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in range(m.nu)]
     assert names[k] == "tt_motor" and m.actuator_trntype[k] == mujoco.mjtTrn.mjTRN_TENDON
     assert m.actuator_gear[k][0] == 2.0 and m.actuator_ctrllimited[k] == 0
