@@ -468,15 +468,15 @@ def test_bad_configurations_and_joint_types_are_refused(serial):
 
 
 def test_body_names_are_the_links_and_unique():
+    """Each joint's first BODY frame names its body, else the joint; a name taken already: the joint's."""
     model = pin.Model()
-    j1 = model.addJoint(0, pin.JointModelRX(), pin.SE3.Identity(), "j1")
-    j2 = model.addJoint(j1, pin.JointModelRX(), pin.SE3.Identity(), "j2")
+    a = model.addJoint(0, pin.JointModelRX(), pin.SE3.Identity(), "a")  # no BODY frame: named "a"
+    j2 = model.addJoint(a, pin.JointModelRX(), pin.SE3.Identity(), "j2")
     j3 = model.addJoint(j2, pin.JointModelRX(), pin.SE3.Identity(), "j3")
-    for name, j, kind in (("root", 0, pin.FrameType.BODY), ("l1", j1, pin.FrameType.OP_FRAME),
-                          ("l1", j1, pin.FrameType.BODY), ("extra", j1, pin.FrameType.BODY), ("l1", j2, pin.FrameType.BODY)):
+    for name, j, kind in (("root", 0, pin.FrameType.BODY), ("l1", a, pin.FrameType.OP_FRAME),
+                          ("a", j2, pin.FrameType.BODY), ("extra", j2, pin.FrameType.BODY), ("l3", j3, pin.FrameType.BODY)):
         model.addFrame(pin.Frame(name, j, 0, pin.SE3.Identity(), kind))
-    names = mjcf._body_names(SimpleNamespace(model=model))
-    assert names == {0: "world", 1: "l1", 2: "j2", 3: "j3"}
+    assert mjcf._body_names(SimpleNamespace(model=model)) == {0: "world", 1: "a", 2: "j2", 3: "l3"}
 
 
 def test_quoteattr_is_saxutils():
