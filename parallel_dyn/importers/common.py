@@ -618,7 +618,8 @@ def unlocked_motion(robot, rd, q) -> str:
     vp = list(robot.idx_vp)
     parts, free = [], set()
     for k in range(N.shape[1]):
-        top = list(dict.fromkeys(names[vp[i]] for i in np.argsort(-np.abs(N[:, k]))[:6]))[:3]
+        # the joints that move in it (a unit vector: below 1e-9 is round-off), largest first
+        top = list(dict.fromkeys(names[vp[i]] for i in np.argsort(-np.abs(N[:, k]))[:6] if abs(N[i, k]) > 1e-9))[:3]
         free |= {n for n in top if m.joints[m.getJointId(n)].nq == 7}
         parts.append(f"joints {', '.join(top)} (task motion {np.linalg.norm(Jx @ N[:, k]):.2g} per unit joint speed)")
     mob = kinematics.mobility(robot, rd, q)
