@@ -9,6 +9,7 @@ Pinocchio's own kinematics (a re-rooted tree keeps every relative placement); ev
 word."""
 from __future__ import annotations
 
+import itertools
 import os
 import warnings
 from pathlib import Path
@@ -47,11 +48,11 @@ def joint(name, kind, parent, child, xyz="0 0 0", rpy="0 0 0", axis="0 0 1", lim
 
 def fivebar(gap=(0.0, 0.0, 0.0), motors=("motor1", "motor2"), effector="effector", extra="", x2=A, scale=1.0,
             closing=("closing_loop_1", "closing_loop_2"), rpy2="0 0 0", axis1="0 0 1", effector_on="dist1",
-            effector_xyz="0 0 0"):
+            effector_xyz="0 0 0", h=H):
     """The five-bar's URDF: closing frames `closing` at the distal tips, the second's offset by `gap` and
-    turned by `rpy2`; motor 2 at (x2, 0), motor 1 about `axis1`; every length times `scale`; the effector on
+    turned by `rpy2`; motor 2 at (x2, 0), motor 1 about `axis1`; the distal drop `h`; every length times `scale`; the effector on
     distal 1's tip, or at `effector_xyz` on `effector_on`; `extra`: more elements."""
-    a, l, h, x2 = A * scale, L * scale, H * scale, x2 * scale
+    a, l, h, x2 = A * scale, L * scale, h * scale, x2 * scale
     m1, m2 = motors
     c2 = np.array([-a, -h, 0.0]) + gap
     parts = [link("base", 1.0), link("prox1"), link("prox2"), link("dist1"), link("dist2"), link(effector, 0.05),
@@ -80,6 +81,17 @@ def loaded(result, source="x"):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return robot_from_text(result.urdf_text, source)
+
+
+def prepared(path, closures=(("c", "closing_loop_1", "closing_loop_2"),), ctype="spherical"):
+    """The tree of the URDF file `path` with its motors and closures written ((name, frame1, frame2), ...), as
+    an importer hands it to `finish`."""
+    root = C.read_tree(Path(path), (), C.ImportResult(""))
+    for name, a, b in closures:
+        C.add_closure(root, name, ctype, {"frame": a}, {"frame": b})
+    for m in ("motor1", "motor2"):
+        C.add_transmission(root, m)
+    return root
 
 
 def tips(q, a=A, l=L, h=H, x2=A, gap=(0.0, 0.0)):
@@ -349,19 +361,25 @@ def test_relative_meshes_relative_inside_the_output_folder_copied_from_outside(t
     (out_dir / "meshes").mkdir(parents=True)
     (src / "one").mkdir(parents=True)
     (src / "two").mkdir()
+    (src / "three").mkdir()
     inside = out_dir / "meshes" / "in.stl"
-    a, b = src / "one" / "part.stl", src / "two" / "part.stl"
-    for f, body in ((inside, "i"), (a, "a"), (b, "b")):
+    a, b, c = src / "one" / "part.stl", src / "two" / "part.stl", src / "three" / "part.stl"
+    for f, body in ((inside, "i"), (a, "a"), (b, "b"), (c, "c")):
         f.write_text(body)
-    text = ("<robot><link name='l'>" + visual(str(inside)) + visual(str(a)) + visual(str(b)) + visual(str(a))
-            + visual("rel/c.stl") + "</link></robot>")
+    texture = "<visual><geometry><box size='1 1 1'/></geometry><material name='m'><texture filename='/no/t.png'/>" \
+              "</material></visual>"
+    text = ("<robot><link name='l'>" + visual("rel/c.stl") + visual(str(inside)) + visual(str(a)) + visual(str(b))
+            + visual(str(a)) + visual(str(c)) + "<visual><geometry><mesh/></geometry></visual>" + texture
+            + "</link></robot>")
     r = C.ImportResult("")
     got = etree.fromstring(C.relative_meshes(text, out_dir / "robot.urdf", r).encode())
     assert [m.get("filename") for m in got.iter("mesh")] == [
-        "meshes/in.stl", "robot_meshes/part.stl", "robot_meshes/part_1.stl", "robot_meshes/part.stl", "rel/c.stl"]
-    assert (out_dir / "robot_meshes" / "part.stl").read_text() == "a"
-    assert (out_dir / "robot_meshes" / "part_1.stl").read_text() == "b"
-    assert r.notes == [f"2 mesh file(s) outside {out_dir} copied into {out_dir / 'robot_meshes'} (the loader reads "
+        "rel/c.stl", "meshes/in.stl", "robot_meshes/part.stl", "robot_meshes/part_1.stl", "robot_meshes/part.stl",
+        "robot_meshes/part_2.stl", None]
+    assert got.find("link/visual/material/texture").get("filename") == "/no/t.png"  # only meshes are rewritten
+    for name, body in (("part", "a"), ("part_1", "b"), ("part_2", "c")):
+        assert (out_dir / "robot_meshes" / f"{name}.stl").read_text() == body
+    assert r.notes == [f"3 mesh file(s) outside {out_dir} copied into {out_dir / 'robot_meshes'} (the loader reads "
                        "no file outside a robot's folder and package roots)"]
     r = C.ImportResult("")
     C.relative_meshes("<robot><link name='l'>" + visual(str(inside)) + "</link></robot>", out_dir / "r.urdf", r)
@@ -757,14 +775,14 @@ def calls(monkeypatch):
 def test_import_file_dispatches_with_each_format_s_options(calls, tmp_path):
     out = tmp_path / "out.urdf"
     assert import_file("epr", ["r.urdf", "r.yaml"], out=out, task=["t"], coordinates=["x y"], lock=None) == "epr"
-    assert import_file("mjcf", ["m.xml"], out=out, task=["t"], coordinates=None, base="floating", lock=("j",),
+    assert import_file("mjcf", ["m.xml"], out=out, task=["t"], coordinates=["y"], base="floating", lock=("j",),
                        actuated=["a"], cad_tolerance=1e-5) == "mjcf"
     assert import_file("urdf", ["r.urdf"], out=out, actuated=["a"], closures=None, task=["t"], coordinates=["x"],
                        lock=None, cad_tolerance=2e-6, root_link="base") == "urdf"
     assert import_file("urdf", ["r.urdf"]) == "urdf"
     assert calls == [
         ("epr", ("r.urdf", "r.yaml"), dict(out=out, task=["t"], coordinates=["x y"], lock=())),
-        ("mjcf", ("m.xml",), dict(out=out, task=["t"], coordinates=None, base="floating", lock=("j",), actuated=["a"],
+        ("mjcf", ("m.xml",), dict(out=out, task=["t"], coordinates=["y"], base="floating", lock=("j",), actuated=["a"],
                                   cad_tolerance=1e-5)),
         ("urdf", ("r.urdf",), dict(out=out, actuated=["a"], closures=(), task=["t"], coordinates=["x"], lock=(),
                                    cad_tolerance=2e-6, root_link="base")),
@@ -988,11 +1006,8 @@ def test_loops_that_close_alone_but_not_together_keep_the_solver_s_words(write):
                                                  "post]]\ntype: ['3d', '3d']\nname_mot: [motor1, motor2]\n")
     with pytest.raises(DescriptionError) as e:
         E.import_epr(u, y)
-    root = C.read_tree(u, (), C.ImportResult(""))
-    for k, (a, b) in enumerate((("closing_loop_1", "closing_loop_2"), ("closing_loop_1", "post"))):
-        C.add_closure(root, f"loop{k + 1}_{a}_{b}", "spherical", {"frame": a}, {"frame": b})
-    for m in ("motor1", "motor2"):
-        C.add_transmission(root, m)
+    root = prepared(u, [(f"loop{k + 1}_{a}_{b}", a, b) for k, (a, b) in
+                        enumerate((("closing_loop_1", "closing_loop_2"), ("closing_loop_1", "post")))])
     probe = C._probe(root, str(u), ["effector"])
     with pytest.raises(ClosureError) as solver:
         closure.assemble(probe, probe.create_data(), probe.q_home)
@@ -1005,7 +1020,8 @@ def reroot_tree():
     inertial = ('<inertial><origin xyz="0.1 0.2 0.3" rpy="0.3 0.2 0.1"/><mass value="2"/>'
                 '<inertia ixx="0.1" ixy="0.01" ixz="0" iyy="0.2" iyz="0.02" izz="0.3"/></inertial>')
     shape = '<{0}><origin xyz="0 0.1 0" rpy="0 0 0.5"/><geometry><box size="1 1 1"/></geometry></{0}>'
-    return ("<robot name='t'>" + link("base", 1.0) + link("a", 0.5, shape.format("visual")) + link("c", 0.25)
+    return ("<robot name='t'>" + link("base", 1.0) + link("a", 0.5, shape.format("visual") + shape.format("collision"))
+            + link("c", 0.25)
             + f"<link name='b'>{inertial}{shape.format('visual')}{shape.format('collision')}</link>" + link("d", 0.3)
             + joint("j1", "revolute", "base", "a", "1 0 0", "0 0 0.3", axis="0 0 1")
             + joint("js", "fixed", "a", "c", "0 0 1", "0.2 0 0")
@@ -1049,9 +1065,11 @@ def test_reroot_keeps_every_relative_placement_and_the_mass_distribution():
     assert b.find("visual/origin").get("xyz") == "0 0.1 0" and b.find("collision/origin").get("rpy") == "0 0 0.5"
     a = next(lk for lk in root.findall("link") if lk.get("name") == "a")
     Xa = C.origin(xml(joint("j2", "fixed", "a", "b", "0 0.5 0", "0.1 0.2 0"))).inverse()
-    np.testing.assert_allclose(C.origin(a.find("visual")).homogeneous,
-                               (Xa * pin.SE3(pin.rpy.rpyToMatrix(0, 0, 0.5), np.array([0, 0.1, 0]))).homogeneous,
-                               atol=1e-15)
+    for tag in ("visual", "collision"):
+        np.testing.assert_allclose(C.origin(a.find(tag)).homogeneous,
+                                   (Xa * pin.SE3(pin.rpy.rpyToMatrix(0, 0, 0.5), np.array([0, 0.1, 0]))).homogeneous,
+                                   atol=1e-15)
+    assert all(len(el.findall("origin")) <= 1 for el in root.iter("joint", "inertial", "visual", "collision"))
 
 
 def test_reroot_at_the_root_changes_nothing_and_the_refusals():
@@ -1164,10 +1182,7 @@ def test_relax_leaves_a_mechanism_it_cannot_or_need_not_free(locked, write):
 
 def test_closed_mobility_closes_the_cad_gaps_first(write):
     p = write(fivebar(gap=(0, 0, 4e-7), axis1="1e-7 0 1"))
-    root = C.read_tree(p, (), C.ImportResult(""))
-    C.add_closure(root, "c", "spherical", {"frame": "closing_loop_1"}, {"frame": "closing_loop_2"})
-    for m in ("motor1", "motor2"):
-        C.add_transmission(root, m)
+    root = prepared(p)
     before = C.text(root)
     assert C._closed_mobility(root, str(p), ["effector"], None) == (1, 2)
     assert C._closed_mobility(root, str(p), ["effector"], 1e-7) is None  # 0.4 um across the plane: open
@@ -1193,3 +1208,163 @@ def test_finish_writes_meshes_relative_to_the_output_and_notes_the_load_warnings
         robot_from_text(U.import_urdf(p).urdf_text, str(p))
     assert caught and [n for n in r.notes if n.startswith("warning: ")] == [f"warning: {w.message}" for w in caught]
     assert U.import_urdf(p).urdf_text.count(str(tmp_path / "part.stl")) == 1  # without out: the absolute path
+
+
+def test_finish_assembles_from_the_start_given_and_replaces_an_old_task(write):
+    """Started from a closed configuration (the closed form's at motors (0.2, -0.1)), home is that one."""
+    qa = np.array([0.2, -0.1])
+    pose = closed_form_pose(qa)
+    q = np.array([qa[0], pose[0][2] - qa[0], qa[1], pose[2][2] - qa[1]])
+    p = write(fivebar())
+    root = prepared(p)
+    C.sub(root, "task", frame="dist2", coordinates="x")
+    r = C.finish(root, str(p), ["effector"], ["x y"], C.ImportResult(""), q_start=q)
+    home = np.array([float(j.get("value")) for j in xml(r.urdf_text).find("home")])
+    np.testing.assert_allclose(home, q, atol=1e-9)
+    assert [(t.get("frame"), t.get("coordinates")) for t in xml(r.urdf_text).findall("task")] == [("effector", "x y")]
+    r = C.finish(prepared(p), str(p), ["effector"], ["x y"], C.ImportResult(""))
+    assert [float(j.get("value")) for j in xml(r.urdf_text).find("home")] == [0.0] * 4
+
+
+def test_read_tree_checks_the_joints_and_the_locks_naming_the_file(write):
+    p = write("<robot><link name='a'/><joint name='j'><parent link='a'/><child link='a'/></joint></robot>")
+    with pytest.raises(DescriptionError) as e:
+        C.read_tree(p, (), C.ImportResult(""))
+    assert str(e.value) == f"{p}: <joint name='j'>: needs a 'name' and a 'type'"
+    p = write(fivebar())
+    with pytest.raises(DescriptionError) as e:
+        C.read_tree(p, ("motor1", "nope"), C.ImportResult(""))
+    assert str(e.value) == f"{p}: --lock 'nope': no such joint"
+
+
+@pytest.mark.parametrize("sv,rank", [((10.0, 5e-9), 1), ((10.0, 1.1e-8), 2), ((1.5, 1.8e-9), 2), ((1.5, 1.4e-9), 1),
+                                     ((1.0, 1e-9), 1), ((0.5, 1.1e-9), 2)])
+def test_motions_rank_is_relative_to_the_largest_singular_value_above_one(monkeypatch, sv, rank):
+    """The closed-loop motions: the null space of Jc, its rank counting the singular values above 1e-9 of the
+    largest (or of 1, for a smaller one)."""
+    Jc = np.zeros((2, 3))
+    Jc[0, 0], Jc[1, 1] = sv
+    monkeypatch.setattr(C.closure, "residual_and_jacobian", lambda robot, rd, q: (None, Jc))
+    N = C.motions(SimpleNamespace(nv=3), None, None)
+    assert N.shape == (3, 3 - rank)
+    np.testing.assert_allclose(np.abs(N).sum(axis=1), [0.0] * rank + [1.0] * (3 - rank), atol=1e-15)  # the last DOFs
+
+
+# --- common: unlocked_motion on hand-written Jacobians ---------------------------------------------------
+
+def fake_motion_robot(monkeypatch, joints, Jc, Jx=None, idle=None):
+    """A robot of the given Pinocchio joints [(name, JointModel)], the last one the motor, whose closure
+    Jacobian is Jc, task Jacobian Jx (default: none moves), idle basis `idle` (default none); mobility 7 and
+    two idle DOFs, for the message."""
+    m = pin.Model()
+    for name, jm in joints:
+        m.addJoint(0, jm, pin.SE3.Identity(), name)
+    nv = m.nv
+    Jc = np.asarray(Jc, float)
+    monkeypatch.setattr(C.closure, "residual_and_jacobian", lambda robot, rd, q: (None, Jc))
+    monkeypatch.setattr(kinematics, "idle_basis", lambda robot, rd, q, J=None: np.zeros((nv, 0)) if idle is None
+                        else np.asarray(idle, float))
+    monkeypatch.setattr(kinematics, "task_jacobian", lambda robot, rd, q, kinematics_done=False: np.asarray(
+        np.zeros((6, nv)) if Jx is None else Jx, float))
+    monkeypatch.setattr(kinematics, "mobility", lambda robot, rd, q: 7)
+    monkeypatch.setattr(kinematics, "idle_dofs", lambda robot: ("i1", "i2"))
+    return SimpleNamespace(model=m, idx_vp=np.arange(nv - 1), n_act=1)
+
+
+HINGE_HINT = ("If that motion is meant to be idle (a revolute meant coaxial with a ball, off by CAD rounding), lock one "
+              "of its joints (--lock JOINT); else give the task coordinates (--coordinates)")
+
+
+def unlocked(parts, hint=HINGE_HINT):
+    return (f"with the motors locked, passive joints still move the task frame: {parts} (mobility 7 for 1 motors and 2 "
+            f"idle DOFs). {hint}")
+
+
+@pytest.mark.parametrize("big,small,free", [(10.0, 5e-8, True), (10.0, 1.1e-7, False), (0.5, 8e-9, True),
+                                            (0.5, 1.1e-8, False), (1.5, 1.8e-8, False), (1.5, 1.4e-8, True)])
+def test_unlocked_motion_rank_is_relative_to_the_largest_singular_value_above_one(monkeypatch, big, small, free):
+    """Joints a, b passive, m the motor: a held by a row of `big`, b by one of `small`, free (unlocked) when
+    `small` is below 1e-8 of max(big, 1)."""
+    Jx = np.zeros((6, 3))
+    Jx[:2, 1] = 3.0, 4.0  # b moves the task frame by 5 per unit speed
+    robot = fake_motion_robot(monkeypatch, [("a", pin.JointModelRZ()), ("b", pin.JointModelRZ()),
+                                            ("m", pin.JointModelRZ())], [[big, 0, 0], [0, small, 0]], Jx)
+    assert C.unlocked_motion(robot, None, None) == (unlocked("joints b (task motion 5 per unit joint speed)") if free
+                                                    else "")
+
+
+def test_unlocked_motion_leaves_the_idle_motions_out(monkeypatch):
+    """a held; b and c free, c idle: only b is named."""
+    joints = [("a", pin.JointModelRZ()), ("b", pin.JointModelRZ()), ("c", pin.JointModelRZ()), ("m", pin.JointModelRZ())]
+    robot = fake_motion_robot(monkeypatch, joints, [[1, 0, 0, 0]], idle=[[0], [0], [1], [0]])
+    assert C.unlocked_motion(robot, None, None) == unlocked("joints b (task motion 0 per unit joint speed)")
+
+
+def null_complement(n, scale=(1.0,)):
+    """Rows spanning the orthogonal complement of the unit vectors `n` (columns), scaled."""
+    Q, _ = np.linalg.qr(np.hstack([n, np.random.default_rng(0).normal(size=(n.shape[0], n.shape[0] - n.shape[1]))]))
+    B = Q[:, n.shape[1]:].T
+    return B * np.resize(scale, len(B))[:, None]
+
+
+def test_unlocked_motion_names_the_three_largest_joints_of_a_motion(monkeypatch):
+    """One free motion over joints p, q, r, s with weights 0.8, 0.5, 0.3, 0.1: named p, q, r."""
+    joints = [(n, pin.JointModelRZ()) for n in ("p", "q", "r", "s", "m")]
+    n = np.array([[0.8, 0.5, 0.3, 0.1]]).T / np.linalg.norm([0.8, 0.5, 0.3, 0.1])
+    Jc = np.hstack([null_complement(n, (1.0, 2.0, 3.0)), np.zeros((3, 1))])
+    robot = fake_motion_robot(monkeypatch, joints, Jc)
+    assert C.unlocked_motion(robot, None, None) == unlocked("joints p, q, r (task motion 0 per unit joint speed)")
+
+
+def test_unlocked_motion_of_a_floating_joint_says_to_fix_the_base(monkeypatch):
+    """A free motion over the floating joint's six coordinates (the largest) and hinge x (smaller): named by
+    the first six, the floating joint; then a second case with the floating motion and a hinge's apart."""
+    joints = [("x", pin.JointModelRZ()), ("float", pin.JointModelFreeFlyer()), ("m", pin.JointModelRZ())]
+    w = np.array([0.05, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4])
+    n = (w / np.linalg.norm(w))[:, None]
+    Jc = np.hstack([null_complement(n, (1.0, 2.0)), np.zeros((6, 1))])
+    robot = fake_motion_robot(monkeypatch, joints, Jc)
+    floating = ("The floating joint float moves freely: fix the base (--base fixed) or close the feet on the world")
+    assert C.unlocked_motion(robot, None, None) == unlocked("joints float (task motion 0 per unit joint speed)",
+                                                            floating)
+    # three motions: x alone, each floating joint's first coordinate alone (their other five held)
+    joints.insert(2, ("float2", pin.JointModelFreeFlyer()))
+    Jc = np.zeros((10, 14))
+    Jc[np.arange(10), [2, 3, 4, 5, 6, 8, 9, 10, 11, 12]] = 1.0
+    robot = fake_motion_robot(monkeypatch, joints, Jc)
+    got = C.unlocked_motion(robot, None, None)
+    floating = floating.replace("joint float ", "joint float, float2 ")
+    parts = [f"joints {n} (task motion 0 per unit joint speed)" for n in ("x", "float", "float2")]
+    assert got in [unlocked("; ".join(p), floating) for p in itertools.permutations(parts)]
+
+
+def test_reroot_through_fixed_joints_writes_no_axis_and_a_chain_of_every_joint_is_no_cycle():
+    root = xml(reroot_tree())
+    C.reroot(root, "e", "t.urdf")
+    js = {j.get("name"): j for j in root.findall("joint")}
+    assert js["jf"].find("axis") is None and js["js"].find("axis") is None
+    assert js["j1"].find("axis").get("xyz") == "-0.0 -0.0 -1.0"
+    chain = xml("<robot><link name='a'/><link name='b'/><link name='c'/>" + joint("j1", "revolute", "a", "b")
+                + joint("j2", "revolute", "b", "c") + "</robot>")
+    r = C.ImportResult("")
+    C.reroot(chain, "c", "t.urdf", r)
+    assert r.notes == ["re-rooted at 'c': 2 joints reversed (j2, j1)"]
+
+
+def test_probe_measures_every_pose_coordinate_of_each_task_frame_silently(write):
+    heavy = fivebar().replace('<link name="effector"><inertial><mass value="0.05"/>',
+                              '<link name="effector"><inertial><mass value="1e6"/>')
+    p = write(heavy)
+    root = prepared(p)
+    C.sub(root, "task", frame="dist2", coordinates="x")
+    before = C.text(root)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        one = C._probe(root, str(p), ["effector"])
+        two = C._probe(root, str(p), ["effector", "dist1"])
+    assert caught == [] and C.text(root) == before
+    pose = ("x", "y", "z", "roll", "pitch", "yaw")
+    assert [tuple(c) for _, c, _ in one.task_frames] == [pose] and one.n_task == 6
+    assert [tuple(c) for _, c, _ in two.task_frames] == [pose, pose] and two.n_task == 12
+    assert [t.get("name") for t in xml(two.urdf_text).findall("task")] == ["effector", "dist1"]
+    assert [t.get("name") for t in xml(one.urdf_text).findall("task")] == [None]
