@@ -48,17 +48,18 @@ def joint(name, kind, parent, child, xyz="0 0 0", rpy="0 0 0", axis="0 0 1", lim
 
 def fivebar(gap=(0.0, 0.0, 0.0), motors=("motor1", "motor2"), effector="effector", extra="", x2=A, scale=1.0,
             closing=("closing_loop_1", "closing_loop_2"), rpy2="0 0 0", axis1="0 0 1", effector_on="dist1",
-            effector_xyz="0 0 0", h=H):
+            effector_xyz="0 0 0", h=H, plane="0 0 0"):
     """The five-bar's URDF: closing frames `closing` at the distal tips, the second's offset by `gap` and
     turned by `rpy2`; motor 2 at (x2, 0), motor 1 about `axis1`; the distal drop `h`; every length times `scale`; the effector on
-    distal 1's tip, or at `effector_xyz` on `effector_on`; `extra`: more elements."""
+    distal 1's tip, or at `effector_xyz` on `effector_on`; the plane turned by the motors' origin rpy `plane`;
+    `extra`: more elements."""
     a, l, h, x2 = A * scale, L * scale, h * scale, x2 * scale
     m1, m2 = motors
     c2 = np.array([-a, -h, 0.0]) + gap
     parts = [link("base", 1.0), link("prox1"), link("prox2"), link("dist1"), link("dist2"), link(effector, 0.05),
              link(closing[0], None), link(closing[1], None),
-             joint(m1, "revolute", "base", "prox1", f"{-a} 0 0", axis=axis1),
-             joint(m2, "revolute", "base", "prox2", f"{x2} 0 0"),
+             joint(m1, "revolute", "base", "prox1", f"{-a} 0 0", plane, axis=axis1),
+             joint(m2, "revolute", "base", "prox2", f"{x2} 0 0", plane),
              joint("passive1", "revolute", "prox1", "dist1", f"0 {-l} 0"),
              joint("passive2", "revolute", "prox2", "dist2", f"0 {-l} 0"),
              joint("effector_fix", "fixed", effector_on, effector, f"{a} {-h} 0" if effector_on == "dist1" else effector_xyz),
@@ -1368,3 +1369,106 @@ def test_probe_measures_every_pose_coordinate_of_each_task_frame_silently(write)
     assert [tuple(c) for _, c, _ in two.task_frames] == [pose, pose] and two.n_task == 12
     assert [t.get("name") for t in xml(two.urdf_text).findall("task")] == ["effector", "dist1"]
     assert [t.get("name") for t in xml(one.urdf_text).findall("task")] == [None]
+
+
+def posts(*specs):
+    """Frames fixed on the base: (name, xyz, rpy)."""
+    return "".join(link(n, None) + joint(f"{n}_fix", "fixed", "base", n, xyz, rpy) for n, xyz, rpy in specs)
+
+
+def test_lone_loops_checks_each_loop_and_lists_those_that_cannot_close(write):
+    """Loop 1 (the tips) closes; loop 2, a ball on a base point 1 mm off the plane, cannot; loop 3, a weld on
+    a base frame 1 mm off the plane, cannot, its points neither."""
+    extra = posts(("post", f"0 {-L - H} 0.001", "0 0 0"), ("post2", f"0 {-L - H} 0.001", "0 0 0"))
+    u, y = epr_files(write, fivebar(extra=extra), "closed_loop: [[closing_loop_1, closing_loop_2], [effector, post], "
+                                                  "[closing_loop_1, post2]]\ntype: ['3d', '3d', '6d']\n"
+                                                  "name_mot: [motor1, motor2]\n")
+    with pytest.raises(DescriptionError) as e:
+        E.import_epr(u, y)
+    assert str(e.value) == (f"{u}: cannot assemble the imported robot from q = 0: 2 of 3 loops cannot close even alone, "
+                            "with every joint free (from q = 0 and 6 seeded starts): 'loop2_effector_post' (spherical: "
+                            "its frames stay 1 mm apart); 'loop3_closing_loop_1_post2' (weld: its frames stay 1 mm / "
+                            "0 rad apart). The geometry as published does not close there: check those loops' joint "
+                            "axes and offsets")
+
+
+def test_epr_options_reach_the_task_the_coordinates_and_the_output(write, tmp_path):
+    (tmp_path / "part.stl").write_text("solid x\nendsolid x\n")
+    text = fivebar().replace('<link name="prox1">', '<link name="prox1">' + visual("package://x/part.stl"), 1)
+    u, y = epr_files(write, text, "closed_loop: [[closing_loop_1, closing_loop_2], [effector, closing_loop_2]]\n"
+                                  "type: ['3d', '3d']\nname_mot: [motor1, motor2]\n")
+    out = tmp_path / "out" / "r.urdf"
+    out.parent.mkdir()
+    r = E.import_epr(u, y, out=out, task=["effector", "dist2"], coordinates=["x", "yaw"])
+    root = xml(r.urdf_text)
+    assert [(t.get("frame"), t.get("coordinates")) for t in root.findall("task")] == [("effector", "x"),
+                                                                                      ("dist2", "yaw")]
+    assert root.find("link/visual/geometry/mesh").get("filename") == "r_meshes/part.stl"
+    assert r.notes[0] == "2 actuated joints ['motor1', 'motor2']; 2 closures (3d, 3d -> spherical, spherical)"
+    with pytest.raises(DescriptionError) as e:
+        E.import_epr(u, y, coordinates=["x", "y"])
+    assert str(e.value) == f"{u}: 2 coordinate lists for 1 task frames"
+    u, y = epr_files(write, fivebar(effector="plate"))
+    with pytest.raises(DescriptionError) as e:
+        E.import_epr(u, y)
+    assert str(e.value) == f"{u}: no link named effector / end_effector / ee / tool / tcp / foot; give the task frame (--task)"
+
+
+def test_epr_leaves_a_chain_through_a_motor_as_revolutes(write):
+    chains = (ball_chain(names=("b0", "b1", "b2")).replace('name="base"', 'name="dist1"', 1)
+              + ball_chain(names=("k0", "k1", "k2"), prefix="q").replace('name="base"', 'name="dist2"', 1))
+    u, y = epr_files(write, fivebar(extra=chains), "closed_loop: [[closing_loop_1, closing_loop_2]]\ntype: ['3d']\n"
+                                                   "name_mot: [motor1, motor2, k1]\n")
+    r = E.import_epr(u, y, coordinates=["x y"])
+    assert [s.get("joints") for s in xml(r.urdf_text).findall("spherical_joint")] == ["b0 b1 b2"]
+    two = ball_chain(names=("d0", "d1", "d2"), prefix="r").replace('name="base"', 'name="dist2"', 1)
+    u, y = epr_files(write, fivebar(extra=chains + two))
+    r = E.import_epr(u, y, coordinates=["x y"])
+    assert r.notes[1] == ("3 three-revolute chains with massless links written as ball joints: b0 b1 b2; k0 k1 k2; "
+                          "d0 d1 d2")
+
+
+def test_relax_with_a_given_tolerance_and_two_closures_relaxed(write):
+    """Closure A, the tips' ball, locked by the tilt; B, a ball from a point 3 um across the plane from tip 1
+    to the same closing point: its gap closed within a CAD tolerance of 10 um. Each ball locks the
+    mechanism whatever the other is: both relaxed."""
+    extra = link("tip1b", None) + joint("tip1b_fix", "fixed", "dist1", "tip1b", f"{A} {-H} 3e-6")
+    p = write(fivebar(axis1="1e-7 0 1", extra=extra))
+    pair = {"A": ("closing_loop_1", "closing_loop_2"), "B": ("tip1b", "closing_loop_2")}
+    root = prepared(p, list((n, *f) for n, f in pair.items()))
+    kept, notes = relax(root, str(p), {n: [(closure_el(n, "masked_point", *f, "xy"), f"x y of {n}")]
+                                       for n, f in pair.items()}, tolerance=1e-5)
+    assert kept == [("A", "masked_point", "xy"), ("B", "masked_point", "xy")]
+    assert notes == ["CAD rounding locked the mechanism (mobility 1 at round-off, 2 within the CAD tolerance: axes meant "
+                     "to meet miss each other); relaxed to mobility 2, the rows the geometry makes redundant dropped: "
+                     "'A' as x y of A; 'B' as x y of B"]
+
+
+def test_an_underactuated_import_chooses_its_coordinates_on_the_closed_loop_motions(write):
+    """Motor 2's joint sprung, not driven: one motor; the coordinate whose row has the largest projection on the
+    closed-loop motions (closed form: J_qa R^-1, G = Q R the motion map's QR)."""
+    p = write(fivebar(motors=("motor1", "hinge2"), extra='<spring joint="hinge2" stiffness="1" reference="0"/>'))
+    r = U.import_urdf(p, actuated=["motor1"])
+
+    def joint_angles(qa):
+        eff, _, d2 = closed_form_pose(qa)
+        return np.array([qa[0], eff[2] - qa[0], qa[1], d2[2] - qa[1]])
+    G = fd_jacobian(joint_angles)
+    _, R = np.linalg.qr(G)
+    rows = fd_jacobian(lambda qa: closed_form_pose(qa)[0][:2]) @ np.linalg.inv(R)
+    best = "xy"[int(np.argmax(np.linalg.norm(rows, axis=1)))]
+    assert r.notes[-1] == f"task coordinates chosen for 1 actuators (best conditioned at home): effector: {best}"
+
+
+def test_find_balls_goes_on_past_a_chain_that_is_not_one():
+    first_heavy = ball_chain(names=("h0", "h1", "h2"), prefix="h", mid_mass=(1.0, None))
+    first_flat = ball_chain(names=("f0", "f1", "f2"), prefix="f", axes=("1 0 0", "0 1 0", "1 0 0"))
+    good = ball_chain(axes=("1 0 0", "0 1 0", "0 0 0.01"))  # a short axis is a direction all the same
+    assert balls(first_heavy + good) == [("r0", "r1", "r2")]
+    assert balls(first_flat + good) == [("r0", "r1", "r2")]
+
+
+def test_a_five_bar_in_the_xz_plane_takes_x_and_z(write):
+    """The plane turned about x by 90 deg: the effector moves in x and z, which come before any angle."""
+    r = U.import_urdf(write(fivebar(plane="1.5707963267948966 0 0")))
+    assert r.notes[-1] == "task coordinates chosen for 2 actuators (best conditioned at home): effector: x z"
