@@ -740,14 +740,6 @@ def test_unlimited_reads_continuous_as_revolute_without_stops():
     assert r.notes == []
 
 
-def test_import_urdf_refuses_a_tree_without_loops(write):
-    p = write(fivebar(closing=("cl_1", "cl_2")))
-    with pytest.raises(DescriptionError) as e:
-        U.import_urdf(p)
-    assert str(e.value) == (f"{p}: no loop to close: no closing_<name>_1 / closing_<name>_2 frames and no "
-                            "--closure FRAME1:FRAME2[:TYPE]")
-
-
 def test_import_urdf_writes_the_given_closures_and_motors(write):
     p = write(fivebar(motors=("a1", "a2"), closing=("cl_1", "cl_2")))
     r = U.import_urdf(p, actuated=["a2", "a1"], closures=["cl_1:cl_2:axes=yx"], coordinates=["y x"])
@@ -1472,3 +1464,72 @@ def test_a_five_bar_in_the_xz_plane_takes_x_and_z(write):
     """The plane turned about x by 90 deg: the effector moves in x and z, which come before any angle."""
     r = U.import_urdf(write(fivebar(plane="1.5707963267948966 0 0")))
     assert r.notes[-1] == "task coordinates chosen for 2 actuators (best conditioned at home): effector: x z"
+
+
+def test_import_urdf_names_the_file_in_each_refusal(write):
+    p = write(fivebar())
+    for kw, words in [(dict(root_link="zz"), "--root 'zz': no such link"),
+                      (dict(closures=["closing_loop_1:nowhere"]), "--closure 'closing_loop_1:nowhere': no link or joint "
+                                                                  "named 'nowhere'"),
+                      (dict(actuated=["zz"]), "--actuated 'zz': no such joint; the moving joints are motor1, motor2, "
+                                              "passive1, passive2"),
+                      (dict(task=["zz"]), "task frame 'zz' is not a link or joint")]:
+        with pytest.raises(DescriptionError) as e:
+            U.import_urdf(p, **kw)
+        assert str(e.value) == f"{p}: {words}"
+    for text, words in [(fivebar(motors=("left", "right")),
+                         "no joint is named like a motor; give --actuated J1,J2,... among the moving joints left, right, "
+                         "passive1, passive2 (on the base: left,right)"),
+                        (fivebar(closing=("cl_1", "cl_2")), "no loop to close: no closing_<name>_1 / closing_<name>_2 "
+                                                            "frames and no --closure FRAME1:FRAME2[:TYPE]")]:
+        p = write(text)
+        with pytest.raises(DescriptionError) as e:
+            U.import_urdf(p)
+        assert str(e.value) == f"{p}: {words}"
+
+
+def test_import_urdf_notes_continuous_joints_and_each_closure(write):
+    post = posts(("post", f"0 {-L - H} 0", "0 0 0"))
+    text = fivebar(extra=post).replace('name="passive1" type="revolute"', 'name="passive1" type="continuous"')
+    r = U.import_urdf(write(text), closures=["effector:post:axes=xy"], coordinates=["x y"])
+    assert r.notes[:2] == ["1 continuous joints read as revolute joints without stops: passive1",
+                           "2 closures: closing_loop (closing_loop_1 -> closing_loop_2, axes=xy); effector__post "
+                           "(effector -> post, axes=xy)"]
+
+
+def test_closure_axes_are_lower_case():
+    with pytest.raises(DescriptionError) as e:
+        U._closure_type("axes=X", "p", "F:G")
+    assert str(e.value) == "p: --closure 'F:G': type 'axes=X' is not ball, revolute, weld or axes=AXES (some of x y z, " \
+                           "e.g. axes=xz)"
+
+
+def test_reroot_turns_over_an_axis_without_xyz_as_the_default_x():
+    root = xml("<robot><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/>"
+               "<child link='b'/><axis/><limit effort='1' velocity='1'/></joint></robot>")
+    C.reroot(root, "b", "t.urdf")
+    assert root.find("joint/axis").get("xyz") == "-1.0 -0.0 -0.0"
+
+
+def test_pivot_threshold_is_relative_to_the_largest_row_and_one_row_is_enough():
+    assert C._pivot(np.array([[2.0, 0.0]]), 1, [7]) == [7]
+    assert C._pivot(np.array([[10.0, 0], [0, 5e-6]]), 2, [0, 1]) == [0]  # below 1e-6 of 10
+    assert C._pivot(np.array([[10.0, 0], [0, 2e-5]]), 2, [0, 1]) == [0, 1]
+    assert C._pivot(np.array([[0.5, 0], [0, 7e-7]]), 2, [0, 1]) == [0, 1]  # above 1e-6 of 0.5
+    assert C._pivot(np.array([[0.5, 0], [0, 3e-7]]), 2, [0, 1]) == [0]
+
+
+def test_a_gap_closed_at_home_while_another_loop_closes_elsewhere(write):
+    """Loop B, the effector on a base point 0.3 um off it, closed by moving that point; the tips' loop, distal 2
+    a centimetre short, closed by the assembly away from the CAD pose (chain 2 moves, chain 1 is held by B)."""
+    extra = posts(("post", f"0 {-L - H + 3e-7} 0", "0 0 0"))
+    r = U.import_urdf(write(fivebar(gap=(0, 0.01, 0), extra=extra)), closures=["effector:post:ball"],
+                      coordinates=["x y"])
+    assert ("CAD tolerance 1 um: loop 'effector__post' (spherical) open by 0.3 um at home, closed by moving its anchor "
+            "on 'post' by that much") in r.notes
+    np.testing.assert_allclose(anchor(r, "effector__post")[0], [0, -3e-7, 0], atol=1e-12)
+    assert closed_at_home(r) < 1e-10
+    q = np.array([float(j.get("value")) for j in xml(r.urdf_text).find("home")])
+    np.testing.assert_allclose(q[:2], 0, atol=1e-9)  # chain 1 where it was
+    t1, t2 = tips(q, gap=(0, 0.01))
+    np.testing.assert_allclose(t1, t2, atol=1e-9)
