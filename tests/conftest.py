@@ -20,6 +20,17 @@ def random_poses(name, n, seed=0):
     return c + h * rng.uniform(-1, 1, (n, len(c)))
 
 
+def arm_urdf(extra=""):
+    """A two-link arm's URDF text (revolutes j1, j2 about y, links base-a-b, 0.3 m apart) with `extra` inside
+    <robot>."""
+    lim = '<limit effort="1" velocity="1" lower="-3" upper="3"/>'
+    inertial = '<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.02" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial>'
+    return ('<robot name="arm">' + "".join(f'<link name="{n}">{inertial}</link>' for n in ("base", "a", "b"))
+            + f'<joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/>{lim}</joint>'
+            + f'<joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.3 0 0"/>'
+              f'<axis xyz="0 1 0"/>{lim}</joint>{extra}</robot>')
+
+
 def fd_closure_jacobian(r, q, h=1e-7):
     """dr/dv of the closure residual at q by central differences along Pinocchio's integrate."""
     from pinocchio import integrate

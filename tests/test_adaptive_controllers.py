@@ -17,6 +17,7 @@ import parallel_dyn as pd
 from parallel_dyn import controllers as ctl
 from parallel_dyn import closure, dynamics as D, kinematics as K, regressor as R
 from parallel_dyn.errors import InputError
+from two_link_arm import C_of, M_of, Y_of, arm_parameters, g_of, qdd_of
 
 NAMES = ["adaptive_computed_torque", "desired_compensation_adaptive", "mrac_adaptive_pd", "slotine_li"]
 DT_PLANT, DT_CTRL, WRONG = 1e-4, 1e-3, 1.3
@@ -113,34 +114,12 @@ def test_adaptive_computed_torque_with_acceleration_sensor(fourbar):
 
 # --- plant 2: 2-DOF planar arm with a known linear parametrisation --------------------------------------
 
-G0 = 9.81
-
-
-def arm_parameters(m1=1.0, m2=0.8, l1=0.5, lc1=0.25, lc2=0.2, I1=0.02, I2=0.015):
-    """M11 = a1 + 2 a3 c2, M12 = a2 + a3 c2, M22 = a2; g1 = a4 c1 + a5 c12, g2 = a5 c12."""
-    return np.array([I1 + m1 * lc1**2 + I2 + m2 * (l1**2 + lc2**2), I2 + m2 * lc2**2, m2 * l1 * lc2,
-                     G0 * (m1 * lc1 + m2 * l1), G0 * m2 * lc2])
-
-
-def arm_regressor(q, v, a):
-    c1, c2, s2, c12 = np.cos(q[0]), np.cos(q[1]), np.sin(q[1]), np.cos(q[0] + q[1])
-    return np.array([[a[0], a[1], c2 * (2 * a[0] + a[1]) - s2 * (2 * v[0] * v[1] + v[1] ** 2), c1, c12],
-                     [0.0, a[0] + a[1], c2 * a[0] + s2 * v[0] ** 2, 0.0, c12]])
-
-
-def arm_acceleration(p, q, v, tau):
-    c2 = np.cos(q[1])
-    M = np.array([[p[0] + 2 * p[2] * c2, p[1] + p[2] * c2], [p[1] + p[2] * c2, p[1]]])
-    h = arm_regressor(q, v, np.zeros(2)) @ p
-    return np.linalg.solve(M, tau - h)
-
-
 P_ARM, Q0_ARM = arm_parameters(), np.array([0.3, 0.6])
 P0_ARM = WRONG * P_ARM
 
 
 def run_arm(name, params, T=2.0, accel_sensor=False):
-    model = None if name == "mrac_adaptive_pd" else ctl.FunctionRegressorModel(arm_regressor, P0_ARM)
+    model = None if name == "mrac_adaptive_pd" else ctl.FunctionRegressorModel(Y_of, P0_ARM)
     c = ctl.create(name, params, 2, DT_CTRL, model)
     q, v, a = Q0_ARM.copy(), np.zeros(2), np.zeros(2)
     n_sub, N = int(round(DT_CTRL / DT_PLANT)), int(round(T / DT_CTRL))
@@ -150,7 +129,7 @@ def run_arm(name, params, T=2.0, accel_sensor=False):
         err[k] = ref.qa - q
         tau = c.compute(k * DT_CTRL, ctl.Measurement(q, v, {"aa": a} if accel_sensor else {}), ref)
         for _ in range(n_sub):
-            a = arm_acceleration(P_ARM, q, v, tau)
+            a = qdd_of(P_ARM, q, v, tau)
             v = v + DT_PLANT * a
             q = q + DT_PLANT * v
         est.append(c.signals().get("p_hat", np.zeros(5)))
@@ -200,20 +179,16 @@ def test_slotine_li_polarisation_fallback_equals_model_regressor_sl(fourbar):
 def test_arm_polarisation_gives_the_christoffel_slotine_li_regressor():
     """For the arm the textbook C (h = a3 s2): C qd_r = a3 s2 [[-qd2, -(qd1 + qd2)], [qd1, 0]] qd_r."""
     rng = np.random.default_rng(0)
-    c = ctl.create("slotine_li", {"Gamma": 0.0}, 2, DT_CTRL, ctl.FunctionRegressorModel(arm_regressor, P_ARM))
+    c = ctl.create("slotine_li", {"Gamma": 0.0}, 2, DT_CTRL, ctl.FunctionRegressorModel(Y_of, P_ARM))
     for _ in range(5):
         q, v, vr, ar = (rng.normal(size=2) for _ in range(4))
         Y = c._Y_sl(q, v, vr, ar)
-        c2, s2 = np.cos(q[1]), np.sin(q[1])
         p = P_ARM
-        M = np.array([[p[0] + 2 * p[2] * c2, p[1] + p[2] * c2], [p[1] + p[2] * c2, p[1]]])
-        C = p[2] * s2 * np.array([[-v[1], -(v[0] + v[1])], [v[0], 0.0]])
-        g = arm_regressor(q, np.zeros(2), np.zeros(2)) @ p
-        np.testing.assert_allclose(Y @ p, M @ ar + C @ vr + g, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(Y @ p, M_of(p, q) @ ar + C_of(p, q, v) @ vr + g_of(p, q), rtol=1e-12, atol=1e-12)
 
 
 def test_acceleration_sources():
-    model = ctl.FunctionRegressorModel(arm_regressor, P_ARM)
+    model = ctl.FunctionRegressorModel(Y_of, P_ARM)
     c = ctl.create("adaptive_computed_torque", {"accel": "estimated", "accel_cutoff": 200.0}, 2, 1e-3, model)
     ref = ctl.Reference(Q0_ARM, np.zeros(2), np.zeros(2))
     acc = np.array([2.0, -1.0])
@@ -233,7 +208,7 @@ def test_acceleration_sources():
 
 
 def test_adaptive_computed_torque_freezes_adaptation_when_M_hat_is_not_positive_definite():
-    model = ctl.FunctionRegressorModel(arm_regressor, P_ARM)
+    model = ctl.FunctionRegressorModel(Y_of, P_ARM)
     c = ctl.create("adaptive_computed_torque", {"p_hat0": np.array([0.1, 0.2, 0.1, 6.0, 1.5])}, 2, 1e-3, model)
     c.compute(0.0, ctl.Measurement(Q0_ARM, np.zeros(2)), ctl.Reference(Q0_ARM + 0.1, np.ones(2), np.zeros(2)))
     assert c.signals()["frozen"][0] == 1
@@ -251,7 +226,7 @@ def test_mrac_lyapunov_weights_match_scipy():
 
 def test_registry_signals_and_reset_reproduce_the_run():
     assert set(NAMES) <= set(ctl.names())
-    model = ctl.FunctionRegressorModel(arm_regressor, P0_ARM)
+    model = ctl.FunctionRegressorModel(Y_of, P0_ARM)
     for name in NAMES:
         c = ctl.create(name, ARM[name], 2, DT_CTRL, None if name == "mrac_adaptive_pd" else model)
 
@@ -270,7 +245,7 @@ def test_registry_signals_and_reset_reproduce_the_run():
             np.testing.assert_array_equal(s1[key], s2[key])
 
 
-ARM_MODEL = ctl.FunctionRegressorModel(arm_regressor, P_ARM)
+ARM_MODEL = ctl.FunctionRegressorModel(Y_of, P_ARM)
 
 
 @pytest.mark.parametrize("name,params,match", [

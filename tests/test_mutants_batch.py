@@ -10,6 +10,7 @@ path's with its instant, and chunks (batch.CHUNK set to 2) must give the samples
 Equivalent mutants: tools/equivalent_mutants.md."""
 import numpy as np
 import pytest
+from conftest import arm_urdf
 
 import parallel_dyn as pd
 from parallel_dyn import batch, dynamics as D, kinematics as K, nominal
@@ -238,17 +239,11 @@ def test_the_probe_states_task_acceleration_is_the_motions():
     """A planar arm's tool point (its task drift is not zero): the probe's xdd is the second derivative of
     the task pose along q(t) = q + v t + a t^2 / 2 (central differences)."""
     from parallel_dyn.robot import pin, robot_from_text
-    lim = '<limit effort="1" velocity="1" lower="-3" upper="3"/>'
-    inertial = '<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.02" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial>'
     tr = "".join(f'<transmission name="t{j}"><type>transmission_interface/SimpleTransmission</type><joint name="{j}">'
                  '<hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint><actuator '
                  f'name="m{j}"><mechanicalReduction>1</mechanicalReduction></actuator></transmission>' for j in ("j1", "j2"))
-    r = robot_from_text('<robot name="arm">' + "".join(f'<link name="{n}">{inertial}</link>' for n in ("base", "a", "b"))
-                        + f'<link name="tip"/><joint name="j1" type="revolute"><parent link="base"/><child link="a"/>'
-                          f'<axis xyz="0 1 0"/>{lim}</joint><joint name="j2" type="revolute"><parent link="a"/>'
-                          f'<child link="b"/><origin xyz="0.3 0 0"/><axis xyz="0 1 0"/>{lim}</joint><joint name="tool" '
-                          'type="fixed"><parent link="b"/><child link="tip"/><origin xyz="0.25 0 0.05"/></joint>'
-                          f'<task coordinates="x z" link="tip"/>{tr}</robot>', "arm")
+    r = robot_from_text(arm_urdf('<link name="tip"/><joint name="tool" type="fixed"><parent link="b"/><child link="tip"/>'
+                                 f'<origin xyz="0.25 0 0.05"/></joint><task coordinates="x z" link="tip"/>{tr}'), "arm")
     rd, x, xd, xdd, va, aa, q, v, a = batch._probe_state(r)
     h = 1e-4
     X = [K.task_pose(r, rd, pin.integrate(r.model, q, v * t + a * t ** 2 / 2)) for t in (-h, 0.0, h)]
@@ -330,19 +325,26 @@ def test_a_given_data_and_guess_are_used(fourbar):
         _close(again.qa, ref.qa, 1e-12)
 
 
+def _raises_the_general_error(r, s, fns, start):
+    """fns[0] with method="general" raises an UnreachablePoseError starting with `start`; each of `fns` with
+    its default method raises that same error."""
+    with pytest.raises(UnreachablePoseError) as general:
+        fns[0](r, s, method="general")
+    assert str(general.value).startswith(start)
+    for fn in fns:
+        with pytest.raises(UnreachablePoseError) as info:
+            fn(r, s)
+        assert str(info.value) == str(general.value)
+
+
 def test_errors_are_the_general_paths_at_their_instant(fourbar):
     """A sample out of the rocker's reach: the closed form's error points at it; the general solver's
     own error at that sample is raised, its instant prepended."""
     r = _with(fourbar)
     s = _motion(n=5)
     s.x[3, 0] = 2.6
-    with pytest.raises(UnreachablePoseError) as general:
-        batch.inverse_dynamics(r, s, method="general")
-    assert str(general.value).startswith("at t = 0.15 s: fourbar: pose [2.6] not reachable")
-    for fn in (batch.inverse_dynamics, batch.actuated_reference):
-        with pytest.raises(UnreachablePoseError) as info:
-            fn(r, s)
-        assert str(info.value) == str(general.value)
+    _raises_the_general_error(r, s, (batch.inverse_dynamics, batch.actuated_reference),
+                              "at t = 0.15 s: fourbar: pose [2.6] not reachable")
     # the closed form fails where the general solver does not: its own error with the instant
     s = _motion(n=4)
     forms = _with(fourbar, factory=lambda robot: Refuses(robot, at=2))
@@ -449,13 +451,8 @@ def test_joint_limits_are_checked_on_closed_form_results(fourbar):
             _close(fn(r, s).qa[:, 0], th, 1e-12)
     r = _with(fourbar)
     r.model.upperPositionLimit[1] = 1.5
-    with pytest.raises(UnreachablePoseError) as general:
-        batch.actuated_reference(r, s, method="general")
-    assert str(general.value).startswith("at t = 0.1 s: fourbar: pose [1.92] needs joint(s) beyond their limits")
-    for fn in (batch.actuated_reference, batch.inverse_dynamics):
-        with pytest.raises(UnreachablePoseError) as info:
-            fn(r, s)
-        assert str(info.value) == str(general.value)
+    _raises_the_general_error(r, s, (batch.actuated_reference, batch.inverse_dynamics),
+                              "at t = 0.1 s: fourbar: pose [1.92] needs joint(s) beyond their limits")
     # the crank limited to [0.5, 3]: the closed form's (home) branch is beyond, the general solver warm-started
     # on the mirrored branch is not: the closed form's refusal, in batch's words
     th_m, _, _, psi_m = fourbar_closed_form(s.x[0, 0], 0, 0, branch=1.0)

@@ -18,7 +18,7 @@ from parallel_dyn import closure
 from parallel_dyn.errors import ClosureError
 from parallel_dyn.robot import robot_from_text
 
-from conftest import fd_closure_jacobian
+from conftest import arm_urdf, fd_closure_jacobian
 
 LOOP = ('<loop_closure name="loop" type="spherical">\n    <link1 link="coupler" rpy="0 0 0" xyz="1.0 0 0"/>\n'
         '    <link2 link="rocker" rpy="0 0 0" xyz="0.8 0 0"/>\n  </loop_closure>')
@@ -36,21 +36,12 @@ VARIANTS = {
 }
 
 
-def _arm(extra=""):
-    lim = '<limit effort="1" velocity="1" lower="-3" upper="3"/>'
-    inertial = '<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
-    return ('<robot name="arm">' + "".join(f'<link name="{n}">{inertial}</link>' for n in ("base", "a", "b"))
-            + f'<joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/>{lim}</joint>'
-            + f'<joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.3 0 0"/>'
-              f'<axis xyz="0 1 0"/>{lim}</joint>{extra}</robot>')
-
-
 @pytest.fixture(scope="module")
 def robots():
     base = pd.load("fourbar")
     assert LOOP in base.urdf_text
-    out = {"fourbar": base, "arm": robot_from_text(_arm(), "arm"), "isotropic_2r2t": pd.load("isotropic_2r2t"),
-           "geared_arm": robot_from_text(_arm('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
+    out = {"fourbar": base, "arm": robot_from_text(arm_urdf(), "arm"), "isotropic_2r2t": pd.load("isotropic_2r2t"),
+           "geared_arm": robot_from_text(arm_urdf('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
                                               'origin="0.2 0.05"/>'), "geared_arm"),
            "delta": pd.load("delta")}
     for name, loop in VARIANTS.items():

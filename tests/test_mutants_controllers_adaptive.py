@@ -18,36 +18,9 @@ import pytest
 from parallel_dyn import controllers as ctl
 from parallel_dyn.controllers import adaptive_base as AB
 from parallel_dyn.errors import InputError
+from two_link_arm import C_of, M_of, Y_of, arm_parameters, g_of
 
-G0 = 9.81
 DT = 1e-3
-
-
-def arm_parameters(m1=1.0, m2=0.8, l1=0.5, lc1=0.25, lc2=0.2, I1=0.02, I2=0.015):
-    return np.array([I1 + m1 * lc1**2 + I2 + m2 * (l1**2 + lc2**2), I2 + m2 * lc2**2, m2 * l1 * lc2,
-                     G0 * (m1 * lc1 + m2 * l1), G0 * m2 * lc2])
-
-
-def arm_M(p, q):
-    c2 = np.cos(q[1])
-    return np.array([[p[0] + 2 * p[2] * c2, p[1] + p[2] * c2], [p[1] + p[2] * c2, p[1]]])
-
-
-def arm_C(p, q, v):
-    s2 = np.sin(q[1])
-    return p[2] * s2 * np.array([[-v[1], -(v[0] + v[1])], [v[0], 0.0]])
-
-
-def arm_g(p, q):
-    return np.array([p[3] * np.cos(q[0]) + p[4] * np.cos(q[0] + q[1]), p[4] * np.cos(q[0] + q[1])])
-
-
-def arm_regressor(q, v, a):
-    c1, c2, s2, c12 = np.cos(q[0]), np.cos(q[1]), np.sin(q[1]), np.cos(q[0] + q[1])
-    return np.array([[a[0], a[1], c2 * (2 * a[0] + a[1]) - s2 * (2 * v[0] * v[1] + v[1] ** 2), c1, c12],
-                     [0.0, a[0] + a[1], c2 * a[0] + s2 * v[0] ** 2, 0.0, c12]])
-
-
 P = arm_parameters()
 Q0 = np.array([0.3, 0.6])
 
@@ -56,13 +29,13 @@ def test_the_arm_regressor_is_the_closed_form_dynamics():  # the test's own plan
     rng = np.random.default_rng(0)
     for _ in range(3):
         q, v, a = rng.normal(size=(3, 2))
-        np.testing.assert_allclose(arm_regressor(q, v, a) @ P, arm_M(P, q) @ a + arm_C(P, q, v) @ v + arm_g(P, q),
+        np.testing.assert_allclose(Y_of(q, v, a) @ P, M_of(P, q) @ a + C_of(P, q, v) @ v + g_of(P, q),
                                    rtol=1e-12, atol=1e-12)
 
 
 def _act(params=None, p0=P, **kw):
     return ctl.create("adaptive_computed_torque", dict(params or {}, **kw), 2, DT,
-                      ctl.FunctionRegressorModel(arm_regressor, p0))
+                      ctl.FunctionRegressorModel(Y_of, p0))
 
 
 # --- the law -------------------------------------------------------------------------------------------
@@ -74,12 +47,12 @@ def test_with_the_true_parameters_the_arm_accelerates_as_designed():
         q, v = Q0 + 0.1 * rng.normal(size=2), rng.normal(size=2)
         ref = ctl.Reference(q + rng.normal(scale=0.05, size=2), v + rng.normal(size=2), rng.normal(size=2))
         tau = c.compute(k * DT, ctl.Measurement(q, v, {"aa": np.zeros(2)}), ref)
-        a = np.linalg.solve(arm_M(P, q), tau - arm_C(P, q, v) @ v - arm_g(P, q))
+        a = np.linalg.solve(M_of(P, q), tau - C_of(P, q, v) @ v - g_of(P, q))
         e, ed = ref.qa - q, ref.va - v
         u = ref.aa + np.array([20.0, 30.0]) * ed + np.array([100.0, 400.0]) * e
         np.testing.assert_allclose(a, u, rtol=1e-10, atol=1e-10)
         s = c.signals()
-        np.testing.assert_allclose(s["M_hat"], arm_M(P, q), rtol=1e-13)
+        np.testing.assert_allclose(s["M_hat"], M_of(P, q), rtol=1e-13)
         np.testing.assert_allclose(s["e"], e, rtol=1e-15)
     np.testing.assert_array_equal(s["p_hat"], P)  # Gamma = 0: no adaptation
 
@@ -97,10 +70,10 @@ def test_the_update_is_gamma_w_transposed_m_hat_inverse_times_the_filtered_error
         e, ed = ref.qa - q, ref.va - v
         tau = c.compute(k * DT, ctl.Measurement(q, v, {"aa": aa}), ref)
         u = ref.aa + Kd * ed + Kp * e
-        np.testing.assert_allclose(tau, arm_regressor(q, v, u) @ p_hat, rtol=1e-12)  # the estimate of sample k-1
-        np.testing.assert_allclose(c.signals()["M_hat"], arm_M(p_hat, q), rtol=1e-13)
-        W = arm_regressor(q, v, aa)
-        p_hat = p_hat + DT * Gamma @ W.T @ np.linalg.solve(arm_M(p_hat, q), ed + Psi * e)
+        np.testing.assert_allclose(tau, Y_of(q, v, u) @ p_hat, rtol=1e-12)  # the estimate of sample k-1
+        np.testing.assert_allclose(c.signals()["M_hat"], M_of(p_hat, q), rtol=1e-13)
+        W = Y_of(q, v, aa)
+        p_hat = p_hat + DT * Gamma @ W.T @ np.linalg.solve(M_of(p_hat, q), ed + Psi * e)
         np.testing.assert_allclose(c.signals()["p_hat"], p_hat, rtol=1e-12)
         np.testing.assert_array_equal(c.signals()["aa_used"], aa)
     assert c.signals()["frozen"][0] == 0
@@ -221,7 +194,7 @@ def test_the_model_and_bound_refusals():
             self.p0 = p0
 
         def regressor(self, qa, va, aa):
-            return arm_regressor(qa, va, aa)
+            return Y_of(qa, va, aa)
 
     for p0, shape in ((np.ones((2, 5)), r"\(2, 5\)"), (np.zeros(0), r"\(0,\)"), (np.array([1.0, np.nan]), r"\(2,\)")):
         with pytest.raises(InputError, match="^" + name + rf"model.p0 must be a non-empty finite vector, got shape {shape}$"):
@@ -298,24 +271,24 @@ def test_the_update_is_clipped_to_the_bounds_and_one_sided_bounds_hold():
 
 def test_the_slotine_li_regressor_is_the_models_or_the_polarisation():
     rng = np.random.default_rng(3)
-    c = ctl.create("slotine_li", {"Gamma": 0.0}, 2, DT, ctl.FunctionRegressorModel(arm_regressor, P))
+    c = ctl.create("slotine_li", {"Gamma": 0.0}, 2, DT, ctl.FunctionRegressorModel(Y_of, P))
     assert c._sl is None
     for _ in range(3):
         q, v, vr, ar = rng.normal(size=(4, 2))
-        np.testing.assert_allclose(c._Y_sl(q, v, vr, ar) @ P, arm_M(P, q) @ ar + arm_C(P, q, v) @ vr + arm_g(P, q),
+        np.testing.assert_allclose(c._Y_sl(q, v, vr, ar) @ P, M_of(P, q) @ ar + C_of(P, q, v) @ vr + g_of(P, q),
                                    rtol=1e-12, atol=1e-12)
 
     class WithSL(ctl.FunctionRegressorModel):
         def regressor_sl(self, qa, va, va_r, aa_r):
             return np.full((2, 5), qa[0] + 2 * va[1] + 3 * va_r[0] + 4 * aa_r[1])
 
-    c = ctl.create("slotine_li", {"Gamma": 0.0}, 2, DT, WithSL(arm_regressor, P))
+    c = ctl.create("slotine_li", {"Gamma": 0.0}, 2, DT, WithSL(Y_of, P))
     Y = c._Y_sl(np.array([1.0, 0.0]), np.array([0.0, 1.0]), np.array([1.0, 0.0]), np.array([0.0, 1.0]))
     np.testing.assert_array_equal(Y, np.full((2, 5), 10.0))
 
     class BadSL(ctl.FunctionRegressorModel):
         def __init__(self, Y):
-            super().__init__(arm_regressor, P)
+            super().__init__(Y_of, P)
             self.Y = Y
 
         def regressor_sl(self, qa, va, va_r, aa_r):

@@ -23,7 +23,7 @@ from parallel_dyn import closure, dynamics as D, kinematics as K
 from parallel_dyn.errors import InputError, SimulationDiverged, SingularityError, UnderactuatedError
 from parallel_dyn.robot import copy_rigid_constraint_models, robot_from_text
 
-from conftest import fourbar_variant
+from conftest import arm_urdf, fourbar_variant
 
 LOOP = ('<loop_closure name="loop" type="spherical">\n    <link1 link="coupler" rpy="0 0 0" xyz="1.0 0 0"/>\n'
         '    <link2 link="rocker" rpy="0 0 0" xyz="0.8 0 0"/>\n  </loop_closure>')
@@ -34,15 +34,6 @@ DISK = ('<link name="disk"><inertial><origin xyz="0.1 0.02 0.03"/><mass value="0
         'izz="0.004" ixy="0.0001" ixz="0" iyz="0"/></inertial></link><joint name="spin" type="revolute"><parent '
         'link="rocker"/><child link="disk"/><origin xyz="0.4 0 0"/><axis xyz="1 0 0"/>'
         '<limit effort="0" velocity="10" lower="-3" upper="3"/></joint>')
-
-
-def _arm(extra=""):
-    lim = '<limit effort="1" velocity="1" lower="-3" upper="3"/>'
-    inertial = '<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.02" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial>'
-    return ('<robot name="arm">' + "".join(f'<link name="{n}">{inertial}</link>' for n in ("base", "a", "b"))
-            + f'<joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/>{lim}</joint>'
-            + f'<joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.3 0 0"/>'
-              f'<axis xyz="0 1 0"/>{lim}</joint>{extra}</robot>')
 
 
 @pytest.fixture(scope="module")
@@ -65,8 +56,8 @@ def robots():
         "sprung_idle": fourbar_variant("sprung_idle", (rocker, rocker + f'<dynamics damping="{D_R}"/>'),
                                 ("</robot>", DISK + spring)),
         "open": fourbar_variant("open", (LOOP, "")),
-        "arm": robot_from_text(_arm(), "arm"),
-        "planar_arm": robot_from_text(_arm('<link name="tip"/><joint name="tool" type="fixed"><parent link="b"/>'
+        "arm": robot_from_text(arm_urdf(), "arm"),
+        "planar_arm": robot_from_text(arm_urdf('<link name="tip"/><joint name="tool" type="fixed"><parent link="b"/>'
                                            '<child link="tip"/><origin xyz="0.25 0 0.05"/></joint>'
                                            '<task coordinates="x z" link="tip"/>' + "".join(
                                                f'<transmission name="t{j}"><type>transmission_interface/SimpleTransmission'
@@ -74,7 +65,7 @@ def robots():
                                                f'EffortJointInterface</hardwareInterface></joint><actuator name="m{j}">'
                                                '<mechanicalReduction>1</mechanicalReduction></actuator></transmission>'
                                                for j in ("j1", "j2"))), "planar_arm"),
-        "geared": robot_from_text(_arm('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
+        "geared": robot_from_text(arm_urdf('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
                                        'origin="0.2 0.05"/>'), "geared"),
     }
 
@@ -551,7 +542,7 @@ def test_kkt_dynamics_is_the_dense_kkt_solution(robots, name):
 def test_redundant_rows_get_the_minimum_norm_multipliers(robots):
     """The geared arm with its coupling repeated (two equal rows): lam is split evenly between them."""
     r = robots["geared"]
-    twice = robot_from_text(_arm('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
+    twice = robot_from_text(arm_urdf('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
                                  'origin="0.2 0.05"/><joint_coupling name="again" joint="j2" with="j1" '
                                  'polycoef="0.1 -0.5 0.3" origin="0.2 0.05"/>'), "twice")
     rng = np.random.default_rng(8)
@@ -563,7 +554,7 @@ def test_redundant_rows_get_the_minimum_norm_multipliers(robots):
     assert abs(rd1.lam[0]) > 0.1
     # the second coupling's slope 1e-6 off: the Delassus matrix' condition, 2.5e13, is beyond the solve's
     # 1e-12 cutoff: the two rows act as one (bounded multipliers), not as two that lock the arm (1e6 N m)
-    near = robot_from_text(_arm('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
+    near = robot_from_text(arm_urdf('<joint_coupling name="gear" joint="j2" with="j1" polycoef="0.1 -0.5 0.3" '
                                 'origin="0.2 0.05"/><joint_coupling name="again" joint="j2" with="j1" '
                                 'polycoef="0.1 -0.500001 0.3" origin="0.2 0.05"/>'), "near")
     rd3 = near.create_data()

@@ -15,7 +15,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pinocchio as pin
 import pytest
-from test_mutants_closure import GEARS, LOOP, _arm
+from conftest import arm_urdf
+from test_mutants_closure import GEARS, LOOP
 
 import parallel_dyn as pd
 from parallel_dyn import closure, native, simulation as S
@@ -56,7 +57,7 @@ def robots():
     out = {n: pd.load(n) for n in ("delta", "veloce", "gough_stewart", "fourbar")}
     out["masked"] = variant(out["fourbar"], "masked", ('type="spherical"', 'type="masked_point" axes="xz"'))
     for name, coupling in (("geared", GEAR), ("held", HOLD)):  # the two-joint arm of test_mutants_closure
-        out[name] = robot_from_text(_arm(coupling).replace('<robot name="arm">', f'<robot name="{name}">'), name)
+        out[name] = robot_from_text(arm_urdf(coupling).replace('<robot name="arm">', f'<robot name="{name}">'), name)
     return out
 
 
